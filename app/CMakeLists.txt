@@ -1,0 +1,12 @@
+# app: the command line (and, later, the main window).
+file(GLOB RIGBENCH_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp")
+if(RIGBENCH_CLI_SOURCES)
+  add_executable(rigbench-cli ${RIGBENCH_CLI_SOURCES})
+  rigbench_target(rigbench-cli)
+  target_link_libraries(rigbench-cli PRIVATE rigbench_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+  foreach(layer sim hw db)
+    if(TARGET rigbench_${layer})
+      target_link_libraries(rigbench-cli PRIVATE rigbench_${layer})
+    endif()
+  endforeach()
+endif()

@@ -1,0 +1,10 @@
+# Sanitizer builds as an option: -DRIGBENCH_SANITIZERS="address;undefined" or "thread".
+if(RIGBENCH_SANITIZERS)
+  if("thread" IN_LIST RIGBENCH_SANITIZERS AND "address" IN_LIST RIGBENCH_SANITIZERS)
+    message(FATAL_ERROR "RIGBENCH_SANITIZERS: 'thread' cannot be combined with 'address'")
+  endif()
+  list(JOIN RIGBENCH_SANITIZERS "," _rb_san)
+  message(STATUS "RigBench: building with -fsanitize=${_rb_san}")
+  add_compile_options(-fsanitize=${_rb_san} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${_rb_san})
+endif()

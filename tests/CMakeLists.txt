@@ -1,0 +1,42 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per folder of tests/; one test file per unit inside it.
+#   rigbench_test_suite(<exe> <folder under tests/> <libraries...> [EXTRA <sources...>])
+function(rigbench_test_suite name folder)
+  cmake_parse_arguments(ARG "" "" "EXTRA" ${ARGN})
+  file(GLOB _sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*Test.cpp")
+  if(NOT _sources)
+    return()
+  endif()
+  add_executable(${name} ${_sources} ${ARG_EXTRA})
+  target_link_libraries(${name} PRIVATE rigbench_warnings ${ARG_UNPARSED_ARGUMENTS}
+                        GTest::gtest GTest::gtest_main GTest::gmock)
+  target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_compile_definitions(${name} PRIVATE
+    RIGBENCH_SHARED_DIR="${RIGBENCH_SHARED_DIR}"
+    RIGBENCH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
+endfunction()
+
+# core: one suite per part, linked against that part only.
+file(GLOB _core_parts LIST_DIRECTORIES true RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}/core"
+     "${CMAKE_CURRENT_SOURCE_DIR}/core/*")
+foreach(part ${_core_parts})
+  if(IS_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/core/${part}" AND TARGET rigbench_core_${part})
+    rigbench_test_suite(core_${part}_tests core/${part} rigbench_core_${part})
+  endif()
+endforeach()
+
+# Allocation-free proofs: a test-only global operator new that counts, in its own executable.
+rigbench_test_suite(realtime_tests realtime rigbench_core EXTRA support/allocationCounter.cpp)
+
+foreach(layer sim hw db widgets app)
+  if(TARGET rigbench_${layer})
+    rigbench_test_suite(${layer}_tests ${layer} rigbench_${layer})
+  endif()
+endforeach()
+
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt")
+  add_subdirectory(cli)
+endif()
