@@ -1,7 +1,7 @@
 # core: the mathematics. C++17 and Eigen; toml++ (header-only) reads the parameter file. No Qt.
 # One static library per sub-folder, so each part builds and tests on its own; rigbench_core
 # bundles them all.
-#   folder      depends on
+#   folder      depends on (comma-separated: a ";" would split the entry)
 set(RIGBENCH_CORE_PARTS
   "kinematics:"
   "allocation:kinematics"
@@ -9,10 +9,10 @@ set(RIGBENCH_CORE_PARTS
   "filters:"
   "lti:"
   "design:lti"
-  "control:kinematics;allocation;trajectory;filters;design"
+  "control:kinematics,allocation,trajectory,filters,design"
   "params:kinematics"
   "calibration:kinematics"
-  "diagnosis:lti;filters")
+  "diagnosis:lti,filters")
 
 add_library(rigbench_core_common INTERFACE)
 target_include_directories(rigbench_core_common INTERFACE "${PROJECT_SOURCE_DIR}")
@@ -36,6 +36,7 @@ foreach(entry ${RIGBENCH_CORE_PARTS})
   string(FIND "${entry}" ":" colon)
   math(EXPR start "${colon} + 1")
   string(SUBSTRING "${entry}" ${start} -1 deps)
+  string(REPLACE "," ";" deps "${deps}")
   foreach(dep ${deps})
     if(TARGET rigbench_core_${dep})
       target_link_libraries(rigbench_core_${part} PUBLIC rigbench_core_${dep})
