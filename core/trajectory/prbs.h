@@ -16,7 +16,7 @@ namespace rigbench {
 /// duration the value is offset (excitation off).
 class Prbs final : public Trajectory {
  public:
-  /// @param amplitude rad; @param bitPeriod s (> 0); @param registerLength n in [2, 24];
+  /// @param amplitude rad; @param bitPeriod s (> 0); @param registerLength n in [2, 20];
   /// @param seed initial register state, its low n bits must not all be 0;
   /// @param duration s (> 0).
   /// @throws std::invalid_argument naming the value when out of range.
