@@ -5,12 +5,12 @@
 set(RIGBENCH_CORE_PARTS
   "kinematics:"
   "allocation:kinematics"
-  "trajectory:kinematics"
+  "trajectory:kinematics,allocation"
   "filters:"
   "lti:"
   "design:lti"
   "control:kinematics,allocation,trajectory,filters,design"
-  "params:kinematics"
+  "params:kinematics,trajectory"
   "calibration:kinematics"
   "diagnosis:lti,filters")
 
