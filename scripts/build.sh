@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Configures and builds one RigBench build tree. Usage: scripts/build.sh <release|sanitize> [targets...]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+kind=${1:-release}; shift || true
+jobs=$(nproc 2>/dev/null || echo 2)
+case "$kind" in
+  release)
+    cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DRIGBENCH_WERROR=ON >/dev/null ;;
+  sanitize)
+    # Debug build with AddressSanitizer and UndefinedBehaviorSanitizer; -O1 keeps the simulator
+    # tests fast enough while keeping stack traces readable.
+    cmake -S . -B build/sanitize -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" \
+      -DRIGBENCH_WERROR=ON -DRIGBENCH_SANITIZERS="address;undefined" -DRIGBENCH_BUILD_BENCH=OFF >/dev/null ;;
+  *) echo "build.sh: unknown build kind '$kind' (release|sanitize)" >&2; exit 2 ;;
+esac
+if [ $# -gt 0 ]; then
+  cmake --build "build/$kind" -j "$jobs" --target "$@"
+else
+  cmake --build "build/$kind" -j "$jobs"
+fi
