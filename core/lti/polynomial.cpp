@@ -12,6 +12,8 @@ Polynomial::Polynomial() : c_{0.0} {}
 
 Polynomial::Polynomial(std::vector<double> ascending) : c_(std::move(ascending)) { trim(); }
 
+Polynomial::Polynomial(std::initializer_list<double> ascending) : c_(ascending) { trim(); }
+
 void Polynomial::trim() {
   while (c_.size() > 1 && c_.back() == 0.0) c_.pop_back();
   if (c_.empty()) c_.push_back(0.0);

@@ -3,6 +3,7 @@
 /// Real polynomials with coefficients in ascending powers: c[k] multiplies x^k.
 
 #include <complex>
+#include <initializer_list>
 #include <vector>
 
 namespace rigbench::lti {
@@ -18,6 +19,8 @@ class Polynomial {
   Polynomial();
   /// @param ascending c[k] multiplies x^k; an empty vector gives the zero polynomial.
   Polynomial(std::vector<double> ascending);  // NOLINT(google-explicit-constructor): {1, 2} reads well
+  /// Same, from a braced list, so that TransferFunction({1.0}, {0.0, 0.0, 0.71}) works.
+  Polynomial(std::initializer_list<double> ascending);  // NOLINT(google-explicit-constructor)
 
   /// k * prod (x - r_i). Complex roots must come in conjugate pairs (to 1e-9 relative).
   /// @throws std::invalid_argument if the roots are not closed under conjugation or are not finite.
