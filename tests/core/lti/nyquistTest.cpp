@@ -115,8 +115,12 @@ TEST(NyquistStability, DiscreteLoopsUseTheUnitCircle) {
     const NyquistVerdict vg = nyquistStability(loop);
     EXPECT_EQ(vg.closedLoopUnstablePoles, closedLoopPolesInRhp(loop))
         << "gain " << gain << ": " << vg.explanation;
-    if (gain == 1.0) EXPECT_TRUE(vg.closedLoopStable) << vg.explanation;
-    if (gain == 1000.0) EXPECT_FALSE(vg.closedLoopStable) << vg.explanation;
+    if (gain == 1.0) {
+      EXPECT_TRUE(vg.closedLoopStable) << vg.explanation;
+    }
+    if (gain == 1000.0) {
+      EXPECT_FALSE(vg.closedLoopStable) << vg.explanation;
+    }
   }
 }
 
