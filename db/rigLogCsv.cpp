@@ -1,0 +1,383 @@
+#include "db/rigLogCsv.h"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <istream>
+#include <limits>
+#include <ostream>
+#include <set>
+#include <sstream>
+
+namespace rigbench::db {
+
+const std::vector<std::string>& rigLogRequiredColumns() {
+  static const std::vector<std::string> columns = {"t",     "f1_cmd", "f2_cmd", "lvdt1",
+                                                   "lvdt2", "fs1",    "fs2"};
+  return columns;
+}
+
+std::string rigLogColumnUnit(const std::string& column) {
+  static const std::map<std::string, std::string> units = {
+      {"t", "s"},          {"f1_cmd", "N"},           {"f2_cmd", "N"},
+      {"lvdt1", "m"},      {"lvdt2", "m"},            {"fs1", "N"},
+      {"fs2", "N"},        {"gamma_des", "rad"},      {"gamma_des_dot", "rad/s"},
+      {"gamma_des_ddot", "rad/s^2"}, {"gamma", "rad"}, {"tau_cmd", "N m"},
+      {"i1", "A"},         {"i2", "A"},               {"contact", ""}};
+  const auto it = units.find(column);
+  return it == units.end() ? std::string() : it->second;
+}
+
+const std::vector<double>* RigLog::column(const std::string& name) const {
+  for (std::size_t c = 0; c < columnNames.size() && c < columns.size(); ++c) {
+    if (columnNames[c] == name) return &columns[c];
+  }
+  return nullptr;
+}
+
+double RigLog::sampleRateHz() const {
+  const auto it = metadata.find("sample_rate_hz");
+  if (it == metadata.end() || !it->second.is_number() || !(it->second.get<double>() > 0.0)) {
+    throw std::invalid_argument("RigLog.metadata.sample_rate_hz = " +
+                                (it == metadata.end() ? std::string("(absent)")
+                                                      : it->second.dump()) +
+                                ": must be a number > 0");
+  }
+  return it->second.get<double>();
+}
+
+const char* toString(RigLogRule rule) {
+  switch (rule) {
+    case RigLogRule::EmptyFile: return "empty file";
+    case RigLogRule::MissingFormatLine: return "missing format line";
+    case RigLogRule::UnsupportedFormat: return "unsupported format";
+    case RigLogRule::BadMetadata: return "bad metadata line";
+    case RigLogRule::MissingSampleRate: return "missing or invalid sample_rate_hz";
+    case RigLogRule::MissingHeader: return "missing header line";
+    case RigLogRule::BadHeader: return "bad column name";
+    case RigLogRule::MissingRequiredColumn: return "missing required column";
+    case RigLogRule::WrongFieldCount: return "wrong number of fields";
+    case RigLogRule::TruncatedLastLine: return "truncated last line";
+    case RigLogRule::NonNumericField: return "non-numeric field";
+    case RigLogRule::EmptyTime: return "empty time field";
+    case RigLogRule::TimeNotIncreasing: return "time not strictly increasing";
+  }
+  return "unknown rule";
+}
+
+namespace {
+std::string errorText(const std::string& source, std::size_t line, std::size_t column,
+                      const std::string& columnName, RigLogRule rule, const std::string& detail) {
+  std::ostringstream m;
+  m << source << ':' << line << ": ";
+  if (column > 0) m << "column " << column << " (" << columnName << "): ";
+  m << toString(rule);
+  if (!detail.empty()) m << ": " << detail;
+  return m.str();
+}
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t");
+  if (b == std::string::npos) return {};
+  const auto e = s.find_last_not_of(" \t");
+  return s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> splitFields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::size_t start = 0;
+  while (true) {
+    const auto comma = line.find(',', start);
+    fields.push_back(trim(line.substr(start, comma - start)));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return fields;
+}
+
+/// Parses a finite decimal number (optional sign, exponent allowed); false for anything else.
+bool parseNumber(const std::string& text, double* value) {
+  const char* begin = text.data();
+  const char* end = text.data() + text.size();
+  if (begin != end && *begin == '+') ++begin;
+  if (begin == end) return false;
+  // from_chars also takes "inf" and "nan"; the format wants decimal numbers only.
+  const char c = *begin == '-' && begin + 1 != end ? begin[1] : *begin;
+  if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '.')) return false;
+  const auto result = std::from_chars(begin, end, *value);
+  return result.ec == std::errc() && result.ptr == end && std::isfinite(*value);
+}
+
+/// The metadata value rule of the format.
+bool parseMetadataValue(const std::string& text, nlohmann::json* value, std::string* problem) {
+  const char first = text.empty() ? '\0' : text[0];
+  if (first == '{' || first == '[') {
+    *value = nlohmann::json::parse(text, nullptr, false);
+    if (value->is_discarded()) {
+      *problem = "value '" + text + "' starts with '" + first + "' but is not valid JSON";
+      return false;
+    }
+    return true;
+  }
+  if (std::isdigit(static_cast<unsigned char>(first)) || first == '-' || first == '+') {
+    // A number (JSON); text such as a date that merely starts with a digit stays a string.
+    *value = nlohmann::json::parse(text, nullptr, false);
+    if (!value->is_discarded()) return true;
+  }
+  *value = text;
+  return true;
+}
+
+struct Line {
+  std::size_t number;
+  std::string text;
+};
+}  // namespace
+
+RigLogError::RigLogError(const std::string& source, std::size_t line, std::size_t column,
+                         std::string columnName, RigLogRule rule, const std::string& detail)
+    : std::runtime_error(errorText(source, line, column, columnName, rule, detail)),
+      line_(line),
+      column_(column),
+      columnName_(std::move(columnName)),
+      rule_(rule) {}
+
+RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
+  std::string content;
+  {
+    char buffer[65536];
+    while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+      content.append(buffer, static_cast<std::size_t>(in.gcount()));
+    }
+  }
+  const bool endsWithNewline = !content.empty() && content.back() == '\n';
+  std::vector<Line> lines;  // non-blank lines, with their numbers
+  {
+    std::size_t number = 0;
+    std::size_t start = 0;
+    while (start < content.size()) {
+      auto end = content.find('\n', start);
+      if (end == std::string::npos) end = content.size();
+      ++number;
+      std::string text = content.substr(start, end - start);
+      if (!text.empty() && text.back() == '\r') text.pop_back();
+      if (number == 1 && text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);  // UTF-8 BOM
+      if (!trim(text).empty()) lines.push_back({number, std::move(text)});
+      start = end + 1;
+    }
+  }
+  auto fail = [&](std::size_t line, std::size_t column, const std::string& name, RigLogRule rule,
+                  const std::string& detail) {
+    throw RigLogError(sourceName, line, column, name, rule, detail);
+  };
+  if (lines.empty()) fail(1, 0, "", RigLogRule::EmptyFile, "no lines");
+
+  RigLog log;
+  std::size_t next = 0;
+  std::size_t sampleRateLine = 0;
+  for (; next < lines.size() && lines[next].text[0] == '#'; ++next) {
+    const Line& l = lines[next];
+    const std::string body = l.text.substr(1);
+    const auto colon = body.find(':');
+    const std::string key = colon == std::string::npos ? std::string() : trim(body.substr(0, colon));
+    if (key.empty()) {
+      if (next == 0) fail(l.number, 0, "", RigLogRule::MissingFormatLine, "the first line must be '# format: rig-log-csv/1'");
+      fail(l.number, 0, "", RigLogRule::BadMetadata, "'" + l.text + "' is not '# key: value'");
+    }
+    if (next == 0 && key != "format") {
+      fail(l.number, 0, "", RigLogRule::MissingFormatLine,
+           "the first line must be '# format: rig-log-csv/1', found key '" + key + "'");
+    }
+    nlohmann::json value;
+    std::string problem;
+    if (!parseMetadataValue(trim(body.substr(colon + 1)), &value, &problem)) {
+      fail(l.number, 0, "", RigLogRule::BadMetadata, "key '" + key + "': " + problem);
+    }
+    if (!log.metadata.emplace(key, value).second) {
+      fail(l.number, 0, "", RigLogRule::BadMetadata, "key '" + key + "' appears twice");
+    }
+    if (key == "format" && !(value.is_string() && value.get<std::string>() == kRigLogFormat)) {
+      fail(l.number, 0, "", RigLogRule::UnsupportedFormat,
+           "format is " + value.dump() + ", this reader knows " + kRigLogFormat);
+    }
+    if (key == "sample_rate_hz") sampleRateLine = l.number;
+  }
+  if (next == 0) {
+    fail(lines[0].number, 0, "", RigLogRule::MissingFormatLine,
+         "the first line must be '# format: rig-log-csv/1'");
+  }
+  if (next == lines.size()) {
+    fail(lines.back().number + 1, 0, "", RigLogRule::MissingHeader,
+         "no column names after the metadata");
+  }
+  double rate = 0.0;
+  try {
+    rate = log.sampleRateHz();
+  } catch (const std::invalid_argument&) {
+    const auto it = log.metadata.find("sample_rate_hz");
+    fail(sampleRateLine > 0 ? sampleRateLine : lines[next].number, 0, "",
+         RigLogRule::MissingSampleRate,
+         it == log.metadata.end() ? std::string("metadata key sample_rate_hz is required")
+                                  : "sample_rate_hz = " + it->second.dump() + ": must be a number > 0");
+  }
+
+  // Header.
+  const Line& header = lines[next++];
+  log.columnNames = splitFields(header.text);
+  std::set<std::string> seen;
+  for (std::size_t c = 0; c < log.columnNames.size(); ++c) {
+    const std::string& name = log.columnNames[c];
+    if (name.empty()) fail(header.number, c + 1, name, RigLogRule::BadHeader, "empty column name");
+    if (!seen.insert(name).second) {
+      fail(header.number, c + 1, name, RigLogRule::BadHeader, "column name appears twice");
+    }
+  }
+  for (const std::string& required : rigLogRequiredColumns()) {
+    if (!seen.count(required)) {
+      fail(header.number, 0, "", RigLogRule::MissingRequiredColumn,
+           "column '" + required + "' is required");
+    }
+  }
+  std::size_t timeColumn = 0;
+  while (log.columnNames[timeColumn] != "t") ++timeColumn;
+
+  // Rows.
+  const std::size_t width = log.columnNames.size();
+  log.columns.assign(width, {});
+  for (auto& column : log.columns) column.reserve(lines.size() - next);
+  const double nominal = 1.0 / rate;
+  double previousT = 0.0;
+  for (std::size_t r = next; r < lines.size(); ++r) {
+    const Line& l = lines[r];
+    if (l.text[0] == '#') {
+      fail(l.number, 0, "", RigLogRule::BadMetadata, "metadata line after the header");
+    }
+    const std::vector<std::string> fields = splitFields(l.text);
+    if (fields.size() != width) {
+      const bool last = r + 1 == lines.size();
+      const bool truncated = last && !endsWithNewline && fields.size() < width;
+      fail(l.number, 0, "", truncated ? RigLogRule::TruncatedLastLine : RigLogRule::WrongFieldCount,
+           std::to_string(fields.size()) + " fields, the header has " + std::to_string(width) +
+               (truncated ? " (and the file ends without a line end)" : ""));
+    }
+    for (std::size_t c = 0; c < width; ++c) {
+      double value = std::numeric_limits<double>::quiet_NaN();
+      if (!fields[c].empty() && !parseNumber(fields[c], &value)) {
+        fail(l.number, c + 1, log.columnNames[c], RigLogRule::NonNumericField,
+             "'" + fields[c] + "' is not a finite decimal number (leave the field empty for "
+             "'not recorded')");
+      }
+      log.columns[c].push_back(value);
+    }
+    const double t = log.columns[timeColumn].back();
+    if (std::isnan(t)) {
+      fail(l.number, timeColumn + 1, "t", RigLogRule::EmptyTime, "every row needs a time");
+    }
+    if (r > next) {
+      if (!(t > previousT)) {
+        std::ostringstream d;
+        d.precision(17);
+        d << "t = " << t << " after t = " << previousT;
+        fail(l.number, timeColumn + 1, "t", RigLogRule::TimeNotIncreasing, d.str());
+      }
+      const double relative = std::abs((t - previousT) - nominal) / nominal;
+      ++log.timing.intervals;
+      if (relative > 0.01) ++log.timing.offNominal;
+      if (relative > log.timing.worstRelativeError) {
+        log.timing.worstRelativeError = relative;
+        log.timing.worstLine = l.number;
+      }
+    }
+    previousT = t;
+  }
+  return log;
+}
+
+RigLog readRigLogFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("rig log " + path + ": cannot open for reading");
+  return parseRigLog(in, path);
+}
+
+namespace {
+void writeNumber(std::ostream& out, double value) {
+  if (!std::isfinite(value)) return;  // empty field: not recorded
+  char text[32];
+  const auto result = std::to_chars(text, text + sizeof text, value);  // shortest round trip
+  out.write(text, result.ptr - text);
+}
+
+void writeMetadataLine(std::ostream& out, const std::string& key, const nlohmann::json& value) {
+  std::string text;
+  if (value.is_string()) {
+    text = value.get<std::string>();
+    for (char& c : text) {
+      if (c == '\n' || c == '\r') c = ' ';
+    }
+    nlohmann::json reread;
+    std::string problem;
+    if (!parseMetadataValue(trim(text), &reread, &problem) || reread != nlohmann::json(trim(text))) {
+      throw std::invalid_argument("RigLog.metadata." + key + " = '" + text +
+                                  "': a string that reads back as JSON cannot be written in " +
+                                  kRigLogFormat);
+    }
+  } else {
+    text = value.dump();
+  }
+  out << "# " << key << ": " << text << '\n';
+}
+}  // namespace
+
+void writeRigLog(const RigLog& log, std::ostream& out) {
+  if (log.columns.size() != log.columnNames.size()) {
+    throw std::invalid_argument("RigLog: " + std::to_string(log.columnNames.size()) +
+                                " column names but " + std::to_string(log.columns.size()) +
+                                " columns");
+  }
+  std::set<std::string> seen;
+  for (std::size_t c = 0; c < log.columnNames.size(); ++c) {
+    const std::string& name = log.columnNames[c];
+    if (name.empty() || name.find_first_of(",\r\n") != std::string::npos ||
+        trim(name) != name || !seen.insert(name).second) {
+      throw std::invalid_argument("RigLog.columnNames[" + std::to_string(c) + "] = '" + name +
+                                  "': must be non-empty, unique, without ',' or line ends");
+    }
+    if (log.columns[c].size() != log.rowCount()) {
+      throw std::invalid_argument("RigLog.columns[" + std::to_string(c) + "] (" + name + ") has " +
+                                  std::to_string(log.columns[c].size()) + " rows, column 0 has " +
+                                  std::to_string(log.rowCount()));
+    }
+  }
+  out << "# format: " << kRigLogFormat << '\n';
+  const auto rate = log.metadata.find("sample_rate_hz");
+  if (rate != log.metadata.end()) writeMetadataLine(out, rate->first, rate->second);
+  for (const auto& [key, value] : log.metadata) {
+    if (key == "format" || key == "sample_rate_hz") continue;
+    if (key.empty() || key.find_first_of(":\r\n") != std::string::npos || trim(key) != key) {
+      throw std::invalid_argument("RigLog.metadata key '" + key +
+                                  "': must be non-empty, without ':' or line ends");
+    }
+    writeMetadataLine(out, key, value);
+  }
+  for (std::size_t c = 0; c < log.columnNames.size(); ++c) {
+    out << (c == 0 ? "" : ",") << log.columnNames[c];
+  }
+  out << '\n';
+  for (std::size_t r = 0; r < log.rowCount(); ++r) {
+    for (std::size_t c = 0; c < log.columns.size(); ++c) {
+      if (c > 0) out << ',';
+      writeNumber(out, log.columns[c][r]);
+    }
+    out << '\n';
+  }
+}
+
+void writeRigLogFile(const RigLog& log, const std::string& path) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw std::runtime_error("rig log " + path + ": cannot open for writing");
+  writeRigLog(log, out);
+  out.flush();
+  if (!out) throw std::runtime_error("rig log " + path + ": write failed");
+}
+
+}  // namespace rigbench::db

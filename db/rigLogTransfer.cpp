@@ -1,0 +1,139 @@
+#include "db/rigLogTransfer.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace rigbench::db {
+
+namespace {
+std::string textOf(const nlohmann::json& value) {
+  return value.is_string() ? value.get<std::string>() : value.dump();
+}
+}  // namespace
+
+RigLogImportResult importRigLog(RunDatabase& db, const RigLog& log,
+                                const RigLogImportOptions& options) {
+  const double rate = log.sampleRateHz();
+  if (log.columns.size() != log.columnNames.size()) {
+    throw std::invalid_argument("RigLog: " + std::to_string(log.columnNames.size()) +
+                                " column names but " + std::to_string(log.columns.size()) +
+                                " columns");
+  }
+  std::size_t timeColumn = log.columnNames.size();
+  for (std::size_t c = 0; c < log.columnNames.size(); ++c) {
+    if (log.columns[c].size() != log.rowCount()) {
+      throw std::invalid_argument("RigLog.columns[" + std::to_string(c) + "] (" +
+                                  log.columnNames[c] + ") has " +
+                                  std::to_string(log.columns[c].size()) + " rows, column 0 has " +
+                                  std::to_string(log.rowCount()));
+    }
+    if (log.columnNames[c] == "t") timeColumn = c;
+  }
+  if (timeColumn == log.columnNames.size()) {
+    throw std::invalid_argument("RigLog.columnNames: the time column 't' is missing");
+  }
+
+  // Channel 0 is the time; the others keep their file order.
+  std::vector<ChannelSpec> channels{{"t", "s", rate}};
+  std::vector<const double*> columns{log.columns[timeColumn].data()};
+  for (std::size_t c = 0; c < log.columnNames.size(); ++c) {
+    if (c == timeColumn) continue;
+    channels.push_back({log.columnNames[c], rigLogColumnUnit(log.columnNames[c]), rate});
+    columns.push_back(log.columns[c].data());
+  }
+
+  nlohmann::json config = nlohmann::json::object();
+  for (const auto& [key, value] : log.metadata) {
+    if (key != "format") config[key] = value;
+  }
+  RunSpec spec;
+  spec.sampleRateHz = rate;
+  spec.configJson = config.dump();
+  spec.backend = options.backend;
+  spec.softwareVersion = options.softwareVersion;
+  spec.tags = options.tags;
+  if (auto it = log.metadata.find("controller"); it != log.metadata.end()) {
+    spec.controller = textOf(it->second);
+  }
+  if (auto it = log.metadata.find("notes"); it != log.metadata.end()) {
+    spec.notes = textOf(it->second);
+  }
+  if (auto it = log.metadata.find("started_at"); it != log.metadata.end()) {
+    spec.startedAt = textOf(it->second);
+  }
+
+  RigLogImportResult result;
+  result.rows = log.rowCount();
+  result.timing = log.timing;
+  RunDatabase::Transaction tx(db);
+  if (auto it = log.metadata.find("rig"); it != log.metadata.end()) {
+    spec.rigId = db.findOrAddRig(textOf(it->second));
+  }
+  result.run = db.createRun(spec, channels);
+  db.appendSamples(result.run, 0, log.rowCount(), columns);
+  RunOutcome outcome;
+  outcome.status = RunStatus::Completed;
+  db.finishRun(result.run, outcome);
+  tx.commit();
+  return result;
+}
+
+RigLogImportResult importRigLogFile(RunDatabase& db, const std::string& path,
+                                    const RigLogImportOptions& options) {
+  const RigLog log = readRigLogFile(path);
+  return importRigLog(db, log, options);
+}
+
+RigLog exportRigLog(const RunDatabase& db, RunId runId) {
+  const RunInfo run = db.run(runId);
+  RigLog log;
+  const nlohmann::json config = nlohmann::json::parse(run.spec.configJson, nullptr, false);
+  if (config.is_object()) {
+    for (const auto& [key, value] : config.items()) log.metadata[key] = value;
+  } else if (!config.is_discarded()) {
+    log.metadata["config"] = config;
+  }
+  log.metadata["format"] = kRigLogFormat;
+  log.metadata["sample_rate_hz"] = run.spec.sampleRateHz;
+  // The run's own fields win over the configuration; the configuration's value is kept when it
+  // says the same thing (so a number stays a number).
+  auto put = [&](const char* key, const std::string& text) {
+    const auto it = log.metadata.find(key);
+    if (text.empty()) {
+      if (it != log.metadata.end() && textOf(it->second).empty()) log.metadata.erase(it);
+      return;
+    }
+    if (it == log.metadata.end() || textOf(it->second) != text) log.metadata[key] = text;
+  };
+  put("rig", run.rigName);
+  put("controller", run.spec.controller);
+  put("started_at", run.spec.startedAt);
+  put("notes", run.spec.notes);
+  if (config.is_object() && config.contains("sample_rate_hz") &&
+      config["sample_rate_hz"].is_number() &&
+      config["sample_rate_hz"].get<double>() == run.spec.sampleRateHz) {
+    log.metadata["sample_rate_hz"] = config["sample_rate_hz"];  // 1000 stays 1000, not 1000.0
+  }
+
+  for (const ChannelSpec& channel : db.channels(runId)) {
+    log.columnNames.push_back(channel.name);
+    log.columns.push_back(db.readChannel(runId, channel.name));
+  }
+  const std::size_t rows = log.rowCount();
+  for (const std::string& required : rigLogRequiredColumns()) {
+    if (log.column(required) == nullptr) {
+      log.columnNames.push_back(required);
+      log.columns.emplace_back(rows, std::numeric_limits<double>::quiet_NaN());
+    }
+  }
+  // Chunks of channels are written together, but guard against a channel shorter than t.
+  for (auto& column : log.columns) column.resize(rows, std::numeric_limits<double>::quiet_NaN());
+  return log;
+}
+
+void exportRigLogFile(const RunDatabase& db, RunId run, const std::string& path) {
+  writeRigLogFile(exportRigLog(db, run), path);
+}
+
+}  // namespace rigbench::db

@@ -1,0 +1,83 @@
+#include "db/runTypes.h"
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+namespace rigbench::db {
+
+std::string nowIso8601() {
+  const auto now = std::chrono::system_clock::now();
+  const std::time_t seconds = std::chrono::system_clock::to_time_t(now);
+  const auto millis =
+      std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
+  std::tm utc{};
+  gmtime_r(&seconds, &utc);
+  char text[32];
+  const std::size_t n = std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%S", &utc);
+  std::snprintf(text + n, sizeof text - n, ".%03dZ", static_cast<int>(millis));
+  return text;
+}
+
+namespace {
+template <typename E, std::size_t N>
+E fromString(const char* what, const std::string& text, const char* const (&names)[N]) {
+  for (std::size_t i = 0; i < N; ++i) {
+    if (text == names[i]) return static_cast<E>(i);
+  }
+  std::string rule;
+  for (std::size_t i = 0; i < N; ++i) rule += (i == 0 ? "" : ", ") + std::string(names[i]);
+  throw std::invalid_argument(std::string(what) + " = '" + text + "': must be one of " + rule);
+}
+
+const char* const kKindNames[] = {"model", "calibration"};
+const char* const kStatusNames[] = {"recording", "completed", "aborted", "tripped", "interrupted"};
+const char* const kEventNames[] = {"contact", "trip", "mode_switch", "annotation"};
+}  // namespace
+
+const char* toString(ParameterSetKind kind) { return kKindNames[static_cast<int>(kind)]; }
+ParameterSetKind parameterSetKindFromString(const std::string& text) {
+  return fromString<ParameterSetKind>("parameter set kind", text, kKindNames);
+}
+const char* toString(RunStatus status) { return kStatusNames[static_cast<int>(status)]; }
+RunStatus runStatusFromString(const std::string& text) {
+  return fromString<RunStatus>("run status", text, kStatusNames);
+}
+const char* toString(EventKind kind) { return kEventNames[static_cast<int>(kind)]; }
+EventKind eventKindFromString(const std::string& text) {
+  return fromString<EventKind>("event kind", text, kEventNames);
+}
+
+std::string RunStatistics::toJson() const {
+  nlohmann::json j = {{"jitter_p50_s", jitterP50S}, {"jitter_p99_s", jitterP99S},
+                      {"jitter_p999_s", jitterP999S}, {"jitter_max_s", jitterMaxS},
+                      {"overruns", overruns}, {"drops", drops}};
+  return j.dump();
+}
+
+RunStatistics RunStatistics::fromJson(const std::string& json) {
+  RunStatistics s;
+  if (json.empty()) return s;
+  const nlohmann::json j = nlohmann::json::parse(json, nullptr, false);
+  if (!j.is_object()) {
+    throw std::invalid_argument("run statistics = '" + json + "': must be a JSON object");
+  }
+  s.jitterP50S = j.value("jitter_p50_s", s.jitterP50S);
+  s.jitterP99S = j.value("jitter_p99_s", s.jitterP99S);
+  s.jitterP999S = j.value("jitter_p999_s", s.jitterP999S);
+  s.jitterMaxS = j.value("jitter_max_s", s.jitterMaxS);
+  s.overruns = j.value("overruns", s.overruns);
+  s.drops = j.value("drops", s.drops);
+  return s;
+}
+
+bool RunStatistics::operator==(const RunStatistics& o) const {
+  return jitterP50S == o.jitterP50S && jitterP99S == o.jitterP99S &&
+         jitterP999S == o.jitterP999S && jitterMaxS == o.jitterMaxS && overruns == o.overruns &&
+         drops == o.drops;
+}
+
+}  // namespace rigbench::db

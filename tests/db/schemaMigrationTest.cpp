@@ -1,0 +1,70 @@
+// Opening a file written by an older schema version upgrades it in place, keeping its data.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "db/dbTestSupport.h"
+#include "db/runDatabase.h"
+
+namespace rigbench::db {
+namespace {
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(SchemaMigration, AStoredVersion1FileIsUpgradedInPlaceAndKeepsItsRunsSamplesAndTags) {
+  test::TempDir dir;
+  const std::string path = dir.file("v1.db");
+  {
+    test::RawDb raw(path);
+    raw.exec(readText(RIGBENCH_TEST_DATA_DIR "/db/schemaV1.sql"));
+    ASSERT_EQ(raw.scalar("PRAGMA user_version"), "1");
+  }
+  {
+    RunDatabase db(path);
+    EXPECT_EQ(db.schemaVersion(), 2);
+    const RunInfo first = db.run(1);
+    EXPECT_EQ(first.rigName, "joint prototype");
+    EXPECT_EQ(first.status, RunStatus::Completed);
+    EXPECT_EQ(first.spec.notes, "first light");
+    // The v1 comma-separated tags became rows of run_tags (trimmed, sorted on read).
+    EXPECT_EQ(first.spec.tags, (std::vector<std::string>{"baseline", "pd", "step"}));
+    EXPECT_EQ(db.readChannel(1, "lvdt1"), (std::vector<double>{0.5, -0.25, 2.0}));
+    EXPECT_EQ(db.readChannel(1, "t"), (std::vector<double>{0.0, 0.001, 0.002}));
+    EXPECT_EQ(db.events(1).at(0).text, "ok");
+    EXPECT_EQ(db.run(2).status, RunStatus::Tripped);
+    RunFilter f;
+    f.tags = {"baseline"};
+    ASSERT_EQ(db.findRuns(f).size(), 1u);
+    db.addTag(2, "after, upgrade");  // commas are fine in a tag now
+    EXPECT_EQ(db.run(2).spec.tags, std::vector<std::string>{"after, upgrade"});
+  }
+  test::RawDb raw(path);
+  EXPECT_EQ(raw.scalar("PRAGMA user_version"), "2");
+  EXPECT_EQ(raw.scalar("PRAGMA integrity_check"), "ok");
+  EXPECT_EQ(raw.scalar("SELECT count(*) FROM pragma_table_info('runs') WHERE name = 'tags'"), "0");
+  EXPECT_EQ(raw.scalar("PRAGMA foreign_key_check"), "");
+}
+
+TEST(SchemaMigration, AVersion1FileOpenedReadOnlyIsRefusedAndNotChanged) {
+  test::TempDir dir;
+  const std::string path = dir.file("v1.db");
+  test::RawDb(path).exec(readText(RIGBENCH_TEST_DATA_DIR "/db/schemaV1.sql"));
+  DatabaseOptions readOnly;
+  readOnly.readOnly = true;
+  try {
+    RunDatabase db(path, readOnly);
+    FAIL() << "opened read-only";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("needs an upgrade"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(test::RawDb(path).scalar("PRAGMA user_version"), "1");
+}
+
+}  // namespace
+}  // namespace rigbench::db
