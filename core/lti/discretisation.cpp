@@ -91,30 +91,34 @@ TransferFunction zeroOrderHold(const TransferFunction& continuous, double sample
   augmented.topRightCorner(n, 1) = ss.b * sampleTime;
   const Eigen::MatrixXd e = augmented.exp();
   const Eigen::MatrixXd ad = e.topLeftCorner(n, n);
-  const Eigen::MatrixXd bdc = e.topRightCorner(n, 1) * ss.c;
-  // G(z) = C (zI - Ad)^-1 Bd + D; for SISO det(zI - Ad + Bd C) = det(zI - Ad)(1 + C(zI-Ad)^-1 Bd),
-  // so num = det(zI - Ad + Bd C) + (D - 1) det(zI - Ad). Both determinants are polynomials of
-  // degree n: evaluate them at the roots of unity and interpolate (well conditioned, and exact
-  // even with poles on the unit circle, e.g. a double integrator).
+  const Eigen::VectorXd bd = e.topRightCorner(n, 1);
+  // Denominator det(zI - Ad): a polynomial of degree n, evaluated at the roots of unity (LU
+  // determinants, fine even with poles on the unit circle) and interpolated; it is monic.
   const std::size_t m = static_cast<std::size_t>(n) + 1;
-  std::vector<std::complex<double>> numValues(m);
   std::vector<std::complex<double>> denValues(m);
   const Eigen::MatrixXcd adc = ad.cast<std::complex<double>>();
-  const Eigen::MatrixXcd bdcc = bdc.cast<std::complex<double>>();
   for (std::size_t k = 0; k < m; ++k) {
     const std::complex<double> z =
         std::polar(1.0, 2.0 * kPi * static_cast<double>(k) / static_cast<double>(m));
-    const Eigen::MatrixXcd zi = z * Eigen::MatrixXcd::Identity(n, n) - adc;
-    const std::complex<double> detA = zi.partialPivLu().determinant();
-    const std::complex<double> detABC = (zi + bdcc).partialPivLu().determinant();
-    denValues[k] = detA;
-    numValues[k] = detABC + (ss.d - 1.0) * detA;
+    denValues[k] = (z * Eigen::MatrixXcd::Identity(n, n) - adc).partialPivLu().determinant();
   }
-  std::vector<double> num = interpolateOnUnitCircle(numValues);
   std::vector<double> den = interpolateOnUnitCircle(denValues);
-  // The leading coefficients are known exactly: det(zI - Ad) is monic, num's z^n term is D.
-  den[static_cast<std::size_t>(n)] = 1.0;
-  num[static_cast<std::size_t>(n)] = ss.d;
+  den[m - 1] = 1.0;
+  // Numerator from the Markov parameters h0 = D, hk = C Ad^(k-1) Bd: G(z) den(z) is a polynomial,
+  // so num_(n-j) = sum_(i=0..j) den_(n-i) h_(j-i). This avoids subtracting two nearly equal
+  // determinants (B Ts^2-small against O(1)).
+  std::vector<double> h{ss.d};
+  Eigen::VectorXd power = bd;
+  for (std::size_t k = 1; k < m; ++k) {
+    h.push_back(ss.c.dot(power));
+    power = ad * power;
+  }
+  std::vector<double> num(m, 0.0);
+  for (std::size_t j = 0; j < m; ++j) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i <= j; ++i) sum += den[m - 1 - i] * h[j - i];
+    num[m - 1 - j] = sum;
+  }
   return TransferFunction::discrete(Polynomial(num), Polynomial(den), sampleTime);
 }
 
