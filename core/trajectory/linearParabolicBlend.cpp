@@ -182,7 +182,7 @@ LinearParabolicBlend LinearParabolicBlend::withLimits(const std::vector<double>&
 }
 
 TrajectorySample LinearParabolicBlend::sample(double t) const noexcept {
-  if (!(t > times_.front())) return {positions_.front(), 0.0, 0.0};
+  if (t < times_.front()) return {positions_.front(), 0.0, 0.0};
   if (t >= times_.back()) return {positions_.back(), 0.0, 0.0};
   // Last piece starting at or before t.
   auto it = std::upper_bound(pieces_.begin(), pieces_.end(), t,

@@ -15,6 +15,8 @@ namespace rigbench {
 /// interior via point at distance a t_k^2 / 8 (t_k the blend length), as in Craig. Position and
 /// velocity are continuous; the acceleration jumps between 0 and +-a at the junctions.
 /// Before the first time the trajectory holds the first position, after the last the last one.
+/// Samples are right-continuous: at the first via time the acceleration is already the first
+/// blend's, at the last via time it is 0.
 class LinearParabolicBlend final : public Trajectory {
  public:
   /// Through via points at given times, with blend acceleration magnitude `acceleration`
