@@ -28,8 +28,15 @@ foreach(part ${_core_parts})
   endif()
 endforeach()
 
-# Allocation-free proofs: a test-only global operator new that counts, in its own executable.
-rigbench_test_suite(realtime_tests realtime rigbench_core EXTRA support/allocationCounter.cpp)
+# Allocation-free proofs: a test-only global operator new that counts, in its own executable,
+# linked against every layer that has real-time code.
+set(_realtime_libs rigbench_core)
+foreach(layer sim hw)
+  if(TARGET rigbench_${layer})
+    list(APPEND _realtime_libs rigbench_${layer})
+  endif()
+endforeach()
+rigbench_test_suite(realtime_tests realtime ${_realtime_libs} EXTRA support/allocationCounter.cpp)
 
 foreach(layer sim hw db widgets app)
   if(TARGET rigbench_${layer})
