@@ -58,8 +58,8 @@ Status addPreload(const Eigen::Vector2d& J, double preloadN, Eigen::Vector2d* f)
 /// Result of variableBandwidth().
 struct VariableBandwidthResult {
   Eigen::Vector2d force = Eigen::Vector2d::Zero();  ///< f = fc + nullForce n, N
-  double nullForce = 0.0;  ///< F_n, N, the null-space force added (positive: more pushing)
-  int bindingActuator = 0; ///< 1 or 2: the actuator with |f_i| = Fa; 0 if F_n = 0 was enough
+  double nullForce = 0.0;   ///< F_n, N, the null-space force added (positive: more pushing)
+  int bindingActuator = 0;  ///< 1 or 2: the actuator with |f_i| = Fa; 0 if F_n = 0 was enough
 };
 
 /// Variable-bandwidth add-on (section 5.3, eq. 5.65-5.68): f = fc + F_n n with n =

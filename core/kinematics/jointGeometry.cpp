@@ -14,8 +14,7 @@ bool JointGeometry::isValid(std::string* error) const {
   Validator v("JointGeometry");
   v.positive("k1", k1).positive("k2", k2).positive("r", r);
   v.positive("rho10", rho10).positive("rho20", rho20);
-  v.require(std::isfinite(psi) && psi > 0.0 && psi < kPi, "psi", psi,
-            "must lie in (0, pi) rad");
+  v.require(std::isfinite(psi) && psi > 0.0 && psi < kPi, "psi", psi, "must lie in (0, pi) rad");
   // Each base pivot must lie outside the arm's circle, or the actuator could pass through the
   // axis; with k_i > 0 this holds, but say so explicitly for the reader of the message.
   v.require(!(lambda1() <= r), "lambda1", lambda1(), "must be > r (pivot 1 outside the arm)");

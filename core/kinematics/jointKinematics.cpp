@@ -84,13 +84,10 @@ Eigen::Vector2d jacobian(const JointGeometry& geometry, double gamma) noexcept {
   const double l2 = geometry.lambda2();
   const double r = geometry.r;
   const Eigen::Vector2d rho = inverseKinematics(geometry, gamma);
-  return {l1 * r * std::sin(gamma) / rho(0),
-          -l2 * r * std::sin(geometry.psi - gamma) / rho(1)};
+  return {l1 * r * std::sin(gamma) / rho(0), -l2 * r * std::sin(geometry.psi - gamma) / rho(1)};
 }
 
-double jointTorque(const Eigen::Vector2d& J, const Eigen::Vector2d& f) noexcept {
-  return J.dot(f);
-}
+double jointTorque(const Eigen::Vector2d& J, const Eigen::Vector2d& f) noexcept { return J.dot(f); }
 
 double jointVelocity(const Eigen::Vector2d& J, const Eigen::Vector2d& rhoDot) noexcept {
   const double jj = J.squaredNorm();

@@ -51,8 +51,9 @@ inline constexpr double kDirectKinematicsCosineTolerance = 1e-9;
 Status directKinematics(const JointGeometry& geometry, const Eigen::Vector2d& rho,
                         DirectKinematicsResult* out) noexcept;
 
-/// Jacobian d rho / d gamma (eq. 3.8): [l1 r sin(gamma) / rho1; -l2 r sin(psi - gamma) / rho2], m/rad.
-/// J_1 vanishes at gamma = 0 (actuator 1 singular), J_2 at gamma = psi (actuator 2 singular).
+/// Jacobian d rho / d gamma (eq. 3.8): [l1 r sin(gamma) / rho1; -l2 r sin(psi - gamma) / rho2],
+/// m/rad. J_1 vanishes at gamma = 0 (actuator 1 singular), J_2 at gamma = psi (actuator 2
+/// singular).
 /// @note real-time safe: no allocation, no locks, no I/O.
 Eigen::Vector2d jacobian(const JointGeometry& geometry, double gamma) noexcept;
 

@@ -42,8 +42,7 @@ const toml::node& require(const std::string& path, const toml::table& table,
 double asNumber(const std::string& path, const toml::node& node, const std::string& key) {
   if (const auto* i = node.as_integer()) return static_cast<double>(i->get());
   if (const auto* f = node.as_floating_point()) return f->get();
-  fail(where(path, node) + ": key '" + key + "' must be a number, found " +
-       typeName(node.type()));
+  fail(where(path, node) + ": key '" + key + "' must be a number, found " + typeName(node.type()));
 }
 
 }  // namespace

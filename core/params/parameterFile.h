@@ -17,7 +17,8 @@ namespace rigbench {
 class ParameterFile {
  public:
   /// Parses a TOML file.
-  /// @throws std::invalid_argument "<path>: cannot open" or "<path>:<line>:<column>: <parse error>".
+  /// @throws std::invalid_argument "<path>: cannot open the parameter file", or for a syntax
+  ///   error "<path>:<line>:<column>: <what is wrong>".
   static ParameterFile load(const std::string& path);
   /// Parses TOML text; `sourceName` stands for the path in messages.
   /// @throws std::invalid_argument as load().

@@ -12,7 +12,11 @@ constexpr double kTwoPi = 6.28318530717958647692;
 
 Chirp::Chirp(double offset, double amplitude, double f0Hz, double f1Hz, double duration,
              Sweep sweep)
-    : offset_(offset), amplitude_(amplitude), f0_(f0Hz), f1_(f1Hz), duration_(duration),
+    : offset_(offset),
+      amplitude_(amplitude),
+      f0_(f0Hz),
+      f1_(f1Hz),
+      duration_(duration),
       sweep_(sweep) {
   Validator v("Chirp");
   v.finite("offset", offset).finite("amplitude", amplitude).positive("duration", duration);

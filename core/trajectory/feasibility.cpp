@@ -34,8 +34,8 @@ FeasibilityReport violation(double t, const std::string& what) {
 }  // namespace
 
 FeasibilityReport checkFeasibility(const Trajectory& trajectory, const JointGeometry& geometry,
-                                   const ActuatorLimits& limits, double inertia,
-                                   double sampleTime, double minJacobianNorm) {
+                                   const ActuatorLimits& limits, double inertia, double sampleTime,
+                                   double minJacobianNorm) {
   std::string error;
   if (!geometry.isValid(&error)) throw std::invalid_argument("checkFeasibility: " + error);
   if (!limits.isValid(&error)) throw std::invalid_argument("checkFeasibility: " + error);
@@ -71,8 +71,7 @@ FeasibilityReport checkFeasibility(const Trajectory& trajectory, const JointGeom
       std::ostringstream m;
       m << "actuator " << i + 1 << ' ';
       if (rho(i) < limits.minLength(i)) {
-        m << "length " << rho(i) << " m is below the stroke limit " << limits.minLength(i)
-          << " m";
+        m << "length " << rho(i) << " m is below the stroke limit " << limits.minLength(i) << " m";
       } else if (rho(i) > limits.maxLength(i)) {
         m << "length " << rho(i) << " m exceeds the stroke limit " << limits.maxLength(i) << " m";
       } else if (std::fabs(rhoDot(i)) > limits.maxVelocity) {

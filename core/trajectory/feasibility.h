@@ -45,8 +45,7 @@ inline constexpr double kFeasibilityMinJacobianNorm = 1e-3;
 /// @param sampleTime s (> 0).
 /// @throws std::invalid_argument for an invalid geometry or limits, inertia <= 0, sampleTime <= 0.
 FeasibilityReport checkFeasibility(const Trajectory& trajectory, const JointGeometry& geometry,
-                                   const ActuatorLimits& limits, double inertia,
-                                   double sampleTime,
+                                   const ActuatorLimits& limits, double inertia, double sampleTime,
                                    double minJacobianNorm = kFeasibilityMinJacobianNorm);
 
 }  // namespace rigbench

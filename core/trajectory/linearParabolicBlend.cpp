@@ -21,8 +21,8 @@ constexpr double kTimeTolerance = 1e-12;
 
 }  // namespace
 
-LinearParabolicBlend::LinearParabolicBlend(std::vector<double> times,
-                                           std::vector<double> positions, double acceleration)
+LinearParabolicBlend::LinearParabolicBlend(std::vector<double> times, std::vector<double> positions,
+                                           double acceleration)
     : times_(std::move(times)), positions_(std::move(positions)), acceleration_(acceleration) {
   const std::size_t n = times_.size();
   if (n < 2) {
@@ -77,8 +77,8 @@ LinearParabolicBlend::LinearParabolicBlend(std::vector<double> times,
   };
   if (n == 2) {
     requireEndFit(0, 4.0);
-    blend[0] = blend[1] = 0.5 * (td[0] - std::sqrt(std::max(0.0, td[0] * td[0] -
-                                                                  4.0 * std::fabs(delta[0]) / a)));
+    blend[0] = blend[1] =
+        0.5 * (td[0] - std::sqrt(std::max(0.0, td[0] * td[0] - 4.0 * std::fabs(delta[0]) / a)));
     v[0] = delta[0] / (td[0] - blend[0]);
     acc[0] = sgn(delta[0]) * a;
     acc[1] = -acc[0];
@@ -117,8 +117,8 @@ LinearParabolicBlend::LinearParabolicBlend(std::vector<double> times,
     if (line < -kTimeTolerance) {
       std::ostringstream m;
       m << "blends overlap on segment " << j << " (t = " << times_[j] << " -> " << times_[j + 1]
-        << " s, " << positions_[j] << " -> " << positions_[j + 1] << "): blend lengths "
-        << blend[j] << " s and " << blend[j + 1] << " s leave " << line
+        << " s, " << positions_[j] << " -> " << positions_[j + 1] << "): blend lengths " << blend[j]
+        << " s and " << blend[j + 1] << " s leave " << line
         << " s for the line; raise the acceleration above " << a << " or lengthen the segment";
       fail(m.str());
     }

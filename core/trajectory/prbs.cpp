@@ -11,11 +11,27 @@ namespace {
 
 // Feedback taps (1-based bit positions, x^n + ... polynomials) of maximal-length registers,
 // Xilinx XAPP052 table; index = register length.
-const std::initializer_list<int> kTaps[] = {
-    {},           {},           {2, 1},       {3, 2},       {4, 3},          {5, 3},
-    {6, 5},       {7, 6},       {8, 6, 5, 4}, {9, 5},       {10, 7},         {11, 9},
-    {12, 6, 4, 1}, {13, 4, 3, 1}, {14, 5, 3, 1}, {15, 14},   {16, 15, 13, 4}, {17, 14},
-    {18, 11},     {19, 6, 2, 1}, {20, 17}};
+const std::initializer_list<int> kTaps[] = {{},
+                                            {},
+                                            {2, 1},
+                                            {3, 2},
+                                            {4, 3},
+                                            {5, 3},
+                                            {6, 5},
+                                            {7, 6},
+                                            {8, 6, 5, 4},
+                                            {9, 5},
+                                            {10, 7},
+                                            {11, 9},
+                                            {12, 6, 4, 1},
+                                            {13, 4, 3, 1},
+                                            {14, 5, 3, 1},
+                                            {15, 14},
+                                            {16, 15, 13, 4},
+                                            {17, 14},
+                                            {18, 11},
+                                            {19, 6, 2, 1},
+                                            {20, 17}};
 
 constexpr int kMaxRegisterLength = 20;
 

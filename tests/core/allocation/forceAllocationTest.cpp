@@ -1,5 +1,3 @@
-#include "core/allocation/forceAllocation.h"
-
 #include <cmath>
 #include <limits>
 #include <random>
@@ -7,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/allocation/forceAllocation.h"
 #include "core/kinematics/jointKinematics.h"
 
 namespace rigbench {
@@ -71,8 +70,8 @@ TEST(MinimumTwoNorm, ForcesGiveTheTorqueAndAreParallelToTheJacobianX9) {
       worstTorque = std::fmax(worstTorque, std::fabs(jointTorque(J, f) - tau));
       // f x J / (|f| |J|): the sine of the angle between them.
       if (f.norm() > 0.0) {
-        worstParallel = std::fmax(worstParallel,
-                                  std::fabs(f(0) * J(1) - f(1) * J(0)) / (f.norm() * J.norm()));
+        worstParallel =
+            std::fmax(worstParallel, std::fabs(f(0) * J(1) - f(1) * J(0)) / (f.norm() * J.norm()));
       }
     }
   }

@@ -1,7 +1,7 @@
-#include "core/kinematics/jointGeometry.h"
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "core/kinematics/jointGeometry.h"
 
 namespace rigbench {
 namespace {

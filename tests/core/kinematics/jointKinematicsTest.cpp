@@ -1,10 +1,10 @@
-#include "core/kinematics/jointKinematics.h"
-
 #include <cmath>
 #include <limits>
 #include <sstream>
 
 #include <gtest/gtest.h>
+
+#include "core/kinematics/jointKinematics.h"
 
 namespace rigbench {
 namespace {
@@ -86,8 +86,7 @@ TEST(DirectKinematics, RedundantSensorResolvesTheArccosSign) {
   for (double a : {0.3, 0.9, 1.5}) {
     for (double gamma : {kThesis.psi - a, kThesis.psi + a}) {
       DirectKinematicsResult result;
-      ASSERT_EQ(directKinematics(kThesis, inverseKinematics(kThesis, gamma), &result),
-                Status::Ok);
+      ASSERT_EQ(directKinematics(kThesis, inverseKinematics(kThesis, gamma), &result), Status::Ok);
       EXPECT_NEAR(result.gamma, gamma, 1e-12) << gamma;
     }
   }
@@ -125,8 +124,7 @@ TEST(DirectKinematics, NanOrInfiniteLengthsAreInvalidInputAndLeaveTheOutputUntou
     EXPECT_EQ(result.gamma, 42.0);
     EXPECT_EQ(result.sensorUsed, 7);
   }
-  EXPECT_EQ(directKinematics(kThesis, Eigen::Vector2d(0.23, 0.23), nullptr),
-            Status::InvalidInput);
+  EXPECT_EQ(directKinematics(kThesis, Eigen::Vector2d(0.23, 0.23), nullptr), Status::InvalidInput);
 }
 
 TEST(DirectKinematics, LengthsNoAngleReachesAreInvalidInput) {
@@ -212,9 +210,8 @@ TEST(MeasuredLengths, PushingForceCompressesTheLoadCellSoTheActuatorIsShorter) {
 }
 
 TEST(MeasuredLengths, PerCellStiffnessesAreAppliedToTheirOwnActuator) {
-  const Eigen::Vector2d rho = measuredLengths(kThesis, Eigen::Vector2d::Zero(),
-                                              Eigen::Vector2d(100.0, 100.0),
-                                              Eigen::Vector2d(1e6, 2e6));
+  const Eigen::Vector2d rho = measuredLengths(
+      kThesis, Eigen::Vector2d::Zero(), Eigen::Vector2d(100.0, 100.0), Eigen::Vector2d(1e6, 2e6));
   EXPECT_NEAR(kThesis.rho10 - rho(0), 1e-4, 1e-15);
   EXPECT_NEAR(kThesis.rho20 - rho(1), 5e-5, 1e-15);
 }

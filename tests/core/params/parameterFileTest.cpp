@@ -1,5 +1,3 @@
-#include "core/params/parameterFile.h"
-
 #include <cstdlib>
 #include <fstream>
 #include <functional>
@@ -8,6 +6,8 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "core/params/parameterFile.h"
 
 namespace rigbench {
 namespace {

@@ -1,10 +1,10 @@
-#include "core/trajectory/chirp.h"
-
 #include <cmath>
 #include <stdexcept>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "core/trajectory/chirp.h"
 
 #include "excitationTestSupport.h"
 
@@ -14,13 +14,13 @@ namespace {
 TEST(Chirp, LinearSweepDerivativesMatchFiniteDifferences) {
   const Chirp chirp(0.3, 0.02, 0.5, 10.0, 4.0, Chirp::Sweep::Linear);
   testsupport::expectDerivativesMatchFiniteDifferences(chirp, 1e-3, 4.0 - 1e-3, 0.0113, 1e-6, 1e-7,
-                                                   2e-4);
+                                                       2e-4);
 }
 
 TEST(Chirp, LogarithmicSweepDerivativesMatchFiniteDifferences) {
   const Chirp chirp(0.3, 0.02, 0.5, 10.0, 4.0, Chirp::Sweep::Logarithmic);
   testsupport::expectDerivativesMatchFiniteDifferences(chirp, 1e-3, 4.0 - 1e-3, 0.0113, 1e-6, 1e-7,
-                                                   2e-4);
+                                                       2e-4);
 }
 
 TEST(Chirp, InstantaneousFrequencyRunsFromF0ToF1) {

@@ -17,8 +17,7 @@ inline void expectDerivativesMatchFiniteDifferences(const Trajectory& trajectory
     const TrajectorySample plus = trajectory.sample(t + h);
     const TrajectorySample minus = trajectory.sample(t - h);
     EXPECT_NEAR(s.velocity, (plus.position - minus.position) / (2 * h), velocityTolerance) << t;
-    EXPECT_NEAR(s.acceleration, (plus.velocity - minus.velocity) / (2 * h),
-                accelerationTolerance)
+    EXPECT_NEAR(s.acceleration, (plus.velocity - minus.velocity) / (2 * h), accelerationTolerance)
         << t;
   }
 }

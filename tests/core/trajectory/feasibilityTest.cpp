@@ -1,5 +1,3 @@
-#include "core/trajectory/feasibility.h"
-
 #include <cmath>
 #include <stdexcept>
 
@@ -7,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "core/kinematics/jointKinematics.h"
+#include "core/trajectory/feasibility.h"
 #include "core/trajectory/linearParabolicBlend.h"
 #include "core/trajectory/standardTrajectory.h"
 #include "core/trajectory/step.h"

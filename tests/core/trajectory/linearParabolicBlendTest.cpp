@@ -1,11 +1,11 @@
-#include "core/trajectory/linearParabolicBlend.h"
-
 #include <cmath>
 #include <functional>
 #include <stdexcept>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "core/trajectory/linearParabolicBlend.h"
 
 namespace rigbench {
 namespace {
@@ -141,22 +141,31 @@ TEST(LinearParabolicBlend, TooLowAccelerationIsRejectedWithTheLeastAcceleration)
 
 TEST(LinearParabolicBlend, OverlappingBlendsAreRejectedNamingTheSegment) {
   // A sharp reversal in a short segment: the blends at its two ends do not fit.
-  const std::string message =
-      messageOf([] { LinearParabolicBlend({0.0, 1.0, 1.1, 2.1}, {0.0, 0.5, -0.5, 0.0}, 30.0); });
+  const std::string message = messageOf([] {
+    LinearParabolicBlend({0.0, 1.0, 1.1, 2.1}, {0.0, 0.5, -0.5, 0.0}, 30.0);
+  });
   EXPECT_THAT(message, HasSubstr("blends overlap on segment"));
   EXPECT_THAT(message, HasSubstr("30"));
 }
 
 TEST(LinearParabolicBlend, BadViaPointsAreRejectedNamingTheEntry) {
-  EXPECT_THAT(messageOf([] { LinearParabolicBlend({0.0, 1.0, 1.0}, {0.0, 1.0, 2.0}, 50.0); }),
+  EXPECT_THAT(messageOf([] {
+                LinearParabolicBlend({0.0, 1.0, 1.0}, {0.0, 1.0, 2.0}, 50.0);
+              }),
               HasSubstr("times[2] = 1 s: must be > times[1] = 1 s"));
-  EXPECT_THAT(messageOf([] { LinearParabolicBlend({0.0, 1.0}, {0.0}, 50.0); }),
+  EXPECT_THAT(messageOf([] {
+                LinearParabolicBlend({0.0, 1.0}, {0.0}, 50.0);
+              }),
               HasSubstr("positions has 1"));
   EXPECT_THAT(messageOf([] { LinearParabolicBlend({0.0}, {0.0}, 50.0); }),
               HasSubstr("at least 2 via points, got 1"));
-  EXPECT_THAT(messageOf([] { LinearParabolicBlend({0.0, 1.0}, {0.0, std::nan("")}, 50.0); }),
+  EXPECT_THAT(messageOf([] {
+                LinearParabolicBlend({0.0, 1.0}, {0.0, std::nan("")}, 50.0);
+              }),
               HasSubstr("via point 1"));
-  EXPECT_THAT(messageOf([] { LinearParabolicBlend({0.0, 1.0}, {0.0, 1.0}, -2.0); }),
+  EXPECT_THAT(messageOf([] {
+                LinearParabolicBlend({0.0, 1.0}, {0.0, 1.0}, -2.0);
+              }),
               HasSubstr("acceleration = -2: must be finite and > 0"));
 }
 

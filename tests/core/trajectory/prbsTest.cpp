@@ -1,11 +1,11 @@
-#include "core/trajectory/prbs.h"
-
 #include <cmath>
 #include <stdexcept>
 #include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "core/trajectory/prbs.h"
 
 namespace rigbench {
 namespace {

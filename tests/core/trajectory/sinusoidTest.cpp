@@ -1,9 +1,9 @@
-#include "core/trajectory/sinusoid.h"
-
 #include <cmath>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
+
+#include "core/trajectory/sinusoid.h"
 
 #include "excitationTestSupport.h"
 

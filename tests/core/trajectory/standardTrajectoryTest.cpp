@@ -1,11 +1,10 @@
-#include "core/trajectory/standardTrajectory.h"
-
 #include <cmath>
 
 #include <gtest/gtest.h>
 
 #include "core/allocation/forceAllocation.h"
 #include "core/kinematics/jointKinematics.h"
+#include "core/trajectory/standardTrajectory.h"
 
 namespace rigbench {
 namespace {

@@ -1,9 +1,9 @@
-#include "core/trajectory/step.h"
-
 #include <stdexcept>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "core/trajectory/step.h"
 
 namespace rigbench {
 namespace {
@@ -24,7 +24,8 @@ TEST(Step, DurationBeforeTheStepIsRejectedNamingIt) {
     Step(2.0, 0.0, 1.0, 1.0);
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("Step.duration = 1: must be finite and >= stepTime"));
+    EXPECT_THAT(e.what(),
+                ::testing::HasSubstr("Step.duration = 1: must be finite and >= stepTime"));
   }
 }
 
