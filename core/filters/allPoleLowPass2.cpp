@@ -30,7 +30,8 @@ double allPoleLowPass2CutoffRadPerSample(double pole) {
     throw std::invalid_argument(msg.str());
   }
   // |1 - p e^-jw|^2 = 1 - 2 p cos w + p^2 = sqrt(2) (1 - p)^2 at the -3 dB point.
-  const double c = (1.0 + pole * pole - std::sqrt(2.0) * (1.0 - pole) * (1.0 - pole)) / (2.0 * pole);
+  const double c =
+      (1.0 + pole * pole - std::sqrt(2.0) * (1.0 - pole) * (1.0 - pole)) / (2.0 * pole);
   return std::acos(c);
 }
 

@@ -1,9 +1,10 @@
 #include "core/lti/discretisation.h"
 
-#include <Eigen/Dense>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+
+#include <Eigen/Dense>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "core/lti/stateSpace.h"
@@ -15,8 +16,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 void checkInput(const TransferFunction& continuous, double sampleTime, const char* where) {
   if (continuous.isDiscrete()) {
-    throw std::invalid_argument(std::string(where) +
-                                ": the transfer function is already discrete");
+    throw std::invalid_argument(std::string(where) + ": the transfer function is already discrete");
   }
   if (!(sampleTime > 0.0) || !std::isfinite(sampleTime)) {
     std::ostringstream msg;
@@ -40,8 +40,8 @@ std::vector<double> interpolateOnUnitCircle(const std::vector<std::complex<doubl
   for (std::size_t j = 0; j < m; ++j) {
     std::complex<double> sum = 0.0;
     for (std::size_t k = 0; k < m; ++k) {
-      sum += values[k] * std::polar(1.0, -2.0 * kPi * static_cast<double>(j * k % m) /
-                                             static_cast<double>(m));
+      sum += values[k] *
+             std::polar(1.0, -2.0 * kPi * static_cast<double>(j * k % m) / static_cast<double>(m));
     }
     c[j] = sum.real() / static_cast<double>(m);
   }
@@ -57,8 +57,8 @@ TransferFunction tustin(const TransferFunction& continuous, double sampleTime,
   if (prewarpRadPerS != 0.0) {
     if (!(prewarpRadPerS > 0.0 && prewarpRadPerS < kPi / sampleTime)) {
       std::ostringstream msg;
-      msg << "tustin: prewarpRadPerS = " << prewarpRadPerS << ": must lie in (0, pi/Ts = "
-          << kPi / sampleTime << ") or be 0 for none";
+      msg << "tustin: prewarpRadPerS = " << prewarpRadPerS
+          << ": must lie in (0, pi/Ts = " << kPi / sampleTime << ") or be 0 for none";
       throw std::invalid_argument(msg.str());
     }
     c = prewarpRadPerS / std::tan(prewarpRadPerS * sampleTime / 2.0);

@@ -48,7 +48,7 @@ double factorAngle(const TransferFunction& tf, std::complex<double> x, std::comp
   const double theta = omega * tf.sampleTime();
   const double m = std::abs(r);
   if (m < 1.0) return theta + std::arg(1.0 - r * std::conj(x));  // x - r = x (1 - r/x)
-  if (m > 1.0) return std::arg(-r) + std::arg(1.0 - x / r);       // x - r = -r (1 - x/r)
+  if (m > 1.0) return std::arg(-r) + std::arg(1.0 - x / r);      // x - r = -r (1 - x/r)
   return std::arg(x - r);
 }
 

@@ -23,8 +23,8 @@ struct Margins {
   /// margin() report it); +inf when the phase never crosses -180 deg.
   double gainMargin;
   double gainMarginDb;
-  double phaseCrossoverRadPerS;  ///< [rad/s], NaN if none
-  bool gainMarginIsLower;        ///< see GainMarginPoint::lower
+  double phaseCrossoverRadPerS;                 ///< [rad/s], NaN if none
+  bool gainMarginIsLower;                       ///< see GainMarginPoint::lower
   std::vector<GainMarginPoint> allGainMargins;  ///< every crossing, by increasing frequency
   /// Smallest phase margin over all |L| = 1 crossings, in (-180, 180]; +inf if none.
   double phaseMarginDeg;

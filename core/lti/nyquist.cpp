@@ -152,7 +152,8 @@ NyquistVerdict nyquistStability(const TransferFunction& loop) {
     // Frequencies where L may turn quickly: near the imaginary parts of its roots.
     std::vector<double> special;
     for (const auto& c : clusters) {
-      for (int k = -4; k <= 4; ++k) special.push_back(c.centre.imag() + k * std::abs(c.centre.real()) / 2.0);
+      for (int k = -4; k <= 4; ++k)
+        special.push_back(c.centre.imag() + k * std::abs(c.centre.real()) / 2.0);
     }
     auto axisSegment = [&](double a, double b) {
       // Samples uniform in asinh(w/eps): logarithmic in |w|, dense near w = 0.
@@ -213,7 +214,8 @@ NyquistVerdict nyquistStability(const TransferFunction& loop) {
     }
     const double delta = eps;
     auto arc = [&](double a, double b) {
-      std::vector<double> ts = linspace(a, b, std::max(64, static_cast<int>(2000.0 * (b - a) / kPi)));
+      std::vector<double> ts =
+          linspace(a, b, std::max(64, static_cast<int>(2000.0 * (b - a) / kPi)));
       counter.along([](double theta) { return std::polar(1.0, theta); }, ts);
     };
     double from = start;
@@ -251,8 +253,9 @@ NyquistVerdict nyquistStability(const TransferFunction& loop) {
       << v.imaginaryAxisPoles << " on the " << (discrete ? "unit circle" : "imaginary axis")
       << " (contour indented around them); N = " << v.encirclements
       << " clockwise encirclement(s) of -1; Z = N + P = " << v.closedLoopUnstablePoles
-      << " closed-loop pole(s) " << (discrete ? "outside the unit circle" : "in the right half plane")
-      << ": " << (v.closedLoopStable ? "stable" : "unstable");
+      << " closed-loop pole(s) "
+      << (discrete ? "outside the unit circle" : "in the right half plane") << ": "
+      << (v.closedLoopStable ? "stable" : "unstable");
   v.explanation = msg.str();
   return v;
 }

@@ -1,10 +1,11 @@
 #include "core/lti/polynomial.h"
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+
+#include <Eigen/Dense>
 
 namespace rigbench::lti {
 
@@ -41,8 +42,8 @@ Polynomial Polynomial::fromRoots(const std::vector<std::complex<double>>& roots,
     // A product of conjugate pairs is real; anything left is a caller error.
     if (std::abs(c[k].imag()) > 1e-9 * largest) {
       std::ostringstream msg;
-      msg << "Polynomial::fromRoots: the roots are not closed under conjugation (coefficient "
-          << k << " has imaginary part " << c[k].imag() << ")";
+      msg << "Polynomial::fromRoots: the roots are not closed under conjugation (coefficient " << k
+          << " has imaginary part " << c[k].imag() << ")";
       throw std::invalid_argument(msg.str());
     }
     real[k] = gain * c[k].real();

@@ -18,7 +18,8 @@ class Polynomial {
   /// The zero polynomial.
   Polynomial();
   /// @param ascending c[k] multiplies x^k; an empty vector gives the zero polynomial.
-  Polynomial(std::vector<double> ascending);  // NOLINT(google-explicit-constructor): {1, 2} reads well
+  Polynomial(
+      std::vector<double> ascending);  // NOLINT(google-explicit-constructor): {1, 2} reads well
   /// Same, from a braced list, so that TransferFunction({1.0}, {0.0, 0.0, 0.71}) works.
   Polynomial(std::initializer_list<double> ascending);  // NOLINT(google-explicit-constructor)
 

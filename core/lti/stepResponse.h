@@ -24,7 +24,8 @@ StepResponse stepResponse(const TransferFunction& tf, double tEnd, double dt);
 struct StepMetrics {
   double riseTime;          ///< [s] from 10 % to 90 % of the step (interpolated); NaN if never
   double overshootPercent;  ///< 100 (peak - target)/(target - y0), >= 0
-  double settlingTime;      ///< [s] from t[0] until the last exit from the band; NaN if outside at the end
+  double
+      settlingTime;  ///< [s] from t[0] until the last exit from the band; NaN if outside at the end
   double steadyStateError;  ///< target - finalValue
   double peak;              ///< extreme value in the direction of the step
   double peakTime;          ///< [s]

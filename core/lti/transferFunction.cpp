@@ -13,8 +13,7 @@ void checkPolynomial(const Polynomial& p, const char* what, const char* where) {
   for (std::size_t k = 0; k < c.size(); ++k) {
     if (!std::isfinite(c[k])) {
       std::ostringstream msg;
-      msg << where << ": " << what << " coefficient " << k << " = " << c[k]
-          << ": must be finite";
+      msg << where << ": " << what << " coefficient " << k << " = " << c[k] << ": must be finite";
       throw std::invalid_argument(msg.str());
     }
   }
@@ -93,8 +92,8 @@ TransferFunction TransferFunction::discrete(Polynomial numerator, Polynomial den
 TransferFunction TransferFunction::fromZPK(const std::vector<std::complex<double>>& zeros,
                                            const std::vector<std::complex<double>>& poles,
                                            double gain, Domain domain, double sampleTime) {
-  return TransferFunction(Polynomial::fromRoots(zeros, gain), Polynomial::fromRoots(poles),
-                          domain, sampleTime);
+  return TransferFunction(Polynomial::fromRoots(zeros, gain), Polynomial::fromRoots(poles), domain,
+                          sampleTime);
 }
 
 TransferFunction TransferFunction::gain(double k, Domain domain, double sampleTime) {

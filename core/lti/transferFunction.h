@@ -24,8 +24,7 @@ class TransferFunction {
   /// A discrete transfer function num(z)/den(z), polynomials in ascending powers of z.
   /// @param sampleTime [s], > 0.
   /// @throws std::invalid_argument as the constructor, and for sampleTime <= 0 or not finite.
-  static TransferFunction discrete(Polynomial numerator, Polynomial denominator,
-                                   double sampleTime);
+  static TransferFunction discrete(Polynomial numerator, Polynomial denominator, double sampleTime);
 
   /// gain * prod (x - zeros) / prod (x - poles), x = s or z.
   /// @param sampleTime [s]: must be 0 for Domain::Continuous and > 0 for Domain::Discrete.
@@ -66,8 +65,7 @@ class TransferFunction {
   int relativeDegree() const { return den_.degree() - num_.degree(); }
 
  private:
-  TransferFunction(Polynomial numerator, Polynomial denominator, Domain domain,
-                   double sampleTime);
+  TransferFunction(Polynomial numerator, Polynomial denominator, Domain domain, double sampleTime);
   Polynomial num_;
   Polynomial den_;
   Domain domain_ = Domain::Continuous;

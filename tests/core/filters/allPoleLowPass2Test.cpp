@@ -1,9 +1,9 @@
-#include "core/filters/allPoleLowPass2.h"
+#include <cmath>
+#include <complex>
 
 #include <gtest/gtest.h>
 
-#include <cmath>
-#include <complex>
+#include "core/filters/allPoleLowPass2.h"
 
 namespace rigbench {
 namespace {

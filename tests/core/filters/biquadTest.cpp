@@ -1,9 +1,9 @@
-#include "core/filters/biquad.h"
+#include <cmath>
+#include <complex>
 
 #include <gtest/gtest.h>
 
-#include <cmath>
-#include <complex>
+#include "core/filters/biquad.h"
 
 namespace rigbench {
 namespace {

@@ -1,10 +1,10 @@
-#include "core/filters/firDifferentiator.h"
-
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <complex>
 #include <numeric>
+
+#include <gtest/gtest.h>
+
+#include "core/filters/firDifferentiator.h"
 
 namespace rigbench {
 namespace {
@@ -59,7 +59,8 @@ TEST(FirDifferentiator, FrequencyResponseIsAThreeSampleDelayedDerivativeAtLowFre
     for (std::size_t i = 0; i < d.taps().size(); ++i) {
       h += d.taps()[i] * std::polar(1.0, -w * ts * static_cast<double>(i));
     }
-    const std::complex<double> ideal = std::complex<double>(0.0, w) * std::polar(1.0, -3.0 * w * ts);
+    const std::complex<double> ideal =
+        std::complex<double>(0.0, w) * std::polar(1.0, -3.0 * w * ts);
     EXPECT_NEAR(std::abs(h - ideal) / w, 0.0, 2.0 * (w * ts) * (w * ts)) << "w = " << w;
     // Antisymmetric taps: the phase is exactly 90 deg - 3 w T.
     EXPECT_NEAR(std::arg(h * std::polar(1.0, 3.0 * w * ts)), std::acos(-1.0) / 2.0, 1e-12);

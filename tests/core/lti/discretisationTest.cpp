@@ -1,13 +1,13 @@
 // Target X5: the H-inf lead controller discretised by Tustin at 1 ms, and the exactness of the
 // zero-order-hold discretisation against closed forms.
 
-#include "core/lti/discretisation.h"
+#include <cmath>
 
 #include <gtest/gtest.h>
 
-#include <cmath>
-
+#include "core/lti/discretisation.h"
 #include "core/lti/stepResponse.h"
+
 #include "jointLoops.h"
 
 namespace rigbench::lti {

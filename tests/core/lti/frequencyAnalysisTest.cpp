@@ -1,14 +1,14 @@
 // Targets X3 and X4: margins, bandwidths, peaks and |S(jw)| of the thesis loops against the
 // independent values of oracle-values.md (GNU Octave control 3.4), 1e-6 relative.
 
-#include "core/lti/frequencyAnalysis.h"
-
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <limits>
 
+#include <gtest/gtest.h>
+
 #include "core/lti/discretisation.h"
+#include "core/lti/frequencyAnalysis.h"
+
 #include "jointLoops.h"
 
 namespace rigbench::lti {
@@ -118,9 +118,9 @@ TEST(Margins, PhaseMarginIsInfiniteWhenTheGainNeverCrossesOne) {
 TEST(Margins, DiscretisedHInfLoopKeepsItsMarginsAtLowFrequency) {
   // The Tustin controller with the exact ZOH plant: crossover moves little at 1 kHz, and the
   // phase drops by about half a sample of delay (wc Ts / 2 = 0.43 deg).
-  const TransferFunction loop = tustin(testing::hInfController(), 1e-3) *
-                                TransferFunction::discrete({1e-6 / (2 * 0.71), 1e-6 / (2 * 0.71)},
-                                                           {1.0, -2.0, 1.0}, 1e-3);
+  const TransferFunction loop =
+      tustin(testing::hInfController(), 1e-3) *
+      TransferFunction::discrete({1e-6 / (2 * 0.71), 1e-6 / (2 * 0.71)}, {1.0, -2.0, 1.0}, 1e-3);
   const Margins m = margins(loop);
   EXPECT_NEAR(m.gainCrossoverRadPerS, 15.0, 0.05);
   EXPECT_NEAR(m.phaseMarginDeg, 53.13010235 - 15.0 * 1e-3 / 2.0 * 180.0 / std::acos(-1.0), 0.05);
@@ -136,15 +136,17 @@ TEST(UnwrappedPhase, DoubleIntegratorStartsAtMinus180Degrees) {
 }
 
 TEST(UnwrappedPhase, IsContinuousForRightHalfPlaneAndDiscreteRoots) {
-  const TransferFunction rhp = TransferFunction::fromZPK({{1.0, 2.0}, {1.0, -2.0}}, {-1.0, -3.0}, 1.0);
-  const TransferFunction dz = TransferFunction::fromZPK({{0.0, 0.5}, {0.0, -0.5}}, {0.9, 0.2}, 1.0,
-                                                        Domain::Discrete, 1e-3);
+  const TransferFunction rhp =
+      TransferFunction::fromZPK({{1.0, 2.0}, {1.0, -2.0}}, {-1.0, -3.0}, 1.0);
+  const TransferFunction dz =
+      TransferFunction::fromZPK({{0.0, 0.5}, {0.0, -0.5}}, {0.9, 0.2}, 1.0, Domain::Discrete, 1e-3);
   for (const TransferFunction* tf : {&rhp, &dz}) {
     double previous = unwrappedPhaseDeg(*tf, 1e-2);
     for (double w = 1e-2; w < 3000.0; w *= 1.01) {
       const double phase = unwrappedPhaseDeg(*tf, w);
       EXPECT_LT(std::abs(phase - previous), 10.0) << "at w = " << w;
-      const double wrapped = std::remainder(phase - std::arg(tf->frequencyResponse(w)) * 180.0 / std::acos(-1.0), 360.0);
+      const double wrapped = std::remainder(
+          phase - std::arg(tf->frequencyResponse(w)) * 180.0 / std::acos(-1.0), 360.0);
       EXPECT_NEAR(wrapped, 0.0, 1e-9) << "phase agrees with arg H mod 360 at w = " << w;
       previous = phase;
     }
@@ -173,9 +175,11 @@ TEST(Peaks, MatchTheOracleForTheFiveThesisLoops) {
     const Peak mt = complementaryPeak(e.loop);
     const std::string name = e.name;
     expectRelative(ms.value, e.ms, kRel, name + " Ms");
-    expectRelative(ms.frequencyRadPerS, e.msFrequency, e.frequencyTolerance, name + " Ms frequency");
+    expectRelative(ms.frequencyRadPerS, e.msFrequency, e.frequencyTolerance,
+                   name + " Ms frequency");
     expectRelative(mt.value, e.mt, kRel, name + " Mt");
-    expectRelative(mt.frequencyRadPerS, e.mtFrequency, e.frequencyTolerance, name + " Mt frequency");
+    expectRelative(mt.frequencyRadPerS, e.mtFrequency, e.frequencyTolerance,
+                   name + " Mt frequency");
   }
 }
 

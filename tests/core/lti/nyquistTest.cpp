@@ -1,14 +1,14 @@
 // Target X7: Nyquist verdicts of the thesis loops, cross-checked against the closed-loop poles
 // computed from feedback().
 
-#include "core/lti/nyquist.h"
-
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 
+#include <gtest/gtest.h>
+
 #include "core/lti/discretisation.h"
+#include "core/lti/nyquist.h"
+
 #include "jointLoops.h"
 
 namespace rigbench::lti {
@@ -85,8 +85,8 @@ TEST(NyquistStability, IndentsAroundUndampedPolesOffTheOrigin) {
     const TransferFunction loop({k, k}, {0.0, 4.0, 0.0, 1.0});
     const NyquistVerdict v = nyquistStability(loop);
     EXPECT_EQ(v.imaginaryAxisPoles, 3);
-    EXPECT_EQ(v.closedLoopUnstablePoles, closedLoopPolesInRhp(loop)) << "k = " << k << ": "
-                                                                     << v.explanation;
+    EXPECT_EQ(v.closedLoopUnstablePoles, closedLoopPolesInRhp(loop))
+        << "k = " << k << ": " << v.explanation;
   }
 }
 
@@ -131,8 +131,8 @@ TEST(NyquistStability, DiscreteLoopWithAPoleAtMinusOne) {
     const TransferFunction loop = TransferFunction::discrete({k}, {-1.0, 0.0, 1.0}, 0.01);
     const NyquistVerdict v = nyquistStability(loop);
     EXPECT_EQ(v.imaginaryAxisPoles, 2);
-    EXPECT_EQ(v.closedLoopUnstablePoles, closedLoopPolesInRhp(loop)) << "k = " << k << ": "
-                                                                     << v.explanation;
+    EXPECT_EQ(v.closedLoopUnstablePoles, closedLoopPolesInRhp(loop))
+        << "k = " << k << ": " << v.explanation;
   }
 }
 

@@ -1,9 +1,9 @@
-#include "core/lti/polynomial.h"
+#include <algorithm>
+#include <cmath>
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <cmath>
+#include "core/lti/polynomial.h"
 
 namespace rigbench::lti {
 namespace {

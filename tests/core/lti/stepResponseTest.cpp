@@ -1,8 +1,8 @@
-#include "core/lti/stepResponse.h"
+#include <cmath>
 
 #include <gtest/gtest.h>
 
-#include <cmath>
+#include "core/lti/stepResponse.h"
 
 #include "jointLoops.h"
 
@@ -36,7 +36,8 @@ TEST(StepResponse, PdClosedLoopMatchesTheUnderdampedClosedForm) {
 
 TEST(StepResponse, DiscreteUsesTheDifferenceEquation) {
   // y[k] = 0.5 y[k-1] + u[k-1]: y = 2 (1 - 0.5^k).
-  const StepResponse r = stepResponse(TransferFunction::discrete({1.0}, {-0.5, 1.0}, 0.1), 1.0, 0.1);
+  const StepResponse r =
+      stepResponse(TransferFunction::discrete({1.0}, {-0.5, 1.0}, 0.1), 1.0, 0.1);
   ASSERT_EQ(r.y.size(), 11u);
   for (std::size_t k = 0; k < r.y.size(); ++k) {
     EXPECT_NEAR(r.y[k], 2.0 * (1.0 - std::pow(0.5, static_cast<double>(k))), 1e-14);
@@ -56,7 +57,8 @@ TEST(StepMetrics, SecondOrderMatchesTheTextbookFormulas) {
   const StepMetrics m = stepMetrics(r.t, r.y, 1.0);
   const double pi = std::acos(-1.0);
   const double wd = wn * std::sqrt(1.0 - zeta * zeta);
-  EXPECT_NEAR(m.overshootPercent, 100.0 * std::exp(-pi * zeta / std::sqrt(1.0 - zeta * zeta)), 1e-3);
+  EXPECT_NEAR(m.overshootPercent, 100.0 * std::exp(-pi * zeta / std::sqrt(1.0 - zeta * zeta)),
+              1e-3);
   EXPECT_NEAR(m.peakTime, pi / wd, 1e-4);
   EXPECT_NEAR(m.peak, 1.0 + std::exp(-pi * zeta / std::sqrt(1.0 - zeta * zeta)), 1e-6);
   EXPECT_NEAR(m.finalValue, 1.0, 1e-6);
@@ -117,7 +119,8 @@ TEST(StepMetrics, RejectsBadRecordsNamingTheProblem) {
   };
   EXPECT_NE(message({0.0, 1.0}, {0.0}, 1.0, 0.02).find("same size"), std::string::npos);
   EXPECT_NE(message({0.0, 0.0}, {0.0, 1.0}, 1.0, 0.02).find("t must increase"), std::string::npos);
-  EXPECT_NE(message({0.0, 1.0}, {0.0, std::nan("")}, 1.0, 0.02).find("sample 1"), std::string::npos);
+  EXPECT_NE(message({0.0, 1.0}, {0.0, std::nan("")}, 1.0, 0.02).find("sample 1"),
+            std::string::npos);
   EXPECT_NE(message({0.0, 1.0}, {1.0, 1.0}, 1.0, 0.02).find("differ from y[0]"), std::string::npos);
   EXPECT_NE(message({0.0, 1.0}, {0.0, 1.0}, 1.0, 0.0).find("settlingBand = 0"), std::string::npos);
 }

@@ -1,9 +1,9 @@
-#include "core/lti/transferFunction.h"
+#include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 
-#include <cmath>
-#include <limits>
+#include "core/lti/transferFunction.h"
 
 #include "jointLoops.h"
 
@@ -25,8 +25,11 @@ void expectInvalid(F f, std::initializer_list<const char*> fragments) {
 }
 
 TEST(TransferFunction, RejectsANonProperTransferFunctionGivingBothDegrees) {
-  expectInvalid([] { TransferFunction({0.0, 0.0, 1.0}, {1.0, 1.0}); },
-                {"not proper", "numerator degree 2", "denominator degree 1"});
+  expectInvalid(
+      [] {
+        TransferFunction({0.0, 0.0, 1.0}, {1.0, 1.0});
+      },
+      {"not proper", "numerator degree 2", "denominator degree 1"});
 }
 
 TEST(TransferFunction, RejectsAZeroDenominator) {
@@ -35,16 +38,25 @@ TEST(TransferFunction, RejectsAZeroDenominator) {
 
 TEST(TransferFunction, RejectsNonFiniteCoefficientsNamingWhich) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  expectInvalid([&] { TransferFunction({1.0, nan}, {1.0, 1.0}); },
-                {"numerator coefficient 1", "nan", "finite"});
-  expectInvalid([&] { TransferFunction({1.0}, {std::numeric_limits<double>::infinity(), 1.0}); },
-                {"denominator coefficient 0"});
+  expectInvalid(
+      [&] {
+        TransferFunction({1.0, nan}, {1.0, 1.0});
+      },
+      {"numerator coefficient 1", "nan", "finite"});
+  expectInvalid(
+      [&] {
+        TransferFunction({1.0}, {std::numeric_limits<double>::infinity(), 1.0});
+      },
+      {"denominator coefficient 0"});
 }
 
 TEST(TransferFunction, RejectsNonPositiveSampleTime) {
   expectInvalid([] { TransferFunction::discrete({1.0}, {0.0, 1.0}, 0.0); }, {"sampleTime = 0"});
-  expectInvalid([] { TransferFunction::discrete({1.0}, {0.0, 1.0}, -1e-3); },
-                {"sampleTime = -0.001"});
+  expectInvalid(
+      [] {
+        TransferFunction::discrete({1.0}, {0.0, 1.0}, -1e-3);
+      },
+      {"sampleTime = -0.001"});
   expectInvalid([] { TransferFunction::fromZPK({}, {0.5}, 1.0, Domain::Continuous, 1e-3); },
                 {"must be 0 for a continuous"});
 }
