@@ -67,6 +67,24 @@ TEST(NyquistStability, AgreesWithClosedLoopPolesOverASweepOfGains) {
   }
 }
 
+TEST(NyquistStability, AgreesWithClosedLoopPolesForLightlyDampedResonances) {
+  // L = k (s + w) / (s (s^2 + 2 zeta w s + w^2)) down to zeta = 1e-4, and its ZOH equivalent.
+  for (double zeta : {1e-4, 1e-2, 0.3}) {
+    for (double w : {0.5, 50.0, 3000.0}) {
+      for (double k = 1e-3; k < 1e6; k *= 7.3) {
+        const TransferFunction loop({k * w, k}, {0.0, w * w, 2.0 * zeta * w, 1.0});
+        EXPECT_EQ(nyquistStability(loop).closedLoopUnstablePoles, closedLoopPolesInRhp(loop))
+            << "zeta " << zeta << ", w " << w << ", k " << k;
+        if (w == 50.0) {
+          const TransferFunction loopZ = zeroOrderHold(loop, 0.01);
+          EXPECT_EQ(nyquistStability(loopZ).closedLoopUnstablePoles, closedLoopPolesInRhp(loopZ))
+              << "discrete: zeta " << zeta << ", k " << k;
+        }
+      }
+    }
+  }
+}
+
 TEST(NyquistStability, CountsOpenLoopUnstablePoles) {
   // L = k/(s - 1): closed-loop pole at 1 - k; stable iff k > 1 with one counter-clockwise
   // encirclement (N = -1, P = 1).
