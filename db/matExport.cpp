@@ -238,8 +238,7 @@ void exportRunMat(const RunDatabase& db, RunId runId, const std::string& path,
     throw std::runtime_error("MAT export: cannot create " + path +
                              (options.mat73 ? " (MAT 7.3 needs matio built with HDF5)" : ""));
   }
-  if (Mat_VarWrite(file.mat, variable.get(),
-                   options.compress ? MAT_COMPRESSION_ZLIB : MAT_COMPRESSION_NONE) != 0) {
+  if (Mat_VarWrite(file.mat, variable.get(), MAT_COMPRESSION_NONE) != 0) {
     throw std::runtime_error("MAT export: cannot write run " + std::to_string(runId) + " to " +
                              path);
   }

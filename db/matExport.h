@@ -15,6 +15,8 @@
 ///                   statistics (struct of doubles)
 ///   run.events      struct: t (K x 1 double, s), kind and text (K x 1 cells of strings)
 /// Channel and key names that are not MATLAB identifiers are mapped by matFieldName().
+/// MAT 5 files are written uncompressed: matio 1.5.23 does not read back its own zlib-compressed
+/// nested structs (fields after the first nested struct come back empty).
 
 #include <string>
 
@@ -25,7 +27,6 @@ namespace rigbench::db {
 /// Settings of a MAT export.
 struct MatExportOptions {
   bool mat73 = false;                ///< MAT 7.3 (HDF5) instead of MAT 5
-  bool compress = true;              ///< zlib-compress the variable (MAT 5: the "v7" form)
   std::string variableName = "run";  ///< name of the struct variable (a MATLAB identifier)
 };
 

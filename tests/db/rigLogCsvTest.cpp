@@ -1,0 +1,203 @@
+#include "db/rigLogCsv.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <sstream>
+
+namespace rigbench::db {
+namespace {
+
+const std::string kData = RIGBENCH_TEST_DATA_DIR "/db/";
+
+RigLog parse(const std::string& text) {
+  std::istringstream in(text);
+  return parseRigLog(in, "mem.csv");
+}
+
+/// Parses text that must be refused; returns the error.
+RigLogError refused(const std::string& text) {
+  try {
+    parse(text);
+  } catch (const RigLogError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "accepted:\n" << text;
+  return RigLogError("", 0, 0, "", RigLogRule::EmptyFile, "");
+}
+
+RigLogError refusedFile(const std::string& name) {
+  try {
+    readRigLogFile(kData + name);
+  } catch (const RigLogError& e) {
+    return e;
+  }
+  ADD_FAILURE() << name << " accepted";
+  return RigLogError("", 0, 0, "", RigLogRule::EmptyFile, "");
+}
+
+const std::string kHead = "# format: rig-log-csv/1\n# sample_rate_hz: 1000\n";
+const std::string kHeader = "t,f1_cmd,f2_cmd,lvdt1,lvdt2,fs1,fs2\n";
+
+TEST(RigLogCsv, TheExampleFileGivesItsMetadataAsJsonOrTextAndItsColumnsAsNumbers) {
+  const RigLog log = readRigLogFile(kData + "goodPd.csv");
+  EXPECT_EQ(log.metadata.at("format"), "rig-log-csv/1");
+  EXPECT_EQ(log.metadata.at("sample_rate_hz"), 1000);
+  EXPECT_DOUBLE_EQ(log.sampleRateHz(), 1000.0);
+  EXPECT_EQ(log.metadata.at("rig"), "joint prototype, actuators S/N 11 and 12");
+  EXPECT_EQ(log.metadata.at("gains"), nlohmann::json::parse(R"({"kp": 632, "kd": 35.7})"));
+  EXPECT_EQ(log.metadata.at("kinematics").at("psi"), 1.2);
+  EXPECT_EQ(log.metadata.at("preload_n"), 200);
+  EXPECT_EQ(log.metadata.at("feedforward"), "true");  // starts with a letter: a string
+  EXPECT_EQ(log.metadata.at("started_at"), "2026-11-02T10:15:00Z");  // digit, but not JSON
+  EXPECT_EQ(log.metadata.at("notes"), "step of 0.1 rad, operator \"J.B.\"");
+  EXPECT_EQ(log.metadata.at("lab_humidity"), 41);  // unknown keys are kept
+  ASSERT_EQ(log.columnNames.size(), 11u);
+  EXPECT_EQ(log.columnNames.back(), "extra_probe");  // unknown columns are kept
+  EXPECT_EQ(log.rowCount(), 5u);
+  EXPECT_EQ(log.column("fs1")->at(2), 20.0);     // "+2.0e1"
+  EXPECT_EQ(log.column("fs2")->at(2), -0.15);    // "-1.5E-1"
+  EXPECT_EQ(log.column("lvdt1")->at(4), 0.00322);
+  EXPECT_TRUE(std::isnan(log.column("extra_probe")->at(1)));  // empty field: not recorded
+  EXPECT_EQ(log.timing.intervals, 4u);
+  EXPECT_EQ(log.timing.offNominal, 0u);
+}
+
+TEST(RigLogCsv, IntervalsMoreThanOnePercentOffTheNominalRateAreReportedNotRefused) {
+  const RigLog log = readRigLogFile(kData + "offNominalCrlf.csv");  // also \r\n line ends
+  EXPECT_EQ(log.column("t")->at(2), 0.0205);
+  EXPECT_EQ(log.timing.intervals, 4u);
+  EXPECT_EQ(log.timing.offNominal, 2u);  // 10.5 ms and 9.5 ms against 10 ms
+  EXPECT_NEAR(log.timing.worstRelativeError, 0.05, 1e-9);
+  EXPECT_TRUE(log.timing.worstLine == 6 || log.timing.worstLine == 7);
+}
+
+TEST(RigLogCsv, AnEmptyFileIsRefused) {
+  const RigLogError e = refusedFile("empty.csv");
+  EXPECT_EQ(e.rule(), RigLogRule::EmptyFile);
+  EXPECT_EQ(e.line(), 1u);
+  EXPECT_EQ(refused("\n  \n").rule(), RigLogRule::EmptyFile);
+}
+
+TEST(RigLogCsv, AFileWithoutTheFormatLineFirstIsRefused) {
+  const RigLogError e = refusedFile("missingFormat.csv");
+  EXPECT_EQ(e.rule(), RigLogRule::MissingFormatLine);
+  EXPECT_EQ(e.line(), 1u);
+  EXPECT_NE(std::string(e.what()).find("missingFormat.csv:1: missing format line"),
+            std::string::npos)
+      << e.what();
+  EXPECT_EQ(refused(kHeader + "0,0,0,0,0,0,0\n").rule(), RigLogRule::MissingFormatLine);
+  EXPECT_EQ(refused("# format: rig-log-csv/2\n# sample_rate_hz: 1000\n" + kHeader).rule(),
+            RigLogRule::UnsupportedFormat);
+}
+
+TEST(RigLogCsv, AMissingRequiredColumnIsRefusedAtTheHeaderLineNamingTheColumn) {
+  const RigLogError e = refusedFile("missingColumn.csv");
+  EXPECT_EQ(e.rule(), RigLogRule::MissingRequiredColumn);
+  EXPECT_EQ(e.line(), 3u);
+  EXPECT_NE(std::string(e.what()).find("'lvdt2'"), std::string::npos) << e.what();
+}
+
+TEST(RigLogCsv, ANonNumericFieldIsRefusedNamingLineColumnAndText) {
+  const RigLogError e = refusedFile("nonNumeric.csv");
+  EXPECT_EQ(e.rule(), RigLogRule::NonNumericField);
+  EXPECT_EQ(e.line(), 5u);
+  EXPECT_EQ(e.column(), 5u);
+  EXPECT_EQ(e.columnName(), "lvdt2");
+  EXPECT_NE(std::string(e.what()).find(":5: column 5 (lvdt2): non-numeric field: '0.0031x'"),
+            std::string::npos)
+      << e.what();
+  for (const char* bad : {"nan", "inf", "1,5", "0x10", "1e", "--1", "1 2"}) {
+    const std::string text = kHead + kHeader + "0,0,0,0,0,0," + bad + "\n";
+    const RigLogError f = refused(text);
+    EXPECT_TRUE(f.rule() == RigLogRule::NonNumericField || f.rule() == RigLogRule::WrongFieldCount)
+        << bad << ": " << f.what();
+  }
+}
+
+TEST(RigLogCsv, TimeThatIsNotStrictlyIncreasingIsRefused) {
+  const RigLogError e = refusedFile("timeNotIncreasing.csv");
+  EXPECT_EQ(e.rule(), RigLogRule::TimeNotIncreasing);
+  EXPECT_EQ(e.line(), 6u);
+  EXPECT_EQ(e.columnName(), "t");
+  const RigLogError empty = refused(kHead + kHeader + ",0,0,0,0,0,0\n");
+  EXPECT_EQ(empty.rule(), RigLogRule::EmptyTime);
+}
+
+TEST(RigLogCsv, ATruncatedLastLineIsRefusedButAMissingFinalLineEndIsNot) {
+  const RigLogError e = refusedFile("truncatedLastLine.csv");
+  EXPECT_EQ(e.rule(), RigLogRule::TruncatedLastLine);
+  EXPECT_EQ(e.line(), 6u);
+  EXPECT_EQ(refused(kHead + kHeader + "0,0,0\n0.001,0,0,0,0,0,0\n").rule(),
+            RigLogRule::WrongFieldCount);
+  EXPECT_EQ(parse(kHead + kHeader + "0,0,0,0,0,0,0").rowCount(), 1u);
+}
+
+TEST(RigLogCsv, BadMetadataAndHeadersAreRefusedWithTheirRule) {
+  EXPECT_EQ(refused("# format: rig-log-csv/1\n" + kHeader).rule(), RigLogRule::MissingSampleRate);
+  EXPECT_EQ(refused("# format: rig-log-csv/1\n# sample_rate_hz: -5\n" + kHeader).rule(),
+            RigLogRule::MissingSampleRate);
+  EXPECT_EQ(refused(kHead + "# gains: {\"kp\": \n" + kHeader).rule(), RigLogRule::BadMetadata);
+  EXPECT_EQ(refused(kHead + "# no colon here\n" + kHeader).rule(), RigLogRule::BadMetadata);
+  EXPECT_EQ(refused(kHead + "# rig: a\n# rig: b\n" + kHeader).rule(), RigLogRule::BadMetadata);
+  EXPECT_EQ(refused(kHead).rule(), RigLogRule::MissingHeader);
+  const RigLogError dup = refused(kHead + "t,f1_cmd,f2_cmd,lvdt1,lvdt2,fs1,fs2,fs1\n");
+  EXPECT_EQ(dup.rule(), RigLogRule::BadHeader);
+  EXPECT_EQ(dup.column(), 8u);
+  EXPECT_EQ(refused(kHead + kHeader + "0,0,0,0,0,0,0\n# late: 1\n").rule(),
+            RigLogRule::BadMetadata);
+}
+
+TEST(RigLogCsv, WritingThenParsingGivesBackEveryValueBitForBitAndTheMetadata) {
+  RigLog log;
+  log.metadata = {{"format", "rig-log-csv/1"},
+                  {"sample_rate_hz", 1000},
+                  {"rig", "bench rig"},
+                  {"gains", {{"kp", 632}, {"kd", 35.7}}},
+                  {"started_at", "2026-12-13T21:00:00.000Z"},
+                  {"preload_n", 199.99999999999997}};
+  log.columnNames = {"t", "f1_cmd", "f2_cmd", "lvdt1", "lvdt2", "fs1", "fs2", "probe"};
+  std::mt19937_64 random(11);
+  std::uniform_real_distribution<double> u(-1e3, 1e3);
+  log.columns.assign(log.columnNames.size(), {});
+  for (std::size_t r = 0; r < 500; ++r) {
+    log.columns[0].push_back(0.001 * static_cast<double>(r));
+    for (std::size_t c = 1; c < log.columnNames.size(); ++c) {
+      double v = u(random) * std::pow(10.0, static_cast<double>(r % 40) - 20.0);
+      if (r % 50 == c) v = std::numeric_limits<double>::quiet_NaN();
+      if (r == 7) v = std::numeric_limits<double>::denorm_min();
+      log.columns[c].push_back(v);
+    }
+  }
+  std::stringstream text;
+  writeRigLog(log, text);
+  const RigLog back = parseRigLog(text, "written");
+  EXPECT_EQ(back.metadata, log.metadata);
+  EXPECT_EQ(back.columnNames, log.columnNames);
+  for (std::size_t c = 0; c < log.columns.size(); ++c) {
+    for (std::size_t r = 0; r < log.rowCount(); ++r) {
+      const double a = log.columns[c][r], b = back.columns[c][r];
+      ASSERT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << c << "," << r;
+    }
+  }
+}
+
+TEST(RigLogCsv, TheWriterRefusesWhatCouldNotBeReadBack) {
+  RigLog log;
+  log.metadata = {{"sample_rate_hz", 1000}};
+  log.columnNames = {"t", "a,b"};
+  log.columns = {{0.0}, {1.0}};
+  std::ostringstream out;
+  EXPECT_THROW(writeRigLog(log, out), std::invalid_argument);
+  log.columnNames = {"t", "b"};
+  log.columns = {{0.0}, {1.0, 2.0}};
+  EXPECT_THROW(writeRigLog(log, out), std::invalid_argument);
+  log.columns = {{0.0}, {1.0}};
+  log.metadata["rig"] = "42";  // a string that would read back as the number 42
+  EXPECT_THROW(writeRigLog(log, out), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rigbench::db

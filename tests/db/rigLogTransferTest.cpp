@@ -1,0 +1,150 @@
+#include "db/rigLogTransfer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
+
+#include "db/dbTestSupport.h"
+
+namespace rigbench::db {
+namespace {
+
+const std::string kData = RIGBENCH_TEST_DATA_DIR "/db/";
+
+bool sameSample(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b));
+}
+
+/// A recorded-like run with awkward values in several channels.
+RunId makeRun(RunDatabase& db) {
+  RunSpec spec;
+  spec.rigId = db.findOrAddRig("joint prototype");
+  spec.controller = "hinf";
+  spec.sampleRateHz = 500;
+  spec.startedAt = "2026-12-13T20:00:00.000Z";
+  spec.configJson = R"({"gains":{"kp":632,"kd":35.7},"allocation":"min_infnorm","preload_n":200})";
+  spec.notes = "sweep 1-20 Hz";
+  const std::vector<ChannelSpec> channels = {
+      {"t", "s", 0},      {"f1_cmd", "N", 0}, {"f2_cmd", "N", 0}, {"lvdt1", "m", 0},
+      {"lvdt2", "m", 0},  {"fs1", "N", 0},    {"fs2", "N", 0},    {"gamma", "rad", 0}};
+  const RunId run = db.createRun(spec, channels);
+  const std::size_t n = 2345;
+  std::vector<std::vector<double>> columns(channels.size(), std::vector<double>(n));
+  std::mt19937_64 random(3);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    columns[0][i] = 0.002 * static_cast<double>(i) + 1e-4 * noise(random);  // jittered clock
+    for (std::size_t c = 1; c < channels.size(); ++c) {
+      columns[c][i] = noise(random) * std::pow(10.0, static_cast<double>(c) - 4.0);
+    }
+    if (i % 97 == 0) columns[7][i] = std::numeric_limits<double>::quiet_NaN();
+  }
+  std::vector<const double*> pointers;
+  for (const auto& c : columns) pointers.push_back(c.data());
+  db.appendSamples(run, 0, n, pointers);
+  db.finishRun(run, RunOutcome{});
+  return run;
+}
+
+TEST(RigLogTransfer, ExportingARunAndImportingItAgainGivesTheSameSamplesAndMetadata) {
+  test::TempDir dir;
+  RunDatabase db(dir.file("runs.db"));
+  const RunId original = makeRun(db);
+  const std::string csv = dir.file("run.csv");
+  exportRigLogFile(db, original, csv);
+  const RigLogImportResult imported = importRigLogFile(db, csv);
+  EXPECT_NE(imported.run, original);
+  EXPECT_EQ(imported.rows, 2345u);
+  EXPECT_GT(imported.timing.offNominal, 0u);  // the jittered clock is reported
+
+  for (const ChannelSpec& c : db.channels(original)) {
+    const auto a = db.readChannel(original, c.name);
+    const auto b = db.readChannel(imported.run, c.name);
+    ASSERT_EQ(a.size(), b.size()) << c.name;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_TRUE(sameSample(a[i], b[i])) << c.name << "[" << i << "]: " << a[i] << " vs " << b[i];
+    }
+  }
+  const RigLog first = exportRigLog(db, original);
+  const RigLog second = exportRigLog(db, imported.run);
+  EXPECT_EQ(first.metadata, second.metadata);
+  EXPECT_EQ(first.columnNames, second.columnNames);
+  const RunInfo info = db.run(imported.run);
+  EXPECT_EQ(info.rigName, "joint prototype");
+  EXPECT_EQ(info.spec.controller, "hinf");
+  EXPECT_EQ(info.spec.notes, "sweep 1-20 Hz");
+  EXPECT_EQ(info.spec.startedAt, "2026-12-13T20:00:00.000Z");
+  EXPECT_EQ(info.spec.sampleRateHz, 500.0);
+  EXPECT_EQ(info.status, RunStatus::Completed);
+  EXPECT_EQ(info.spec.backend, "import");
+  EXPECT_EQ(db.channels(imported.run)[3].unit, "m");  // lvdt1, from the format's column table
+}
+
+TEST(RigLogTransfer, ImportingTheExampleFileAndExportingItKeepsEveryMetadataKeyAndColumn) {
+  test::TempDir dir;
+  RunDatabase db(dir.file("runs.db"));
+  const RigLog file = readRigLogFile(kData + "goodPd.csv");
+  const RigLogImportResult result = importRigLog(db, file);
+  const RigLog back = exportRigLog(db, result.run);
+  EXPECT_EQ(back.metadata, file.metadata);
+  EXPECT_EQ(back.columnNames, file.columnNames);  // t is first in this file already
+  for (std::size_t c = 0; c < file.columns.size(); ++c) {
+    for (std::size_t r = 0; r < file.rowCount(); ++r) {
+      EXPECT_TRUE(sameSample(file.columns[c][r], back.columns[c][r])) << c << "," << r;
+    }
+  }
+  RunFilter f;
+  f.controller = "pd";
+  f.rigName = "joint prototype, actuators S/N 11 and 12";
+  EXPECT_EQ(db.findRuns(f).size(), 1u);
+}
+
+TEST(RigLogTransfer, ARunWithoutSomeRequiredChannelsExportsThemAsEmptyColumns) {
+  RunDatabase db(":memory:");
+  RunSpec spec;
+  spec.sampleRateHz = 1000;
+  const RunId run = db.createRun(spec, {{"t", "s", 0}, {"lvdt1", "m", 0}});
+  const std::vector<double> t = {0.0, 0.001}, x = {1.0, 2.0};
+  db.appendSamples(run, 0, 2, {t.data(), x.data()});
+  std::stringstream text;
+  writeRigLog(exportRigLog(db, run), text);
+  const RigLog back = parseRigLog(text);  // readable: all required columns are present
+  EXPECT_EQ(back.column("lvdt1")->at(1), 2.0);
+  EXPECT_TRUE(std::isnan(back.column("fs2")->at(0)));
+}
+
+TEST(RigLogTransfer, ARefusedFileLeavesTheDatabaseExactlyAsItWas) {
+  test::TempDir dir;
+  const std::string path = dir.file("runs.db");
+  RunDatabase db(path);
+  importRigLogFile(db, kData + "goodPd.csv");
+  const std::string before = test::RawDb(path).dump();
+  for (const char* bad : {"empty.csv", "missingFormat.csv", "missingColumn.csv", "nonNumeric.csv",
+                          "timeNotIncreasing.csv", "truncatedLastLine.csv"}) {
+    EXPECT_THROW(importRigLogFile(db, kData + bad), RigLogError) << bad;
+    EXPECT_EQ(test::RawDb(path).dump(), before) << bad;
+  }
+}
+
+TEST(RigLogTransfer, AnImportThatFailsHalfwayInTheDatabaseIsRolledBackCompletely) {
+  test::TempDir dir;
+  const std::string path = dir.file("runs.db");
+  RunDatabase db(path);
+  importRigLogFile(db, kData + "goodPd.csv");
+  const std::string before = test::RawDb(path).dump();
+  // A log that passes the parser's shape checks but has a time the database refuses; the run,
+  // its channels and a new rig are written before the samples fail.
+  RigLog log = readRigLogFile(kData + "goodPd.csv");
+  log.metadata["rig"] = "a rig that does not exist yet";
+  log.columns[0][3] = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(importRigLog(db, log), std::invalid_argument);
+  EXPECT_EQ(test::RawDb(path).dump(), before);
+  EXPECT_FALSE(db.findRig("a rig that does not exist yet"));
+  EXPECT_EQ(db.findRuns().size(), 1u);
+}
+
+}  // namespace
+}  // namespace rigbench::db
