@@ -109,6 +109,19 @@ TEST(Margins, UpperGainMarginOfAThirdOrderLagIsEight) {
   EXPECT_NEAR(m.phaseCrossoverRadPerS, std::sqrt(3.0), 1e-10);
 }
 
+TEST(Margins, DiscreteIntegratorHasItsGainMarginAtTheNyquistFrequency) {
+  // L = k/(z - 1): closed-loop pole 1 - k, stable for 0 < k < 2; L(-1) = -k/2 at w = pi/Ts.
+  const double ts = 0.01;
+  const Margins m = margins(TransferFunction::discrete({0.5}, {-1.0, 1.0}, ts));
+  EXPECT_NEAR(m.gainMargin, 4.0, 1e-12);
+  EXPECT_FALSE(m.gainMarginIsLower);
+  EXPECT_NEAR(m.phaseCrossoverRadPerS, std::acos(-1.0) / ts, 1e-9);
+  // |L| = 1 where |z - 1| = 2 sin(wT/2) = 0.5; the phase there is -90 deg - wT/2.
+  const double wc = 2.0 * std::asin(0.25) / ts;
+  EXPECT_NEAR(m.gainCrossoverRadPerS, wc, 1e-9 * wc);
+  EXPECT_NEAR(m.phaseMarginDeg, 90.0 - wc * ts / 2.0 * 180.0 / std::acos(-1.0), 1e-9);
+}
+
 TEST(Margins, PhaseMarginIsInfiniteWhenTheGainNeverCrossesOne) {
   const Margins m = margins(TransferFunction({0.5}, {1.0, 1.0}));
   EXPECT_EQ(m.phaseMarginDeg, kInf);
