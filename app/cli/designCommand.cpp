@@ -3,8 +3,9 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "app/cli/textFormat.h"
 #include "core/design/hInfLeadDesign.h"
@@ -23,10 +24,10 @@ constexpr double kTwoPi = 6.283185307179586;
 
 // One analysed design: what it is, its gains, its controller and its loop.
 struct DesignEntry {
-  std::string name;         // "pd", "pid", "hinf"
+  std::string name;  // "pd", "pid", "hinf"
   std::string title;
   double inertiaEstimate = 0.0;
-  json parameters;          // design inputs
+  json parameters;  // design inputs
   json gains;
   std::string controllerS;  // C(s)
   std::string controllerZ;  // C(z)
@@ -48,8 +49,10 @@ json toJson(const DesignEntry& e, double inertia) {
   const LoopAnalysis& a = e.analysis;
   json gm = json::array();
   for (const auto& g : a.margins.allGainMargins) {
-    gm.push_back({{"gain", number(g.gain)}, {"gainDb", number(g.gainDb)},
-                  {"frequencyRadPerS", number(g.frequencyRadPerS)}, {"lower", g.lower}});
+    gm.push_back({{"gain", number(g.gain)},
+                  {"gainDb", number(g.gainDb)},
+                  {"frequencyRadPerS", number(g.frequencyRadPerS)},
+                  {"lower", g.lower}});
   }
   json s = json::array();
   for (const auto& x : a.sensitivity) {
@@ -64,30 +67,37 @@ json toJson(const DesignEntry& e, double inertia) {
       {"inertiaEstimate", e.inertiaEstimate},
       {"parameters", e.parameters},
       {"gains", e.gains},
-      {"controller", {{"continuous", e.controllerS}, {"discrete", e.controllerZ},
-                      {"discretisation", e.discretisation},
-                      {"discreteCoefficients", e.discreteCoefficients}}},
-      {"margins", {{"gainMargin", number(a.margins.gainMargin)},
-                   {"gainMarginDb", number(a.margins.gainMarginDb)},
-                   {"phaseCrossoverRadPerS", number(a.margins.phaseCrossoverRadPerS)},
-                   {"gainMarginIsLower", a.margins.gainMarginIsLower},
-                   {"allGainMargins", gm},
-                   {"phaseMarginDeg", number(a.margins.phaseMarginDeg)},
-                   {"gainCrossoverRadPerS", number(a.margins.gainCrossoverRadPerS)}}},
-      {"bandwidth", {{"closedLoopRadPerS", number(a.closedLoopBandwidthRadPerS)},
-                     {"sensitivityRadPerS", number(a.sensitivityBandwidthRadPerS)}}},
-      {"ms", {{"value", a.sensitivityPeak.value},
-              {"frequencyRadPerS", number(a.sensitivityPeak.frequencyRadPerS)}}},
-      {"mt", {{"value", a.complementaryPeak.value},
-              {"frequencyRadPerS", number(a.complementaryPeak.frequencyRadPerS)}}},
+      {"controller",
+       {{"continuous", e.controllerS},
+        {"discrete", e.controllerZ},
+        {"discretisation", e.discretisation},
+        {"discreteCoefficients", e.discreteCoefficients}}},
+      {"margins",
+       {{"gainMargin", number(a.margins.gainMargin)},
+        {"gainMarginDb", number(a.margins.gainMarginDb)},
+        {"phaseCrossoverRadPerS", number(a.margins.phaseCrossoverRadPerS)},
+        {"gainMarginIsLower", a.margins.gainMarginIsLower},
+        {"allGainMargins", gm},
+        {"phaseMarginDeg", number(a.margins.phaseMarginDeg)},
+        {"gainCrossoverRadPerS", number(a.margins.gainCrossoverRadPerS)}}},
+      {"bandwidth",
+       {{"closedLoopRadPerS", number(a.closedLoopBandwidthRadPerS)},
+        {"sensitivityRadPerS", number(a.sensitivityBandwidthRadPerS)}}},
+      {"ms",
+       {{"value", a.sensitivityPeak.value},
+        {"frequencyRadPerS", number(a.sensitivityPeak.frequencyRadPerS)}}},
+      {"mt",
+       {{"value", a.complementaryPeak.value},
+        {"frequencyRadPerS", number(a.complementaryPeak.frequencyRadPerS)}}},
       {"sensitivity", s},
       {"closedLoopPoles", poles},
-      {"nyquist", {{"stable", a.nyquist.closedLoopStable},
-                   {"openLoopUnstablePoles", a.nyquist.openLoopUnstablePoles},
-                   {"imaginaryAxisPoles", a.nyquist.imaginaryAxisPoles},
-                   {"encirclements", a.nyquist.encirclements},
-                   {"closedLoopUnstablePoles", a.nyquist.closedLoopUnstablePoles},
-                   {"explanation", a.nyquist.explanation}}},
+      {"nyquist",
+       {{"stable", a.nyquist.closedLoopStable},
+        {"openLoopUnstablePoles", a.nyquist.openLoopUnstablePoles},
+        {"imaginaryAxisPoles", a.nyquist.imaginaryAxisPoles},
+        {"encirclements", a.nyquist.encirclements},
+        {"closedLoopUnstablePoles", a.nyquist.closedLoopUnstablePoles},
+        {"explanation", a.nyquist.explanation}}},
   };
 }
 
@@ -121,8 +131,9 @@ void printText(const DesignEntry& e, double inertia, std::ostream& out) {
   out << "   bandwidth    closed loop -3 dB " << withHz(a.closedLoopBandwidthRadPerS)
       << "; |S| -3 dB " << withHz(a.sensitivityBandwidthRadPerS) << "\n";
   out << "   Ms           " << formatNumber(a.sensitivityPeak.value) << " at "
-      << (std::isinf(a.sensitivityPeak.frequencyRadPerS) ? std::string("w -> inf")
-                                                         : withHz(a.sensitivityPeak.frequencyRadPerS))
+      << (std::isinf(a.sensitivityPeak.frequencyRadPerS)
+              ? std::string("w -> inf")
+              : withHz(a.sensitivityPeak.frequencyRadPerS))
       << "\n";
   out << "   Mt           " << formatNumber(a.complementaryPeak.value) << " at "
       << withHz(a.complementaryPeak.frequencyRadPerS) << "\n";
@@ -151,8 +162,10 @@ std::vector<DesignEntry> buildDesigns(const DesignOptions& o, double inertia) {
     e.name = "pd";
     e.title = "PD computed torque (eq. 5.5)";
     e.inertiaEstimate = inertia;
-    e.parameters = {{"omegaNRadPerS", o.pdOmegaN}, {"zeta", o.pdZeta},
-                    {"designedKp", designed.kp}, {"designedKd", designed.kd},
+    e.parameters = {{"omegaNRadPerS", o.pdOmegaN},
+                    {"zeta", o.pdZeta},
+                    {"designedKp", designed.kp},
+                    {"designedKd", designed.kd},
                     {"note", "the thesis rounds the designed gains to the published kp, kd"}};
     e.gains = {{"kp", g.kp}, {"kd", g.kd}};
     e.controllerS = formatPolynomial(pdControllerPolynomial(g, inertia), "s");
@@ -174,19 +187,24 @@ std::vector<DesignEntry> buildDesigns(const DesignOptions& o, double inertia) {
     e.name = "pid";
     e.title = "Robust PID, internal model principle (eq. 5.39), I^ = " + formatNumber(estimate);
     e.inertiaEstimate = estimate;
-    e.parameters = {{"innerKp", o.pidInnerKp}, {"innerKd", o.pidInnerKd},
+    e.parameters = {{"innerKp", o.pidInnerKp},
+                    {"innerKd", o.pidInnerKd},
                     {"robustPolesRadPerS", {o.pidRobustPole, o.pidRobustPole, o.pidRobustPole}},
-                    {"k1", pid.k1}, {"k2", pid.k2}, {"k3", pid.k3},
-                    {"designedKp", pid.gains.kp}, {"designedKd", pid.gains.kd},
+                    {"k1", pid.k1},
+                    {"k2", pid.k2},
+                    {"k3", pid.k3},
+                    {"designedKp", pid.gains.kp},
+                    {"designedKd", pid.gains.kd},
                     {"designedKi", pid.gains.ki},
                     {"note", "the thesis rounds the designed gains to the published kp, kd, ki"}};
     e.gains = {{"kp", gains.kp}, {"kd", gains.kd}, {"ki", gains.ki}};
-    e.controllerS = "(" + formatPolynomial(pidControllerNumerator(gains, estimate), "s") +
-                    ") / (s)";
+    e.controllerS =
+        "(" + formatPolynomial(pidControllerNumerator(gains, estimate), "s") + ") / (s)";
     const auto cz = pidDiscreteEquivalent(gains, estimate, o.sampleTime);
     e.controllerZ = formatTransferFunction(cz);
-    e.discretisation = "backward-difference velocity, rectangular integral, Ts = " +
-                       formatNumber(o.sampleTime) + " s";
+    e.discretisation =
+        "backward-difference velocity, rectangular integral, Ts = " + formatNumber(o.sampleTime) +
+        " s";
     e.discreteCoefficients = coefficientsOf(cz);
     e.analysis = analyseLoop(pidLoop(gains, estimate, inertia), o.frequencies);
     entries.push_back(std::move(e));
@@ -200,7 +218,8 @@ std::vector<DesignEntry> buildDesigns(const DesignOptions& o, double inertia) {
     e.name = "hinf";
     e.title = "H-infinity lead (eq. 5.53-5.64)";
     e.inertiaEstimate = inertia;
-    e.parameters = {{"omegaARadPerS", o.omegaA}, {"bRadPerS", 3.0 * o.omegaA},
+    e.parameters = {{"omegaARadPerS", o.omegaA},
+                    {"bRadPerS", 3.0 * o.omegaA},
                     {"weighting", formatTransferFunction(d.weighting)},
                     {"sensitivity", formatTransferFunction(d.sensitivity)},
                     {"complementary", formatTransferFunction(d.complementary)}};
@@ -254,23 +273,30 @@ void addDesignCommand(CLI::App& app) {
   cmd->add_option("--inertia", options->inertia, "True joint inertia I [kg m^2] (default: file)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--sample-time", options->sampleTime, "Controller sample time [s]")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_option("--pd-kp", options->pdKp, "PD proportional gain")->capture_default_str();
   cmd->add_option("--pd-kd", options->pdKd, "PD derivative gain")->capture_default_str();
   cmd->add_option("--pid-kp", options->pidKp, "PID proportional gain")->capture_default_str();
   cmd->add_option("--pid-kd", options->pidKd, "PID derivative gain")->capture_default_str();
   cmd->add_option("--pid-ki", options->pidKi, "PID integral gain")->capture_default_str();
-  cmd->add_option("--pid-inner-kp", options->pidInnerKp, "PID inner-loop Kp")->capture_default_str();
-  cmd->add_option("--pid-inner-kd", options->pidInnerKd, "PID inner-loop Kd")->capture_default_str();
+  cmd->add_option("--pid-inner-kp", options->pidInnerKp, "PID inner-loop Kp")
+      ->capture_default_str();
+  cmd->add_option("--pid-inner-kd", options->pidInnerKd, "PID inner-loop Kd")
+      ->capture_default_str();
   cmd->add_option("--pid-robust-pole", options->pidRobustPole,
-                  "Triple robust pole of the PID design [rad/s], < 0")->capture_default_str();
+                  "Triple robust pole of the PID design [rad/s], < 0")
+      ->capture_default_str();
   cmd->add_option("--omega-a", options->omegaA, "H-infinity weighting corner wa [rad/s]")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_option("--inertia-estimates", options->inertiaEstimates,
                   "Inertia estimates I^ at which the PID loop is analysed")
-      ->delimiter(',')->capture_default_str();
+      ->delimiter(',')
+      ->capture_default_str();
   cmd->add_option("--frequencies", options->frequencies, "Frequencies [rad/s] for |S(jw)|")
-      ->delimiter(',')->capture_default_str();
+      ->delimiter(',')
+      ->capture_default_str();
   cmd->add_flag("--json", options->json, "Machine-readable output");
   cmd->callback([options]() { throw CLI::RuntimeError(runDesign(*options)); });
 }

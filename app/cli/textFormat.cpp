@@ -79,8 +79,7 @@ std::string formatTransferFunction(const lti::TransferFunction& tf) {
       return "z^-" + std::to_string(k);
     });
   };
-  return "(" + render(inverse(tf.numerator())) + ") / (" + render(inverse(tf.denominator())) +
-         ")";
+  return "(" + render(inverse(tf.numerator())) + ") / (" + render(inverse(tf.denominator())) + ")";
 }
 
 }  // namespace rigbench::cli

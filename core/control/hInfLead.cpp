@@ -26,8 +26,8 @@ HInfLead::HInfLead(const HInfLeadConfig& config) : config_(config) {
 
 Status HInfLead::doUpdate(const PositionControllerInput& in, double* torque) noexcept {
   const double e = in.desiredAngle - in.angle;
-  const double u = section_.b0 * e + section_.b1 * state_.previousError -
-                   section_.a1 * state_.previousOutput;
+  const double u =
+      section_.b0 * e + section_.b1 * state_.previousError - section_.a1 * state_.previousOutput;
   state_.previousError = e;
   state_.previousOutput = u;
   const double ff = config_.feedforward ? config_.inertiaEstimate * in.desiredAcceleration : 0.0;

@@ -12,17 +12,22 @@ namespace rigbench {
 
 const char* toString(ControllerKind kind) {
   switch (kind) {
-    case ControllerKind::Pd: return "pd";
-    case ControllerKind::RobustPid: return "pid";
-    case ControllerKind::HInfLead: return "hinf";
+    case ControllerKind::Pd:
+      return "pd";
+    case ControllerKind::RobustPid:
+      return "pid";
+    case ControllerKind::HInfLead:
+      return "hinf";
   }
   return "unknown";
 }
 
 const char* toString(AllocationKind kind) {
   switch (kind) {
-    case AllocationKind::MinimumTwoNorm: return "min_2norm";
-    case AllocationKind::MinimumInfinityNorm: return "min_infnorm";
+    case AllocationKind::MinimumTwoNorm:
+      return "min_2norm";
+    case AllocationKind::MinimumInfinityNorm:
+      return "min_infnorm";
   }
   return "unknown";
 }
@@ -45,15 +50,15 @@ bool JointControlLawConfig::isValid(std::string* error) const {
       .positive("maxPushForce", maxPushForce)
       .require(maxPullForce < 0.0 && std::isfinite(maxPullForce), "maxPullForce", maxPullForce,
                "must be finite and < 0")
-      .require(!(allocation == AllocationKind::MinimumInfinityNorm && preloadN != 0.0),
-               "preloadN", preloadN, "must be 0 with the infinity-norm allocation (eq. 4.30 "
+      .require(!(allocation == AllocationKind::MinimumInfinityNorm && preloadN != 0.0), "preloadN",
+               preloadN,
+               "must be 0 with the infinity-norm allocation (eq. 4.30 "
                "has no null-space freedom left)")
       .require(!(allocation == AllocationKind::MinimumInfinityNorm && variableBandwidthFaN > 0.0),
                "variableBandwidthFaN", variableBandwidthFaN,
                "must be 0 with the infinity-norm allocation")
-      .require(variableBandwidthFaN < std::min(maxPushForce, -maxPullForce),
-               "variableBandwidthFaN", variableBandwidthFaN,
-               "must be below both force limits");
+      .require(variableBandwidthFaN < std::min(maxPushForce, -maxPullForce), "variableBandwidthFaN",
+               variableBandwidthFaN, "must be below both force limits");
   return v.report(error);
 }
 
@@ -76,9 +81,12 @@ JointControlLaw::JointControlLaw(const JointControlLawConfig& config, const Traj
 
 PositionController& JointControlLaw::activeController() noexcept {
   switch (config_.controller) {
-    case ControllerKind::RobustPid: return pid_;
-    case ControllerKind::HInfLead: return hinf_;
-    case ControllerKind::Pd: break;
+    case ControllerKind::RobustPid:
+      return pid_;
+    case ControllerKind::HInfLead:
+      return hinf_;
+    case ControllerKind::Pd:
+      break;
   }
   return pd_;
 }

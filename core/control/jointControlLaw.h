@@ -7,8 +7,9 @@
 /// force limits -> command frame. After a detected contact (when enabled) the position
 /// controller is replaced by the force regulation of section 5.5.2.
 
-#include <Eigen/Core>
 #include <string>
+
+#include <Eigen/Core>
 
 #include "core/common/status.h"
 #include "core/control/contactDetector.h"
@@ -41,9 +42,9 @@ struct JointControlLawConfig {
   double variableBandwidthFaN = 0.0;  ///< F_a of the variable-bandwidth add-on [N]; 0 = off
   bool contactRegulation = false;     ///< switch to force regulation when contact is detected
   ContactDetectorConfig contact;
-  double contactTorque = -4.91;       ///< [N m] commanded after contact (about 10 N on the beam)
-  double maxPushForce = 900.0;        ///< [N], > 0: commands are clipped to [maxPullForce, maxPushForce]
-  double maxPullForce = -700.0;       ///< [N], < 0
+  double contactTorque = -4.91;  ///< [N m] commanded after contact (about 10 N on the beam)
+  double maxPushForce = 900.0;   ///< [N], > 0: commands are clipped to [maxPullForce, maxPushForce]
+  double maxPullForce = -700.0;  ///< [N], < 0
 
   /// @return false, with the field, value and rule in `error`, for any invalid part
   ///         (including a pre-load with the infinity-norm allocation, which cannot carry one).
@@ -54,14 +55,14 @@ struct JointControlLawConfig {
 struct JointControlOutput {
   CommandFrame command;
   TrajectorySample desired;
-  double angle = 0.0;       ///< gamma [rad]
-  double velocity = 0.0;    ///< gamma' [rad/s]
-  double torque = 0.0;      ///< commanded joint torque [N m]
+  double angle = 0.0;                                ///< gamma [rad]
+  double velocity = 0.0;                             ///< gamma' [rad/s]
+  double torque = 0.0;                               ///< commanded joint torque [N m]
   Eigen::Vector2d length = Eigen::Vector2d::Zero();  ///< rho [m]
   Eigen::Vector2d jacobian = Eigen::Vector2d::Zero();
-  int sensorUsed = 0;       ///< which actuator's length gave the angle
-  bool contact = false;     ///< contact detected (this or an earlier tick)
-  bool saturated = false;   ///< a force command was clipped to its limit
+  int sensorUsed = 0;      ///< which actuator's length gave the angle
+  bool contact = false;    ///< contact detected (this or an earlier tick)
+  bool saturated = false;  ///< a force command was clipped to its limit
 };
 
 class JointControlLaw {

@@ -11,9 +11,9 @@
 namespace rigbench {
 
 struct PdComputedTorqueConfig {
-  PdGains gains;                 ///< thesis: Kp 632, Kd 35.7
-  double inertiaEstimate = 0.71; ///< I^ [kg m^2], > 0
-  bool feedforward = true;       ///< feed gamma_des'' forward
+  PdGains gains;                  ///< thesis: Kp 632, Kd 35.7
+  double inertiaEstimate = 0.71;  ///< I^ [kg m^2], > 0
+  bool feedforward = true;        ///< feed gamma_des'' forward
 
   bool isValid(std::string* error) const;
 };

@@ -13,10 +13,10 @@ constexpr double kNotMeasured = std::numeric_limits<double>::quiet_NaN();
 
 /// One reading of the rig's sensors. SI units. Index 0 is actuator 1, index 1 actuator 2.
 struct SensorFrame {
-  std::uint64_t sequence = 0;           ///< tick counter of the backend
-  double time = 0.0;                    ///< [s] since the run started
-  std::array<double, 2> lvdt{};         ///< piston displacement [m]
-  std::array<double, 2> force{};        ///< load-cell force [N], positive pushing
+  std::uint64_t sequence = 0;     ///< tick counter of the backend
+  double time = 0.0;              ///< [s] since the run started
+  std::array<double, 2> lvdt{};   ///< piston displacement [m]
+  std::array<double, 2> force{};  ///< load-cell force [N], positive pushing
   /// Analog derivative of the LVDT signal [m/s]; NaN when the backend has none (then the
   /// velocity estimator differentiates the LVDT digitally).
   std::array<double, 2> lvdtVelocity{kNotMeasured, kNotMeasured};

@@ -27,7 +27,8 @@ VelocityEstimatorConfig validated(const VelocityEstimatorConfig& c) {
 
 VelocityEstimator::VelocityEstimator(const VelocityEstimatorConfig& config)
     : config_(validated(config)),
-      lvdtDerivative_{FirDifferentiator({config.sampleTime}), FirDifferentiator({config.sampleTime})},
+      lvdtDerivative_{FirDifferentiator({config.sampleTime}),
+                      FirDifferentiator({config.sampleTime})},
       deflectionDerivative_{FirDifferentiator({config.sampleTime}),
                             FirDifferentiator({config.sampleTime})},
       lowPass_{AllPoleLowPass2({config.lowPassPole}), AllPoleLowPass2({config.lowPassPole})} {}

@@ -5,9 +5,10 @@
 /// deflection differentiated by the sixth-order FIR, the sum low-pass filtered by the all-pole
 /// filter (double pole at z = 0.9391, about 10 Hz at 1 kHz), and gamma' from the Jacobian.
 
-#include <Eigen/Core>
 #include <array>
 #include <string>
+
+#include <Eigen/Core>
 
 #include "core/common/status.h"
 #include "core/filters/allPoleLowPass2.h"
@@ -16,8 +17,8 @@
 namespace rigbench {
 
 struct VelocityEstimatorConfig {
-  double sampleTime = 1e-3;              ///< [s], > 0
-  double lowPassPole = 0.9391;           ///< z-plane double pole, in (0, 1)
+  double sampleTime = 1e-3;                                 ///< [s], > 0
+  double lowPassPole = 0.9391;                              ///< z-plane double pole, in (0, 1)
   Eigen::Vector2d loadCellStiffness{3759200.0, 3759200.0};  ///< k_s [N/m], > 0 (37592 N/cm)
 
   bool isValid(std::string* error) const;

@@ -26,7 +26,8 @@ HInfLeadDesign designHInfLead(const HInfLeadSpec& spec, double inertiaEstimate) 
   // (s/wa + 1)^3, ascending coefficients.
   const Polynomial lead3({1.0, 3.0 / wa, 3.0 / (wa * wa), 1.0 / (wa * wa * wa)});
   const Polynomial weightingDen = Polynomial({0.0, 0.0, 1.0}) * Polynomial({1.0, 1.0 / b});
-  const Polynomial sensitivityNum = Polynomial({0.0, 0.0, 3.0}) * Polynomial({1.0, 1.0 / (3.0 * wa)});
+  const Polynomial sensitivityNum =
+      Polynomial({0.0, 0.0, 3.0}) * Polynomial({1.0, 1.0 / (3.0 * wa)});
   return HInfLeadDesign{
       TransferFunction(lead3, weightingDen),
       TransferFunction(sensitivityNum, lead3.scaled(wa * wa)),
@@ -40,7 +41,8 @@ FirstOrderSection hInfLeadTustin(const HInfLeadSpec& spec, double inertiaEstimat
   requireValid(spec, inertiaEstimate);
   Validator("hInfLeadTustin").positive("sampleTime", sampleTime).throwIfInvalid();
   const double x = spec.omegaA * sampleTime;
-  // eq. 5.64: C(z) = I^ wa^2 (6 + x)(1 + ((x - 6)/(x + 6)) z^-1) / ((2 + 3x)(1 + ((3x - 2)/(3x + 2)) z^-1))
+  // eq. 5.64: C(z) = I^ wa^2 (6 + x)(1 + ((x - 6)/(x + 6)) z^-1) / ((2 + 3x)(1 + ((3x - 2)/(3x +
+  // 2)) z^-1))
   const double gain = inertiaEstimate * spec.omegaA * spec.omegaA * (6.0 + x) / (2.0 + 3.0 * x);
   return FirstOrderSection{gain, gain * (x - 6.0) / (x + 6.0), (3.0 * x - 2.0) / (3.0 * x + 2.0)};
 }

@@ -4,7 +4,8 @@
 /// W(s) = (s/wa + 1)^3 / (s^2 (s/b + 1)), b = 3 wa, the optimal sensitivity is
 /// S(s) = 3 s^2 (s/(3 wa) + 1) / (wa^2 (s/wa + 1)^3), so that W S = 3 / wa^2 is flat (the
 /// equalising optimum), and the controller for G = 1/(I s^2) is the lead
-/// C(s) = I^ wa^2 (3 s/wa + 1) / (3 (s/(3 wa) + 1)). The closed loop H = T = (3 s/wa + 1)/(s/wa + 1)^3.
+/// C(s) = I^ wa^2 (3 s/wa + 1) / (3 (s/(3 wa) + 1)). The closed loop H = T = (3 s/wa + 1)/(s/wa +
+/// 1)^3.
 
 #include <string>
 

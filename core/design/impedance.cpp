@@ -12,7 +12,8 @@ namespace rigbench {
 using lti::Polynomial;
 using lti::TransferFunction;
 
-TransferFunction disturbanceAdmittance(const TransferFunction& loop, const TransferFunction& plant) {
+TransferFunction disturbanceAdmittance(const TransferFunction& loop,
+                                       const TransferFunction& plant) {
   if (loop.domain() != lti::Domain::Continuous || plant.domain() != lti::Domain::Continuous) {
     throw std::invalid_argument("disturbanceAdmittance: loop and plant must be continuous");
   }

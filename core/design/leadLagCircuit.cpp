@@ -6,8 +6,13 @@ namespace rigbench {
 
 bool LeadLagCircuit::isValid(std::string* error) const {
   return Validator("LeadLagCircuit")
-      .positive("r0", r0).positive("r1", r1).positive("r2", r2).positive("r3", r3)
-      .positive("c1", c1).positive("c2", c2).positive("kf", kf)
+      .positive("r0", r0)
+      .positive("r1", r1)
+      .positive("r2", r2)
+      .positive("r3", r3)
+      .positive("c1", c1)
+      .positive("c2", c2)
+      .positive("kf", kf)
       .report(error);
 }
 

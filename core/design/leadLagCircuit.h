@@ -25,11 +25,11 @@ struct LeadLagCircuit {
 
 /// Time constants [s] and gain of the compensator, as printed in eq. 2.18.
 struct LeadLagTimeConstants {
-  double gain = 0.0;         ///< DC gain Kf (R2 + R3)/(R0 + R1)
-  double leadZero = 0.0;     ///< R0 C1
-  double lagZero = 0.0;      ///< R2 R3 C2 / (R2 + R3)
-  double leadPole = 0.0;     ///< R0 R1 C1 / (R0 + R1)
-  double lagPole = 0.0;      ///< R3 C2
+  double gain = 0.0;      ///< DC gain Kf (R2 + R3)/(R0 + R1)
+  double leadZero = 0.0;  ///< R0 C1
+  double lagZero = 0.0;   ///< R2 R3 C2 / (R2 + R3)
+  double leadPole = 0.0;  ///< R0 R1 C1 / (R0 + R1)
+  double lagPole = 0.0;   ///< R3 C2
 };
 
 /// @throws std::invalid_argument if the circuit is invalid (non-positive component).

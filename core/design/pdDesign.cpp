@@ -32,8 +32,8 @@ lti::TransferFunction pdDiscreteEquivalent(const PdGains& gains, double inertiaE
   const lti::Polynomial c = pdControllerPolynomial(gains, inertiaEstimate);
   const double kp = c.coefficient(0), kd = c.coefficient(1) / sampleTime;
   // (kp + kd) z - kd over z.
-  return lti::TransferFunction::discrete(lti::Polynomial({-kd, kp + kd}), lti::Polynomial({0.0, 1.0}),
-                                         sampleTime);
+  return lti::TransferFunction::discrete(lti::Polynomial({-kd, kp + kd}),
+                                         lti::Polynomial({0.0, 1.0}), sampleTime);
 }
 
 lti::TransferFunction jointPlant(double inertia) {

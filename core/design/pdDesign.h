@@ -24,7 +24,8 @@ struct PdGains {
 PdGains designPd(double omegaNRadPerS, double zeta);
 
 /// Numerator of C(s) = I^ (Kd s + Kp), the controller acting on the angle error [N m/rad]. The
-/// controller alone is improper, so it is kept as a polynomial; loops are proper transfer functions.
+/// controller alone is improper, so it is kept as a polynomial; loops are proper transfer
+/// functions.
 /// @throws std::invalid_argument for invalid gains or inertiaEstimate <= 0.
 lti::Polynomial pdControllerPolynomial(const PdGains& gains, double inertiaEstimate);
 

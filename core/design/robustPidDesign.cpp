@@ -1,8 +1,9 @@
 #include "core/design/robustPidDesign.h"
 
-#include <Eigen/Dense>
 #include <cmath>
 #include <sstream>
+
+#include <Eigen/Dense>
 
 #include "core/common/validation.h"
 
@@ -25,17 +26,17 @@ bool RobustPidSpec::isValid(std::string* error) const {
   for (std::size_t i = 0; i < robustPoles.size(); ++i) {
     const auto& p = robustPoles[i];
     const std::string field = "robustPoles[" + std::to_string(i) + "].real";
-    v.require(std::isfinite(p.real()) && std::isfinite(p.imag()) && p.real() < 0.0,
-              field.c_str(), p.real(), "every robust pole must be finite with real part < 0");
+    v.require(std::isfinite(p.real()) && std::isfinite(p.imag()) && p.real() < 0.0, field.c_str(),
+              p.real(), "every robust pole must be finite with real part < 0");
   }
   // Conjugate symmetry: the characteristic polynomial must have real coefficients.
   const std::complex<double> sum = robustPoles[0] + robustPoles[1] + robustPoles[2];
   const std::complex<double> product = robustPoles[0] * robustPoles[1] * robustPoles[2];
-  const std::complex<double> pairs = robustPoles[0] * robustPoles[1] + robustPoles[0] * robustPoles[2] +
-          robustPoles[1] * robustPoles[2];
+  const std::complex<double> pairs = robustPoles[0] * robustPoles[1] +
+                                     robustPoles[0] * robustPoles[2] +
+                                     robustPoles[1] * robustPoles[2];
   const double scale = 1.0 + std::abs(product);
-  v.require(std::abs(sum.imag()) + std::abs(pairs.imag()) + std::abs(product.imag()) <
-                1e-9 * scale,
+  v.require(std::abs(sum.imag()) + std::abs(pairs.imag()) + std::abs(product.imag()) < 1e-9 * scale,
             "robustPoles[0].imag", robustPoles[0].imag(),
             "complex poles must come in conjugate pairs");
   return v.report(error);
@@ -62,8 +63,7 @@ RobustPidDesign designRobustPid(const RobustPidSpec& spec) {
   Eigen::Matrix3d controllability;
   controllability << h, g * h, g * g * h;
   const Eigen::Matrix3d qg = g * g * g + q2 * g * g + q1 * g + q0 * Eigen::Matrix3d::Identity();
-  const Eigen::RowVector3d k =
-      Eigen::RowVector3d(0, 0, 1) * controllability.inverse() * qg;
+  const Eigen::RowVector3d k = Eigen::RowVector3d(0, 0, 1) * controllability.inverse() * qg;
 
   RobustPidDesign design;
   design.k1 = k(0);

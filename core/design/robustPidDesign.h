@@ -32,9 +32,8 @@ struct RobustPidSpec {
   PdGains inner{25.3, 7.14};  ///< 0.8 Hz, zeta 0.71 (thesis)
   /// Closed-loop poles of the robust part [rad/s]; complex poles must come in conjugate pairs and
   /// all must lie in the open left half-plane. Thesis: a triple pole at -2 pi (1 Hz).
-  std::array<std::complex<double>, 3> robustPoles{{{-6.283185307179586, 0.0},
-                                                   {-6.283185307179586, 0.0},
-                                                   {-6.283185307179586, 0.0}}};
+  std::array<std::complex<double>, 3> robustPoles{
+      {{-6.283185307179586, 0.0}, {-6.283185307179586, 0.0}, {-6.283185307179586, 0.0}}};
 
   bool isValid(std::string* error) const;
 };

@@ -1,7 +1,7 @@
 // Proves that the calls the control thread makes allocate nothing on the heap.
-#include <gtest/gtest.h>
-
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "core/allocation/forceAllocation.h"
 #include "core/control/hInfLead.h"
@@ -10,6 +10,7 @@
 #include "core/control/robustPid.h"
 #include "core/kinematics/jointKinematics.h"
 #include "core/trajectory/standardTrajectory.h"
+
 #include "support/allocationCounter.h"
 
 namespace rigbench {

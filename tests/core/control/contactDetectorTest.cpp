@@ -1,8 +1,8 @@
-#include "core/control/contactDetector.h"
+#include <cmath>
 
 #include <gtest/gtest.h>
 
-#include <cmath>
+#include "core/control/contactDetector.h"
 
 namespace rigbench {
 namespace {

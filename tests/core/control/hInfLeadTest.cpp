@@ -1,8 +1,8 @@
-#include "core/control/hInfLead.h"
+#include <cmath>
 
 #include <gtest/gtest.h>
 
-#include <cmath>
+#include "core/control/hInfLead.h"
 
 namespace rigbench {
 namespace {

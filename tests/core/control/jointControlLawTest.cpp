@@ -1,9 +1,8 @@
-#include "core/control/jointControlLaw.h"
+#include <cmath>
 
 #include <gtest/gtest.h>
 
-#include <cmath>
-
+#include "core/control/jointControlLaw.h"
 #include "core/kinematics/jointKinematics.h"
 #include "core/trajectory/standardTrajectory.h"
 #include "core/trajectory/step.h"

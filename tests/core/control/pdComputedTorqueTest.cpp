@@ -1,9 +1,8 @@
-#include "core/control/pdComputedTorque.h"
+#include <cmath>
 
 #include <gtest/gtest.h>
 
-#include <cmath>
-
+#include "core/control/pdComputedTorque.h"
 #include "core/design/pdDesign.h"
 #include "core/lti/stepResponse.h"
 #include "core/lti/transferFunction.h"

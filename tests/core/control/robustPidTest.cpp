@@ -1,8 +1,8 @@
-#include "core/control/robustPid.h"
+#include <cmath>
 
 #include <gtest/gtest.h>
 
-#include <cmath>
+#include "core/control/robustPid.h"
 
 namespace rigbench {
 namespace {

@@ -1,10 +1,9 @@
-#include "core/control/velocityEstimator.h"
-
-#include "core/control/rigFrames.h"
+#include <cmath>
 
 #include <gtest/gtest.h>
 
-#include <cmath>
+#include "core/control/rigFrames.h"
+#include "core/control/velocityEstimator.h"
 
 namespace rigbench {
 namespace {

@@ -1,7 +1,6 @@
-#include "core/design/hInfLeadDesign.h"
-
 #include <gtest/gtest.h>
 
+#include "core/design/hInfLeadDesign.h"
 #include "core/design/pdDesign.h"
 #include "core/lti/discretisation.h"
 #include "core/lti/frequencyAnalysis.h"
@@ -44,7 +43,8 @@ TEST(HInfLeadDesign, SensitivityAndComplementaryAreThoseOfTheLoopItCloses) {
     EXPECT_NEAR(std::abs(d.complementary.frequencyResponse(w) - l / (1.0 + l)), 0.0, 1e-12) << w;
     // The equalising property: |W S| = 3 / wa^2 at every frequency.
     EXPECT_NEAR(std::abs(d.weighting.frequencyResponse(w) * d.sensitivity.frequencyResponse(w)),
-                3.0 / (wa * wa), 1e-12) << w;
+                3.0 / (wa * wa), 1e-12)
+        << w;
   }
 }
 

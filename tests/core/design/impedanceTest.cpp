@@ -1,8 +1,7 @@
-#include "core/design/impedance.h"
-
 #include <gtest/gtest.h>
 
 #include "core/design/hInfLeadDesign.h"
+#include "core/design/impedance.h"
 #include "core/design/pdDesign.h"
 #include "core/design/robustPidDesign.h"
 
@@ -23,7 +22,8 @@ TEST(Impedance, LeadDesignDampingAndStaticComplianceMatchX6) {
 
 TEST(Impedance, PdAdmittanceIsTheClosedFormOfSection5_4) {
   const double inertia = 0.71, kp = 632.0, kd = 35.7;
-  const auto y = disturbanceAdmittance(pdLoop(PdGains{kp, kd}, inertia, inertia), jointPlant(inertia));
+  const auto y =
+      disturbanceAdmittance(pdLoop(PdGains{kp, kd}, inertia, inertia), jointPlant(inertia));
   for (double w : {0.5, 5.0, 50.0}) {
     const std::complex<double> s(0.0, w);
     const std::complex<double> expected = (1.0 / inertia) * s / (s * s + kd * s + kp);

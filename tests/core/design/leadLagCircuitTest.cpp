@@ -1,8 +1,8 @@
-#include "core/design/leadLagCircuit.h"
+#include <cmath>
 
 #include <gtest/gtest.h>
 
-#include <cmath>
+#include "core/design/leadLagCircuit.h"
 
 namespace rigbench {
 namespace {

@@ -1,7 +1,6 @@
-#include "core/design/pdDesign.h"
-
 #include <gtest/gtest.h>
 
+#include "core/design/pdDesign.h"
 #include "core/lti/frequencyAnalysis.h"
 
 namespace rigbench {

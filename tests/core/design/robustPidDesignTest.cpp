@@ -1,7 +1,6 @@
-#include "core/design/robustPidDesign.h"
-
 #include <gtest/gtest.h>
 
+#include "core/design/robustPidDesign.h"
 #include "core/lti/transferFunction.h"
 
 namespace rigbench {
