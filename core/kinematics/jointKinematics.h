@@ -41,7 +41,9 @@ inline constexpr double kDirectKinematicsCosineTolerance = 1e-9;
 /// kept. The pair of lengths determines gamma uniquely on the whole circle; the result is reported
 /// in (psi - pi, pi] (the union of the two arccos ranges), which contains the workspace
 /// (about -0.2 .. 0.8 rad). Only the length of the sensor used must be reachable; the redundant one
-/// only needs to be finite and > 0 (so noise near its own singularity does no harm).
+/// only needs to be finite and > 0 (so noise near its own singularity does no harm). Exact
+/// lengths round-trip to about 1e-15 rad in the workspace; only near the ends of the reported range
+/// (both arccos arguments near -1) does the precision fall to about 1e-8 rad.
 /// @param rho measured actuator lengths [rho1, rho2], m (see measuredLengths()).
 /// @param out receives the angle and the sensor used; untouched unless Ok.
 /// @return Ok; InvalidInput if out is null, a length is NaN, infinite or <= 0, or the used length

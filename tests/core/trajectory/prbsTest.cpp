@@ -37,7 +37,7 @@ TEST(Prbs, DifferentSeedsGiveShiftedCopiesOfTheSameMaximalSequence) {
 TEST(Prbs, EveryRegisterLengthGivesAMaximalLengthSequence) {
   // An m-sequence of an n-bit register has period 2^n - 1 and shows every non-zero n-bit window
   // exactly once per period (hence 2^(n-1) ones and 2^(n-1) - 1 zeros).
-  for (int n = 2; n <= 16; ++n) {
+  for (int n = 2; n <= 20; ++n) {
     const Prbs prbs(0.0, 1.0, 1.0, n, 1u, 1.0);
     const std::uint64_t length = (std::uint64_t{1} << n) - 1;
     ASSERT_EQ(prbs.sequenceLength(), length);
