@@ -1,0 +1,169 @@
+#include "sim/actuator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace rigbench::sim {
+
+namespace {
+constexpr double kTwoPi = 6.283185307179586;
+
+const ActuatorConfig& validated(const ActuatorConfig& config) {
+  std::string error;
+  if (!config.isValid(&error)) throw std::invalid_argument(error);
+  return config;
+}
+
+double quantise(double value, double resolution) {
+  return resolution > 0.0 ? resolution * std::round(value / resolution) : value;
+}
+}  // namespace
+
+Actuator::Actuator(const ActuatorConfig& config, ForceLoop loop)
+    : config_(validated(config)),
+      loop_(loop),
+      hysteresis_(config.hysteresis),
+      valve_(makeValveFilter(config.valve)),
+      fluid_(makeFluidFilter(config.fluid)),
+      force_(config.force, config.supplyPressure),
+      damping_(config.damping, config.supplyPressure),
+      leadLag_(makeLeadLag(config.controller)),
+      velocityPole_(kTwoPi * config.damping.velocityFilterHz) {
+  nullPosition_ = force_.nullPosition();
+  reset();
+}
+
+void Actuator::reset(double pistonPosition) {
+  const ControllerConfig& c = config_.controller;
+  const double current =
+      std::clamp(quantise(c.currentOffset, c.currentResolution), -c.currentLimit, c.currentLimit);
+  hysteresis_.resetTo(current);
+  const double xTilde = hysteresis_.output();
+  valve_.reset(xTilde);
+  const double xv = valve_.dcGain() * xTilde;
+  const double fTilde = force_.force(xv);
+  fluid_.reset(fTilde);
+  const double f = fluid_.dcGain() * fTilde;
+  x_ = {f / config_.mechanics.sensorStiffness, 0.0, 0.0, 0.0, 0.0, 0.0};
+  steps_ = 0;
+  pistonPosition_ = pistonPosition;
+  rng_.seed(config_.sensors.seed);
+  normal_.reset();
+  heldForce_ = f;
+  heldCommand_ = 0.0;
+  heldPistonVelocity_ = 0.0;
+  heldCurve_ = damping_.curve(xv - nullPosition_);
+}
+
+void Actuator::derivatives(const ActuatorContinuousState& x, ActuatorContinuousState& dxdt) const {
+  const MechanicsConfig& m = config_.mechanics;
+  const double relativeVelocity = heldPistonVelocity_ + x[1];
+  const double damping = heldCurve_.force(x[2]);
+  dxdt[0] = x[1];
+  dxdt[1] =
+      (heldForce_ - damping - x[3] - m.sensorStiffness * x[0] - m.sensorDamping * x[1]) / m.mass;
+  dxdt[2] = velocityPole_ * (relativeVelocity - x[2]);
+  dxdt[3] =
+      dahlFrictionRate(x[3], relativeVelocity, config_.friction.sigma, config_.friction.coulomb);
+  if (loop_ == ForceLoop::LeadLag) {
+    const double error = heldCommand_ - m.sensorStiffness * x[0];
+    dxdt[4] = x[5];
+    dxdt[5] = -leadLag_.a0 * x[4] - leadLag_.a1 * x[5] + error;
+  } else {
+    dxdt[4] = 0.0;
+    dxdt[5] = 0.0;
+  }
+}
+
+Status Actuator::step(const ActuatorInput& input, ActuatorOutput* out) {
+  if (out == nullptr || !std::isfinite(input.forceCommand) ||
+      !std::isfinite(input.currentCommand) || !std::isfinite(input.pistonVelocity)) {
+    return Status::InvalidInput;
+  }
+  const ControllerConfig& c = config_.controller;
+  const double ks = config_.mechanics.sensorStiffness;
+  const double sensed = ks * x_[0];
+  const double error = input.forceCommand - sensed;
+
+  double current = c.currentOffset;
+  switch (loop_) {
+    case ForceLoop::OpenLoop:
+      current += input.currentCommand;
+      break;
+    case ForceLoop::Proportional:
+      current += c.ka * c.kf * error;
+      break;
+    case ForceLoop::LeadLag:
+      current += c.ka * (leadLag_.c0 * x_[4] + leadLag_.c1 * x_[5] + leadLag_.d * error);
+      break;
+  }
+  Status status = Status::Ok;
+  if (std::abs(current) > c.currentLimit) status = Status::Saturated;
+  current = std::clamp(
+      quantise(std::clamp(current, -c.currentLimit, c.currentLimit), c.currentResolution),
+      -c.currentLimit, c.currentLimit);
+
+  const double xTilde = hysteresis_.update(current);
+  const double xv = valve_.step(xTilde);
+  const double fTilde = force_.force(xv);
+  heldForce_ = fluid_.step(fTilde);
+  heldCurve_ = damping_.curve(xv - nullPosition_);
+  heldCommand_ = input.forceCommand;
+  heldPistonVelocity_ = input.pistonVelocity;
+
+  const double dt = config_.samplePeriod / config_.substeps;
+  double t = time();
+  auto system = [this](const ActuatorContinuousState& x, ActuatorContinuousState& dxdt, double) {
+    derivatives(x, dxdt);
+  };
+  for (int i = 0; i < config_.substeps; ++i) {
+    stepper_.do_step(system, x_, t, dt);
+    t += dt;
+  }
+  // The exact Dahl flow never leaves [-F_c, F_c]; keep the discrete one there too.
+  x_[3] = std::clamp(x_[3], -config_.friction.coulomb, config_.friction.coulomb);
+  ++steps_;
+  pistonPosition_ += input.pistonVelocity * config_.samplePeriod;
+
+  const SensorConfig& s = config_.sensors;
+  out->time = time();
+  out->deflection = x_[0];
+  out->sensedForce = ks * x_[0];
+  double forceNoise = 0.0;
+  double lengthNoise = 0.0;
+  if (s.forceNoise > 0.0) forceNoise = s.forceNoise * normal_(rng_);
+  if (s.lvdtNoise > 0.0) lengthNoise = s.lvdtNoise * normal_(rng_);
+  out->measuredForce = quantise(out->sensedForce + forceNoise, s.forceResolution);
+  out->measuredLength = quantise(pistonPosition_ + x_[0] + lengthNoise, s.lvdtResolution);
+  out->relativeVelocity = input.pistonVelocity + x_[1];
+  out->dampingForce = heldCurve_.force(x_[2]);
+  out->frictionForce = x_[3];
+  out->hydraulicForce = heldForce_;
+  out->forceOnLoad = heldForce_ - out->dampingForce - out->frictionForce;
+  out->staticForce = fTilde;
+  out->valveCurrent = current;
+  out->valveStaticPosition = xTilde;
+  out->valvePosition = xv;
+  out->pistonPosition = pistonPosition_;
+  return status;
+}
+
+double restCurrentOffset(const ActuatorConfig& config) {
+  std::string error;
+  if (!config.isValid(&error)) throw std::invalid_argument(error);
+  ValveHysteresis hysteresis(config.hysteresis);
+  const ForceCharacteristic force(config.force, config.supplyPressure);
+  const double target = force.nullPosition() / makeValveFilter(config.valve).dcGain();
+  double low = -hysteresis.span();
+  double high = hysteresis.span();
+  for (int i = 0; i < 200 && high - low > 1e-12; ++i) {
+    const double mid = 0.5 * (low + high);
+    hysteresis.resetTo(mid);
+    (hysteresis.output() > target ? high : low) = mid;
+  }
+  return 0.5 * (low + high);
+}
+
+}  // namespace rigbench::sim

@@ -1,0 +1,129 @@
+#pragma once
+/// @file actuator.h
+/// One ASI jet-pipe hydraulic actuator with its force loop: every block of thesis Fig. 2.4.
+/// Discrete blocks (valve G(z), fluid D(z)) run at the plant sample period (5 kHz) with
+/// zero-order holds; the continuous parts (load-cell mechanics, band-limited velocity, Dahl
+/// friction, analog lead-lag) are integrated by Boost.Odeint's fixed-step runge_kutta4 over each
+/// sample period. The piston is either locked (pistonVelocity = 0) or driven by a load (the joint)
+/// that imposes the piston velocity each step and receives the actuator's force on it.
+///
+/// Sign conventions (docs/model.md): positive force pushes (extends the actuator); the load-cell
+/// deflection x_s > 0 under push; piston velocity v_p > 0 extends; the velocity of the piston
+/// relative to the cylinder is v_rel = v_p + x_s'.
+
+#include <array>
+#include <cstdint>
+#include <random>
+
+#include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
+
+#include "core/common/status.h"
+#include "sim/actuatorConfig.h"
+#include "sim/forceCharacteristic.h"
+#include "sim/hydraulicDamping.h"
+#include "sim/linearBlocks.h"
+#include "sim/valveHysteresis.h"
+
+namespace rigbench::sim {
+
+/// Which force controller closes the loop (or none).
+enum class ForceLoop : std::uint8_t {
+  OpenLoop,      ///< valve current = currentCommand + trim
+  Proportional,  ///< i_v = K_a K_f (F_des - F_s) + trim
+  LeadLag,       ///< i_v = K_a C(s)(F_des - F_s) + trim, C(s) integrated as the analog circuit
+};
+
+/// Inputs held over one sample period.
+struct ActuatorInput {
+  double forceCommand = 0.0;    ///< N, F_des (closed loops)
+  double currentCommand = 0.0;  ///< A, valve current before the trim (open loop only)
+  double pistonVelocity = 0.0;  ///< m/s, extension rate imposed by the load; 0 = locked
+};
+
+/// Signals after one sample period (values at the end of the period unless stated).
+struct ActuatorOutput {
+  double time = 0.0;                 ///< s, end of the period
+  double sensedForce = 0.0;          ///< N, F_s = k_s x_s (analog, exact)
+  double measuredForce = 0.0;        ///< N, F_s quantised (and noisy if configured)
+  double measuredLength = 0.0;       ///< m, LVDT: piston extension x_p + x_s, quantised (+ noise)
+  double forceOnLoad = 0.0;          ///< N, F - F_d - F_f, the force the piston applies to the load
+  double hydraulicForce = 0.0;       ///< N, F (output of D(z), held over the period)
+  double staticForce = 0.0;          ///< N, F~(x_v)
+  double valveCurrent = 0.0;         ///< A, after saturation and driver resolution
+  double valveStaticPosition = 0.0;  ///< m, x~_v (hysteresis output)
+  double valvePosition = 0.0;        ///< m, x_v (output of G(z), held over the period)
+  double dampingForce = 0.0;         ///< N, F_d
+  double frictionForce = 0.0;        ///< N, F_f
+  double deflection = 0.0;           ///< m, load-cell deflection x_s
+  double relativeVelocity = 0.0;     ///< m/s, v_rel = v_p + x_s'
+  double pistonPosition = 0.0;       ///< m, x_p, integral of the imposed piston velocity
+};
+
+/// Running state of the continuous part: x_s, x_s', filtered v_rel, F_f, lead-lag (x1, x2).
+using ActuatorContinuousState = std::array<double, 6>;
+
+class Actuator {
+ public:
+  /// @throws std::invalid_argument if `config` fails ActuatorConfig::isValid (message names the
+  ///   fields). Allocates; not real-time safe.
+  explicit Actuator(const ActuatorConfig& config, ForceLoop loop = ForceLoop::Proportional);
+
+  /// Back to rest at t = 0: hysteresis virgin and loaded to the trim current, discrete filters at
+  /// their steady state, load cell at the resulting force, friction and velocity at zero, the
+  /// lead-lag at rest, piston at `pistonPosition` (m), noise generator reseeded.
+  void reset(double pistonPosition = 0.0);
+
+  /// Advances one sample period.
+  /// @return Ok; Saturated if the valve current was clipped (outputs valid); InvalidInput if an
+  ///   input is not finite (state and `out` untouched).
+  /// @note real-time safe: no allocation, no locks, no I/O.
+  Status step(const ActuatorInput& input, ActuatorOutput* out);
+
+  void setForceLoop(ForceLoop loop) { loop_ = loop; }
+  ForceLoop forceLoop() const { return loop_; }
+  /// Sets the piston position x_p (m), e.g. from the joint's kinematics. @note real-time safe.
+  void setPistonPosition(double position) { pistonPosition_ = position; }
+
+  const ActuatorConfig& config() const { return config_; }
+  const ValveHysteresis& hysteresis() const { return hysteresis_; }
+  const ForceCharacteristic& forceCharacteristic() const { return force_; }
+  const HydraulicDamping& damping() const { return damping_; }
+  const ActuatorContinuousState& continuousState() const { return x_; }
+  double time() const { return static_cast<double>(steps_) * config_.samplePeriod; }
+  /// Valve position where F~ = 0 (m): the origin of the valve opening used by the damping.
+  double nullPosition() const { return nullPosition_; }
+
+ private:
+  void derivatives(const ActuatorContinuousState& x, ActuatorContinuousState& dxdt) const;
+
+  ActuatorConfig config_;
+  ForceLoop loop_;
+  ValveHysteresis hysteresis_;
+  ValveFilter valve_;
+  FluidFilter fluid_;
+  ForceCharacteristic force_;
+  HydraulicDamping damping_;
+  LeadLagRealisation leadLag_;
+  double nullPosition_ = 0.0;
+  double velocityPole_ = 0.0;  // rad/s
+
+  // Running state.
+  ActuatorContinuousState x_{};
+  std::int64_t steps_ = 0;
+  double pistonPosition_ = 0.0;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  boost::numeric::odeint::runge_kutta4<ActuatorContinuousState> stepper_;
+
+  // Inputs held over the current period (read by derivatives()).
+  double heldForce_ = 0.0;
+  double heldCommand_ = 0.0;
+  double heldPistonVelocity_ = 0.0;
+  DampingCurve heldCurve_;
+};
+
+/// Trim current (A) that puts the actuator at rest at F~ = 0: the current whose virgin-curve
+/// hysteresis output, through G(1), is the null position of F~ (bisection on the loop span).
+double restCurrentOffset(const ActuatorConfig& config);
+
+}  // namespace rigbench::sim

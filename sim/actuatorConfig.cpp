@@ -1,0 +1,296 @@
+#include "sim/actuatorConfig.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include <toml++/toml.h>
+
+#include "core/common/validation.h"
+
+namespace rigbench::sim {
+
+namespace {
+
+void checkHysteresis(Validator& v, const HysteresisConfig& h) {
+  const std::size_t n = h.pointCount;
+  v.require(n >= 2 && n <= kMaxHysteresisPoints, "hysteresis.pointCount", static_cast<double>(n),
+            "must lie in [2, 16]");
+  if (n >= 2 && n <= kMaxHysteresisPoints) {
+    v.require(std::abs(h.currents[0] + h.currents[n - 1]) < 1e-12, "hysteresis.currents[0]",
+              h.currents[0],
+              "the loop must be symmetric in current: currents[0] = -currents[last]");
+    v.require(h.currents[n - 1] > 0.0, "hysteresis.currents[last]", h.currents[n - 1],
+              "must be > 0");
+    double previousSlope = 0.0;
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+      const double di = h.currents[i + 1] - h.currents[i];
+      v.require(di > 0.0 && std::isfinite(di), "hysteresis.currents", h.currents[i + 1],
+                "must be finite and strictly increasing");
+      if (!(di > 0.0)) break;
+      const double slope = (h.positions[i + 1] - h.positions[i]) / di;
+      v.require(std::isfinite(slope) && slope >= previousSlope && slope > 0.0,
+                "hysteresis.positions", h.positions[i + 1],
+                "ascending-branch slopes must be positive and non-decreasing");
+      previousSlope = slope;
+    }
+  }
+}
+
+void checkDamping(Validator& v, const DampingConfig& d) {
+  v.require(d.knotCount >= 2 && d.knotCount <= kMaxDampingKnots, "damping.knotCount",
+            static_cast<double>(d.knotCount), "must lie in [2, 16]");
+  if (d.knotCount >= 2 && d.knotCount <= kMaxDampingKnots) {
+    v.require(d.openings[0] == 0.0, "damping.openings[0]", d.openings[0], "must be 0");
+    for (std::size_t i = 0; i < d.knotCount; ++i) {
+      if (i > 0) {
+        v.require(d.openings[i] > d.openings[i - 1], "damping.openings", d.openings[i],
+                  "must be strictly increasing");
+      }
+      v.nonNegative("damping.amplitudes", d.amplitudes[i])
+          .positive("damping.sharpness", d.sharpness[i])
+          .finite("damping.offsets", d.offsets[i]);
+    }
+  }
+  v.nonNegative("damping.linear", d.linear)
+      .positive("damping.velocityFilterHz", d.velocityFilterHz)
+      .positive("damping.referencePressure", d.referencePressure);
+}
+
+}  // namespace
+
+bool HysteresisConfig::isValid(std::string* error) const {
+  Validator v("HysteresisConfig");
+  checkHysteresis(v, *this);
+  return v.report(error);
+}
+
+bool DampingConfig::isValid(std::string* error) const {
+  Validator v("DampingConfig");
+  checkDamping(v, *this);
+  return v.report(error);
+}
+
+bool ActuatorConfig::isValid(std::string* error) const {
+  Validator v("ActuatorConfig");
+  v.positive("samplePeriod", samplePeriod)
+      .require(substeps >= 1 && substeps <= 64, "substeps", substeps, "must lie in [1, 64]")
+      .positive("supplyPressure", supplyPressure);
+
+  const ControllerConfig& c = controller;
+  v.positive("controller.ka", c.ka)
+      .positive("controller.kf", c.kf)
+      .positive("controller.leadLagGain", c.leadLagGain)
+      .positive("controller.leadLagZeroTimeConstants[0]", c.leadLagZeroTimeConstants[0])
+      .positive("controller.leadLagZeroTimeConstants[1]", c.leadLagZeroTimeConstants[1])
+      .positive("controller.leadLagPoleTimeConstants[0]", c.leadLagPoleTimeConstants[0])
+      .positive("controller.leadLagPoleTimeConstants[1]", c.leadLagPoleTimeConstants[1])
+      .positive("controller.currentLimit", c.currentLimit)
+      .nonNegative("controller.currentResolution", c.currentResolution)
+      .finite("controller.currentOffset", c.currentOffset)
+      .require(std::abs(c.currentOffset) < c.currentLimit, "controller.currentOffset",
+               c.currentOffset, "must satisfy |currentOffset| < currentLimit");
+
+  checkHysteresis(v, hysteresis);
+
+  v.require(std::abs(valve.poles[0]) < 1.0, "valve.poles[0]", valve.poles[0], "must lie in (-1, 1)")
+      .require(std::abs(valve.poles[1]) < 1.0, "valve.poles[1]", valve.poles[1],
+               "must lie in (-1, 1)")
+      .positive("valve.gain", valve.gain);
+
+  v.positive("force.pushArea", force.pushArea)
+      .positive("force.pullArea", force.pullArea)
+      .require(force.stallPressureRatio > 0.0 && force.stallPressureRatio <= 1.0,
+               "force.stallPressureRatio", force.stallPressureRatio, "must lie in (0, 1]")
+      .positive("force.underlap", force.underlap)
+      .finite("force.centre", force.centre);
+
+  v.finite("fluid.gain", fluid.gain)
+      .finite("fluid.realZero", fluid.realZero)
+      .require(fluid.delayPoles >= 0 && fluid.delayPoles <= 4, "fluid.delayPoles", fluid.delayPoles,
+               "must lie in [0, 4]");
+  for (const auto& q : fluid.denominatorQuadratics) {
+    // z^2 + a1 z + a0 has both roots inside the unit circle iff |a0| < 1 and |a1| < 1 + a0.
+    v.require(std::abs(q[1]) < 1.0 && std::abs(q[0]) < 1.0 + q[1], "fluid.denominatorQuadratics",
+              q[0], "every pole pair must lie inside the unit circle");
+  }
+  for (const auto& q : fluid.numeratorQuadratics) {
+    v.finite("fluid.numeratorQuadratics", q[0]).finite("fluid.numeratorQuadratics", q[1]);
+  }
+
+  checkDamping(v, damping);
+
+  v.nonNegative("friction.sigma", friction.sigma).nonNegative("friction.coulomb", friction.coulomb);
+  v.positive("mechanics.mass", mechanics.mass)
+      .positive("mechanics.sensorStiffness", mechanics.sensorStiffness)
+      .nonNegative("mechanics.sensorDamping", mechanics.sensorDamping);
+  v.nonNegative("sensors.lvdtResolution", sensors.lvdtResolution)
+      .nonNegative("sensors.forceResolution", sensors.forceResolution)
+      .nonNegative("sensors.lvdtNoise", sensors.lvdtNoise)
+      .nonNegative("sensors.forceNoise", sensors.forceNoise);
+  return v.report(error);
+}
+
+namespace {
+
+/// Reads required values from one table, naming the full key in every error.
+class TableReader {
+ public:
+  TableReader(const toml::table& root, std::string path) : path_(std::move(path)) {
+    const toml::node* node = root.at_path(path_).node();
+    if (node == nullptr || !node->is_table()) {
+      throw std::invalid_argument("rig file: missing table [" + path_ + "]");
+    }
+    table_ = node->as_table();
+  }
+
+  double number(const char* key) const {
+    const toml::node* node = table_->get(key);
+    if (node == nullptr) throw std::invalid_argument("rig file: missing key " + name(key));
+    if (auto value = node->value<double>()) return *value;
+    throw std::invalid_argument("rig file: " + name(key) + " must be a number");
+  }
+
+  double number(const char* key, double fallback) const {
+    return table_->get(key) == nullptr ? fallback : number(key);
+  }
+
+  template <std::size_t N>
+  std::size_t numbers(const char* key, std::array<double, N>* out) const {
+    const toml::node* node = table_->get(key);
+    if (node == nullptr) throw std::invalid_argument("rig file: missing key " + name(key));
+    const toml::array* array = node->as_array();
+    if (array == nullptr)
+      throw std::invalid_argument("rig file: " + name(key) + " must be an array");
+    if (array->size() > N) {
+      std::ostringstream message;
+      message << "rig file: " << name(key) << " has " << array->size() << " entries, at most " << N;
+      throw std::invalid_argument(message.str());
+    }
+    out->fill(0.0);
+    for (std::size_t i = 0; i < array->size(); ++i) {
+      auto value = (*array)[i].value<double>();
+      if (!value) {
+        throw std::invalid_argument("rig file: " + name(key) + "[" + std::to_string(i) +
+                                    "] must be a number");
+      }
+      (*out)[i] = *value;
+    }
+    return array->size();
+  }
+
+  template <std::size_t N>
+  void exactly(const char* key, std::array<double, N>* out) const {
+    if (numbers(key, out) != N) {
+      throw std::invalid_argument("rig file: " + name(key) + " must have exactly " +
+                                  std::to_string(N) + " entries");
+    }
+  }
+
+  bool has(const char* key) const { return table_->get(key) != nullptr; }
+
+ private:
+  std::string name(const char* key) const { return path_ + "." + key; }
+
+  std::string path_;
+  const toml::table* table_ = nullptr;
+};
+
+}  // namespace
+
+ActuatorConfig loadActuatorConfig(const std::string& path) {
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream message;
+    message << "rig file " << path << ": " << e.description() << " at line "
+            << e.source().begin.line;
+    throw std::invalid_argument(message.str());
+  }
+
+  ActuatorConfig c;
+  const TableReader top(root, "actuator");
+  c.samplePeriod = top.number("samplePeriod");
+  c.substeps = static_cast<int>(top.number("substeps"));
+  c.supplyPressure = top.number("supplyPressure");
+
+  const TableReader ctl(root, "actuator.controller");
+  c.controller.ka = ctl.number("ka");
+  c.controller.kf = ctl.number("kf");
+  c.controller.leadLagGain = ctl.number("leadLagGain");
+  ctl.exactly("leadLagZeroTimeConstants", &c.controller.leadLagZeroTimeConstants);
+  ctl.exactly("leadLagPoleTimeConstants", &c.controller.leadLagPoleTimeConstants);
+  c.controller.currentOffset = ctl.number("currentOffset");
+  c.controller.currentLimit = ctl.number("currentLimit");
+  c.controller.currentResolution = ctl.number("currentResolution");
+
+  const TableReader hys(root, "actuator.hysteresis");
+  c.hysteresis.pointCount = hys.numbers("currents", &c.hysteresis.currents);
+  if (hys.numbers("positions", &c.hysteresis.positions) != c.hysteresis.pointCount) {
+    throw std::invalid_argument(
+        "rig file: actuator.hysteresis.positions must have as many entries as currents");
+  }
+
+  const TableReader valve(root, "actuator.valve");
+  c.valve.gain = valve.number("gain");
+  valve.exactly("poles", &c.valve.poles);
+
+  const TableReader force(root, "actuator.force");
+  c.force.pushArea = force.number("pushArea");
+  c.force.pullArea = force.number("pullArea");
+  c.force.stallPressureRatio = force.number("stallPressureRatio");
+  c.force.underlap = force.number("underlap");
+  c.force.centre = force.number("centre");
+
+  const TableReader fluid(root, "actuator.fluid");
+  c.fluid.gain = fluid.number("gain");
+  c.fluid.realZero = fluid.number("realZero");
+  std::array<double, 6> coefficients{};
+  fluid.exactly("numeratorQuadratics", &coefficients);
+  for (std::size_t i = 0; i < 3; ++i) {
+    c.fluid.numeratorQuadratics[i] = {coefficients[2 * i], coefficients[2 * i + 1]};
+  }
+  fluid.exactly("denominatorQuadratics", &coefficients);
+  for (std::size_t i = 0; i < 3; ++i) {
+    c.fluid.denominatorQuadratics[i] = {coefficients[2 * i], coefficients[2 * i + 1]};
+  }
+  c.fluid.delayPoles = static_cast<int>(fluid.number("delayPoles"));
+
+  const TableReader damp(root, "actuator.damping");
+  c.damping.knotCount = damp.numbers("openings", &c.damping.openings);
+  if (damp.numbers("amplitudes", &c.damping.amplitudes) != c.damping.knotCount ||
+      damp.numbers("sharpness", &c.damping.sharpness) != c.damping.knotCount ||
+      damp.numbers("offsets", &c.damping.offsets) != c.damping.knotCount) {
+    throw std::invalid_argument(
+        "rig file: actuator.damping amplitudes, sharpness and offsets must have as many entries "
+        "as openings");
+  }
+  c.damping.linear = damp.number("linear");
+  c.damping.velocityFilterHz = damp.number("velocityFilterHz");
+  c.damping.referencePressure = damp.number("referencePressure");
+
+  const TableReader fr(root, "actuator.friction");
+  c.friction.sigma = fr.number("sigma");
+  c.friction.coulomb = fr.number("coulomb");
+
+  const TableReader mech(root, "actuator.mechanics");
+  c.mechanics.mass = mech.number("mass");
+  c.mechanics.sensorStiffness = mech.number("sensorStiffness");
+  c.mechanics.sensorDamping = mech.number("sensorDamping");
+
+  const TableReader sens(root, "actuator.sensors");
+  c.sensors.lvdtResolution = sens.number("lvdtResolution");
+  c.sensors.forceResolution = sens.number("forceResolution");
+  c.sensors.lvdtNoise = sens.number("lvdtNoise");
+  c.sensors.forceNoise = sens.number("forceNoise");
+  c.sensors.seed = static_cast<std::uint64_t>(sens.number("seed"));
+
+  std::string error;
+  if (!c.isValid(&error)) throw std::invalid_argument("rig file " + path + ": " + error);
+  return c;
+}
+
+std::string defaultRigFile() { return std::string(RIGBENCH_RESOURCE_DIR) + "/rig.toml"; }
+
+}  // namespace rigbench::sim

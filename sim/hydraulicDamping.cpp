@@ -1,0 +1,70 @@
+#include "sim/hydraulicDamping.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "core/common/validation.h"
+
+namespace rigbench::sim {
+
+MonotoneCubic::MonotoneCubic(const std::array<double, kMaxDampingKnots>& x,
+                             const std::array<double, kMaxDampingKnots>& y, std::size_t n)
+    : n_(n), x_(x), y_(y) {
+  std::array<double, kMaxDampingKnots> delta{};
+  for (std::size_t i = 0; i + 1 < n; ++i) delta[i] = (y[i + 1] - y[i]) / (x[i + 1] - x[i]);
+  slope_[0] = delta[0];
+  slope_[n - 1] = delta[n - 2];
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    // Fritsch-Carlson: zero slope at local extrema, weighted harmonic mean otherwise.
+    if (delta[i - 1] * delta[i] <= 0.0) {
+      slope_[i] = 0.0;
+    } else {
+      const double h0 = x[i] - x[i - 1];
+      const double h1 = x[i + 1] - x[i];
+      const double w0 = 2.0 * h1 + h0;
+      const double w1 = h1 + 2.0 * h0;
+      slope_[i] = (w0 + w1) / (w0 / delta[i - 1] + w1 / delta[i]);
+    }
+  }
+}
+
+double MonotoneCubic::operator()(double t) const {
+  if (t <= x_[0]) return y_[0];
+  if (t >= x_[n_ - 1]) return y_[n_ - 1];
+  std::size_t i = 0;
+  while (i + 2 < n_ && t > x_[i + 1]) ++i;
+  const double h = x_[i + 1] - x_[i];
+  const double s = (t - x_[i]) / h;
+  const double s2 = s * s;
+  const double s3 = s2 * s;
+  return (2.0 * s3 - 3.0 * s2 + 1.0) * y_[i] + (s3 - 2.0 * s2 + s) * h * slope_[i] +
+         (-2.0 * s3 + 3.0 * s2) * y_[i + 1] + (s3 - s2) * h * slope_[i + 1];
+}
+
+double DampingCurve::force(double velocity) const {
+  const double magnitude = std::abs(velocity);
+  const double shaped =
+      amplitude * (std::tanh(sharpness * (magnitude + offset)) - std::tanh(sharpness * offset));
+  const double sign = velocity > 0.0 ? 1.0 : (velocity < 0.0 ? -1.0 : 0.0);
+  return shaped * sign + linear * velocity;
+}
+
+HydraulicDamping::HydraulicDamping(const DampingConfig& config, double supplyPressure) {
+  std::string error;
+  if (!config.isValid(&error)) throw std::invalid_argument(error);
+  Validator("HydraulicDamping").positive("supplyPressure", supplyPressure).throwIfInvalid();
+  scale_ = supplyPressure / config.referencePressure;
+  linear_ = config.linear;
+  amplitude_ = MonotoneCubic(config.openings, config.amplitudes, config.knotCount);
+  sharpness_ = MonotoneCubic(config.openings, config.sharpness, config.knotCount);
+  offset_ = MonotoneCubic(config.openings, config.offsets, config.knotCount);
+}
+
+DampingCurve HydraulicDamping::curve(double opening) const {
+  const double o = std::abs(opening);
+  return DampingCurve{scale_ * amplitude_(o), sharpness_(o), offset_(o), linear_};
+}
+
+}  // namespace rigbench::sim

@@ -1,0 +1,208 @@
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <stdexcept>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "sim/actuator.h"
+#include "sim/actuatorConfig.h"
+#include "sim/actuatorExperiments.h"
+
+// Counts every global allocation of this test program (sim_tests), to prove step() makes none.
+namespace {
+std::atomic<long> gAllocations{0};
+}  // namespace
+void* operator new(std::size_t size) {
+  ++gAllocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace rigbench::sim {
+namespace {
+
+ActuatorConfig rig() { return loadActuatorConfig(defaultRigFile()); }
+
+TEST(Actuator, StepAllocatesNothing) {
+  ActuatorConfig c = rig();
+  c.sensors.forceNoise = 0.5;
+  c.sensors.lvdtNoise = 1e-5;
+  Actuator actuator(c, ForceLoop::LeadLag);
+  ActuatorOutput out;
+  ActuatorInput in;
+  in.forceCommand = 100.0;
+  in.pistonVelocity = 0.01;
+  const long before = gAllocations.load();
+  for (int k = 0; k < 1000; ++k) actuator.step(in, &out);
+  EXPECT_EQ(gAllocations.load() - before, 0);
+}
+
+TEST(Actuator, TrimmedActuatorRestsAtZeroForce) {
+  ActuatorConfig c = rig();
+  c.controller.currentResolution = 0.0;
+  c.controller.currentOffset = restCurrentOffset(c);
+  Actuator actuator(c, ForceLoop::OpenLoop);
+  ActuatorOutput out;
+  for (int k = 0; k < 2000; ++k) actuator.step(ActuatorInput{}, &out);
+  EXPECT_NEAR(out.sensedForce, 0.0, 1e-6);
+}
+
+TEST(Actuator, RigTrimIsTheComputedRestCurrentWithinOneDriverStep) {
+  const ActuatorConfig c = rig();
+  EXPECT_NEAR(c.controller.currentOffset, restCurrentOffset(c), c.controller.currentResolution);
+}
+
+TEST(Actuator, LockedStaticForceMatchesTheCharacteristicThroughTheDcGains) {
+  // At rest with the piston locked, F_s = k_s x_s = F = D(1) F~(G(1) x~_v).
+  const ActuatorConfig c = rig();
+  Actuator actuator(c, ForceLoop::OpenLoop);
+  ActuatorInput in;
+  in.currentCommand = 0.05;
+  ActuatorOutput out;
+  for (int k = 0; k < 3000; ++k) actuator.step(in, &out);
+  const double dGain = makeFluidFilter(c.fluid).dcGain();
+  const double gGain = makeValveFilter(c.valve).dcGain();
+  const double expected =
+      dGain * actuator.forceCharacteristic().force(gGain * out.valveStaticPosition);
+  // The Dahl friction keeps what the transient left it (at most F_c) and the load cell carries
+  // the rest.
+  EXPECT_NEAR(out.sensedForce + out.frictionForce, expected, 1e-6 * std::abs(expected) + 1e-6);
+  EXPECT_LE(std::abs(out.frictionForce), c.friction.coulomb);
+  EXPECT_NEAR(out.forceOnLoad, out.sensedForce, 1e-3);  // no motion: no damping, spring balances F
+}
+
+TEST(Actuator, ValveCurrentIsSaturatedAndQuantised) {
+  const ActuatorConfig c = rig();
+  Actuator actuator(c, ForceLoop::OpenLoop);
+  ActuatorInput in;
+  in.currentCommand = 3.0;
+  ActuatorOutput out;
+  EXPECT_EQ(actuator.step(in, &out), Status::Saturated);
+  EXPECT_LE(out.valveCurrent, c.controller.currentLimit);
+  EXPECT_NEAR(out.valveCurrent, c.controller.currentLimit, c.controller.currentResolution);
+  in.currentCommand = 0.0123;
+  EXPECT_EQ(actuator.step(in, &out), Status::Ok);
+  const double counts = out.valveCurrent / c.controller.currentResolution;
+  EXPECT_NEAR(counts, std::round(counts), 1e-9);
+}
+
+TEST(Actuator, IsDeterministicIncludingSeededNoise) {
+  ActuatorConfig c = rig();
+  c.sensors.forceNoise = 1.0;
+  c.sensors.lvdtNoise = 2e-5;
+  Actuator a(c, ForceLoop::Proportional);
+  Actuator b(c, ForceLoop::Proportional);
+  ActuatorOutput oa;
+  ActuatorOutput ob;
+  ActuatorInput in;
+  in.forceCommand = 50.0;
+  for (int k = 0; k < 500; ++k) {
+    a.step(in, &oa);
+    b.step(in, &ob);
+    ASSERT_EQ(oa.measuredForce, ob.measuredForce);
+    ASSERT_EQ(oa.measuredLength, ob.measuredLength);
+  }
+  a.reset();
+  Actuator fresh(c, ForceLoop::Proportional);
+  ActuatorOutput of;
+  a.step(in, &oa);
+  fresh.step(in, &of);
+  EXPECT_EQ(oa.measuredForce, of.measuredForce);
+}
+
+TEST(Actuator, SensorOutputsAreQuantised) {
+  const ActuatorConfig c = rig();
+  Actuator actuator(c, ForceLoop::Proportional);
+  ActuatorInput in;
+  in.forceCommand = 123.0;
+  in.pistonVelocity = 0.003;
+  ActuatorOutput out;
+  for (int k = 0; k < 100; ++k) actuator.step(in, &out);
+  const double forceCounts = out.measuredForce / c.sensors.forceResolution;
+  const double lengthCounts = out.measuredLength / c.sensors.lvdtResolution;
+  EXPECT_NEAR(forceCounts, std::round(forceCounts), 1e-9);
+  EXPECT_NEAR(lengthCounts, std::round(lengthCounts), 1e-9);
+  EXPECT_NEAR(out.measuredForce, out.sensedForce, 0.5 * c.sensors.forceResolution + 1e-12);
+  // LVDT reads the piston extension plus the load-cell deflection.
+  EXPECT_NEAR(out.measuredLength, out.pistonPosition + out.deflection,
+              0.5 * c.sensors.lvdtResolution + 1e-12);
+}
+
+TEST(Actuator, ImposedPistonVelocityIsOpposedByDampingAndFriction) {
+  const ActuatorConfig c = rig();
+  Actuator still(c, ForceLoop::OpenLoop);
+  Actuator moving(c, ForceLoop::OpenLoop);
+  ActuatorOutput os;
+  ActuatorOutput om;
+  ActuatorInput in;
+  ActuatorInput push = in;
+  push.pistonVelocity = 0.02;  // 2 cm/s extension
+  for (int k = 0; k < 1000; ++k) {
+    still.step(in, &os);
+    moving.step(push, &om);
+  }
+  EXPECT_NEAR(om.pistonPosition, 0.02 * 1000 * c.samplePeriod, 1e-12);
+  EXPECT_GT(om.dampingForce, 0.0);
+  // Dahl closed form at constant velocity: gap = 2 F_c / (1 + sigma 2 F_c v t) after t = 0.2 s.
+  const double gap =
+      2.0 * c.friction.coulomb / (1.0 + c.friction.sigma * 2.0 * c.friction.coulomb * 0.02 * 0.2);
+  EXPECT_NEAR(om.frictionForce, c.friction.coulomb - gap, 0.2 * gap);
+  EXPECT_NEAR(om.forceOnLoad, om.hydraulicForce - om.dampingForce - om.frictionForce, 1e-9);
+  EXPECT_LT(om.forceOnLoad, os.forceOnLoad - c.friction.coulomb);
+  // The filtered velocity has converged (40 Hz pole, 0.2 s): F_d is the curve at 2 cm/s.
+  const double opening = om.valvePosition - moving.nullPosition();
+  EXPECT_NEAR(om.dampingForce, moving.damping().force(opening, 0.02), 1e-3 * om.dampingForce);
+}
+
+TEST(Actuator, SupplyPressureScalesTheStallForces) {
+  ActuatorConfig c = rig();
+  const double full = staticForce(c, 2.0);
+  c.supplyPressure *= 0.5;
+  // Up to the friction the transient leaves behind (at most F_c).
+  EXPECT_NEAR(staticForce(c, 2.0), 0.5 * full, c.friction.coulomb);
+}
+
+TEST(Actuator, NonFiniteInputIsRejectedWithoutTouchingState) {
+  Actuator actuator(rig(), ForceLoop::Proportional);
+  ActuatorOutput out;
+  out.sensedForce = 42.0;
+  ActuatorInput in;
+  in.forceCommand = std::nan("");
+  EXPECT_EQ(actuator.step(in, &out), Status::InvalidInput);
+  EXPECT_EQ(out.sensedForce, 42.0);
+  EXPECT_EQ(actuator.time(), 0.0);
+  EXPECT_EQ(actuator.step(ActuatorInput{}, nullptr), Status::InvalidInput);
+}
+
+TEST(Actuator, InvalidConfigurationThrowsNamingTheField) {
+  ActuatorConfig c = rig();
+  c.substeps = 0;
+  EXPECT_THAT([&] { Actuator a(c); }, ::testing::ThrowsMessage<std::invalid_argument>(
+                                          ::testing::HasSubstr("substeps = 0")));
+}
+
+TEST(Actuator, FinerIntegrationGivesTheSameResponse) {
+  // The RK4 step (50 us) resolves the continuous part: 16 substeps change a step response by
+  // well under the force A/D resolution.
+  ActuatorConfig coarse = rig();
+  ActuatorConfig fine = coarse;
+  fine.substeps = 16;
+  const StepMetrics a = forceStep(coarse, ForceLoop::Proportional, 100.0, 0.1);
+  const StepMetrics b = forceStep(fine, ForceLoop::Proportional, 100.0, 0.1);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < a.record.force.size(); ++k) {
+    worst = std::max(worst, std::abs(a.record.force[k] - b.record.force[k]));
+  }
+  EXPECT_LT(worst, 0.37);
+}
+
+}  // namespace
+}  // namespace rigbench::sim
