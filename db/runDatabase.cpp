@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <functional>
 #include <limits>
 #include <map>
@@ -448,6 +450,31 @@ void RunDatabase::Impl::requireRun(RunId run) {
   Query q(cached("SELECT 1 FROM runs WHERE id = ?"));
   q.bind(1, run);
   if (!q.step()) throw std::out_of_range("run " + std::to_string(run) + " does not exist");
+}
+
+// --- default location ---------------------------------------------------------------------------
+
+std::string defaultDatabasePath(bool createDirectory) {
+  const char* xdg = std::getenv("XDG_DATA_HOME");
+  const char* home = std::getenv("HOME");
+  std::filesystem::path base;
+  if (xdg != nullptr && *xdg != '\0') {
+    base = xdg;
+  } else if (home != nullptr && *home != '\0') {
+    base = std::filesystem::path(home) / ".local" / "share";
+  } else {
+    throw std::runtime_error("default run database: neither XDG_DATA_HOME nor HOME is set");
+  }
+  const std::filesystem::path dir = base / "rigbench";
+  if (createDirectory) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) {
+      throw std::runtime_error("default run database: cannot create " + dir.string() + ": " +
+                               ec.message());
+    }
+  }
+  return (dir / "runs.db").string();
 }
 
 // --- options --------------------------------------------------------------------------------------

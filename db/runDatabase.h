@@ -14,6 +14,12 @@
 
 namespace rigbench::db {
 
+/// The default database file: $XDG_DATA_HOME/rigbench/runs.db, or
+/// $HOME/.local/share/rigbench/runs.db when XDG_DATA_HOME is unset or empty. Creates the
+/// directory when `createDirectory` is true.
+/// @throws std::runtime_error when neither variable is set or the directory cannot be created.
+std::string defaultDatabasePath(bool createDirectory = true);
+
 /// How a RunDatabase opens its file.
 struct DatabaseOptions {
   bool readOnly = false;          ///< open without writing (no migration, no recovery)

@@ -145,6 +145,11 @@ struct RunFilter {
   std::size_t limit = 0;                   ///< at most this many runs (0: all), newest first
 };
 
+/// A run as one JSON object (for `show --json` and scripts): id, rig, controller, backend,
+/// software_version, started_at, ended_at, status, trip_reason, sample_rate_hz, sample_count,
+/// notes, tags, statistics (object), config (the configuration as JSON, or its text if invalid).
+std::string runInfoToJson(const RunInfo& run);
+
 /// Min/max overview of one channel: bucket i covers [bucketStartS[i], bucketStartS[i] + widthS).
 /// Empty buckets (and buckets with only unrecorded samples) hold NaN in min and max.
 struct DecimatedChannel {

@@ -3,9 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <random>
+
+#include <nlohmann/json.hpp>
 
 #include "db/dbTestSupport.h"
 
@@ -376,6 +380,42 @@ TEST(RunDatabase, ARunStillOwnedByALiveConnectionIsNotMarkedInterrupted) {
   recorder.finishRun(run, RunOutcome{});
   RunDatabase later(path);
   EXPECT_EQ(later.run(run).status, RunStatus::Completed);
+}
+
+TEST(RunDatabase, TheDefaultFileLivesInTheXdgDataDirectoryWhichIsCreatedOnFirstUse) {
+  TempDir dir;
+  const char* oldXdg = std::getenv("XDG_DATA_HOME");
+  const std::string saved = oldXdg ? oldXdg : "";
+  const std::string savedHome = std::getenv("HOME") ? std::getenv("HOME") : "";
+  setenv("XDG_DATA_HOME", dir.file("data").c_str(), 1);
+  const std::string path = defaultDatabasePath();
+  EXPECT_EQ(path, dir.file("data") + "/rigbench/runs.db");
+  EXPECT_TRUE(std::filesystem::is_directory(dir.file("data") + "/rigbench"));
+  { RunDatabase db(path); }
+  setenv("XDG_DATA_HOME", "", 1);
+  setenv("HOME", dir.file("home").c_str(), 1);
+  EXPECT_EQ(defaultDatabasePath(false), dir.file("home") + "/.local/share/rigbench/runs.db");
+  setenv("HOME", savedHome.c_str(), 1);
+  if (oldXdg) {
+    setenv("XDG_DATA_HOME", saved.c_str(), 1);
+  } else {
+    unsetenv("XDG_DATA_HOME");
+  }
+}
+
+TEST(RunDatabase, AShownRunAsJsonCarriesItsOutcomeStatisticsAndConfiguration) {
+  RunDatabase db(":memory:");
+  const RunId run = db.createRun(specAt("2026-01-01T00:00:00.000Z"), kChannels);
+  RunOutcome o;
+  o.status = RunStatus::Aborted;
+  o.tripReason = "operator stop";
+  o.statistics.drops = 2;
+  db.finishRun(run, o);
+  const nlohmann::json j = nlohmann::json::parse(runInfoToJson(db.run(run)));
+  EXPECT_EQ(j.at("status"), "aborted");
+  EXPECT_EQ(j.at("trip_reason"), "operator stop");
+  EXPECT_EQ(j.at("statistics").at("drops"), 2);
+  EXPECT_EQ(j.at("config").at("gains").at("kp"), 632);
 }
 
 }  // namespace
