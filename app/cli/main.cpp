@@ -1,12 +1,14 @@
 // rigbench-cli: the headless face of the workbench.
 #include <CLI/CLI.hpp>
 
+#include "app/cli/databaseCommands.h"
 #include "app/cli/designCommand.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"RigBench: workbench for the hydraulic redundant parallel joint (headless)"};
   app.require_subcommand(1);
   rigbench::cli::addDesignCommand(app);
+  rigbench::cli::addDatabaseCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Error& e) {

@@ -7,3 +7,9 @@ if(TARGET rigbench-cli)
            COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli>
                    -P "${CMAKE_CURRENT_SOURCE_DIR}/designRefusesBadInput.cmake")
 endif()
+if(TARGET rigbench-cli AND TARGET rigbench_db)
+  add_test(NAME Cli.DatabaseCommandsImportExportAnnotateDelete
+           COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli>
+                   -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/../data/db -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+                   -P "${CMAKE_CURRENT_SOURCE_DIR}/databaseCommandsRoundTrip.cmake")
+endif()

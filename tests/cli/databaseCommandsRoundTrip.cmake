@@ -1,0 +1,72 @@
+# rigbench-cli import/list/show/export/annotate/delete end to end on a scratch database.
+set(work "${WORK}/cli-db")
+file(REMOVE_RECURSE "${work}")
+file(MAKE_DIRECTORY "${work}")
+set(db "${work}/runs.sqlite")
+
+function(run_cli expected_rc)
+  execute_process(COMMAND "${CLI}" ${ARGN} OUTPUT_VARIABLE out ERROR_VARIABLE err
+                  RESULT_VARIABLE rc INPUT_FILE /dev/null)
+  if(NOT rc EQUAL expected_rc)
+    message(FATAL_ERROR "rigbench-cli ${ARGN}: exit ${rc}, expected ${expected_rc}\n${out}\n${err}")
+  endif()
+  set(out "${out}" PARENT_SCOPE)
+  set(err "${err}" PARENT_SCOPE)
+endfunction()
+
+# One good and one bad file: the bad one is refused naming line and rule, the good one lands.
+run_cli(2 import --db "${db}" "${DATA}/goodPd.csv" "${DATA}/nonNumeric.csv")
+string(FIND "${err}" "nonNumeric.csv:5: column 5 (lvdt2): non-numeric field" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "refusal does not name line, column and rule: ${err}")
+endif()
+run_cli(0 list --db "${db}" --json)
+string(JSON count LENGTH "${out}")
+if(NOT count EQUAL 1)
+  message(FATAL_ERROR "expected exactly 1 run after the import, found ${count}")
+endif()
+string(JSON id GET "${out}" 0 id)
+string(JSON samples GET "${out}" 0 samples)
+
+# Export to CSV and import it again: same number of samples, same controller, same notes.
+run_cli(0 export --db "${db}" ${id} --format csv --out "${work}/exported.csv")
+run_cli(0 import --db "${db}" "${work}/exported.csv")
+run_cli(0 list --db "${db}" --json --controller pd)
+string(JSON count LENGTH "${out}")
+string(JSON samples2 GET "${out}" 0 samples)
+string(JSON notes1 GET "${out}" 0 notes)
+string(JSON notes2 GET "${out}" 1 notes)
+if(NOT count EQUAL 2 OR NOT samples2 EQUAL samples OR NOT notes1 STREQUAL notes2)
+  message(FATAL_ERROR "round trip: ${count} runs, ${samples2} vs ${samples} samples, notes '${notes1}' vs '${notes2}'")
+endif()
+
+# MATLAB export writes a MAT 5 file.
+run_cli(0 export --db "${db}" ${id} --format mat --out "${work}/run.mat")
+file(READ "${work}/run.mat" header LIMIT 10)
+if(NOT header MATCHES "^MATLAB 5")
+  message(FATAL_ERROR "run.mat does not start with a MAT 5 header: '${header}'")
+endif()
+
+# Annotations and tags are searchable; notes search with SQL metacharacters is harmless.
+run_cli(0 annotate --db "${db}" ${id} --text "valve noise" --time 0.002 --tag reviewed)
+run_cli(0 list --db "${db}" --json --tag reviewed)
+string(JSON count LENGTH "${out}")
+if(NOT count EQUAL 1)
+  message(FATAL_ERROR "tag search found ${count} runs, expected 1")
+endif()
+run_cli(0 list --db "${db}" --json --notes-contain "x' OR '1'='1")
+string(JSON count LENGTH "${out}")
+if(NOT count EQUAL 0)
+  message(FATAL_ERROR "a notes search with quotes matched ${count} runs")
+endif()
+run_cli(0 show --db "${db}" ${id} --json)
+string(JSON event GET "${out}" events 0 text)
+if(NOT event STREQUAL "valve noise")
+  message(FATAL_ERROR "annotation not shown: '${event}'")
+endif()
+
+# Delete asks first; without a terminal and without --yes it refuses and keeps the run.
+run_cli(4 delete --db "${db}" ${id})
+run_cli(0 show --db "${db}" ${id})
+run_cli(0 delete --db "${db}" ${id} --yes)
+run_cli(2 show --db "${db}" ${id})
