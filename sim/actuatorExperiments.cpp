@@ -391,17 +391,14 @@ std::vector<TargetResult> runActuatorTargets(const ActuatorConfig& config) {
     note << "-3 dB bandwidths (Hz) at 20/30/120/220/510 N:";
     double previous = 1e9;
     int increases = 0;
-    double worstRise = 0.0;
     for (double a : amplitudes) {
       const double bw = a == 120.0 ? bw120 : bandwidth(config, ForceLoop::Proportional, a, 3.0);
       note << ' ' << format(bw);
       // Bandwidths are resolved to 0.5 %: a rise within 1 % counts as equal.
-      if (bw > previous * 1.01) {
-        ++increases;
-        worstRise = std::max(worstRise, bw / previous - 1.0);
-      }
+      if (bw > previous * 1.01) ++increases;
       previous = bw;
     }
+    note << "; a rise above 1 % counts as an increase";
     add("A6", "closed-loop bandwidth non-increasing with amplitude (count of increases)", increases,
         0.0, 0.0, note.str());
   }

@@ -50,10 +50,10 @@ struct JointSensorConfig {
 /// given engaged stiffness and damping (unless a resonance is on, which then sets them).
 struct BacklashConfig {
   bool enabled = false;
-  double width = 0.004;        ///< rad, total free play, > 0
-  double hubInertia = 0.02;    ///< kg m^2, > 0 and < the arm inertia
-  double stiffness = 2.0e4;    ///< N m/rad, engaged shaft stiffness, > 0
-  double damping = 20.0;       ///< N m s/rad, engaged shaft damping, >= 0
+  double width = 0.004;      ///< rad, total free play, > 0
+  double hubInertia = 0.02;  ///< kg m^2, > 0 and < the arm inertia
+  double stiffness = 2.0e4;  ///< N m/rad, engaged shaft stiffness, > 0
+  double damping = 20.0;     ///< N m s/rad, engaged shaft damping, >= 0
 };
 
 /// Supply-pressure drop: P_eff = P_s - resistance Q, Q = sum_i A_i |v_p,i| the flow drawn by both
@@ -80,12 +80,12 @@ struct MountComplianceConfig {
 /// F_k = kinetic (P_eff / P_s)^pressureExponent.
 struct PistonFrictionConfig {
   bool enabled = false;
-  double stictionPush = 27.0;         ///< N, >= 0 (thesis: 27 N pushing)
-  double stictionPull = -15.0;        ///< N, <= 0 (thesis: -15 N pulling)
-  double kinetic = 7.0;               ///< N at full supply pressure, >= 0
-  double pressureExponent = 1.0;      ///< >= 0
-  double stribeckVelocity = 1e-3;     ///< m/s, > 0
-  double smoothingVelocity = 1e-4;    ///< m/s, v_eps, > 0
+  double stictionPush = 27.0;       ///< N, >= 0 (thesis: 27 N pushing)
+  double stictionPull = -15.0;      ///< N, <= 0 (thesis: -15 N pulling)
+  double kinetic = 7.0;             ///< N at full supply pressure, >= 0
+  double pressureExponent = 1.0;    ///< >= 0
+  double stribeckVelocity = 1e-3;   ///< m/s, > 0
+  double smoothingVelocity = 1e-4;  ///< m/s, v_eps, > 0
 };
 
 /// Sensor offset and gain errors: measured = gain (true) + offset, per actuator.
@@ -110,9 +110,9 @@ struct TransportDelayConfig {
 /// at frequencyHz with dampingRatio; stiffness and damping follow from the two inertias.
 struct StructuralResonanceConfig {
   bool enabled = false;
-  double frequencyHz = 70.0;  ///< Hz, > 0
-  double dampingRatio = 0.05; ///< in [0, 2]
-  double hubInertia = 0.02;   ///< kg m^2, > 0 and < the arm inertia
+  double frequencyHz = 70.0;   ///< Hz, > 0
+  double dampingRatio = 0.05;  ///< in [0, 2]
+  double hubInertia = 0.02;    ///< kg m^2, > 0 and < the arm inertia
 };
 
 /// A higher LVDT noise level: the LVDT noise becomes this standard deviation.
@@ -135,12 +135,12 @@ struct UnmodelledEffectsConfig {
 /// Complete configuration of the simulated joint.
 struct JointSimulatorConfig {
   JointGeometry geometry = JointGeometry::thesisTable31();
-  double inertia = 0.71;          ///< kg m^2, I of eq. 5.1, > 0
-  double controlPeriod = 1e-3;    ///< s, controller sample-and-hold period; a whole multiple
-                                  ///< (1..100) of actuator.samplePeriod
-  int jointSubsteps = 1;          ///< RK4 steps of the arm per plant period (1..64)
+  double inertia = 0.71;        ///< kg m^2, I of eq. 5.1, > 0
+  double controlPeriod = 1e-3;  ///< s, controller sample-and-hold period; a whole multiple
+                                ///< (1..100) of actuator.samplePeriod
+  int jointSubsteps = 1;        ///< RK4 steps of the arm per plant period (1..64)
   ForceLoop forceLoop = ForceLoop::LeadLag;  ///< the analog force loops of both actuators
-  ActuatorConfig actuator;        ///< both actuators (the thesis gives one set of values)
+  ActuatorConfig actuator;  ///< both actuators (the thesis gives one set of values)
   JointFrictionConfig friction;
   ContactConfig contact;
   JointSensorConfig sensors;

@@ -1,0 +1,239 @@
+#include "sim/jointSimulator.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "core/kinematics/jointKinematics.h"
+
+namespace rigbench::sim {
+
+namespace {
+constexpr double kTwoPi = 6.283185307179586;
+
+const JointSimulatorConfig& validated(const JointSimulatorConfig& config) {
+  std::string error;
+  if (!config.isValid(&error)) throw std::invalid_argument(error);
+  return config;
+}
+
+Status worse(Status a, Status b) {
+  auto rank = [](Status s) {
+    switch (s) {
+      case Status::Ok:
+        return 0;
+      case Status::Saturated:
+        return 1;
+      default:
+        return 2;
+    }
+  };
+  return rank(b) > rank(a) ? b : a;
+}
+}  // namespace
+
+ActuatorConfig jointActuatorConfig(const JointSimulatorConfig& config, int index) {
+  ActuatorConfig a = config.actuator;
+  a.sensors.lvdtNoise =
+      config.effects.lvdtNoise.enabled ? config.effects.lvdtNoise.noise : config.sensors.lvdtNoise;
+  a.sensors.seed = config.sensors.seed + static_cast<std::uint64_t>(index);
+  return a;
+}
+
+JointSimulator::JointSimulator(const JointSimulatorConfig& config)
+    : config_(validated(config)),
+      actuator1_(jointActuatorConfig(config, 0), config.forceLoop),
+      actuator2_(jointActuatorConfig(config, 1), config.forceLoop) {
+  const UnmodelledEffectsConfig& e = config_.effects;
+  shaftFlexible_ = e.backlash.enabled || e.resonance.enabled;
+  if (e.resonance.enabled) {
+    hubInertia_ = e.resonance.hubInertia;
+    armInertia_ = config_.inertia - hubInertia_;
+    // Two inertias joined by a spring: omega^2 = k (1/I_h + 1/I_a).
+    const double reduced = hubInertia_ * armInertia_ / config_.inertia;
+    const double omega = kTwoPi * e.resonance.frequencyHz;
+    shaftStiffness_ = omega * omega * reduced;
+    shaftDamping_ = 2.0 * e.resonance.dampingRatio * omega * reduced;
+  } else if (e.backlash.enabled) {
+    hubInertia_ = e.backlash.hubInertia;
+    armInertia_ = config_.inertia - hubInertia_;
+    shaftStiffness_ = e.backlash.stiffness;
+    shaftDamping_ = e.backlash.damping;
+  } else {
+    hubInertia_ = 0.0;
+    armInertia_ = config_.inertia;
+  }
+  halfPlay_ = e.backlash.enabled ? 0.5 * e.backlash.width : 0.0;
+  delay_.configure(
+      e.transportDelay.enabled
+          ? static_cast<int>(std::lround(e.transportDelay.delay / config_.actuator.samplePeriod))
+          : 0);
+  reset(0.0);
+}
+
+void JointSimulator::reset(double angle) noexcept {
+  x_ = {angle, 0.0, angle, 0.0};
+  plantSteps_ = 0;
+  controlTicks_ = 0;
+  mountDeflection_ = {0.0, 0.0};
+  heldActuatorTorque_ = 0.0;
+  delay_.reset({0.0, 0.0});
+  const Eigen::Vector2d rho = inverseKinematics(config_.geometry, angle);
+  const double rho0[2] = {config_.geometry.rho10, config_.geometry.rho20};
+  Actuator* actuators[2] = {&actuator1_, &actuator2_};
+  signals_ = JointSignals{};
+  signals_.angle = angle;
+  signals_.hubAngle = angle;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const double xp = rho(static_cast<Eigen::Index>(i)) - rho0[i];
+    actuators[i]->reset(xp);
+    // One locked step with zero command gives consistent outputs (sensor values at rest).
+    ActuatorOutput& out = outputs_[i];
+    out = ActuatorOutput{};
+    const ActuatorContinuousState& s = actuators[i]->continuousState();
+    const double ks = actuators[i]->config().mechanics.sensorStiffness;
+    const SensorConfig& sc = actuators[i]->config().sensors;
+    auto quantise = [](double v, double q) { return q > 0.0 ? q * std::round(v / q) : v; };
+    out.deflection = s[0];
+    out.sensedForce = ks * s[0];
+    out.measuredForce = quantise(out.sensedForce, sc.forceResolution);
+    out.measuredLength = quantise(xp + s[0], sc.lvdtResolution);
+    out.pistonPosition = xp;
+    out.valveCurrent = actuators[i]->config().controller.currentOffset;
+    signals_.pistonPosition[i] = xp;
+    signals_.sensedForce[i] = out.sensedForce;
+  }
+  sampleSensors();
+}
+
+void JointSimulator::derivatives(const JointMechanicalState& x,
+                                 JointMechanicalState& dxdt) const noexcept {
+  const JointFrictionConfig& f = config_.friction;
+  const double friction = f.viscous * x[1] + f.coulomb * std::tanh(x[1] / f.coulombVelocity);
+  const double contact = contactForce(config_.contact, x[0], x[1]).torque;
+  if (!shaftFlexible_) {
+    const double acceleration = (heldActuatorTorque_ - friction + contact) / config_.inertia;
+    dxdt = {x[1], acceleration, x[1], acceleration};
+    return;
+  }
+  // Shaft between hub (actuators) and arm: dead band of +-halfPlay, then spring and damper.
+  const double twist = x[2] - x[0];
+  double shaft = 0.0;
+  if (twist > halfPlay_) {
+    shaft = shaftStiffness_ * (twist - halfPlay_) + shaftDamping_ * (x[3] - x[1]);
+  } else if (twist < -halfPlay_) {
+    shaft = shaftStiffness_ * (twist + halfPlay_) + shaftDamping_ * (x[3] - x[1]);
+  }
+  dxdt[0] = x[1];
+  dxdt[1] = (shaft - friction + contact) / armInertia_;
+  dxdt[2] = x[3];
+  dxdt[3] = (heldActuatorTorque_ - shaft) / hubInertia_;
+}
+
+Status JointSimulator::stepPlant(const std::array<double, 2>& forceCommand) noexcept {
+  if (!std::isfinite(forceCommand[0]) || !std::isfinite(forceCommand[1])) {
+    return Status::InvalidInput;
+  }
+  const double dt = config_.actuator.samplePeriod;
+  const UnmodelledEffectsConfig& e = config_.effects;
+  const std::array<double, 2> command = delay_.push(forceCommand);
+
+  const double hub = x_[2];
+  const double hubRate = x_[3];
+  const Eigen::Vector2d rho = inverseKinematics(config_.geometry, hub);
+  const Eigen::Vector2d jac = jacobian(config_.geometry, hub);
+  const double rho0[2] = {config_.geometry.rho10, config_.geometry.rho20};
+  Actuator* actuators[2] = {&actuator1_, &actuator2_};
+
+  // Supply pressure from the flow both actuators drew over the last step.
+  double flow = 0.0;
+  for (std::size_t i = 0; i < 2; ++i) {
+    flow += config_.actuator.force.pushArea * std::abs(signals_.pistonVelocity[i]);
+  }
+  const double pressureRatio =
+      supplyPressureRatio(e.supplyPressureDrop, config_.actuator.supplyPressure, flow);
+
+  Status status = Status::Ok;
+  double torque = 0.0;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    // The mount yields under the load force of the previous step (quasi-static, massless).
+    const double deflection = mountDeflection(e.mountCompliance, outputs_[i].forceOnLoad);
+    const double deflectionRate = (deflection - mountDeflection_[i]) / dt;
+    mountDeflection_[i] = deflection;
+    const double xp = rho(k) - rho0[i] + deflection;
+    const double vp = jac(k) * hubRate + deflectionRate;
+    actuators[i]->setPistonPosition(xp);
+    ActuatorInput input;
+    input.forceCommand = command[i];
+    input.pistonVelocity = vp;
+    const Status s = actuators[i]->step(input, &outputs_[i]);
+    if (s == Status::InvalidInput) return s;
+    status = worse(status, s);
+    const ActuatorOutput& out = outputs_[i];
+    // Without a per-step supply pressure in sim::Actuator, the drop scales the hydraulic force
+    // reaching the arm (docs/model-joint.md).
+    double load = out.forceOnLoad - (1.0 - pressureRatio) * out.hydraulicForce;
+    load -= pistonFriction(e.pistonFriction, vp, pressureRatio);
+    torque += jac(k) * load;
+    signals_.forceCommand[i] = command[i];
+    signals_.sensedForce[i] = out.sensedForce;
+    signals_.loadForce[i] = load;
+    signals_.pistonPosition[i] = out.pistonPosition;
+    signals_.pistonVelocity[i] = vp;
+    signals_.valveCurrent[i] = out.valveCurrent;
+  }
+  heldActuatorTorque_ = torque;
+
+  const int n = config_.jointSubsteps;
+  const double h = dt / n;
+  double t = time();
+  auto system = [this](const JointMechanicalState& x, JointMechanicalState& dxdt, double) {
+    derivatives(x, dxdt);
+  };
+  for (int i = 0; i < n; ++i) {
+    stepper_.do_step(system, x_, t, h);
+    t += h;
+  }
+  ++plantSteps_;
+
+  const ContactForce contact = contactForce(config_.contact, x_[0], x_[1]);
+  signals_.time = time();
+  signals_.angle = x_[0];
+  signals_.velocity = x_[1];
+  signals_.hubAngle = x_[2];
+  signals_.actuatorTorque = torque;
+  signals_.beamForce = contact.force;
+  signals_.touching = contact.touching;
+  signals_.pressureRatio = pressureRatio;
+  return status;
+}
+
+Status JointSimulator::stepControlPeriod(const CommandFrame& command) noexcept {
+  if (!std::isfinite(command.force[0]) || !std::isfinite(command.force[1])) {
+    return Status::InvalidInput;
+  }
+  Status status = Status::Ok;
+  const int n = config_.plantStepsPerControl();
+  for (int i = 0; i < n; ++i) {
+    status = worse(status, stepPlant(command.force));
+  }
+  ++controlTicks_;
+  sampleSensors();
+  return status;
+}
+
+void JointSimulator::sampleSensors() noexcept {
+  sensors_.sequence = controlTicks_;
+  sensors_.time = time();
+  for (std::size_t i = 0; i < 2; ++i) {
+    const ActuatorOutput& out = outputs_[i];
+    sensors_.lvdt[i] = out.measuredLength;
+    sensors_.force[i] = out.measuredForce;
+    sensors_.lvdtVelocity[i] = out.relativeVelocity;
+    sensors_.valveCurrent[i] = out.valveCurrent;
+  }
+  applySensorErrors(config_.effects.sensorErrors, &sensors_);
+}
+
+}  // namespace rigbench::sim
