@@ -4,10 +4,6 @@
 //
 //   databaseBench [--benchmark_filter=...]      (files go to $TMPDIR or /tmp, removed after)
 
-#include <benchmark/benchmark.h>
-#include <stdlib.h>
-#include <sys/resource.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +13,10 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <benchmark/benchmark.h>
+#include <stdlib.h>
+#include <sys/resource.h>
 
 #include "db/rigLogTransfer.h"
 #include "db/runDatabase.h"
@@ -188,8 +188,8 @@ void BM_ChunkSize(benchmark::State& state) {
     state.counters["write_samples_per_s"] =
         static_cast<double>(seconds * perFlush * kChannels) / writeS;
     state.counters["read_1ch_30s_ms"] = 1e3 * readS;
-    state.counters["bytes_per_sample"] =
-        static_cast<double>(databaseBytes(path)) / static_cast<double>(seconds * perFlush * kChannels);
+    state.counters["bytes_per_sample"] = static_cast<double>(databaseBytes(path)) /
+                                         static_cast<double>(seconds * perFlush * kChannels);
   }
 }
 // Chunks never exceed one flush (1000 samples at 1 kHz with a commit per second), so larger
@@ -300,8 +300,8 @@ void BM_ImportTenMinuteRigLog(benchmark::State& state) {
 
     const std::string plain = scratch().file("plain.db");
     removeDatabase(plain);
-    const std::string command = "sqlite3 '" + plain +
-                                "' '.import --csv --skip 4 " + csv + " samples' 2>/dev/null";
+    const std::string command =
+        "sqlite3 '" + plain + "' '.import --csv --skip 4 " + csv + " samples' 2>/dev/null";
     // --skip 4 drops the metadata and the header; the shell then creates a table with columns
     // named from the first data row, which is fine for a timing reference.
     const std::string create = "sqlite3 '" + plain + "' 'CREATE TABLE samples(t,gamma_des," +

@@ -1,7 +1,5 @@
 #include "db/matExport.h"
 
-#include <matio.h>
-
 #include <cctype>
 #include <cstdio>
 #include <memory>
@@ -9,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include <matio.h>
 #include <nlohmann/json.hpp>
 
 namespace rigbench::db {
@@ -57,9 +56,9 @@ Var text(const std::string& s) {
   for (char c : s) ascii = ascii && static_cast<unsigned char>(c) < 128;
   if (ascii) {
     size_t dims[2] = {1, s.size()};
-    return checked(Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UINT8, 2, dims,
-                                 const_cast<char*>(s.data()), 0),
-                   "a string");
+    return checked(
+        Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UINT8, 2, dims, const_cast<char*>(s.data()), 0),
+        "a string");
   }
   std::vector<std::uint16_t> units;
   for (std::size_t i = 0; i < s.size();) {
@@ -110,9 +109,10 @@ class Struct {
     std::vector<const char*> names;
     for (const auto& f : fields_) names.push_back(f.first.c_str());
     size_t dims[2] = {1, 1};
-    Var s = checked(Mat_VarCreateStruct(variableName, 2, dims, names.empty() ? nullptr : names.data(),
-                                        static_cast<unsigned>(names.size())),
-                    "a struct");
+    Var s =
+        checked(Mat_VarCreateStruct(variableName, 2, dims, names.empty() ? nullptr : names.data(),
+                                    static_cast<unsigned>(names.size())),
+                "a struct");
     for (auto& f : fields_) {
       // The struct takes ownership of the field's variable.
       if (Mat_VarSetStructFieldByName(s.get(), f.first.c_str(), 0, f.second.get()) != nullptr) {
@@ -157,12 +157,16 @@ Var fromJson(const nlohmann::json& j) {
       for (const auto& item : j) items.push_back(fromJson(item));
       return cellOf(std::move(items));
     }
-    case nlohmann::json::value_t::string: return text(j.get<std::string>());
-    case nlohmann::json::value_t::boolean: return logical(j.get<bool>());
+    case nlohmann::json::value_t::string:
+      return text(j.get<std::string>());
+    case nlohmann::json::value_t::boolean:
+      return logical(j.get<bool>());
     case nlohmann::json::value_t::number_integer:
     case nlohmann::json::value_t::number_unsigned:
-    case nlohmann::json::value_t::number_float: return scalar(j.get<double>());
-    default: return doubles({}, true);  // null
+    case nlohmann::json::value_t::number_float:
+      return scalar(j.get<double>());
+    default:
+      return doubles({}, true);  // null
   }
 }
 

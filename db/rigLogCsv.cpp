@@ -18,12 +18,21 @@ const std::vector<std::string>& rigLogRequiredColumns() {
 }
 
 std::string rigLogColumnUnit(const std::string& column) {
-  static const std::map<std::string, std::string> units = {
-      {"t", "s"},          {"f1_cmd", "N"},           {"f2_cmd", "N"},
-      {"lvdt1", "m"},      {"lvdt2", "m"},            {"fs1", "N"},
-      {"fs2", "N"},        {"gamma_des", "rad"},      {"gamma_des_dot", "rad/s"},
-      {"gamma_des_ddot", "rad/s^2"}, {"gamma", "rad"}, {"tau_cmd", "N m"},
-      {"i1", "A"},         {"i2", "A"},               {"contact", ""}};
+  static const std::map<std::string, std::string> units = {{"t", "s"},
+                                                           {"f1_cmd", "N"},
+                                                           {"f2_cmd", "N"},
+                                                           {"lvdt1", "m"},
+                                                           {"lvdt2", "m"},
+                                                           {"fs1", "N"},
+                                                           {"fs2", "N"},
+                                                           {"gamma_des", "rad"},
+                                                           {"gamma_des_dot", "rad/s"},
+                                                           {"gamma_des_ddot", "rad/s^2"},
+                                                           {"gamma", "rad"},
+                                                           {"tau_cmd", "N m"},
+                                                           {"i1", "A"},
+                                                           {"i2", "A"},
+                                                           {"contact", ""}};
   const auto it = units.find(column);
   return it == units.end() ? std::string() : it->second;
 }
@@ -38,29 +47,42 @@ const std::vector<double>* RigLog::column(const std::string& name) const {
 double RigLog::sampleRateHz() const {
   const auto it = metadata.find("sample_rate_hz");
   if (it == metadata.end() || !it->second.is_number() || !(it->second.get<double>() > 0.0)) {
-    throw std::invalid_argument("RigLog.metadata.sample_rate_hz = " +
-                                (it == metadata.end() ? std::string("(absent)")
-                                                      : it->second.dump()) +
-                                ": must be a number > 0");
+    throw std::invalid_argument(
+        "RigLog.metadata.sample_rate_hz = " +
+        (it == metadata.end() ? std::string("(absent)") : it->second.dump()) +
+        ": must be a number > 0");
   }
   return it->second.get<double>();
 }
 
 const char* toString(RigLogRule rule) {
   switch (rule) {
-    case RigLogRule::EmptyFile: return "empty file";
-    case RigLogRule::MissingFormatLine: return "missing format line";
-    case RigLogRule::UnsupportedFormat: return "unsupported format";
-    case RigLogRule::BadMetadata: return "bad metadata line";
-    case RigLogRule::MissingSampleRate: return "missing or invalid sample_rate_hz";
-    case RigLogRule::MissingHeader: return "missing header line";
-    case RigLogRule::BadHeader: return "bad column name";
-    case RigLogRule::MissingRequiredColumn: return "missing required column";
-    case RigLogRule::WrongFieldCount: return "wrong number of fields";
-    case RigLogRule::TruncatedLastLine: return "truncated last line";
-    case RigLogRule::NonNumericField: return "non-numeric field";
-    case RigLogRule::EmptyTime: return "empty time field";
-    case RigLogRule::TimeNotIncreasing: return "time not strictly increasing";
+    case RigLogRule::EmptyFile:
+      return "empty file";
+    case RigLogRule::MissingFormatLine:
+      return "missing format line";
+    case RigLogRule::UnsupportedFormat:
+      return "unsupported format";
+    case RigLogRule::BadMetadata:
+      return "bad metadata line";
+    case RigLogRule::MissingSampleRate:
+      return "missing or invalid sample_rate_hz";
+    case RigLogRule::MissingHeader:
+      return "missing header line";
+    case RigLogRule::BadHeader:
+      return "bad column name";
+    case RigLogRule::MissingRequiredColumn:
+      return "missing required column";
+    case RigLogRule::WrongFieldCount:
+      return "wrong number of fields";
+    case RigLogRule::TruncatedLastLine:
+      return "truncated last line";
+    case RigLogRule::NonNumericField:
+      return "non-numeric field";
+    case RigLogRule::EmptyTime:
+      return "empty time field";
+    case RigLogRule::TimeNotIncreasing:
+      return "time not strictly increasing";
   }
   return "unknown rule";
 }
@@ -179,9 +201,12 @@ RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
     const Line& l = lines[next];
     const std::string body = l.text.substr(1);
     const auto colon = body.find(':');
-    const std::string key = colon == std::string::npos ? std::string() : trim(body.substr(0, colon));
+    const std::string key =
+        colon == std::string::npos ? std::string() : trim(body.substr(0, colon));
     if (key.empty()) {
-      if (next == 0) fail(l.number, 0, "", RigLogRule::MissingFormatLine, "the first line must be '# format: rig-log-csv/1'");
+      if (next == 0)
+        fail(l.number, 0, "", RigLogRule::MissingFormatLine,
+             "the first line must be '# format: rig-log-csv/1'");
       fail(l.number, 0, "", RigLogRule::BadMetadata, "'" + l.text + "' is not '# key: value'");
     }
     if (next == 0 && key != "format") {
@@ -217,8 +242,9 @@ RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
     const auto it = log.metadata.find("sample_rate_hz");
     fail(sampleRateLine > 0 ? sampleRateLine : lines[next].number, 0, "",
          RigLogRule::MissingSampleRate,
-         it == log.metadata.end() ? std::string("metadata key sample_rate_hz is required")
-                                  : "sample_rate_hz = " + it->second.dump() + ": must be a number > 0");
+         it == log.metadata.end()
+             ? std::string("metadata key sample_rate_hz is required")
+             : "sample_rate_hz = " + it->second.dump() + ": must be a number > 0");
   }
 
   // Header.
@@ -264,8 +290,9 @@ RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
       double value = std::numeric_limits<double>::quiet_NaN();
       if (!fields[c].empty() && !parseNumber(fields[c], &value)) {
         fail(l.number, c + 1, log.columnNames[c], RigLogRule::NonNumericField,
-             "'" + fields[c] + "' is not a finite decimal number (leave the field empty for "
-             "'not recorded')");
+             "'" + fields[c] +
+                 "' is not a finite decimal number (leave the field empty for "
+                 "'not recorded')");
       }
       log.columns[c].push_back(value);
     }
@@ -316,7 +343,8 @@ void writeMetadataLine(std::ostream& out, const std::string& key, const nlohmann
     }
     nlohmann::json reread;
     std::string problem;
-    if (!parseMetadataValue(trim(text), &reread, &problem) || reread != nlohmann::json(trim(text))) {
+    if (!parseMetadataValue(trim(text), &reread, &problem) ||
+        reread != nlohmann::json(trim(text))) {
       throw std::invalid_argument("RigLog.metadata." + key + " = '" + text +
                                   "': a string that reads back as JSON cannot be written in " +
                                   kRigLogFormat);
@@ -337,8 +365,8 @@ void writeRigLog(const RigLog& log, std::ostream& out) {
   std::set<std::string> seen;
   for (std::size_t c = 0; c < log.columnNames.size(); ++c) {
     const std::string& name = log.columnNames[c];
-    if (name.empty() || name.find_first_of(",\r\n") != std::string::npos ||
-        trim(name) != name || !seen.insert(name).second) {
+    if (name.empty() || name.find_first_of(",\r\n") != std::string::npos || trim(name) != name ||
+        !seen.insert(name).second) {
       throw std::invalid_argument("RigLog.columnNames[" + std::to_string(c) + "] = '" + name +
                                   "': must be non-empty, unique, without ',' or line ends");
     }

@@ -35,9 +35,9 @@ struct RigLog {
   /// Metadata by key. A value that started with '{', '[', a digit or a sign and parses as JSON is
   /// that JSON value; any other value is a JSON string. Includes "format" and "sample_rate_hz".
   std::map<std::string, nlohmann::json> metadata;
-  std::vector<std::string> columnNames;       ///< in file order
-  std::vector<std::vector<double>> columns;   ///< columns[c][row]; NaN for an empty field
-  RigLogTiming timing;                        ///< filled by parseRigLog()
+  std::vector<std::string> columnNames;      ///< in file order
+  std::vector<std::vector<double>> columns;  ///< columns[c][row]; NaN for an empty field
+  RigLogTiming timing;                       ///< filled by parseRigLog()
 
   std::size_t rowCount() const { return columns.empty() ? 0 : columns[0].size(); }
   /// The values of a column, or nullptr when there is none of that name.
@@ -71,8 +71,8 @@ class RigLogError : public std::runtime_error {
  public:
   RigLogError(const std::string& source, std::size_t line, std::size_t column,
               std::string columnName, RigLogRule rule, const std::string& detail);
-  std::size_t line() const { return line_; }        ///< 1-based line of the file
-  std::size_t column() const { return column_; }    ///< 1-based field number, 0 if none
+  std::size_t line() const { return line_; }      ///< 1-based line of the file
+  std::size_t column() const { return column_; }  ///< 1-based field number, 0 if none
   const std::string& columnName() const { return columnName_; }
   RigLogRule rule() const { return rule_; }
 

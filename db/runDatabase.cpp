@@ -1,9 +1,5 @@
 #include "db/runDatabase.h"
 
-#include <fcntl.h>
-#include <sqlite3.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -16,7 +12,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <fcntl.h>
 #include <nlohmann/json.hpp>
+#include <sqlite3.h>
+#include <unistd.h>
 
 #include "core/common/validation.h"
 
@@ -69,8 +68,8 @@ class Query {
   Query& bind(int i, std::int64_t v) { return check(sqlite3_bind_int64(s_.get(), i, v)); }
   Query& bind(int i, double v) { return check(sqlite3_bind_double(s_.get(), i, v)); }
   Query& bind(int i, const std::string& v) {
-    return check(sqlite3_bind_text(s_.get(), i, v.data(), static_cast<int>(v.size()),
-                                   SQLITE_TRANSIENT));
+    return check(
+        sqlite3_bind_text(s_.get(), i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
   }
   Query& bind(int i, const char* v) { return bind(i, std::string(v)); }
   Query& bind(int i, const std::optional<std::int64_t>& v) {
@@ -126,8 +125,8 @@ void encodeLittleEndian(const double* values, std::size_t n, std::vector<unsigne
   for (std::size_t i = 0; i < n; ++i) {
     std::uint64_t bits;
     std::memcpy(&bits, &values[i], 8);
-    for (int b = 0; b < 8; ++b) out[8 * i + static_cast<std::size_t>(b)] =
-        static_cast<unsigned char>(bits >> (8 * b));
+    for (int b = 0; b < 8; ++b)
+      out[8 * i + static_cast<std::size_t>(b)] = static_cast<unsigned char>(bits >> (8 * b));
   }
 }
 
@@ -372,9 +371,9 @@ void RunDatabase::Impl::markInterruptedRuns() {
     for (RunId run : candidates) {
       if (!setLock(run, F_WRLCK)) continue;  // its recorder is alive
       setLock(run, F_UNLCK);
-      Query q(cached(
-          "UPDATE runs SET status = 'interrupted', trip_reason = ? "
-          "WHERE id = ? AND status = 'recording'"));
+      Query q(
+          cached("UPDATE runs SET status = 'interrupted', trip_reason = ? "
+                 "WHERE id = ? AND status = 'recording'"));
       q.bind(1, "recording ended without finishing (process died); found at " + nowIso8601())
           .bind(2, run)
           .run();
@@ -406,9 +405,9 @@ std::int64_t RunDatabase::Impl::channelId(RunId run, const std::string& name) {
 }
 
 std::uint64_t RunDatabase::Impl::storedEnd(std::int64_t channel) {
-  Query q(cached(
-      "SELECT start_index + count FROM chunks WHERE channel_id = ? "
-      "ORDER BY start_index DESC LIMIT 1"));
+  Query q(
+      cached("SELECT start_index + count FROM chunks WHERE channel_id = ? "
+             "ORDER BY start_index DESC LIMIT 1"));
   q.bind(1, channel);
   return q.step() ? static_cast<std::uint64_t>(q.int64(0)) : 0;
 }
@@ -419,12 +418,13 @@ std::vector<double> RunDatabase::Impl::readRange(std::int64_t channel, std::uint
   if (end <= first) return {};
   std::vector<double> out(end - first, std::numeric_limits<double>::quiet_NaN());
   // Start at the last chunk that begins at or before `first`, then walk forward by the primary key.
-  Query q(cached(
-      "SELECT start_index, count, data FROM chunks WHERE channel_id = ?1 AND start_index >= "
-      "COALESCE((SELECT start_index FROM chunks WHERE channel_id = ?1 AND start_index <= ?2 "
-      "ORDER BY start_index DESC LIMIT 1), 0) AND start_index < ?3 ORDER BY start_index"));
-  q.bind(1, channel).bind(2, static_cast<std::int64_t>(first)).bind(3,
-                                                                     static_cast<std::int64_t>(end));
+  Query q(
+      cached("SELECT start_index, count, data FROM chunks WHERE channel_id = ?1 AND start_index >= "
+             "COALESCE((SELECT start_index FROM chunks WHERE channel_id = ?1 AND start_index <= ?2 "
+             "ORDER BY start_index DESC LIMIT 1), 0) AND start_index < ?3 ORDER BY start_index"));
+  q.bind(1, channel)
+      .bind(2, static_cast<std::int64_t>(first))
+      .bind(3, static_cast<std::int64_t>(end));
   std::vector<double> chunk;
   while (q.step()) {
     const auto start = static_cast<std::uint64_t>(q.int64(0));
@@ -477,7 +477,8 @@ std::string defaultDatabasePath(bool createDirectory) {
   return (dir / "runs.db").string();
 }
 
-// --- options --------------------------------------------------------------------------------------
+// --- options
+// --------------------------------------------------------------------------------------
 
 bool DatabaseOptions::isValid(std::string* error) const {
   Validator v("DatabaseOptions");
@@ -495,8 +496,8 @@ RunDatabase::RunDatabase(const std::string& path, const DatabaseOptions& options
   if (!options.isValid(&error)) throw std::invalid_argument(error);
   impl_->path = path;
   impl_->options = options;
-  const int flags = options.readOnly ? SQLITE_OPEN_READONLY
-                                     : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  const int flags =
+      options.readOnly ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   if (sqlite3_open_v2(path.c_str(), &impl_->db, flags | SQLITE_OPEN_NOMUTEX, nullptr) !=
       SQLITE_OK) {
     const std::string message = impl_->db ? sqlite3_errmsg(impl_->db) : "out of memory";
@@ -511,7 +512,8 @@ RunDatabase::RunDatabase(const std::string& path, const DatabaseOptions& options
       throw std::runtime_error("run database " + path + ": cannot switch to WAL journal mode");
     }
   }
-  impl_->exec(options.synchronousFull ? "PRAGMA synchronous = FULL" : "PRAGMA synchronous = NORMAL");
+  impl_->exec(options.synchronousFull ? "PRAGMA synchronous = FULL"
+                                      : "PRAGMA synchronous = NORMAL");
   impl_->migrateAndRecover();
 }
 
@@ -648,9 +650,9 @@ RunId RunDatabase::createRun(const RunSpec& spec, const std::vector<ChannelSpec>
                                 "': must be valid JSON");
   }
   if (channels.empty() || channels[0].name != "t" || channels[0].unit != "s") {
-    throw std::invalid_argument(
-        "channels[0] = '" + (channels.empty() ? std::string() : channels[0].name) +
-        "': the first channel must be the time, named 't' with unit 's'");
+    throw std::invalid_argument("channels[0] = '" +
+                                (channels.empty() ? std::string() : channels[0].name) +
+                                "': the first channel must be the time, named 't' with unit 's'");
   }
   std::set<std::string> names;
   for (std::size_t i = 0; i < channels.size(); ++i) {
@@ -672,8 +674,8 @@ RunId RunDatabase::createRun(const RunSpec& spec, const std::vector<ChannelSpec>
     Query q(impl_->cached("SELECT 1 FROM parameter_sets WHERE id = ?"));
     q.bind(1, *id);
     if (!q.step()) {
-      throw std::invalid_argument(std::string("RunSpec.") + field + " = " +
-                                  std::to_string(*id) + ": no such parameter set");
+      throw std::invalid_argument(std::string("RunSpec.") + field + " = " + std::to_string(*id) +
+                                  ": no such parameter set");
     }
   }
   if (spec.rigId) {
@@ -813,7 +815,8 @@ void RunDatabase::finishRun(RunId run, const RunOutcome& outcome) {
   if (impl_->lockedRuns.erase(run) > 0) impl_->setLock(run, F_UNLCK);
 }
 
-// --- editing --------------------------------------------------------------------------------------
+// --- editing
+// --------------------------------------------------------------------------------------
 
 void RunDatabase::setNotes(RunId run, const std::string& notes) {
   impl_->requireRun(run);
@@ -953,8 +956,7 @@ std::vector<double> RunDatabase::readChannel(RunId run, const std::string& chann
 }
 
 std::vector<double> RunDatabase::readChannel(RunId run, const std::string& channel,
-                                             std::uint64_t firstIndex,
-                                             std::uint64_t count) const {
+                                             std::uint64_t firstIndex, std::uint64_t count) const {
   return impl_->readRange(impl_->channelId(run, channel), firstIndex, count);
 }
 

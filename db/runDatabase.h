@@ -22,10 +22,10 @@ std::string defaultDatabasePath(bool createDirectory = true);
 
 /// How a RunDatabase opens its file.
 struct DatabaseOptions {
-  bool readOnly = false;          ///< open without writing (no migration, no recovery)
-  int busyTimeoutMs = 5000;       ///< how long a statement waits for another connection's lock
+  bool readOnly = false;            ///< open without writing (no migration, no recovery)
+  int busyTimeoutMs = 5000;         ///< how long a statement waits for another connection's lock
   std::size_t chunkSamples = 1000;  ///< samples per stored chunk (>= 1), see docs/database.md
-  bool synchronousFull = true;    ///< fsync the WAL at every commit (survives power loss)
+  bool synchronousFull = true;      ///< fsync the WAL at every commit (survives power loss)
 
   bool isValid(std::string* error) const;
 };

@@ -11,8 +11,8 @@ namespace rigbench::db {
 bool RecorderOptions::isValid(std::string* error) const {
   Validator v("RecorderOptions");
   v.require(ringFrames >= 2, "ringFrames", static_cast<double>(ringFrames), "must be >= 2")
-      .require(commitIntervalS > 0.0 && commitIntervalS <= 1.0, "commitIntervalS",
-               commitIntervalS, "must lie in (0, 1] (commit at least once a second)")
+      .require(commitIntervalS > 0.0 && commitIntervalS <= 1.0, "commitIntervalS", commitIntervalS,
+               "must lie in (0, 1] (commit at least once a second)")
       .require(chunkSamples >= 1 && chunkSamples <= 1000000, "chunkSamples",
                static_cast<double>(chunkSamples), "must lie in [1, 1000000]")
       .require(pollIntervalS > 0.0 && pollIntervalS <= 0.1, "pollIntervalS", pollIntervalS,
@@ -115,8 +115,7 @@ void RunRecorder::writerLoop() {
         ++popped;
       }
       const auto now = Clock::now();
-      if (stopping || now - lastCommit >= interval ||
-          pending[0].size() >= options_.chunkSamples) {
+      if (stopping || now - lastCommit >= interval || pending[0].size() >= options_.chunkSamples) {
         flush(pending);
         lastCommit = now;
       }

@@ -25,7 +25,7 @@ struct RecorderOptions {
   double commitIntervalS = 0.5;     ///< longest time between commits, s, in (0, 1]
   std::size_t chunkSamples = 1000;  ///< largest stored chunk, samples (DatabaseOptions)
   double pollIntervalS = 0.002;     ///< writer's sleep when the ring is empty, s, in (0, 0.1]
-  DatabaseOptions database;         ///< how the writer opens the file (chunkSamples is set from above)
+  DatabaseOptions database;  ///< how the writer opens the file (chunkSamples is set from above)
 
   /// Validator contract: messages name field, value and rule.
   bool isValid(std::string* error) const;

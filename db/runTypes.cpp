@@ -52,9 +52,9 @@ EventKind eventKindFromString(const std::string& text) {
 }
 
 std::string RunStatistics::toJson() const {
-  nlohmann::json j = {{"jitter_p50_s", jitterP50S}, {"jitter_p99_s", jitterP99S},
+  nlohmann::json j = {{"jitter_p50_s", jitterP50S},   {"jitter_p99_s", jitterP99S},
                       {"jitter_p999_s", jitterP999S}, {"jitter_max_s", jitterMaxS},
-                      {"overruns", overruns}, {"drops", drops}};
+                      {"overruns", overruns},         {"drops", drops}};
   return j.dump();
 }
 
@@ -96,9 +96,8 @@ std::string runInfoToJson(const RunInfo& run) {
 }
 
 bool RunStatistics::operator==(const RunStatistics& o) const {
-  return jitterP50S == o.jitterP50S && jitterP99S == o.jitterP99S &&
-         jitterP999S == o.jitterP999S && jitterMaxS == o.jitterMaxS && overruns == o.overruns &&
-         drops == o.drops;
+  return jitterP50S == o.jitterP50S && jitterP99S == o.jitterP99S && jitterP999S == o.jitterP999S &&
+         jitterMaxS == o.jitterMaxS && overruns == o.overruns && drops == o.drops;
 }
 
 }  // namespace rigbench::db

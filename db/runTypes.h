@@ -54,10 +54,10 @@ RunStatus runStatusFromString(const std::string& text);
 
 /// Timing and loss figures of a run (from the real-time loop and the recorder).
 struct RunStatistics {
-  double jitterP50S = 0.0;   ///< median period jitter, s
-  double jitterP99S = 0.0;   ///< 99th percentile period jitter, s
-  double jitterP999S = 0.0;  ///< 99.9th percentile period jitter, s
-  double jitterMaxS = 0.0;   ///< largest period jitter, s
+  double jitterP50S = 0.0;     ///< median period jitter, s
+  double jitterP99S = 0.0;     ///< 99th percentile period jitter, s
+  double jitterP999S = 0.0;    ///< 99.9th percentile period jitter, s
+  double jitterMaxS = 0.0;     ///< largest period jitter, s
   std::uint64_t overruns = 0;  ///< control periods that missed their deadline
   std::uint64_t drops = 0;     ///< frames lost (telemetry ring full, or recorder ring full)
 
@@ -72,15 +72,15 @@ struct RunStatistics {
 
 /// What is known about a run when it starts.
 struct RunSpec {
-  std::optional<RigId> rigId;           ///< the rig, if known
+  std::optional<RigId> rigId;  ///< the rig, if known
   std::optional<ParameterSetId> modelParametersId;
   std::optional<ParameterSetId> calibrationId;
-  std::string controller;               ///< "pd", "pid", "hinf", "force", "open_loop", ...
-  std::string configJson = "{}";        ///< the full experiment configuration, a JSON value
-  std::string backend;                  ///< "sim", "hardware", "import", ...
-  std::string softwareVersion;          ///< version of the program that made the run
-  std::string startedAt;                ///< ISO 8601; nowIso8601() when empty
-  double sampleRateHz = 0.0;            ///< nominal rate of the frames, Hz (> 0)
+  std::string controller;         ///< "pd", "pid", "hinf", "force", "open_loop", ...
+  std::string configJson = "{}";  ///< the full experiment configuration, a JSON value
+  std::string backend;            ///< "sim", "hardware", "import", ...
+  std::string softwareVersion;    ///< version of the program that made the run
+  std::string startedAt;          ///< ISO 8601; nowIso8601() when empty
+  double sampleRateHz = 0.0;      ///< nominal rate of the frames, Hz (> 0)
   std::string notes;
   std::vector<std::string> tags;
 };
@@ -90,18 +90,18 @@ struct RunOutcome {
   RunStatus status = RunStatus::Completed;  ///< anything but Recording
   std::string tripReason;                   ///< why a trip or abort happened (empty otherwise)
   RunStatistics statistics;
-  std::string endedAt;                      ///< ISO 8601; nowIso8601() when empty
+  std::string endedAt;  ///< ISO 8601; nowIso8601() when empty
 };
 
 /// One stored run.
 struct RunInfo {
   RunId id = 0;
   RunSpec spec;
-  std::string rigName;     ///< name of spec.rigId, empty without a rig
+  std::string rigName;  ///< name of spec.rigId, empty without a rig
   RunStatus status = RunStatus::Recording;
   std::string tripReason;
   RunStatistics statistics;
-  std::string endedAt;     ///< empty while recording or when interrupted
+  std::string endedAt;            ///< empty while recording or when interrupted
   std::uint64_t sampleCount = 0;  ///< samples of the time channel stored so far
 };
 
@@ -124,11 +124,11 @@ EventKind eventKindFromString(const std::string& text);
 
 /// Something that happened at a time within a run.
 struct Event {
-  std::int64_t id = 0;        ///< set by the database
-  double timeS = 0.0;         ///< s since the start of the run
+  std::int64_t id = 0;  ///< set by the database
+  double timeS = 0.0;   ///< s since the start of the run
   EventKind kind = EventKind::Annotation;
   std::string text;
-  std::string payloadJson;    ///< JSON value, or empty for none
+  std::string payloadJson;  ///< JSON value, or empty for none
 };
 
 /// Filters for RunDatabase::findRuns(); every set field must match (AND). Text is always bound as
@@ -137,12 +137,12 @@ struct RunFilter {
   std::optional<std::string> startedFrom;  ///< started_at >= this (ISO 8601 text comparison)
   std::optional<std::string> startedTo;    ///< started_at < this
   std::optional<RigId> rigId;
-  std::optional<std::string> rigName;      ///< exact rig name
-  std::optional<std::string> controller;   ///< exact controller name
+  std::optional<std::string> rigName;     ///< exact rig name
+  std::optional<std::string> controller;  ///< exact controller name
   std::optional<RunStatus> status;
-  std::vector<std::string> tags;           ///< the run carries every one of these tags
-  std::optional<std::string> notesContain; ///< substring of the notes, literal (no wildcards)
-  std::size_t limit = 0;                   ///< at most this many runs (0: all), newest first
+  std::vector<std::string> tags;            ///< the run carries every one of these tags
+  std::optional<std::string> notesContain;  ///< substring of the notes, literal (no wildcards)
+  std::size_t limit = 0;                    ///< at most this many runs (0: all), newest first
 };
 
 /// A run as one JSON object (for `show --json` and scripts): id, rig, controller, backend,

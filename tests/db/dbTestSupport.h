@@ -2,14 +2,14 @@
 // Helpers shared by the db tests: a temporary directory and raw SQLite access to inspect files
 // independently of RunDatabase.
 
-#include <sqlite3.h>
-#include <stdlib.h>
-
 #include <algorithm>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <sqlite3.h>
+#include <stdlib.h>
 
 namespace rigbench::db::test {
 

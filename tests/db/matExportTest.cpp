@@ -1,14 +1,13 @@
-#include "db/matExport.h"
-
-#include <gtest/gtest.h>
-#include <matio.h>
-
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <memory>
 
+#include <gtest/gtest.h>
+#include <matio.h>
+
 #include "db/dbTestSupport.h"
+#include "db/matExport.h"
 
 namespace rigbench::db {
 namespace {
@@ -60,8 +59,8 @@ RunId makeRun(RunDatabase& db) {
   spec.configJson =
       R"({"gains":{"kp":632,"kd":35.7},"limits":[1,2.5],"feedforward":true,"name":"step"})";
   spec.tags = {"step"};
-  const RunId run = db.createRun(
-      spec, {{"t", "s", 0}, {"lvdt1", "m", 0}, {"fs 1 (N)", "N", 0}, {"2nd", "", 0}});
+  const RunId run =
+      db.createRun(spec, {{"t", "s", 0}, {"lvdt1", "m", 0}, {"fs 1 (N)", "N", 0}, {"2nd", "", 0}});
   std::vector<double> t(1500), a(1500), b(1500), c(1500);
   for (std::size_t i = 0; i < t.size(); ++i) {
     t[i] = 0.001 * static_cast<double>(i);

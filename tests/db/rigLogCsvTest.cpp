@@ -1,11 +1,11 @@
-#include "db/rigLogCsv.h"
-
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <limits>
 #include <random>
 #include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "db/rigLogCsv.h"
 
 namespace rigbench::db {
 namespace {
@@ -57,8 +57,8 @@ TEST(RigLogCsv, TheExampleFileGivesItsMetadataAsJsonOrTextAndItsColumnsAsNumbers
   ASSERT_EQ(log.columnNames.size(), 11u);
   EXPECT_EQ(log.columnNames.back(), "extra_probe");  // unknown columns are kept
   EXPECT_EQ(log.rowCount(), 5u);
-  EXPECT_EQ(log.column("fs1")->at(2), 20.0);     // "+2.0e1"
-  EXPECT_EQ(log.column("fs2")->at(2), -0.15);    // "-1.5E-1"
+  EXPECT_EQ(log.column("fs1")->at(2), 20.0);   // "+2.0e1"
+  EXPECT_EQ(log.column("fs2")->at(2), -0.15);  // "-1.5E-1"
   EXPECT_EQ(log.column("lvdt1")->at(4), 0.00322);
   EXPECT_TRUE(std::isnan(log.column("extra_probe")->at(1)));  // empty field: not recorded
   EXPECT_EQ(log.timing.intervals, 4u);

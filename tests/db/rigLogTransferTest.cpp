@@ -1,13 +1,12 @@
-#include "db/rigLogTransfer.h"
-
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <random>
 
+#include <gtest/gtest.h>
+
 #include "db/dbTestSupport.h"
+#include "db/rigLogTransfer.h"
 
 namespace rigbench::db {
 namespace {
@@ -28,8 +27,8 @@ RunId makeRun(RunDatabase& db) {
   spec.configJson = R"({"gains":{"kp":632,"kd":35.7},"allocation":"min_infnorm","preload_n":200})";
   spec.notes = "sweep 1-20 Hz";
   const std::vector<ChannelSpec> channels = {
-      {"t", "s", 0},      {"f1_cmd", "N", 0}, {"f2_cmd", "N", 0}, {"lvdt1", "m", 0},
-      {"lvdt2", "m", 0},  {"fs1", "N", 0},    {"fs2", "N", 0},    {"gamma", "rad", 0}};
+      {"t", "s", 0},     {"f1_cmd", "N", 0}, {"f2_cmd", "N", 0}, {"lvdt1", "m", 0},
+      {"lvdt2", "m", 0}, {"fs1", "N", 0},    {"fs2", "N", 0},    {"gamma", "rad", 0}};
   const RunId run = db.createRun(spec, channels);
   const std::size_t n = 2345;
   std::vector<std::vector<double>> columns(channels.size(), std::vector<double>(n));

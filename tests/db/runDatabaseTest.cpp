@@ -1,7 +1,3 @@
-#include "db/runDatabase.h"
-
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -9,9 +5,11 @@
 #include <limits>
 #include <random>
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "db/dbTestSupport.h"
+#include "db/runDatabase.h"
 
 namespace rigbench::db {
 namespace {
@@ -108,8 +106,7 @@ TEST(RunDatabase, AppendingSamplesThatOverlapStoredOnesIsRefused) {
   const RunId run = db.createRun(specAt(""), kChannels);
   std::vector<double> v(10, 1.0);
   db.appendSamples(run, 0, 10, {v.data(), v.data(), v.data()});
-  EXPECT_THROW(db.appendSamples(run, 5, 10, {v.data(), v.data(), v.data()}),
-               std::invalid_argument);
+  EXPECT_THROW(db.appendSamples(run, 5, 10, {v.data(), v.data(), v.data()}), std::invalid_argument);
   EXPECT_THROW(db.appendSamples(run, 10, 10, {v.data(), v.data()}), std::invalid_argument);
   EXPECT_EQ(db.run(run).sampleCount, 10u);
 }
@@ -285,8 +282,7 @@ TEST(RunDatabase, EventsAndAnnotationsComeBackInTimeOrderWithTheirPayload) {
   EXPECT_EQ(events[1].text, "valve noise");
   EXPECT_EQ(events[2].kind, EventKind::ModeSwitch);
   EXPECT_EQ(events[3].payloadJson, R"({"p_bar":210})");
-  EXPECT_THROW(db.addEvent(run, Event{0, 1.0, EventKind::Trip, "", "{bad"}),
-               std::invalid_argument);
+  EXPECT_THROW(db.addEvent(run, Event{0, 1.0, EventKind::Trip, "", "{bad"}), std::invalid_argument);
   EXPECT_THROW(db.annotate(run + 1, 1.0, "x"), std::out_of_range);
 }
 

@@ -1,4 +1,8 @@
-#include "db/runRecorder.h"
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <thread>
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -6,13 +10,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <atomic>
-#include <chrono>
-#include <cmath>
-#include <cstdio>
-#include <thread>
-
 #include "db/dbTestSupport.h"
+#include "db/runRecorder.h"
+
 #include "support/allocationCounter.h"
 // db_tests is built by the generic per-folder rule, which adds no extra sources: compile the
 // project's counting operator new into this executable here (it only counts, on the thread
@@ -265,8 +265,8 @@ TEST(RunRecorder, AKilledRecordingProcessLeavesAnIntactFileAnInterruptedRunAndAt
   EXPECT_EQ(db.run(run).status, RunStatus::Interrupted);
   const std::uint64_t stored = checkSamplesExact(db, run);
   EXPECT_LE(stored, produced);
-  EXPECT_GE(stored + 1000, produced) << "more than 1 s of samples lost: produced " << produced
-                                     << ", stored " << stored;
+  EXPECT_GE(stored + 1000, produced)
+      << "more than 1 s of samples lost: produced " << produced << ", stored " << stored;
   EXPECT_EQ(test::RawDb(path).scalar("PRAGMA integrity_check"), "ok");
   std::printf("crash test: %llu frames appended before SIGKILL, %llu stored (%.3f s lost)\n",
               static_cast<unsigned long long>(produced), static_cast<unsigned long long>(stored),

@@ -1,8 +1,8 @@
 // Opening a file written by an older schema version upgrades it in place, keeping its data.
-#include <gtest/gtest.h>
-
 #include <fstream>
 #include <sstream>
+
+#include <gtest/gtest.h>
 
 #include "db/dbTestSupport.h"
 #include "db/runDatabase.h"

@@ -1,10 +1,10 @@
-#include "core/common/spscRing.h"
-
-#include <gtest/gtest.h>
-
 #include <cstdint>
 #include <thread>
 #include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/common/spscRing.h"
 
 namespace rigbench {
 namespace {
