@@ -1,11 +1,11 @@
 // The actuator reproduction targets A1-A18 of targets.md (standard conditions: piston locked,
 // proportional K_f = 2.44 unless stated). Targets the model reaches are asserted in their bands;
-// the documented misses (docs/model.md, "Targets the model misses") are asserted as the miss and
+// the documented misses (docs/model.md, section 3) are asserted as the miss and
 // its stated cause, so a change that alters either shows up here.
 #include <cmath>
 #include <complex>
-#include <map>
 #include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -20,29 +20,11 @@ namespace {
 using ::testing::HasSubstr;
 constexpr double kPi = 3.14159265358979323846;
 
+// Each test runs only its own experiment (ctest runs every test in its own process).
 class ActuatorTargets : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    config_ = new ActuatorConfig(loadActuatorConfig(defaultRigFile()));
-    results_ = new std::map<std::string, TargetResult>();
-    for (const TargetResult& r : runActuatorTargets(*config_)) (*results_)[r.id] = r;
-  }
-  static void TearDownTestSuite() {
-    delete results_;
-    delete config_;
-  }
-  static const TargetResult& target(const std::string& id) { return results_->at(id); }
-  static void expectInBand(const std::string& id) {
-    const TargetResult& r = target(id);
-    EXPECT_TRUE(r.pass) << id << " " << r.what << " = " << r.value << " not in [" << r.low << ", "
-                        << r.high << "]; " << r.note;
-  }
-
-  static ActuatorConfig* config_;
-  static std::map<std::string, TargetResult>* results_;
+  ActuatorConfig config_ = loadActuatorConfig(defaultRigFile());
 };
-ActuatorConfig* ActuatorTargets::config_ = nullptr;
-std::map<std::string, TargetResult>* ActuatorTargets::results_ = nullptr;
 
 // Frequency (Hz) where the linear part of the proportional loop, G(z) D(z) with the zero-order
 // hold's half-sample delay and the locked load cell with the linear damping term behind its 40 Hz
@@ -69,77 +51,121 @@ double linearPhaseCrossoverHz(const ActuatorConfig& c) {
   return 0.0;
 }
 
-TEST_F(ActuatorTargets, A1LargestPushForceIsAbout900N) { expectInBand("A1"); }
-TEST_F(ActuatorTargets, A2LargestPullForceIsAboutMinus700N) { expectInBand("A2"); }
-TEST_F(ActuatorTargets, A3OpenLoopBandwidthIsAbout20Hz) { expectInBand("A3"); }
-
-TEST_F(ActuatorTargets, A4ClosedLoopBandwidthAt120NIsTheDocumentedMissAboveTheBand) {
-  const TargetResult& r = target("A4");
-  EXPECT_GT(r.value, r.high);
-  EXPECT_THAT(r.note, HasSubstr("MISS:"));
+TEST_F(ActuatorTargets, A1LargestPushForceIsAbout900N) {
+  const double f = staticForce(config_, 2.0 * config_.controller.currentLimit);
+  EXPECT_GE(f, 810.0);
+  EXPECT_LE(f, 990.0);
 }
 
-TEST_F(ActuatorTargets, A5SmallSignalBandwidthIsTheDocumentedMissAboveTheBand) {
-  const TargetResult& r = target("A5");
-  EXPECT_GT(r.value, r.high);
-  EXPECT_THAT(r.note, HasSubstr("MISS:"));
+TEST_F(ActuatorTargets, A2LargestPullForceIsAboutMinus700N) {
+  const double f = staticForce(config_, -2.0 * config_.controller.currentLimit);
+  EXPECT_GE(f, -800.0);
+  EXPECT_LE(f, -600.0);
 }
 
-TEST_F(ActuatorTargets, A6BandwidthDoesNotIncreaseWithAmplitude) { expectInBand("A6"); }
+TEST_F(ActuatorTargets, A3OpenLoopBandwidthIsAbout20Hz) {
+  const double bw = bandwidth(config_, ForceLoop::OpenLoop, 0.02, 3.0);
+  EXPECT_GE(bw, 15.0);
+  EXPECT_LE(bw, 25.0);
+}
 
-TEST_F(ActuatorTargets, A7LimitCycleExistsJustAboveTheBandAsDocumented) {
-  const TargetResult& r = target("A7");
-  EXPECT_GT(r.value, 2.44);  // a limit cycle exists, and not at the nominal gain
-  EXPECT_LT(r.value, 6.0);
-  if (!r.pass) {
-    EXPECT_THAT(r.note, HasSubstr("MISS:"));
+TEST_F(ActuatorTargets, A4A5A6BandwidthsFallWithAmplitudeButSitAboveTheirBandsAsDocumented) {
+  const double amplitudes[] = {20.0, 30.0, 120.0, 220.0, 510.0};
+  double previous = 1e9;
+  for (double a : amplitudes) {
+    const double bw = bandwidth(config_, ForceLoop::Proportional, a, 3.0);
+    EXPECT_LE(bw, 1.01 * previous) << a << " N";  // A6, to the bisection resolution
+    previous = bw;
+    if (a == 120.0) {
+      EXPECT_GT(bw, 130.0);  // A4: documented miss, above 80-130 Hz
+    }
   }
+  EXPECT_GT(bandwidth(config_, ForceLoop::Proportional, 20.0, 6.0), 240.0);  // A5: documented miss
 }
 
-TEST_F(ActuatorTargets, A8LimitCycleSitsAtTheLinearPhaseCrossoverNotAt95Hz) {
-  // The documented cause of the miss: the oscillation is where the published linear blocks
-  // reach -180 degrees.
-  const double crossover = linearPhaseCrossoverHz(*config_);
+TEST_F(ActuatorTargets, A7A8LimitCycleSitsAtTheLinearPhaseCrossoverNotAt95Hz) {
+  const LimitCycleOnset onset = limitCycleOnset(config_);
+  // A limit cycle exists above the nominal gain (A7 is a documented near miss: 4.4 is the band's
+  // top) ...
+  EXPECT_GT(onset.kf, 2.44);
+  EXPECT_LT(onset.kf, 6.0);
+  // ... at the documented cause of the A8 miss: where the published linear blocks reach -180 deg.
+  const double crossover = linearPhaseCrossoverHz(config_);
   EXPECT_GT(crossover, 150.0);
-  EXPECT_NEAR(target("A8").value, crossover, 0.15 * crossover);
-  EXPECT_FALSE(target("A8").pass);
+  EXPECT_NEAR(onset.frequencyHz, crossover, 0.15 * crossover);
 }
 
-TEST_F(ActuatorTargets, A9NoLimitCycleAtTheNominalGain) { expectInBand("A9"); }
-
-TEST_F(ActuatorTargets, A10LeadLagSteadyErrorIsSmallButAboveTheBandAsDocumented) {
-  const TargetResult& r = target("A10");
-  EXPECT_GT(r.value, 0.0);
-  // The lead-lag's DC gain 7.5 against K_f = 2.44 must shrink the proportional loop's error:
-  // compare with the static error of a 200 N proportional step.
-  const StepMetrics proportional = forceStep(*config_, ForceLoop::Proportional, 200.0, 0.3);
-  EXPECT_LT(r.value, 0.5 * proportional.steadyStateError);
-  if (!r.pass) {
-    EXPECT_THAT(r.note, HasSubstr("MISS:"));
-  }
+TEST_F(ActuatorTargets, A9NoLimitCycleAtTheNominalGain) {
+  EXPECT_FALSE(freeOscillation(config_, 2.44).sustained);
 }
 
-TEST_F(ActuatorTargets, A11RiseTimeMissIsCausedByCurrentSaturation) {
-  const TargetResult& r = target("A11");
-  EXPECT_LT(r.value, r.low);
-  const ControllerConfig& c = config_->controller;
-  const double directCurrent = c.ka * makeLeadLag(c).d * 200.0;
-  EXPECT_GT(directCurrent, c.currentLimit);
-  EXPECT_THAT(r.note, HasSubstr("saturates"));
+TEST_F(ActuatorTargets, A10ToA13LeadLagStepAsDocumented) {
+  const StepMetrics step = forceStep(config_, ForceLoop::LeadLag, 200.0);
+  // A10, documented near miss: the lead-lag's DC gain 7.5 (against K_f = 2.44) shrinks the
+  // proportional loop's static error, but not to 8 N.
+  const StepMetrics proportional = forceStep(config_, ForceLoop::Proportional, 200.0, 0.3);
+  EXPECT_GT(step.steadyStateError, 0.0);
+  EXPECT_LT(step.steadyStateError, 0.5 * proportional.steadyStateError);
+  // A11, documented miss caused by current saturation: the direct term exceeds the limit.
+  const ControllerConfig& c = config_.controller;
+  EXPECT_GT(c.ka * makeLeadLag(c).d * 200.0, c.currentLimit);
+  EXPECT_LT(step.riseTime, 0.006);
+  // A12, A13 in band.
+  EXPECT_GE(step.overshoot, 0.10);
+  EXPECT_LE(step.overshoot, 0.22);
+  EXPECT_GE(step.settlingTime, 0.05);
+  EXPECT_LE(step.settlingTime, 0.15);
 }
 
-TEST_F(ActuatorTargets, A12LeadLagOvershootIsAbout16Percent) { expectInBand("A12"); }
-TEST_F(ActuatorTargets, A13LeadLagSettlesInAbout100ms) { expectInBand("A13"); }
-TEST_F(ActuatorTargets, A14LeadLagResidualAtZeroCommandIsBelow1N) { expectInBand("A14"); }
-TEST_F(ActuatorTargets, A15ProportionalLowFrequencyErrorIs5To25N) { expectInBand("A15"); }
-TEST_F(ActuatorTargets, A16SinusoidsShowLittleDistortion) { expectInBand("A16"); }
-TEST_F(ActuatorTargets, A17DampingCurvesReproduceFigure29) { expectInBand("A17"); }
-TEST_F(ActuatorTargets, A18HysteresisMinorLoopsCloseInsideTheMajorLoop) { expectInBand("A18"); }
+TEST_F(ActuatorTargets, A14LeadLagResidualAtZeroCommandIsBelow1N) {
+  EXPECT_LT(zeroCommandResidual(config_), 1.0);
+}
 
-TEST_F(ActuatorTargets, EveryTargetIsReportedOnceInOrder) {
-  const std::vector<TargetResult> all = runActuatorTargets(*config_);
+TEST_F(ActuatorTargets, A15ProportionalLowFrequencyErrorIs5To25N) {
+  const double error = lowFrequencyError(config_, 100.0, 0.5);
+  EXPECT_GE(error, 5.0);
+  EXPECT_LE(error, 25.0);
+}
+
+TEST_F(ActuatorTargets, A16SinusoidsShowLittleDistortion) {
+  EXPECT_LT(sineDistortion(config_, 500.0, 20.0), 0.10);
+  EXPECT_LT(sineDistortion(config_, 200.0, 63.0), 0.10);
+}
+
+TEST_F(ActuatorTargets, A17DampingCurvesReproduceFigure29) {
+  const DampingCheck d = checkDampingCurves(config_);
+  EXPECT_GE(d.topCurveAt35, 900.0);
+  EXPECT_LE(d.topCurveAt35, 1300.0);
+  EXPECT_TRUE(d.monotoneInVelocity);
+  EXPECT_TRUE(d.decreasingInOpening);
+}
+
+TEST_F(ActuatorTargets, A18HysteresisMinorLoopsCloseInsideTheMajorLoop) {
+  const HysteresisCheck h = checkHysteresis(config_);
+  EXPECT_GT(h.loopWidth, 0.0);
+  EXPECT_TRUE(h.minorLoopsInside);
+  EXPECT_TRUE(h.minorLoopsClose);
+}
+
+TEST_F(ActuatorTargets, ReportListsEveryTargetInOrderAndExplainsEveryMiss) {
+  const std::vector<TargetResult> all = runActuatorTargets(config_);
   ASSERT_EQ(all.size(), 18u);
-  for (std::size_t i = 0; i < all.size(); ++i) EXPECT_EQ(all[i].id, "A" + std::to_string(i + 1));
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const TargetResult& r = all[i];
+    EXPECT_EQ(r.id, "A" + std::to_string(i + 1));
+    if (r.id != "A17" && r.id != "A18") {
+      EXPECT_EQ(r.pass, r.value >= r.low && r.value <= r.high) << r.id;
+    }
+    if (!r.pass) {
+      EXPECT_THAT(r.note, HasSubstr("MISS:")) << r.id;
+    }
+  }
+  // The documented misses (docs/model.md, section 3) and nothing else.
+  for (const TargetResult& r : all) {
+    const bool documentedMiss = r.id == "A4" || r.id == "A5" || r.id == "A7" || r.id == "A8" ||
+                                r.id == "A10" || r.id == "A11";
+    EXPECT_EQ(r.pass, !documentedMiss) << r.id << " = " << r.value << "; " << r.note;
+  }
 }
 
 }  // namespace
