@@ -109,6 +109,28 @@ void explainMisses(std::vector<TargetResult>* results) {
 }
 }  // namespace
 
+Record simulate(const ActuatorConfig& config, ForceLoop loop,
+                const std::function<double(double)>& command, double duration) {
+  Actuator actuator(config, loop);
+  const double dt = config.samplePeriod;
+  const auto steps = static_cast<long>(std::ceil(duration / dt));
+  Record record;
+  record.time.reserve(static_cast<std::size_t>(steps));
+  record.command.reserve(static_cast<std::size_t>(steps));
+  record.force.reserve(static_cast<std::size_t>(steps));
+  ActuatorOutput out;
+  for (long k = 0; k < steps; ++k) {
+    const double u = command(static_cast<double>(k) * dt);
+    ActuatorInput in;
+    (loop == ForceLoop::OpenLoop ? in.currentCommand : in.forceCommand) = u;
+    actuator.step(in, &out);
+    record.time.push_back(out.time);
+    record.command.push_back(u);
+    record.force.push_back(out.sensedForce);
+  }
+  return record;
+}
+
 double staticForce(const ActuatorConfig& config, double currentCommand, double duration) {
   Actuator actuator(config, ForceLoop::OpenLoop);
   const auto steps = static_cast<long>(std::ceil(duration / config.samplePeriod));
@@ -217,23 +239,11 @@ LimitCycleOnset limitCycleOnset(const ActuatorConfig& config, double kfLow, doub
 }
 
 StepMetrics forceStep(const ActuatorConfig& config, ForceLoop loop, double stepN, double duration) {
-  Actuator actuator(config, loop);
   const double dt = config.samplePeriod;
   const double stepTime = 0.05;
-  const auto steps = static_cast<long>(std::ceil(duration / dt));
   StepMetrics m;
-  m.record.time.reserve(static_cast<std::size_t>(steps));
-  m.record.command.reserve(static_cast<std::size_t>(steps));
-  m.record.force.reserve(static_cast<std::size_t>(steps));
-  ActuatorOutput out;
-  for (long k = 0; k < steps; ++k) {
-    ActuatorInput in;
-    in.forceCommand = static_cast<double>(k) * dt >= stepTime ? stepN : 0.0;
-    actuator.step(in, &out);
-    m.record.time.push_back(out.time);
-    m.record.command.push_back(in.forceCommand);
-    m.record.force.push_back(out.sensedForce);
-  }
+  m.record = simulate(
+      config, loop, [&](double t) { return t >= stepTime ? stepN : 0.0; }, duration);
   const auto& f = m.record.force;
   const auto& t = m.record.time;
   const double final = mean(f, f.size() - static_cast<std::size_t>(std::llround(0.1 / dt)));

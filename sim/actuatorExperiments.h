@@ -5,6 +5,7 @@
 /// takes the configuration and its own stimulus parameters and returns measured numbers; none is
 /// real-time safe (they allocate their records). docs/model.md defines every measurement.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,12 @@ struct Record {
   std::vector<double> command;
   std::vector<double> force;
 };
+
+/// Runs the actuator from rest for `duration` s with the stimulus `command(t)` (F_des in N for the
+/// closed loops, valve current before the trim in A for OpenLoop; t is the start of each period)
+/// and the piston locked, recording every period. For plots and CSV of any experiment.
+Record simulate(const ActuatorConfig& config, ForceLoop loop,
+                const std::function<double(double)>& command, double duration);
 
 /// Steady sensed force (N) with the open-loop valve current held at `currentCommand` (A, before
 /// the trim; beyond the limit it saturates) for `duration` s: mean of the last 20 %. (A1, A2)
