@@ -1,0 +1,59 @@
+#include "hw/controlTick.h"
+
+namespace rigbench::hw {
+
+void ControlTick::begin(double now) noexcept {
+  supervisor_.beginRun(now);
+  first_ = true;
+  stale_ = 0;
+}
+
+Trip ControlTick::step(double runTime, double now, std::uint64_t tick, bool paused) noexcept {
+  const Status readStatus = rig_.read(&frame_);
+  if (readStatus != Status::Ok || !supervisor_.isFresh(frame_)) {
+    ++stale_;
+    return supervisor_.noFreshFrame(now, tick);
+  }
+  if (first_) {
+    law_.reset(frame_);
+    first_ = false;
+  }
+  SensorFrame lawFrame = frame_;
+  lawFrame.time = runTime;
+  const Status lawStatus = law_.step(lawFrame, &output_);
+  Trip trip = supervisor_.check(frame_, output_, lawStatus, now, tick);
+  if (!trip.tripped()) {
+    const Status writeStatus = rig_.write(output_.command);
+    if (writeStatus != Status::Ok) {
+      Trip failure;
+      failure.what = TripReason::BackendFailure;
+      failure.signal = toString(writeStatus);
+      failure.time = now;
+      failure.tick = tick;
+      supervisor_.trip(failure);
+      trip = supervisor_.lastTrip();
+    }
+  }
+
+  TelemetrySample s;
+  s.time = runTime;
+  s.tick = tick;
+  s.desiredAngle = output_.desired.position;
+  s.desiredVelocity = output_.desired.velocity;
+  s.desiredAcceleration = output_.desired.acceleration;
+  s.angle = output_.angle;
+  s.velocity = output_.velocity;
+  s.torque = output_.torque;
+  // After a trip the rig holds its safe state, not this tick's command.
+  s.forceCommand = trip.tripped() ? std::array<double, 2>{0.0, 0.0} : output_.command.force;
+  s.sensedForce = frame_.force;
+  s.lvdt = frame_.lvdt;
+  s.contact = output_.contact;
+  s.saturated = output_.saturated;
+  s.paused = paused;
+  s.status = lawStatus;
+  telemetry_.push(s);
+  return trip;
+}
+
+}  // namespace rigbench::hw

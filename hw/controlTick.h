@@ -1,0 +1,54 @@
+#pragma once
+/// @file controlTick.h
+/// One tick of the control thread: read -> control law -> supervisor -> write -> telemetry.
+
+#include <cstdint>
+
+#include "core/control/jointControlLaw.h"
+#include "core/control/rigInterface.h"
+#include "hw/safetySupervisor.h"
+#include "hw/telemetry.h"
+
+namespace rigbench::hw {
+
+/// The work of one period, without the timing (ControlLoop owns the clock). Holds references to
+/// objects that must outlive it. Not copyable.
+class ControlTick {
+ public:
+  ControlTick(JointControlLaw& law, SafetySupervisor& supervisor, RigInterface& rig,
+              Telemetry& telemetry) noexcept
+      : law_(law), supervisor_(supervisor), rig_(rig), telemetry_(telemetry) {}
+  ControlTick(const ControlTick&) = delete;
+  ControlTick& operator=(const ControlTick&) = delete;
+
+  /// Starts a run at loop time `now` [s]: the supervisor's history restarts, and the control law
+  /// is reset at the first fresh frame.
+  /// @note real-time safe.
+  void begin(double now) noexcept;
+
+  /// One tick. Reads a frame; without a fresh one, only the watchdog (and emergency stop) are
+  /// checked and nothing is written. Otherwise the control law runs on the frame with its time
+  /// replaced by `runTime` (the trajectory's clock), the supervisor checks frame and output, and
+  /// only if it does not trip is the command written and the sample published. A refused write
+  /// trips with BackendFailure.
+  /// @param runTime [s] trajectory time (stops while paused); @param now [s] loop time for the
+  /// watchdog; @param tick index; @param paused recorded in the telemetry.
+  /// @return the latched trip (tripped() false on a good tick).
+  /// @note real-time safe: no allocation, no locks, no I/O; never throws.
+  Trip step(double runTime, double now, std::uint64_t tick, bool paused) noexcept;
+
+  /// Ticks of this run without a fresh frame.
+  std::uint64_t staleFrames() const noexcept { return stale_; }
+
+ private:
+  JointControlLaw& law_;
+  SafetySupervisor& supervisor_;
+  RigInterface& rig_;
+  Telemetry& telemetry_;
+  SensorFrame frame_;
+  JointControlOutput output_;
+  bool first_ = true;
+  std::uint64_t stale_ = 0;
+};
+
+}  // namespace rigbench::hw

@@ -1,0 +1,545 @@
+#include "hw/experiment.h"
+
+#include <cmath>
+#include <limits>
+#include <set>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "core/common/validation.h"
+
+namespace rigbench::hw {
+
+using nlohmann::json;
+
+// ---------------------------------------------------------------------------------------------
+// Validation
+
+bool Experiment::isValid(std::string* error) const {
+  Validator v("Experiment");
+  std::string part;
+  auto check = [&](bool ok, const char* field) {
+    if (!ok) v.require(false, field, 0.0, part);
+  };
+  v.require(!name.empty(), "name", 0.0, "must not be empty");
+  v.require(!backend.empty(), "backend", 0.0, "must not be empty");
+  bool knownLoop = false;
+  for (const char* n : kForceLoopNames) knownLoop = knownLoop || forceLoop == n;
+  v.require(knownLoop, "forceLoop", 0.0,
+            "'" + forceLoop + "' must be one of open_loop, proportional, lead_lag");
+  check(law.isValid(&part), "law");
+  check(trajectory.isValid(&part), "trajectory");
+  check(loop.isValid(&part), "loop");
+  check(limits.isValid(&part), "limits");
+  if (loop.rateHz > 0.0) {
+    const double period = 1.0 / loop.rateHz;
+    auto samePeriod = [&](const char* field, double t) {
+      v.require(std::fabs(t - period) <= 1e-9 * period, field, t,
+                "must equal the loop period 1 / loop.rateHz = " + std::to_string(period) + " s");
+    };
+    samePeriod("law.velocity.sampleTime", law.velocity.sampleTime);
+    samePeriod("law.pid.sampleTime", law.pid.sampleTime);
+    samePeriod("law.hinf.sampleTime", law.hinf.sampleTime);
+  }
+  return v.report(error);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Writing
+
+namespace {
+
+json number(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  return x;
+}
+
+json vector2(const Eigen::Vector2d& v) { return json::array({number(v(0)), number(v(1))}); }
+
+json toJsonValue(const TrajectorySpec& s) {
+  json j{{"kind", toString(s.kind)}};
+  switch (s.kind) {
+    case TrajectoryKind::Standard: break;
+    case TrajectoryKind::ViaPoints: {
+      json times = json::array(), positions = json::array();
+      for (double t : s.times) times.push_back(number(t));
+      for (double p : s.positions) positions.push_back(number(p));
+      j["times"] = times;
+      j["positions"] = positions;
+      j["acceleration"] = number(s.acceleration);
+      break;
+    }
+    case TrajectoryKind::Step:
+      j["stepTime"] = number(s.stepTime);
+      j["from"] = number(s.from);
+      j["to"] = number(s.to);
+      j["duration"] = number(s.duration);
+      break;
+    case TrajectoryKind::Sinusoid:
+      j["offset"] = number(s.offset);
+      j["amplitude"] = number(s.amplitude);
+      j["frequencyHz"] = number(s.frequencyHz);
+      j["phase"] = number(s.phase);
+      j["duration"] = number(s.duration);
+      break;
+    case TrajectoryKind::Chirp:
+      j["offset"] = number(s.offset);
+      j["amplitude"] = number(s.amplitude);
+      j["f0Hz"] = number(s.f0Hz);
+      j["f1Hz"] = number(s.f1Hz);
+      j["logarithmic"] = s.logarithmic;
+      j["duration"] = number(s.duration);
+      break;
+    case TrajectoryKind::Prbs:
+      j["offset"] = number(s.offset);
+      j["amplitude"] = number(s.amplitude);
+      j["bitPeriod"] = number(s.bitPeriod);
+      j["registerLength"] = s.registerLength;
+      j["seed"] = s.seed;
+      j["duration"] = number(s.duration);
+      break;
+  }
+  return j;
+}
+
+json toJsonValue(const JointControlLawConfig& c) {
+  const JointGeometry& g = c.geometry;
+  return json{
+      {"controller",
+       {{"kind", toString(c.controller)},
+        {"pd",
+         {{"kp", number(c.pd.gains.kp)},
+          {"kd", number(c.pd.gains.kd)},
+          {"inertiaEstimate", number(c.pd.inertiaEstimate)},
+          {"feedforward", c.pd.feedforward}}},
+        {"pid",
+         {{"kp", number(c.pid.gains.kp)},
+          {"kd", number(c.pid.gains.kd)},
+          {"ki", number(c.pid.gains.ki)},
+          {"inertiaEstimate", number(c.pid.inertiaEstimate)},
+          {"sampleTime", number(c.pid.sampleTime)},
+          {"feedforward", c.pid.feedforward},
+          {"integralTorqueLimit", number(c.pid.integralTorqueLimit)},
+          {"torqueLimit", number(c.pid.torqueLimit)}}},
+        {"hinf",
+         {{"omegaA", number(c.hinf.spec.omegaA)},
+          {"inertiaEstimate", number(c.hinf.inertiaEstimate)},
+          {"sampleTime", number(c.hinf.sampleTime)},
+          {"feedforward", c.hinf.feedforward}}}}},
+      {"allocation",
+       {{"kind", toString(c.allocation)},
+        {"preloadN", number(c.preloadN)},
+        {"variableBandwidthFaN", number(c.variableBandwidthFaN)}}},
+      {"contact",
+       {{"regulation", c.contactRegulation},
+        {"forceStepThreshold", number(c.contact.forceStepThreshold)},
+        {"actuator", c.contact.actuator},
+        {"torque", number(c.contactTorque)}}},
+      {"forceClip", {{"maxPushForce", number(c.maxPushForce)}, {"maxPullForce", number(c.maxPullForce)}}},
+      {"geometry",
+       {{"k1", number(g.k1)},
+        {"k2", number(g.k2)},
+        {"r", number(g.r)},
+        {"rho10", number(g.rho10)},
+        {"rho20", number(g.rho20)},
+        {"psi", number(g.psi)}}},
+      {"velocityEstimator",
+       {{"sampleTime", number(c.velocity.sampleTime)},
+        {"lowPassPole", number(c.velocity.lowPassPole)},
+        {"loadCellStiffness", vector2(c.velocity.loadCellStiffness)}}}};
+}
+
+json toJsonValue(const ControlLoopConfig& c) {
+  return json{{"rateHz", number(c.rateHz)},
+              {"asFastAsPossible", c.asFastAsPossible},
+              {"realtimePriority", c.realtimePriority},
+              {"priority", c.priority},
+              {"lockMemory", c.lockMemory},
+              {"cpu", c.cpu},
+              {"overrunLogCapacity", c.overrunLogCapacity},
+              {"jitterBinWidth", number(c.jitterBinWidth)},
+              {"jitterBins", c.jitterBins}};
+}
+
+json toJsonValue(const SupervisorLimits& l) {
+  return json{{"maxForce", number(l.maxForce)},
+              {"maxValveCurrent", number(l.maxValveCurrent)},
+              {"minLvdt", number(l.minLvdt)},
+              {"maxLvdt", number(l.maxLvdt)},
+              {"minAngle", number(l.minAngle)},
+              {"maxAngle", number(l.maxAngle)},
+              {"maxVelocity", number(l.maxVelocity)},
+              {"lvdtFullScale", number(l.lvdtFullScale)},
+              {"forceFullScale", number(l.forceFullScale)},
+              {"frozenSamples", l.frozenSamples},
+              {"frozenCommandDelta", number(l.frozenCommandDelta)},
+              {"watchdogTimeout", number(l.watchdogTimeout)}};
+}
+
+json toJsonValue(const Trip& t) {
+  return json{{"what", t.name()},          {"signal", t.signal}, {"actuator", t.actuator},
+              {"time", number(t.time)},    {"tick", t.tick},     {"value", number(t.value)},
+              {"limit", number(t.limit)}};
+}
+
+}  // namespace
+
+std::string toJson(const Experiment& e) {
+  json j{{"schema", kExperimentSchema},
+         {"name", e.name},
+         {"backend", e.backend},
+         {"forceLoop", e.forceLoop},
+         {"duration", number(e.loop.duration)},
+         {"law", toJsonValue(e.law)},
+         {"trajectory", toJsonValue(e.trajectory)},
+         {"loop", toJsonValue(e.loop)},
+         {"limits", toJsonValue(e.limits)}};
+  return j.dump(2);
+}
+
+std::string toJson(const ExperimentResult& r) {
+  json drops = json::array();
+  for (const ConsumerDrops& d : r.drops) drops.push_back({{"consumer", d.name}, {"drops", d.drops}});
+  json overruns = json::array();
+  for (const OverrunRecord& o : r.overrunLog) {
+    overruns.push_back({{"time", number(o.time)},
+                        {"tick", o.tick},
+                        {"missedPeriods", o.missedPeriods},
+                        {"lateness", number(o.lateness)}});
+  }
+  const JitterStats& s = r.jitter;
+  json j{{"outcome", toString(r.outcome)},
+         {"trip", r.trip.tripped() ? toJsonValue(r.trip) : json(nullptr)},
+         {"ticks", r.ticks},
+         {"skippedPeriods", r.skippedPeriods},
+         {"overruns", r.overruns},
+         {"pausedTicks", r.pausedTicks},
+         {"pausedPeriods", r.pausedPeriods},
+         {"staleFrames", r.staleFrames},
+         {"runTime", number(r.runTime)},
+         {"rateHz", number(r.rateHz)},
+         {"asFastAsPossible", r.asFastAsPossible},
+         {"realtimeScheduling", r.realtimeScheduling},
+         {"memoryLocked", r.memoryLocked},
+         {"pinned", r.pinned},
+         {"warning", r.warning},
+         {"jitter",
+          {{"samples", s.samples},
+           {"p50", number(s.p50)},
+           {"p99", number(s.p99)},
+           {"p999", number(s.p999)},
+           {"max", number(s.max)},
+           {"mean", number(s.mean)},
+           {"beyondRange", s.beyondRange},
+           {"binWidth", number(s.binWidth)}}},
+         {"overrunLog", overruns},
+         {"drops", drops}};
+  return j.dump(2);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reading
+
+namespace {
+
+const char* typeName(const json& j) { return j.type_name(); }
+
+/// One JSON object being read: remembers its path for messages and which keys were used, so
+/// unknown keys can be reported.
+class Reader {
+ public:
+  Reader(const json& j, std::string path) : j_(j), path_(std::move(path)) {
+    if (!j_.is_object()) fail(path_, std::string("expected an object, got ") + typeName(j_));
+  }
+
+  [[noreturn]] static void fail(const std::string& path, const std::string& what) {
+    throw std::invalid_argument(path + ": " + what);
+  }
+
+  const json* find(const char* key) {
+    used_.insert(key);
+    const auto it = j_.find(key);
+    return it == j_.end() ? nullptr : &*it;
+  }
+  std::string at(const char* key) const { return path_ + "." + key; }
+
+  static double toNumber(const json& v, const std::string& path) {
+    if (v.is_number()) return v.get<double>();
+    if (v.is_string()) {
+      const std::string s = v.get<std::string>();
+      if (s == "inf") return std::numeric_limits<double>::infinity();
+      if (s == "-inf") return -std::numeric_limits<double>::infinity();
+      if (s == "nan") return std::numeric_limits<double>::quiet_NaN();
+      fail(path, "expected a number (or \"inf\", \"-inf\", \"nan\"), got \"" + s + "\"");
+    }
+    fail(path, std::string("expected a number, got ") + typeName(v));
+  }
+
+  void number(const char* key, double* out) {
+    if (const json* v = find(key)) *out = toNumber(*v, at(key));
+  }
+  void boolean(const char* key, bool* out) {
+    if (const json* v = find(key)) {
+      if (!v->is_boolean()) fail(at(key), std::string("expected true or false, got ") + typeName(*v));
+      *out = v->get<bool>();
+    }
+  }
+  void text(const char* key, std::string* out) {
+    if (const json* v = find(key)) {
+      if (!v->is_string()) fail(at(key), std::string("expected a string, got ") + typeName(*v));
+      *out = v->get<std::string>();
+    }
+  }
+  template <typename Int>
+  void integer(const char* key, Int* out) {
+    if (const json* v = find(key)) {
+      if (!v->is_number_integer()) {
+        fail(at(key), std::string("expected an integer, got ") + typeName(*v));
+      }
+      const auto x = v->get<long long>();
+      if (x < static_cast<long long>(std::numeric_limits<Int>::min()) ||
+          (x > 0 && static_cast<unsigned long long>(x) >
+                        static_cast<unsigned long long>(std::numeric_limits<Int>::max()))) {
+        fail(at(key), "integer " + std::to_string(x) + " out of range");
+      }
+      *out = static_cast<Int>(x);
+    }
+  }
+  void numbers(const char* key, std::vector<double>* out) {
+    if (const json* v = find(key)) {
+      if (!v->is_array()) fail(at(key), std::string("expected an array, got ") + typeName(*v));
+      out->clear();
+      for (std::size_t i = 0; i < v->size(); ++i) {
+        out->push_back(toNumber((*v)[i], at(key) + "[" + std::to_string(i) + "]"));
+      }
+    }
+  }
+  void vector2(const char* key, Eigen::Vector2d* out) {
+    std::vector<double> values;
+    if (find(key) == nullptr) return;
+    numbers(key, &values);
+    if (values.size() != 2) {
+      fail(at(key), "expected 2 numbers, got " + std::to_string(values.size()));
+    }
+    *out = Eigen::Vector2d(values[0], values[1]);
+  }
+  /// Reads a nested object with `read(Reader&)` when the key is present.
+  template <typename F>
+  void object(const char* key, F read) {
+    if (const json* v = find(key)) {
+      Reader nested(*v, at(key));
+      read(nested);
+      nested.finish();
+    }
+  }
+  /// Every key must have been asked for.
+  void finish() const {
+    for (auto it = j_.begin(); it != j_.end(); ++it) {
+      if (used_.count(it.key()) == 0) fail(path_, "unknown key '" + it.key() + "'");
+    }
+  }
+
+ private:
+  const json& j_;
+  std::string path_;
+  std::set<std::string> used_;
+};
+
+template <typename Enum, std::size_t N>
+void enumeration(Reader& r, const char* key, const Enum (&values)[N], Enum* out) {
+  std::string name;
+  if (r.find(key) == nullptr) return;
+  r.text(key, &name);
+  std::string known;
+  for (Enum e : values) {
+    if (name == toString(e)) {
+      *out = e;
+      return;
+    }
+    known += std::string(known.empty() ? "" : ", ") + toString(e);
+  }
+  Reader::fail(r.at(key), "unknown name '" + name + "' (one of " + known + ")");
+}
+
+void readLaw(Reader& r, JointControlLawConfig* c) {
+  r.object("controller", [c](Reader& k) {
+    const ControllerKind kinds[] = {ControllerKind::Pd, ControllerKind::RobustPid,
+                                    ControllerKind::HInfLead};
+    enumeration(k, "kind", kinds, &c->controller);
+    k.object("pd", [c](Reader& p) {
+      p.number("kp", &c->pd.gains.kp);
+      p.number("kd", &c->pd.gains.kd);
+      p.number("inertiaEstimate", &c->pd.inertiaEstimate);
+      p.boolean("feedforward", &c->pd.feedforward);
+    });
+    k.object("pid", [c](Reader& p) {
+      p.number("kp", &c->pid.gains.kp);
+      p.number("kd", &c->pid.gains.kd);
+      p.number("ki", &c->pid.gains.ki);
+      p.number("inertiaEstimate", &c->pid.inertiaEstimate);
+      p.number("sampleTime", &c->pid.sampleTime);
+      p.boolean("feedforward", &c->pid.feedforward);
+      p.number("integralTorqueLimit", &c->pid.integralTorqueLimit);
+      p.number("torqueLimit", &c->pid.torqueLimit);
+    });
+    k.object("hinf", [c](Reader& p) {
+      p.number("omegaA", &c->hinf.spec.omegaA);
+      p.number("inertiaEstimate", &c->hinf.inertiaEstimate);
+      p.number("sampleTime", &c->hinf.sampleTime);
+      p.boolean("feedforward", &c->hinf.feedforward);
+    });
+  });
+  r.object("allocation", [c](Reader& a) {
+    const AllocationKind kinds[] = {AllocationKind::MinimumTwoNorm,
+                                    AllocationKind::MinimumInfinityNorm};
+    enumeration(a, "kind", kinds, &c->allocation);
+    a.number("preloadN", &c->preloadN);
+    a.number("variableBandwidthFaN", &c->variableBandwidthFaN);
+  });
+  r.object("contact", [c](Reader& k) {
+    k.boolean("regulation", &c->contactRegulation);
+    k.number("forceStepThreshold", &c->contact.forceStepThreshold);
+    k.integer("actuator", &c->contact.actuator);
+    k.number("torque", &c->contactTorque);
+  });
+  r.object("forceClip", [c](Reader& f) {
+    f.number("maxPushForce", &c->maxPushForce);
+    f.number("maxPullForce", &c->maxPullForce);
+  });
+  r.object("geometry", [c](Reader& g) {
+    g.number("k1", &c->geometry.k1);
+    g.number("k2", &c->geometry.k2);
+    g.number("r", &c->geometry.r);
+    g.number("rho10", &c->geometry.rho10);
+    g.number("rho20", &c->geometry.rho20);
+    g.number("psi", &c->geometry.psi);
+  });
+  r.object("velocityEstimator", [c](Reader& v) {
+    v.number("sampleTime", &c->velocity.sampleTime);
+    v.number("lowPassPole", &c->velocity.lowPassPole);
+    v.vector2("loadCellStiffness", &c->velocity.loadCellStiffness);
+  });
+}
+
+void readTrajectory(Reader& r, TrajectorySpec* s) {
+  enumeration(r, "kind",
+              {TrajectoryKind::Standard, TrajectoryKind::ViaPoints, TrajectoryKind::Step,
+               TrajectoryKind::Sinusoid, TrajectoryKind::Chirp, TrajectoryKind::Prbs},
+              &s->kind);
+  // Only the kind's own fields are accepted, so a misspelt or misplaced parameter is an error.
+  switch (s->kind) {
+    case TrajectoryKind::Standard: break;
+    case TrajectoryKind::ViaPoints:
+      r.numbers("times", &s->times);
+      r.numbers("positions", &s->positions);
+      r.number("acceleration", &s->acceleration);
+      break;
+    case TrajectoryKind::Step:
+      r.number("stepTime", &s->stepTime);
+      r.number("from", &s->from);
+      r.number("to", &s->to);
+      r.number("duration", &s->duration);
+      break;
+    case TrajectoryKind::Sinusoid:
+      r.number("offset", &s->offset);
+      r.number("amplitude", &s->amplitude);
+      r.number("frequencyHz", &s->frequencyHz);
+      r.number("phase", &s->phase);
+      r.number("duration", &s->duration);
+      break;
+    case TrajectoryKind::Chirp:
+      r.number("offset", &s->offset);
+      r.number("amplitude", &s->amplitude);
+      r.number("f0Hz", &s->f0Hz);
+      r.number("f1Hz", &s->f1Hz);
+      r.boolean("logarithmic", &s->logarithmic);
+      r.number("duration", &s->duration);
+      break;
+    case TrajectoryKind::Prbs:
+      r.number("offset", &s->offset);
+      r.number("amplitude", &s->amplitude);
+      r.number("bitPeriod", &s->bitPeriod);
+      r.integer("registerLength", &s->registerLength);
+      r.integer("seed", &s->seed);
+      r.number("duration", &s->duration);
+      break;
+  }
+}
+
+void readLoop(Reader& r, ControlLoopConfig* c) {
+  r.number("rateHz", &c->rateHz);
+  r.boolean("asFastAsPossible", &c->asFastAsPossible);
+  r.boolean("realtimePriority", &c->realtimePriority);
+  r.integer("priority", &c->priority);
+  r.boolean("lockMemory", &c->lockMemory);
+  r.integer("cpu", &c->cpu);
+  r.integer("overrunLogCapacity", &c->overrunLogCapacity);
+  r.number("jitterBinWidth", &c->jitterBinWidth);
+  r.integer("jitterBins", &c->jitterBins);
+}
+
+void readLimits(Reader& r, SupervisorLimits* l) {
+  r.number("maxForce", &l->maxForce);
+  r.number("maxValveCurrent", &l->maxValveCurrent);
+  r.number("minLvdt", &l->minLvdt);
+  r.number("maxLvdt", &l->maxLvdt);
+  r.number("minAngle", &l->minAngle);
+  r.number("maxAngle", &l->maxAngle);
+  r.number("maxVelocity", &l->maxVelocity);
+  r.number("lvdtFullScale", &l->lvdtFullScale);
+  r.number("forceFullScale", &l->forceFullScale);
+  r.integer("frozenSamples", &l->frozenSamples);
+  r.number("frozenCommandDelta", &l->frozenCommandDelta);
+  r.number("watchdogTimeout", &l->watchdogTimeout);
+}
+
+}  // namespace
+
+Experiment experimentFromJson(const std::string& text) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw std::invalid_argument(std::string("experiment: malformed JSON: ") + e.what());
+  }
+  Experiment e;
+  Reader r(j, "experiment");
+  std::string schema;
+  r.text("schema", &schema);
+  if (schema != kExperimentSchema) {
+    Reader::fail("experiment.schema", "'" + schema + "' is not supported (expected '" +
+                                          kExperimentSchema + "')");
+  }
+  r.text("name", &e.name);
+  r.text("backend", &e.backend);
+  r.text("forceLoop", &e.forceLoop);
+  r.number("duration", &e.loop.duration);
+  r.object("law", [&e](Reader& law) { readLaw(law, &e.law); });
+  r.object("trajectory", [&e](Reader& t) { readTrajectory(t, &e.trajectory); });
+  r.object("loop", [&e](Reader& l) { readLoop(l, &e.loop); });
+  r.object("limits", [&e](Reader& l) { readLimits(l, &e.limits); });
+  r.finish();
+  return e;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Running
+
+ExperimentResult runExperiment(const Experiment& experiment, RigInterface& rig,
+                               Telemetry& telemetry) {
+  std::string error;
+  if (!experiment.isValid(&error)) throw std::invalid_argument(error);
+  if (experiment.backend != rig.name()) {
+    throw std::invalid_argument("Experiment.backend = '" + experiment.backend +
+                                "': the rig given is '" + rig.name() + "'");
+  }
+  const std::unique_ptr<Trajectory> trajectory = makeTrajectory(experiment.trajectory);
+  JointControlLaw law(experiment.law, *trajectory);
+  SafetySupervisor supervisor(experiment.limits, rig);
+  ControlLoop loop(experiment.loop, law, supervisor, rig, telemetry);
+  return loop.run();
+}
+
+}  // namespace rigbench::hw

@@ -1,0 +1,64 @@
+#pragma once
+/// @file experiment.h
+/// An experiment: the complete, serialisable configuration of one run (backend, controller and
+/// its parameters, allocation, pre-load, F_a, feedforward, force-loop type, trajectory, duration,
+/// rate, limits), its JSON form, and the runner that turns it into an ExperimentResult.
+
+#include <string>
+
+#include "core/control/jointControlLaw.h"
+#include "core/control/rigInterface.h"
+#include "hw/controlLoop.h"
+#include "hw/runResult.h"
+#include "hw/safetySupervisor.h"
+#include "hw/telemetry.h"
+#include "hw/trajectorySpec.h"
+
+namespace rigbench::hw {
+
+/// Names of the analog force-loop types a backend can be set to (thesis chapter 2):
+/// "open_loop", "proportional", "lead_lag".
+inline constexpr const char* kForceLoopNames[] = {"open_loop", "proportional", "lead_lag"};
+
+/// Version tag written to and required in experiment JSON.
+inline constexpr const char* kExperimentSchema = "rigbench-experiment/1";
+
+struct Experiment {
+  std::string name = "experiment";     ///< free text, non-empty
+  std::string backend = "sim";         ///< the backend's name() the experiment must run on
+  std::string forceLoop = "proportional";  ///< one of kForceLoopNames
+  /// Controller kind and parameters (pd / pid / hinf, each with its feedforward flag),
+  /// allocation, pre-load F_pl, F_a, contact regulation, force clipping, geometry, velocity
+  /// estimator.
+  JointControlLawConfig law;
+  TrajectorySpec trajectory;
+  ControlLoopConfig loop;  ///< rate, duration, scheduling
+  SupervisorLimits limits;
+
+  /// Every part valid, and every sample time of the control law (velocity estimator, PID,
+  /// H-inf lead) equal to the loop period 1 / loop.rateHz (relative 1e-9).
+  /// @return false, with every broken rule (field, value, rule) in `error`.
+  bool isValid(std::string* error) const;
+};
+
+/// Pretty-printed JSON (schema kExperimentSchema). Lossless: doubles are written with
+/// round-trip precision; infinities and NaN as the strings "inf", "-inf", "nan".
+std::string toJson(const Experiment& experiment);
+
+/// Parses experiment JSON. Keys left out keep their defaults; unknown keys are errors.
+/// @throws std::invalid_argument naming the JSON path and the problem, e.g.
+///   "experiment.controller.pd.kp: expected a number, got string", for malformed JSON, a wrong
+///   schema, wrong types, unknown names or keys. The result is not validated: call isValid().
+Experiment experimentFromJson(const std::string& text);
+
+/// JSON of a result (outcome, trip, jitter, counts, drops, warnings); for reports.
+std::string toJson(const ExperimentResult& result);
+
+/// Runs an experiment on a backend: validates it, builds its trajectory, control law, supervisor
+/// and loop, runs to the end and returns the result. Setup code; blocks for the run.
+/// @throws std::invalid_argument for an invalid experiment or when rig.name() differs from
+///   experiment.backend.
+ExperimentResult runExperiment(const Experiment& experiment, RigInterface& rig,
+                               Telemetry& telemetry);
+
+}  // namespace rigbench::hw

@@ -1,0 +1,275 @@
+#include "hw/safetySupervisor.h"
+
+#include <cmath>
+#include <cstring>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/common/validation.h"
+
+namespace rigbench::hw {
+
+bool SupervisorLimits::isValid(std::string* error) const {
+  Validator v("SupervisorLimits");
+  v.positive("maxForce", maxForce)
+      .positive("maxValveCurrent", maxValveCurrent)
+      .finite("minLvdt", minLvdt)
+      .finite("maxLvdt", maxLvdt)
+      .require(minLvdt < maxLvdt, "minLvdt", minLvdt, "must be < maxLvdt")
+      .finite("minAngle", minAngle)
+      .finite("maxAngle", maxAngle)
+      .require(minAngle < maxAngle, "minAngle", minAngle, "must be < maxAngle")
+      .positive("maxVelocity", maxVelocity)
+      .positive("lvdtFullScale", lvdtFullScale)
+      .require(!(lvdtFullScale < std::fabs(minLvdt)) && !(lvdtFullScale < std::fabs(maxLvdt)),
+               "lvdtFullScale", lvdtFullScale, "must be >= |minLvdt| and >= |maxLvdt|")
+      .positive("forceFullScale", forceFullScale)
+      .require(!(forceFullScale < maxForce), "forceFullScale", forceFullScale,
+               "must be >= maxForce")
+      .require(frozenSamples == 0 || frozenSamples >= 2, "frozenSamples", frozenSamples,
+               "must be 0 (off) or >= 2")
+      .nonNegative("frozenCommandDelta", frozenCommandDelta)
+      .positive("watchdogTimeout", watchdogTimeout);
+  return v.report(error);
+}
+
+const char* toString(TripReason reason) noexcept {
+  switch (reason) {
+    case TripReason::None: return "none";
+    case TripReason::EmergencyStop: return "emergency_stop";
+    case TripReason::SensorNotFinite: return "sensor_not_finite";
+    case TripReason::SensorOutOfRange: return "sensor_out_of_range";
+    case TripReason::SensorFrozen: return "sensor_frozen";
+    case TripReason::CommunicationLost: return "communication_lost";
+    case TripReason::ForceLimit: return "force_limit";
+    case TripReason::ValveCurrentLimit: return "valve_current_limit";
+    case TripReason::StrokeLimit: return "stroke_limit";
+    case TripReason::AngleLimit: return "angle_limit";
+    case TripReason::VelocityLimit: return "velocity_limit";
+    case TripReason::ControlLawFailure: return "control_law_failure";
+    case TripReason::BackendFailure: return "backend_failure";
+  }
+  return "unknown";
+}
+
+std::string describe(const Trip& trip) {
+  if (!trip.tripped()) return "not tripped";
+  std::ostringstream out;
+  out << trip.name() << ": " << trip.signal;
+  if (trip.actuator != 0) out << ' ' << trip.actuator;
+  out << " = " << trip.value;
+  if (!std::isnan(trip.limit)) out << " (limit " << trip.limit << ')';
+  out << " at t = " << trip.time << " s, tick " << trip.tick;
+  return out.str();
+}
+
+namespace {
+const SupervisorLimits& validated(const SupervisorLimits& limits) {
+  std::string error;
+  if (!limits.isValid(&error)) throw std::invalid_argument(error);
+  return limits;
+}
+
+bool sameBits(double a, double b) noexcept { return std::memcmp(&a, &b, sizeof(double)) == 0; }
+
+Trip make(TripReason what, const char* signal, int actuator, double value, double limit,
+          double now, std::uint64_t tick) noexcept {
+  Trip t;
+  t.what = what;
+  t.signal = signal;
+  t.actuator = actuator;
+  t.value = value;
+  t.limit = limit;
+  t.time = now;
+  t.tick = tick;
+  return t;
+}
+}  // namespace
+
+SafetySupervisor::SafetySupervisor(const SupervisorLimits& limits, RigInterface& rig)
+    : limits_(validated(limits)), rig_(rig) {}
+
+Status SafetySupervisor::arm() {
+  if (tripped() || emergencyStopRequested()) return Status::Error;
+  return rig_.arm();
+}
+
+Status SafetySupervisor::disarm() noexcept { return rig_.disarm(); }
+
+void SafetySupervisor::acknowledge() noexcept {
+  emergencyStop_.store(false, std::memory_order_release);
+  latched_.store(false, std::memory_order_release);
+}
+
+void SafetySupervisor::beginRun(double now) noexcept {
+  haveFrame_ = false;
+  lastSequence_ = 0;
+  lastFreshTime_ = now;
+  previousReading_.fill(0.0);
+  frozenCount_.fill(0);
+  previousCommand_.fill(0.0);
+  commandChanged_ = false;
+}
+
+bool SafetySupervisor::isFresh(const SensorFrame& frame) const noexcept {
+  return !haveFrame_ || frame.sequence > lastSequence_;
+}
+
+void SafetySupervisor::trip(const Trip& t) noexcept {
+  rig_.safeState();
+  if (!latched_.load(std::memory_order_acquire)) {
+    last_ = t;
+    ++tripCount_;
+    latched_.store(true, std::memory_order_release);
+  }
+}
+
+Trip SafetySupervisor::raise(const Trip& t) noexcept {
+  trip(t);
+  return last_;
+}
+
+Trip SafetySupervisor::noFreshFrame(double now, std::uint64_t tick) noexcept {
+  if (tripped()) return last_;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (emergencyStopRequested()) {
+    return raise(make(TripReason::EmergencyStop, "operator", 0, nan, nan, now, tick));
+  }
+  const double silence = now - lastFreshTime_;
+  if (silence > limits_.watchdogTimeout) {
+    return raise(make(TripReason::CommunicationLost, "frame", 0, silence, limits_.watchdogTimeout,
+                      now, tick));
+  }
+  return Trip{};
+}
+
+Trip SafetySupervisor::sensorSanity(const SensorFrame& f, double now,
+                                    std::uint64_t tick) noexcept {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (!std::isfinite(f.time)) {
+    return make(TripReason::SensorNotFinite, "time", 0, f.time, nan, now, tick);
+  }
+  for (int i = 0; i < 2; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    if (!std::isfinite(f.lvdt[k])) {
+      return make(TripReason::SensorNotFinite, "lvdt", i + 1, f.lvdt[k], nan, now, tick);
+    }
+    if (!std::isfinite(f.force[k])) {
+      return make(TripReason::SensorNotFinite, "load-cell force", i + 1, f.force[k], nan, now,
+                  tick);
+    }
+    // NaN means "not measured" for these two; infinity is a fault.
+    if (std::isinf(f.valveCurrent[k])) {
+      return make(TripReason::SensorNotFinite, "valve current", i + 1, f.valveCurrent[k], nan,
+                  now, tick);
+    }
+    if (std::isinf(f.lvdtVelocity[k])) {
+      return make(TripReason::SensorNotFinite, "lvdt velocity", i + 1, f.lvdtVelocity[k], nan,
+                  now, tick);
+    }
+  }
+  for (int i = 0; i < 2; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    if (std::fabs(f.lvdt[k]) > limits_.lvdtFullScale) {
+      return make(TripReason::SensorOutOfRange, "lvdt", i + 1, f.lvdt[k], limits_.lvdtFullScale,
+                  now, tick);
+    }
+    if (std::fabs(f.force[k]) > limits_.forceFullScale) {
+      return make(TripReason::SensorOutOfRange, "load-cell force", i + 1, f.force[k],
+                  limits_.forceFullScale, now, tick);
+    }
+  }
+  if (limits_.frozenSamples > 0 && haveFrame_) {
+    const std::array<double, 4> reading{f.lvdt[0], f.lvdt[1], f.force[0], f.force[1]};
+    for (std::size_t c = 0; c < reading.size(); ++c) {
+      if (!sameBits(reading[c], previousReading_[c])) {
+        frozenCount_[c] = 0;
+      } else if (commandChanged_) {
+        ++frozenCount_[c];
+      }
+      if (frozenCount_[c] >= limits_.frozenSamples) {
+        return make(TripReason::SensorFrozen, c < 2 ? "lvdt" : "load-cell force",
+                    static_cast<int>(c % 2) + 1, frozenCount_[c], limits_.frozenSamples, now,
+                    tick);
+      }
+    }
+  }
+  return Trip{};
+}
+
+Trip SafetySupervisor::limitChecks(const SensorFrame& f, const JointControlOutput& out,
+                                   Status lawStatus, double now, std::uint64_t tick) noexcept {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int i = 0; i < 2; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    if (f.lvdt[k] < limits_.minLvdt) {
+      return make(TripReason::StrokeLimit, "lvdt", i + 1, f.lvdt[k], limits_.minLvdt, now, tick);
+    }
+    if (f.lvdt[k] > limits_.maxLvdt) {
+      return make(TripReason::StrokeLimit, "lvdt", i + 1, f.lvdt[k], limits_.maxLvdt, now, tick);
+    }
+  }
+  for (int i = 0; i < 2; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    if (std::fabs(f.force[k]) > limits_.maxForce) {
+      return make(TripReason::ForceLimit, "load-cell force", i + 1, f.force[k], limits_.maxForce,
+                  now, tick);
+    }
+  }
+  for (int i = 0; i < 2; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    if (std::fabs(f.valveCurrent[k]) > limits_.maxValveCurrent) {  // false for NaN
+      return make(TripReason::ValveCurrentLimit, "valve current", i + 1, f.valveCurrent[k],
+                  limits_.maxValveCurrent, now, tick);
+    }
+  }
+  if (lawStatus != Status::Ok && lawStatus != Status::Saturated) {
+    return make(TripReason::ControlLawFailure, toString(lawStatus), 0, nan, nan, now, tick);
+  }
+  if (!(out.angle >= limits_.minAngle)) {
+    return make(TripReason::AngleLimit, "joint angle", 0, out.angle, limits_.minAngle, now, tick);
+  }
+  if (!(out.angle <= limits_.maxAngle)) {
+    return make(TripReason::AngleLimit, "joint angle", 0, out.angle, limits_.maxAngle, now, tick);
+  }
+  if (!(std::fabs(out.velocity) <= limits_.maxVelocity)) {
+    return make(TripReason::VelocityLimit, "joint velocity", 0, out.velocity,
+                limits_.maxVelocity, now, tick);
+  }
+  for (int i = 0; i < 2; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    if (!(std::fabs(out.command.force[k]) <= limits_.maxForce)) {
+      return make(TripReason::ForceLimit, "force command", i + 1, out.command.force[k],
+                  limits_.maxForce, now, tick);
+    }
+  }
+  return Trip{};
+}
+
+Trip SafetySupervisor::check(const SensorFrame& frame, const JointControlOutput& output,
+                             Status lawStatus, double now, std::uint64_t tick) noexcept {
+  if (tripped()) return last_;
+  if (emergencyStopRequested()) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    return raise(make(TripReason::EmergencyStop, "operator", 0, nan, nan, now, tick));
+  }
+  Trip t = sensorSanity(frame, now, tick);
+  if (!t.tripped()) t = limitChecks(frame, output, lawStatus, now, tick);
+
+  // History for the next tick: the watchdog, frozen-sensor references and command change.
+  haveFrame_ = true;
+  lastSequence_ = frame.sequence;
+  lastFreshTime_ = now;
+  previousReading_ = {frame.lvdt[0], frame.lvdt[1], frame.force[0], frame.force[1]};
+  commandChanged_ = false;
+  for (std::size_t k = 0; k < 2; ++k) {
+    commandChanged_ = commandChanged_ || std::fabs(output.command.force[k] - previousCommand_[k]) >
+                                             limits_.frozenCommandDelta;
+  }
+  previousCommand_ = output.command.force;
+
+  if (t.tripped()) return raise(t);
+  return t;
+}
+
+}  // namespace rigbench::hw
