@@ -204,16 +204,5 @@ TEST(Actuator, FinerIntegrationGivesTheSameResponse) {
   EXPECT_LT(worst, 0.37);
 }
 
-TEST(ActuatorExperiments, SimulateRecordsEveryPeriodOfTheStimulus) {
-  const ActuatorConfig c = rig();
-  const Record r = simulate(
-      c, ForceLoop::Proportional, [](double t) { return t < 0.01 ? 0.0 : 50.0; }, 0.02);
-  ASSERT_EQ(r.time.size(), 100u);
-  EXPECT_NEAR(r.time.back(), 0.02, 1e-12);
-  EXPECT_EQ(r.command.front(), 0.0);
-  EXPECT_EQ(r.command.back(), 50.0);
-  EXPECT_GT(r.force.back(), 25.0);  // the loop has responded to the 50 N step
-}
-
 }  // namespace
 }  // namespace rigbench::sim

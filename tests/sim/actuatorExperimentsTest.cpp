@@ -1,7 +1,7 @@
-// The actuator reproduction targets A1-A18 of targets.md (standard conditions: piston locked,
-// proportional K_f = 2.44 unless stated). Targets the model reaches are asserted in their bands;
-// the documented misses (docs/model.md, section 3) are asserted as the miss and
-// its stated cause, so a change that alters either shows up here.
+// The experiments of sim/actuatorExperiments.h and the actuator reproduction targets A1-A18 of
+// targets.md (standard conditions: piston locked, proportional K_f = 2.44 unless stated). Targets
+// the model reaches are asserted in their bands; the documented misses (docs/model.md, section 3)
+// are asserted as the miss and its stated cause, so a change that alters either shows up here.
 #include <cmath>
 #include <complex>
 #include <string>
@@ -49,6 +49,17 @@ double linearPhaseCrossoverHz(const ActuatorConfig& c) {
     previous = phase;
   }
   return 0.0;
+}
+
+TEST(ActuatorExperiments, SimulateRecordsEveryPeriodOfTheStimulus) {
+  const ActuatorConfig c = loadActuatorConfig(defaultRigFile());
+  const Record r = simulate(
+      c, ForceLoop::Proportional, [](double t) { return t < 0.01 ? 0.0 : 50.0; }, 0.02);
+  ASSERT_EQ(r.time.size(), 100u);
+  EXPECT_NEAR(r.time.back(), 0.02, 1e-12);
+  EXPECT_EQ(r.command.front(), 0.0);
+  EXPECT_EQ(r.command.back(), 50.0);
+  EXPECT_GT(r.force.back(), 25.0);  // the loop has responded to the 50 N step
 }
 
 TEST_F(ActuatorTargets, A1LargestPushForceIsAbout900N) {
