@@ -1,0 +1,134 @@
+#include "widgets/plotStyle.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include <QFont>
+#include <QFrame>
+#include <QPalette>
+#include <QPen>
+#include <qwt_legend.h>
+#include <qwt_plot.h>
+#include <qwt_plot_canvas.h>
+#include <qwt_plot_grid.h>
+#include <qwt_plot_layout.h>
+#include <qwt_scale_draw.h>
+#include <qwt_scale_engine.h>
+#include <qwt_scale_widget.h>
+#include <qwt_text.h>
+
+namespace rigbench::widgets::detail {
+
+VectorSeriesData::VectorSeriesData(const std::vector<double>& x, const std::vector<double>& y)
+    : x_(x), y_(y) {}
+
+size_t VectorSeriesData::size() const { return std::min(x_.size(), y_.size()); }
+
+QPointF VectorSeriesData::sample(size_t i) const { return {x_[i], y_[i]}; }
+
+QRectF VectorSeriesData::boundingRect() const {
+  if (d_boundingRect.width() >= 0.0) {
+    return d_boundingRect;  // cached
+  }
+  double minX = std::numeric_limits<double>::infinity();
+  double maxX = -minX;
+  double minY = minX;
+  double maxY = -minX;
+  for (size_t i = 0; i < size(); ++i) {
+    if (!std::isfinite(x_[i]) || !std::isfinite(y_[i])) {
+      continue;
+    }
+    minX = std::min(minX, x_[i]);
+    maxX = std::max(maxX, x_[i]);
+    minY = std::min(minY, y_[i]);
+    maxY = std::max(maxY, y_[i]);
+  }
+  if (minX > maxX) {
+    return {0.0, 0.0, -1.0, -1.0};  // Qwt's "invalid": no finite sample
+  }
+  d_boundingRect = QRectF(minX, minY, maxX - minX, maxY - minY);
+  return d_boundingRect;
+}
+
+QColor seriesColor(std::size_t i) {
+  // Tableau-10 order: distinct hues with distinct lightness.
+  static const std::array<QColor, 8> palette{
+      {QColor(31, 119, 180), QColor(214, 39, 40), QColor(44, 160, 44), QColor(255, 127, 14),
+       QColor(148, 103, 189), QColor(140, 86, 75), QColor(227, 119, 194), QColor(23, 190, 207)}};
+  return palette[i % palette.size()];
+}
+
+QString toQString(const std::string& s) { return QString::fromStdString(s); }
+
+namespace {
+
+QwtText axisTitle(const std::string& label) {
+  QwtText text(toQString(label));
+  QFont font(QStringLiteral("DejaVu Sans"), 10);
+  text.setFont(font);
+  return text;
+}
+
+}  // namespace
+
+void applyThesisStyle(QwtPlot& plot, const std::string& xLabel, const std::string& yLabel,
+                      bool withLegend) {
+  QPalette palette = plot.palette();
+  palette.setColor(QPalette::Window, Qt::white);
+  palette.setColor(QPalette::WindowText, Qt::black);
+  palette.setColor(QPalette::Text, Qt::black);
+  plot.setPalette(palette);
+  plot.setAutoFillBackground(true);
+  plot.setFont(QFont(QStringLiteral("DejaVu Sans"), 9));
+
+  auto* canvas = new QwtPlotCanvas();
+  canvas->setFrameStyle(QFrame::Box | QFrame::Plain);
+  canvas->setLineWidth(1);
+  canvas->setPalette(QPalette(Qt::white));
+  canvas->setAutoFillBackground(true);
+  plot.setCanvas(canvas);
+  plot.setCanvasBackground(Qt::white);
+
+  for (int axis : {QwtPlot::xBottom, QwtPlot::yLeft}) {
+    plot.setAxisFont(axis, QFont(QStringLiteral("DejaVu Sans"), 9));
+  }
+  plot.setAxisTitle(QwtPlot::xBottom, axisTitle(xLabel));
+  plot.setAxisTitle(QwtPlot::yLeft, axisTitle(yLabel));
+  // Room for the last tick label on the right so it is never clipped.
+  plot.axisWidget(QwtPlot::xBottom)->setMargin(2);
+  plot.plotLayout()->setAlignCanvasToScales(false);
+  plot.setContentsMargins(8, 8, 16, 8);
+
+  auto* grid = new QwtPlotGrid();
+  grid->setMajorPen(QColor(190, 190, 190), 0.0, Qt::DotLine);
+  grid->setMinorPen(QColor(225, 225, 225), 0.0, Qt::DotLine);
+  grid->enableXMin(true);
+  grid->attach(&plot);
+
+  if (withLegend) {
+    auto* legend = new QwtLegend();
+    legend->setFont(QFont(QStringLiteral("DejaVu Sans"), 9));
+    plot.insertLegend(legend, QwtPlot::TopLegend);
+  }
+}
+
+void setLogX(QwtPlot& plot) {
+  plot.setAxisScaleEngine(QwtPlot::xBottom, new QwtLogScaleEngine(10));
+}
+
+void alignLeftAxes(const std::vector<QwtPlot*>& plots) {
+  double extent = 0.0;
+  for (QwtPlot* p : plots) {
+    p->updateAxes();
+    QwtScaleWidget* w = p->axisWidget(QwtPlot::yLeft);
+    w->scaleDraw()->setMinimumExtent(0.0);
+    extent = std::max(extent, w->scaleDraw()->extent(w->font()));
+  }
+  for (QwtPlot* p : plots) {
+    p->axisWidget(QwtPlot::yLeft)->scaleDraw()->setMinimumExtent(extent);
+  }
+}
+
+}  // namespace rigbench::widgets::detail
