@@ -44,6 +44,12 @@ foreach(layer sim hw db widgets app)
   endif()
 endforeach()
 
+# Widget tests write their screenshots (QWidget::grab) under the build tree, to be looked at.
+if(TARGET widgets_tests)
+  target_compile_definitions(widgets_tests PRIVATE
+    RIGBENCH_SCREENSHOT_DIR="${CMAKE_BINARY_DIR}/screenshots")
+endif()
+
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt")
   add_subdirectory(cli)
 endif()
