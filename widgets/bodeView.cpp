@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include <QLabel>
+#include <QTextDocumentFragment>
 #include <QVBoxLayout>
 #include <qwt_picker_machine.h>
 #include <qwt_plot.h>
@@ -206,7 +207,7 @@ void BodeView::setFrequencySpan(FrequencySpan span) {
 const std::vector<DesignMargins>& BodeView::annotatedMargins() const { return impl_->margins; }
 
 std::string BodeView::annotationText() const {
-  return impl_->summary->text().toStdString();
+  return QTextDocumentFragment::fromHtml(impl_->summary->text()).toPlainText().toStdString();
 }
 
 std::string BodeView::readoutText(double omegaRadPerS, double y, bool phasePlot) {
@@ -281,8 +282,11 @@ void BodeView::rebuild() {
       }
       trace->magnitude = new QwtPlotCurve(toQString(design.name + ": " + functionLabel(f)));
       trace->phase = new QwtPlotCurve();
+      // One design: a colour per function; several: a colour per design, a line style per function.
+      const QColor traceColor = d.designs.size() == 1 ? detail::seriesColor(f) : color;
       for (QwtPlotCurve* curve : {trace->magnitude, trace->phase}) {
-        curve->setPen(color, f == kOpenLoop ? 2.0 : 1.5, functionPen(f));
+        curve->setPen(detail::stylePen(traceColor, 2.0, functionPen(f)));
+        detail::showStyleInLegend(*curve);
         curve->setRenderHint(QwtPlotItem::RenderAntialiased, true);
         curve->setVisible(visible);
         curve->setZ(20.0);
@@ -302,15 +306,19 @@ void BodeView::rebuild() {
     const lti::Margins m = lti::margins(loop);
     d.margins.push_back({design.name, m});
     summary << (k == 0 ? "" : "<br>") << "<b><font color=\"" << color.name().toStdString()
-            << "\">" << design.name << "</font></b>: ";
+            << "\">" << toQString(design.name).toHtmlEscaped().toStdString() << "</font></b>: ";
+    // The bars and points lie on L: drawn only with it (the summary below always has them).
+    const bool marks = d.shown.openLoop;
     const double wc = m.gainCrossoverRadPerS;
     if (std::isfinite(wc)) {
       const double phaseAtWc = lti::unwrappedPhaseDeg(loop, wc);
       const double reference = phaseAtWc - m.phaseMarginDeg;  // -180 deg (mod 360)
-      d.addSegment(d.phase, color, {wc, wc}, {reference, phaseAtWc});
-      d.addPoint(d.magnitude, color, wc, 0.0, "", Qt::AlignCenter);
-      d.addPoint(d.phase, color, wc, phaseAtWc, "PM " + number(m.phaseMarginDeg, 4) + "\u00b0",
-                 Qt::AlignTop | (k % 2 == 0 ? Qt::AlignRight : Qt::AlignLeft));
+      if (marks) {
+        d.addSegment(d.phase, color, {wc, wc}, {reference, phaseAtWc});
+        d.addPoint(d.magnitude, color, wc, 0.0, "", Qt::AlignCenter);
+        d.addPoint(d.phase, color, wc, phaseAtWc, "PM " + number(m.phaseMarginDeg, 4) + "\u00b0",
+                   Qt::AlignTop | (k % 2 == 0 ? Qt::AlignRight : Qt::AlignLeft));
+      }
       summary << "phase margin " << number(m.phaseMarginDeg, 4) << " deg at " << number(wc, 4)
               << " rad/s";
     } else {
@@ -319,10 +327,12 @@ void BodeView::rebuild() {
     const double wp = m.phaseCrossoverRadPerS;
     if (std::isfinite(m.gainMarginDb) && std::isfinite(wp)) {
       const double magnitudeAtWp = -m.gainMarginDb;
-      d.addSegment(d.magnitude, color, {wp, wp}, {magnitudeAtWp, 0.0});
-      d.addPoint(d.magnitude, color, wp, magnitudeAtWp,
-                 "GM " + number(m.gainMarginDb, 4) + " dB", Qt::AlignTop | Qt::AlignRight);
-      d.addPoint(d.phase, color, wp, lti::unwrappedPhaseDeg(loop, wp), "", Qt::AlignCenter);
+      if (marks) {
+        d.addSegment(d.magnitude, color, {wp, wp}, {magnitudeAtWp, 0.0});
+        d.addPoint(d.magnitude, color, wp, magnitudeAtWp,
+                   "GM " + number(m.gainMarginDb, 4) + " dB", Qt::AlignTop | Qt::AlignRight);
+        d.addPoint(d.phase, color, wp, lti::unwrappedPhaseDeg(loop, wp), "", Qt::AlignCenter);
+      }
       summary << "; gain margin " << number(m.gainMarginDb, 4) << " dB ("
               << (m.gainMarginIsLower ? "lower: unstable if the gain drops by "
                                       : "unstable if the gain rises by ")
@@ -340,11 +350,13 @@ void BodeView::rebuild() {
     plot->setAxisScale(QwtPlot::xBottom, d.span.minRadPerS, wHigh);
   }
   if (phaseLow <= phaseHigh) {
-    const double low = std::min(-180.0, 90.0 * std::floor(phaseLow / 90.0 + 1e-9));
-    const double high = std::max(0.0, 90.0 * std::ceil(phaseHigh / 90.0 - 1e-9));
-    d.phase->setAxisScale(QwtPlot::yLeft, low, high, high - low > 540.0 ? 180.0 : 90.0);
+    // Multiples of 45 deg with a little headroom, always including the -180 deg reference.
+    const double low = std::min(-180.0, 45.0 * std::floor((phaseLow - 5.0) / 45.0));
+    const double high = std::max(-135.0, 45.0 * std::ceil((phaseHigh + 5.0) / 45.0));
+    const double step = high - low > 720.0 ? 180.0 : (high - low > 360.0 ? 90.0 : 45.0);
+    d.phase->setAxisScale(QwtPlot::yLeft, low, high, step);
   } else {
-    d.phase->setAxisScale(QwtPlot::yLeft, -270.0, 0.0, 90.0);
+    d.phase->setAxisScale(QwtPlot::yLeft, -270.0, 0.0, 45.0);
   }
   d.magnitude->setAxisAutoScale(QwtPlot::yLeft);
   d.magnitude->updateLegend();

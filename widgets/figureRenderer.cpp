@@ -21,7 +21,6 @@
 #include <qwt_plot_curve.h>
 #include <qwt_plot_renderer.h>
 #include <qwt_symbol.h>
-#include <qwt_text.h>
 
 #include "widgets/plotStyle.h"
 
@@ -104,17 +103,17 @@ void addCurve(QwtPlot& plot, const FigureSeries& series, std::size_t index) {
   curve->setItemAttribute(QwtPlotItem::Legend, !series.name.empty());
   switch (series.style) {
     case FigureSeries::Style::Line:
-      curve->setPen(color, 1.5, Qt::SolidLine);
+      curve->setPen(detail::stylePen(color, 1.5, Qt::SolidLine));
       break;
     case FigureSeries::Style::Dashed:
-      curve->setPen(color, 1.5, Qt::DashLine);
+      curve->setPen(detail::stylePen(color, 1.5, Qt::DashLine));
       break;
     case FigureSeries::Style::Dots:
       curve->setStyle(QwtPlotCurve::NoCurve);
-      curve->setSymbol(new QwtSymbol(QwtSymbol::Ellipse, QBrush(color), QPen(color), QSize(4, 4)));
-      curve->setLegendAttribute(QwtPlotCurve::LegendShowSymbol, true);
+      curve->setSymbol(new QwtSymbol(QwtSymbol::Ellipse, QBrush(color), QPen(color), QSize(5, 5)));
       break;
   }
+  detail::showStyleInLegend(*curve);
   curve->setData(new detail::VectorSeriesData(series.x, series.y));  // no copy
   curve->attach(&plot);
 }
@@ -152,18 +151,30 @@ std::unique_ptr<QwtPlot> makePanel(const std::string& xLabel, const std::string&
   return plot;
 }
 
-void paintFigure(const std::vector<std::unique_ptr<QwtPlot>>& plots, QPainter& painter,
-                 const QRectF& area) {
-  QwtPlotRenderer renderer;
+QFont titleFont() { return QFont(QStringLiteral("DejaVu Sans"), 11, QFont::Bold); }
+
+/// The title on top (drawn here so that it sits above the legend), then the panels stacked.
+void paintFigure(const std::vector<std::unique_ptr<QwtPlot>>& plots, const std::string& title,
+                 QPainter& painter, const QRectF& area) {
   painter.fillRect(area, Qt::white);
-  // The first panel also carries the title and the legend: give it a little more room.
+  QRectF body = area;
+  if (!title.empty()) {
+    painter.setFont(titleFont());
+    painter.setPen(Qt::black);
+    const double h = 1.8 * painter.fontMetrics().height();
+    painter.drawText(QRectF(area.left(), area.top(), area.width(), h), Qt::AlignCenter,
+                     toQString(title));
+    body.setTop(area.top() + h);
+  }
+  QwtPlotRenderer renderer;
+  // The first panel also carries the legend: give it a little more room.
   const double n = static_cast<double>(plots.size());
-  const double firstShare = plots.size() == 1 ? 1.0 : 1.25 / (n + 0.25);
+  const double firstShare = plots.size() == 1 ? 1.0 : 1.15 / (n + 0.15);
   const double otherShare = plots.size() == 1 ? 0.0 : (1.0 - firstShare) / (n - 1.0);
-  double top = area.top();
+  double top = body.top();
   for (std::size_t i = 0; i < plots.size(); ++i) {
-    const double h = area.height() * (i == 0 ? firstShare : otherShare);
-    renderer.render(plots[i].get(), &painter, QRectF(area.left(), top, area.width(), h));
+    const double h = body.height() * (i == 0 ? firstShare : otherShare);
+    renderer.render(plots[i].get(), &painter, QRectF(body.left(), top, body.width(), h));
     top += h;
   }
 }
@@ -204,11 +215,6 @@ void renderFigure(const FigureSpec& figure, const std::string& path, int widthPx
     plots.push_back(makePanel(last ? figure.xLabel : std::string(), panel.yLabel, panel.series,
                               panel.yRange, figure.logX));
   }
-  if (!figure.title.empty()) {
-    QwtText title(toQString(figure.title));
-    title.setFont(QFont(QStringLiteral("DejaVu Sans"), 11, QFont::Bold));
-    plots.front()->setTitle(title);
-  }
   XSpan span;
   span.add(figure.series);
   for (const FigurePanel& panel : figure.panels) {
@@ -240,7 +246,7 @@ void renderFigure(const FigureSpec& figure, const std::string& path, int widthPx
       image.fill(Qt::white);
       {
         QPainter painter(&image);
-        paintFigure(plots, painter, area);
+        paintFigure(plots, figure.title, painter, area);
       }
       ok = image.save(&file, "PNG");
       break;
@@ -255,7 +261,7 @@ void renderFigure(const FigureSpec& figure, const std::string& path, int widthPx
       QPainter painter;
       ok = painter.begin(&generator);
       if (ok) {
-        paintFigure(plots, painter, area);
+        paintFigure(plots, figure.title, painter, area);
         ok = painter.end();
       }
       break;
@@ -270,7 +276,7 @@ void renderFigure(const FigureSpec& figure, const std::string& path, int widthPx
       QPainter painter;
       ok = painter.begin(&writer);
       if (ok) {
-        paintFigure(plots, painter, QRectF(painter.viewport()));
+        paintFigure(plots, figure.title, painter, QRectF(painter.viewport()));
         ok = painter.end();
       }
       break;

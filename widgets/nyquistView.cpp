@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include <QLabel>
-#include <QResizeEvent>
+#include <QEvent>
 #include <QVBoxLayout>
 #include <qwt_picker_machine.h>
 #include <qwt_plot.h>
@@ -72,6 +72,7 @@ struct NyquistView::Impl {
                  bool legend) {
     auto* curve = new QwtPlotCurve(title);
     curve->setPen(pen);
+    detail::showStyleInLegend(*curve);
     curve->setRenderHint(QwtPlotItem::RenderAntialiased, true);
     curve->setItemAttribute(QwtPlotItem::Legend, legend);
     curve->setItemAttribute(QwtPlotItem::AutoScale, false);
@@ -92,6 +93,8 @@ NyquistView::NyquistView(QWidget* parent) : QWidget(parent), impl_(std::make_uni
   impl_->plot->setAutoReplot(false);
   layout->addWidget(impl_->plot, 1);
   new PlanePicker(impl_->plot->canvas());
+  // Keep the scales equal whenever the canvas (not only this widget) changes size.
+  impl_->plot->canvas()->installEventFilter(this);
   impl_->verdictLabel = new QLabel(this);
   impl_->verdictLabel->setWordWrap(true);
   impl_->verdictLabel->setTextInteractionFlags(Qt::TextSelectableByMouse);
@@ -141,9 +144,11 @@ const std::vector<DesignVerdict>& NyquistView::verdicts() const { return impl_->
 
 std::string NyquistView::verdictText() const { return impl_->verdictText; }
 
-void NyquistView::resizeEvent(QResizeEvent* event) {
-  QWidget::resizeEvent(event);
-  applyWindow();
+bool NyquistView::eventFilter(QObject* watched, QEvent* event) {
+  if (watched == impl_->plot->canvas() && event->type() == QEvent::Resize) {
+    applyWindow();
+  }
+  return QWidget::eventFilter(watched, event);
 }
 
 void NyquistView::applyWindow() {
@@ -180,7 +185,7 @@ void NyquistView::rebuild() {
     circle->im.push_back(std::sin(a));
   }
   d.addBranch(std::move(circle), QStringLiteral("unit circle"),
-              QPen(QColor(120, 120, 120), 1.0, Qt::DashLine), true);
+              detail::stylePen(QColor(120, 120, 120), 1.0, Qt::DashLine), true);
   for (auto line : {QwtPlotMarker::HLine, QwtPlotMarker::VLine}) {
     auto* axis = new QwtPlotMarker();
     axis->setLineStyle(line);
@@ -190,7 +195,7 @@ void NyquistView::rebuild() {
   }
   auto* critical = new QwtPlotMarker(QStringLiteral("critical point -1"));
   critical->setValue(-1.0, 0.0);
-  critical->setSymbol(new QwtSymbol(QwtSymbol::XCross, QBrush(), QPen(Qt::red, 2.5), QSize(12, 12)));
+  critical->setSymbol(new QwtSymbol(QwtSymbol::XCross, QBrush(), QPen(Qt::red, 2.5), QSize(10, 10)));
   critical->setItemAttribute(QwtPlotItem::Legend, true);
   QwtText label(QStringLiteral("\u22121"));
   label.setColor(Qt::red);
@@ -201,6 +206,7 @@ void NyquistView::rebuild() {
   critical->attach(d.plot);
 
   std::ostringstream text;
+  std::ostringstream rich;
   for (std::size_t k = 0; k < d.designs.size(); ++k) {
     const DesignCurve& design = d.designs[k];
     const QColor color = detail::seriesColor(k);
@@ -216,20 +222,26 @@ void NyquistView::rebuild() {
       }
     }
     d.addBranch(std::move(positive), toQString(design.name + " (\u03c9 > 0; dashed \u03c9 < 0)"),
-                QPen(color, 2.0, Qt::SolidLine), true);
-    d.addBranch(std::move(negative), QString(), QPen(color, 1.5, Qt::DashLine), false);
+                detail::stylePen(color, 2.0, Qt::SolidLine), true);
+    d.addBranch(std::move(negative), QString(), detail::stylePen(color, 1.5, Qt::DashLine), false);
 
     const lti::NyquistVerdict verdict = lti::nyquistStability(design.loop);
     d.verdicts.push_back({design.name, verdict});
     text << (k == 0 ? "" : "\n") << design.name << ": closed loop "
          << (verdict.closedLoopStable ? "stable" : "NOT stable") << " (" << verdict.explanation
          << ")";
+    rich << (k == 0 ? "" : "<br>") << "<b><font color=\"" << color.name().toStdString() << "\">"
+         << toQString(design.name).toHtmlEscaped().toStdString() << "</font>: closed loop "
+         << (verdict.closedLoopStable ? "stable" : "<font color=\"#c00000\">NOT stable</font>")
+         << "</b> <small>(" << toQString(verdict.explanation).toHtmlEscaped().toStdString()
+         << ")</small>";
   }
   if (d.designs.empty()) {
     text << "No design selected.";
+    rich << "No design selected.";
   }
   d.verdictText = text.str();
-  d.verdictLabel->setText(toQString(d.verdictText));
+  d.verdictLabel->setText(toQString(rich.str()));
   d.plot->updateLegend();
   applyWindow();
 }

@@ -43,7 +43,7 @@ class NyquistView : public QWidget {
   std::string verdictText() const;
 
  protected:
-  void resizeEvent(QResizeEvent* event) override;
+  bool eventFilter(QObject* watched, QEvent* event) override;
 
  private:
   void rebuild();

@@ -10,8 +10,10 @@
 #include <QPalette>
 #include <QPen>
 #include <qwt_legend.h>
+#include <qwt_painter.h>
 #include <qwt_plot.h>
 #include <qwt_plot_canvas.h>
+#include <qwt_plot_curve.h>
 #include <qwt_plot_grid.h>
 #include <qwt_plot_layout.h>
 #include <qwt_scale_draw.h>
@@ -62,7 +64,50 @@ QColor seriesColor(std::size_t i) {
 
 QString toQString(const std::string& s) { return QString::fromStdString(s); }
 
+QPen stylePen(const QColor& color, double width, Qt::PenStyle style) {
+  QPen pen(color, width, Qt::SolidLine, Qt::FlatCap, Qt::RoundJoin);
+  // Dash patterns are in units of the pen width.
+  switch (style) {
+    case Qt::DashLine:
+      pen.setDashPattern({5.0, 3.0});
+      break;
+    case Qt::DotLine:
+      pen.setCapStyle(Qt::RoundCap);
+      pen.setDashPattern({0.8, 2.0});
+      break;
+    case Qt::DashDotLine:
+      pen.setDashPattern({6.0, 2.5, 1.0, 2.5});
+      break;
+    default:
+      break;
+  }
+  return pen;
+}
+
+void showStyleInLegend(QwtPlotCurve& curve) {
+  const bool line = curve.style() != QwtPlotCurve::NoCurve;
+  curve.setLegendAttribute(QwtPlotCurve::LegendShowLine, line);
+  curve.setLegendAttribute(QwtPlotCurve::LegendShowSymbol, !line);
+  curve.setLegendIconSize(QSize(28, 10));
+}
+
 namespace {
+
+/// Tick labels as plain numbers ("1000", not the locale's "1,000"); no backbone, since the
+/// canvas frame already draws the axis line.
+class PlainScaleDraw : public QwtScaleDraw {
+ public:
+  PlainScaleDraw() {
+    enableComponent(QwtAbstractScaleDraw::Backbone, false);
+    setTickLength(QwtScaleDiv::MajorTick, 6.0);
+    setTickLength(QwtScaleDiv::MediumTick, 4.0);
+    setTickLength(QwtScaleDiv::MinorTick, 3.0);
+  }
+  QwtText label(double value) const override {
+    if (std::abs(value) < 1e-12) value = 0.0;  // no "-0" or "1e-17" at the origin
+    return QwtText(QString::number(value, 'g', 6));
+  }
+};
 
 QwtText axisTitle(const std::string& label) {
   QwtText text(toQString(label));
@@ -75,6 +120,9 @@ QwtText axisTitle(const std::string& label) {
 
 void applyThesisStyle(QwtPlot& plot, const std::string& xLabel, const std::string& yLabel,
                       bool withLegend) {
+  // Qwt splits polylines into 6-point chunks on raster devices, restarting the dash pattern each
+  // time: dense dashed curves would look solid. (A global Qwt setting.)
+  QwtPainter::setPolylineSplitting(false);
   QPalette palette = plot.palette();
   palette.setColor(QPalette::Window, Qt::white);
   palette.setColor(QPalette::WindowText, Qt::black);
@@ -93,11 +141,12 @@ void applyThesisStyle(QwtPlot& plot, const std::string& xLabel, const std::strin
 
   for (int axis : {QwtPlot::xBottom, QwtPlot::yLeft}) {
     plot.setAxisFont(axis, QFont(QStringLiteral("DejaVu Sans"), 9));
+    plot.setAxisScaleDraw(axis, new PlainScaleDraw());
+    plot.axisWidget(axis)->setMargin(0);
   }
+  plot.plotLayout()->setCanvasMargin(0);
   plot.setAxisTitle(QwtPlot::xBottom, axisTitle(xLabel));
   plot.setAxisTitle(QwtPlot::yLeft, axisTitle(yLabel));
-  // Room for the last tick label on the right so it is never clipped.
-  plot.axisWidget(QwtPlot::xBottom)->setMargin(2);
   plot.plotLayout()->setAlignCanvasToScales(false);
   plot.setContentsMargins(8, 8, 16, 8);
 

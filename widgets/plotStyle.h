@@ -9,12 +9,14 @@
 #include <vector>
 
 #include <QColor>
+#include <QPen>
 #include <QPointF>
 #include <QRectF>
 #include <QString>
 #include <qwt_series_data.h>
 
 class QwtPlot;
+class QwtPlotCurve;
 
 namespace rigbench::widgets::detail {
 
@@ -37,6 +39,13 @@ class VectorSeriesData : public QwtSeriesData<QPointF> {
 QColor seriesColor(std::size_t i);
 
 QString toQString(const std::string& s);
+
+/// A cosmetic pen whose dashes and dots stay visible at plot resolution (Qt's default patterns are
+/// too fine for 1.5 px lines).
+QPen stylePen(const QColor& color, double width, Qt::PenStyle style);
+
+/// Show the curve's line (or its symbol, for curves without a line) in the legend.
+void showStyleInLegend(QwtPlotCurve& curve);
 
 /// White background, plain frame, dotted grid, readable fonts, axis titles; the legend on top when
 /// withLegend. Applies to a plot that is drawn on screen or by QwtPlotRenderer alike.

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <QMouseEvent>
 #include <QPixmap>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -13,6 +14,7 @@ namespace rigbench::widgets {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 constexpr double kRel = 1e-6;  // oracle-values.md tolerance
 
@@ -69,6 +71,8 @@ TEST_F(BodeViewTest, AnnotationTextShowsEachMarginWithItsCrossover) {
   EXPECT_THAT(text, HasSubstr("gain margin -19.08 dB"));
   EXPECT_THAT(text, HasSubstr("at 3.628 rad/s"));
   EXPECT_THAT(text, HasSubstr("phase margin 53.13 deg at 15 rad/s"));
+  EXPECT_THAT(text, HasSubstr("PD: phase margin")) << "plain text, one line per design";
+  EXPECT_THAT(text, Not(HasSubstr("<")));
 }
 
 TEST_F(BodeViewTest, ShownFunctionsSelectTheCurvesOfEveryDesign) {
@@ -87,6 +91,24 @@ TEST_F(BodeViewTest, ScreenshotsOfClosedLoopSensitivityAndImpedance) {
   std::vector<DesignCurve> designs = test::thesisDesigns();
   view.setDesigns({designs[0]});
   view.setShown(ShownFunctions{true, true, true, true});
+  view.resize(1000, 800);
+  view.show();
+  QApplication::processEvents();
+  // Hover the magnitude plot so that the cursor readout is in the screenshot.
+  QWidget* canvas = nullptr;
+  for (QWidget* child : view.findChildren<QWidget*>()) {
+    if (child->inherits("QwtPlotCanvas")) {
+      canvas = child;
+      break;
+    }
+  }
+  ASSERT_NE(canvas, nullptr);
+  const QPoint at(canvas->width() / 3, canvas->height() / 3);
+  QMouseEvent enter(QEvent::Enter, at, Qt::NoButton, Qt::NoButton, Qt::NoModifier);
+  QApplication::sendEvent(canvas, &enter);
+  QMouseEvent move(QEvent::MouseMove, at, Qt::NoButton, Qt::NoButton, Qt::NoModifier);
+  QApplication::sendEvent(canvas, &move);
+  QApplication::processEvents();
   showAndSave(view, "bodePdAllFunctions.png");
 
   BodeView overlay;
