@@ -12,7 +12,7 @@ rigbench_target(rigbench_widgets)
 target_compile_definitions(rigbench_widgets PUBLIC
   QT_NO_CAST_FROM_ASCII QT_NO_CAST_TO_ASCII QT_USE_QSTRINGBUILDER QT_NO_FOREACH)
 # Qwt is PUBLIC for the internal headers' tests and for app/ (live plots); public headers of this
-# library still have no Qwt types.
+# library still have no Qwt types. Svg is PUBLIC so that tests can read the SVG files back.
 target_link_libraries(rigbench_widgets
-  PUBLIC rigbench_core Qt5::Widgets PkgConfig::QWT
-  PRIVATE Qt5::Svg Qt5::PrintSupport)
+  PUBLIC rigbench_core Qt5::Widgets Qt5::Svg PkgConfig::QWT
+  PRIVATE Qt5::PrintSupport)

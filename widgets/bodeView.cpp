@@ -256,7 +256,8 @@ void BodeView::rebuild() {
     const lti::TransferFunction one =
         lti::TransferFunction::gain(1.0, loop.domain(), loop.sampleTime());
     std::vector<std::pair<int, lti::TransferFunction>> functions{
-        {kOpenLoop, loop}, {kClosedLoop, lti::unityFeedback(loop)},
+        {kOpenLoop, loop},
+        {kClosedLoop, lti::unityFeedback(loop)},
         {kSensitivity, lti::feedback(one, loop)}};
     if (!loop.isDiscrete() && !design.plant.isDiscrete()) {
       functions.emplace_back(kImpedance, disturbanceAdmittance(loop, design.plant));
@@ -305,8 +306,8 @@ void BodeView::rebuild() {
     // crossover.
     const lti::Margins m = lti::margins(loop);
     d.margins.push_back({design.name, m});
-    summary << (k == 0 ? "" : "<br>") << "<b><font color=\"" << color.name().toStdString()
-            << "\">" << toQString(design.name).toHtmlEscaped().toStdString() << "</font></b>: ";
+    summary << (k == 0 ? "" : "<br>") << "<b><font color=\"" << color.name().toStdString() << "\">"
+            << toQString(design.name).toHtmlEscaped().toStdString() << "</font></b>: ";
     // The bars and points lie on L: drawn only with it (the summary below always has them).
     const bool marks = d.shown.openLoop;
     const double wc = m.gainCrossoverRadPerS;
@@ -329,8 +330,8 @@ void BodeView::rebuild() {
       const double magnitudeAtWp = -m.gainMarginDb;
       if (marks) {
         d.addSegment(d.magnitude, color, {wp, wp}, {magnitudeAtWp, 0.0});
-        d.addPoint(d.magnitude, color, wp, magnitudeAtWp,
-                   "GM " + number(m.gainMarginDb, 4) + " dB", Qt::AlignTop | Qt::AlignRight);
+        d.addPoint(d.magnitude, color, wp, magnitudeAtWp, "GM " + number(m.gainMarginDb, 4) + " dB",
+                   Qt::AlignTop | Qt::AlignRight);
         d.addPoint(d.phase, color, wp, lti::unwrappedPhaseDeg(loop, wp), "", Qt::AlignCenter);
       }
       summary << "; gain margin " << number(m.gainMarginDb, 4) << " dB ("

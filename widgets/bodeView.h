@@ -18,10 +18,10 @@ namespace rigbench::widgets {
 /// Which functions of each loop L are drawn. For unity negative feedback the closed loop is
 /// T = L/(1+L), which is also the complementary sensitivity: one curve serves both.
 struct ShownFunctions {
-  bool openLoop = true;       ///< L
-  bool closedLoop = false;    ///< T = L/(1+L) (closed loop = complementary sensitivity)
-  bool sensitivity = false;   ///< S = 1/(1+L)
-  bool impedance = false;     ///< s G/(1+L) [rad/s per N m] (continuous loops only)
+  bool openLoop = true;      ///< L
+  bool closedLoop = false;   ///< T = L/(1+L) (closed loop = complementary sensitivity)
+  bool sensitivity = false;  ///< S = 1/(1+L)
+  bool impedance = false;    ///< s G/(1+L) [rad/s per N m] (continuous loops only)
 };
 
 class BodeView : public QWidget {

@@ -12,7 +12,7 @@ namespace rigbench::widgets {
 
 /// One design shown by BodeView / NyquistView.
 struct DesignCurve {
-  std::string name;           ///< legend and annotation label, e.g. "PD"
+  std::string name;             ///< legend and annotation label, e.g. "PD"
   lti::TransferFunction loop;   ///< L = C G under unity negative feedback (continuous or discrete)
   lti::TransferFunction plant;  ///< G, angle per torque [rad/(N m)]; used by the impedance only
 };

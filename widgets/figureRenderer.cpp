@@ -51,8 +51,8 @@ std::string panelName(std::size_t panel) {
 }
 
 void checkRange(const std::optional<AxisRange>& range, const std::string& where) {
-  if (range && !(std::isfinite(range->low) && std::isfinite(range->high) &&
-                 range->low < range->high)) {
+  if (range &&
+      !(std::isfinite(range->low) && std::isfinite(range->high) && range->low < range->high)) {
     throw std::invalid_argument("renderFigure: yRange of " + where + " is [" +
                                 std::to_string(range->low) + ", " + std::to_string(range->high) +
                                 "]; it must be finite with low < high");
@@ -74,8 +74,8 @@ void checkSeries(const std::vector<FigureSeries>& series, const std::string& whe
                                     std::to_string(i));
       }
       if (logX && !(f.x[i] > 0.0)) {
-        throw std::invalid_argument("renderFigure: " + name + " has x = " +
-                                    std::to_string(f.x[i]) + " at index " + std::to_string(i) +
+        throw std::invalid_argument("renderFigure: " + name + " has x = " + std::to_string(f.x[i]) +
+                                    " at index " + std::to_string(i) +
                                     "; a logarithmic x axis needs x > 0");
       }
     }
@@ -269,8 +269,8 @@ void renderFigure(const FigureSpec& figure, const std::string& path, int widthPx
     case Format::Pdf: {
       QPdfWriter writer(&file);
       writer.setResolution(96);
-      writer.setPageSize(
-          QPageSize(QSizeF(widthPx * 72.0 / 96.0, heightPx * 72.0 / 96.0), QPageSize::Point));
+      writer.setPageSize(QPageSize(QSizeF(widthPx * 72.0 / 96.0, heightPx * 72.0 / 96.0),
+                                   QPageSize::Point, QString(), QPageSize::ExactMatch));
       writer.setPageMargins(QMarginsF(0.0, 0.0, 0.0, 0.0));
       writer.setTitle(toQString(figure.title));
       QPainter painter;

@@ -6,8 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <QLabel>
 #include <QEvent>
+#include <QLabel>
 #include <QVBoxLayout>
 #include <qwt_picker_machine.h>
 #include <qwt_plot.h>
@@ -130,8 +130,8 @@ void NyquistView::setViewWindow(double reLow, double reHigh, double imLow, doubl
                   std::isfinite(imHigh) && reLow < reHigh && imLow < imHigh;
   if (!ok) {
     throw std::invalid_argument("NyquistView::setViewWindow: re [" + number(reLow) + ", " +
-                                number(reHigh) + "], im [" + number(imLow) + ", " +
-                                number(imHigh) + "]: each needs finite low < high");
+                                number(reHigh) + "], im [" + number(imLow) + ", " + number(imHigh) +
+                                "]: each needs finite low < high");
   }
   impl_->reLow = reLow;
   impl_->reHigh = reHigh;
@@ -195,7 +195,8 @@ void NyquistView::rebuild() {
   }
   auto* critical = new QwtPlotMarker(QStringLiteral("critical point -1"));
   critical->setValue(-1.0, 0.0);
-  critical->setSymbol(new QwtSymbol(QwtSymbol::XCross, QBrush(), QPen(Qt::red, 2.5), QSize(10, 10)));
+  critical->setSymbol(
+      new QwtSymbol(QwtSymbol::XCross, QBrush(), QPen(Qt::red, 2.5), QSize(10, 10)));
   critical->setItemAttribute(QwtPlotItem::Legend, true);
   QwtText label(QStringLiteral("\u22121"));
   label.setColor(Qt::red);

@@ -1,13 +1,13 @@
-#include "widgets/bodeView.h"
-
 #include <cmath>
 #include <stdexcept>
 
-#include <QMouseEvent>
-#include <QPixmap>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <QMouseEvent>
+#include <QPixmap>
+
+#include "widgets/bodeView.h"
 #include "widgets/widgetsTestSupport.h"
 
 namespace rigbench::widgets {

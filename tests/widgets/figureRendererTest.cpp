@@ -1,18 +1,21 @@
-#include "widgets/figureRenderer.h"
-
 #include <cmath>
 #include <set>
 #include <stdexcept>
 #include <string>
 
-#include <QByteArray>
-#include <QFile>
-#include <QImage>
-#include <QTemporaryDir>
-#include <QXmlStreamReader>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <QByteArray>
+#include <QFile>
+#include <QImage>
+#include <QPainter>
+#include <QRegularExpression>
+#include <QSvgRenderer>
+#include <QTemporaryDir>
+#include <QXmlStreamReader>
+
+#include "widgets/figureRenderer.h"
 #include "widgets/plotStyle.h"
 #include "widgets/widgetsTestSupport.h"
 
@@ -59,7 +62,9 @@ class FigureRenderer : public ::testing::Test {
     test::application();
     ASSERT_TRUE(dir_.isValid());
   }
-  std::string path(const char* file) const { return dir_.filePath(QLatin1String(file)).toStdString(); }
+  std::string path(const char* file) const {
+    return dir_.filePath(QLatin1String(file)).toStdString();
+  }
   QTemporaryDir dir_;
 };
 
@@ -113,6 +118,30 @@ TEST_F(FigureRenderer, SvgIsWellFormedXmlWithAnSvgRoot) {
   EXPECT_TRUE(bytes.contains("angle [rad]")) << "axis titles are text in the SVG";
 }
 
+TEST_F(FigureRenderer, SvgRendersBackAtItsSizeWithVisibleContent) {
+  const std::string file = path("tracking.svg");
+  renderFigure(trackingFigure(), file, 900, 600);
+  QSvgRenderer svg(QString::fromStdString(file));
+  ASSERT_TRUE(svg.isValid());
+  EXPECT_EQ(svg.viewBox(), QRect(0, 0, 900, 600));
+  QImage image(900, 600, QImage::Format_ARGB32);
+  image.fill(Qt::white);
+  {
+    QPainter painter(&image);
+    svg.render(&painter);
+  }
+  long nonWhite = 0;
+  for (int y = 0; y < image.height(); ++y) {
+    for (int x = 0; x < image.width(); ++x) {
+      const QRgb pixel = image.pixel(x, y);
+      nonWhite += (qRed(pixel) < 250 || qGreen(pixel) < 250 || qBlue(pixel) < 250) ? 1 : 0;
+    }
+  }
+  EXPECT_GT(nonWhite, 900L * 600L / 50);
+  EXPECT_TRUE(
+      image.save(QString::fromStdString(test::screenshotPath("figureTrackingFromSvg.png"))));
+}
+
 TEST_F(FigureRenderer, PdfStartsWithThePdfHeaderAndEndsWithEof) {
   const std::string file = path("tracking.pdf");
   renderFigure(trackingFigure(), file);
@@ -120,6 +149,9 @@ TEST_F(FigureRenderer, PdfStartsWithThePdfHeaderAndEndsWithEof) {
   EXPECT_TRUE(bytes.startsWith("%PDF-"));
   EXPECT_TRUE(bytes.trimmed().endsWith("%%EOF"));
   EXPECT_GT(bytes.size(), 2000);
+  // One page of 900 x 600 px at 96 dpi = 675 x 450 pt.
+  const QRegularExpression mediaBox(QStringLiteral("/MediaBox \\[0 0 675(\\.0*)? 450(\\.0*)?\\]"));
+  EXPECT_TRUE(mediaBox.match(QString::fromLatin1(bytes.constData(), bytes.size())).hasMatch());
 }
 
 TEST_F(FigureRenderer, LogarithmicFrequencyAxisRendersABodeLikeFigure) {
@@ -162,8 +194,8 @@ TEST_F(FigureRenderer, UnknownExtensionThrowsNamingThePathAndWritesNothing) {
 }
 
 TEST_F(FigureRenderer, UnwritablePathThrowsNamingThePath) {
-  for (const std::string& file : {path("missing/dir/plot.png"), path("missing/dir/plot.svg"),
-                                 path("missing/dir/plot.pdf")}) {
+  for (const std::string& file :
+       {path("missing/dir/plot.png"), path("missing/dir/plot.svg"), path("missing/dir/plot.pdf")}) {
     try {
       renderFigure(trackingFigure(), file);
       FAIL() << "expected std::runtime_error for " << file;

@@ -1,11 +1,11 @@
-#include "widgets/nyquistView.h"
-
 #include <stdexcept>
 
-#include <QPixmap>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <QPixmap>
+
+#include "widgets/nyquistView.h"
 #include "widgets/widgetsTestSupport.h"
 
 namespace rigbench::widgets {

@@ -17,7 +17,8 @@
 
 namespace rigbench::widgets::test {
 
-/// Creates the QApplication once, on first use, for the whole test program.
+/// Creates the QApplication once, on first use, for the whole test program. It is never
+/// destroyed: destroying it from a static destructor, after Qt's own statics, crashes at exit.
 inline QApplication& application() {
   if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) {
     qputenv("QT_QPA_PLATFORM", "offscreen");
@@ -25,8 +26,8 @@ inline QApplication& application() {
   static int argc = 1;
   static char name[] = "widgets_tests";
   static char* argv[] = {name, nullptr};
-  static QApplication app(argc, argv);
-  return app;
+  static QApplication* app = new QApplication(argc, argv);
+  return *app;
 }
 
 /// RIGBENCH_SCREENSHOT_DIR/<file>, the directory created if needed.
