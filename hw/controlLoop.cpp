@@ -1,14 +1,15 @@
 #include "hw/controlLoop.h"
 
-#include <pthread.h>
-#include <sched.h>
-#include <sys/mman.h>
-
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <future>
 #include <stdexcept>
+
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
 
 #include "core/common/validation.h"
 
@@ -16,10 +17,14 @@ namespace rigbench::hw {
 
 const char* toString(RunOutcome outcome) noexcept {
   switch (outcome) {
-    case RunOutcome::Completed: return "completed";
-    case RunOutcome::Aborted: return "aborted";
-    case RunOutcome::Tripped: return "tripped";
-    case RunOutcome::Refused: return "refused";
+    case RunOutcome::Completed:
+      return "completed";
+    case RunOutcome::Aborted:
+      return "aborted";
+    case RunOutcome::Tripped:
+      return "tripped";
+    case RunOutcome::Refused:
+      return "refused";
   }
   return "unknown";
 }
@@ -43,9 +48,10 @@ const ControlLoopConfig& validated(const ControlLoopConfig& c, const RigInterfac
   std::string error;
   if (!c.isValid(&error)) throw std::invalid_argument(error);
   if (c.asFastAsPossible && !rig.lockstep()) {
-    throw std::invalid_argument(std::string("ControlLoopConfig.asFastAsPossible = true: backend '") +
-                                rig.name() + "' is not lockstep; only a lockstep backend may run "
-                                "without the wall clock");
+    throw std::invalid_argument(
+        std::string("ControlLoopConfig.asFastAsPossible = true: backend '") + rig.name() +
+        "' is not lockstep; only a lockstep backend may run "
+        "without the wall clock");
   }
   return c;
 }
@@ -81,9 +87,9 @@ std::string ControlLoop::start() {
   started_ = true;
   if (supervisor_.arm() != Status::Ok) {
     result_.outcome = RunOutcome::Refused;
-    result_.warning = supervisor_.tripped() ? "arm refused: a trip is latched (" +
-                                                  describe(supervisor_.lastTrip()) +
-                                                  "); acknowledge it first"
+    result_.warning = supervisor_.tripped()
+                          ? "arm refused: a trip is latched (" + describe(supervisor_.lastTrip()) +
+                                "); acknowledge it first"
                       : supervisor_.emergencyStopRequested()
                           ? "arm refused: the emergency stop is engaged; acknowledge it first"
                           : std::string("arm refused by backend '") + rig_.name() + "'";
@@ -101,12 +107,13 @@ std::string ControlLoop::start() {
     dropsAtStart_[i] = telemetry_.drops(i);
   }
 
+  // The thread owns the promise, so it may still be inside set_value() when start() returns.
   std::promise<void> setUpDone;
   std::future<void> setUp = setUpDone.get_future();
   running_.store(true, std::memory_order_release);
-  thread_ = std::thread([this, &setUpDone] {
+  thread_ = std::thread([this, done = std::move(setUpDone)]() mutable {
     setUpThread();
-    setUpDone.set_value();
+    done.set_value();
     loop();
     if (result_.memoryLocked) munlockall();
     running_.store(false, std::memory_order_release);
@@ -158,8 +165,8 @@ void ControlLoop::setUpThread() {
 void ControlLoop::loop() noexcept {
   using Clock = std::chrono::steady_clock;
   const auto period = std::chrono::nanoseconds(std::llround(1e9 / config_.rateHz));
-  const auto target = static_cast<std::uint64_t>(
-      std::max(1LL, std::llround(config_.duration * config_.rateHz)));
+  const auto target =
+      static_cast<std::uint64_t>(std::max(1LL, std::llround(config_.duration * config_.rateHz)));
   const bool fast = config_.asFastAsPossible;
 
   std::uint64_t tick = 0, elapsed = 0, runPeriods = 0;
@@ -191,13 +198,15 @@ void ControlLoop::loop() noexcept {
           overrunLog_[overrunCount_++] =
               OverrunRecord{now, tick, missed, std::chrono::duration<double>(late).count()};
         }
-        elapsed += missed;
-        skipped += missed;
-        next += missed * period;
+        // Periods past the end of the run are not counted: the run ends here.
+        const std::uint64_t counted = paused ? missed : std::min(missed, target - runPeriods);
+        elapsed += counted;
+        skipped += counted;
+        next += counted * period;
         if (paused) {
-          pausedPeriods += missed;
+          pausedPeriods += counted;
         } else {
-          runPeriods += missed;
+          runPeriods += counted;
         }
         runPeriods_.store(runPeriods, std::memory_order_release);
         if (runPeriods >= target) break;

@@ -32,11 +32,12 @@ struct ControlLoopConfig {
   bool asFastAsPossible = false;
   bool realtimePriority = true;  ///< request SCHED_FIFO at `priority` (warns when refused)
   int priority = 80;             ///< SCHED_FIFO priority, in [1, 99]
-  bool lockMemory = true;        ///< mlockall(MCL_CURRENT | MCL_FUTURE) for the run (warns when refused)
-  int cpu = -1;                  ///< CPU to pin the control thread to; -1: no pinning
-  std::size_t overrunLogCapacity = 1024;  ///< overruns recorded with time stamps (>= 1); all are counted
-  double jitterBinWidth = 1e-6;           ///< [s] > 0, histogram resolution
-  std::size_t jitterBins = 20000;         ///< >= 1; range = bins * width (20 ms by default)
+  bool lockMemory = true;  ///< mlockall(MCL_CURRENT | MCL_FUTURE) for the run (warns when refused)
+  int cpu = -1;            ///< CPU to pin the control thread to; -1: no pinning
+  std::size_t overrunLogCapacity =
+      1024;                        ///< overruns recorded with time stamps (>= 1); all are counted
+  double jitterBinWidth = 1e-6;    ///< [s] > 0, histogram resolution
+  std::size_t jitterBins = 20000;  ///< >= 1; range = bins * width (20 ms by default)
 
   /// @return false, with every broken rule (field, value, rule) in `error`.
   bool isValid(std::string* error) const;

@@ -61,7 +61,8 @@ json vector2(const Eigen::Vector2d& v) { return json::array({number(v(0)), numbe
 json toJsonValue(const TrajectorySpec& s) {
   json j{{"kind", toString(s.kind)}};
   switch (s.kind) {
-    case TrajectoryKind::Standard: break;
+    case TrajectoryKind::Standard:
+      break;
     case TrajectoryKind::ViaPoints: {
       json times = json::array(), positions = json::array();
       for (double t : s.times) times.push_back(number(t));
@@ -137,7 +138,8 @@ json toJsonValue(const JointControlLawConfig& c) {
         {"forceStepThreshold", number(c.contact.forceStepThreshold)},
         {"actuator", c.contact.actuator},
         {"torque", number(c.contactTorque)}}},
-      {"forceClip", {{"maxPushForce", number(c.maxPushForce)}, {"maxPullForce", number(c.maxPullForce)}}},
+      {"forceClip",
+       {{"maxPushForce", number(c.maxPushForce)}, {"maxPullForce", number(c.maxPullForce)}}},
       {"geometry",
        {{"k1", number(g.k1)},
         {"k2", number(g.k2)},
@@ -179,8 +181,8 @@ json toJsonValue(const SupervisorLimits& l) {
 }
 
 json toJsonValue(const Trip& t) {
-  return json{{"what", t.name()},          {"signal", t.signal}, {"actuator", t.actuator},
-              {"time", number(t.time)},    {"tick", t.tick},     {"value", number(t.value)},
+  return json{{"what", t.name()},        {"signal", t.signal}, {"actuator", t.actuator},
+              {"time", number(t.time)},  {"tick", t.tick},     {"value", number(t.value)},
               {"limit", number(t.limit)}};
 }
 
@@ -201,7 +203,8 @@ std::string toJson(const Experiment& e) {
 
 std::string toJson(const ExperimentResult& r) {
   json drops = json::array();
-  for (const ConsumerDrops& d : r.drops) drops.push_back({{"consumer", d.name}, {"drops", d.drops}});
+  for (const ConsumerDrops& d : r.drops)
+    drops.push_back({{"consumer", d.name}, {"drops", d.drops}});
   json overruns = json::array();
   for (const OverrunRecord& o : r.overrunLog) {
     overruns.push_back({{"time", number(o.time)},
@@ -282,7 +285,8 @@ class Reader {
   }
   void boolean(const char* key, bool* out) {
     if (const json* v = find(key)) {
-      if (!v->is_boolean()) fail(at(key), std::string("expected true or false, got ") + typeName(*v));
+      if (!v->is_boolean())
+        fail(at(key), std::string("expected true or false, got ") + typeName(*v));
       *out = v->get<bool>();
     }
   }
@@ -430,7 +434,8 @@ void readTrajectory(Reader& r, TrajectorySpec* s) {
               &s->kind);
   // Only the kind's own fields are accepted, so a misspelt or misplaced parameter is an error.
   switch (s->kind) {
-    case TrajectoryKind::Standard: break;
+    case TrajectoryKind::Standard:
+      break;
     case TrajectoryKind::ViaPoints:
       r.numbers("times", &s->times);
       r.numbers("positions", &s->positions);
@@ -509,8 +514,8 @@ Experiment experimentFromJson(const std::string& text) {
   std::string schema;
   r.text("schema", &schema);
   if (schema != kExperimentSchema) {
-    Reader::fail("experiment.schema", "'" + schema + "' is not supported (expected '" +
-                                          kExperimentSchema + "')");
+    Reader::fail("experiment.schema",
+                 "'" + schema + "' is not supported (expected '" + kExperimentSchema + "')");
   }
   r.text("name", &e.name);
   r.text("backend", &e.backend);

@@ -25,10 +25,10 @@ const char* toString(RunOutcome outcome) noexcept;
 
 /// One overrun: the loop woke a whole period (or more) late and skipped the missed periods.
 struct OverrunRecord {
-  double time = 0.0;               ///< [s] wall time since the run started, at the late wake-up
-  std::uint64_t tick = 0;          ///< the tick that ran late
-  std::uint64_t missedPeriods = 0; ///< periods skipped (>= 1)
-  double lateness = 0.0;           ///< [s] wake-up past the deadline
+  double time = 0.0;                ///< [s] wall time since the run started, at the late wake-up
+  std::uint64_t tick = 0;           ///< the tick that ran late
+  std::uint64_t missedPeriods = 0;  ///< periods skipped (>= 1)
+  double lateness = 0.0;            ///< [s] wake-up past the deadline
 };
 
 /// Telemetry samples one consumer lost during the run (0 in normal operation).
@@ -52,13 +52,13 @@ struct ExperimentResult {
   std::uint64_t staleFrames = 0;     ///< ticks without a fresh sensor frame
   std::vector<OverrunRecord> overrunLog;  ///< the first overruns, up to the configured capacity
   std::vector<ConsumerDrops> drops;       ///< per telemetry consumer, in registration order
-  double runTime = 0.0;              ///< [s] run time reached (excludes pauses)
-  double rateHz = 0.0;               ///< loop rate
-  bool asFastAsPossible = false;     ///< lockstep run without the wall clock
-  bool realtimeScheduling = false;   ///< SCHED_FIFO was granted
-  bool memoryLocked = false;         ///< mlockall succeeded
-  bool pinned = false;               ///< the thread was pinned to the requested CPU
-  std::string warning;               ///< what was refused at start (empty when all granted)
+  double runTime = 0.0;                   ///< [s] run time reached (excludes pauses)
+  double rateHz = 0.0;                    ///< loop rate
+  bool asFastAsPossible = false;          ///< lockstep run without the wall clock
+  bool realtimeScheduling = false;        ///< SCHED_FIFO was granted
+  bool memoryLocked = false;              ///< mlockall succeeded
+  bool pinned = false;                    ///< the thread was pinned to the requested CPU
+  std::string warning;                    ///< what was refused at start (empty when all granted)
 };
 
 }  // namespace rigbench::hw

@@ -35,19 +35,32 @@ bool SupervisorLimits::isValid(std::string* error) const {
 
 const char* toString(TripReason reason) noexcept {
   switch (reason) {
-    case TripReason::None: return "none";
-    case TripReason::EmergencyStop: return "emergency_stop";
-    case TripReason::SensorNotFinite: return "sensor_not_finite";
-    case TripReason::SensorOutOfRange: return "sensor_out_of_range";
-    case TripReason::SensorFrozen: return "sensor_frozen";
-    case TripReason::CommunicationLost: return "communication_lost";
-    case TripReason::ForceLimit: return "force_limit";
-    case TripReason::ValveCurrentLimit: return "valve_current_limit";
-    case TripReason::StrokeLimit: return "stroke_limit";
-    case TripReason::AngleLimit: return "angle_limit";
-    case TripReason::VelocityLimit: return "velocity_limit";
-    case TripReason::ControlLawFailure: return "control_law_failure";
-    case TripReason::BackendFailure: return "backend_failure";
+    case TripReason::None:
+      return "none";
+    case TripReason::EmergencyStop:
+      return "emergency_stop";
+    case TripReason::SensorNotFinite:
+      return "sensor_not_finite";
+    case TripReason::SensorOutOfRange:
+      return "sensor_out_of_range";
+    case TripReason::SensorFrozen:
+      return "sensor_frozen";
+    case TripReason::CommunicationLost:
+      return "communication_lost";
+    case TripReason::ForceLimit:
+      return "force_limit";
+    case TripReason::ValveCurrentLimit:
+      return "valve_current_limit";
+    case TripReason::StrokeLimit:
+      return "stroke_limit";
+    case TripReason::AngleLimit:
+      return "angle_limit";
+    case TripReason::VelocityLimit:
+      return "velocity_limit";
+    case TripReason::ControlLawFailure:
+      return "control_law_failure";
+    case TripReason::BackendFailure:
+      return "backend_failure";
   }
   return "unknown";
 }
@@ -72,8 +85,8 @@ const SupervisorLimits& validated(const SupervisorLimits& limits) {
 
 bool sameBits(double a, double b) noexcept { return std::memcmp(&a, &b, sizeof(double)) == 0; }
 
-Trip make(TripReason what, const char* signal, int actuator, double value, double limit,
-          double now, std::uint64_t tick) noexcept {
+Trip make(TripReason what, const char* signal, int actuator, double value, double limit, double now,
+          std::uint64_t tick) noexcept {
   Trip t;
   t.what = what;
   t.signal = signal;
@@ -143,8 +156,7 @@ Trip SafetySupervisor::noFreshFrame(double now, std::uint64_t tick) noexcept {
   return Trip{};
 }
 
-Trip SafetySupervisor::sensorSanity(const SensorFrame& f, double now,
-                                    std::uint64_t tick) noexcept {
+Trip SafetySupervisor::sensorSanity(const SensorFrame& f, double now, std::uint64_t tick) noexcept {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (!std::isfinite(f.time)) {
     return make(TripReason::SensorNotFinite, "time", 0, f.time, nan, now, tick);
@@ -160,12 +172,12 @@ Trip SafetySupervisor::sensorSanity(const SensorFrame& f, double now,
     }
     // NaN means "not measured" for these two; infinity is a fault.
     if (std::isinf(f.valveCurrent[k])) {
-      return make(TripReason::SensorNotFinite, "valve current", i + 1, f.valveCurrent[k], nan,
-                  now, tick);
+      return make(TripReason::SensorNotFinite, "valve current", i + 1, f.valveCurrent[k], nan, now,
+                  tick);
     }
     if (std::isinf(f.lvdtVelocity[k])) {
-      return make(TripReason::SensorNotFinite, "lvdt velocity", i + 1, f.lvdtVelocity[k], nan,
-                  now, tick);
+      return make(TripReason::SensorNotFinite, "lvdt velocity", i + 1, f.lvdtVelocity[k], nan, now,
+                  tick);
     }
   }
   for (int i = 0; i < 2; ++i) {
@@ -189,8 +201,7 @@ Trip SafetySupervisor::sensorSanity(const SensorFrame& f, double now,
       }
       if (frozenCount_[c] >= limits_.frozenSamples) {
         return make(TripReason::SensorFrozen, c < 2 ? "lvdt" : "load-cell force",
-                    static_cast<int>(c % 2) + 1, frozenCount_[c], limits_.frozenSamples, now,
-                    tick);
+                    static_cast<int>(c % 2) + 1, frozenCount_[c], limits_.frozenSamples, now, tick);
       }
     }
   }
@@ -233,8 +244,8 @@ Trip SafetySupervisor::limitChecks(const SensorFrame& f, const JointControlOutpu
     return make(TripReason::AngleLimit, "joint angle", 0, out.angle, limits_.maxAngle, now, tick);
   }
   if (!(std::fabs(out.velocity) <= limits_.maxVelocity)) {
-    return make(TripReason::VelocityLimit, "joint velocity", 0, out.velocity,
-                limits_.maxVelocity, now, tick);
+    return make(TripReason::VelocityLimit, "joint velocity", 0, out.velocity, limits_.maxVelocity,
+                now, tick);
   }
   for (int i = 0; i < 2; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);

@@ -20,15 +20,16 @@ namespace rigbench::hw {
 
 /// What the supervisor enforces. SI units; index 0 of an array is actuator 1.
 struct SupervisorLimits {
-  double maxForce = 1000.0;         ///< [N] > 0: largest |sensed force| and |force command|
-  double maxValveCurrent = 1.0;     ///< [A] > 0: largest |valve current|, when measured
-  double minLvdt = -0.035;          ///< [m] stroke: lowest LVDT reading allowed (< maxLvdt)
-  double maxLvdt = 0.035;           ///< [m] stroke: highest LVDT reading (73 mm stroke, centred)
-  double minAngle = -0.25;          ///< [rad] lowest joint angle (< maxAngle)
-  double maxAngle = 0.85;           ///< [rad] highest joint angle
-  double maxVelocity = 3.0;         ///< [rad/s] > 0: largest |estimated joint velocity|
-  double lvdtFullScale = 0.04;      ///< [m] > 0: |LVDT| beyond it is a sensor fault (>= stroke)
-  double forceFullScale = 2000.0;   ///< [N]: |load-cell force| beyond it is a sensor fault (>= maxForce)
+  double maxForce = 1000.0;      ///< [N] > 0: largest |sensed force| and |force command|
+  double maxValveCurrent = 1.0;  ///< [A] > 0: largest |valve current|, when measured
+  double minLvdt = -0.035;       ///< [m] stroke: lowest LVDT reading allowed (< maxLvdt)
+  double maxLvdt = 0.035;        ///< [m] stroke: highest LVDT reading (73 mm stroke, centred)
+  double minAngle = -0.25;       ///< [rad] lowest joint angle (< maxAngle)
+  double maxAngle = 0.85;        ///< [rad] highest joint angle
+  double maxVelocity = 3.0;      ///< [rad/s] > 0: largest |estimated joint velocity|
+  double lvdtFullScale = 0.04;   ///< [m] > 0: |LVDT| beyond it is a sensor fault (>= stroke)
+  double forceFullScale =
+      2000.0;  ///< [N]: |load-cell force| beyond it is a sensor fault (>= maxForce)
   /// Bit-identical samples of one LVDT or load cell, while the commands change, that declare the
   /// sensor frozen; 0 disables the check, else >= 2. Sample k counts when it equals sample k-1 and
   /// the command written at tick k-1 differed from the one before (by > frozenCommandDelta); the
@@ -70,7 +71,7 @@ struct Trip {
   /// Which signal: "lvdt", "load-cell force", "force command", "valve current", "lvdt velocity",
   /// "time", "joint angle", "joint velocity", "frame", "operator", or a Status name.
   const char* signal = "";
-  int actuator = 0;  ///< 1 or 2 for a per-actuator signal, 0 otherwise
+  int actuator = 0;        ///< 1 or 2 for a per-actuator signal, 0 otherwise
   double time = 0.0;       ///< [s] run time of the trip
   std::uint64_t tick = 0;  ///< control tick of the trip
   double value = std::numeric_limits<double>::quiet_NaN();  ///< offending value (units of signal)
@@ -175,7 +176,8 @@ class SafetySupervisor {
   std::array<double, 4> previousReading_{};  // lvdt 1, lvdt 2, force 1, force 2
   std::array<int, 4> frozenCount_{};
   std::array<double, 2> previousCommand_{};
-  bool commandChanged_ = false;  // the command written at the previous tick differed from the one before
+  bool commandChanged_ =
+      false;  // the command written at the previous tick differed from the one before
 };
 
 }  // namespace rigbench::hw

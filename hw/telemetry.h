@@ -20,8 +20,8 @@ namespace rigbench::hw {
 
 /// What the control thread publishes every tick. SI units; index 0 is actuator 1.
 struct TelemetrySample {
-  double time = 0.0;       ///< [s] run time (the trajectory's clock; stops while paused)
-  std::uint64_t tick = 0;  ///< control tick index
+  double time = 0.0;                 ///< [s] run time (the trajectory's clock; stops while paused)
+  std::uint64_t tick = 0;            ///< control tick index
   double desiredAngle = 0.0;         ///< [rad]
   double desiredVelocity = 0.0;      ///< [rad/s]
   double desiredAcceleration = 0.0;  ///< [rad/s^2]

@@ -19,12 +19,18 @@ constexpr TrajectoryKind kKinds[] = {TrajectoryKind::Standard, TrajectoryKind::V
 
 const char* toString(TrajectoryKind kind) noexcept {
   switch (kind) {
-    case TrajectoryKind::Standard: return "standard";
-    case TrajectoryKind::ViaPoints: return "via_points";
-    case TrajectoryKind::Step: return "step";
-    case TrajectoryKind::Sinusoid: return "sinusoid";
-    case TrajectoryKind::Chirp: return "chirp";
-    case TrajectoryKind::Prbs: return "prbs";
+    case TrajectoryKind::Standard:
+      return "standard";
+    case TrajectoryKind::ViaPoints:
+      return "via_points";
+    case TrajectoryKind::Step:
+      return "step";
+    case TrajectoryKind::Sinusoid:
+      return "sinusoid";
+    case TrajectoryKind::Chirp:
+      return "chirp";
+    case TrajectoryKind::Prbs:
+      return "prbs";
   }
   return "unknown";
 }
@@ -52,19 +58,19 @@ std::unique_ptr<Trajectory> makeTrajectory(const TrajectorySpec& s) {
         return std::make_unique<Sinusoid>(s.offset, s.amplitude, s.frequencyHz, s.phase,
                                           s.duration);
       case TrajectoryKind::Chirp:
-        return std::make_unique<Chirp>(s.offset, s.amplitude, s.f0Hz, s.f1Hz, s.duration,
-                                       s.logarithmic ? Chirp::Sweep::Logarithmic
-                                                     : Chirp::Sweep::Linear);
+        return std::make_unique<Chirp>(
+            s.offset, s.amplitude, s.f0Hz, s.f1Hz, s.duration,
+            s.logarithmic ? Chirp::Sweep::Logarithmic : Chirp::Sweep::Linear);
       case TrajectoryKind::Prbs:
-        return std::make_unique<Prbs>(s.offset, s.amplitude, s.bitPeriod, s.registerLength,
-                                      s.seed, s.duration);
+        return std::make_unique<Prbs>(s.offset, s.amplitude, s.bitPeriod, s.registerLength, s.seed,
+                                      s.duration);
     }
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("TrajectorySpec(") + toString(s.kind) + "): " +
-                                e.what());
+    throw std::invalid_argument(std::string("TrajectorySpec(") + toString(s.kind) +
+                                "): " + e.what());
   }
-  throw std::invalid_argument("TrajectorySpec.kind = " +
-                              std::to_string(static_cast<int>(s.kind)) + ": unknown kind");
+  throw std::invalid_argument("TrajectorySpec.kind = " + std::to_string(static_cast<int>(s.kind)) +
+                              ": unknown kind");
 }
 
 bool TrajectorySpec::isValid(std::string* error) const {

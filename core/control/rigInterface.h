@@ -11,8 +11,8 @@ namespace rigbench {
 /// A rig: sensors in, force set-points out, arm/disarm, and a safe state.
 ///
 /// Threading: read(), write() and safeState() are called by the control thread only (and, while no
-/// run is active, by the setup thread); arm() and disarm() by the thread that starts and ends a run.
-/// A backend owns devices or sockets, so it is neither copyable nor movable.
+/// run is active, by the setup thread); arm() and disarm() by the thread that starts and ends a
+/// run. A backend owns devices or sockets, so it is neither copyable nor movable.
 class RigInterface {
  public:
   virtual ~RigInterface() = default;

@@ -1,7 +1,5 @@
 // The control loop with the ideal test rig: tracking, every supervisor limit and sensor fault,
 // emergency stop, abort and pause from other threads, telemetry drops, real-time statistics.
-#include "hw/controlLoop.h"
-
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -12,6 +10,7 @@
 
 #include "core/trajectory/sinusoid.h"
 #include "core/trajectory/standardTrajectory.h"
+#include "hw/controlLoop.h"
 #include "hw/idealJointRig.h"
 
 namespace rigbench::hw {
@@ -340,14 +339,17 @@ TEST(ControlLoop, RefusedArmByTheBackendEndsTheRunRefused) {
 
 // --- other threads ----------------------------------------------------------------------------
 
+/// Waits until the loop has run n ticks (the loop may not have started yet); gives up after 20 s.
 void waitForTicks(const ControlLoop& loop, std::uint64_t n) {
-  while (loop.ticks() < n && loop.running()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (loop.ticks() < n && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
 }
 
 TEST(ControlLoopThreads, EmergencyStopFromAnotherThreadTrips) {
   Bench b({}, wallClockConfig(30.0), Bench::wallClockRig());
   std::thread operatorThread([&b] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
     waitForTicks(*b.loop, 50);
     b.supervisor.emergencyStop();
   });
@@ -468,6 +470,27 @@ TEST(ControlLoopRealTime, HalfASecondAt1kHzReportsJitterStatistics) {
               r.jitter.p50 * 1e6, r.jitter.p99 * 1e6, r.jitter.p999 * 1e6, r.jitter.max * 1e6,
               static_cast<unsigned long long>(r.overruns),
               r.warning.empty() ? "SCHED_FIFO + mlockall" : r.warning.c_str());
+}
+
+TEST(ControlLoopRealTime, AStalledTickSkipsWholePeriodsAndTimeStampsTheOverrun) {
+  Bench b({}, wallClockConfig(0.2), Bench::wallClockRig());
+  b.rig.stallOnce(50, std::chrono::microseconds(3500));  // tick 50 takes 3.5 periods
+  const ExperimentResult r = b.loop->run();
+  ASSERT_EQ(r.outcome, RunOutcome::Completed) << describe(r.trip);
+  EXPECT_EQ(r.ticks + r.skippedPeriods, 200u);
+  EXPECT_GE(r.skippedPeriods, 2u);
+  ASSERT_GE(r.overruns, 1u);
+  bool found = false;
+  for (const OverrunRecord& o : r.overrunLog) {
+    if (o.tick != 51) continue;  // the tick after the stall woke late
+    found = true;
+    EXPECT_GE(o.missedPeriods, 2u);
+    EXPECT_GE(o.lateness, 2.5e-3);
+    EXPECT_GT(o.time, 0.05);
+  }
+  EXPECT_TRUE(found);
+  // The deadlines kept their phase: the run still took 200 periods of run time.
+  EXPECT_DOUBLE_EQ(r.runTime, 0.2);
 }
 
 // --- configuration ----------------------------------------------------------------------------

@@ -1,12 +1,11 @@
 // Experiments: validation, lossless JSON round trip, clear errors for bad files, and a run.
-#include "hw/experiment.h"
-
 #include <cmath>
 #include <limits>
 #include <string>
 
 #include <gtest/gtest.h>
 
+#include "hw/experiment.h"
 #include "hw/idealJointRig.h"
 
 namespace rigbench::hw {
@@ -281,8 +280,8 @@ TEST(Experiment, AWrongTypeIsNamedWithItsPath) {
 }
 
 TEST(Experiment, AnUnknownNameListsTheKnownOnes) {
-  const std::string error = errorOf(
-      R"({"schema": "rigbench-experiment/1", "law": {"controller": {"kind": "lqr"}}})");
+  const std::string error =
+      errorOf(R"({"schema": "rigbench-experiment/1", "law": {"controller": {"kind": "lqr"}}})");
   EXPECT_EQ(error, "experiment.law.controller.kind: unknown name 'lqr' (one of pd, pid, hinf)");
 }
 
@@ -298,8 +297,9 @@ TEST(Experiment, ASampleTimeOtherThanTheLoopPeriodIsInvalid) {
   e.loop.rateHz = 2000.0;  // the law's sample times stay at 1 ms
   std::string error;
   EXPECT_FALSE(e.isValid(&error));
-  EXPECT_TRUE(contains(error, "Experiment.law.velocity.sampleTime = 0.001: must equal the loop "
-                              "period"))
+  EXPECT_TRUE(contains(error,
+                       "Experiment.law.velocity.sampleTime = 0.001: must equal the loop "
+                       "period"))
       << error;
   EXPECT_TRUE(contains(error, "law.pid.sampleTime")) << error;
   EXPECT_TRUE(contains(error, "law.hinf.sampleTime")) << error;
@@ -314,8 +314,10 @@ TEST(Experiment, InvalidPartsAreNamed) {
   e.name.clear();
   std::string error;
   EXPECT_FALSE(e.isValid(&error));
-  for (const char* part : {"Experiment.name", "'digital' must be one of open_loop, proportional, "
-                           "lead_lag", "SupervisorLimits.maxForce = 0", "TrajectorySpec(sinusoid)"}) {
+  for (const char* part : {"Experiment.name",
+                           "'digital' must be one of open_loop, proportional, "
+                           "lead_lag",
+                           "SupervisorLimits.maxForce = 0", "TrajectorySpec(sinusoid)"}) {
     EXPECT_TRUE(contains(error, part)) << part << " not in: " << error;
   }
 }

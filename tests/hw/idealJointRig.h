@@ -5,9 +5,11 @@
 /// inverse kinematics, with fault injection. Lockstep by default: each write advances one period.
 
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <thread>
 
 #include <Eigen/Core>
 
@@ -55,8 +57,18 @@ class IdealJointRig final : public RigInterface {
   }
   void clearFault() { fault_ = Fault::None; }
 
+  /// The read() of backend tick `atTick` sleeps for `duration` (a stalled device), once.
+  void stallOnce(std::uint64_t atTick, std::chrono::microseconds duration) {
+    stallTick_ = atTick;
+    stall_ = duration;
+  }
+
   Status read(SensorFrame* out) noexcept override {
     if (out == nullptr) return Status::InvalidInput;
+    if (stall_.count() > 0 && sequence_ == stallTick_) {
+      std::this_thread::sleep_for(stall_);  // test-only: a device that hangs once
+      stall_ = std::chrono::microseconds(0);
+    }
     const bool faulty = fault_ != Fault::None && sequence_ >= faultTick_;
     if (faulty && fault_ == Fault::Vanished) return Status::Error;
     SensorFrame f;
@@ -69,9 +81,8 @@ class IdealJointRig final : public RigInterface {
       const auto k = static_cast<Eigen::Index>(i);
       f.force[i] = force_[i];
       f.lvdt[i] = rho(k) - rho0[i] + force_[i] / config_.loadCellStiffness;
-      f.lvdtVelocity[i] = j(k) * velocity_ +
-                          (force_[i] - previousForce_[i]) /
-                              (config_.loadCellStiffness * config_.period);
+      f.lvdtVelocity[i] = j(k) * velocity_ + (force_[i] - previousForce_[i]) /
+                                                 (config_.loadCellStiffness * config_.period);
       if (config_.valveCurrentPerNewton > 0.0) {
         f.valveCurrent[i] = config_.valveCurrentPerNewton * force_[i];
       }
@@ -141,13 +152,17 @@ class IdealJointRig final : public RigInterface {
 
  private:
   void applyFault(SensorFrame* f) noexcept {
-    double* target = channel_ == Channel::Lvdt1   ? &f->lvdt[0]
-                     : channel_ == Channel::Lvdt2 ? &f->lvdt[1]
+    double* target = channel_ == Channel::Lvdt1    ? &f->lvdt[0]
+                     : channel_ == Channel::Lvdt2  ? &f->lvdt[1]
                      : channel_ == Channel::Force1 ? &f->force[0]
                                                    : &f->force[1];
     switch (fault_) {
-      case Fault::NotFinite: *target = std::numeric_limits<double>::quiet_NaN(); break;
-      case Fault::Value: *target = faultValue_; break;
+      case Fault::NotFinite:
+        *target = std::numeric_limits<double>::quiet_NaN();
+        break;
+      case Fault::Value:
+        *target = faultValue_;
+        break;
       case Fault::Frozen:
         if (!frozenCaptured_) {
           frozenValue_ = *target;
@@ -156,7 +171,8 @@ class IdealJointRig final : public RigInterface {
         *target = frozenValue_;
         break;
       case Fault::None:
-      case Fault::Vanished: break;
+      case Fault::Vanished:
+        break;
     }
   }
 
@@ -180,6 +196,8 @@ class IdealJointRig final : public RigInterface {
   double faultValue_ = 0.0;
   double frozenValue_ = 0.0;
   bool frozenCaptured_ = false;
+  std::uint64_t stallTick_ = 0;
+  std::chrono::microseconds stall_{0};
 };
 
 }  // namespace rigbench::hw::test

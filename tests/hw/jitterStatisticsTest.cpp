@@ -1,10 +1,10 @@
 // The latency histogram's percentiles against samples whose order statistics are known.
-#include "hw/jitterStatistics.h"
-
 #include <cmath>
 #include <string>
 
 #include <gtest/gtest.h>
+
+#include "hw/jitterStatistics.h"
 
 namespace rigbench::hw {
 namespace {

@@ -1,7 +1,5 @@
 // The safety supervisor on its own: limits validation, the latch, acknowledge, the emergency stop,
 // the control-law failure trip and the frozen-sensor rule.
-#include "hw/safetySupervisor.h"
-
 #include <cmath>
 #include <string>
 #include <thread>
@@ -9,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "hw/idealJointRig.h"
+#include "hw/safetySupervisor.h"
 
 namespace rigbench::hw {
 namespace {

@@ -1,7 +1,7 @@
 // The telemetry fan-out: one ring per consumer, drops counted per consumer.
-#include "hw/telemetry.h"
-
 #include <gtest/gtest.h>
+
+#include "hw/telemetry.h"
 
 namespace rigbench::hw {
 namespace {

@@ -1,6 +1,4 @@
 // The trajectory factory: each kind builds the same trajectory as its constructor.
-#include "hw/trajectorySpec.h"
-
 #include <gtest/gtest.h>
 
 #include "core/trajectory/chirp.h"
@@ -8,6 +6,7 @@
 #include "core/trajectory/sinusoid.h"
 #include "core/trajectory/standardTrajectory.h"
 #include "core/trajectory/step.h"
+#include "hw/trajectorySpec.h"
 
 namespace rigbench::hw {
 namespace {
@@ -94,9 +93,9 @@ TEST(TrajectorySpec, InvalidParametersAreReportedWithTheKind) {
 }
 
 TEST(TrajectoryKind, NamesRoundTrip) {
-  for (TrajectoryKind k : {TrajectoryKind::Standard, TrajectoryKind::ViaPoints,
-                           TrajectoryKind::Step, TrajectoryKind::Sinusoid, TrajectoryKind::Chirp,
-                           TrajectoryKind::Prbs}) {
+  for (TrajectoryKind k :
+       {TrajectoryKind::Standard, TrajectoryKind::ViaPoints, TrajectoryKind::Step,
+        TrajectoryKind::Sinusoid, TrajectoryKind::Chirp, TrajectoryKind::Prbs}) {
     TrajectoryKind back = TrajectoryKind::Standard;
     ASSERT_TRUE(trajectoryKindFromString(toString(k), &back)) << toString(k);
     EXPECT_EQ(back, k);

@@ -10,6 +10,7 @@
 #include "hw/controlLoop.h"
 #include "hw/controlTick.h"
 #include "hw/idealJointRig.h"
+
 #include "support/allocationCounter.h"
 
 namespace rigbench::hw {
