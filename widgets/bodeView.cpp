@@ -181,7 +181,12 @@ BodeView::BodeView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<Im
   rebuild();
 }
 
-BodeView::~BodeView() = default;
+BodeView::~BodeView() {
+  // The curves read impl_'s vectors: delete them while those still exist.
+  for (QwtPlot* plot : {impl_->magnitude, impl_->phase}) {
+    plot->detachItems(QwtPlotItem::Rtti_PlotItem, true);
+  }
+}
 
 void BodeView::setDesigns(std::vector<DesignCurve> designs) {
   impl_->designs = std::move(designs);

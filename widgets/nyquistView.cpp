@@ -109,7 +109,12 @@ NyquistView::NyquistView(QWidget* parent) : QWidget(parent), impl_(std::make_uni
   rebuild();
 }
 
-NyquistView::~NyquistView() = default;
+NyquistView::~NyquistView() {
+  // The curves read impl_'s vectors: delete them while those still exist.
+  for (QwtPlot* plot : {impl_->plot}) {
+    plot->detachItems(QwtPlotItem::Rtti_PlotItem, true);
+  }
+}
 
 void NyquistView::setDesigns(std::vector<DesignCurve> designs) {
   impl_->designs = std::move(designs);

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <cstdlib>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -8,6 +9,7 @@
 
 #include <QByteArray>
 #include <QFile>
+#include <QGuiApplication>
 #include <QImage>
 #include <QPainter>
 #include <QRegularExpression>
@@ -243,6 +245,23 @@ TEST_F(FigureRenderer, EnsureGuiApplicationKeepsTheExistingApplication) {
   QCoreApplication* before = QCoreApplication::instance();
   ensureGuiApplication();
   EXPECT_EQ(QCoreApplication::instance(), before);
+}
+
+TEST(EnsureGuiApplication, CreatesAnOffscreenApplicationForACommandLineProgram) {
+  // "threadsafe" re-executes this test alone in a fresh process: no QApplication exists there.
+  ::testing::GTEST_FLAG(death_test_style) = "threadsafe";
+  const std::string file = test::screenshotPath("figureFromCommandLine.png");
+  EXPECT_EXIT(
+      {
+        qunsetenv("QT_QPA_PLATFORM");
+        qunsetenv("DISPLAY");
+        if (QCoreApplication::instance() != nullptr) std::_Exit(2);
+        QFile::remove(QString::fromStdString(file));
+        renderFigure(trackingFigure(), file);
+        const bool offscreen = QGuiApplication::platformName() == QLatin1String("offscreen");
+        std::_Exit(offscreen && QFile::exists(QString::fromStdString(file)) ? 0 : 3);
+      },
+      ::testing::ExitedWithCode(0), "");
 }
 
 TEST(VectorSeriesData, ReadsTheCallersVectorsInPlaceAndBoundsTheFiniteSamples) {
