@@ -11,7 +11,8 @@
 
 namespace rigbench::hw {
 
-using nlohmann::json;
+// ordered_json keeps the keys in the order written here (schema first), for readable files.
+using json = nlohmann::ordered_json;
 
 // ---------------------------------------------------------------------------------------------
 // Validation
