@@ -3,12 +3,14 @@
 
 #include "app/cli/databaseCommands.h"
 #include "app/cli/designCommand.h"
+#include "app/cli/reproduceCommand.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"RigBench: workbench for the hydraulic redundant parallel joint (headless)"};
   app.require_subcommand(1);
   rigbench::cli::addDesignCommand(app);
   rigbench::cli::addDatabaseCommands(app);
+  rigbench::cli::addReproduceCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Error& e) {

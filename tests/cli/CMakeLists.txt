@@ -13,3 +13,10 @@ if(TARGET rigbench-cli AND TARGET rigbench_db)
                    -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/../data/db -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                    -P "${CMAKE_CURRENT_SOURCE_DIR}/databaseCommandsRoundTrip.cmake")
 endif()
+if(TARGET rigbench-cli AND TARGET rigbench_sim AND TARGET rigbench_widgets)
+  add_test(NAME Cli.ReproduceWritesReportResultsAndFigures
+           COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+                   -P "${CMAKE_CURRENT_SOURCE_DIR}/reproduceWritesReport.cmake")
+  set_tests_properties(Cli.ReproduceWritesReportResultsAndFigures PROPERTIES
+                       ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 600)
+endif()

@@ -1,0 +1,165 @@
+#include "app/cli/reproduceCommand.h"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "app/cli/reproduceFigures.h"
+#include "app/cli/textFormat.h"
+#include "sim/actuatorConfig.h"
+#include "sim/actuatorExperiments.h"
+#include "widgets/figureRenderer.h"
+
+namespace rigbench::cli {
+
+namespace {
+
+struct ReproduceOptions {
+  std::string outDir;
+  std::string parameterFile;
+  bool noFigures = false;
+};
+
+// What the thesis reports for each target (targets.md, "thesis" column).
+const std::map<std::string, std::string>& thesisValues() {
+  static const std::map<std::string, std::string> values = {
+      {"A1", "about 900 N"},          {"A2", "about -700 N"},
+      {"A3", "about 20 Hz"},          {"A4", "about 100 Hz"},
+      {"A5", "up to 196 Hz"},         {"A6", "decreases with amplitude"},
+      {"A7", "K_f = 3.66"},           {"A8", "about 95 Hz"},
+      {"A9", "no limit cycle"},       {"A10", "about 4 N"},
+      {"A11", "0.01 s"},              {"A12", "16 %"},
+      {"A13", "about 0.1 s"},         {"A14", "below 1 N"},
+      {"A15", "10-20 N common"},      {"A16", "little distortion"},
+      {"A17", "0 to about 1200 N over 0-3.5 cm/s"},
+      {"A18", "major loop of Fig. 2.8(b), minor loops"},
+      {"J1", "PD best, then H-inf and PID close"},
+      {"J2", "equal magnitudes, tracking close to 2-norm"},
+      {"J3", "pre-load keeps its sign"},
+      {"J4", "only a slight difference"},
+      {"J5", "H-inf clearly more robust"},
+      {"J6", "close to instability"},
+      {"J7", "tracking much worse"},
+      {"J8", "forces beyond 200 N, slightly faster rise"},
+      {"J9", "no bouncing, H-inf forces about 5x smaller"},
+      {"J10", "settles fast to 10 N"},
+      {"J11", "close to the ideal design"},
+  };
+  return values;
+}
+
+std::string bandText(const sim::TargetResult& r) {
+  return "[" + formatNumber(r.low, 6) + ", " + formatNumber(r.high, 6) + "]";
+}
+
+void writeReport(const std::vector<sim::TargetResult>& results,
+                 const std::vector<ReportFigure>& figures, const std::filesystem::path& dir,
+                 double seconds) {
+  std::ofstream md(dir / "report.md");
+  if (!md) throw std::runtime_error("cannot write " + (dir / "report.md").string());
+  std::size_t passed = 0;
+  for (const auto& r : results) passed += r.pass ? 1 : 0;
+  md << "# RigBench reproduction report\n\n"
+     << "Every experiment behind `targets.md` run in simulation with the parameters of "
+        "`resources/rig.toml` (model: `docs/model.md`). "
+     << passed << " of " << results.size() << " targets in their band; computed in "
+     << formatNumber(seconds, 3) << " s.\n\n"
+     << "| ID | what | thesis | model | band | result |\n|---|---|---|---|---|---|\n";
+  for (const auto& r : results) {
+    const auto thesis = thesisValues().find(r.id);
+    md << "| " << r.id << " | " << r.what << " | "
+       << (thesis != thesisValues().end() ? thesis->second : std::string("-")) << " | "
+       << formatNumber(r.value, 5) << " | " << bandText(r) << " | "
+       << (r.pass ? "pass" : "**miss**") << " |\n";
+  }
+  md << "\n## Notes\n\nHow each value was measured, and for every miss why no consistent "
+        "parameter choice reaches the band (see `docs/model.md` for the evidence).\n\n";
+  for (const auto& r : results) {
+    if (r.note.empty()) continue;
+    md << "- **" << r.id << (r.pass ? "" : " (miss)") << "**: " << r.note << "\n";
+  }
+  if (!figures.empty()) {
+    md << "\n## Figures\n\n";
+    for (const auto& f : figures) {
+      md << "### " << f.targets << "\n\n![" << f.figure.title << "](" << f.stem << ".png)\n\n"
+         << "Data: [`" << f.stem << ".csv`](" << f.stem << ".csv)\n\n";
+    }
+  }
+}
+
+void writeJson(const std::vector<sim::TargetResult>& results, const std::filesystem::path& dir) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& r : results) {
+    const auto thesis = thesisValues().find(r.id);
+    out.push_back({{"id", r.id},
+                   {"what", r.what},
+                   {"thesis", thesis != thesisValues().end() ? thesis->second : ""},
+                   {"value", std::isfinite(r.value) ? nlohmann::json(r.value) : nlohmann::json()},
+                   {"low", r.low},
+                   {"high", r.high},
+                   {"pass", r.pass},
+                   {"note", r.note}});
+  }
+  std::ofstream file(dir / "results.json");
+  if (!file) throw std::runtime_error("cannot write " + (dir / "results.json").string());
+  file << out.dump(2) << "\n";
+}
+
+int runReproduce(const ReproduceOptions& o) {
+  try {
+    const auto start = std::chrono::steady_clock::now();
+    const std::filesystem::path dir(o.outDir);
+    std::filesystem::create_directories(dir);
+    const std::string params =
+        o.parameterFile.empty() ? sim::defaultRigFile() : o.parameterFile;
+    const sim::ActuatorConfig actuator = sim::loadActuatorConfig(params);
+
+    std::cerr << "reproduce: actuator targets A1-A18 ..." << std::endl;
+    std::vector<sim::TargetResult> results = sim::runActuatorTargets(actuator);
+
+    std::vector<ReportFigure> figures;
+    if (!o.noFigures) {
+      double onset = actuator.controller.kf;
+      for (const auto& r : results) {
+        if (r.id == "A7" && std::isfinite(r.value)) onset = r.value;
+      }
+      std::cerr << "reproduce: figures ..." << std::endl;
+      widgets::ensureGuiApplication();
+      figures = actuatorFigures(actuator, onset);
+      for (const auto& f : figures) {
+        widgets::renderFigure(f.figure, (dir / (f.stem + ".png")).string());
+        writeFigureCsv(f.figure, (dir / (f.stem + ".csv")).string());
+      }
+    }
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    writeReport(results, figures, dir, seconds);
+    writeJson(results, dir);
+    std::size_t passed = 0;
+    for (const auto& r : results) passed += r.pass ? 1 : 0;
+    std::cout << "reproduce: " << passed << " of " << results.size()
+              << " targets in band; report in " << (dir / "report.md").string() << "\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "rigbench-cli reproduce: " << e.what() << "\n";
+    return 2;
+  }
+}
+
+}  // namespace
+
+void addReproduceCommand(CLI::App& app) {
+  auto o = std::make_shared<ReproduceOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "reproduce", "Run the thesis's experiments in simulation and write a report against targets.md");
+  cmd->add_option("--out", o->outDir, "Output folder (created)")->required();
+  cmd->add_option("--params", o->parameterFile, "Rig parameter file (TOML)");
+  cmd->add_flag("--no-figures", o->noFigures, "Skip the PNG/CSV figures");
+  cmd->callback([o]() { throw CLI::RuntimeError(runReproduce(*o)); });
+}
+
+}  // namespace rigbench::cli
