@@ -29,17 +29,17 @@ struct JointFrictionConfig {
 /// F_b = max(0, stiffness delta + damping delta') (N, never pulls).
 struct ContactConfig {
   bool enabled = false;
-  double angle = 0.1;         ///< rad, arm angle at first touch
+  double angle = 0.15;        ///< rad, arm angle at first touch
   int side = -1;              ///< -1: the beam stops motion towards negative gamma; +1: positive
   double radius = 0.49;       ///< m, > 0 (thesis: about 0.49 m)
   double stiffness = 2500.0;  ///< N/m, > 0 (beam bending at the contact point)
-  double damping = 15.0;      ///< N s/m, >= 0
+  double damping = 50.0;      ///< N s/m, >= 0
 };
 
 /// Sensors of the joint beyond what each actuator reports (12-bit LVDT and load-cell quantisation
 /// are the actuator's, [actuator.sensors]). The LVDT noise here replaces the actuator's own.
 struct JointSensorConfig {
-  double lvdtNoise = 5e-6;  ///< m, standard deviation of the LVDT noise, >= 0
+  double lvdtNoise = 2e-6;  ///< m, standard deviation of the LVDT noise, >= 0
   std::uint64_t seed = 1;   ///< seed of the sensor noise (actuator i uses seed + i)
 };
 
@@ -107,7 +107,8 @@ struct TransportDelayConfig {
 };
 
 /// Structural resonance: a torsional shaft mode between the hub the actuators drive and the arm,
-/// at frequencyHz with dampingRatio; stiffness and damping follow from the two inertias.
+/// the two inertias I_h = hubInertia and I_a = inertia - hubInertia joined by a shaft of stiffness
+/// k = m (2 pi frequencyHz)^2 and damping 2 dampingRatio (2 pi frequencyHz) m, m = I_h I_a / I.
 struct StructuralResonanceConfig {
   bool enabled = false;
   double frequencyHz = 70.0;   ///< Hz, > 0

@@ -49,7 +49,8 @@ JointSimulator::JointSimulator(const JointSimulatorConfig& config)
   if (e.resonance.enabled) {
     hubInertia_ = e.resonance.hubInertia;
     armInertia_ = config_.inertia - hubInertia_;
-    // Two inertias joined by a spring: omega^2 = k (1/I_h + 1/I_a).
+    // Two inertias joined by the shaft: omega^2 = k (1/I_h + 1/I_a). (The actuators' damping
+    // acts through the 40 Hz band-limited velocity, so at the mode the hub is nearly free.)
     const double reduced = hubInertia_ * armInertia_ / config_.inertia;
     const double omega = kTwoPi * e.resonance.frequencyHz;
     shaftStiffness_ = omega * omega * reduced;
@@ -157,12 +158,14 @@ Status JointSimulator::stepPlant(const std::array<double, 2>& forceCommand) noex
   double torque = 0.0;
   for (std::size_t i = 0; i < 2; ++i) {
     const auto k = static_cast<Eigen::Index>(i);
-    // The mount yields under the load force of the previous step (quasi-static, massless).
+    // The mount yields under the load force of the previous step (quasi-static, massless). Its
+    // rate is not added to the piston velocity: fed through the steep low-velocity damping it
+    // would close an algebraic loop (gain c / (k_m dt) >> 1) that the quasi-static mount cannot
+    // resolve; the deflection shifts the stroke and the LVDT (docs/model-joint.md).
     const double deflection = mountDeflection(e.mountCompliance, outputs_[i].forceOnLoad);
-    const double deflectionRate = (deflection - mountDeflection_[i]) / dt;
     mountDeflection_[i] = deflection;
     const double xp = rho(k) - rho0[i] + deflection;
-    const double vp = jac(k) * hubRate + deflectionRate;
+    const double vp = jac(k) * hubRate;
     actuators[i]->setPistonPosition(xp);
     ActuatorInput input;
     input.forceCommand = command[i];
