@@ -177,7 +177,8 @@ json toJsonValue(const SupervisorLimits& l) {
               {"lvdtFullScale", number(l.lvdtFullScale)},
               {"forceFullScale", number(l.forceFullScale)},
               {"frozenSamples", l.frozenSamples},
-              {"frozenCommandDelta", number(l.frozenCommandDelta)},
+              {"frozenLvdtMotion", number(l.frozenLvdtMotion)},
+              {"frozenForceMotion", number(l.frozenForceMotion)},
               {"watchdogTimeout", number(l.watchdogTimeout)}};
 }
 
@@ -497,7 +498,8 @@ void readLimits(Reader& r, SupervisorLimits* l) {
   r.number("lvdtFullScale", &l->lvdtFullScale);
   r.number("forceFullScale", &l->forceFullScale);
   r.integer("frozenSamples", &l->frozenSamples);
-  r.number("frozenCommandDelta", &l->frozenCommandDelta);
+  r.number("frozenLvdtMotion", &l->frozenLvdtMotion);
+  r.number("frozenForceMotion", &l->frozenForceMotion);
   r.number("watchdogTimeout", &l->watchdogTimeout);
 }
 

@@ -1,5 +1,6 @@
 #include "hw/safetySupervisor.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -28,7 +29,8 @@ bool SupervisorLimits::isValid(std::string* error) const {
                "must be >= maxForce")
       .require(frozenSamples == 0 || frozenSamples >= 2, "frozenSamples", frozenSamples,
                "must be 0 (off) or >= 2")
-      .nonNegative("frozenCommandDelta", frozenCommandDelta)
+      .nonNegative("frozenLvdtMotion", frozenLvdtMotion)
+      .nonNegative("frozenForceMotion", frozenForceMotion)
       .positive("watchdogTimeout", watchdogTimeout);
   return v.report(error);
 }
@@ -120,8 +122,9 @@ void SafetySupervisor::beginRun(double now) noexcept {
   lastFreshTime_ = now;
   previousReading_.fill(0.0);
   frozenCount_.fill(0);
+  stretchOtherLvdt_.fill(0.0);
+  stretchCommand_.fill({0.0, 0.0});
   previousCommand_.fill(0.0);
-  commandChanged_ = false;
 }
 
 bool SafetySupervisor::isFresh(const SensorFrame& frame) const noexcept {
@@ -156,7 +159,25 @@ Trip SafetySupervisor::noFreshFrame(double now, std::uint64_t tick) noexcept {
   return Trip{};
 }
 
-Trip SafetySupervisor::sensorSanity(const SensorFrame& f, double now, std::uint64_t tick) noexcept {
+bool SafetySupervisor::motionEvidence(std::size_t c, const std::array<double, 4>& reading,
+                                      const JointControlOutput& out) const noexcept {
+  if (c >= 2) {  // load cell c - 2: its own force command has moved
+    const std::size_t k = c - 2;
+    return std::fabs(previousCommand_[k] - stretchCommand_[c][k]) > limits_.frozenForceMotion;
+  }
+  const std::size_t other = 1 - c;
+  const double otherMotion = std::fabs(reading[other] - stretchOtherLvdt_[c]);
+  const auto i = static_cast<Eigen::Index>(c), o = static_cast<Eigen::Index>(other);
+  // Expected motion of actuator i: |J_i / J_other| times the other's motion, the ratio capped at
+  // 1. Near the other's singularity its length changes to second order (J_other -> 0), so a
+  // change there still means at least as much motion here, not an unbounded amount.
+  const double ji = std::fabs(out.jacobian(i)), jo = std::fabs(out.jacobian(o));
+  const double mapped = otherMotion * (ji < jo ? ji / jo : 1.0);
+  return mapped > limits_.frozenLvdtMotion;
+}
+
+Trip SafetySupervisor::sensorSanity(const SensorFrame& f, const JointControlOutput& out, double now,
+                                    std::uint64_t tick) noexcept {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (!std::isfinite(f.time)) {
     return make(TripReason::SensorNotFinite, "time", 0, f.time, nan, now, tick);
@@ -191,12 +212,15 @@ Trip SafetySupervisor::sensorSanity(const SensorFrame& f, double now, std::uint6
                   limits_.forceFullScale, now, tick);
     }
   }
-  if (limits_.frozenSamples > 0 && haveFrame_) {
+  if (limits_.frozenSamples > 0) {
     const std::array<double, 4> reading{f.lvdt[0], f.lvdt[1], f.force[0], f.force[1]};
     for (std::size_t c = 0; c < reading.size(); ++c) {
-      if (!sameBits(reading[c], previousReading_[c])) {
+      if (!haveFrame_ || !sameBits(reading[c], previousReading_[c])) {
+        // A new stretch begins: remember what the other evidence was at its start.
         frozenCount_[c] = 0;
-      } else if (commandChanged_) {
+        stretchOtherLvdt_[c] = c < 2 ? reading[1 - c] : 0.0;
+        stretchCommand_[c] = previousCommand_;
+      } else if (motionEvidence(c, reading, out)) {
         ++frozenCount_[c];
       }
       if (frozenCount_[c] >= limits_.frozenSamples) {
@@ -264,19 +288,14 @@ Trip SafetySupervisor::check(const SensorFrame& frame, const JointControlOutput&
     const double nan = std::numeric_limits<double>::quiet_NaN();
     return raise(make(TripReason::EmergencyStop, "operator", 0, nan, nan, now, tick));
   }
-  Trip t = sensorSanity(frame, now, tick);
+  Trip t = sensorSanity(frame, output, now, tick);
   if (!t.tripped()) t = limitChecks(frame, output, lawStatus, now, tick);
 
-  // History for the next tick: the watchdog, frozen-sensor references and command change.
+  // History for the next tick: the watchdog and the frozen-sensor references.
   haveFrame_ = true;
   lastSequence_ = frame.sequence;
   lastFreshTime_ = now;
   previousReading_ = {frame.lvdt[0], frame.lvdt[1], frame.force[0], frame.force[1]};
-  commandChanged_ = false;
-  for (std::size_t k = 0; k < 2; ++k) {
-    commandChanged_ = commandChanged_ || std::fabs(output.command.force[k] - previousCommand_[k]) >
-                                             limits_.frozenCommandDelta;
-  }
   previousCommand_ = output.command.force;
 
   if (t.tripped()) return raise(t);

@@ -30,13 +30,19 @@ struct SupervisorLimits {
   double lvdtFullScale = 0.04;   ///< [m] > 0: |LVDT| beyond it is a sensor fault (>= stroke)
   double forceFullScale =
       2000.0;  ///< [N]: |load-cell force| beyond it is a sensor fault (>= maxForce)
-  /// Bit-identical samples of one LVDT or load cell, while the commands change, that declare the
-  /// sensor frozen; 0 disables the check, else >= 2. Sample k counts when it equals sample k-1 and
-  /// the command written at tick k-1 differed from the one before (by > frozenCommandDelta); the
-  /// count restarts whenever the reading changes (a rig at rest, commands steady, never trips).
-  int frozenSamples = 50;
-  /// [N] >= 0: a command counts as changed when a force differs from the previous tick's by more.
-  double frozenCommandDelta = 1e-3;
+  /// Samples with evidence of motion during which an LVDT or load cell stays bit-identical that
+  /// declare it frozen; 0 disables the check, else >= 2. The count restarts whenever the reading
+  /// changes. Evidence for LVDT i: the other LVDT has moved, since LVDT i last changed, by an
+  /// amount that the kinematics map to more than frozenLvdtMotion on actuator i
+  /// (min(1, |J_i / J_other|) |delta LVDT_other|). Evidence for load cell i: its force command
+  /// has moved by more than frozenForceMotion. A rig at rest, a quantised LVDT where the joint is
+  /// insensitive to it (LVDT 1 near gamma = 0, J_1 = 0) or a limit cycle within one LVDT count
+  /// never trips; two LVDTs frozen together are not detected by this check.
+  int frozenSamples = 100;
+  /// [m] >= 0: expected LVDT motion that must show (default two 12-bit counts, 2 x 1.78e-5 m).
+  double frozenLvdtMotion = 3.56e-5;
+  /// [N] >= 0: force-command motion that must show on the load cell (about five 0.37 N counts).
+  double frozenForceMotion = 2.0;
   /// [s] > 0: longest time without a fresh frame (larger sequence number) before the
   /// communication watchdog trips.
   double watchdogTimeout = 0.05;
@@ -156,7 +162,10 @@ class SafetySupervisor {
   const SupervisorLimits& limits() const { return limits_; }
 
  private:
-  Trip sensorSanity(const SensorFrame& frame, double now, std::uint64_t tick) noexcept;
+  Trip sensorSanity(const SensorFrame& frame, const JointControlOutput& output, double now,
+                    std::uint64_t tick) noexcept;
+  bool motionEvidence(std::size_t channel, const std::array<double, 4>& reading,
+                      const JointControlOutput& output) const noexcept;
   Trip limitChecks(const SensorFrame& frame, const JointControlOutput& output, Status lawStatus,
                    double now, std::uint64_t tick) noexcept;
   void updateFrozen(const SensorFrame& frame) noexcept;
@@ -175,9 +184,11 @@ class SafetySupervisor {
   double lastFreshTime_ = 0.0;
   std::array<double, 4> previousReading_{};  // lvdt 1, lvdt 2, force 1, force 2
   std::array<int, 4> frozenCount_{};
-  std::array<double, 2> previousCommand_{};
-  bool commandChanged_ =
-      false;  // the command written at the previous tick differed from the one before
+  // Where each channel's current stretch of identical readings began: the other LVDT's reading
+  // and the force commands then.
+  std::array<double, 4> stretchOtherLvdt_{};
+  std::array<std::array<double, 2>, 4> stretchCommand_{};
+  std::array<double, 2> previousCommand_{};  // the command written at the previous tick
 };
 
 }  // namespace rigbench::hw

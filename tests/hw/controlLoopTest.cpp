@@ -276,22 +276,25 @@ TEST(ControlLoopSensorFaults, OutOfRangeForceTrips) {
   EXPECT_DOUBLE_EQ(r.trip.limit, 2000.0);
 }
 
-TEST(ControlLoopSensorFaults, FrozenLvdtWhileTheCommandsChangeTrips) {
+TEST(ControlLoopSensorFaults, FrozenLvdtWhileTheOtherShowsMotionTrips) {
   SupervisorLimits limits;
   limits.frozenSamples = 20;
   Bench b(limits);
-  b.rig.inject(Fault::Frozen, Channel::Lvdt1, 300);  // mid-rise: the commands keep changing
+  b.rig.inject(Fault::Frozen, Channel::Lvdt1, 300);  // mid-rise: the joint moves at 0.51 rad/s
   const ExperimentResult r = b.loop->run();
   expectSafelyTripped(r, b, TripReason::SensorFrozen);
   EXPECT_STREQ(r.trip.signal, "lvdt");
   EXPECT_EQ(r.trip.actuator, 1);
   EXPECT_DOUBLE_EQ(r.trip.value, 20.0);
   EXPECT_DOUBLE_EQ(r.trip.limit, 20.0);
-  // Frames 300..320 are identical to frame 299's value: 20 repeats after the first frozen one.
-  EXPECT_EQ(r.trip.tick, 320u);
+  // Frames from 300 on repeat frame 300's value. Near 0.15 rad actuator 1 moves about a third of
+  // actuator 2 (J_1 / J_2), 6e-6 m per tick, so the evidence (2 counts, 3.56e-5 m) shows after
+  // about 6 ticks, and 20 counted samples later the sensor is declared frozen.
+  EXPECT_GT(r.trip.tick, 320u);
+  EXPECT_LT(r.trip.tick, 335u);
 }
 
-TEST(ControlLoopSensorFaults, FrozenForceWhileTheCommandsChangeTrips) {
+TEST(ControlLoopSensorFaults, FrozenForceWhileItsCommandMovesTrips) {
   SupervisorLimits limits;
   limits.frozenSamples = 10;
   Bench b(limits);
@@ -301,6 +304,18 @@ TEST(ControlLoopSensorFaults, FrozenForceWhileTheCommandsChangeTrips) {
   EXPECT_STREQ(r.trip.signal, "load-cell force");
   EXPECT_EQ(r.trip.actuator, 2);
   EXPECT_DOUBLE_EQ(r.trip.value, 10.0);
+}
+
+TEST(ControlLoopSensorFaults, QuantisedSensorsAtTheSingularityAreNotFrozen) {
+  // 12-bit sensors (model sheet): near gamma = 0 LVDT 1 is insensitive (J_1 = 0) and stays on
+  // one count while the controller still changes its commands; the default limits allow it.
+  IdealJointRigConfig rigConfig;
+  rigConfig.lvdtResolution = 1.78e-5;
+  rigConfig.forceResolution = 0.37;
+  Bench b({}, lockstepConfig(4.0), rigConfig);
+  const ExperimentResult r = b.loop->run();
+  EXPECT_EQ(r.outcome, RunOutcome::Completed) << describe(r.trip);
+  EXPECT_NEAR(b.rig.angle(), 0.0, 0.01);
 }
 
 // --- latch and re-arm -------------------------------------------------------------------------

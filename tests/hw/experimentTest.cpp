@@ -93,7 +93,8 @@ Experiment unusualExperiment() {
   s.lvdtFullScale = 0.0365;
   s.forceFullScale = 1999.5;
   s.frozenSamples = 33;
-  s.frozenCommandDelta = 1e-4 / 3.0;
+  s.frozenLvdtMotion = 1e-4 / 3.0;
+  s.frozenForceMotion = 2.0 / 3.0;
   s.watchdogTimeout = 0.03 / 7.0;
   return e;
 }
@@ -179,7 +180,8 @@ void expectSame(const Experiment& a, const Experiment& b) {
   EXPECT_EQ(s.lvdtFullScale, t.lvdtFullScale);
   EXPECT_EQ(s.forceFullScale, t.forceFullScale);
   EXPECT_EQ(s.frozenSamples, t.frozenSamples);
-  EXPECT_EQ(s.frozenCommandDelta, t.frozenCommandDelta);
+  EXPECT_EQ(s.frozenLvdtMotion, t.frozenLvdtMotion);
+  EXPECT_EQ(s.frozenForceMotion, t.frozenForceMotion);
   EXPECT_EQ(s.watchdogTimeout, t.watchdogTimeout);
 }
 

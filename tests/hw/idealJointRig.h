@@ -40,6 +40,8 @@ struct IdealJointRigConfig {
   bool lockstep = true;
   /// Valve current reported as this times the force [A/N]; 0: valve current not measured.
   double valveCurrentPerNewton = 0.0;
+  double lvdtResolution = 0.0;   ///< [m] LVDT quantisation step (12-bit: 1.78e-5); 0: exact
+  double forceResolution = 0.0;  ///< [N] load-cell quantisation step (12-bit: 0.37); 0: exact
 };
 
 class IdealJointRig final : public RigInterface {
@@ -86,6 +88,10 @@ class IdealJointRig final : public RigInterface {
       if (config_.valveCurrentPerNewton > 0.0) {
         f.valveCurrent[i] = config_.valveCurrentPerNewton * force_[i];
       }
+    }
+    for (std::size_t i = 0; i < 2; ++i) {
+      f.lvdt[i] = quantised(f.lvdt[i], config_.lvdtResolution);
+      f.force[i] = quantised(f.force[i], config_.forceResolution);
     }
     if (faulty) applyFault(&f);
     last_ = f;
@@ -151,6 +157,10 @@ class IdealJointRig final : public RigInterface {
   const IdealJointRigConfig& config() const { return config_; }
 
  private:
+  static double quantised(double x, double step) noexcept {
+    return step > 0.0 ? step * std::round(x / step) : x;
+  }
+
   void applyFault(SensorFrame* f) noexcept {
     double* target = channel_ == Channel::Lvdt1    ? &f->lvdt[0]
                      : channel_ == Channel::Lvdt2  ? &f->lvdt[1]

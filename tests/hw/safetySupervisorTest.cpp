@@ -143,9 +143,9 @@ TEST(SafetySupervisor, TheWatchdogTripsOnlyAfterItsTimeout) {
   EXPECT_DOUBLE_EQ(t.limit, 0.01);
 }
 
-TEST(SafetySupervisor, AnUnchangingSensorIsNotFrozenWhileTheCommandsStandStill) {
+TEST(SafetySupervisor, AStillLoadCellIsFrozenOnlyOnceItsCommandMoves) {
   SupervisorLimits l;
-  l.frozenSamples = 5;
+  l.frozenSamples = 5;  // frozenForceMotion 2 N
   IdealJointRig rig;
   SafetySupervisor s(l, rig);
   s.beginRun(0.0);
@@ -153,15 +153,43 @@ TEST(SafetySupervisor, AnUnchangingSensorIsNotFrozenWhileTheCommandsStandStill) 
   for (std::uint64_t k = 0; k < 50; ++k) {
     ASSERT_FALSE(s.check(frame(k), output(), Status::Ok, 1e-3 * k, k).tripped()) << k;
   }
-  // The commands start to change and the readings do not: frozen after 5 more samples.
+  // Force command 1 ramps by 1 N per tick from tick 50; load cell 1 keeps reading 0.
   Trip t;
-  std::uint64_t k = 50;
-  for (; k < 60 && !t.tripped(); ++k) {
+  for (std::uint64_t k = 50; k < 70 && !t.tripped(); ++k) {
     t = s.check(frame(k), output(static_cast<double>(k), 0.0), Status::Ok, 1e-3 * k, k);
   }
   EXPECT_EQ(t.what, TripReason::SensorFrozen);
-  EXPECT_EQ(t.tick, 55u);  // command change seen from tick 51 on: repeats at 51..55
+  EXPECT_STREQ(t.signal, "load-cell force");
+  EXPECT_EQ(t.actuator, 1);
+  // The command written before tick k is k - 1 (>= 50 > 2 N): evidence from tick 51, 5 samples.
+  EXPECT_EQ(t.tick, 55u);
   EXPECT_DOUBLE_EQ(t.value, 5.0);
+}
+
+TEST(SafetySupervisor, AStillLvdtIsFrozenOnlyWhereTheOtherLvdtSaysItShouldMove) {
+  SupervisorLimits l;
+  l.frozenSamples = 10;
+  for (const double j1 : {0.0, 0.02}) {  // J_1 = 0: actuator 1 singular (gamma = 0)
+    IdealJointRig rig;
+    SafetySupervisor s(l, rig);
+    s.beginRun(0.0);
+    JointControlOutput out = output();
+    out.jacobian = Eigen::Vector2d(j1, -0.04);
+    Trip t;
+    // LVDT 1 still, LVDT 2 moving 1e-5 m per tick: actuator 1 should move j1 / 0.04 of that.
+    for (std::uint64_t k = 0; k < 100 && !t.tripped(); ++k) {
+      t = s.check(frame(k, 0.002, 0.018 - 1e-5 * static_cast<double>(k)), out, Status::Ok, 1e-3 * k,
+                  k);
+    }
+    if (j1 == 0.0) {
+      EXPECT_FALSE(t.tripped()) << describe(t);
+    } else {
+      EXPECT_EQ(t.what, TripReason::SensorFrozen);
+      EXPECT_EQ(t.actuator, 1);
+      // Evidence once 0.5 x 1e-5 x k > 3.56e-5 m (k >= 8), then 10 counted samples.
+      EXPECT_EQ(t.tick, 17u);
+    }
+  }
 }
 
 TEST(SafetySupervisor, InfiniteValveCurrentIsASensorFaultButNanMeansNotMeasured) {
