@@ -27,8 +27,8 @@ using namespace rigbench::sim;
 
 void closedLoopJoint(benchmark::State& state) {
   const JointSimulatorConfig config = loadJointSimulatorConfig(defaultRigFile());
-  const JointControlLawConfig law = standardControlLaw(
-      config, static_cast<ControllerKind>(state.range(0)));
+  const JointControlLawConfig law =
+      standardControlLaw(config, static_cast<ControllerKind>(state.range(0)));
   const LinearParabolicBlend trajectory = standardTrajectory();
   JointSimulator sim(config);
   JointControlLaw control(law, trajectory);
@@ -55,9 +55,10 @@ void closedLoopJoint(benchmark::State& state) {
   state.counters["realTimeFactor"] = factor;
   state.counters["realTimeFactorCpu"] = simulated / cpu;
   state.counters["usPerControlPeriod"] = 1e6 * wall / (simulated / config.controlPeriod);
-  std::printf("joint simulation (%s, controller in the loop): %.1f simulated s per wall s "
-              "(target >= 100), %.1f per CPU s of this thread\n",
-              toString(law.controller), factor, simulated / cpu);
+  std::printf(
+      "joint simulation (%s, controller in the loop): %.1f simulated s per wall s "
+      "(target >= 100), %.1f per CPU s of this thread\n",
+      toString(law.controller), factor, simulated / cpu);
 }
 BENCHMARK(closedLoopJoint)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 

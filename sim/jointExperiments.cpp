@@ -42,6 +42,17 @@ TargetResult makeTarget(const char* id, const char* what, double value, double l
   return t;
 }
 
+/// Appends the reason of a miss (docs/model-joint.md, "Why the misses") to the target's note.
+void explainMiss(TargetResult* t, const std::string& why) {
+  if (t->pass) return;
+  if (t->value < t->low || t->value > t->high) {
+    t->note += "; MISS by " + format(t->value < t->low ? t->low - t->value : t->value - t->high) +
+               ": " + why;
+  } else {
+    t->note += "; MISS on the second condition: " + why;
+  }
+}
+
 /// Step-response metrics of the angle from `from` to `to` after the step at index `start`.
 struct AngleStep {
   double overshoot = 0.0;  // fraction of the step
@@ -147,11 +158,12 @@ RigLogSamples runStandardTrajectory(const JointSimulatorConfig& config,
 
 JointExperiment targetJ1(const JointSimulatorConfig& config) {
   JointExperiment e;
-  e.runs.push_back({"pd", runStandardTrajectory(config, standardControlLaw(config, ControllerKind::Pd))});
   e.runs.push_back(
-      {"hinf", runStandardTrajectory(config, standardControlLaw(config, ControllerKind::HInfLead))});
-  e.runs.push_back(
-      {"pid", runStandardTrajectory(config, standardControlLaw(config, ControllerKind::RobustPid))});
+      {"pd", runStandardTrajectory(config, standardControlLaw(config, ControllerKind::Pd))});
+  e.runs.push_back({"hinf", runStandardTrajectory(
+                                config, standardControlLaw(config, ControllerKind::HInfLead))});
+  e.runs.push_back({"pid", runStandardTrajectory(
+                               config, standardControlLaw(config, ControllerKind::RobustPid))});
   const double pd = rmsTrackingError(e.runs[0].samples);
   const double hinf = rmsTrackingError(e.runs[1].samples);
   const double pid = rmsTrackingError(e.runs[2].samples);
@@ -167,7 +179,8 @@ JointExperiment targetJ2(const JointSimulatorConfig& config) {
   JointExperiment e;
   JointControlLawConfig inf = standardControlLaw(config, ControllerKind::Pd);
   inf.allocation = AllocationKind::MinimumInfinityNorm;
-  e.runs.push_back({"pd, min 2-norm", runStandardTrajectory(config, standardControlLaw(config, ControllerKind::Pd))});
+  e.runs.push_back({"pd, min 2-norm",
+                    runStandardTrajectory(config, standardControlLaw(config, ControllerKind::Pd))});
   e.runs.push_back({"pd, min inf-norm", runStandardTrajectory(config, inf)});
   const RigLogSamples& r = e.runs[1].samples;
   double worst = 0.0;
@@ -205,37 +218,52 @@ JointExperiment targetJ3(const JointSimulatorConfig& config) {
     largest = std::max(largest, along);
   }
   if (built < 0.0) smallest = largest = 0.0;
-  e.target = makeTarget("J3", "50 N pre-load: smallest force component along the arm (N)",
-                        smallest, 0.0, 1e4, smallest > 0.0,
-                        "component of the sensed forces along the null space n of J^T, from " +
-                            format(built) + " s (half the pre-load built up) on: " +
-                            format(smallest) + " .. " + format(largest) +
-                            " N; it never changes sign if > 0");
+  e.target =
+      makeTarget("J3", "50 N pre-load: smallest force component along the arm (N)", smallest, 0.0,
+                 1e4, smallest > 0.0,
+                 "component of the sensed forces along the null space n of J^T, from " +
+                     format(built) + " s (half the pre-load built up) on: " + format(smallest) +
+                     " .. " + format(largest) + " N; it never changes sign if > 0");
   return e;
 }
 
 JointExperiment targetJ4(const JointSimulatorConfig& config) {
   JointExperiment e;
-  e.runs.push_back({"pd, I^ = 0.71", runStandardTrajectory(config, standardControlLaw(config, ControllerKind::Pd))});
-  e.runs.push_back({"pd, I^ = 0.36", runStandardTrajectory(config, standardControlLaw(config, ControllerKind::Pd, 0.36))});
+  e.runs.push_back({"pd, I^ = 0.71",
+                    runStandardTrajectory(config, standardControlLaw(config, ControllerKind::Pd))});
+  e.runs.push_back(
+      {"pd, I^ = 0.36",
+       runStandardTrajectory(config, standardControlLaw(config, ControllerKind::Pd, 0.36))});
   const double a = rmsTrackingError(e.runs[0].samples);
   const double b = rmsTrackingError(e.runs[1].samples);
   const double ratio = b / a;
   e.target = makeTarget("J4", "PD with I^ = 0.36: RMS error against I^ = 0.71", ratio, 0.7, 1.3,
                         ratio >= 0.7 && ratio <= 1.3,
                         "RMS " + format(b) + " rad against " + format(a) + " rad");
+  explainMiss(&e.target,
+              "the nominal PD error is small (exact feedforward and inertia, only force-loop "
+              "errors), so halving I^ multiplies it; the rig's larger baseline error (friction, "
+              "backlash) made the same degradation relatively slight");
   return e;
 }
 
 JointExperiment targetJ5(const JointSimulatorConfig& config) {
   JointExperiment e;
-  e.runs.push_back({"hinf, I^ = 0.36", runStandardTrajectory(config, standardControlLaw(config, ControllerKind::HInfLead, 0.36))});
-  e.runs.push_back({"pid, I^ = 0.36", runStandardTrajectory(config, standardControlLaw(config, ControllerKind::RobustPid, 0.36))});
+  e.runs.push_back(
+      {"hinf, I^ = 0.36",
+       runStandardTrajectory(config, standardControlLaw(config, ControllerKind::HInfLead, 0.36))});
+  e.runs.push_back(
+      {"pid, I^ = 0.36",
+       runStandardTrajectory(config, standardControlLaw(config, ControllerKind::RobustPid, 0.36))});
   const double hinf = rmsTrackingError(e.runs[0].samples);
   const double pid = rmsTrackingError(e.runs[1].samples);
   const double ratio = hinf / pid;
   e.target = makeTarget("J5", "I^ = 0.36: RMS error H-inf / PID", ratio, 0.0, 1.0, ratio < 1.0,
                         "RMS H-inf " + format(hinf) + " rad, PID " + format(pid) + " rad");
+  explainMiss(&e.target,
+              "the dominant disturbance is the actuators' hydraulic damping that the lead-lag "
+              "force loops cancel only in part; it acts like viscous friction, which the PID "
+              "integrator rejects and the lead (no integrator) does not");
   return e;
 }
 
@@ -263,8 +291,11 @@ JointExperiment targetJ7(const JointSimulatorConfig& config) {
   std::string note;
   for (int i = 0; i < 2; ++i) {
     const std::string name = toString(kinds[i]);
-    e.runs.push_back({name + ", feedforward", runStandardTrajectory(config, standardControlLaw(config, kinds[i]))});
-    e.runs.push_back({name + ", no feedforward", runStandardTrajectory(config, standardControlLaw(config, kinds[i], 0.71, false))});
+    e.runs.push_back({name + ", feedforward",
+                      runStandardTrajectory(config, standardControlLaw(config, kinds[i]))});
+    e.runs.push_back(
+        {name + ", no feedforward",
+         runStandardTrajectory(config, standardControlLaw(config, kinds[i], 0.71, false))});
     const double with = rmsTrackingError(e.runs[e.runs.size() - 2].samples);
     const double without = rmsTrackingError(e.runs.back().samples);
     ratios[i] = without / with;
@@ -272,8 +303,12 @@ JointExperiment targetJ7(const JointSimulatorConfig& config) {
             format(ratios[i], 3) + "); ";
   }
   const double worst = std::min(ratios[0], ratios[1]);
-  e.target = makeTarget("J7", "feedforward off: smallest RMS error ratio (PID, H-inf)", worst,
-                        2.0, 1e3, worst >= 2.0, note);
+  e.target = makeTarget("J7", "feedforward off: smallest RMS error ratio (PID, H-inf)", worst, 2.0,
+                        1e3, worst >= 2.0, note);
+  explainMiss(
+      &e.target,
+      "the lead's nominal error is already large (finite static stiffness I^ wa^2 / 3 against the "
+      "damping disturbance), so dropping the feedforward multiplies it by less");
   return e;
 }
 
@@ -287,7 +322,8 @@ JointExperiment targetJ8(const JointSimulatorConfig& config) {
   vb.variableBandwidthFaN = 200.0;
   const std::size_t n = samplesFor(config, duration);
   e.runs.push_back({"pid", runClosedLoop(config, pid, step, n, 0.2)});
-  e.runs.push_back({"pid + variable bandwidth, Fa = 200 N", runClosedLoop(config, vb, step, n, 0.2)});
+  e.runs.push_back(
+      {"pid + variable bandwidth, Fa = 200 N", runClosedLoop(config, vb, step, n, 0.2)});
   const RigLogSamples& r = e.runs[1].samples;
   double smallest = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < r.size(); ++k) {
@@ -301,6 +337,9 @@ JointExperiment targetJ8(const JointSimulatorConfig& config) {
                         smallest, 200.0 - 1e-9, 1e4, smallest >= 200.0 - 1e-9 && faster,
                         "10-90 % rise " + format(fast.riseTime) + " s against PID alone " +
                             format(plain.riseTime) + " s" + (faster ? "" : " (NOT faster)"));
+  explainMiss(&e.target,
+              "the opened valves shift the model's damping curves little at the piston speeds of a "
+              "0.2 rad step, and the force loops already cancel much of the damping");
   return e;
 }
 
@@ -309,8 +348,11 @@ JointExperiment targetJ9(const JointSimulatorConfig& config) {
   const JointSimulatorConfig c = withContact(config, kBeamAngle);
   const LinearParabolicBlend approach = approachTrajectory();
   const std::size_t n = samplesFor(c, 2.5);
-  e.runs.push_back({"pd, contact", runClosedLoop(c, standardControlLaw(c, ControllerKind::Pd), approach, n, kApproachStart)});
-  e.runs.push_back({"hinf, contact", runClosedLoop(c, standardControlLaw(c, ControllerKind::HInfLead), approach, n, kApproachStart)});
+  e.runs.push_back({"pd, contact", runClosedLoop(c, standardControlLaw(c, ControllerKind::Pd),
+                                                 approach, n, kApproachStart)});
+  e.runs.push_back(
+      {"hinf, contact", runClosedLoop(c, standardControlLaw(c, ControllerKind::HInfLead), approach,
+                                      n, kApproachStart)});
   double peaks[2] = {0.0, 0.0};
   int losses[2] = {0, 0};
   for (int i = 0; i < 2; ++i) {
@@ -318,8 +360,10 @@ JointExperiment targetJ9(const JointSimulatorConfig& config) {
     bool touched = false;
     for (std::size_t k = 0; k < r.size(); ++k) {
       peaks[i] = std::max(peaks[i], r.beamForce[k]);
-      if (r.touching[k] > 0.5) touched = true;
-      else if (touched) ++losses[i];
+      if (r.touching[k] > 0.5)
+        touched = true;
+      else if (touched)
+        ++losses[i];
       touched = touched && r.touching[k] > 0.5 ? true : touched;
     }
   }
@@ -327,8 +371,8 @@ JointExperiment targetJ9(const JointSimulatorConfig& config) {
   const bool kept = losses[0] == 0 && losses[1] == 0;
   e.target = makeTarget("J9", "contact with the beam: peak beam-force ratio PD / H-inf", ratio, 3.0,
                         8.0, kept && ratio >= 3.0 && ratio <= 8.0,
-                        "peak beam force PD " + format(peaks[0]) + " N, H-inf " +
-                            format(peaks[1]) + " N; samples without contact after first touch: PD " +
+                        "peak beam force PD " + format(peaks[0]) + " N, H-inf " + format(peaks[1]) +
+                            " N; samples without contact after first touch: PD " +
                             std::to_string(losses[0]) + ", H-inf " + std::to_string(losses[1]));
   return e;
 }
@@ -364,11 +408,17 @@ JointExperiment targetJ10(const JointSimulatorConfig& config) {
   }
   const double value = r.beamForce[later];
   const double overshoot = std::max(0.0, (peak - 10.0) / 10.0);
-  e.target = makeTarget("J10", "force regulation: beam force 0.5 s after detection (N)", value,
-                        9.0, 11.0, worst <= 1.0 && overshoot < 0.5,
+  e.target = makeTarget("J10", "force regulation: beam force 0.5 s after detection (N)", value, 9.0,
+                        11.0, worst <= 1.0 && overshoot < 0.5,
                         "detected at " + format(r.t[detected]) + " s; largest |F_b - 10| from " +
                             "0.5 s after detection on " + format(worst) + " N; overshoot " +
                             format(100.0 * overshoot) + " % (peak " + format(peak) + " N)");
+  if (!e.target.pass && worst <= 1.0) {
+    e.target.note += "; MISS on the overshoot (" + format(100.0 * overshoot) +
+                     " % against 50 %): the detector fires on the impact itself, so the impact "
+                     "peak of the arm's momentum on the beam precedes any regulation; softer "
+                     "impacts are not detected (docs/model-joint.md)";
+  }
   return e;
 }
 

@@ -20,11 +20,10 @@ void checkTimeBase(const std::vector<double>& time, double period) {
       throw std::invalid_argument("replay: time[" + std::to_string(k) + "] is not finite");
     }
     if (k > 0 && std::abs(time[k] - time[k - 1] - period) > 1e-6) {
-      throw std::invalid_argument("replay: time[" + std::to_string(k) + "] = " +
-                                  std::to_string(time[k]) + " s, spacing " +
-                                  std::to_string(time[k] - time[k - 1]) +
-                                  " s must equal the control period " + std::to_string(period) +
-                                  " s");
+      throw std::invalid_argument(
+          "replay: time[" + std::to_string(k) + "] = " + std::to_string(time[k]) + " s, spacing " +
+          std::to_string(time[k] - time[k - 1]) + " s must equal the control period " +
+          std::to_string(period) + " s");
     }
   }
 }
@@ -82,11 +81,12 @@ RigLogSamples replayOpenLoop(const JointSimulatorConfig& config, const std::vect
   for (std::size_t k = 0; k < time.size(); ++k) {
     recordSensors(sim, time[k], &log);
     const SensorFrame& s = sim.sensors();
-    const Eigen::Vector2d rho = measuredLengths(config.geometry, Eigen::Vector2d(s.lvdt[0], s.lvdt[1]),
-                                                Eigen::Vector2d(s.force[0], s.force[1]), ks);
+    const Eigen::Vector2d rho =
+        measuredLengths(config.geometry, Eigen::Vector2d(s.lvdt[0], s.lvdt[1]),
+                        Eigen::Vector2d(s.force[0], s.force[1]), ks);
     DirectKinematicsResult dk;
     log.gamma.push_back(directKinematics(config.geometry, rho, &dk) == Status::Ok ? dk.gamma
-                                                                                    : kNaN);
+                                                                                  : kNaN);
     log.gammaDes.push_back(kNaN);
     log.gammaDesDot.push_back(kNaN);
     log.gammaDesDdot.push_back(kNaN);
@@ -165,9 +165,8 @@ RigLogSamples runClosedLoop(const JointSimulatorConfig& config, const JointContr
   return log;
 }
 
-RigLogSamples replayClosedLoop(const JointSimulatorConfig& config,
-                               const JointControlLawConfig& law, const std::vector<double>& time,
-                               const std::vector<double>& gammaDes,
+RigLogSamples replayClosedLoop(const JointSimulatorConfig& config, const JointControlLawConfig& law,
+                               const std::vector<double>& time, const std::vector<double>& gammaDes,
                                const std::vector<double>& gammaDesDot,
                                const std::vector<double>& gammaDesDdot) {
   checkTimeBase(time, config.controlPeriod);

@@ -29,9 +29,9 @@ struct RigLogSamples {
   std::vector<double> i1, i2;        ///< A, valve currents
   std::vector<double> contact;       ///< 1 while contact is detected (closed loop), else 0
   // Simulator-only channels (not in a rig log): the physical truth.
-  std::vector<double> gammaTrue;     ///< rad, arm angle
-  std::vector<double> beamForce;     ///< N, force of the beam on the rod
-  std::vector<double> touching;      ///< 1 while the rod touches the beam
+  std::vector<double> gammaTrue;  ///< rad, arm angle
+  std::vector<double> beamForce;  ///< N, force of the beam on the rod
+  std::vector<double> touching;   ///< 1 while the rod touches the beam
 
   std::size_t size() const { return t.size(); }
   void reserve(std::size_t n);
@@ -67,16 +67,14 @@ class SampledTrajectory final : public Trajectory {
 /// for `samples` control periods, starting at rest at `initialAngle` (rad) at time 0.
 /// @throws std::invalid_argument for invalid configurations.
 RigLogSamples runClosedLoop(const JointSimulatorConfig& config, const JointControlLawConfig& law,
-                            const Trajectory& trajectory, std::size_t samples,
-                            double initialAngle);
+                            const Trajectory& trajectory, std::size_t samples, double initialAngle);
 
 /// Closed-loop replay of a recorded reference (gamma_des, gamma_des_dot, gamma_des_ddot per
 /// sample on `time`, as replayOpenLoop's time base) with the given controller configuration;
 /// starts at rest at gammaDes[0].
 /// @throws std::invalid_argument as replayOpenLoop (naming the reference vectors).
-RigLogSamples replayClosedLoop(const JointSimulatorConfig& config,
-                               const JointControlLawConfig& law, const std::vector<double>& time,
-                               const std::vector<double>& gammaDes,
+RigLogSamples replayClosedLoop(const JointSimulatorConfig& config, const JointControlLawConfig& law,
+                               const std::vector<double>& time, const std::vector<double>& gammaDes,
                                const std::vector<double>& gammaDesDot,
                                const std::vector<double>& gammaDesDdot);
 

@@ -76,7 +76,8 @@ TEST(JointSimulator, MeasuredLvdtIsPistonPlusDeflectionWithinQuantisationAndNois
   for (std::size_t k = 0; k < t.signals.size(); ++k) {
     const JointSignals& s = t.signals[k];
     for (std::size_t i = 0; i < 2; ++i) {
-      EXPECT_NEAR(t.sensors[k].lvdt[i], s.pistonPosition[i] + s.sensedForce[i] / ks, 0.5 * q + 1e-12);
+      EXPECT_NEAR(t.sensors[k].lvdt[i], s.pistonPosition[i] + s.sensedForce[i] / ks,
+                  0.5 * q + 1e-12);
       EXPECT_NEAR(t.sensors[k].force[i], s.sensedForce[i],
                   0.5 * c.actuator.sensors.forceResolution + 1e-9);
     }
@@ -158,9 +159,9 @@ TEST(JointEffects, HigherLvdtNoiseChangesOnlyTheLvdtChannel) {
   double sumSquares = 0.0;
   for (std::size_t k = 0; k < a.sensors.size(); ++k) {
     EXPECT_EQ(a.sensors[k].force[0], b.sensors[k].force[0]);
-    const double e = b.sensors[k].lvdt[0] - (b.signals[k].pistonPosition[0] +
-                                             b.signals[k].sensedForce[0] /
-                                                 on.actuator.mechanics.sensorStiffness);
+    const double e = b.sensors[k].lvdt[0] -
+                     (b.signals[k].pistonPosition[0] +
+                      b.signals[k].sensedForce[0] / on.actuator.mechanics.sensorStiffness);
     sumSquares += e * e;
   }
   const double rms = std::sqrt(sumSquares / static_cast<double>(a.sensors.size()));
@@ -285,7 +286,7 @@ TEST(JointEffects, PistonStictionSlowsTheArmUnderTheSameCommands) {
 TEST(JointEffects, EveryEffectOffReproducesTheNominalRunExactly) {
   JointSimulatorConfig c = nominal();
   JointSimulatorConfig same = c;
-  same.effects.backlash.width = 0.01;       // parameters of switched-off effects do not matter
+  same.effects.backlash.width = 0.01;  // parameters of switched-off effects do not matter
   same.effects.resonance.frequencyHz = 20.0;
   same.effects.transportDelay.delay = 0.01;
   const Trace a = run(c, 150);

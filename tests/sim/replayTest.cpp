@@ -62,9 +62,8 @@ TEST(Replay, ClosedLoopReplayOfARecordedReferenceReproducesTheRun) {
   const JointSimulatorConfig c = nominal();
   const JointControlLawConfig law = standardControlLaw(c, ControllerKind::Pd);
   const RigLogSamples recorded = runStandardTrajectory(c, law, 1.0);
-  const RigLogSamples replayed =
-      replayClosedLoop(c, law, recorded.t, recorded.gammaDes, recorded.gammaDesDot,
-                       recorded.gammaDesDdot);
+  const RigLogSamples replayed = replayClosedLoop(c, law, recorded.t, recorded.gammaDes,
+                                                  recorded.gammaDesDot, recorded.gammaDesDdot);
   ASSERT_EQ(replayed.size(), recorded.size());
   for (std::size_t k = 0; k < recorded.size(); ++k) {
     ASSERT_EQ(replayed.f1Cmd[k], recorded.f1Cmd[k]) << k;
@@ -77,8 +76,7 @@ TEST(Replay, OpenLoopReplayOfAClosedLoopRunsCommandsGivesTheSameSensors) {
   const JointSimulatorConfig c = nominal();
   const RigLogSamples recorded =
       runStandardTrajectory(c, standardControlLaw(c, ControllerKind::Pd), 0.8);
-  const RigLogSamples replayed =
-      replayOpenLoop(c, recorded.t, recorded.f1Cmd, recorded.f2Cmd, 0.0);
+  const RigLogSamples replayed = replayOpenLoop(c, recorded.t, recorded.f1Cmd, recorded.f2Cmd, 0.0);
   for (std::size_t k = 0; k < recorded.size(); ++k) {
     ASSERT_EQ(replayed.lvdt1[k], recorded.lvdt1[k]) << k;
     ASSERT_EQ(replayed.fs2[k], recorded.fs2[k]) << k;

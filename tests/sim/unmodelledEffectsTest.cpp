@@ -50,11 +50,10 @@ TEST(PistonFriction, BreaksAwayAtTwentySevenNewtonsPushingAndFifteenPulling) {
   PistonFrictionConfig c;
   c.enabled = true;
   // Well above the smoothing velocity, well below the Stribeck velocity: the stiction level.
-  EXPECT_NEAR(pistonFriction(c, 2e-5 * 50.0, 1.0), 27.0 * std::exp(-1.0) + 7.0 * (1 - std::exp(-1.0)),
-              1e-6);
+  EXPECT_NEAR(pistonFriction(c, 2e-5 * 50.0, 1.0),
+              27.0 * std::exp(-1.0) + 7.0 * (1 - std::exp(-1.0)), 1e-6);
   EXPECT_NEAR(pistonFriction(c, 5e-4, 1.0), std::tanh(5.0) * (7.0 + 20.0 * std::exp(-0.25)), 1e-9);
-  EXPECT_NEAR(pistonFriction(c, -5e-4, 1.0), -std::tanh(5.0) * (7.0 + 8.0 * std::exp(-0.25)),
-              1e-9);
+  EXPECT_NEAR(pistonFriction(c, -5e-4, 1.0), -std::tanh(5.0) * (7.0 + 8.0 * std::exp(-0.25)), 1e-9);
 }
 
 TEST(PistonFriction, KineticLevelScalesWithSupplyPressure) {
