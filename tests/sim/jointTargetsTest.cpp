@@ -1,4 +1,4 @@
-// The joint reproduction targets that run fast (a few seconds in all): J1, J2, J6, J9, J11. The
+// The joint reproduction targets that run fast (a few seconds in all): J1, J2, J3, J6, J9, J11. The
 // whole set J1-J11 runs in jointTargetsSlowTest.cpp (suite JointTargetsSlow).
 #include <gtest/gtest.h>
 
@@ -26,6 +26,10 @@ TEST(JointTargets, J1PdTracksTheStandardTrajectoryBestOfTheThreeControllers) {
 
 TEST(JointTargets, J2InfinityNormForcesAreEqualInMagnitudeAndTrackLikeTheTwoNorm) {
   expectPass(targetJ2(nominal()));
+}
+
+TEST(JointTargets, J3FiftyNewtonPreloadAlongTheArmNeverChangesSign) {
+  expectPass(targetJ3(nominal()));
 }
 
 TEST(JointTargets, J6PidWithAFifthOfTheInertiaAndNoFeedforwardIsNearlyUnstable) {
