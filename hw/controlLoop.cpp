@@ -111,13 +111,21 @@ std::string ControlLoop::start() {
   std::promise<void> setUpDone;
   std::future<void> setUp = setUpDone.get_future();
   running_.store(true, std::memory_order_release);
-  thread_ = std::thread([this, done = std::move(setUpDone)]() mutable {
-    setUpThread();
-    done.set_value();
-    loop();
-    if (result_.memoryLocked) munlockall();
+  try {
+    thread_ = std::thread([this, done = std::move(setUpDone)]() mutable {
+      setUpThread();
+      done.set_value();
+      loop();
+      if (result_.memoryLocked) munlockall();
+      running_.store(false, std::memory_order_release);
+    });
+  } catch (...) {  // the thread could not be created
     running_.store(false, std::memory_order_release);
-  });
+    telemetry_.seal(false);
+    supervisor_.disarm();
+    started_ = false;
+    throw;
+  }
   setUp.wait();
   return result_.warning;
 }
