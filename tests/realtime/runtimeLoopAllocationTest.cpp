@@ -9,7 +9,10 @@
 #include "core/trajectory/standardTrajectory.h"
 #include "hw/controlLoop.h"
 #include "hw/controlTick.h"
+#include "hw/experiment.h"
 #include "hw/idealJointRig.h"
+#include "sim/jointConfig.h"
+#include "sim/simulatedRig.h"
 
 #include "support/allocationCounter.h"
 
@@ -53,7 +56,7 @@ TEST(RuntimeAllocation, JitterHistogramRecordsWithoutAllocating) {
 /// read() to its latest write(): that is the control thread's whole loop.
 class CountingRig final : public RigInterface {
  public:
-  explicit CountingRig(test::IdealJointRig& inner) : inner_(inner) {}
+  explicit CountingRig(RigInterface& inner) : inner_(inner) {}
   Status read(SensorFrame* out) noexcept override {
     if (!guard_) guard_.emplace();
     return inner_.read(out);
@@ -76,7 +79,7 @@ class CountingRig final : public RigInterface {
   std::uint64_t writes() const { return writes_; }
 
  private:
-  test::IdealJointRig& inner_;
+  RigInterface& inner_;
   std::optional<rigbench::test::AllocationCounter> guard_;
   std::size_t allocations_ = 0;
   std::uint64_t writes_ = 0;
@@ -119,6 +122,24 @@ TEST(RuntimeAllocation, ALockstepRunAllocatesNothingOnTheControlThread) {
 
 TEST(RuntimeAllocation, AWallClockRunAllocatesNothingOnTheControlThread) {
   EXPECT_EQ(controlThreadAllocations(false, false), 0u);
+}
+
+TEST(RuntimeAllocation, AStandardExperimentOnTheSimulatedRigCompletesAndAllocatesNothing) {
+  // The whole stack: experiment -> loop -> JointControlLaw -> supervisor -> the joint simulator
+  // (two hydraulic actuators with their lead-lag force loops, 12-bit sensors) as the backend.
+  sim::SimulatedRig simulated(sim::loadJointSimulatorConfig(RIGBENCH_RESOURCE_DIR "/rig.toml"));
+  CountingRig rig(simulated);
+  Experiment e;  // PD on the standard trajectory, backend "sim"
+  e.loop.asFastAsPossible = true;
+  e.loop.realtimePriority = false;
+  e.loop.lockMemory = false;
+  Telemetry telemetry;
+  telemetry.addConsumer("recorder", 4096);
+  const ExperimentResult r = runExperiment(e, rig, telemetry);
+  EXPECT_EQ(r.outcome, RunOutcome::Completed) << describe(r.trip);
+  EXPECT_EQ(r.ticks, 2500u);
+  EXPECT_EQ(r.drops.at(0).drops, 0u);
+  EXPECT_EQ(rig.allocations(), 0u);
 }
 
 }  // namespace
