@@ -53,3 +53,16 @@ endif()
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt")
   add_subdirectory(cli)
 endif()
+
+# Item models are checked with QAbstractItemModelTester (QtTest); the app tests take screenshots.
+if(TARGET widgets_tests OR TARGET app_tests)
+  find_package(Qt5 5.15 REQUIRED COMPONENTS Test)
+endif()
+if(TARGET widgets_tests)
+  target_link_libraries(widgets_tests PRIVATE Qt5::Test)
+endif()
+if(TARGET app_tests)
+  target_link_libraries(app_tests PRIVATE Qt5::Test)
+  target_compile_definitions(app_tests PRIVATE
+    RIGBENCH_SCREENSHOT_DIR="${CMAKE_BINARY_DIR}/screenshots")
+endif()

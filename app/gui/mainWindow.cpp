@@ -1,0 +1,535 @@
+#include "app/gui/mainWindow.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include <QAction>
+#include <QCheckBox>
+#include <QCloseEvent>
+#include <QComboBox>
+#include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QElapsedTimer>
+#include <QLabel>
+#include <QPushButton>
+#include <QSettings>
+#include <QStatusBar>
+#include <QTabWidget>
+#include <QTimer>
+#include <QToolBar>
+#include <QUndoStack>
+
+#include "app/gui/backends.h"
+#include "app/gui/runPlot.h"
+#include "core/control/jointControlLaw.h"
+#include "db/runDatabase.h"
+#include "db/runRecorder.h"
+#include "hw/controlLoop.h"
+#include "hw/safetySupervisor.h"
+#include "hw/telemetry.h"
+#include "widgets/bodeView.h"
+#include "widgets/controllerPanel.h"
+#include "widgets/nyquistView.h"
+#include "widgets/trajectoryDesigner.h"
+
+namespace rigbench::app {
+
+namespace {
+
+QString q(const std::string& s) { return QString::fromStdString(s); }
+
+std::string formatNumber(double v, int precision) {
+  std::ostringstream out;
+  out.precision(precision);
+  out << v;
+  return out.str();
+}
+
+db::RunStatus toRunStatus(hw::RunOutcome outcome) {
+  switch (outcome) {
+    case hw::RunOutcome::Completed:
+      return db::RunStatus::Completed;
+    case hw::RunOutcome::Tripped:
+      return db::RunStatus::Tripped;
+    case hw::RunOutcome::Aborted:
+    case hw::RunOutcome::Refused:
+    default:
+      return db::RunStatus::Aborted;
+  }
+}
+
+// Recorded channels, in the order poll() fills a frame.
+const std::vector<db::ChannelSpec>& recordedChannels() {
+  static const std::vector<db::ChannelSpec> channels = {
+      {"t", "s", 0},
+      {"desired_angle", "rad", 0},
+      {"angle", "rad", 0},
+      {"velocity", "rad/s", 0},
+      {"torque", "N m", 0},
+      {"force_command_1", "N", 0},
+      {"force_command_2", "N", 0},
+      {"force_1", "N", 0},
+      {"force_2", "N", 0},
+      {"lvdt_1", "m", 0},
+      {"lvdt_2", "m", 0},
+  };
+  return channels;
+}
+
+}  // namespace
+
+/// One armed or running experiment. Members are destroyed in reverse order: the loop (which joins
+/// its thread) before everything it references.
+struct MainWindow::Run {
+  hw::Experiment experiment;
+  std::unique_ptr<RigInterface> rig;
+  hw::Telemetry telemetry;
+  hw::Telemetry::Ring* ring = nullptr;
+  std::unique_ptr<Trajectory> trajectory;
+  std::unique_ptr<JointControlLaw> law;
+  std::unique_ptr<hw::SafetySupervisor> supervisor;
+  std::unique_ptr<hw::ControlLoop> loop;
+  std::unique_ptr<db::RunRecorder> recorder;
+  std::vector<double> frame = std::vector<double>(recordedChannels().size());
+  bool started = false;
+  QElapsedTimer wall;
+};
+
+MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
+    : QMainWindow(parent), options_(options) {
+  databasePath_ =
+      options.databasePath.empty() ? db::defaultDatabasePath(true) : options.databasePath;
+  setWindowTitle(QStringLiteral("RigBench workbench"));
+  plot_ = new RunPlot;
+  setCentralWidget(plot_);
+  buildDocks();
+  buildActions();
+
+  rateLabel_ = new QLabel;
+  jitterLabel_ = new QLabel;
+  overrunLabel_ = new QLabel;
+  dropLabel_ = new QLabel;
+  supervisorLabel_ = new QLabel;
+  messageLabel_ = new QLabel;
+  statusBar()->addWidget(messageLabel_, 1);
+  for (QLabel* l : {rateLabel_, jitterLabel_, overrunLabel_, dropLabel_, supervisorLabel_}) {
+    l->setFrameShape(QFrame::StyledPanel);
+    statusBar()->addPermanentWidget(l);
+  }
+  rateLabel_->setText(QStringLiteral("rate \u2014 Hz"));
+  jitterLabel_->setText(QStringLiteral("jitter p99 \u2014"));
+  overrunLabel_->setText(QStringLiteral("overruns 0"));
+  dropLabel_->setText(QStringLiteral("drops 0"));
+  supervisorLabel_->setText(QStringLiteral("supervisor: ok"));
+  setStatus(QStringLiteral("Ready. Database: ") + q(databasePath_), false);
+
+  timer_ = new QTimer(this);
+  timer_->setInterval(40);  // 25 frames per second
+  connect(timer_, &QTimer::timeout, this, &MainWindow::poll);
+
+  connect(controller_, &widgets::ControllerPanel::designChanged, this,
+          &MainWindow::updateDesignViews);
+  connect(trajectory_, &widgets::TrajectoryDesigner::trajectoryChanged, this,
+          &MainWindow::updateButtons);
+  if (options_.restoreSettings) restoreSettings();
+  updateDesignViews();
+  updateButtons();
+  resize(1400, 900);
+}
+
+MainWindow::~MainWindow() {
+  if (run_ && run_->loop && run_->started) {
+    run_->loop->abort();
+    try {
+      finishRun();
+    } catch (const std::exception&) {
+      // Shutting down: nothing left to report to.
+    }
+  }
+}
+
+void MainWindow::buildDocks() {
+  controller_ = new widgets::ControllerPanel;
+  trajectory_ = new widgets::TrajectoryDesigner;
+  bode_ = new widgets::BodeView;
+  nyquist_ = new widgets::NyquistView;
+  const auto dock = [this](QWidget* w, const QString& title, const QString& name,
+                           Qt::DockWidgetArea area) {
+    auto* d = new QDockWidget(title, this);
+    d->setObjectName(name);
+    d->setWidget(w);
+    addDockWidget(area, d);
+    return d;
+  };
+  dock(controller_, QStringLiteral("Controller"), QStringLiteral("controllerDock"),
+       Qt::LeftDockWidgetArea);
+  QDockWidget* traj = dock(trajectory_, QStringLiteral("Trajectory"),
+                           QStringLiteral("trajectoryDock"), Qt::BottomDockWidgetArea);
+  auto* views = new QTabWidget;
+  views->addTab(bode_, QStringLiteral("Bode"));
+  views->addTab(nyquist_, QStringLiteral("Nyquist"));
+  QDockWidget* frequency = dock(views, QStringLiteral("Frequency response of the design"),
+                                QStringLiteral("frequencyDock"), Qt::RightDockWidgetArea);
+  resizeDocks({traj}, {380}, Qt::Vertical);
+  resizeDocks({frequency}, {470}, Qt::Horizontal);
+}
+
+void MainWindow::buildActions() {
+  auto* bar = addToolBar(QStringLiteral("Run"));
+  bar->setObjectName(QStringLiteral("runToolBar"));
+  backend_ = new QComboBox;
+  for (const BackendChoice& b : availableBackends()) backend_->addItem(q(b.label), q(b.name));
+  backend_->setToolTip(QStringLiteral("Backend the experiment runs on"));
+  bar->addWidget(new QLabel(QStringLiteral(" Backend ")));
+  bar->addWidget(backend_);
+  duration_ = new QDoubleSpinBox;
+  duration_->setRange(0.01, 3600.0);
+  duration_->setDecimals(2);
+  duration_->setValue(2.5);
+  duration_->setSuffix(QStringLiteral(" s"));
+  bar->addWidget(new QLabel(QStringLiteral("  Duration ")));
+  bar->addWidget(duration_);
+  fast_ = new QCheckBox(QStringLiteral("as fast as possible"));
+  fast_->setToolTip(QStringLiteral("Lockstep backends only: run without the wall clock"));
+  bar->addWidget(fast_);
+  bar->addSeparator();
+
+  armAction_ = bar->addAction(QStringLiteral("Arm"), this, [this] { arm(); });
+  startAction_ = bar->addAction(QStringLiteral("Start"), this, [this] { start(); });
+  startAction_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
+  pauseAction_ =
+      bar->addAction(QStringLiteral("Pause"), this, [this](bool checked) { pause(checked); });
+  pauseAction_->setCheckable(true);
+  abortAction_ = bar->addAction(QStringLiteral("Abort"), this, [this] { abort(); });
+  acknowledgeAction_ =
+      bar->addAction(QStringLiteral("Acknowledge trip"), this, [this] { acknowledgeTrip(); });
+  bar->addSeparator();
+
+  emergencyStopAction_ = new QAction(QStringLiteral("EMERGENCY STOP"), this);
+  emergencyStopAction_->setShortcuts({QKeySequence(Qt::Key_Escape), QKeySequence(Qt::Key_F12)});
+  emergencyStopAction_->setShortcutContext(Qt::ApplicationShortcut);
+  emergencyStopAction_->setToolTip(QStringLiteral("Emergency stop (Esc or F12)"));
+  connect(emergencyStopAction_, &QAction::triggered, this, [this] { emergencyStop(); });
+  addAction(emergencyStopAction_);
+  emergencyButton_ = new QPushButton(QStringLiteral("EMERGENCY STOP  (Esc / F12)"));
+  emergencyButton_->setMinimumHeight(44);
+  emergencyButton_->setStyleSheet(QStringLiteral(
+      "QPushButton { background-color: #d00000; color: white; font-weight: bold; "
+      "font-size: 15px; padding: 4px 16px; border: 2px solid #700000; border-radius: 4px; }"));
+  connect(emergencyButton_, &QPushButton::clicked, emergencyStopAction_, &QAction::trigger);
+  bar->addWidget(emergencyButton_);
+}
+
+void MainWindow::updateDesignViews() {
+  if (controller_->isValid()) {
+    bode_->setDesigns({controller_->designCurve()});
+    nyquist_->setDesigns({controller_->designCurve()});
+  }
+  updateButtons();
+}
+
+hw::Experiment MainWindow::currentExperiment() const {
+  hw::Experiment e;
+  e.name = "workbench";
+  e.backend = backend_->currentData().toString().toStdString();
+  e.loop.duration = duration_->value();
+  e.loop.asFastAsPossible = fast_->isChecked();
+  // An operator's workstation: normal priority, no memory lock (the loop warns when refused).
+  e.loop.realtimePriority = false;
+  e.loop.lockMemory = false;
+  controller_->applyTo(&e);
+  e.trajectory = trajectory_->spec();
+  return e;
+}
+
+bool MainWindow::arm() {
+  if (running()) return false;
+  if (tripLatched_) {
+    setStatus(
+        QStringLiteral("Refused: acknowledge the trip first (") + q(tripText_) + QLatin1Char(')'),
+        true);
+    return false;
+  }
+  if (!trajectory_->feasible()) {
+    setStatus(QStringLiteral("Refused: the trajectory is infeasible: ") + trajectory_->statusText(),
+              true);
+    return false;
+  }
+  try {
+    auto run = std::make_unique<Run>();
+    run->experiment = currentExperiment();
+    std::string error;
+    if (!run->experiment.isValid(&error)) throw std::invalid_argument(error);
+    run->trajectory = hw::makeTrajectory(run->experiment.trajectory);
+    run->rig = makeBackend(run->experiment.backend, run->trajectory->sample(0.0).position);
+    run->ring = &run->telemetry.addConsumer("gui", 1 << 16);
+    run->law = std::make_unique<JointControlLaw>(run->experiment.law, *run->trajectory);
+    run->supervisor = std::make_unique<hw::SafetySupervisor>(run->experiment.limits, *run->rig);
+    run->loop = std::make_unique<hw::ControlLoop>(run->experiment.loop, *run->law, *run->supervisor,
+                                                  *run->rig, run->telemetry);
+    run_ = std::move(run);
+  } catch (const std::exception& e) {
+    run_.reset();
+    setStatus(QStringLiteral("Refused: ") + q(e.what()), true);
+    updateButtons();
+    return false;
+  }
+  setStatus(QStringLiteral("Armed: ") + q(toString(run_->experiment.law.controller)) +
+                QStringLiteral(" on ") + q(run_->experiment.backend),
+            false);
+  updateButtons();
+  return true;
+}
+
+bool MainWindow::start() {
+  if (running()) return false;
+  if (!run_ && !arm()) return false;
+  Run& r = *run_;
+  try {
+    db::RunSpec spec;
+    spec.controller = toString(r.experiment.law.controller);
+    spec.configJson = hw::toJson(r.experiment);
+    spec.backend = r.experiment.backend;
+    spec.softwareVersion = "rigbench workbench 0.1.0";
+    spec.sampleRateHz = r.experiment.loop.rateHz;
+    spec.tags = {"workbench"};
+    r.recorder = std::make_unique<db::RunRecorder>(databasePath_);
+    r.recorder->begin(spec, recordedChannels());
+    plot_->clear();
+    const std::string warning = r.loop->start();
+    r.started = true;
+    r.wall.start();
+    pauseAction_->setChecked(false);
+    setStatus(warning.empty() ? QStringLiteral("Running") : q("Running (" + warning + ")"), false);
+  } catch (const std::exception& e) {
+    setStatus(QStringLiteral("Start failed: ") + q(e.what()), true);
+    run_.reset();
+    updateButtons();
+    return false;
+  }
+  timer_->start();
+  updateButtons();
+  return true;
+}
+
+void MainWindow::pause(bool paused) {
+  if (running()) {
+    run_->loop->pause(paused);
+    setStatus(
+        paused ? QStringLiteral("Paused: holding the desired angle") : QStringLiteral("Running"),
+        false);
+  }
+}
+
+void MainWindow::abort() {
+  if (running()) {
+    run_->loop->abort();
+  } else if (run_ && !run_->started) {
+    run_.reset();  // disarm an armed run that never started
+    setStatus(QStringLiteral("Disarmed"), false);
+  }
+  updateButtons();
+}
+
+void MainWindow::emergencyStop() {
+  if (run_ && run_->supervisor) {
+    run_->supervisor->emergencyStop();
+    if (!running()) {
+      run_->rig->safeState();
+      run_->supervisor->disarm();
+    }
+  }
+  if (!running()) {
+    run_.reset();
+    tripLatched_ = true;
+    tripText_ = "emergency_stop: operator";
+    supervisorLabel_->setText(QStringLiteral("supervisor: TRIPPED \u2014 emergency stop"));
+    supervisorLabel_->setStyleSheet(
+        QStringLiteral("QLabel { background: #d00000; color: white; font-weight: bold; }"));
+  }
+  setStatus(QStringLiteral("EMERGENCY STOP"), true);
+  updateButtons();
+}
+
+void MainWindow::acknowledgeTrip() {
+  if (running()) return;
+  tripLatched_ = false;
+  tripText_.clear();
+  supervisorLabel_->setText(QStringLiteral("supervisor: ok"));
+  supervisorLabel_->setStyleSheet(QString());
+  setStatus(QStringLiteral("Trip acknowledged"), false);
+  updateButtons();
+}
+
+bool MainWindow::running() const { return run_ && run_->started; }
+
+std::size_t MainWindow::plottedSamples() const { return plot_->sampleCount(); }
+
+QString MainWindow::statusMessage() const { return messageLabel_->text(); }
+QString MainWindow::supervisorText() const { return supervisorLabel_->text(); }
+
+void MainWindow::setRunDuration(double seconds) { duration_->setValue(seconds); }
+void MainWindow::setAsFastAsPossible(bool on) { fast_->setChecked(on); }
+
+void MainWindow::drainTelemetry() {
+  Run& r = *run_;
+  hw::TelemetrySample s;
+  while (r.ring->tryPop(&s, 1)) {
+    plot_->append(s);
+    double* f = r.frame.data();
+    f[0] = s.time;
+    f[1] = s.desiredAngle;
+    f[2] = s.angle;
+    f[3] = s.velocity;
+    f[4] = s.torque;
+    f[5] = s.forceCommand[0];
+    f[6] = s.forceCommand[1];
+    f[7] = s.sensedForce[0];
+    f[8] = s.sensedForce[1];
+    f[9] = s.lvdt[0];
+    f[10] = s.lvdt[1];
+    r.recorder->appendFrame(f, r.frame.size());
+  }
+}
+
+void MainWindow::poll() {
+  if (!running()) return;
+  Run& r = *run_;
+  drainTelemetry();
+  plot_->refresh();
+  const double elapsed = static_cast<double>(r.wall.elapsed()) * 1e-3;
+  if (elapsed > 0.0) {
+    rateLabel_->setText(
+        q("rate " + formatNumber(static_cast<double>(r.loop->ticks()) / elapsed, 5) + " Hz"));
+  }
+  const std::uint64_t drops = r.telemetry.drops(0) + r.recorder->framesDropped();
+  dropLabel_->setText(QStringLiteral("drops %1").arg(drops));
+  if (r.supervisor->tripped() || r.supervisor->emergencyStopRequested()) {
+    supervisorLabel_->setText(QStringLiteral("supervisor: TRIPPING"));
+  }
+  if (!r.loop->running()) finishRun();
+}
+
+void MainWindow::finishRun() {
+  timer_->stop();
+  Run& r = *run_;
+  const hw::ExperimentResult result = r.loop->wait();
+  // Drain what the control thread published after the last poll.
+  r.started = false;
+  drainTelemetry();
+  plot_->refresh();
+  db::RunOutcome outcome;
+  outcome.status = toRunStatus(result.outcome);
+  if (result.trip.tripped()) outcome.tripReason = hw::describe(result.trip);
+  if (result.outcome == hw::RunOutcome::Aborted) outcome.tripReason = "aborted by the operator";
+  outcome.statistics.jitterP50S = result.jitter.p50;
+  outcome.statistics.jitterP99S = result.jitter.p99;
+  outcome.statistics.jitterP999S = result.jitter.p999;
+  outcome.statistics.jitterMaxS = result.jitter.max;
+  outcome.statistics.overruns = result.overruns;
+  for (const hw::ConsumerDrops& d : result.drops) outcome.statistics.drops += d.drops;
+  try {
+    lastRunId_ = r.recorder->finish(outcome);
+  } catch (const std::exception& e) {
+    setStatus(QStringLiteral("Recording failed: ") + q(e.what()), true);
+  }
+  lastResult_ = result;
+
+  if (result.jitter.samples > 0) {
+    jitterLabel_->setText(q("jitter p99 " + formatNumber(result.jitter.p99 * 1e6, 4) +
+                            " \u00b5s, max " + formatNumber(result.jitter.max * 1e6, 4) +
+                            " \u00b5s"));
+  } else {
+    jitterLabel_->setText(QStringLiteral("jitter \u2014 (as fast as possible)"));
+  }
+  overrunLabel_->setText(QStringLiteral("overruns %1").arg(result.overruns));
+  dropLabel_->setText(QStringLiteral("drops %1").arg(outcome.statistics.drops));
+  if (result.outcome == hw::RunOutcome::Tripped) {
+    tripLatched_ = true;
+    tripText_ = hw::describe(result.trip);
+    supervisorLabel_->setText(q("supervisor: TRIPPED \u2014 " + tripText_));
+    supervisorLabel_->setStyleSheet(
+        QStringLiteral("QLabel { background: #d00000; color: white; font-weight: bold; }"));
+    setStatus(q("Run " + std::to_string(lastRunId_) + " tripped: " + tripText_), true);
+  } else {
+    supervisorLabel_->setText(QStringLiteral("supervisor: ok"));
+    supervisorLabel_->setStyleSheet(QString());
+    setStatus(q("Run " + std::to_string(lastRunId_) + " " + hw::toString(result.outcome) + ": " +
+                formatNumber(result.runTime, 4) + " s, " + std::to_string(result.ticks) +
+                " ticks, recorded in " + databasePath_),
+              false);
+  }
+  run_.reset();
+  updateButtons();
+  emit runFinished();
+}
+
+void MainWindow::setStatus(const QString& text, bool error) {
+  messageLabel_->setText(text);
+  messageLabel_->setStyleSheet(error ? QStringLiteral("QLabel { color: #b00000; }") : QString());
+}
+
+void MainWindow::updateButtons() {
+  const bool active = running();
+  const bool designOk = controller_->isValid() && trajectory_->feasible();
+  armAction_->setEnabled(!active && !run_ && !tripLatched_ && designOk);
+  startAction_->setEnabled(!active && !tripLatched_ && designOk);
+  pauseAction_->setEnabled(active);
+  abortAction_->setEnabled(active || run_ != nullptr);
+  acknowledgeAction_->setEnabled(!active && tripLatched_);
+  backend_->setEnabled(!active);
+  controller_->setEnabled(!active);
+  trajectory_->setEnabled(!active);
+}
+
+std::unique_ptr<QSettings> MainWindow::settings() const {
+  if (!options_.settingsPath.empty()) {
+    return std::make_unique<QSettings>(q(options_.settingsPath), QSettings::IniFormat);
+  }
+  return std::make_unique<QSettings>(QStringLiteral("RigBench"), QStringLiteral("rigbench"));
+}
+
+void MainWindow::saveSettings() const {
+  auto s = settings();
+  s->setValue(QStringLiteral("window/geometry"), saveGeometry());
+  s->setValue(QStringLiteral("window/state"), saveState());
+  s->setValue(QStringLiteral("controller"), controller_->saveState());
+  s->setValue(QStringLiteral("trajectory"), widgets::trajectoryToJson(trajectory_->spec()));
+  s->setValue(QStringLiteral("run/duration"), duration_->value());
+  s->setValue(QStringLiteral("run/asFastAsPossible"), fast_->isChecked());
+  QStringList recent = s->value(QStringLiteral("recentDatabases")).toStringList();
+  recent.removeAll(q(databasePath_));
+  recent.prepend(q(databasePath_));
+  while (recent.size() > 8) recent.removeLast();
+  s->setValue(QStringLiteral("recentDatabases"), recent);
+}
+
+void MainWindow::restoreSettings() {
+  auto s = settings();
+  restoreGeometry(s->value(QStringLiteral("window/geometry")).toByteArray());
+  restoreState(s->value(QStringLiteral("window/state")).toByteArray());
+  controller_->restoreState(s->value(QStringLiteral("controller")).toMap());
+  const QByteArray trajectory = s->value(QStringLiteral("trajectory")).toByteArray();
+  if (!trajectory.isEmpty()) {
+    try {
+      trajectory_->setSpec(widgets::trajectoryFromJson(trajectory));
+      trajectory_->undoStack()->clear();
+    } catch (const std::invalid_argument&) {
+      // A stale or foreign setting: keep the default move.
+    }
+  }
+  duration_->setValue(s->value(QStringLiteral("run/duration"), duration_->value()).toDouble());
+  fast_->setChecked(s->value(QStringLiteral("run/asFastAsPossible"), false).toBool());
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (running()) {
+    run_->loop->abort();
+    finishRun();
+  }
+  saveSettings();
+  QMainWindow::closeEvent(event);
+}
+
+}  // namespace rigbench::app

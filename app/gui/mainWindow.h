@@ -1,0 +1,156 @@
+#pragma once
+/// @file mainWindow.h
+/// The workbench's main window: dock panels (controller, trajectory, Bode and Nyquist views of the
+/// selected design) around a central plot of the running experiment; backend selection (the
+/// simulated rig by default); arm, start, pause, abort and a prominent emergency stop (button,
+/// Esc and F12) driving hw::ControlLoop on its own thread; a status bar with loop rate, jitter,
+/// overruns, telemetry drops and the supervisor's state (red, with the reason, on a trip);
+/// completed runs recorded in the run database (db::RunRecorder); layout and last
+/// configuration kept in QSettings.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <QMainWindow>
+
+#include "hw/experiment.h"
+#include "hw/runResult.h"
+
+class QAction;
+class QCheckBox;
+class QComboBox;
+class QDoubleSpinBox;
+class QLabel;
+class QPushButton;
+class QSettings;
+class QTimer;
+
+namespace rigbench::widgets {
+class BodeView;
+class ControllerPanel;
+class NyquistView;
+class TrajectoryDesigner;
+}  // namespace rigbench::widgets
+
+namespace rigbench::app {
+
+class RunPlot;
+
+struct MainWindowOptions {
+  /// Run database file; empty: db::defaultDatabasePath() (XDG data directory).
+  std::string databasePath;
+  /// Settings file (INI); empty: the per-user QSettings of "RigBench/rigbench".
+  std::string settingsPath;
+  /// Read the last layout and configuration at start-up (written back at close either way).
+  bool restoreSettings = true;
+};
+
+/// The workbench main window. All methods are for the GUI thread.
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+ public:
+  /// @throws std::runtime_error when no database path is given and none can be derived.
+  explicit MainWindow(const MainWindowOptions& options = {}, QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  widgets::ControllerPanel* controllerPanel() const { return controller_; }
+  widgets::TrajectoryDesigner* trajectoryDesigner() const { return trajectory_; }
+  widgets::BodeView* bodeView() const { return bode_; }
+
+  /// The experiment the panels describe now (controller, trajectory, duration, rate, backend).
+  /// @throws std::invalid_argument with the panel's message for an invalid controller design.
+  hw::Experiment currentExperiment() const;
+
+  /// Validates the experiment, builds the backend, control law, supervisor and loop. Refused
+  /// (false, reason in statusMessage()) for an invalid or infeasible experiment, while a run is
+  /// active, or while a trip is unacknowledged.
+  bool arm();
+  /// Arms if needed and starts the control thread and the recorder. @return false if refused.
+  bool start();
+  /// Pauses (true) or resumes the running experiment.
+  void pause(bool paused);
+  /// Ends the running experiment (outcome aborted).
+  void abort();
+  /// The emergency stop: the supervisor trips on the next tick (or, without a run, the backend
+  /// is put in its safe state and the trip is latched). Re-arming needs acknowledgeTrip().
+  void emergencyStop();
+  /// Clears a latched trip, so that arm() is allowed again.
+  void acknowledgeTrip();
+
+  bool running() const;
+  bool tripLatched() const { return tripLatched_; }
+  /// The result of the last finished run.
+  const std::optional<hw::ExperimentResult>& lastResult() const { return lastResult_; }
+  /// Database id of the last recorded run (0: none).
+  std::int64_t lastRunId() const { return lastRunId_; }
+  const std::string& databasePath() const { return databasePath_; }
+  /// Samples drawn in the central plot.
+  std::size_t plottedSamples() const;
+  /// The status bar's texts, for tests and scripts.
+  QString statusMessage() const;
+  QString supervisorText() const;
+  /// The emergency-stop action (shortcuts Esc and F12).
+  QAction* emergencyStopAction() const { return emergencyStopAction_; }
+
+  /// Duration of the next run [s] and whether a lockstep backend runs without the wall clock.
+  void setRunDuration(double seconds);
+  void setAsFastAsPossible(bool on);
+
+ signals:
+  /// A run ended (completed, aborted, tripped) and was recorded.
+  void runFinished();
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
+
+ private:
+  void buildActions();
+  void buildDocks();
+  void updateDesignViews();
+  void poll();            // GUI timer: drain telemetry, update the plot and status bar
+  void finishRun();       // after the control thread ended
+  void drainTelemetry();  // telemetry ring -> plot and recorder
+  void setStatus(const QString& text, bool error);
+  void updateButtons();
+  void saveSettings() const;
+  void restoreSettings();
+  std::unique_ptr<QSettings> settings() const;
+
+  struct Run;
+  std::unique_ptr<Run> run_;
+  MainWindowOptions options_;
+  std::string databasePath_;
+
+  widgets::ControllerPanel* controller_ = nullptr;
+  widgets::TrajectoryDesigner* trajectory_ = nullptr;
+  widgets::BodeView* bode_ = nullptr;
+  widgets::NyquistView* nyquist_ = nullptr;
+  RunPlot* plot_ = nullptr;
+
+  QComboBox* backend_ = nullptr;
+  QDoubleSpinBox* duration_ = nullptr;
+  QCheckBox* fast_ = nullptr;
+  QAction* armAction_ = nullptr;
+  QAction* startAction_ = nullptr;
+  QAction* pauseAction_ = nullptr;
+  QAction* abortAction_ = nullptr;
+  QAction* acknowledgeAction_ = nullptr;
+  QAction* emergencyStopAction_ = nullptr;
+  QPushButton* emergencyButton_ = nullptr;
+  QLabel* rateLabel_ = nullptr;
+  QLabel* jitterLabel_ = nullptr;
+  QLabel* overrunLabel_ = nullptr;
+  QLabel* dropLabel_ = nullptr;
+  QLabel* supervisorLabel_ = nullptr;
+  QLabel* messageLabel_ = nullptr;
+  QTimer* timer_ = nullptr;
+
+  bool tripLatched_ = false;
+  std::string tripText_;
+  std::optional<hw::ExperimentResult> lastResult_;
+  std::int64_t lastRunId_ = 0;
+};
+
+}  // namespace rigbench::app

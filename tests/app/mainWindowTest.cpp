@@ -1,0 +1,161 @@
+#include <gtest/gtest.h>
+
+#include <QAction>
+#include <QApplication>
+#include <QDir>
+#include <QElapsedTimer>
+#include <QTemporaryDir>
+
+#include "app/gui/mainWindow.h"
+#include "db/runDatabase.h"
+#include "widgets/controllerPanel.h"
+#include "widgets/trajectoryDesigner.h"
+
+namespace rigbench::app {
+namespace {
+
+QApplication& application() {
+  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+  static int argc = 1;
+  static char name[] = "app_tests";
+  static char* argv[] = {name, nullptr};
+  static QApplication* app = new QApplication(argc, argv);  // never destroyed (see widgets tests)
+  return *app;
+}
+
+QString screenshotPath(const char* file) {
+  const QString dir = QStringLiteral(RIGBENCH_SCREENSHOT_DIR);
+  QDir().mkpath(dir);
+  return dir + QLatin1Char('/') + QString::fromLatin1(file);
+}
+
+/// A window on a private database and settings file.
+struct Fixture {
+  QTemporaryDir dir;
+  MainWindowOptions options() const {
+    MainWindowOptions o;
+    o.databasePath = dir.filePath(QStringLiteral("runs.sqlite")).toStdString();
+    o.settingsPath = dir.filePath(QStringLiteral("settings.ini")).toStdString();
+    return o;
+  }
+};
+
+/// Processes events until the window has no run any more (or the timeout).
+bool waitForEnd(const MainWindow& w, int timeoutMs) {
+  QElapsedTimer t;
+  t.start();
+  while (w.running() && t.elapsed() < timeoutMs)
+    QApplication::processEvents(QEventLoop::AllEvents, 20);
+  return !w.running();
+}
+
+TEST(MainWindow, BuildsWithEveryPanelAndAPreparedDesign) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  w.show();
+  EXPECT_TRUE(w.controllerPanel()->isValid());
+  EXPECT_TRUE(w.trajectoryDesigner()->feasible());
+  EXPECT_FALSE(w.running());
+  EXPECT_EQ(w.databasePath(), f.options().databasePath);
+  const hw::Experiment e = w.currentExperiment();
+  std::string error;
+  EXPECT_TRUE(e.isValid(&error)) << error;
+  EXPECT_EQ(e.backend, "sim");
+}
+
+TEST(MainWindow, ASimulatedRunFromTheUiFillsThePlotAndIsRecordedAsCompleted) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  w.show();
+  w.setRunDuration(0.5);  // on the wall clock, as an operator runs it
+  ASSERT_TRUE(w.start()) << w.statusMessage().toStdString();
+  EXPECT_TRUE(w.running());
+  ASSERT_TRUE(waitForEnd(w, 30000));
+  ASSERT_TRUE(w.lastResult().has_value());
+  EXPECT_EQ(w.lastResult()->outcome, hw::RunOutcome::Completed) << w.statusMessage().toStdString();
+  EXPECT_EQ(w.plottedSamples(), w.lastResult()->ticks);
+  // Every period of the 0.5 s at 1 kHz is a tick or a period skipped after an overrun (a loaded
+  // machine); every tick is plotted.
+  EXPECT_EQ(w.lastResult()->ticks + w.lastResult()->skippedPeriods, 500u);
+  EXPECT_GT(w.plottedSamples(), 250u);
+  w.grab().save(screenshotPath("mainWindow_afterRun.png"));
+
+  db::RunDatabase database(f.options().databasePath);
+  const std::vector<db::RunInfo> runs = database.findRuns();
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].id, w.lastRunId());
+  EXPECT_EQ(runs[0].status, db::RunStatus::Completed);
+  EXPECT_EQ(runs[0].spec.controller, "pd");
+  EXPECT_EQ(runs[0].spec.backend, "sim");
+  EXPECT_EQ(runs[0].sampleCount, w.lastResult()->ticks);
+}
+
+TEST(MainWindow, TheEmergencyStopShortcutTripsTheSupervisorAndBlocksReArming) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  w.show();
+  w.setRunDuration(30.0);
+  ASSERT_TRUE(w.start());
+  QElapsedTimer t;
+  t.start();
+  while (t.elapsed() < 200) QApplication::processEvents(QEventLoop::AllEvents, 20);
+  EXPECT_TRUE(w.emergencyStopAction()->shortcuts().contains(QKeySequence(Qt::Key_Escape)));
+  w.emergencyStopAction()->trigger();
+  ASSERT_TRUE(waitForEnd(w, 10000));
+  ASSERT_TRUE(w.lastResult().has_value());
+  EXPECT_EQ(w.lastResult()->outcome, hw::RunOutcome::Tripped);
+  EXPECT_EQ(w.lastResult()->trip.what, hw::TripReason::EmergencyStop);
+  EXPECT_TRUE(w.tripLatched());
+  EXPECT_TRUE(w.supervisorText().contains(QStringLiteral("emergency_stop")))
+      << w.supervisorText().toStdString();
+  w.grab().save(screenshotPath("mainWindow_tripped.png"));
+  EXPECT_FALSE(w.start());
+  EXPECT_TRUE(w.statusMessage().contains(QStringLiteral("acknowledge")));
+  w.acknowledgeTrip();
+  EXPECT_FALSE(w.tripLatched());
+  EXPECT_TRUE(w.arm());
+
+  db::RunDatabase database(f.options().databasePath);
+  const std::vector<db::RunInfo> runs = database.findRuns();
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].status, db::RunStatus::Tripped);
+  EXPECT_NE(runs[0].tripReason.find("emergency_stop"), std::string::npos) << runs[0].tripReason;
+}
+
+TEST(MainWindow, AnInfeasibleMoveCannotBeArmed) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  hw::TrajectorySpec fast;
+  fast.kind = hw::TrajectoryKind::ViaPoints;
+  fast.times = {0.0, 0.4, 1.5};
+  fast.positions = {0.0, 0.5, 0.5};
+  fast.acceleration = 30.0;
+  w.trajectoryDesigner()->setSpec(fast);
+  EXPECT_FALSE(w.arm());
+  EXPECT_TRUE(w.statusMessage().contains(QStringLiteral("infeasible")))
+      << w.statusMessage().toStdString();
+}
+
+TEST(MainWindow, TheLastConfigurationIsRestoredFromTheSettings) {
+  application();
+  Fixture f;
+  {
+    MainWindow w(f.options());
+    w.show();
+    widgets::ControllerDesignParameters p = w.controllerPanel()->parameters();
+    p.controller = ControllerKind::HInfLead;
+    p.omegaA = 12.0;
+    w.controllerPanel()->setParameters(p);
+    w.close();
+  }
+  MainWindow again(f.options());
+  EXPECT_EQ(again.controllerPanel()->parameters().controller, ControllerKind::HInfLead);
+  EXPECT_EQ(again.controllerPanel()->parameters().omegaA, 12.0);
+}
+
+}  // namespace
+}  // namespace rigbench::app

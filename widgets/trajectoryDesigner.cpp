@@ -1,0 +1,568 @@
+#include "widgets/trajectoryDesigner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <sstream>
+#include <stdexcept>
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFile>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QLabel>
+#include <QPushButton>
+#include <QStackedWidget>
+#include <QTableView>
+#include <QUndoStack>
+#include <QVBoxLayout>
+#include <qwt_plot.h>
+#include <qwt_plot_curve.h>
+#include <qwt_plot_marker.h>
+
+#include "core/allocation/forceAllocation.h"
+#include "core/kinematics/jointKinematics.h"
+#include "core/params/parameterFile.h"
+#include "widgets/plotStyle.h"
+#include "widgets/viaPointModel.h"
+
+namespace rigbench::widgets {
+
+namespace {
+
+using detail::toQString;
+
+constexpr int kKindCount = 6;
+const char* kKindLabels[kKindCount] = {
+    "Standard (Fig. 5.15)", "Via points (LSPB)", "Step", "Sinusoid", "Chirp", "PRBS"};
+
+/// One numeric parameter of a kind, bound to a field of TrajectorySpec.
+struct Field {
+  hw::TrajectoryKind kind;
+  const char* key;  // JSON key and spec field
+  const char* label;
+  const char* unit;
+  double min, max;
+  int decimals;
+  std::function<double&(hw::TrajectorySpec&)> ref;
+};
+
+const std::vector<Field>& numericFields() {
+  using K = hw::TrajectoryKind;
+  using S = hw::TrajectorySpec;
+  static const std::vector<Field> fields = {
+      {K::ViaPoints, "acceleration", "Blend acceleration", "rad/s\u00b2", -1e4, 1e4, 3,
+       [](S& s) -> double& { return s.acceleration; }},
+      {K::Step, "stepTime", "Step time", "s", -1e3, 1e3, 3,
+       [](S& s) -> double& { return s.stepTime; }},
+      {K::Step, "from", "From", "rad", -10, 10, 4, [](S& s) -> double& { return s.from; }},
+      {K::Step, "to", "To", "rad", -10, 10, 4, [](S& s) -> double& { return s.to; }},
+      {K::Sinusoid, "offset", "Offset", "rad", -10, 10, 4,
+       [](S& s) -> double& { return s.offset; }},
+      {K::Sinusoid, "amplitude", "Amplitude", "rad", -10, 10, 4,
+       [](S& s) -> double& { return s.amplitude; }},
+      {K::Sinusoid, "frequencyHz", "Frequency", "Hz", -1e3, 1e3, 3,
+       [](S& s) -> double& { return s.frequencyHz; }},
+      {K::Sinusoid, "phase", "Phase", "rad", -10, 10, 4, [](S& s) -> double& { return s.phase; }},
+      {K::Chirp, "offset", "Offset", "rad", -10, 10, 4, [](S& s) -> double& { return s.offset; }},
+      {K::Chirp, "amplitude", "Amplitude", "rad", -10, 10, 4,
+       [](S& s) -> double& { return s.amplitude; }},
+      {K::Chirp, "f0Hz", "Start frequency f0", "Hz", -1e3, 1e3, 3,
+       [](S& s) -> double& { return s.f0Hz; }},
+      {K::Chirp, "f1Hz", "End frequency f1", "Hz", -1e3, 1e3, 3,
+       [](S& s) -> double& { return s.f1Hz; }},
+      {K::Prbs, "offset", "Offset", "rad", -10, 10, 4, [](S& s) -> double& { return s.offset; }},
+      {K::Prbs, "amplitude", "Amplitude", "rad", -10, 10, 4,
+       [](S& s) -> double& { return s.amplitude; }},
+      {K::Prbs, "bitPeriod", "Bit period", "s", -10, 10, 4,
+       [](S& s) -> double& { return s.bitPeriod; }},
+      {K::Step, "duration", "Duration", "s", -1e3, 1e3, 3,
+       [](S& s) -> double& { return s.duration; }},
+      {K::Sinusoid, "duration", "Duration", "s", -1e3, 1e3, 3,
+       [](S& s) -> double& { return s.duration; }},
+      {K::Chirp, "duration", "Duration", "s", -1e3, 1e3, 3,
+       [](S& s) -> double& { return s.duration; }},
+      {K::Prbs, "duration", "Duration", "s", -1e3, 1e3, 3,
+       [](S& s) -> double& { return s.duration; }},
+  };
+  return fields;
+}
+
+std::string formatSeconds(double t) {
+  std::ostringstream out;
+  out.precision(4);
+  out << t;
+  return out.str();
+}
+
+/// A QwtPlot in the thesis style with its curves and the violation marker.
+struct PreviewPlot {
+  QwtPlot* plot = nullptr;
+  std::vector<QwtPlotCurve*> curves;
+  std::vector<QwtPlotMarker*> limits;
+  QwtPlotMarker* violation = nullptr;
+};
+
+PreviewPlot makePlot(const std::string& yLabel, const std::vector<std::string>& names,
+                     bool lastPlot) {
+  PreviewPlot p;
+  p.plot = new QwtPlot;
+  detail::applyThesisStyle(*p.plot, lastPlot ? "time [s]" : "", yLabel, names.size() > 1);
+  p.plot->setMinimumHeight(lastPlot ? 150 : 125);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    auto* c = new QwtPlotCurve(toQString(names[i]));
+    c->setPen(detail::stylePen(detail::seriesColor(i), 1.5, Qt::SolidLine));
+    c->setRenderHint(QwtPlotItem::RenderAntialiased);
+    detail::showStyleInLegend(*c);
+    c->attach(p.plot);
+    p.curves.push_back(c);
+  }
+  p.violation = new QwtPlotMarker;
+  p.violation->setLineStyle(QwtPlotMarker::VLine);
+  p.violation->setLinePen(QPen(QColor(200, 0, 0), 2.0));
+  p.violation->setVisible(false);
+  p.violation->attach(p.plot);
+  return p;
+}
+
+void addLimitLine(PreviewPlot& p, double y) {
+  auto* m = new QwtPlotMarker;
+  m->setLineStyle(QwtPlotMarker::HLine);
+  m->setLinePen(detail::stylePen(QColor(200, 0, 0), 1.0, Qt::DashLine));
+  m->setYValue(y);
+  m->attach(p.plot);
+  p.limits.push_back(m);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// JSON
+
+QByteArray trajectoryToJson(const hw::TrajectorySpec& spec) {
+  hw::TrajectorySpec s = spec;
+  QJsonObject o;
+  o[QStringLiteral("schema")] = QString::fromLatin1(kTrajectorySchema);
+  o[QStringLiteral("kind")] = QString::fromLatin1(hw::toString(s.kind));
+  QJsonArray times, positions;
+  for (double t : s.times) times.append(t);
+  for (double p : s.positions) positions.append(p);
+  o[QStringLiteral("times")] = times;
+  o[QStringLiteral("positions")] = positions;
+  for (const Field& f : numericFields()) o[QString::fromLatin1(f.key)] = f.ref(s);
+  o[QStringLiteral("logarithmic")] = s.logarithmic;
+  o[QStringLiteral("registerLength")] = s.registerLength;
+  o[QStringLiteral("seed")] = static_cast<double>(s.seed);
+  return QJsonDocument(o).toJson(QJsonDocument::Indented);
+}
+
+hw::TrajectorySpec trajectoryFromJson(const QByteArray& json) {
+  QJsonParseError parseError{};
+  const QJsonDocument doc = QJsonDocument::fromJson(json, &parseError);
+  if (doc.isNull() || !doc.isObject()) {
+    throw std::invalid_argument("trajectory: not a JSON object (" +
+                                parseError.errorString().toStdString() + ")");
+  }
+  const QJsonObject o = doc.object();
+  if (o.value(QStringLiteral("schema")).toString() != QString::fromLatin1(kTrajectorySchema)) {
+    throw std::invalid_argument("trajectory.schema: expected '" + std::string(kTrajectorySchema) +
+                                "', got '" +
+                                o.value(QStringLiteral("schema")).toString().toStdString() + "'");
+  }
+  hw::TrajectorySpec s;
+  const std::string kind = o.value(QStringLiteral("kind")).toString().toStdString();
+  if (!hw::trajectoryKindFromString(kind, &s.kind)) {
+    throw std::invalid_argument("trajectory.kind: unknown kind '" + kind + "'");
+  }
+  const auto number = [&o](const char* key, double* out) {
+    const QJsonValue v = o.value(QString::fromLatin1(key));
+    if (v.isUndefined()) return;
+    if (!v.isDouble()) {
+      throw std::invalid_argument(std::string("trajectory.") + key + ": expected a number");
+    }
+    *out = v.toDouble();
+  };
+  const auto array = [&o](const char* key, std::vector<double>* out) {
+    const QJsonValue v = o.value(QString::fromLatin1(key));
+    if (v.isUndefined()) return;
+    if (!v.isArray()) {
+      throw std::invalid_argument(std::string("trajectory.") + key + ": expected an array");
+    }
+    out->clear();
+    const QJsonArray a = v.toArray();
+    for (int i = 0; i < a.size(); ++i) {
+      if (!a[i].isDouble()) {
+        throw std::invalid_argument(std::string("trajectory.") + key + "[" + std::to_string(i) +
+                                    "]: expected a number");
+      }
+      out->push_back(a[i].toDouble());
+    }
+  };
+  array("times", &s.times);
+  array("positions", &s.positions);
+  for (const Field& f : numericFields()) number(f.key, &f.ref(s));
+  double registerLength = s.registerLength;
+  double seed = s.seed;
+  number("registerLength", &registerLength);
+  number("seed", &seed);
+  s.registerLength = static_cast<int>(registerLength);
+  s.seed = static_cast<std::uint32_t>(std::max(0.0, seed));
+  const QJsonValue log = o.value(QStringLiteral("logarithmic"));
+  if (!log.isUndefined()) {
+    if (!log.isBool()) throw std::invalid_argument("trajectory.logarithmic: expected a boolean");
+    s.logarithmic = log.toBool();
+  }
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Undo
+
+class SetTrajectoryCommand : public QUndoCommand {
+ public:
+  SetTrajectoryCommand(TrajectoryDesigner* designer, hw::TrajectorySpec before,
+                       hw::TrajectorySpec after)
+      : designer_(designer), before_(std::move(before)), after_(std::move(after)) {
+    setText(QStringLiteral("edit trajectory"));
+  }
+  void undo() override { designer_->applySpec(before_); }
+  void redo() override { designer_->applySpec(after_); }
+
+ private:
+  TrajectoryDesigner* designer_;
+  hw::TrajectorySpec before_;
+  hw::TrajectorySpec after_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Widget
+
+struct TrajectoryDesigner::Ui {
+  QComboBox* kind = nullptr;
+  QStackedWidget* pages = nullptr;
+  QTableView* table = nullptr;
+  std::vector<QDoubleSpinBox*> fieldSpins;  // parallel to numericFields()
+  QDoubleSpinBox* registerLength = nullptr;
+  QDoubleSpinBox* seed = nullptr;
+  QCheckBox* logarithmic = nullptr;
+  QLabel* status = nullptr;
+  std::vector<PreviewPlot> plots;  // gamma, gamma', gamma'', rho', force
+};
+
+TrajectoryDesigner::TrajectoryDesigner(QWidget* parent)
+    : QWidget(parent), ui_(std::make_unique<Ui>()) {
+  model_ = new ViaPointModel(this);
+  undo_ = new QUndoStack(this);
+  try {
+    const ParameterFile file = ParameterFile::load(defaultParameterFilePath());
+    geometry_ = loadGeometry(file);
+    limits_ = loadActuatorLimits(file);
+    inertia_ = file.number("joint.inertia", inertia_);
+  } catch (const std::exception&) {
+    // No parameter file: the thesis geometry with the limits of docs/model.md.
+    limits_.maxVelocity = 0.035;
+    limits_.maxPushForce = 900.0;
+    limits_.maxPullForce = -700.0;
+    const Eigen::Vector2d rho = inverseKinematics(geometry_, 0.3);
+    limits_.minLength = rho.array() - 0.0365;
+    limits_.maxLength = rho.array() + 0.0365;
+  }
+
+  auto* top = new QHBoxLayout(this);
+  auto* left = new QVBoxLayout;
+  top->addLayout(left, 0);
+  ui_->kind = new QComboBox;
+  for (const char* label : kKindLabels) ui_->kind->addItem(QString::fromLatin1(label));
+  auto* kindForm = new QFormLayout;
+  kindForm->addRow(QStringLiteral("Move"), ui_->kind);
+  left->addLayout(kindForm);
+
+  ui_->pages = new QStackedWidget;
+  std::vector<QFormLayout*> forms;
+  for (int k = 0; k < kKindCount; ++k) {
+    auto* page = new QWidget;
+    auto* v = new QVBoxLayout(page);
+    v->setContentsMargins(0, 0, 0, 0);
+    auto* form = new QFormLayout;
+    v->addLayout(form);
+    forms.push_back(form);
+    if (static_cast<hw::TrajectoryKind>(k) == hw::TrajectoryKind::Standard) {
+      auto* note = new QLabel(QStringLiteral(
+          "0 \u2192 0.5 rad in 1 s, dwell 0.25 s, back to 0 by 2.25 s (blends 10 rad/s\u00b2)."));
+      note->setWordWrap(true);
+      v->addWidget(note);
+    }
+    if (static_cast<hw::TrajectoryKind>(k) == hw::TrajectoryKind::ViaPoints) {
+      ui_->table = new QTableView;
+      ui_->table->setModel(model_);
+      ui_->table->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+      ui_->table->setMinimumHeight(140);
+      v->addWidget(ui_->table);
+      auto* buttons = new QHBoxLayout;
+      auto* add = new QPushButton(QStringLiteral("Add point"));
+      auto* remove = new QPushButton(QStringLiteral("Remove point"));
+      buttons->addWidget(add);
+      buttons->addWidget(remove);
+      v->addLayout(buttons);
+      connect(add, &QPushButton::clicked, this, [this] {
+        const int n = model_->rowCount();
+        const double t = n > 0 ? model_->times().back() + 0.5 : 0.0;
+        const double a = n > 0 ? model_->angles().back() : 0.0;
+        model_->insertPoint(n, t, a);
+        editedFromWidgets();
+      });
+      connect(remove, &QPushButton::clicked, this, [this] {
+        const QModelIndex i = ui_->table->currentIndex();
+        const int row = i.isValid() ? i.row() : model_->rowCount() - 1;
+        if (row >= 0 && model_->removeRows(row, 1)) editedFromWidgets();
+      });
+    }
+    v->addStretch(1);
+    ui_->pages->addWidget(page);
+  }
+  for (const Field& f : numericFields()) {
+    auto* s = new QDoubleSpinBox;
+    s->setRange(f.min, f.max);
+    s->setDecimals(f.decimals);
+    s->setSuffix(QLatin1Char(' ') + QString::fromUtf8(f.unit));
+    s->setKeyboardTracking(false);
+    forms[static_cast<std::size_t>(f.kind)]->addRow(QString::fromLatin1(f.label), s);
+    ui_->fieldSpins.push_back(s);
+    connect(s, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this,
+            [this] { editedFromWidgets(); });
+  }
+  auto& chirpForm = *forms[static_cast<std::size_t>(hw::TrajectoryKind::Chirp)];
+  ui_->logarithmic = new QCheckBox(QStringLiteral("logarithmic sweep"));
+  chirpForm.addRow(QStringLiteral("Sweep"), ui_->logarithmic);
+  connect(ui_->logarithmic, &QCheckBox::toggled, this, [this] { editedFromWidgets(); });
+  auto& prbsForm = *forms[static_cast<std::size_t>(hw::TrajectoryKind::Prbs)];
+  ui_->registerLength = new QDoubleSpinBox;
+  ui_->registerLength->setRange(-100, 100);
+  ui_->registerLength->setDecimals(0);
+  ui_->seed = new QDoubleSpinBox;
+  ui_->seed->setRange(0, 4294967295.0);
+  ui_->seed->setDecimals(0);
+  prbsForm.addRow(QStringLiteral("Register length n"), ui_->registerLength);
+  prbsForm.addRow(QStringLiteral("Seed"), ui_->seed);
+  for (QDoubleSpinBox* s : {ui_->registerLength, ui_->seed}) {
+    s->setKeyboardTracking(false);
+    connect(s, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this,
+            [this] { editedFromWidgets(); });
+  }
+  left->addWidget(ui_->pages, 1);
+
+  auto* undoRow = new QHBoxLayout;
+  auto* undoButton = new QPushButton(QStringLiteral("Undo"));
+  auto* redoButton = new QPushButton(QStringLiteral("Redo"));
+  connect(undoButton, &QPushButton::clicked, undo_, &QUndoStack::undo);
+  connect(redoButton, &QPushButton::clicked, undo_, &QUndoStack::redo);
+  connect(undo_, &QUndoStack::canUndoChanged, undoButton, &QPushButton::setEnabled);
+  connect(undo_, &QUndoStack::canRedoChanged, redoButton, &QPushButton::setEnabled);
+  undoButton->setEnabled(false);
+  redoButton->setEnabled(false);
+  undoRow->addWidget(undoButton);
+  undoRow->addWidget(redoButton);
+  left->addLayout(undoRow);
+
+  auto* right = new QVBoxLayout;
+  top->addLayout(right, 1);
+  ui_->plots.push_back(makePlot("\u03b3 [rad]", {"\u03b3"}, false));
+  ui_->plots.push_back(makePlot("\u03b3' [rad/s]", {"\u03b3'"}, false));
+  ui_->plots.push_back(makePlot("\u03b3'' [rad/s\u00b2]", {"\u03b3''"}, false));
+  ui_->plots.push_back(makePlot("\u03c1' [cm/s]", {"actuator 1", "actuator 2"}, false));
+  ui_->plots.push_back(makePlot("force [N]", {"actuator 1", "actuator 2"}, true));
+  for (PreviewPlot& p : ui_->plots) right->addWidget(p.plot, 1);
+  addLimitLine(ui_->plots[3], 100.0 * limits_.maxVelocity);
+  addLimitLine(ui_->plots[3], -100.0 * limits_.maxVelocity);
+  addLimitLine(ui_->plots[4], limits_.maxPushForce);
+  addLimitLine(ui_->plots[4], limits_.maxPullForce);
+  ui_->status = new QLabel;
+  ui_->status->setWordWrap(true);
+  right->addWidget(ui_->status);
+
+  connect(ui_->kind, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
+          [this] { editedFromWidgets(); });
+  connect(model_, &QAbstractItemModel::dataChanged, this, [this] { editedFromWidgets(); });
+
+  hw::TrajectorySpec initial;
+  initial.times = {0.0, 1.0, 1.25, 2.25};
+  initial.positions = {0.0, 0.5, 0.5, 0.0};
+  initial.stepTime = 0.1;
+  initial.to = 0.2;
+  initial.amplitude = 0.1;
+  initial.offset = 0.3;
+  initial.frequencyHz = 1.0;
+  initial.f0Hz = 0.1;
+  initial.f1Hz = 5.0;
+  initial.duration = 2.0;
+  applySpec(initial);
+}
+
+TrajectoryDesigner::~TrajectoryDesigner() = default;
+
+void TrajectoryDesigner::setRig(const JointGeometry& geometry, const ActuatorLimits& limits,
+                                double inertia) {
+  std::string error;
+  if (!geometry.isValid(&error)) throw std::invalid_argument("TrajectoryDesigner: " + error);
+  if (!limits.isValid(&error)) throw std::invalid_argument("TrajectoryDesigner: " + error);
+  if (!(inertia > 0.0) || !std::isfinite(inertia)) {
+    throw std::invalid_argument("TrajectoryDesigner.inertia = " + std::to_string(inertia) +
+                                ": must be finite and > 0");
+  }
+  geometry_ = geometry;
+  limits_ = limits;
+  inertia_ = inertia;
+  ui_->plots[3].limits[0]->setYValue(100.0 * limits.maxVelocity);
+  ui_->plots[3].limits[1]->setYValue(-100.0 * limits.maxVelocity);
+  ui_->plots[4].limits[0]->setYValue(limits.maxPushForce);
+  ui_->plots[4].limits[1]->setYValue(limits.maxPullForce);
+  recompute();
+}
+
+void TrajectoryDesigner::setSpec(const hw::TrajectorySpec& spec) {
+  undo_->push(new SetTrajectoryCommand(this, spec_, spec));
+}
+
+void TrajectoryDesigner::applySpec(const hw::TrajectorySpec& spec) {
+  spec_ = spec;
+  showSpecInWidgets();
+  recompute();
+}
+
+void TrajectoryDesigner::showSpecInWidgets() {
+  updating_ = true;
+  hw::TrajectorySpec s = spec_;
+  ui_->kind->setCurrentIndex(static_cast<int>(s.kind));
+  ui_->pages->setCurrentIndex(static_cast<int>(s.kind));
+  if (model_->times() != s.times || model_->angles() != s.positions) {
+    model_->setPoints(s.times, s.positions);
+  }
+  const auto& fields = numericFields();
+  for (std::size_t i = 0; i < fields.size(); ++i) ui_->fieldSpins[i]->setValue(fields[i].ref(s));
+  ui_->logarithmic->setChecked(s.logarithmic);
+  ui_->registerLength->setValue(s.registerLength);
+  ui_->seed->setValue(s.seed);
+  updating_ = false;
+}
+
+void TrajectoryDesigner::editedFromWidgets() {
+  if (updating_) return;
+  hw::TrajectorySpec s = spec_;
+  s.kind = static_cast<hw::TrajectoryKind>(ui_->kind->currentIndex());
+  s.times = model_->times();
+  s.positions = model_->angles();
+  // Each field is shown once per kind; only the current kind's spin boxes are read, so that the
+  // shared fields (offset, amplitude, duration) take the value edited on the visible page.
+  const auto& fields = numericFields();
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    if (fields[i].kind == s.kind) fields[i].ref(s) = ui_->fieldSpins[i]->value();
+  }
+  s.logarithmic = ui_->logarithmic->isChecked();
+  s.registerLength = static_cast<int>(ui_->registerLength->value());
+  s.seed = static_cast<std::uint32_t>(ui_->seed->value());
+  if (trajectoryToJson(s) == trajectoryToJson(spec_)) return;
+  setSpec(s);
+}
+
+void TrajectoryDesigner::recompute() {
+  preview_ = TrajectoryPreview{};
+  feasible_ = false;
+  report_ = FeasibilityReport{};
+  try {
+    const std::unique_ptr<Trajectory> trajectory = hw::makeTrajectory(spec_);
+    report_ = checkFeasibility(*trajectory, geometry_, limits_, inertia_, 1e-3);
+    feasible_ = report_.feasible;
+    const double duration = trajectory->duration();
+    const double end = duration * 1.05 + 0.05;
+    const int n = 1500;
+    for (int k = 0; k <= n; ++k) {
+      const double t = end * k / n;
+      const TrajectorySample s = trajectory->sample(t);
+      preview_.time.push_back(t);
+      preview_.position.push_back(s.position);
+      preview_.velocity.push_back(s.velocity);
+      preview_.acceleration.push_back(s.acceleration);
+      const Eigen::Vector2d J = jacobian(geometry_, s.position);
+      Eigen::Vector2d f = Eigen::Vector2d::Zero();
+      if (minimumTwoNorm(J, inertia_ * s.acceleration, &f) != Status::Ok) {
+        f.setConstant(std::numeric_limits<double>::quiet_NaN());
+      }
+      for (int i = 0; i < 2; ++i) {
+        preview_.actuatorVelocity[i].push_back(J(i) * s.velocity);
+        preview_.actuatorForce[i].push_back(f(i));
+      }
+    }
+  } catch (const std::exception& e) {
+    report_.feasible = false;
+    report_.time = 0.0;
+    report_.reason = e.what();
+  }
+  redraw();
+  emit trajectoryChanged();
+}
+
+QString TrajectoryDesigner::statusText() const {
+  if (feasible_) {
+    return QStringLiteral(
+               "Feasible: within the actuators' stroke, velocity and force limits "
+               "(I = %1 kg m\u00b2).")
+        .arg(inertia_);
+  }
+  if (preview_.time.empty()) return toQString("Refused: " + report_.reason);
+  return toQString("Refused: t = " + formatSeconds(report_.time) + " s: " + report_.reason);
+}
+
+void TrajectoryDesigner::redraw() {
+  const TrajectoryPreview& p = preview_;
+  const std::vector<const std::vector<double>*> single = {&p.position, &p.velocity,
+                                                          &p.acceleration};
+  for (std::size_t i = 0; i < 3; ++i) {
+    ui_->plots[i].curves[0]->setSamples(p.time.data(), single[i]->data(),
+                                        static_cast<int>(p.time.size()));
+  }
+  for (int a = 0; a < 2; ++a) {
+    std::vector<double> cm(p.actuatorVelocity[a].size());
+    std::transform(p.actuatorVelocity[a].begin(), p.actuatorVelocity[a].end(), cm.begin(),
+                   [](double v) { return 100.0 * v; });
+    ui_->plots[3].curves[static_cast<std::size_t>(a)]->setSamples(p.time.data(), cm.data(),
+                                                                  static_cast<int>(cm.size()));
+    ui_->plots[4].curves[static_cast<std::size_t>(a)]->setSamples(
+        p.time.data(), p.actuatorForce[a].data(), static_cast<int>(p.time.size()));
+  }
+  const bool mark = !feasible_ && !p.time.empty();
+  for (PreviewPlot& plot : ui_->plots) {
+    plot.violation->setVisible(mark);
+    plot.violation->setXValue(report_.time);
+    plot.plot->replot();
+  }
+  ui_->status->setText(statusText());
+  ui_->status->setStyleSheet(feasible_ ? QStringLiteral("QLabel { color: #006000; }")
+                                       : QStringLiteral("QLabel { color: #b00000; "
+                                                        "font-weight: bold; }"));
+}
+
+void TrajectoryDesigner::saveToFile(const QString& path) const {
+  QFile file(path);
+  if (!file.open(QIODevice::WriteOnly | QIODevice::Truncate) ||
+      file.write(trajectoryToJson(spec_)) < 0) {
+    throw std::runtime_error("TrajectoryDesigner: cannot write '" + path.toStdString() +
+                             "': " + file.errorString().toStdString());
+  }
+}
+
+void TrajectoryDesigner::loadFromFile(const QString& path) {
+  QFile file(path);
+  if (!file.open(QIODevice::ReadOnly)) {
+    throw std::runtime_error("TrajectoryDesigner: cannot read '" + path.toStdString() +
+                             "': " + file.errorString().toStdString());
+  }
+  setSpec(trajectoryFromJson(file.readAll()));
+}
+
+}  // namespace rigbench::widgets

@@ -1,0 +1,107 @@
+#pragma once
+/// @file trajectoryDesigner.h
+/// The trajectory designer: a move chosen as via points (linear segments with parabolic blends,
+/// edited in a table), the standard trajectory, a step, a sinusoid, a chirp or a PRBS; plots of
+/// gamma, gamma', gamma'' and of what the move asks of each actuator (velocity rho' = J gamma' and
+/// the minimum 2-norm forces of tau = I gamma'') against the actuator limits. The move is checked
+/// by core's checkFeasibility: an infeasible move is refused (feasible() false) and the time and
+/// reason of the first violation are marked on the plots and shown in red. Every edit is undoable
+/// (QUndoStack); moves are saved and loaded as JSON files.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <QByteArray>
+#include <QString>
+#include <QWidget>
+
+#include "core/kinematics/jointGeometry.h"
+#include "core/trajectory/feasibility.h"
+#include "hw/trajectorySpec.h"
+
+class QUndoStack;
+
+namespace rigbench::widgets {
+
+class ViaPointModel;
+
+/// Version tag of trajectory files.
+inline constexpr const char* kTrajectorySchema = "rigbench-trajectory/1";
+
+/// The trajectory as JSON (schema kTrajectorySchema, kind by name, every field of the spec).
+QByteArray trajectoryToJson(const hw::TrajectorySpec& spec);
+/// Inverse of trajectoryToJson(); missing fields keep their defaults.
+/// @throws std::invalid_argument naming the key for malformed JSON, a wrong schema, an unknown
+///   kind or a value of the wrong type. The result is not validated (TrajectorySpec::isValid).
+hw::TrajectorySpec trajectoryFromJson(const QByteArray& json);
+
+/// What the designer computed for the shown move, sampled for the plots.
+struct TrajectoryPreview {
+  std::vector<double> time;                 ///< [s]
+  std::vector<double> position;             ///< gamma [rad]
+  std::vector<double> velocity;             ///< gamma' [rad/s]
+  std::vector<double> acceleration;         ///< gamma'' [rad/s^2]
+  std::vector<double> actuatorVelocity[2];  ///< rho_i' [m/s]
+  std::vector<double> actuatorForce[2];     ///< minimum 2-norm forces [N]
+};
+
+class TrajectoryDesigner : public QWidget {
+  Q_OBJECT
+ public:
+  explicit TrajectoryDesigner(QWidget* parent = nullptr);
+  ~TrajectoryDesigner() override;
+
+  /// The rig the move is checked against: geometry, actuator limits and the joint inertia
+  /// [kg m^2]. @throws std::invalid_argument for invalid geometry or limits or inertia <= 0.
+  void setRig(const JointGeometry& geometry, const ActuatorLimits& limits, double inertia);
+
+  /// Shows `spec` as an undoable edit.
+  void setSpec(const hw::TrajectorySpec& spec);
+  const hw::TrajectorySpec& spec() const { return spec_; }
+
+  /// True when the move can be built and passes checkFeasibility; only then may it be run.
+  bool feasible() const { return feasible_; }
+  /// The feasibility report of the shown move (reason also holds a construction error).
+  const FeasibilityReport& report() const { return report_; }
+  /// The status line under the plots ("Feasible ..." or "Refused: t = ... s: reason").
+  QString statusText() const;
+  const TrajectoryPreview& preview() const { return preview_; }
+
+  QUndoStack* undoStack() const { return undo_; }
+  ViaPointModel* viaPointModel() const { return model_; }
+
+  /// @throws std::runtime_error naming the file when it cannot be written.
+  void saveToFile(const QString& path) const;
+  /// Loads a move as an undoable edit.
+  /// @throws std::runtime_error naming the file when it cannot be read; std::invalid_argument as
+  ///   trajectoryFromJson().
+  void loadFromFile(const QString& path);
+
+ signals:
+  /// The shown move changed (feasible or not).
+  void trajectoryChanged();
+
+ private:
+  friend class SetTrajectoryCommand;
+  void applySpec(const hw::TrajectorySpec& spec);  // without the undo stack
+  void editedFromWidgets();
+  void showSpecInWidgets();
+  void recompute();
+  void redraw();
+
+  struct Ui;
+  std::unique_ptr<Ui> ui_;
+  ViaPointModel* model_ = nullptr;
+  QUndoStack* undo_ = nullptr;
+  hw::TrajectorySpec spec_;
+  JointGeometry geometry_ = JointGeometry::thesisTable31();
+  ActuatorLimits limits_;
+  double inertia_ = 0.71;
+  bool feasible_ = false;
+  FeasibilityReport report_;
+  TrajectoryPreview preview_;
+  bool updating_ = false;
+};
+
+}  // namespace rigbench::widgets
