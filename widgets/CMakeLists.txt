@@ -16,3 +16,9 @@ target_compile_definitions(rigbench_widgets PUBLIC
 target_link_libraries(rigbench_widgets
   PUBLIC rigbench_core Qt5::Widgets Qt5::Svg PkgConfig::QWT
   PRIVATE Qt5::PrintSupport)
+# The live plot reads hw telemetry; the run browser reads the run database.
+foreach(layer db hw)
+  if(TARGET rigbench_${layer})
+    target_link_libraries(rigbench_widgets PUBLIC rigbench_${layer})
+  endif()
+endforeach()
