@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -92,13 +93,6 @@ const std::vector<Field>& numericFields() {
        [](S& s) -> double& { return s.duration; }},
   };
   return fields;
-}
-
-std::string formatSeconds(double t) {
-  std::ostringstream out;
-  out.precision(4);
-  out << t;
-  return out.str();
 }
 
 /// A QwtPlot in the thesis style with its curves and the violation marker.
@@ -374,10 +368,19 @@ TrajectoryDesigner::TrajectoryDesigner(QWidget* parent)
   top->addLayout(right, 1);
   ui_->plots.push_back(makePlot("\u03b3 [rad]", {"\u03b3"}, false));
   ui_->plots.push_back(makePlot("\u03b3' [rad/s]", {"\u03b3'"}, false));
-  ui_->plots.push_back(makePlot("\u03b3'' [rad/s\u00b2]", {"\u03b3''"}, false));
+  ui_->plots.push_back(makePlot("\u03b3'' [rad/s\u00b2]", {"\u03b3''"}, true));
   ui_->plots.push_back(makePlot("\u03c1' [cm/s]", {"actuator 1", "actuator 2"}, false));
   ui_->plots.push_back(makePlot("force [N]", {"actuator 1", "actuator 2"}, true));
-  for (PreviewPlot& p : ui_->plots) right->addWidget(p.plot, 1);
+  // Two columns: the joint's motion on the left, what it asks of the actuators on the right.
+  auto* columns = new QHBoxLayout;
+  auto* motion = new QVBoxLayout;
+  auto* actuators = new QVBoxLayout;
+  for (std::size_t i = 0; i < ui_->plots.size(); ++i) {
+    (i < 3 ? motion : actuators)->addWidget(ui_->plots[i].plot, 1);
+  }
+  columns->addLayout(motion, 1);
+  columns->addLayout(actuators, 1);
+  right->addLayout(columns, 1);
   addLimitLine(ui_->plots[3], 100.0 * limits_.maxVelocity);
   addLimitLine(ui_->plots[3], -100.0 * limits_.maxVelocity);
   addLimitLine(ui_->plots[4], limits_.maxPushForce);
@@ -514,8 +517,8 @@ QString TrajectoryDesigner::statusText() const {
                "(I = %1 kg m\u00b2).")
         .arg(inertia_);
   }
-  if (preview_.time.empty()) return toQString("Refused: " + report_.reason);
-  return toQString("Refused: t = " + formatSeconds(report_.time) + " s: " + report_.reason);
+  // checkFeasibility's reason starts with the time ("t = 0.027 s: actuator 2 velocity ...").
+  return toQString("Refused: " + report_.reason);
 }
 
 void TrajectoryDesigner::redraw() {
@@ -535,6 +538,28 @@ void TrajectoryDesigner::redraw() {
     ui_->plots[4].curves[static_cast<std::size_t>(a)]->setSamples(
         p.time.data(), p.actuatorForce[a].data(), static_cast<int>(p.time.size()));
   }
+  // The actuator plots always show their limit lines, so the margin to them can be read off.
+  const auto fitWithLimits =
+      [](PreviewPlot& plot, const std::vector<const std::vector<double>*>& series, double scale) {
+        double low = std::numeric_limits<double>::infinity();
+        double high = -low;
+        for (const auto* v : series) {
+          for (double y : *v) {
+            if (std::isfinite(y)) {
+              low = std::fmin(low, scale * y);
+              high = std::fmax(high, scale * y);
+            }
+          }
+        }
+        for (const QwtPlotMarker* m : plot.limits) {
+          low = std::fmin(low, m->yValue());
+          high = std::fmax(high, m->yValue());
+        }
+        const double pad = 0.08 * (high - low);
+        plot.plot->setAxisScale(QwtPlot::yLeft, low - pad, high + pad);
+      };
+  fitWithLimits(ui_->plots[3], {&p.actuatorVelocity[0], &p.actuatorVelocity[1]}, 100.0);
+  fitWithLimits(ui_->plots[4], {&p.actuatorForce[0], &p.actuatorForce[1]}, 1.0);
   const bool mark = !feasible_ && !p.time.empty();
   for (PreviewPlot& plot : ui_->plots) {
     plot.violation->setVisible(mark);

@@ -39,6 +39,12 @@ namespace {
 
 QString q(const std::string& s) { return QString::fromStdString(s); }
 
+/// Sets a status-bar field and keeps it wide enough for its text (the message takes what is left).
+void setFitted(QLabel* label, const QString& text) {
+  label->setText(text);
+  label->setMinimumWidth(label->sizeHint().width());
+}
+
 std::string formatNumber(double v, int precision) {
   std::ostringstream out;
   out.precision(precision);
@@ -112,16 +118,17 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
   dropLabel_ = new QLabel;
   supervisorLabel_ = new QLabel;
   messageLabel_ = new QLabel;
+  messageLabel_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
   statusBar()->addWidget(messageLabel_, 1);
   for (QLabel* l : {rateLabel_, jitterLabel_, overrunLabel_, dropLabel_, supervisorLabel_}) {
     l->setFrameShape(QFrame::StyledPanel);
     statusBar()->addPermanentWidget(l);
   }
-  rateLabel_->setText(QStringLiteral("rate \u2014 Hz"));
-  jitterLabel_->setText(QStringLiteral("jitter p99 \u2014"));
-  overrunLabel_->setText(QStringLiteral("overruns 0"));
-  dropLabel_->setText(QStringLiteral("drops 0"));
-  supervisorLabel_->setText(QStringLiteral("supervisor: ok"));
+  setFitted(rateLabel_, QStringLiteral("rate \u2014 Hz"));
+  setFitted(jitterLabel_, QStringLiteral("jitter p99 \u2014"));
+  setFitted(overrunLabel_, QStringLiteral("overruns 0"));
+  setFitted(dropLabel_, QStringLiteral("drops 0"));
+  setFitted(supervisorLabel_, QStringLiteral("supervisor: ok"));
   setStatus(QStringLiteral("Ready. Database: ") + q(databasePath_), false);
 
   timer_ = new QTimer(this);
@@ -135,7 +142,7 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
   if (options_.restoreSettings) restoreSettings();
   updateDesignViews();
   updateButtons();
-  resize(1400, 900);
+  resize(1600, 1000);
 }
 
 MainWindow::~MainWindow() {
@@ -172,7 +179,7 @@ void MainWindow::buildDocks() {
   QDockWidget* frequency = dock(views, QStringLiteral("Frequency response of the design"),
                                 QStringLiteral("frequencyDock"), Qt::RightDockWidgetArea);
   resizeDocks({traj}, {380}, Qt::Vertical);
-  resizeDocks({frequency}, {470}, Qt::Horizontal);
+  resizeDocks({frequency}, {430}, Qt::Horizontal);
 }
 
 void MainWindow::buildActions() {
@@ -212,13 +219,20 @@ void MainWindow::buildActions() {
   emergencyStopAction_->setToolTip(QStringLiteral("Emergency stop (Esc or F12)"));
   connect(emergencyStopAction_, &QAction::triggered, this, [this] { emergencyStop(); });
   addAction(emergencyStopAction_);
+  // The emergency stop gets a toolbar row of its own, so that it is never pushed into the
+  // toolbar's overflow menu.
+  addToolBarBreak();
+  auto* safety = addToolBar(QStringLiteral("Emergency stop"));
+  safety->setObjectName(QStringLiteral("safetyToolBar"));
+  safety->setMovable(false);
   emergencyButton_ = new QPushButton(QStringLiteral("EMERGENCY STOP  (Esc / F12)"));
   emergencyButton_->setMinimumHeight(44);
   emergencyButton_->setStyleSheet(QStringLiteral(
       "QPushButton { background-color: #d00000; color: white; font-weight: bold; "
       "font-size: 15px; padding: 4px 16px; border: 2px solid #700000; border-radius: 4px; }"));
   connect(emergencyButton_, &QPushButton::clicked, emergencyStopAction_, &QAction::trigger);
-  bar->addWidget(emergencyButton_);
+  emergencyButton_->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Fixed);
+  safety->addWidget(emergencyButton_);
 }
 
 void MainWindow::updateDesignViews() {
@@ -344,7 +358,7 @@ void MainWindow::emergencyStop() {
     run_.reset();
     tripLatched_ = true;
     tripText_ = "emergency_stop: operator";
-    supervisorLabel_->setText(QStringLiteral("supervisor: TRIPPED \u2014 emergency stop"));
+    setFitted(supervisorLabel_, QStringLiteral("supervisor: TRIPPED \u2014 emergency stop"));
     supervisorLabel_->setStyleSheet(
         QStringLiteral("QLabel { background: #d00000; color: white; font-weight: bold; }"));
   }
@@ -356,7 +370,7 @@ void MainWindow::acknowledgeTrip() {
   if (running()) return;
   tripLatched_ = false;
   tripText_.clear();
-  supervisorLabel_->setText(QStringLiteral("supervisor: ok"));
+  setFitted(supervisorLabel_, QStringLiteral("supervisor: ok"));
   supervisorLabel_->setStyleSheet(QString());
   setStatus(QStringLiteral("Trip acknowledged"), false);
   updateButtons();
@@ -400,13 +414,13 @@ void MainWindow::poll() {
   plot_->refresh();
   const double elapsed = static_cast<double>(r.wall.elapsed()) * 1e-3;
   if (elapsed > 0.0) {
-    rateLabel_->setText(
-        q("rate " + formatNumber(static_cast<double>(r.loop->ticks()) / elapsed, 5) + " Hz"));
+    setFitted(rateLabel_,
+              q("rate " + formatNumber(static_cast<double>(r.loop->ticks()) / elapsed, 5) + " Hz"));
   }
   const std::uint64_t drops = r.telemetry.drops(0) + r.recorder->framesDropped();
-  dropLabel_->setText(QStringLiteral("drops %1").arg(drops));
+  setFitted(dropLabel_, QStringLiteral("drops %1").arg(drops));
   if (r.supervisor->tripped() || r.supervisor->emergencyStopRequested()) {
-    supervisorLabel_->setText(QStringLiteral("supervisor: TRIPPING"));
+    setFitted(supervisorLabel_, QStringLiteral("supervisor: TRIPPING"));
   }
   if (!r.loop->running()) finishRun();
 }
@@ -437,28 +451,29 @@ void MainWindow::finishRun() {
   lastResult_ = result;
 
   if (result.jitter.samples > 0) {
-    jitterLabel_->setText(q("jitter p99 " + formatNumber(result.jitter.p99 * 1e6, 4) +
-                            " \u00b5s, max " + formatNumber(result.jitter.max * 1e6, 4) +
-                            " \u00b5s"));
+    setFitted(jitterLabel_,
+              q("jitter p99 " + formatNumber(result.jitter.p99 * 1e6, 4) + " \u00b5s, max " +
+                formatNumber(result.jitter.max * 1e6, 4) + " \u00b5s"));
   } else {
-    jitterLabel_->setText(QStringLiteral("jitter \u2014 (as fast as possible)"));
+    setFitted(jitterLabel_, QStringLiteral("jitter \u2014 (as fast as possible)"));
   }
-  overrunLabel_->setText(QStringLiteral("overruns %1").arg(result.overruns));
-  dropLabel_->setText(QStringLiteral("drops %1").arg(outcome.statistics.drops));
+  setFitted(overrunLabel_, QStringLiteral("overruns %1").arg(result.overruns));
+  setFitted(dropLabel_, QStringLiteral("drops %1").arg(outcome.statistics.drops));
   if (result.outcome == hw::RunOutcome::Tripped) {
     tripLatched_ = true;
     tripText_ = hw::describe(result.trip);
-    supervisorLabel_->setText(q("supervisor: TRIPPED \u2014 " + tripText_));
+    setFitted(supervisorLabel_, q("supervisor: TRIPPED \u2014 " + tripText_));
     supervisorLabel_->setStyleSheet(
         QStringLiteral("QLabel { background: #d00000; color: white; font-weight: bold; }"));
     setStatus(q("Run " + std::to_string(lastRunId_) + " tripped: " + tripText_), true);
   } else {
-    supervisorLabel_->setText(QStringLiteral("supervisor: ok"));
+    setFitted(supervisorLabel_, QStringLiteral("supervisor: ok"));
     supervisorLabel_->setStyleSheet(QString());
     setStatus(q("Run " + std::to_string(lastRunId_) + " " + hw::toString(result.outcome) + ": " +
                 formatNumber(result.runTime, 4) + " s, " + std::to_string(result.ticks) +
-                " ticks, recorded in " + databasePath_),
+                " ticks, recorded"),
               false);
+    messageLabel_->setToolTip(q("Database: " + databasePath_));
   }
   run_.reset();
   updateButtons();
