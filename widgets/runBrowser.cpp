@@ -1,0 +1,252 @@
+#include "widgets/runBrowser.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QInputDialog>
+#include <QItemSelectionModel>
+#include <QLabel>
+#include <QLineEdit>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QSortFilterProxyModel>
+#include <QSplitter>
+#include <QTableView>
+#include <QVBoxLayout>
+
+#include "db/matExport.h"
+#include "db/rigLogTransfer.h"
+#include "widgets/channelPlot.h"
+#include "widgets/plotStyle.h"
+#include "widgets/runTableModel.h"
+
+namespace rigbench::widgets {
+
+using detail::toQString;
+
+struct RunBrowser::Impl {
+  db::RunDatabase* database = nullptr;
+  RunTableModel* model = nullptr;
+  QSortFilterProxyModel* proxy = nullptr;
+  QLineEdit* search = nullptr;
+  QTableView* table = nullptr;
+  ChannelPlot* plot = nullptr;
+  QDoubleSpinBox* tolerance = nullptr;
+  QLabel* title = nullptr;
+  std::vector<db::RunId> opened;
+
+  void requireOpen(const char* what) const {
+    if (opened.empty()) {
+      throw std::logic_error(std::string("RunBrowser.") + what + ": no run is open");
+    }
+  }
+};
+
+RunBrowser::RunBrowser(QWidget* parent) : QWidget(parent), impl_(std::make_unique<Impl>()) {
+  auto* layout = new QVBoxLayout(this);
+  auto* splitter = new QSplitter(Qt::Vertical, this);
+  layout->addWidget(splitter);
+
+  auto* top = new QWidget(splitter);
+  auto* topLayout = new QVBoxLayout(top);
+  topLayout->setContentsMargins(0, 0, 0, 0);
+  impl_->search = new QLineEdit(top);
+  impl_->search->setPlaceholderText(tr("Search runs (id, date, controller, outcome, tags, notes)"));
+  impl_->search->setClearButtonEnabled(true);
+  topLayout->addWidget(impl_->search);
+  impl_->model = new RunTableModel(this);
+  impl_->proxy = new QSortFilterProxyModel(this);
+  impl_->proxy->setSourceModel(impl_->model);
+  impl_->proxy->setFilterKeyColumn(-1);
+  impl_->proxy->setFilterCaseSensitivity(Qt::CaseInsensitive);
+  impl_->proxy->setSortCaseSensitivity(Qt::CaseInsensitive);
+  connect(impl_->search, &QLineEdit::textChanged, impl_->proxy,
+          &QSortFilterProxyModel::setFilterFixedString);
+  impl_->table = new QTableView(top);
+  impl_->table->setModel(impl_->proxy);
+  impl_->table->setSortingEnabled(true);
+  impl_->table->sortByColumn(RunTableModel::Id, Qt::DescendingOrder);
+  impl_->table->setSelectionBehavior(QAbstractItemView::SelectRows);
+  impl_->table->setSelectionMode(QAbstractItemView::ExtendedSelection);
+  impl_->table->verticalHeader()->hide();
+  impl_->table->horizontalHeader()->setStretchLastSection(true);
+  impl_->table->setAlternatingRowColors(true);
+  topLayout->addWidget(impl_->table);
+
+  auto* buttons = new QHBoxLayout();
+  auto* open = new QPushButton(tr("Review / overlay selected"), top);
+  open->setToolTip(tr("One run: review it; several: overlay them and show their difference"));
+  buttons->addWidget(open);
+  buttons->addWidget(new QLabel(tr("tolerance:"), top));
+  impl_->tolerance = new QDoubleSpinBox(top);
+  impl_->tolerance->setRange(0.0, 1e9);
+  impl_->tolerance->setDecimals(4);
+  impl_->tolerance->setToolTip(tr("Absolute tolerance of the difference, in each channel's unit"));
+  buttons->addWidget(impl_->tolerance);
+  auto* annotateButton = new QPushButton(tr("Annotate at C1…"), top);
+  auto* exportPlotButton = new QPushButton(tr("Export plot…"), top);
+  auto* exportDataButton = new QPushButton(tr("Export data…"), top);
+  buttons->addWidget(annotateButton);
+  buttons->addStretch(1);
+  buttons->addWidget(exportPlotButton);
+  buttons->addWidget(exportDataButton);
+  topLayout->addLayout(buttons);
+
+  auto* bottom = new QWidget(splitter);
+  auto* bottomLayout = new QVBoxLayout(bottom);
+  bottomLayout->setContentsMargins(0, 0, 0, 0);
+  impl_->title = new QLabel(tr("Select a run and press Review (or double-click it)."), bottom);
+  bottomLayout->addWidget(impl_->title);
+  impl_->plot = new ChannelPlot(bottom);
+  bottomLayout->addWidget(impl_->plot, 1);
+  splitter->setStretchFactor(0, 1);
+  splitter->setStretchFactor(1, 3);
+  splitter->setSizes({220, 680});
+  impl_->table->setMinimumHeight(120);
+
+  auto guarded = [this](auto action) {
+    try {
+      action();
+    } catch (const std::exception& e) {
+      QMessageBox::warning(this, tr("Run browser"), QString::fromStdString(e.what()));
+    }
+  };
+  auto openSelected = [this, guarded] {
+    guarded([this] {
+      std::vector<db::RunId> ids;
+      const QModelIndexList rows = impl_->table->selectionModel()->selectedRows();
+      for (const QModelIndex& index : rows) {
+        ids.push_back(index.data(Qt::UserRole).toLongLong());
+      }
+      std::sort(ids.begin(), ids.end());
+      if (!ids.empty()) openRuns(ids);
+    });
+  };
+  connect(open, &QPushButton::clicked, this, openSelected);
+  connect(impl_->table, &QTableView::doubleClicked, this, openSelected);
+  connect(impl_->tolerance, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
+          [this, guarded](double v) { guarded([this, v] { impl_->plot->setTolerance(v); }); });
+  connect(annotateButton, &QPushButton::clicked, this, [this, guarded] {
+    guarded([this] {
+      impl_->requireOpen("annotate");
+      const auto t = impl_->plot->cursorReadout().t1;
+      if (!t) throw std::logic_error("Place cursor C1 (left click on a plot) first.");
+      bool ok = false;
+      const QString text =
+          QInputDialog::getText(this, tr("Annotate run %1").arg(impl_->opened[0]),
+                                tr("Note at t = %1 s:").arg(*t), QLineEdit::Normal, QString(), &ok);
+      if (ok && !text.isEmpty()) annotate(*t, text.toStdString());
+    });
+  });
+  connect(exportPlotButton, &QPushButton::clicked, this, [this, guarded] {
+    guarded([this] {
+      impl_->requireOpen("exportPlot");
+      const QString path = QFileDialog::getSaveFileName(
+          this, tr("Export plot"), QStringLiteral("run%1.png").arg(impl_->opened[0]),
+          tr("PNG image (*.png);;SVG drawing (*.svg);;PDF document (*.pdf)"));
+      if (!path.isEmpty()) exportPlot(path.toStdString());
+    });
+  });
+  connect(exportDataButton, &QPushButton::clicked, this, [this, guarded] {
+    guarded([this] {
+      impl_->requireOpen("exportData");
+      const QString path = QFileDialog::getSaveFileName(
+          this, tr("Export data"), QStringLiteral("run%1.csv").arg(impl_->opened[0]),
+          tr("Rig log CSV (*.csv);;MATLAB file (*.mat)"));
+      if (path.isEmpty()) return;
+      if (path.endsWith(QStringLiteral(".mat"), Qt::CaseInsensitive)) {
+        exportMat(path.toStdString());
+      } else {
+        exportCsv(path.toStdString());
+      }
+    });
+  });
+}
+
+RunBrowser::~RunBrowser() = default;
+
+void RunBrowser::setDatabase(db::RunDatabase* database) {
+  impl_->database = database;
+  impl_->plot->setDatabase(database);
+  impl_->opened.clear();
+  refresh();
+}
+
+void RunBrowser::refresh() {
+  impl_->model->setRuns(impl_->database ? impl_->database->findRuns() : std::vector<db::RunInfo>{});
+  impl_->table->resizeColumnsToContents();
+}
+
+void RunBrowser::setSearchText(const QString& text) { impl_->search->setText(text); }
+
+int RunBrowser::visibleRunCount() const { return impl_->proxy->rowCount(); }
+
+db::RunId RunBrowser::visibleRunId(int row) const {
+  if (row < 0 || row >= impl_->proxy->rowCount()) {
+    throw std::out_of_range("RunBrowser.visibleRunId: row " + std::to_string(row) + " of " +
+                            std::to_string(impl_->proxy->rowCount()));
+  }
+  return impl_->proxy->index(row, 0).data(Qt::UserRole).toLongLong();
+}
+
+void RunBrowser::openRuns(const std::vector<db::RunId>& runs) {
+  impl_->plot->showRuns(runs);
+  impl_->opened = runs;
+  QStringList ids;
+  for (db::RunId id : runs) ids << QString::number(id);
+  const db::RunInfo first = impl_->database->run(runs[0]);
+  impl_->title->setText(runs.size() == 1 ? tr("Run %1: %2, %3, started %4")
+                                               .arg(runs[0])
+                                               .arg(toQString(first.spec.controller),
+                                                    QString::fromLatin1(db::toString(first.status)),
+                                                    toQString(first.spec.startedAt))
+                                         : tr("Runs %1 overlaid (differences against run %2)")
+                                               .arg(ids.join(QStringLiteral(", ")))
+                                               .arg(runs[0]));
+  // Select the rows, without re-opening.
+  QItemSelection selection;
+  for (db::RunId id : runs) {
+    const int row = impl_->model->rowOf(id);
+    if (row < 0) continue;
+    const QModelIndex index = impl_->proxy->mapFromSource(impl_->model->index(row, 0));
+    selection.select(index, index);
+  }
+  impl_->table->selectionModel()->select(
+      selection, QItemSelectionModel::ClearAndSelect | QItemSelectionModel::Rows);
+}
+
+const std::vector<db::RunId>& RunBrowser::openedRuns() const { return impl_->opened; }
+
+std::int64_t RunBrowser::annotate(double timeS, const std::string& text) {
+  impl_->requireOpen("annotate");
+  const std::int64_t id = impl_->database->annotate(impl_->opened[0], timeS, text);
+  impl_->plot->showRuns(impl_->opened);
+  return id;
+}
+
+void RunBrowser::exportPlot(const std::string& path) const {
+  impl_->requireOpen("exportPlot");
+  impl_->plot->exportFigure(path);
+}
+
+void RunBrowser::exportCsv(const std::string& path) const {
+  impl_->requireOpen("exportCsv");
+  db::exportRigLogFile(*impl_->database, impl_->opened[0], path);
+}
+
+void RunBrowser::exportMat(const std::string& path) const {
+  impl_->requireOpen("exportMat");
+  db::exportRunMat(*impl_->database, impl_->opened[0], path);
+}
+
+ChannelPlot& RunBrowser::channelPlot() { return *impl_->plot; }
+
+RunTableModel& RunBrowser::model() { return *impl_->model; }
+
+QTableView& RunBrowser::table() { return *impl_->table; }
+
+}  // namespace rigbench::widgets

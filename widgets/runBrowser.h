@@ -1,0 +1,76 @@
+#pragma once
+/// @file runBrowser.h
+/// The run browser: find stored runs, review and compare their channels, annotate, export.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <QWidget>
+
+#include "db/runDatabase.h"
+
+class QSortFilterProxyModel;
+class QTableView;
+
+namespace rigbench::widgets {
+
+class ChannelPlot;
+class RunTableModel;
+
+/// A search box and a sortable table of the database's runs (RunTableModel behind a
+/// QSortFilterProxyModel: the text filters every column, case-insensitive), and a review pane
+/// (ChannelPlot) for the selected runs: one run is reviewed, two or more are overlaid with their
+/// difference against the tolerance. Buttons annotate the reviewed run at cursor 1 and export the
+/// plot (PNG/SVG/PDF) and the data (rig-log CSV, MAT) through file dialogs; the same actions are
+/// methods for scripts and tests.
+///
+/// The database is not owned and must outlive the browser. Errors of the database surface as
+/// exceptions from the methods and as message boxes from the buttons.
+class RunBrowser : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit RunBrowser(QWidget* parent = nullptr);
+  ~RunBrowser() override;
+
+  /// Shows the runs of `database` (nullptr: none).
+  void setDatabase(db::RunDatabase* database);
+  /// Reads the run list again (after a run was recorded or edited).
+  void refresh();
+
+  void setSearchText(const QString& text);
+  /// Runs passing the search text.
+  int visibleRunCount() const;
+  /// Run id of a visible row (in the current sort order). @throws std::out_of_range.
+  db::RunId visibleRunId(int row) const;
+
+  /// Reviews `runs` (the first is the reference) and selects them in the table.
+  /// @throws as ChannelPlot::showRuns.
+  void openRuns(const std::vector<db::RunId>& runs);
+  /// The runs in the review pane.
+  const std::vector<db::RunId>& openedRuns() const;
+
+  /// Adds an annotation to the reference run at `timeS` and shows it on the plots.
+  /// @throws std::logic_error when no run is open; as RunDatabase::annotate.
+  std::int64_t annotate(double timeS, const std::string& text);
+
+  /// Writes the review plots (format by extension: .png, .svg, .pdf).
+  /// @throws std::logic_error when no run is open; as renderFigure.
+  void exportPlot(const std::string& path) const;
+  /// Writes the reference run as a rig-log CSV (exportRigLogFile).
+  void exportCsv(const std::string& path) const;
+  /// Writes the reference run as a MAT file (exportRunMat).
+  void exportMat(const std::string& path) const;
+
+  ChannelPlot& channelPlot();
+  RunTableModel& model();
+  QTableView& table();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rigbench::widgets
