@@ -1,5 +1,6 @@
 #include "app/gui/mainWindow.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -30,6 +31,7 @@
 #include "hw/telemetry.h"
 #include "widgets/bodeView.h"
 #include "widgets/controllerPanel.h"
+#include "widgets/livePlot.h"
 #include "widgets/nyquistView.h"
 #include "widgets/trajectoryDesigner.h"
 
@@ -42,7 +44,7 @@ QString q(const std::string& s) { return QString::fromStdString(s); }
 /// Sets a status-bar field and keeps it wide enough for its text (the message takes what is left).
 void setFitted(QLabel* label, const QString& text) {
   label->setText(text);
-  label->setMinimumWidth(label->sizeHint().width());
+  label->setMinimumWidth(std::max(label->minimumWidth(), label->sizeHint().width()));
 }
 
 std::string formatNumber(double v, int precision) {
@@ -108,7 +110,12 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
       options.databasePath.empty() ? db::defaultDatabasePath(true) : options.databasePath;
   setWindowTitle(QStringLiteral("RigBench workbench"));
   plot_ = new RunPlot;
-  setCentralWidget(plot_);
+  livePlot_ = new widgets::LivePlot;
+  livePlot_->setWindowSeconds(10.0);
+  auto* central = new QTabWidget;
+  central->addTab(livePlot_, QStringLiteral("Live (scrolling)"));
+  central->addTab(plot_, QStringLiteral("Whole run"));
+  setCentralWidget(central);
   buildDocks();
   buildActions();
 
@@ -124,6 +131,12 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
     l->setFrameShape(QFrame::StyledPanel);
     statusBar()->addPermanentWidget(l);
   }
+  // Room for the longest texts, so that a growing field never overlaps its neighbour.
+  rateLabel_->setMinimumWidth(130);
+  jitterLabel_->setMinimumWidth(230);
+  overrunLabel_->setMinimumWidth(100);
+  dropLabel_->setMinimumWidth(80);
+  supervisorLabel_->setMinimumWidth(140);
   setFitted(rateLabel_, QStringLiteral("rate \u2014 Hz"));
   setFitted(jitterLabel_, QStringLiteral("jitter p99 \u2014"));
   setFitted(overrunLabel_, QStringLiteral("overruns 0"));
@@ -154,6 +167,7 @@ MainWindow::~MainWindow() {
       // Shutting down: nothing left to report to.
     }
   }
+  releaseRun();
 }
 
 void MainWindow::buildDocks() {
@@ -282,9 +296,12 @@ bool MainWindow::arm() {
     run->supervisor = std::make_unique<hw::SafetySupervisor>(run->experiment.limits, *run->rig);
     run->loop = std::make_unique<hw::ControlLoop>(run->experiment.loop, *run->law, *run->supervisor,
                                                   *run->rig, run->telemetry);
+    hw::Telemetry::Ring* live = &run->telemetry.addConsumer("live plot", 1 << 15);
     run_ = std::move(run);
+    livePlot_->setSampleRateHz(run_->experiment.loop.rateHz);
+    livePlot_->attachRing(live);
   } catch (const std::exception& e) {
-    run_.reset();
+    releaseRun();
     setStatus(QStringLiteral("Refused: ") + q(e.what()), true);
     updateButtons();
     return false;
@@ -318,7 +335,7 @@ bool MainWindow::start() {
     setStatus(warning.empty() ? QStringLiteral("Running") : q("Running (" + warning + ")"), false);
   } catch (const std::exception& e) {
     setStatus(QStringLiteral("Start failed: ") + q(e.what()), true);
-    run_.reset();
+    releaseRun();
     updateButtons();
     return false;
   }
@@ -340,7 +357,7 @@ void MainWindow::abort() {
   if (running()) {
     run_->loop->abort();
   } else if (run_ && !run_->started) {
-    run_.reset();  // disarm an armed run that never started
+    releaseRun();  // disarm an armed run that never started
     setStatus(QStringLiteral("Disarmed"), false);
   }
   updateButtons();
@@ -355,10 +372,10 @@ void MainWindow::emergencyStop() {
     }
   }
   if (!running()) {
-    run_.reset();
+    releaseRun();
     tripLatched_ = true;
     tripText_ = "emergency_stop: operator";
-    setFitted(supervisorLabel_, QStringLiteral("supervisor: TRIPPED \u2014 emergency stop"));
+    setFitted(supervisorLabel_, QStringLiteral("supervisor: TRIPPED (emergency_stop)"));
     supervisorLabel_->setStyleSheet(
         QStringLiteral("QLabel { background: #d00000; color: white; font-weight: bold; }"));
   }
@@ -377,6 +394,14 @@ void MainWindow::acknowledgeTrip() {
 }
 
 bool MainWindow::running() const { return run_ && run_->started; }
+
+void MainWindow::releaseRun() {
+  if (run_) {
+    livePlot_->poll();  // what the control thread published last
+    livePlot_->attachRing(nullptr);
+  }
+  run_.reset();
+}
 
 std::size_t MainWindow::plottedSamples() const { return plot_->sampleCount(); }
 
@@ -452,8 +477,11 @@ void MainWindow::finishRun() {
 
   if (result.jitter.samples > 0) {
     setFitted(jitterLabel_,
-              q("jitter p99 " + formatNumber(result.jitter.p99 * 1e6, 4) + " \u00b5s, max " +
-                formatNumber(result.jitter.max * 1e6, 4) + " \u00b5s"));
+              q("jitter p99 " + formatNumber(result.jitter.p99 * 1e6, 4) + " \u00b5s"));
+    jitterLabel_->setToolTip(q("wake-up latency: median " +
+                               formatNumber(result.jitter.p50 * 1e6, 4) + " \u00b5s, p99.9 " +
+                               formatNumber(result.jitter.p999 * 1e6, 4) + " \u00b5s, max " +
+                               formatNumber(result.jitter.max * 1e6, 4) + " \u00b5s"));
   } else {
     setFitted(jitterLabel_, QStringLiteral("jitter \u2014 (as fast as possible)"));
   }
@@ -462,7 +490,9 @@ void MainWindow::finishRun() {
   if (result.outcome == hw::RunOutcome::Tripped) {
     tripLatched_ = true;
     tripText_ = hw::describe(result.trip);
-    setFitted(supervisorLabel_, q("supervisor: TRIPPED \u2014 " + tripText_));
+    // The short name here; the whole record in the message field and the tool tip.
+    setFitted(supervisorLabel_, q(std::string("supervisor: TRIPPED (") + result.trip.name() + ")"));
+    supervisorLabel_->setToolTip(q(tripText_));
     supervisorLabel_->setStyleSheet(
         QStringLiteral("QLabel { background: #d00000; color: white; font-weight: bold; }"));
     setStatus(q("Run " + std::to_string(lastRunId_) + " tripped: " + tripText_), true);
@@ -475,7 +505,7 @@ void MainWindow::finishRun() {
               false);
     messageLabel_->setToolTip(q("Database: " + databasePath_));
   }
-  run_.reset();
+  releaseRun();
   updateButtons();
   emit runFinished();
 }

@@ -30,6 +30,7 @@ class QTimer;
 namespace rigbench::widgets {
 class BodeView;
 class ControllerPanel;
+class LivePlot;
 class NyquistView;
 class TrajectoryDesigner;
 }  // namespace rigbench::widgets
@@ -58,6 +59,7 @@ class MainWindow : public QMainWindow {
   widgets::ControllerPanel* controllerPanel() const { return controller_; }
   widgets::TrajectoryDesigner* trajectoryDesigner() const { return trajectory_; }
   widgets::BodeView* bodeView() const { return bode_; }
+  widgets::LivePlot* livePlot() const { return livePlot_; }
 
   /// The experiment the panels describe now (controller, trajectory, duration, rate, backend).
   /// @throws std::invalid_argument with the panel's message for an invalid controller design.
@@ -109,9 +111,11 @@ class MainWindow : public QMainWindow {
   void buildActions();
   void buildDocks();
   void updateDesignViews();
-  void poll();            // GUI timer: drain telemetry, update the plot and status bar
-  void finishRun();       // after the control thread ended
-  void drainTelemetry();  // telemetry ring -> plot and recorder
+  void poll();       // GUI timer: drain telemetry, update the plot and status bar
+  void finishRun();  // after the control thread ended
+  void drainTelemetry();
+  void releaseRun();  // detaches the live plot from the run's telemetry, then drops the run  //
+                      // telemetry ring -> plot and recorder
   void setStatus(const QString& text, bool error);
   void updateButtons();
   void saveSettings() const;
@@ -128,6 +132,7 @@ class MainWindow : public QMainWindow {
   widgets::BodeView* bode_ = nullptr;
   widgets::NyquistView* nyquist_ = nullptr;
   RunPlot* plot_ = nullptr;
+  widgets::LivePlot* livePlot_ = nullptr;
 
   QComboBox* backend_ = nullptr;
   QDoubleSpinBox* duration_ = nullptr;

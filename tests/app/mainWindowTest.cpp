@@ -9,6 +9,7 @@
 #include "app/gui/mainWindow.h"
 #include "db/runDatabase.h"
 #include "widgets/controllerPanel.h"
+#include "widgets/livePlot.h"
 #include "widgets/trajectoryDesigner.h"
 
 namespace rigbench::app {
@@ -80,6 +81,8 @@ TEST(MainWindow, ASimulatedRunFromTheUiFillsThePlotAndIsRecordedAsCompleted) {
   // machine); every tick is plotted.
   EXPECT_EQ(w.lastResult()->ticks + w.lastResult()->skippedPeriods, 500u);
   EXPECT_GT(w.plottedSamples(), 250u);
+  EXPECT_EQ(w.livePlot()->collectedSamples() + w.livePlot()->drops(), w.lastResult()->ticks);
+  EXPECT_GT(w.livePlot()->bufferedSamples(), 0u);
   w.grab().save(screenshotPath("mainWindow_afterRun.png"));
 
   db::RunDatabase database(f.options().databasePath);
