@@ -141,6 +141,16 @@ ControllerPanel::ControllerPanel(QWidget* parent) : QWidget(parent) {
     pages_->addWidget(page);
   }
   top->addWidget(pages_);
+  // Only the shown page takes room (a stacked widget is as tall as its tallest page otherwise).
+  const auto fitPage = [this](int shown) {
+    for (int i = 0; i < pages_->count(); ++i) {
+      pages_->widget(i)->setSizePolicy(QSizePolicy::Preferred,
+                                       i == shown ? QSizePolicy::Maximum : QSizePolicy::Ignored);
+    }
+    pages_->adjustSize();
+  };
+  fitPage(0);
+  connect(pages_, &QStackedWidget::currentChanged, this, fitPage);
 
   summary_ = new QLabel;
   summary_->setWordWrap(true);
@@ -292,6 +302,7 @@ std::string ControllerPanel::summaryText() const {
   } else {
     out << number(margins_.gainMarginDb) << " dB at " << number(margins_.phaseCrossoverRadPerS)
         << " rad/s";
+    if (margins_.gainMarginIsLower) out << " (lower margin: the loop gain may fall that far)";
   }
   return out.str();
 }
