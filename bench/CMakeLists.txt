@@ -10,3 +10,7 @@ foreach(src ${RIGBENCH_BENCH_SOURCES})
     endif()
   endforeach()
 endforeach()
+# The live plot bench draws with the widgets layer.
+if(TARGET rigbench_widgets AND TARGET livePlotBench)
+  target_link_libraries(livePlotBench PRIVATE rigbench_widgets)
+endif()
