@@ -33,6 +33,7 @@
 #include "widgets/controllerPanel.h"
 #include "widgets/livePlot.h"
 #include "widgets/nyquistView.h"
+#include "widgets/runBrowser.h"
 #include "widgets/trajectoryDesigner.h"
 
 namespace rigbench::app {
@@ -118,6 +119,13 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
   setCentralWidget(central);
   buildDocks();
   buildActions();
+  try {
+    database_ = std::make_unique<db::RunDatabase>(databasePath_);
+    browser_->setDatabase(database_.get());
+  } catch (const std::exception& e) {
+    // The runs can still be recorded once the problem is fixed; the browser stays empty.
+    browser_->setToolTip(q(std::string("Run database unavailable: ") + e.what()));
+  }
 
   rateLabel_ = new QLabel;
   jitterLabel_ = new QLabel;
@@ -168,6 +176,7 @@ MainWindow::~MainWindow() {
     }
   }
   releaseRun();
+  browser_->setDatabase(nullptr);  // the browser (a child widget) outlives database_
 }
 
 void MainWindow::buildDocks() {
@@ -192,6 +201,11 @@ void MainWindow::buildDocks() {
   views->addTab(nyquist_, QStringLiteral("Nyquist"));
   QDockWidget* frequency = dock(views, QStringLiteral("Frequency response of the design"),
                                 QStringLiteral("frequencyDock"), Qt::RightDockWidgetArea);
+  browser_ = new widgets::RunBrowser;
+  QDockWidget* runs =
+      dock(browser_, QStringLiteral("Runs"), QStringLiteral("runsDock"), Qt::BottomDockWidgetArea);
+  tabifyDockWidget(traj, runs);
+  traj->raise();
   resizeDocks({traj}, {380}, Qt::Vertical);
   resizeDocks({frequency}, {430}, Qt::Horizontal);
 }
@@ -474,6 +488,13 @@ void MainWindow::finishRun() {
     setStatus(QStringLiteral("Recording failed: ") + q(e.what()), true);
   }
   lastResult_ = result;
+  if (database_) {
+    try {
+      browser_->refresh();
+    } catch (const std::exception& e) {
+      setStatus(QStringLiteral("Run browser: ") + q(e.what()), true);
+    }
+  }
 
   if (result.jitter.samples > 0) {
     setFitted(jitterLabel_,

@@ -5,7 +5,8 @@
 /// simulated rig by default); arm, start, pause, abort and a prominent emergency stop (button,
 /// Esc and F12) driving hw::ControlLoop on its own thread; a status bar with loop rate, jitter,
 /// overruns, telemetry drops and the supervisor's state (red, with the reason, on a trip);
-/// completed runs recorded in the run database (db::RunRecorder); layout and last
+/// completed runs recorded in the run database (db::RunRecorder) and listed in the run browser;
+/// layout and last
 /// configuration kept in QSettings.
 
 #include <cstdint>
@@ -32,8 +33,13 @@ class BodeView;
 class ControllerPanel;
 class LivePlot;
 class NyquistView;
+class RunBrowser;
 class TrajectoryDesigner;
 }  // namespace rigbench::widgets
+
+namespace rigbench::db {
+class RunDatabase;
+}  // namespace rigbench::db
 
 namespace rigbench::app {
 
@@ -60,6 +66,7 @@ class MainWindow : public QMainWindow {
   widgets::TrajectoryDesigner* trajectoryDesigner() const { return trajectory_; }
   widgets::BodeView* bodeView() const { return bode_; }
   widgets::LivePlot* livePlot() const { return livePlot_; }
+  widgets::RunBrowser* runBrowser() const { return browser_; }
 
   /// The experiment the panels describe now (controller, trajectory, duration, rate, backend).
   /// @throws std::invalid_argument with the panel's message for an invalid controller design.
@@ -133,6 +140,8 @@ class MainWindow : public QMainWindow {
   widgets::NyquistView* nyquist_ = nullptr;
   RunPlot* plot_ = nullptr;
   widgets::LivePlot* livePlot_ = nullptr;
+  widgets::RunBrowser* browser_ = nullptr;
+  std::unique_ptr<db::RunDatabase> database_;  // the browser's connection
 
   QComboBox* backend_ = nullptr;
   QDoubleSpinBox* duration_ = nullptr;

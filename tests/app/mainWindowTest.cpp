@@ -10,6 +10,7 @@
 #include "db/runDatabase.h"
 #include "widgets/controllerPanel.h"
 #include "widgets/livePlot.h"
+#include "widgets/runBrowser.h"
 #include "widgets/trajectoryDesigner.h"
 
 namespace rigbench::app {
@@ -93,6 +94,8 @@ TEST(MainWindow, ASimulatedRunFromTheUiFillsThePlotAndIsRecordedAsCompleted) {
   EXPECT_EQ(runs[0].spec.controller, "pd");
   EXPECT_EQ(runs[0].spec.backend, "sim");
   EXPECT_EQ(runs[0].sampleCount, w.lastResult()->ticks);
+  ASSERT_EQ(w.runBrowser()->visibleRunCount(), 1);
+  EXPECT_EQ(w.runBrowser()->visibleRunId(0), w.lastRunId());
 }
 
 TEST(MainWindow, TheEmergencyStopShortcutTripsTheSupervisorAndBlocksReArming) {
