@@ -175,13 +175,6 @@ struct ChannelPlot::Impl {
     curve->attach(plot);
   }
 
-  static std::string panelLabel(const std::vector<std::string>& names, const std::string& unit) {
-    std::string text;
-    for (std::size_t i = 0; i < names.size() && i < 3; ++i) text += (i ? ", " : "") + names[i];
-    if (names.size() > 3) text += ", ...";
-    return text + " [" + unitText(unit) + "]";
-  }
-
   void rebuildPlots() {
     for (auto& p : panels) delete p.plot;
     panels.clear();
@@ -486,7 +479,7 @@ void ChannelPlot::exportFigure(const std::string& path, int widthPx, int heightP
   for (std::size_t p = 0; p < impl_->panels.size(); ++p) {
     const auto& panel = impl_->panels[p];
     FigurePanel out;
-    out.yLabel = Impl::panelLabel(panel.channels, panel.unit);
+    out.yLabel = "[" + unitText(panel.unit) + "]";  // the legend names the channels
     for (std::size_t i : panel.series) {
       const auto& s = *impl_->series[i];
       if (s.t.empty()) continue;  // a channel never recorded in this run
@@ -501,7 +494,7 @@ void ChannelPlot::exportFigure(const std::string& path, int widthPx, int heightP
   }
   if (several && !impl_->differenceSeries.empty()) {
     FigurePanel out;
-    out.yLabel = "difference to run " + std::to_string(impl_->runs[0]);
+    out.yLabel = "Δ to run " + std::to_string(impl_->runs[0]);
     for (const auto& d : impl_->differenceSeries) {
       if (d->t.empty()) continue;
       out.series.push_back(
@@ -509,7 +502,9 @@ void ChannelPlot::exportFigure(const std::string& path, int widthPx, int heightP
     }
     figure.panels.push_back(std::move(out));
   }
-  renderFigure(figure, path, widthPx, heightPx);
+  // At least 200 px per panel, so that stacked panels keep readable tick labels.
+  const int panelCount = 1 + static_cast<int>(figure.panels.size());
+  renderFigure(figure, path, widthPx, std::max(heightPx, 60 + 200 * panelCount));
 }
 
 }  // namespace rigbench::widgets

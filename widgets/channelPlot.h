@@ -83,7 +83,8 @@ class ChannelPlot : public QWidget {
   CursorReadout cursorReadout() const;
   QString cursorText() const;
 
-  /// Writes the shown plots as a figure (PNG, SVG or PDF by extension, see renderFigure).
+  /// Writes the shown plots as a figure (PNG, SVG or PDF by extension, see renderFigure), one
+  /// panel per unit (and the difference panel); the height grows to at least 200 px per panel.
   /// @throws std::logic_error when nothing is shown; as renderFigure otherwise.
   void exportFigure(const std::string& path, int widthPx = 900, int heightPx = 600) const;
 

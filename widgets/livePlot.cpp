@@ -101,6 +101,7 @@ struct LivePlot::Impl {
   std::size_t fullReplots = 0;
   std::size_t incrementalPaints = 0;
   int columnsUsed = 0;
+  std::vector<MinMaxDecimator::Point> scratch;
 
   const LiveChannelBuffer& viewData() const { return frozen && frozenData ? *frozenData : *buffer; }
 
@@ -192,7 +193,7 @@ struct LivePlot::Impl {
   }
 
   void feed(Curve& c, const LiveChannelBuffer& data, std::size_t from) {
-    std::vector<MinMaxDecimator::Point> out;
+    std::vector<MinMaxDecimator::Point>& out = scratch;  // reused: no allocation per frame
     for (std::size_t i = from; i < data.size(); ++i) {
       out.clear();
       c.decimator.add(data.time(i), data.value(c.channel, i), out);

@@ -173,6 +173,7 @@ TEST_F(RunBrowserTest, EveryExportWritesAValidFile) {
   EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
   EXPECT_FALSE(QPixmap(QString::fromStdString(path("run.png"))).isNull());
 
+  browser.exportPlot(test::screenshotPath("runBrowserExport.png"));  // to be looked at
   browser.exportPlot(path("run.svg"));
   QSvgRenderer svg(QString::fromStdString(path("run.svg")));
   EXPECT_TRUE(svg.isValid());
