@@ -17,6 +17,7 @@
 #include "app/gui/mainWindow.h"
 #include "widgets/bodeView.h"
 #include "widgets/controllerPanel.h"
+#include "widgets/runBrowser.h"
 #include "widgets/trajectoryDesigner.h"
 
 namespace {
@@ -43,6 +44,7 @@ int screenshots(rigbench::app::MainWindow& window, const QString& dir) {
   save(window.controllerPanel(), "controllerPanel.png");
   save(window.trajectoryDesigner(), "trajectoryDesigner.png");
   save(window.bodeView(), "bodeView.png");
+  save(window.runBrowser(), "runBrowser.png");
   std::printf("%s\n", window.statusMessage().toStdString().c_str());
   const bool ok =
       window.lastResult() && window.lastResult()->outcome == rigbench::hw::RunOutcome::Completed;

@@ -8,6 +8,7 @@
 
 #include "app/gui/mainWindow.h"
 #include "db/runDatabase.h"
+#include "widgets/bodeView.h"
 #include "widgets/controllerPanel.h"
 #include "widgets/livePlot.h"
 #include "widgets/runBrowser.h"
@@ -64,6 +65,11 @@ TEST(MainWindow, BuildsWithEveryPanelAndAPreparedDesign) {
   std::string error;
   EXPECT_TRUE(e.isValid(&error)) << error;
   EXPECT_EQ(e.backend, "sim");
+  // The Bode view shows the panel's design, with the core's margins (oracle: PD 65.68235916 deg).
+  ASSERT_EQ(w.bodeView()->annotatedMargins().size(), 1u);
+  EXPECT_EQ(w.bodeView()->annotatedMargins()[0].margins.phaseMarginDeg,
+            w.controllerPanel()->margins().phaseMarginDeg);
+  EXPECT_NEAR(w.bodeView()->annotatedMargins()[0].margins.phaseMarginDeg, 65.68235916, 1e-5);
 }
 
 TEST(MainWindow, ASimulatedRunFromTheUiFillsThePlotAndIsRecordedAsCompleted) {
