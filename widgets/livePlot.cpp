@@ -303,8 +303,18 @@ struct LivePlot::Impl {
     for (;;) {
       const std::size_t n = std::min<std::size_t>(ring->size(), 64);
       if (n == 0 || !ring->tryPop(batch, n)) break;
-      for (std::size_t i = 0; i < n; ++i) buffer->append(batch[i]);
+      for (std::size_t i = 0; i < n; ++i) append(batch[i]);
     }
+  }
+
+  /// Appends in time order; a sample older than the newest one starts a new run (the run clock
+  /// restarts at 0), so the buffer is cleared first.
+  void append(const hw::TelemetrySample& s) {
+    if (!buffer->empty() && s.time < buffer->time(buffer->size() - 1)) {
+      buffer->clear();
+      needsRebuild = true;
+    }
+    buffer->append(s);
   }
 
   void updateStatus() {
@@ -533,7 +543,7 @@ void LivePlot::poll() {
   }
 }
 
-void LivePlot::pushForTest(const hw::TelemetrySample& sample) { impl_->buffer->append(sample); }
+void LivePlot::pushForTest(const hw::TelemetrySample& sample) { impl_->append(sample); }
 
 std::uint64_t LivePlot::drops() const { return impl_->ring ? impl_->ring->drops() : 0; }
 

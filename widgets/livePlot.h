@@ -46,6 +46,9 @@ struct CursorReadout {
 /// Each curve holds at most a few points per pixel column (min/max decimation), so a 60 s
 /// window at 1 kHz costs the same to draw as a 1 s one.
 ///
+/// Samples arrive in time order; one older than the newest (a new run, its clock restarted)
+/// clears the buffer first.
+///
 /// freeze(true) stops the view (curves, axes, cursor values) while the buffer keeps filling;
 /// freeze(false) shows the newest data again. Cursors: left click places cursor 1, right click
 /// cursor 2; the readout under the plots gives time, value of every shown channel and the

@@ -196,6 +196,18 @@ TEST_F(LivePlotTest, ShortWindowsDrawEverySample) {
   EXPECT_LE(plot.curvePointCount(LiveChannel::Angle), 500U);
 }
 
+TEST_F(LivePlotTest, ANewRunWhoseClockRestartsClearsTheOldData) {
+  LivePlot plot;
+  plot.setRefreshing(false);
+  for (std::uint64_t k = 0; k < 3000; ++k) plot.pushForTest(sampleAt(k));
+  plot.poll();
+  EXPECT_EQ(plot.bufferedSamples(), 3000U);
+  for (std::uint64_t k = 0; k < 100; ++k) plot.pushForTest(sampleAt(k));
+  plot.poll();
+  EXPECT_EQ(plot.bufferedSamples(), 100U);
+  EXPECT_DOUBLE_EQ(plot.timeAxis().first, 0.0);
+}
+
 TEST_F(LivePlotTest, RefusesBadSettingsNamingTheField) {
   LivePlot plot;
   try {
