@@ -4,6 +4,8 @@
 #include <complex>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include <QCheckBox>
 #include <QComboBox>
@@ -187,6 +189,20 @@ ControllerPanel::ControllerPanel(QWidget* parent) : QWidget(parent) {
   top->addWidget(common);
   top->addStretch(1);
 
+  pdOmegaN_->setObjectName(QStringLiteral("pdOmegaN"));
+  pdZeta_->setObjectName(QStringLiteral("pdZeta"));
+  pidOmegaN_->setObjectName(QStringLiteral("pidInnerOmegaN"));
+  pidZeta_->setObjectName(QStringLiteral("pidInnerZeta"));
+  pidPoleReal_->setObjectName(QStringLiteral("pidPoleReal"));
+  pidPoleImag_->setObjectName(QStringLiteral("pidPoleImag"));
+  pidPole3_->setObjectName(QStringLiteral("pidPole3"));
+  omegaA_->setObjectName(QStringLiteral("omegaA"));
+  inertiaEstimate_->setObjectName(QStringLiteral("inertiaEstimate"));
+  inertia_->setObjectName(QStringLiteral("inertia"));
+  preload_->setObjectName(QStringLiteral("preloadN"));
+  fa_->setObjectName(QStringLiteral("variableBandwidthFaN"));
+  contactTorque_->setObjectName(QStringLiteral("contactTorque"));
+
   const auto changed = [this] { recompute(); };
   connect(controller_, QOverload<int>::of(&QComboBox::currentIndexChanged), this, [this](int i) {
     pages_->setCurrentIndex(i);
@@ -307,6 +323,45 @@ std::string ControllerPanel::summaryText() const {
   return out.str();
 }
 
+void ControllerPanel::markInvalidFields() {
+  const ControllerKind kind = static_cast<ControllerKind>(controller_->currentIndex());
+  // Validator messages read "<where>.<field> = <value>: <rule>".
+  const auto names = [this](const char* field) {
+    return error_.find(std::string(".") + field + " =") != std::string::npos;
+  };
+  const std::vector<std::pair<QDoubleSpinBox*, bool>> marks = {
+      {pdOmegaN_, kind == ControllerKind::Pd && names("omegaN")},
+      {pdZeta_, kind == ControllerKind::Pd && names("zeta")},
+      {pidOmegaN_, kind == ControllerKind::RobustPid && names("omegaN")},
+      {pidZeta_, kind == ControllerKind::RobustPid && names("zeta")},
+      {pidPoleReal_,
+       kind == ControllerKind::RobustPid && (error_.find("robustPoles[0]") != std::string::npos ||
+                                             error_.find("robustPoles[1]") != std::string::npos)},
+      {pidPole3_,
+       kind == ControllerKind::RobustPid && error_.find("robustPoles[2]") != std::string::npos},
+      {omegaA_, kind == ControllerKind::HInfLead && names("omegaA")},
+      {inertiaEstimate_, names("inertiaEstimate")},
+      {inertia_, names("inertia")},
+      {preload_, names("preloadN")},
+      {fa_, names("variableBandwidthFaN")},
+      {contactTorque_, names("contactTorque")},
+  };
+  for (const auto& [spin, bad] : marks) {
+    spin->setStyleSheet(bad ? QStringLiteral("QDoubleSpinBox { background: #ffd0d0; }")
+                            : QString());
+    spin->setToolTip(bad ? toQString(error_) : QString());
+  }
+}
+
+QStringList ControllerPanel::invalidFields() const {
+  QStringList fields;
+  for (const QDoubleSpinBox* s : findChildren<QDoubleSpinBox*>()) {
+    if (!s->styleSheet().isEmpty()) fields << s->objectName();
+  }
+  fields.sort();
+  return fields;
+}
+
 QVariantMap ControllerPanel::saveState() const {
   const ControllerDesignParameters p = parameters();
   QVariantMap m;
@@ -398,6 +453,7 @@ void ControllerPanel::recompute() {
   } catch (const std::exception& e) {
     error_ = e.what();
   }
+  markInvalidFields();
   summary_->setText(toQString(summaryText()));
   summary_->setStyleSheet(valid_ ? QString() : QStringLiteral("QLabel { color: #b00000; }"));
   emit designChanged();

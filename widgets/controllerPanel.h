@@ -9,6 +9,7 @@
 
 #include <string>
 
+#include <QStringList>
 #include <QVariantMap>
 #include <QWidget>
 
@@ -72,6 +73,9 @@ class ControllerPanel : public QWidget {
   /// The loop and plant of the selected design, named, for the Bode and Nyquist views.
   /// @throws std::logic_error when the design is invalid.
   DesignCurve designCurve() const;
+  /// Object names of the inputs the validation message names (marked red on the panel), e.g.
+  /// "pdZeta" for "designPd.zeta = 0: must be finite and > 0"; empty while valid.
+  QStringList invalidFields() const;
   /// The text beside the design: gains and margins, or the validation message.
   std::string summaryText() const;
 
@@ -92,6 +96,7 @@ class ControllerPanel : public QWidget {
 
  private:
   void recompute();
+  void markInvalidFields();
 
   QComboBox* controller_ = nullptr;
   QStackedWidget* pages_ = nullptr;

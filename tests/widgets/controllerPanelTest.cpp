@@ -78,6 +78,7 @@ TEST(ControllerPanel, InvalidDampingIsMarkedWithTheCoreMessage) {
   EXPECT_NE(error.find("designPd"), std::string::npos) << error;
   EXPECT_NE(error.find("zeta"), std::string::npos) << error;
   EXPECT_NE(panel.summaryText().find(error), std::string::npos);
+  EXPECT_EQ(panel.invalidFields(), QStringList{QStringLiteral("pdZeta")});
   hw::Experiment e;
   EXPECT_THROW(panel.applyTo(&e), std::invalid_argument);
   EXPECT_THROW(panel.designCurve(), std::logic_error);
@@ -95,6 +96,11 @@ TEST(ControllerPanel, PreloadWithTheInfinityNormIsRefusedByTheLawValidation) {
   std::string error;
   EXPECT_FALSE(panel.isValid(&error));
   EXPECT_NE(error.find("preload"), std::string::npos) << error;
+  EXPECT_EQ(panel.invalidFields(), QStringList{QStringLiteral("preloadN")});
+  p.preloadN = 0.0;
+  panel.setParameters(p);
+  EXPECT_TRUE(panel.isValid());
+  EXPECT_TRUE(panel.invalidFields().isEmpty());
 }
 
 TEST(ControllerPanel, AppliesEveryChoiceToTheExperimentAtTheLoopRate) {
