@@ -137,6 +137,33 @@ TEST(MainWindow, TheEmergencyStopShortcutTripsTheSupervisorAndBlocksReArming) {
   EXPECT_NE(runs[0].tripReason.find("emergency_stop"), std::string::npos) << runs[0].tripReason;
 }
 
+TEST(MainWindow, PauseHoldsTheRunAndAbortRecordsItAsAborted) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  w.show();
+  w.setRunDuration(30.0);
+  ASSERT_TRUE(w.start());
+  QElapsedTimer t;
+  t.start();
+  while (t.elapsed() < 100) QApplication::processEvents(QEventLoop::AllEvents, 20);
+  w.pause(true);
+  EXPECT_TRUE(w.statusMessage().startsWith(QStringLiteral("Paused")));
+  t.restart();
+  while (t.elapsed() < 300) QApplication::processEvents(QEventLoop::AllEvents, 20);
+  EXPECT_TRUE(w.running());
+  w.abort();
+  ASSERT_TRUE(waitForEnd(w, 10000));
+  ASSERT_TRUE(w.lastResult().has_value());
+  EXPECT_EQ(w.lastResult()->outcome, hw::RunOutcome::Aborted);
+  EXPECT_GT(w.lastResult()->pausedTicks, 0u);
+  EXPECT_LT(w.lastResult()->runTime, 30.0);
+  db::RunDatabase database(f.options().databasePath);
+  const std::vector<db::RunInfo> runs = database.findRuns();
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].status, db::RunStatus::Aborted);
+}
+
 TEST(MainWindow, AnInfeasibleMoveCannotBeArmed) {
   application();
   Fixture f;
