@@ -1,15 +1,17 @@
-# app: the command line (and, later, the main window).
+# app: the command line, the workbench window and the session layer they share.
+
+# session: runs an experiment on a backend and records it (hw + sim + db meet here).
+file(GLOB RIGBENCH_SESSION_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/session/*.cpp")
+add_library(rigbench_session STATIC ${RIGBENCH_SESSION_SOURCES})
+rigbench_target(rigbench_session)
+target_link_libraries(rigbench_session PUBLIC rigbench_hw rigbench_sim rigbench_db)
+
+# rigbench-cli: the headless face of the workbench.
 file(GLOB RIGBENCH_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp")
-if(RIGBENCH_CLI_SOURCES)
-  add_executable(rigbench-cli ${RIGBENCH_CLI_SOURCES})
-  rigbench_target(rigbench-cli)
-  target_link_libraries(rigbench-cli PRIVATE rigbench_core CLI11::CLI11 nlohmann_json::nlohmann_json)
-  foreach(layer sim hw db widgets)
-    if(TARGET rigbench_${layer})
-      target_link_libraries(rigbench-cli PRIVATE rigbench_${layer})
-    endif()
-  endforeach()
-endif()
+add_executable(rigbench-cli ${RIGBENCH_CLI_SOURCES})
+rigbench_target(rigbench-cli)
+target_link_libraries(rigbench-cli PRIVATE rigbench_core rigbench_session rigbench_widgets
+                      CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # app/gui: the workbench. Its main window is the library rigbench_app (so that tests/app can
 # drive it); `rigbench` is main.cpp on top.

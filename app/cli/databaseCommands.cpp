@@ -1,15 +1,15 @@
 #include "app/cli/databaseCommands.h"
 
-#include <unistd.h>
-
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 #include <vector>
+
+#include <nlohmann/json.hpp>
+#include <unistd.h>
 
 #include "app/cli/textFormat.h"
 #include "db/matExport.h"
@@ -34,7 +34,7 @@ struct DbOption {
 
 // Opens the database, creating its folder on first use.
 std::unique_ptr<db::RunDatabase> openDatabase(const std::string& requested) {
-  const std::string path = requested.empty() ? defaultDatabasePath() : requested;
+  const std::string path = requested.empty() ? db::defaultDatabasePath() : requested;
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
   if (!parent.empty()) std::filesystem::create_directories(parent);
   auto database = std::make_unique<db::RunDatabase>(path);
@@ -89,7 +89,8 @@ std::string joined(const std::vector<std::string>& items) {
 }
 
 void addDbOption(CLI::App* cmd, DbOption& option) {
-  cmd->add_option("--db", option.path, "Run database (default: " + defaultDatabasePath() + ")");
+  cmd->add_option("--db", option.path,
+                  "Run database (default: " + db::defaultDatabasePath(false) + ")");
 }
 
 // -- list --------------------------------------------------------------------------------------
@@ -123,11 +124,10 @@ int runList(const ListOptions& o) {
     std::printf("%6s  %-20s  %-10s  %-11s  %9s  %-20s  %s\n", "run", "started", "controller",
                 "outcome", "samples", "tags", "notes");
     for (const auto& r : runs) {
-      std::printf("%6lld  %-20s  %-10s  %-11s  %9llu  %-20s  %s\n",
-                  static_cast<long long>(r.id), r.spec.startedAt.substr(0, 19).c_str(),
-                  r.spec.controller.c_str(), db::toString(r.status),
-                  static_cast<unsigned long long>(r.sampleCount), joined(r.spec.tags).c_str(),
-                  r.spec.notes.substr(0, 40).c_str());
+      std::printf("%6lld  %-20s  %-10s  %-11s  %9llu  %-20s  %s\n", static_cast<long long>(r.id),
+                  r.spec.startedAt.substr(0, 19).c_str(), r.spec.controller.c_str(),
+                  db::toString(r.status), static_cast<unsigned long long>(r.sampleCount),
+                  joined(r.spec.tags).c_str(), r.spec.notes.substr(0, 40).c_str());
     }
     std::printf("%zu run(s)\n", runs.size());
     return kOk;
@@ -316,18 +316,6 @@ void bind(CLI::App* cmd, std::shared_ptr<Options> options, Runner runner) {
 
 }  // namespace
 
-std::string defaultDatabasePath() {
-  const char* xdg = std::getenv("XDG_DATA_HOME");
-  std::filesystem::path base;
-  if (xdg != nullptr && *xdg != '\0') {
-    base = xdg;
-  } else {
-    const char* home = std::getenv("HOME");
-    base = std::filesystem::path(home != nullptr ? home : ".") / ".local" / "share";
-  }
-  return (base / "rigbench" / "runs.sqlite").string();
-}
-
 void addDatabaseCommands(CLI::App& app) {
   {
     auto o = std::make_shared<ListOptions>();
@@ -367,7 +355,9 @@ void addDatabaseCommands(CLI::App& app) {
     auto o = std::make_shared<ImportOptions>();
     CLI::App* cmd = app.add_subcommand("import", "Import rig-log CSV files, one run each");
     addDbOption(cmd, o->db);
-    cmd->add_option("files", o->files, "rig-log CSV v1 files")->required()->check(CLI::ExistingFile);
+    cmd->add_option("files", o->files, "rig-log CSV v1 files")
+        ->required()
+        ->check(CLI::ExistingFile);
     cmd->add_option("--tag", o->tags, "Tag for the imported runs (repeatable)");
     bind(cmd, o, runImport);
   }

@@ -4,6 +4,7 @@
 #include "app/cli/databaseCommands.h"
 #include "app/cli/designCommand.h"
 #include "app/cli/reproduceCommand.h"
+#include "app/cli/runCommand.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"RigBench: workbench for the hydraulic redundant parallel joint (headless)"};
@@ -11,6 +12,7 @@ int main(int argc, char** argv) {
   rigbench::cli::addDesignCommand(app);
   rigbench::cli::addDatabaseCommands(app);
   rigbench::cli::addReproduceCommand(app);
+  rigbench::cli::addRunCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Error& e) {

@@ -6,12 +6,15 @@
 #include <iostream>
 #include <map>
 #include <memory>
+
 #include <nlohmann/json.hpp>
 
 #include "app/cli/reproduceFigures.h"
 #include "app/cli/textFormat.h"
 #include "sim/actuatorConfig.h"
 #include "sim/actuatorExperiments.h"
+#include "sim/jointConfig.h"
+#include "sim/jointExperiments.h"
 #include "widgets/figureRenderer.h"
 
 namespace rigbench::cli {
@@ -27,14 +30,22 @@ struct ReproduceOptions {
 // What the thesis reports for each target (targets.md, "thesis" column).
 const std::map<std::string, std::string>& thesisValues() {
   static const std::map<std::string, std::string> values = {
-      {"A1", "about 900 N"},          {"A2", "about -700 N"},
-      {"A3", "about 20 Hz"},          {"A4", "about 100 Hz"},
-      {"A5", "up to 196 Hz"},         {"A6", "decreases with amplitude"},
-      {"A7", "K_f = 3.66"},           {"A8", "about 95 Hz"},
-      {"A9", "no limit cycle"},       {"A10", "about 4 N"},
-      {"A11", "0.01 s"},              {"A12", "16 %"},
-      {"A13", "about 0.1 s"},         {"A14", "below 1 N"},
-      {"A15", "10-20 N common"},      {"A16", "little distortion"},
+      {"A1", "about 900 N"},
+      {"A2", "about -700 N"},
+      {"A3", "about 20 Hz"},
+      {"A4", "about 100 Hz"},
+      {"A5", "up to 196 Hz"},
+      {"A6", "decreases with amplitude"},
+      {"A7", "K_f = 3.66"},
+      {"A8", "about 95 Hz"},
+      {"A9", "no limit cycle"},
+      {"A10", "about 4 N"},
+      {"A11", "0.01 s"},
+      {"A12", "16 %"},
+      {"A13", "about 0.1 s"},
+      {"A14", "below 1 N"},
+      {"A15", "10-20 N common"},
+      {"A16", "little distortion"},
       {"A17", "0 to about 1200 N over 0-3.5 cm/s"},
       {"A18", "major loop of Fig. 2.8(b), minor loops"},
       {"J1", "PD best, then H-inf and PID close"},
@@ -114,12 +125,17 @@ int runReproduce(const ReproduceOptions& o) {
     const auto start = std::chrono::steady_clock::now();
     const std::filesystem::path dir(o.outDir);
     std::filesystem::create_directories(dir);
-    const std::string params =
-        o.parameterFile.empty() ? sim::defaultRigFile() : o.parameterFile;
+    const std::string params = o.parameterFile.empty() ? sim::defaultRigFile() : o.parameterFile;
     const sim::ActuatorConfig actuator = sim::loadActuatorConfig(params);
 
     std::cerr << "reproduce: actuator targets A1-A18 ..." << std::endl;
     std::vector<sim::TargetResult> results = sim::runActuatorTargets(actuator);
+    std::cerr << "reproduce: joint targets J1-J11 (standard trajectory: "
+                 "core/trajectory/standardTrajectory.h) ..."
+              << std::endl;
+    const std::vector<sim::JointExperiment> joint =
+        sim::runJointTargets(sim::loadJointSimulatorConfig(params));
+    for (const auto& j : joint) results.push_back(j.target);
 
     std::vector<ReportFigure> figures;
     if (!o.noFigures) {
@@ -130,8 +146,9 @@ int runReproduce(const ReproduceOptions& o) {
       std::cerr << "reproduce: figures ..." << std::endl;
       widgets::ensureGuiApplication();
       figures = actuatorFigures(actuator, onset);
+      for (const auto& j : joint) figures.push_back(jointFigure(j));
       for (const auto& f : figures) {
-        widgets::renderFigure(f.figure, (dir / (f.stem + ".png")).string());
+        widgets::renderFigure(f.figure, (dir / (f.stem + ".png")).string(), 900, f.heightPx);
         writeFigureCsv(f.figure, (dir / (f.stem + ".csv")).string());
       }
     }
@@ -155,7 +172,8 @@ int runReproduce(const ReproduceOptions& o) {
 void addReproduceCommand(CLI::App& app) {
   auto o = std::make_shared<ReproduceOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "reproduce", "Run the thesis's experiments in simulation and write a report against targets.md");
+      "reproduce",
+      "Run the thesis's experiments in simulation and write a report against targets.md");
   cmd->add_option("--out", o->outDir, "Output folder (created)")->required();
   cmd->add_option("--params", o->parameterFile, "Rig parameter file (TOML)");
   cmd->add_flag("--no-figures", o->noFigures, "Skip the PNG/CSV figures");

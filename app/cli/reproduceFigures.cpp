@@ -1,5 +1,6 @@
 #include "app/cli/reproduceFigures.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -43,9 +44,9 @@ ReportFigure staticForce(const sim::ActuatorConfig& config) {
   f.title = "A1, A2: force at full valve opening, piston locked (open loop)";
   f.xLabel = "time [s]";
   f.yLabel = "sensed force F_s [N]";
-  f.series = {series("valve fully open, pushing", push.time, push.force),
-              series("valve fully open, pulling", pull.time, pull.force,
-                     FigureSeries::Style::Dashed)};
+  f.series = {
+      series("valve fully open, pushing", push.time, push.force),
+      series("valve fully open, pulling", pull.time, pull.force, FigureSeries::Style::Dashed)};
   return {"a01_a02_static_force", "A1-A2", f};
 }
 
@@ -65,16 +66,17 @@ ReportFigure frequencyResponse(const sim::ActuatorConfig& config) {
   f.xLabel = "frequency [Hz]";
   f.yLabel = "gain [dB]";
   f.logX = true;
-  f.series = {series("open loop, 0.02 A", hz, gainsDb(sim::ForceLoop::OpenLoop, 0.02),
-                     FigureSeries::Style::Dots),
-              series("closed loop K_f = 2.44, 20 N", hz, gainsDb(sim::ForceLoop::Proportional, 20.0)),
-              series("closed loop K_f = 2.44, 120 N", hz,
-                     gainsDb(sim::ForceLoop::Proportional, 120.0), FigureSeries::Style::Dashed),
-              series("closed loop K_f = 2.44, 510 N", hz,
-                     gainsDb(sim::ForceLoop::Proportional, 510.0), FigureSeries::Style::Dots)};
+  f.series = {
+      series("open loop, 0.02 A", hz, gainsDb(sim::ForceLoop::OpenLoop, 0.02),
+             FigureSeries::Style::Dots),
+      series("closed loop K_f = 2.44, 20 N", hz, gainsDb(sim::ForceLoop::Proportional, 20.0)),
+      series("closed loop K_f = 2.44, 120 N", hz, gainsDb(sim::ForceLoop::Proportional, 120.0),
+             FigureSeries::Style::Dashed),
+      series("closed loop K_f = 2.44, 510 N", hz, gainsDb(sim::ForceLoop::Proportional, 510.0),
+             FigureSeries::Style::Dots)};
   // The -3 dB line the bandwidths are read against.
-  f.series.push_back(series("-3 dB", {hz.front(), hz.back()}, {-3.0, -3.0},
-                            FigureSeries::Style::Dashed));
+  f.series.push_back(
+      series("-3 dB", {hz.front(), hz.back()}, {-3.0, -3.0}, FigureSeries::Style::Dashed));
   return {"a03_a06_frequency_response", "A3-A6", f};
 }
 
@@ -185,18 +187,54 @@ ReportFigure hysteresisLoops(const sim::ActuatorConfig& config) {
   f.title = "A18: valve hysteresis, major loop and a minor loop (thesis Fig. 2.8(b))";
   f.xLabel = "valve current i_v [A]";
   f.yLabel = "static valve position x~_v [1e-3 cm]";
-  f.series = {series("major loop", majorI, majorX),
-              series("minor loop (partial reversals)", minorI, minorX,
-                     FigureSeries::Style::Dashed)};
+  f.series = {series("major loop", majorI, majorX), series("minor loop (partial reversals)", minorI,
+                                                           minorX, FigureSeries::Style::Dashed)};
   return {"a18_hysteresis", "A18", f};
 }
 
 }  // namespace
 
 std::vector<ReportFigure> actuatorFigures(const sim::ActuatorConfig& config, double onsetGain) {
-  return {staticForce(config),     frequencyResponse(config), limitCycle(config, onsetGain),
-          leadLagStep(config),     lowFrequency(config),      sinusoids(config),
-          dampingCurves(config),   hysteresisLoops(config)};
+  return {staticForce(config),   frequencyResponse(config), limitCycle(config, onsetGain),
+          leadLagStep(config),   lowFrequency(config),      sinusoids(config),
+          dampingCurves(config), hysteresisLoops(config)};
+}
+
+ReportFigure jointFigure(const sim::JointExperiment& experiment) {
+  const sim::TargetResult& target = experiment.target;
+  FigureSpec f;
+  f.title = target.id + ": " + target.what;
+  f.xLabel = "time [s]";
+  f.yLabel = "joint angle [rad]";
+  FigurePanel forces{"force cmd [N]", {}, {}};
+  FigurePanel beam{"beam force [N]", {}, {}};
+  bool touching = false;
+  const auto styleOf = [](std::size_t k) {
+    return k == 0 ? FigureSeries::Style::Line : FigureSeries::Style::Dashed;
+  };
+  for (std::size_t k = 0; k < experiment.runs.size(); ++k) {
+    const sim::JointRun& run = experiment.runs[k];
+    const sim::RigLogSamples& r = run.samples;
+    if (r.size() == 0) continue;
+    if (k == 0 && !r.gammaDes.empty() && std::isfinite(r.gammaDes.front())) {
+      f.series.push_back(series("desired", r.t, r.gammaDes, FigureSeries::Style::Dashed));
+    }
+    f.series.push_back(series("actual, " + run.label, r.t, r.gamma));
+    if (k < 2) {  // more than two runs' forces make the panel unreadable
+      forces.series.push_back(series("f1, " + run.label, r.t, r.f1Cmd, styleOf(k)));
+      forces.series.push_back(series("f2, " + run.label, r.t, r.f2Cmd, styleOf(k)));
+    }
+    for (double b : r.beamForce) touching = touching || b != 0.0;
+    if (!r.beamForce.empty())
+      beam.series.push_back(series(run.label, r.t, r.beamForce, styleOf(k)));
+  }
+  f.panels.push_back(std::move(forces));
+  if (touching) f.panels.push_back(std::move(beam));
+  std::string stem = target.id;
+  for (char& c : stem) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (stem.size() == 2) stem.insert(1, "0");  // j1 -> j01, so the files sort in order
+  const int height = 450 + 220 * static_cast<int>(f.panels.size());
+  return {stem + "_joint", target.id, f, height};
 }
 
 void writeFigureCsv(const widgets::FigureSpec& figure, const std::string& path) {

@@ -1,0 +1,218 @@
+#include "app/cli/runCommand.h"
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "app/cli/textFormat.h"
+#include "app/session/experimentSession.h"
+#include "core/params/parameterFile.h"
+#include "db/runDatabase.h"
+#include "hw/experiment.h"
+
+namespace rigbench::cli {
+
+namespace {
+
+struct RunOptions {
+  std::string config;
+  std::string backend = "sim";
+  std::string parameterFile;
+  std::string controller;
+  std::string allocation;
+  std::string trajectory;
+  double duration = 0.0;
+  double rateHz = 0.0;
+  double preloadN = -1.0;
+  double faN = -1.0;
+  double inertiaEstimate = 0.0;
+  double initialAngle = 0.0;
+  bool noFeedforward = false;
+  bool realtime = false;
+  bool noRecord = false;
+  std::string db;
+  std::string notes;
+  std::vector<std::string> tags;
+  std::string writeConfig;
+};
+
+app::ExperimentSession* gSession = nullptr;
+
+extern "C" void onInterrupt(int) {
+  // One atomic store: async-signal-safe.
+  if (gSession != nullptr) gSession->abort();
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("cannot read the experiment file " + path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+hw::Experiment buildExperiment(const RunOptions& o) {
+  hw::Experiment e;
+  if (!o.config.empty()) e = hw::experimentFromJson(readFile(o.config));
+  e.backend = o.backend;
+  if (!o.controller.empty()) {
+    if (o.controller == "pd") {
+      e.law.controller = ControllerKind::Pd;
+    } else if (o.controller == "pid") {
+      e.law.controller = ControllerKind::RobustPid;
+    } else if (o.controller == "hinf") {
+      e.law.controller = ControllerKind::HInfLead;
+    } else {
+      throw std::invalid_argument("--controller = '" + o.controller + "': use pd, pid or hinf");
+    }
+  }
+  if (!o.allocation.empty()) {
+    if (o.allocation == "min_2norm") {
+      e.law.allocation = AllocationKind::MinimumTwoNorm;
+    } else if (o.allocation == "min_infnorm") {
+      e.law.allocation = AllocationKind::MinimumInfinityNorm;
+    } else {
+      throw std::invalid_argument("--allocation = '" + o.allocation +
+                                  "': use min_2norm or min_infnorm");
+    }
+  }
+  if (o.duration > 0.0) e.loop.duration = o.duration;
+  if (o.rateHz > 0.0) {
+    e.loop.rateHz = o.rateHz;
+    e.law.pid.sampleTime = e.law.hinf.sampleTime = e.law.velocity.sampleTime = 1.0 / o.rateHz;
+  }
+  if (o.preloadN >= 0.0) e.law.preloadN = o.preloadN;
+  if (o.faN >= 0.0) e.law.variableBandwidthFaN = o.faN;
+  if (o.inertiaEstimate > 0.0) {
+    e.law.pd.inertiaEstimate = e.law.pid.inertiaEstimate = e.law.hinf.inertiaEstimate =
+        o.inertiaEstimate;
+  }
+  if (o.noFeedforward)
+    e.law.pd.feedforward = e.law.pid.feedforward = e.law.hinf.feedforward = false;
+  if (!o.trajectory.empty() && !hw::trajectoryKindFromString(o.trajectory, &e.trajectory.kind)) {
+    throw std::invalid_argument("--trajectory = '" + o.trajectory +
+                                "': use standard, via_points, step, sinusoid, chirp or prbs");
+  }
+  // The sim backend runs in lockstep: as fast as possible unless the wall clock is asked for.
+  e.loop.asFastAsPossible = !o.realtime;
+  return e;
+}
+
+void printResult(const app::SessionResult& r, std::ostream& out) {
+  const hw::ExperimentResult& x = r.result;
+  out << "outcome      " << hw::toString(x.outcome);
+  if (x.trip.tripped()) out << ": " << hw::describe(x.trip);
+  out << "\nticks        " << x.ticks << " (" << formatNumber(x.runTime, 6) << " s at "
+      << formatNumber(x.rateHz, 6) << " Hz" << (x.asFastAsPossible ? ", as fast as possible" : "")
+      << ")\n";
+  if (x.jitter.samples > 0) {
+    out << "jitter       p50 " << formatNumber(x.jitter.p50 * 1e6, 4) << " us, p99 "
+        << formatNumber(x.jitter.p99 * 1e6, 4) << " us, p99.9 "
+        << formatNumber(x.jitter.p999 * 1e6, 4) << " us, max "
+        << formatNumber(x.jitter.max * 1e6, 4) << " us (" << x.jitter.samples << " wake-ups)\n";
+  } else {
+    out << "jitter       not measured (lockstep run without the wall clock)\n";
+  }
+  out << "overruns     " << x.overruns << " (" << x.skippedPeriods << " periods skipped)\n";
+  out << "drops       ";
+  for (const auto& d : x.drops) out << " " << d.name << " " << d.drops << ";";
+  out << " recorder ring " << r.recorderDrops << "\n";
+  if (!x.warning.empty()) out << "warning      " << x.warning << "\n";
+  if (r.run != 0) out << "recorded     run " << r.run << " (" << r.framesRecorded << " frames)\n";
+}
+
+int runRun(const RunOptions& o) {
+  try {
+    const hw::Experiment experiment = buildExperiment(o);
+    std::string error;
+    if (!experiment.isValid(&error)) throw std::invalid_argument(error);
+    if (!o.writeConfig.empty()) {
+      std::ofstream file(o.writeConfig);
+      file << hw::toJson(experiment) << "\n";
+      if (!file) throw std::runtime_error("cannot write " + o.writeConfig);
+    }
+    const std::string params =
+        o.parameterFile.empty() ? defaultParameterFilePath() : o.parameterFile;
+    std::unique_ptr<RigInterface> rig = app::makeBackend(o.backend, params, o.initialAngle);
+
+    app::SessionOptions options;
+    if (!o.noRecord) options.databasePath = o.db.empty() ? db::defaultDatabasePath() : o.db;
+    options.notes = o.notes;
+    options.tags = o.tags;
+    options.progress = [&](double runTime, std::uint64_t ticks) {
+      std::cerr << "\rrun: " << formatNumber(runTime, 4) << " / "
+                << formatNumber(experiment.loop.duration, 4) << " s, " << ticks << " ticks"
+                << std::flush;
+    };
+    if (!options.databasePath.empty()) {
+      const auto parent = std::filesystem::path(options.databasePath).parent_path();
+      if (!parent.empty()) std::filesystem::create_directories(parent);
+    }
+    std::cerr << "run: '" << experiment.name << "', " << toString(experiment.law.controller)
+              << " on " << rig->name() << " for " << formatNumber(experiment.loop.duration)
+              << " s (Ctrl-C aborts)\n";
+    app::ExperimentSession session(experiment, *rig, options);
+    gSession = &session;
+    std::signal(SIGINT, onInterrupt);
+    const app::SessionResult result = session.run();
+    std::signal(SIGINT, SIG_DFL);
+    gSession = nullptr;
+    std::cerr << "\n";
+    printResult(result, std::cout);
+    switch (result.result.outcome) {
+      case hw::RunOutcome::Completed:
+        return 0;
+      case hw::RunOutcome::Aborted:
+        return 5;
+      case hw::RunOutcome::Tripped:
+        return 6;
+      case hw::RunOutcome::Refused:
+        return 7;
+    }
+    return 1;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "rigbench-cli run: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "rigbench-cli run: " << e.what() << "\n";
+    return 3;
+  }
+}
+
+}  // namespace
+
+void addRunCommand(CLI::App& app) {
+  auto o = std::make_shared<RunOptions>();
+  CLI::App* cmd = app.add_subcommand("run", "Run an experiment on a rig backend and record it");
+  cmd->add_option("--config", o->config, "Experiment configuration (JSON, rigbench-experiment/1)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--backend", o->backend, "Backend: sim")->capture_default_str();
+  cmd->add_option("--params", o->parameterFile, "Rig parameter file (TOML)");
+  cmd->add_option("--controller", o->controller, "pd, pid or hinf");
+  cmd->add_option("--allocation", o->allocation, "min_2norm or min_infnorm");
+  cmd->add_option("--trajectory", o->trajectory,
+                  "standard, via_points, step, sinusoid, chirp, prbs");
+  cmd->add_option("--duration", o->duration, "Run time [s]")->check(CLI::PositiveNumber);
+  cmd->add_option("--rate", o->rateHz, "Control rate [Hz], up to 5000")->check(CLI::PositiveNumber);
+  cmd->add_option("--preload", o->preloadN, "Pre-load along the null space [N]");
+  cmd->add_option("--fa", o->faN, "Variable-bandwidth lower force bound F_a [N] (0: off)");
+  cmd->add_option("--inertia-estimate", o->inertiaEstimate, "I^ of the controllers [kg m^2]")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--initial-angle", o->initialAngle, "Arm angle at rest at the start [rad]");
+  cmd->add_flag("--no-feedforward", o->noFeedforward, "Do not feed gamma_des'' forward");
+  cmd->add_flag("--realtime", o->realtime,
+                "Run on the wall clock (else lockstep, as fast as possible)");
+  cmd->add_option("--db", o->db, "Run database (default: " + db::defaultDatabasePath(false) + ")");
+  cmd->add_flag("--no-record", o->noRecord, "Do not record the run");
+  cmd->add_option("--notes", o->notes, "Notes stored with the run");
+  cmd->add_option("--tag", o->tags, "Tag stored with the run (repeatable)");
+  cmd->add_option("--write-config", o->writeConfig, "Write the effective configuration (JSON)");
+  cmd->callback([o]() { throw CLI::RuntimeError(runRun(*o)); });
+}
+
+}  // namespace rigbench::cli

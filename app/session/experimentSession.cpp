@@ -1,0 +1,192 @@
+#include "app/session/experimentSession.h"
+
+#include <array>
+#include <chrono>
+#include <stdexcept>
+#include <thread>
+
+#include "core/control/jointControlLaw.h"
+#include "db/runRecorder.h"
+#include "hw/controlLoop.h"
+#include "hw/safetySupervisor.h"
+#include "hw/trajectorySpec.h"
+#include "sim/jointConfig.h"
+#include "sim/simulatedRig.h"
+
+namespace rigbench::app {
+
+namespace {
+
+constexpr std::size_t kChannels = 16;
+constexpr std::size_t kRecorderRing = 1 << 15;  // 32 s at 1 kHz: the pump may fall far behind
+
+std::array<double, kChannels> frameOf(const hw::TelemetrySample& s) {
+  return {s.time,
+          s.desiredAngle,
+          s.desiredVelocity,
+          s.desiredAcceleration,
+          s.angle,
+          s.velocity,
+          s.torque,
+          s.forceCommand[0],
+          s.forceCommand[1],
+          s.lvdt[0],
+          s.lvdt[1],
+          s.sensedForce[0],
+          s.sensedForce[1],
+          s.contact ? 1.0 : 0.0,
+          s.saturated ? 1.0 : 0.0,
+          static_cast<double>(static_cast<int>(s.status))};
+}
+
+db::RunStatus statusOf(hw::RunOutcome outcome) {
+  switch (outcome) {
+    case hw::RunOutcome::Completed:
+      return db::RunStatus::Completed;
+    case hw::RunOutcome::Tripped:
+      return db::RunStatus::Tripped;
+    case hw::RunOutcome::Aborted:
+    case hw::RunOutcome::Refused:
+      break;
+  }
+  return db::RunStatus::Aborted;
+}
+
+}  // namespace
+
+std::unique_ptr<RigInterface> makeBackend(const std::string& name, const std::string& parameterFile,
+                                          double initialAngle) {
+  if (name == "sim") {
+    return std::make_unique<sim::SimulatedRig>(sim::loadJointSimulatorConfig(parameterFile),
+                                               initialAngle);
+  }
+  std::string known;
+  for (const char* n : kBackendNames) known += (known.empty() ? "" : ", ") + std::string(n);
+  throw std::invalid_argument("backend '" + name + "' is not known here (known: " + known + ")");
+}
+
+std::vector<db::ChannelSpec> recordedChannels(double rateHz) {
+  return {{"t", "s", rateHz},
+          {"gamma_des", "rad", rateHz},
+          {"gamma_des_dot", "rad/s", rateHz},
+          {"gamma_des_ddot", "rad/s^2", rateHz},
+          {"gamma", "rad", rateHz},
+          {"gamma_dot", "rad/s", rateHz},
+          {"tau_cmd", "N m", rateHz},
+          {"f1_cmd", "N", rateHz},
+          {"f2_cmd", "N", rateHz},
+          {"lvdt1", "m", rateHz},
+          {"lvdt2", "m", rateHz},
+          {"fs1", "N", rateHz},
+          {"fs2", "N", rateHz},
+          {"contact", "", rateHz},
+          {"saturated", "", rateHz},
+          {"status", "", rateHz}};
+}
+
+ExperimentSession::ExperimentSession(hw::Experiment experiment, RigInterface& rig,
+                                     SessionOptions options)
+    : experiment_(std::move(experiment)), rig_(rig), options_(std::move(options)) {}
+
+SessionResult ExperimentSession::run() {
+  std::string error;
+  if (!experiment_.isValid(&error)) throw std::invalid_argument(error);
+  if (experiment_.backend != rig_.name()) {
+    throw std::invalid_argument("Experiment.backend = '" + experiment_.backend +
+                                "': the rig given is '" + rig_.name() + "'");
+  }
+  const std::unique_ptr<Trajectory> trajectory = hw::makeTrajectory(experiment_.trajectory);
+  JointControlLaw law(experiment_.law, *trajectory);
+  hw::SafetySupervisor supervisor(experiment_.limits, rig_);
+  hw::Telemetry telemetry;
+  hw::Telemetry::Ring& ring = telemetry.addConsumer("recorder", kRecorderRing);
+  if (options_.addConsumers) options_.addConsumers(telemetry);
+  hw::ControlLoop loop(experiment_.loop, law, supervisor, rig_, telemetry);
+
+  SessionResult out;
+  std::unique_ptr<db::RunRecorder> recorder;
+  if (!options_.databasePath.empty()) {
+    recorder = std::make_unique<db::RunRecorder>(options_.databasePath);
+    db::RunSpec spec;
+    spec.controller = toString(experiment_.law.controller);
+    spec.configJson = hw::toJson(experiment_);
+    spec.backend = rig_.name();
+    spec.softwareVersion = options_.softwareVersion;
+    spec.sampleRateHz = experiment_.loop.rateHz;
+    spec.notes = options_.notes;
+    spec.tags = options_.tags;
+    out.run = recorder->begin(spec, recordedChannels(experiment_.loop.rateHz));
+  }
+
+  std::atomic<bool> finished{false};
+  // The pump: drains the recorder ring, forwards operator requests, reports progress.
+  std::thread pump([&] {
+    hw::TelemetrySample sample;
+    auto last = std::chrono::steady_clock::now();
+    bool pausedForwarded = false, abortForwarded = false, stopForwarded = false;
+    for (;;) {
+      const bool done = finished.load(std::memory_order_acquire);
+      while (ring.tryPop(&sample, 1)) {
+        if (recorder) {
+          const auto frame = frameOf(sample);
+          if (recorder->appendFrame(frame.data(), frame.size()) == Status::Ok) ++out.framesRecorded;
+        }
+      }
+      if (done) break;
+      if (abortRequested_.load() && !abortForwarded) {
+        loop.abort();
+        abortForwarded = true;
+      }
+      if (emergencyStopRequested_.load() && !stopForwarded) {
+        supervisor.emergencyStop();
+        stopForwarded = true;
+      }
+      const bool paused = pauseRequested_.load();
+      if (paused != pausedForwarded) {
+        loop.pause(paused);
+        pausedForwarded = paused;
+      }
+      const auto now = std::chrono::steady_clock::now();
+      if (options_.progress && now - last > std::chrono::milliseconds(100)) {
+        options_.progress(loop.runTime(), loop.ticks());
+        last = now;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  });
+  try {
+    out.result = loop.run();
+  } catch (...) {
+    finished.store(true, std::memory_order_release);
+    pump.join();
+    if (recorder) recorder->finish({db::RunStatus::Aborted, "setup failed", {}, ""});
+    throw;
+  }
+  finished.store(true, std::memory_order_release);
+  pump.join();
+
+  if (recorder) {
+    db::RunOutcome outcome;
+    outcome.status = statusOf(out.result.outcome);
+    if (out.result.trip.tripped()) {
+      outcome.tripReason = hw::describe(out.result.trip);
+    } else if (out.result.outcome == hw::RunOutcome::Aborted) {
+      outcome.tripReason = "aborted by the operator";
+    } else if (out.result.outcome == hw::RunOutcome::Refused) {
+      outcome.tripReason = "refused: the rig could not be armed";
+    }
+    const hw::JitterStats& j = out.result.jitter;
+    outcome.statistics = {j.p50, j.p99, j.p999, j.max, out.result.overruns, 0};
+    for (const auto& d : out.result.drops) outcome.statistics.drops += d.drops;
+    if (out.result.trip.tripped()) {
+      recorder->addEvent(
+          {0, out.result.trip.time, db::EventKind::Trip, hw::describe(out.result.trip), ""});
+    }
+    out.recorderDrops = recorder->framesDropped();
+    outcome.statistics.drops += out.recorderDrops;
+    recorder->finish(outcome);
+  }
+  return out;
+}
+
+}  // namespace rigbench::app

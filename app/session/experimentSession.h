@@ -1,0 +1,88 @@
+#pragma once
+/// @file experimentSession.h
+/// Runs an experiment on a rig backend and records it in the run database: the one place where
+/// the runtime (hw), the simulator (sim) and the database (db) meet. Used by `rigbench-cli run`
+/// and the workbench window.
+///
+/// Threads: runExperiment() drives the control thread; a recorder pump thread drains this
+/// session's telemetry ring into db::RunRecorder (whose own writer thread commits to SQLite at
+/// least once a second). Neither can make the control thread wait: a full ring drops and counts.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/control/rigInterface.h"
+#include "db/runTypes.h"
+#include "hw/experiment.h"
+#include "hw/telemetry.h"
+
+namespace rigbench::app {
+
+/// Backends the workbench can build by name.
+inline constexpr const char* kBackendNames[] = {"sim"};
+
+/// Builds the backend named `name` ("sim": the full nonlinear joint simulator in lockstep, with
+/// the model of `parameterFile`), at rest at `initialAngle` [rad].
+/// @throws std::invalid_argument for an unknown name (the message lists the known ones) or a bad
+///   parameter file.
+std::unique_ptr<RigInterface> makeBackend(const std::string& name, const std::string& parameterFile,
+                                          double initialAngle);
+
+struct SessionOptions {
+  std::string databasePath;  ///< where the run is recorded; empty: not recorded
+  std::string notes;
+  std::vector<std::string> tags;
+  std::string softwareVersion = "rigbench 0.1.0";
+  /// Called about every 0.1 s of wall time from the pump thread with (run time [s], ticks).
+  std::function<void(double, std::uint64_t)> progress;
+  /// Extra telemetry consumers (e.g. a live plot) registered before the run: name -> capacity.
+  std::function<void(hw::Telemetry&)> addConsumers;
+};
+
+struct SessionResult {
+  hw::ExperimentResult result;
+  db::RunId run = 0;                 ///< 0 when not recorded
+  std::uint64_t framesRecorded = 0;  ///< frames handed to the recorder
+  std::uint64_t recorderDrops = 0;   ///< frames the recorder's ring could not take
+};
+
+/// The channels recorded for every run, named as the rig-log CSV columns (so an export is a valid
+/// rig log), with SI units.
+std::vector<db::ChannelSpec> recordedChannels(double rateHz);
+
+/// An experiment in progress; abort(), pause() and emergencyStop() may be called from any thread
+/// while run() blocks in another.
+class ExperimentSession {
+ public:
+  ExperimentSession(hw::Experiment experiment, RigInterface& rig, SessionOptions options);
+  ExperimentSession(const ExperimentSession&) = delete;
+  ExperimentSession& operator=(const ExperimentSession&) = delete;
+
+  /// Runs to the end and records the run. Setup code; blocks.
+  /// @throws std::invalid_argument for an invalid experiment; std::runtime_error from the
+  ///   database (the run itself is then still reported in the exception message).
+  SessionResult run();
+
+  /// Ends the run at the next tick with outcome aborted. Any thread.
+  void abort() noexcept { abortRequested_.store(true); }
+  /// Pauses or resumes the trajectory (the joint holds). Any thread.
+  void pause(bool paused) noexcept { pauseRequested_.store(paused); }
+  /// Trips the supervisor: safe state at the next tick, outcome tripped. Any thread.
+  void emergencyStop() noexcept { emergencyStopRequested_.store(true); }
+  const hw::Experiment& experiment() const { return experiment_; }
+
+ private:
+  hw::Experiment experiment_;
+  RigInterface& rig_;
+  SessionOptions options_;
+  // Requests from any thread; the pump thread, which owns the loop during the run, forwards them.
+  std::atomic<bool> abortRequested_{false};
+  std::atomic<bool> pauseRequested_{false};
+  std::atomic<bool> emergencyStopRequested_{false};
+};
+
+}  // namespace rigbench::app
