@@ -20,3 +20,8 @@ if(TARGET rigbench-cli AND TARGET rigbench_sim AND TARGET rigbench_widgets)
   set_tests_properties(Cli.ReproduceWritesReportResultsAndFigures PROPERTIES
                        ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 600)
 endif()
+if(TARGET rigbench-cli AND TARGET rigbench_session)
+  add_test(NAME Cli.RunRecordsASimulatedExperimentAndRefusesABrokenConfig
+           COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+                   -P "${CMAKE_CURRENT_SOURCE_DIR}/runRecordsAnExperiment.cmake")
+endif()
