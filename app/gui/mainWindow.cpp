@@ -159,7 +159,7 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
   connect(controller_, &widgets::ControllerPanel::designChanged, this,
           &MainWindow::updateDesignViews);
   connect(trajectory_, &widgets::TrajectoryDesigner::trajectoryChanged, this,
-          &MainWindow::updateButtons);
+          &MainWindow::configurationChanged);
   if (options_.restoreSettings) restoreSettings();
   updateDesignViews();
   updateButtons();
@@ -267,6 +267,15 @@ void MainWindow::updateDesignViews() {
   if (controller_->isValid()) {
     bode_->setDesigns({controller_->designCurve()});
     nyquist_->setDesigns({controller_->designCurve()});
+  }
+  configurationChanged();
+}
+
+void MainWindow::configurationChanged() {
+  // An armed run was built from the previous configuration: never start that one.
+  if (run_ && !run_->started) {
+    releaseRun();
+    setStatus(QStringLiteral("Disarmed: the configuration changed; arm again"), false);
   }
   updateButtons();
 }

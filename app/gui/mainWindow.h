@@ -118,8 +118,9 @@ class MainWindow : public QMainWindow {
   void buildActions();
   void buildDocks();
   void updateDesignViews();
-  void poll();       // GUI timer: drain telemetry, update the plot and status bar
-  void finishRun();  // after the control thread ended
+  void configurationChanged();  // disarms an armed run that has not started
+  void poll();                  // GUI timer: drain telemetry, update the plot and status bar
+  void finishRun();             // after the control thread ended
   void drainTelemetry();
   void releaseRun();  // detaches the live plot from the run's telemetry, then drops the run  //
                       // telemetry ring -> plot and recorder

@@ -164,6 +164,19 @@ TEST(MainWindow, PauseHoldsTheRunAndAbortRecordsItAsAborted) {
   EXPECT_EQ(runs[0].status, db::RunStatus::Aborted);
 }
 
+TEST(MainWindow, ChangingTheDesignAfterArmingDisarms) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  ASSERT_TRUE(w.arm());
+  widgets::ControllerDesignParameters p = w.controllerPanel()->parameters();
+  p.pdZeta = 0.9;
+  w.controllerPanel()->setParameters(p);
+  EXPECT_TRUE(w.statusMessage().startsWith(QStringLiteral("Disarmed")))
+      << w.statusMessage().toStdString();
+  EXPECT_TRUE(w.arm());
+}
+
 TEST(MainWindow, AnInfeasibleMoveCannotBeArmed) {
   application();
   Fixture f;
