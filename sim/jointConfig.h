@@ -4,7 +4,7 @@
 /// geometry of Table 3.1 driving the arm inertia, joint friction, the contact beam, the sensors,
 /// the control/plant rates and the switchable unmodelled effects. Loaded from resources/rig.toml
 /// ([geometry], [joint], [joint_model], [contact], [sensors], [effects.*] and [actuator...]);
-/// docs/model-joint.md gives the equations that use every field.
+/// docs/model.md section 5 gives the equations that use every field.
 
 #include <array>
 #include <cstdint>

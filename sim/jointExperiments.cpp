@@ -42,7 +42,7 @@ TargetResult makeTarget(const char* id, const char* what, double value, double l
   return t;
 }
 
-/// Appends the reason of a miss (docs/model-joint.md, "Why the misses") to the target's note.
+/// Appends the reason of a miss (docs/model.md section 5, "Why the misses") to the target's note.
 void explainMiss(TargetResult* t, const std::string& why) {
   if (t->pass) return;
   if (t->value < t->low || t->value > t->high) {
@@ -417,7 +417,7 @@ JointExperiment targetJ10(const JointSimulatorConfig& config) {
     e.target.note += "; MISS on the overshoot (" + format(100.0 * overshoot) +
                      " % against 50 %): the detector fires on the impact itself, so the impact "
                      "peak of the arm's momentum on the beam precedes any regulation; softer "
-                     "impacts are not detected (docs/model-joint.md)";
+                     "impacts are not detected (docs/model.md section 5)";
   }
   return e;
 }

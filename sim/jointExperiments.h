@@ -4,7 +4,7 @@
 /// J1-J11 of targets.md. Standard conditions (targets.md): 1 kHz control, lead-lag force loops,
 /// minimum 2-norm allocation, I = I^ = 0.71, acceleration feedforward on, the standard trajectory
 /// (core/trajectory/standardTrajectory.h). Each returns the TargetResult of actuatorExperiments.h
-/// and the runs behind it (desired vs actual angle, forces) for plots. docs/model-joint.md defines
+/// and the runs behind it (desired vs actual angle, forces) for plots. docs/model.md section 5 defines
 /// every measurement. Setup code: allocates, may throw std::invalid_argument for an invalid
 /// configuration; not real-time safe.
 

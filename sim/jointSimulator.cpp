@@ -161,7 +161,7 @@ Status JointSimulator::stepPlant(const std::array<double, 2>& forceCommand) noex
     // The mount yields under the load force of the previous step (quasi-static, massless). Its
     // rate is not added to the piston velocity: fed through the steep low-velocity damping it
     // would close an algebraic loop (gain c / (k_m dt) >> 1) that the quasi-static mount cannot
-    // resolve; the deflection shifts the stroke and the LVDT (docs/model-joint.md).
+    // resolve; the deflection shifts the stroke and the LVDT (docs/model.md section 5).
     const double deflection = mountDeflection(e.mountCompliance, outputs_[i].forceOnLoad);
     mountDeflection_[i] = deflection;
     const double xp = rho(k) - rho0[i] + deflection;
@@ -175,7 +175,7 @@ Status JointSimulator::stepPlant(const std::array<double, 2>& forceCommand) noex
     status = worse(status, s);
     const ActuatorOutput& out = outputs_[i];
     // Without a per-step supply pressure in sim::Actuator, the drop scales the hydraulic force
-    // reaching the arm (docs/model-joint.md).
+    // reaching the arm (docs/model.md section 5).
     double load = out.forceOnLoad - (1.0 - pressureRatio) * out.hydraulicForce;
     load -= pistonFriction(e.pistonFriction, vp, pressureRatio);
     torque += jac(k) * load;

@@ -8,7 +8,7 @@
 /// sensors as the rig has them; the switchable unmodelled effects. The plant runs at the
 /// actuator sample period (5 kHz); the digital controller samples and holds at controlPeriod
 /// (1 kHz): stepControlPeriod() holds one command over plantStepsPerControl() plant steps.
-/// Runs are deterministic for a given configuration (seeds included). docs/model-joint.md.
+/// Runs are deterministic for a given configuration (seeds included). docs/model.md section 5.
 
 #include <array>
 #include <cstdint>

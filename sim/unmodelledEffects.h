@@ -1,6 +1,6 @@
 #pragma once
 /// @file unmodelledEffects.h
-/// The switchable unmodelled effects of the joint (issue 3; docs/model-joint.md, "Unmodelled
+/// The switchable unmodelled effects of the joint (issue 3; docs/model.md section 5, "Unmodelled
 /// effects"): the pieces that are functions of the state. Backlash and the structural resonance
 /// are part of the shaft dynamics in jointSimulator.cpp. Every function here is real-time safe.
 

@@ -1,5 +1,5 @@
 // The whole joint target set J1-J11 (the reproduction report's joint half). Targets that pass
-// are asserted to pass; the known misses (see docs/model-joint.md, "Targets") are asserted to
+// are asserted to pass; the known misses (see docs/model.md section 5, "Targets") are asserted to
 // say why, with the measured numbers, so a change that fixes or breaks one is noticed.
 #include <set>
 #include <string>
