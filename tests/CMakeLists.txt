@@ -31,7 +31,7 @@ endforeach()
 # Allocation-free proofs: a test-only global operator new that counts, in its own executable,
 # linked against every layer that has real-time code.
 set(_realtime_libs rigbench_core)
-foreach(layer sim hw)
+foreach(layer sim hw db)
   if(TARGET rigbench_${layer})
     list(APPEND _realtime_libs rigbench_${layer})
   endif()

@@ -13,18 +13,14 @@
 #include "db/dbTestSupport.h"
 #include "db/runRecorder.h"
 
-#include "support/allocationCounter.h"
-// db_tests is built by the generic per-folder rule, which adds no extra sources: compile the
-// project's counting operator new into this executable here (it only counts, on the thread
-// that asks).
-#include "support/allocationCounter.cpp"  // NOLINT(bugprone-suspicious-include)
+// The allocation-free proof of appendFrame lives in tests/realtime/runRecorderAllocationTest.cpp
+// (the counting operator new is linked there, in its own translation unit).
 
 namespace rigbench::db {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr std::size_t kChannelCount = 32;
-volatile const void* benchmarkSink = nullptr;  // keeps a test allocation from being optimised out
 
 std::vector<ChannelSpec> channels32() {
   std::vector<ChannelSpec> c{{"t", "s", 0}};
@@ -115,30 +111,6 @@ TEST(RunRecorder, AppendFrameRefusesAWrongWidthANonFiniteTimeAndFramesOutsideARu
   const RunId run = recorder.finish(RunOutcome{});
   EXPECT_EQ(RunDatabase(dir.file("runs.db")).run(run).sampleCount, 0u);
   EXPECT_THROW(recorder.finish(RunOutcome{}), std::logic_error);
-}
-
-TEST(RunRecorder, AppendFrameAllocatesNothingOnTheProducerThread) {
-  test::TempDir dir;
-  RunRecorder recorder(dir.file("runs.db"));
-  recorder.begin(spec1kHz(), channels32());
-  double frame[kChannelCount];
-  std::size_t allocations = 0;
-  {
-    rigbench::test::AllocationCounter guard;
-    for (std::uint64_t i = 0; i < 3000; ++i) {
-      makeFrame(i, frame);
-      recorder.appendFrame(frame, kChannelCount);  // Ok or a counted drop: never an allocation
-    }
-    allocations = guard.allocations();
-  }
-  EXPECT_EQ(allocations, 0u);
-  {
-    rigbench::test::AllocationCounter guard;  // the counter does see allocations here
-    std::vector<double> v(16);
-    benchmarkSink = v.data();
-    EXPECT_GE(guard.allocations(), 1u);
-  }
-  recorder.finish(RunOutcome{});
 }
 
 TEST(RunRecorder, OptionsThatBreakTheOneSecondCommitRuleAreRefused) {

@@ -1,7 +1,5 @@
 #include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 #include <stdexcept>
 
 #include <gmock/gmock.h>
@@ -11,39 +9,10 @@
 #include "sim/actuatorConfig.h"
 #include "sim/actuatorExperiments.h"
 
-// Counts every global allocation of this test program (sim_tests), to prove step() makes none.
-namespace {
-std::atomic<long> gAllocations{0};
-}  // namespace
-void* operator new(std::size_t size) {
-  ++gAllocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-
 namespace rigbench::sim {
 namespace {
 
 ActuatorConfig rig() { return loadActuatorConfig(defaultRigFile()); }
-
-TEST(Actuator, StepAllocatesNothing) {
-  ActuatorConfig c = rig();
-  c.sensors.forceNoise = 0.5;
-  c.sensors.lvdtNoise = 1e-5;
-  Actuator actuator(c, ForceLoop::LeadLag);
-  ActuatorOutput out;
-  ActuatorInput in;
-  in.forceCommand = 100.0;
-  in.pistonVelocity = 0.01;
-  const long before = gAllocations.load();
-  for (int k = 0; k < 1000; ++k) actuator.step(in, &out);
-  EXPECT_EQ(gAllocations.load() - before, 0);
-}
 
 TEST(Actuator, TrimmedActuatorRestsAtZeroForce) {
   ActuatorConfig c = rig();

@@ -1,0 +1,26 @@
+// One 5 kHz step of the actuator model allocates nothing, with every block active.
+#include <gtest/gtest.h>
+
+#include "sim/actuator.h"
+#include "sim/actuatorConfig.h"
+#include "support/allocationCounter.h"
+
+namespace rigbench::sim {
+namespace {
+
+TEST(ActuatorStepAllocation, LeadLagStepWithNoiseAndAMovingPistonAllocatesNothing) {
+  ActuatorConfig c = loadActuatorConfig(defaultRigFile());
+  c.sensors.forceNoise = 0.5;
+  c.sensors.lvdtNoise = 1e-5;
+  Actuator actuator(c, ForceLoop::LeadLag);
+  ActuatorOutput out;
+  ActuatorInput in;
+  in.forceCommand = 100.0;
+  in.pistonVelocity = 0.01;
+  test::AllocationCounter guard;
+  for (int k = 0; k < 1000; ++k) actuator.step(in, &out);
+  EXPECT_EQ(guard.allocations(), 0u);
+}
+
+}  // namespace
+}  // namespace rigbench::sim
