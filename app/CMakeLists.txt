@@ -24,8 +24,8 @@ if(RIGBENCH_GUI_SOURCES AND TARGET rigbench_widgets AND TARGET rigbench_sim AND 
   add_library(rigbench_app STATIC ${RIGBENCH_GUI_SOURCES})
   set_target_properties(rigbench_app PROPERTIES AUTOMOC ON)
   rigbench_target(rigbench_app)
-  target_link_libraries(rigbench_app PUBLIC rigbench_widgets rigbench_hw rigbench_sim rigbench_db
-                        Qt5::Widgets)
+  target_link_libraries(rigbench_app PUBLIC rigbench_session rigbench_widgets rigbench_hw
+                        rigbench_sim rigbench_db Qt5::Widgets)
   add_executable(rigbench gui/main.cpp)
   rigbench_target(rigbench)
   target_link_libraries(rigbench PRIVATE rigbench_app)

@@ -23,6 +23,7 @@
 
 #include "app/gui/backends.h"
 #include "app/gui/runPlot.h"
+#include "app/session/experimentSession.h"
 #include "core/control/jointControlLaw.h"
 #include "db/runDatabase.h"
 #include "db/runRecorder.h"
@@ -55,37 +56,6 @@ std::string formatNumber(double v, int precision) {
   return out.str();
 }
 
-db::RunStatus toRunStatus(hw::RunOutcome outcome) {
-  switch (outcome) {
-    case hw::RunOutcome::Completed:
-      return db::RunStatus::Completed;
-    case hw::RunOutcome::Tripped:
-      return db::RunStatus::Tripped;
-    case hw::RunOutcome::Aborted:
-    case hw::RunOutcome::Refused:
-    default:
-      return db::RunStatus::Aborted;
-  }
-}
-
-// Recorded channels, in the order poll() fills a frame.
-const std::vector<db::ChannelSpec>& recordedChannels() {
-  static const std::vector<db::ChannelSpec> channels = {
-      {"t", "s", 0},
-      {"desired_angle", "rad", 0},
-      {"angle", "rad", 0},
-      {"velocity", "rad/s", 0},
-      {"torque", "N m", 0},
-      {"force_command_1", "N", 0},
-      {"force_command_2", "N", 0},
-      {"force_1", "N", 0},
-      {"force_2", "N", 0},
-      {"lvdt_1", "m", 0},
-      {"lvdt_2", "m", 0},
-  };
-  return channels;
-}
-
 }  // namespace
 
 /// One armed or running experiment. Members are destroyed in reverse order: the loop (which joins
@@ -100,7 +70,7 @@ struct MainWindow::Run {
   std::unique_ptr<hw::SafetySupervisor> supervisor;
   std::unique_ptr<hw::ControlLoop> loop;
   std::unique_ptr<db::RunRecorder> recorder;
-  std::vector<double> frame = std::vector<double>(recordedChannels().size());
+  std::vector<double> frame = std::vector<double>(kRecordedChannelCount);
   bool started = false;
   QElapsedTimer wall;
 };
@@ -349,7 +319,7 @@ bool MainWindow::start() {
     spec.sampleRateHz = r.experiment.loop.rateHz;
     spec.tags = {"workbench"};
     r.recorder = std::make_unique<db::RunRecorder>(databasePath_);
-    r.recorder->begin(spec, recordedChannels());
+    r.recorder->begin(spec, recordedChannels(r.experiment.loop.rateHz));
     plot_->clear();
     const std::string warning = r.loop->start();
     r.started = true;
@@ -439,19 +409,8 @@ void MainWindow::drainTelemetry() {
   hw::TelemetrySample s;
   while (r.ring->tryPop(&s, 1)) {
     plot_->append(s);
-    double* f = r.frame.data();
-    f[0] = s.time;
-    f[1] = s.desiredAngle;
-    f[2] = s.angle;
-    f[3] = s.velocity;
-    f[4] = s.torque;
-    f[5] = s.forceCommand[0];
-    f[6] = s.forceCommand[1];
-    f[7] = s.sensedForce[0];
-    f[8] = s.sensedForce[1];
-    f[9] = s.lvdt[0];
-    f[10] = s.lvdt[1];
-    r.recorder->appendFrame(f, r.frame.size());
+    recordedFrame(s, r.frame.data());
+    r.recorder->appendFrame(r.frame.data(), r.frame.size());
   }
 }
 
@@ -482,7 +441,7 @@ void MainWindow::finishRun() {
   drainTelemetry();
   plot_->refresh();
   db::RunOutcome outcome;
-  outcome.status = toRunStatus(result.outcome);
+  outcome.status = storedStatus(result.outcome);
   if (result.trip.tripped()) outcome.tripReason = hw::describe(result.trip);
   if (result.outcome == hw::RunOutcome::Aborted) outcome.tripReason = "aborted by the operator";
   outcome.statistics.jitterP50S = result.jitter.p50;

@@ -1,6 +1,5 @@
 #include "app/session/experimentSession.h"
 
-#include <array>
 #include <chrono>
 #include <stdexcept>
 #include <thread>
@@ -17,40 +16,7 @@ namespace rigbench::app {
 
 namespace {
 
-constexpr std::size_t kChannels = 16;
 constexpr std::size_t kRecorderRing = 1 << 15;  // 32 s at 1 kHz: the pump may fall far behind
-
-std::array<double, kChannels> frameOf(const hw::TelemetrySample& s) {
-  return {s.time,
-          s.desiredAngle,
-          s.desiredVelocity,
-          s.desiredAcceleration,
-          s.angle,
-          s.velocity,
-          s.torque,
-          s.forceCommand[0],
-          s.forceCommand[1],
-          s.lvdt[0],
-          s.lvdt[1],
-          s.sensedForce[0],
-          s.sensedForce[1],
-          s.contact ? 1.0 : 0.0,
-          s.saturated ? 1.0 : 0.0,
-          static_cast<double>(static_cast<int>(s.status))};
-}
-
-db::RunStatus statusOf(hw::RunOutcome outcome) {
-  switch (outcome) {
-    case hw::RunOutcome::Completed:
-      return db::RunStatus::Completed;
-    case hw::RunOutcome::Tripped:
-      return db::RunStatus::Tripped;
-    case hw::RunOutcome::Aborted:
-    case hw::RunOutcome::Refused:
-      break;
-  }
-  return db::RunStatus::Aborted;
-}
 
 }  // namespace
 
@@ -63,6 +29,39 @@ std::unique_ptr<RigInterface> makeBackend(const std::string& name, const std::st
   std::string known;
   for (const char* n : kBackendNames) known += (known.empty() ? "" : ", ") + std::string(n);
   throw std::invalid_argument("backend '" + name + "' is not known here (known: " + known + ")");
+}
+
+void recordedFrame(const hw::TelemetrySample& s, double* frame) noexcept {
+  const double values[kRecordedChannelCount] = {s.time,
+                                                s.desiredAngle,
+                                                s.desiredVelocity,
+                                                s.desiredAcceleration,
+                                                s.angle,
+                                                s.velocity,
+                                                s.torque,
+                                                s.forceCommand[0],
+                                                s.forceCommand[1],
+                                                s.lvdt[0],
+                                                s.lvdt[1],
+                                                s.sensedForce[0],
+                                                s.sensedForce[1],
+                                                s.contact ? 1.0 : 0.0,
+                                                s.saturated ? 1.0 : 0.0,
+                                                static_cast<double>(static_cast<int>(s.status))};
+  for (std::size_t i = 0; i < kRecordedChannelCount; ++i) frame[i] = values[i];
+}
+
+db::RunStatus storedStatus(hw::RunOutcome outcome) noexcept {
+  switch (outcome) {
+    case hw::RunOutcome::Completed:
+      return db::RunStatus::Completed;
+    case hw::RunOutcome::Tripped:
+      return db::RunStatus::Tripped;
+    case hw::RunOutcome::Aborted:
+    case hw::RunOutcome::Refused:
+      break;
+  }
+  return db::RunStatus::Aborted;
 }
 
 std::vector<db::ChannelSpec> recordedChannels(double rateHz) {
@@ -128,8 +127,11 @@ SessionResult ExperimentSession::run() {
       const bool done = finished.load(std::memory_order_acquire);
       while (ring.tryPop(&sample, 1)) {
         if (recorder) {
-          const auto frame = frameOf(sample);
-          if (recorder->appendFrame(frame.data(), frame.size()) == Status::Ok) ++out.framesRecorded;
+          double frame[kRecordedChannelCount];
+          recordedFrame(sample, frame);
+          if (recorder->appendFrame(frame, kRecordedChannelCount) == Status::Ok) {
+            ++out.framesRecorded;
+          }
         }
       }
       if (done) break;
@@ -167,7 +169,7 @@ SessionResult ExperimentSession::run() {
 
   if (recorder) {
     db::RunOutcome outcome;
-    outcome.status = statusOf(out.result.outcome);
+    outcome.status = storedStatus(out.result.outcome);
     if (out.result.trip.tripped()) {
       outcome.tripReason = hw::describe(out.result.trip);
     } else if (out.result.outcome == hw::RunOutcome::Aborted) {

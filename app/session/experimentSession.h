@@ -54,6 +54,16 @@ struct SessionResult {
 /// rig log), with SI units.
 std::vector<db::ChannelSpec> recordedChannels(double rateHz);
 
+/// Number of recorded channels (the size of a frame).
+inline constexpr std::size_t kRecordedChannelCount = 16;
+
+/// Fills `frame` (kRecordedChannelCount values, in recordedChannels() order) from one sample.
+/// @note real-time safe: no allocation.
+void recordedFrame(const hw::TelemetrySample& sample, double* frame) noexcept;
+
+/// How a run's outcome is stored (refused runs are stored as aborted, with the reason).
+db::RunStatus storedStatus(hw::RunOutcome outcome) noexcept;
+
 /// An experiment in progress; abort(), pause() and emergencyStop() may be called from any thread
 /// while run() blocks in another.
 class ExperimentSession {

@@ -1,3 +1,5 @@
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include <QAction>
@@ -100,6 +102,12 @@ TEST(MainWindow, ASimulatedRunFromTheUiFillsThePlotAndIsRecordedAsCompleted) {
   EXPECT_EQ(runs[0].spec.controller, "pd");
   EXPECT_EQ(runs[0].spec.backend, "sim");
   EXPECT_EQ(runs[0].sampleCount, w.lastResult()->ticks);
+  // The run carries the rig-log columns, so its CSV export is a valid rig log.
+  std::vector<std::string> names;
+  for (const auto& c : database.channels(runs[0].id)) names.push_back(c.name);
+  for (const char* required : {"t", "f1_cmd", "f2_cmd", "lvdt1", "lvdt2", "fs1", "fs2"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), required), names.end()) << required;
+  }
   ASSERT_EQ(w.runBrowser()->visibleRunCount(), 1);
   EXPECT_EQ(w.runBrowser()->visibleRunId(0), w.lastRunId());
 }
