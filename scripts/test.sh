@@ -13,5 +13,7 @@ ctest --test-dir build/release --output-on-failure -j "$jobs"
 
 echo "== AddressSanitizer + UndefinedBehaviorSanitizer build and tests"
 bash scripts/build.sh sanitize
+# Leaks in third-party libraries (fontconfig under Qt) are suppressed by tests/sanitizers/lsan.supp.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp" \
   ctest --test-dir build/sanitize --output-on-failure -j "$jobs"
