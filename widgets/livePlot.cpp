@@ -153,6 +153,9 @@ struct LivePlot::Impl {
         panel->plot->setAxisMaxMajor(QwtPlot::yLeft, 4);
         panel->plot->setAxisMaxMinor(QwtPlot::yLeft, 2);
         panel->plot->setAutoReplot(false);
+        // Until data arrive: the time window from 0 and a unit y range, not Qwt's 0..1000.
+        panel->plot->setAxisScale(QwtPlot::xBottom, 0.0, windowS);
+        panel->plot->setAxisScale(QwtPlot::yLeft, -1.0, 1.0);
         panel->plot->setMinimumHeight(120);
         panel->painter = std::make_unique<QwtPlotDirectPainter>();
         plotLayout->addWidget(panel->plot, 1);
