@@ -20,14 +20,11 @@ namespace rigbench::widgets {
 
 namespace {
 
+using detail::cursorReadoutText;
+using detail::formatReadoutValue;
 using detail::toQString;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-QString formatNumber(double v) {
-  if (!std::isfinite(v)) return QStringLiteral("—");
-  return QString::number(v, 'g', 5);
-}
 
 const Qt::PenStyle kStyles[] = {Qt::SolidLine, Qt::DashLine, Qt::DotLine, Qt::DashDotLine};
 
@@ -238,7 +235,8 @@ struct ChannelPlot::Impl {
           band->setLinePen(QPen(QColor(200, 30, 30), 1.0, Qt::DashDotLine));
           band->setYValue(level);
           if (level > 0) {
-            band->setLabel(QwtText(QStringLiteral("±tolerance %1").arg(formatNumber(tolerance))));
+            band->setLabel(
+                QwtText(QStringLiteral("±tolerance %1").arg(formatReadoutValue(tolerance))));
             band->setLabelAlignment(Qt::AlignLeft | Qt::AlignTop);
           }
           band->attach(differencePlot);
@@ -377,13 +375,12 @@ QString ChannelPlot::differenceText() const {
     lines << QStringLiteral("run %1 - run %2, %3: max |Δ| = %4 %5 at t = %6 s: %7")
                  .arg(d.run)
                  .arg(d.reference)
-                 .arg(
-                     toQString(d.channel), formatNumber(d.maxAbs), toQString(unitText(d.unit)),
-                     formatNumber(d.atTimeS),
-                     d.withinTolerance
-                         ? QStringLiteral("within tolerance %1").arg(formatNumber(impl_->tolerance))
-                         : QStringLiteral("<b>exceeds tolerance %1</b>")
-                               .arg(formatNumber(impl_->tolerance)));
+                 .arg(toQString(d.channel), formatReadoutValue(d.maxAbs),
+                      toQString(unitText(d.unit)), formatReadoutValue(d.atTimeS),
+                      d.withinTolerance ? QStringLiteral("within tolerance %1")
+                                              .arg(formatReadoutValue(impl_->tolerance))
+                                        : QStringLiteral("<b>exceeds tolerance %1</b>")
+                                              .arg(formatReadoutValue(impl_->tolerance)));
   }
   return lines.join(QStringLiteral("<br>"));
 }
@@ -437,23 +434,7 @@ CursorReadout ChannelPlot::cursorReadout() const {
   return r;
 }
 
-QString ChannelPlot::cursorText() const {
-  const CursorReadout r = cursorReadout();
-  if (!r.t1 && !r.t2) return tr("Cursors: left click places C1, right click C2.");
-  QString text = QStringLiteral("C1 t = %1   C2 t = %2")
-                     .arg(r.t1 ? formatNumber(*r.t1) + QStringLiteral(" s") : QStringLiteral("—"),
-                          r.t2 ? formatNumber(*r.t2) + QStringLiteral(" s") : QStringLiteral("—"));
-  if (r.dt()) text += QStringLiteral("   Δt = %1 s").arg(formatNumber(*r.dt()));
-  for (const auto& v : r.values) {
-    text += QStringLiteral("\n%1: %2 / %3 %4")
-                .arg(toQString(v.channel), formatNumber(v.atT1), formatNumber(v.atT2),
-                     toQString(v.unit));
-    if (r.dt()) {
-      text += QStringLiteral("   Δ = %1 %2").arg(formatNumber(v.atT2 - v.atT1), toQString(v.unit));
-    }
-  }
-  return text;
-}
+QString ChannelPlot::cursorText() const { return cursorReadoutText(cursorReadout()); }
 
 void ChannelPlot::exportFigure(const std::string& path, int widthPx, int heightPx) const {
   if (impl_->series.empty()) {

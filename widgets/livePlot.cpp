@@ -27,6 +27,7 @@ namespace rigbench::widgets {
 
 namespace {
 
+using detail::cursorReadoutText;
 using detail::toQString;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -50,11 +51,6 @@ class PointVectorData : public QwtSeriesData<QPointF> {
  private:
   const std::vector<QPointF>& points_;
 };
-
-QString formatNumber(double v) {
-  if (!std::isfinite(v)) return QStringLiteral("—");
-  return QString::number(v, 'g', 5);
-}
 
 }  // namespace
 
@@ -517,25 +513,7 @@ CursorReadout LivePlot::cursorReadout() const {
   return r;
 }
 
-QString LivePlot::cursorText() const {
-  const CursorReadout r = cursorReadout();
-  if (!r.t1 && !r.t2) {
-    return tr("Cursors: left click places C1, right click C2.");
-  }
-  QString text = QStringLiteral("C1 t = %1   C2 t = %2")
-                     .arg(r.t1 ? formatNumber(*r.t1) + QStringLiteral(" s") : QStringLiteral("—"),
-                          r.t2 ? formatNumber(*r.t2) + QStringLiteral(" s") : QStringLiteral("—"));
-  if (r.dt()) text += QStringLiteral("   Δt = %1 s").arg(formatNumber(*r.dt()));
-  for (const auto& v : r.values) {
-    text += QStringLiteral("\n%1: %2 / %3 %4")
-                .arg(toQString(v.channel), formatNumber(v.atT1), formatNumber(v.atT2),
-                     toQString(v.unit));
-    if (r.dt()) {
-      text += QStringLiteral("   Δ = %1 %2").arg(formatNumber(v.atT2 - v.atT1), toQString(v.unit));
-    }
-  }
-  return text;
-}
+QString LivePlot::cursorText() const { return cursorReadoutText(cursorReadout()); }
 
 void LivePlot::poll() {
   impl_->drain();

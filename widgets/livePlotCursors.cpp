@@ -1,5 +1,7 @@
 #include "widgets/livePlotCursors.h"
 
+#include <cmath>
+
 #include <QPen>
 #include <qwt_picker_machine.h>
 #include <qwt_plot.h>
@@ -7,6 +9,8 @@
 #include <qwt_plot_marker.h>
 #include <qwt_plot_picker.h>
 #include <qwt_text.h>
+
+#include "widgets/plotStyle.h"
 
 namespace rigbench::widgets::detail {
 
@@ -61,6 +65,29 @@ void MeasurementCursors::updateMarkers() {
       if (times_[k]) pair[k]->setXValue(*times_[k]);
     }
   }
+}
+
+QString formatReadoutValue(double v) {
+  if (!std::isfinite(v)) return QStringLiteral("—");
+  return QString::number(v, 'g', 5);
+}
+
+QString cursorReadoutText(const CursorReadout& r) {
+  if (!r.t1 && !r.t2) return QObject::tr("Cursors: left click places C1, right click C2.");
+  const auto time = [](const std::optional<double>& t) {
+    return t ? formatReadoutValue(*t) + QStringLiteral(" s") : QStringLiteral("—");
+  };
+  QString text = QStringLiteral("C1 t = %1   C2 t = %2").arg(time(r.t1), time(r.t2));
+  if (r.dt()) text += QStringLiteral("   Δt = %1 s").arg(formatReadoutValue(*r.dt()));
+  for (const auto& v : r.values) {
+    const QString unit = detail::toQString(v.unit);
+    text += QStringLiteral("\n%1: %2 / %3 %4")
+                .arg(detail::toQString(v.channel), formatReadoutValue(v.atT1),
+                     formatReadoutValue(v.atT2), unit);
+    if (r.dt())
+      text += QStringLiteral("   Δ = %1 %2").arg(formatReadoutValue(v.atT2 - v.atT1), unit);
+  }
+  return text;
 }
 
 }  // namespace rigbench::widgets::detail

@@ -9,6 +9,9 @@
 #include <vector>
 
 #include <QObject>
+#include <QString>
+
+#include "widgets/livePlot.h"
 
 class QwtPlot;
 class QwtPlotMarker;
@@ -41,5 +44,12 @@ class MeasurementCursors : public QObject {
   std::vector<QwtPlot*> plots_;
   std::vector<std::array<QwtPlotMarker*, 2>> markers_;
 };
+
+/// A readout value for display: 5 significant digits, "—" for NaN or infinity.
+QString formatReadoutValue(double v);
+
+/// The two cursors' readout as shown under the live and the stored-run plots: C1 and C2 times,
+/// their difference, and per channel the values at both and their difference, with units.
+QString cursorReadoutText(const CursorReadout& readout);
 
 }  // namespace rigbench::widgets::detail
