@@ -65,22 +65,8 @@ int guarded(const char* command, Body body) {
   }
 }
 
-json runJson(const db::RunInfo& r) {
-  return {{"id", r.id},
-          {"startedAt", r.spec.startedAt},
-          {"endedAt", r.endedAt},
-          {"rig", r.rigName},
-          {"controller", r.spec.controller},
-          {"backend", r.spec.backend},
-          {"softwareVersion", r.spec.softwareVersion},
-          {"outcome", db::toString(r.status)},
-          {"tripReason", r.tripReason},
-          {"sampleRateHz", r.spec.sampleRateHz},
-          {"samples", r.sampleCount},
-          {"notes", r.spec.notes},
-          {"tags", r.spec.tags},
-          {"statistics", json::parse(r.statistics.toJson())}};
-}
+// The database's own JSON form of a run (db::runInfoToJson), so scripts see one schema.
+json runJson(const db::RunInfo& r) { return json::parse(db::runInfoToJson(r)); }
 
 std::string joined(const std::vector<std::string>& items) {
   std::string out;
@@ -146,7 +132,6 @@ int runShow(const ShowOptions& o) {
     auto database = openDatabase(o.db.path);
     const db::RunInfo r = database->run(o.run);
     json out = runJson(r);
-    out["configuration"] = json::parse(r.spec.configJson.empty() ? "{}" : r.spec.configJson);
     json channels = json::array();
     for (const auto& c : database->channels(o.run)) {
       channels.push_back({{"name", c.name}, {"unit", c.unit}, {"rateHz", c.rateHz}});
@@ -188,7 +173,7 @@ int runShow(const ShowOptions& o) {
       std::cout << "    t = " << formatNumber(e["timeS"].get<double>(), 6) << " s  "
                 << e["kind"].get<std::string>() << "  " << e["text"].get<std::string>() << "\n";
     }
-    std::cout << "  configuration " << out["configuration"].dump() << "\n";
+    std::cout << "  configuration " << out["config"].dump() << "\n";
     return kOk;
   });
 }

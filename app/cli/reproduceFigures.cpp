@@ -28,7 +28,7 @@ FigureSeries series(std::string name, std::vector<double> x, std::vector<double>
   return s;
 }
 
-// Desired and actual force of a simulated record, time shifted to start at `from`.
+// Desired and actual force of a simulated record.
 std::vector<FigureSeries> desiredVsActual(const sim::Record& r) {
   return {series("desired F_des", r.time, r.command, FigureSeries::Style::Dashed),
           series("actual F_s", r.time, r.force)};

@@ -19,8 +19,8 @@ foreach(expected "outcome      completed" "ticks        1000" "overruns" "drops"
 endforeach()
 
 execute_process(COMMAND "${CLI}" show --db "${db}" 1 --json OUTPUT_VARIABLE show RESULT_VARIABLE rc)
-string(JSON outcome GET "${show}" outcome)
-string(JSON samples GET "${show}" samples)
+string(JSON outcome GET "${show}" status)
+string(JSON samples GET "${show}" sample_count)
 string(JSON controller GET "${show}" controller)
 string(JSON channels LENGTH "${show}" channels)
 if(NOT outcome STREQUAL "completed" OR NOT samples EQUAL 1000 OR NOT controller STREQUAL "pid"
