@@ -11,6 +11,7 @@
 
 #include "app/cli/textFormat.h"
 #include "app/session/experimentSession.h"
+#include "app/session/rigBackends.h"
 #include "core/params/parameterFile.h"
 #include "db/runDatabase.h"
 #include "hw/experiment.h"
@@ -138,7 +139,8 @@ int runRun(const RunOptions& o) {
     }
     const std::string params =
         o.parameterFile.empty() ? defaultParameterFilePath() : o.parameterFile;
-    std::unique_ptr<RigInterface> rig = app::makeBackend(o.backend, params, o.initialAngle);
+    std::unique_ptr<RigInterface> rig =
+        app::makeBackend(o.backend, app::BackendOptions{params, o.initialAngle});
 
     app::SessionOptions options;
     if (!o.noRecord) options.databasePath = o.db.empty() ? db::defaultDatabasePath() : o.db;

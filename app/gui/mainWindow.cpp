@@ -21,7 +21,7 @@
 #include <QToolBar>
 #include <QUndoStack>
 
-#include "app/gui/backends.h"
+#include "app/session/rigBackends.h"
 #include "app/gui/runPlot.h"
 #include "app/session/experimentSession.h"
 #include "core/control/jointControlLaw.h"
@@ -283,7 +283,8 @@ bool MainWindow::arm() {
     std::string error;
     if (!run->experiment.isValid(&error)) throw std::invalid_argument(error);
     run->trajectory = hw::makeTrajectory(run->experiment.trajectory);
-    run->rig = makeBackend(run->experiment.backend, run->trajectory->sample(0.0).position);
+    run->rig = makeBackend(run->experiment.backend,
+                           BackendOptions{"", run->trajectory->sample(0.0).position});
     run->ring = &run->telemetry.addConsumer("gui", 1 << 16);
     run->law = std::make_unique<JointControlLaw>(run->experiment.law, *run->trajectory);
     run->supervisor = std::make_unique<hw::SafetySupervisor>(run->experiment.limits, *run->rig);

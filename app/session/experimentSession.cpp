@@ -9,8 +9,6 @@
 #include "hw/controlLoop.h"
 #include "hw/safetySupervisor.h"
 #include "hw/trajectorySpec.h"
-#include "sim/jointConfig.h"
-#include "sim/simulatedRig.h"
 
 namespace rigbench::app {
 
@@ -19,17 +17,6 @@ namespace {
 constexpr std::size_t kRecorderRing = 1 << 15;  // 32 s at 1 kHz: the pump may fall far behind
 
 }  // namespace
-
-std::unique_ptr<RigInterface> makeBackend(const std::string& name, const std::string& parameterFile,
-                                          double initialAngle) {
-  if (name == "sim") {
-    return std::make_unique<sim::SimulatedRig>(sim::loadJointSimulatorConfig(parameterFile),
-                                               initialAngle);
-  }
-  std::string known;
-  for (const char* n : kBackendNames) known += (known.empty() ? "" : ", ") + std::string(n);
-  throw std::invalid_argument("backend '" + name + "' is not known here (known: " + known + ")");
-}
 
 void recordedFrame(const hw::TelemetrySample& s, double* frame) noexcept {
   const double values[kRecordedChannelCount] = {s.time,

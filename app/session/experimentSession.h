@@ -22,16 +22,6 @@
 
 namespace rigbench::app {
 
-/// Backends the workbench can build by name.
-inline constexpr const char* kBackendNames[] = {"sim"};
-
-/// Builds the backend named `name` ("sim": the full nonlinear joint simulator in lockstep, with
-/// the model of `parameterFile`), at rest at `initialAngle` [rad].
-/// @throws std::invalid_argument for an unknown name (the message lists the known ones) or a bad
-///   parameter file.
-std::unique_ptr<RigInterface> makeBackend(const std::string& name, const std::string& parameterFile,
-                                          double initialAngle);
-
 struct SessionOptions {
   std::string databasePath;  ///< where the run is recorded; empty: not recorded
   std::string notes;

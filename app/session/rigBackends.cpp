@@ -1,0 +1,25 @@
+#include "app/session/rigBackends.h"
+
+#include <stdexcept>
+
+#include "sim/actuatorConfig.h"
+#include "sim/jointConfig.h"
+#include "sim/simulatedRig.h"
+
+namespace rigbench::app {
+
+std::vector<BackendChoice> availableBackends() { return {{"sim", "Simulated rig (sim)"}}; }
+
+std::unique_ptr<RigInterface> makeBackend(const std::string& name, const BackendOptions& options) {
+  if (name == "sim") {
+    const std::string file =
+        options.parameterFile.empty() ? sim::defaultRigFile() : options.parameterFile;
+    return std::make_unique<sim::SimulatedRig>(sim::loadJointSimulatorConfig(file),
+                                               options.initialAngle);
+  }
+  std::string known;
+  for (const BackendChoice& b : availableBackends()) known += (known.empty() ? "" : ", ") + b.name;
+  throw std::invalid_argument("backend '" + name + "' is not known here (known: " + known + ")");
+}
+
+}  // namespace rigbench::app

@@ -1,0 +1,35 @@
+#pragma once
+/// @file rigBackends.h
+/// The rig backends the workbench and the command line can run on, built by name. Built without
+/// Qt in sight (sim's headers use names that Qt defines as macros, such as `signals`).
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/control/rigInterface.h"
+
+namespace rigbench::app {
+
+/// One selectable backend: its RigInterface::name() and a label for the UI.
+struct BackendChoice {
+  std::string name;
+  std::string label;
+};
+
+/// Where and how to reach a backend. Fields a backend does not use are ignored.
+struct BackendOptions {
+  std::string parameterFile;  ///< rig model (TOML) for "sim"; empty: resources/rig.toml
+  double initialAngle = 0.0;  ///< [rad] the simulated arm at rest at the start
+};
+
+/// The backends this build offers, in the order a UI lists them ("sim" first: the default).
+std::vector<BackendChoice> availableBackends();
+
+/// Builds the backend named `name` ("sim": the full nonlinear joint simulator in lockstep).
+/// Setup code.
+/// @throws std::invalid_argument for an unknown name (the message lists the known ones) or a bad
+///   parameter file; as the backend's constructor otherwise.
+std::unique_ptr<RigInterface> makeBackend(const std::string& name, const BackendOptions& options);
+
+}  // namespace rigbench::app
