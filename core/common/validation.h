@@ -41,6 +41,12 @@ class Validator {
     if (!ok) fail(field, value, rule);
     return *this;
   }
+  /// The same for a field whose value is best shown as text (a name, "a -> b").
+  Validator& require(bool ok, const char* field, const std::string& value,
+                     const std::string& rule) {
+    if (!ok) fail(field, value, rule);
+    return *this;
+  }
 
   bool ok() const { return message_.empty(); }
   /// All violations, "; "-separated, each prefixed with the configuration's name.
@@ -57,7 +63,8 @@ class Validator {
   }
 
  private:
-  void fail(const char* field, double value, const std::string& rule) {
+  template <typename Value>
+  void fail(const char* field, const Value& value, const std::string& rule) {
     std::ostringstream out;
     if (!message_.empty()) out << "; ";
     out << where_ << '.' << field << " = " << value << ": " << rule;

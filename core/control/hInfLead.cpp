@@ -24,6 +24,11 @@ HInfLead::HInfLead(const HInfLeadConfig& config) : config_(config) {
   section_ = hInfLeadTustin(config_.spec, config_.inertiaEstimate, config_.sampleTime);
 }
 
+void HInfLead::retune(const HInfLeadConfig& config) noexcept {
+  config_ = config;
+  section_ = hInfLeadTustinSection(config_.spec.omegaA, config_.inertiaEstimate, config_.sampleTime);
+}
+
 Status HInfLead::doUpdate(const PositionControllerInput& in, double* torque) noexcept {
   const double e = in.desiredAngle - in.angle;
   const double u =

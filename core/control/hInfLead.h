@@ -29,6 +29,12 @@ class HInfLead final : public PositionController {
   /// @throws std::invalid_argument for an invalid configuration (message names the field).
   explicit HInfLead(const HInfLeadConfig& config);
   void reset() noexcept override { state_ = HInfLeadState{}; }
+
+  /// New weighting corner, I^ or feedforward from the next update() on: the section is
+  /// re-discretised (Tustin, closed form) and its memory kept, so the output continues from u[k-1].
+  /// @pre `config` is valid and has the running sample time (checked on the setup side).
+  /// @note real-time safe.
+  void retune(const HInfLeadConfig& config) noexcept;
   const FirstOrderSection& coefficients() const { return section_; }
   const HInfLeadConfig& config() const { return config_; }
 

@@ -79,6 +79,59 @@ JointControlLaw::JointControlLaw(const JointControlLawConfig& config, const Traj
       hinf_(config.hinf),
       contact_(config.contact) {}
 
+namespace {
+
+bool sameGeometry(const JointGeometry& a, const JointGeometry& b) {
+  return a.k1 == b.k1 && a.k2 == b.k2 && a.r == b.r && a.rho10 == b.rho10 && a.rho20 == b.rho20 &&
+         a.psi == b.psi;
+}
+
+bool sameVelocityEstimator(const VelocityEstimatorConfig& a, const VelocityEstimatorConfig& b) {
+  return a.sampleTime == b.sampleTime && a.lowPassPole == b.lowPassPole &&
+         a.loadCellStiffness == b.loadCellStiffness;
+}
+
+}  // namespace
+
+bool isRetunable(const JointControlLawConfig& running, const JointControlLawConfig& next,
+                 std::string* error) {
+  std::string invalid;
+  if (!next.isValid(&invalid)) {
+    if (error) *error = invalid;
+    return false;
+  }
+  Validator v("JointControlLawConfig (retune while armed)");
+  const char* fixed = "is fixed for a run: disarm to change it";
+  v.require(next.controller == running.controller, "controller",
+            std::string(toString(running.controller)) + " -> " + toString(next.controller), fixed)
+      .require(sameGeometry(next.geometry, running.geometry), "geometry", std::string("changed"), fixed)
+      .require(sameVelocityEstimator(next.velocity, running.velocity), "velocity", std::string("changed"), fixed)
+      .require(next.contact.forceStepThreshold == running.contact.forceStepThreshold &&
+                   next.contact.actuator == running.contact.actuator,
+               "contact", std::string("changed"), fixed)
+      .require(next.pid.sampleTime == running.pid.sampleTime, "pid.sampleTime", next.pid.sampleTime,
+               fixed)
+      .require(next.hinf.sampleTime == running.hinf.sampleTime, "hinf.sampleTime",
+               next.hinf.sampleTime, fixed);
+  return v.report(error);
+}
+
+void JointControlLaw::retune(const JointControlLawConfig& next) noexcept {
+  pd_.retune(next.pd);
+  pid_.retune(next.pid);
+  hinf_.retune(next.hinf);
+  config_.pd = next.pd;
+  config_.pid = next.pid;
+  config_.hinf = next.hinf;
+  config_.allocation = next.allocation;
+  config_.preloadN = next.preloadN;
+  config_.variableBandwidthFaN = next.variableBandwidthFaN;
+  config_.contactRegulation = next.contactRegulation;
+  config_.contactTorque = next.contactTorque;
+  config_.maxPushForce = next.maxPushForce;
+  config_.maxPullForce = next.maxPullForce;
+}
+
 PositionController& JointControlLaw::activeController() noexcept {
   switch (config_.controller) {
     case ControllerKind::RobustPid:

@@ -51,6 +51,16 @@ struct JointControlLawConfig {
   bool isValid(std::string* error) const;
 };
 
+/// Whether a running control law may be retuned from `running` to `next` (JointControlLaw::retune):
+/// `next` must be valid, and only what can change between two ticks without a restart may differ:
+/// the gains and options of each controller (not their sample times), the allocation, pre-load,
+/// F_a, contact regulation and torque, and the force limits. The geometry, the velocity estimator,
+/// the contact detector and the kind of controller are fixed for a run (changing them needs
+/// fresh filter and controller state: disarm first).
+/// @return false with the field, both values and the rule in `error`. Setup side; may allocate.
+bool isRetunable(const JointControlLawConfig& running, const JointControlLawConfig& next,
+                 std::string* error);
+
 /// What one tick computed, for the command, the telemetry and the supervisor.
 struct JointControlOutput {
   CommandFrame command;
@@ -82,6 +92,13 @@ class JointControlLaw {
   /// Clears controller and filter state, starting the filters at this frame's readings.
   /// @note real-time safe.
   void reset(const SensorFrame& first) noexcept;
+
+  /// Takes the tunable parts of `next` from the next step() on (see isRetunable()); controller
+  /// memory is kept (the robust PID bumplessly, see RobustPid::retune).
+  /// @pre isRetunable(config(), next) holds; the control thread cannot check it without
+  ///   allocating, so the hand-off to it (hw::RetuneChannel) only carries checked configurations.
+  /// @note real-time safe: no allocation, no locks, no I/O; never throws.
+  void retune(const JointControlLawConfig& next) noexcept;
 
   const JointControlLawConfig& config() const { return config_; }
 

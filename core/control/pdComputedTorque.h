@@ -25,6 +25,11 @@ class PdComputedTorque final : public PositionController {
   const PdComputedTorqueConfig& config() const { return config_; }
   void reset() noexcept override {}
 
+  /// New gains, I^ or feedforward from the next update() on (the controller holds no state).
+  /// @pre `config` is valid (checked by the caller on the setup side: retuning must not throw).
+  /// @note real-time safe.
+  void retune(const PdComputedTorqueConfig& config) noexcept { config_ = config; }
+
  private:
   Status doUpdate(const PositionControllerInput& input, double* torque) noexcept override;
   PdComputedTorqueConfig config_;

@@ -24,6 +24,15 @@ RobustPid::RobustPid(const RobustPidConfig& config) : config_(config) {
   if (!config_.isValid(&error)) throw std::invalid_argument(error);
 }
 
+void RobustPid::retune(const RobustPidConfig& config) noexcept {
+  const double before = config_.inertiaEstimate * config_.gains.ki;
+  const double after = config.inertiaEstimate * config.gains.ki;
+  const double integral = state_.integral * before / after;
+  const double limit = config.integralTorqueLimit / after;  // largest |int e| allowed
+  state_.integral = std::clamp(integral, -limit, limit);
+  config_ = config;
+}
+
 Status RobustPid::doUpdate(const PositionControllerInput& in, double* torque) noexcept {
   const RobustPidConfig& c = config_;
   const double e = in.desiredAngle - in.angle;

@@ -41,6 +41,13 @@ class RobustPid final : public PositionController {
   /// Holds (true) or releases (false) the integrator. @note real-time safe.
   void freezeIntegrator(bool frozen) noexcept { state_.frozen = frozen; }
   void reset() noexcept override { state_ = RobustPidState{}; }
+
+  /// New gains, I^, limits or feedforward from the next update() on, bumplessly: the integral is
+  /// rescaled so that the integral torque I^ Ki int e is the same before and after (then clamped
+  /// to the new integralTorqueLimit), so a change of Ki or I^ does not kick the joint.
+  /// @pre `config` is valid and has the running sample time (checked on the setup side).
+  /// @note real-time safe.
+  void retune(const RobustPidConfig& config) noexcept;
   const RobustPidState& state() const { return state_; }
   const RobustPidConfig& config() const { return config_; }
 

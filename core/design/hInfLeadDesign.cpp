@@ -40,10 +40,15 @@ FirstOrderSection hInfLeadTustin(const HInfLeadSpec& spec, double inertiaEstimat
                                  double sampleTime) {
   requireValid(spec, inertiaEstimate);
   Validator("hInfLeadTustin").positive("sampleTime", sampleTime).throwIfInvalid();
-  const double x = spec.omegaA * sampleTime;
+  return hInfLeadTustinSection(spec.omegaA, inertiaEstimate, sampleTime);
+}
+
+FirstOrderSection hInfLeadTustinSection(double omegaA, double inertiaEstimate,
+                                        double sampleTime) noexcept {
+  const double x = omegaA * sampleTime;
   // eq. 5.64: C(z) = I^ wa^2 (6 + x)(1 + ((x - 6)/(x + 6)) z^-1) / ((2 + 3x)(1 + ((3x - 2)/(3x +
   // 2)) z^-1))
-  const double gain = inertiaEstimate * spec.omegaA * spec.omegaA * (6.0 + x) / (2.0 + 3.0 * x);
+  const double gain = inertiaEstimate * omegaA * omegaA * (6.0 + x) / (2.0 + 3.0 * x);
   return FirstOrderSection{gain, gain * (x - 6.0) / (x + 6.0), (3.0 * x - 2.0) / (3.0 * x + 2.0)};
 }
 

@@ -44,4 +44,10 @@ HInfLeadDesign designHInfLead(const HInfLeadSpec& spec, double inertiaEstimate);
 FirstOrderSection hInfLeadTustin(const HInfLeadSpec& spec, double inertiaEstimate,
                                  double sampleTime);
 
+/// The closed form of hInfLeadTustin() without the checks, for the control thread retuning a
+/// running controller. @pre omegaA, inertiaEstimate and sampleTime finite and > 0.
+/// @note real-time safe.
+FirstOrderSection hInfLeadTustinSection(double omegaA, double inertiaEstimate,
+                                        double sampleTime) noexcept;
+
 }  // namespace rigbench

@@ -52,5 +52,25 @@ TEST(HInfLead, CornerAboveNyquistIsRefused) {
   EXPECT_NE(error.find("spec.omegaA = 2000"), std::string::npos) << error;
 }
 
+// Retuned to wa = 30 rad/s the section is eq. 5.64 at x = wa Ts = 0.03, and the next output
+// continues from the kept memory: u = b0' e - a1' u[k-1] + b1' e[k-1].
+TEST(HInfLead, RetuningRediscretisesEquation5_64AndKeepsTheMemory) {
+  HInfLeadConfig config;
+  config.feedforward = false;
+  HInfLead c(config);
+  double u1 = 0.0;
+  ASSERT_EQ(c.update({0.01, 0.0, 0.0, 0.0, 0.0}, &u1), Status::Ok);
+  config.spec.omegaA = 30.0;
+  c.retune(config);
+  const double x = 0.03, gain = 0.71 * 900.0 * (6.0 + x) / (2.0 + 3.0 * x);
+  const double b0 = gain, b1 = gain * (x - 6.0) / (x + 6.0), a1 = (3.0 * x - 2.0) / (3.0 * x + 2.0);
+  EXPECT_NEAR(c.coefficients().b0, b0, 1e-9);
+  EXPECT_NEAR(c.coefficients().b1, b1, 1e-9);
+  EXPECT_NEAR(c.coefficients().a1, a1, 1e-12);
+  double u2 = 0.0;
+  ASSERT_EQ(c.update({0.02, 0.0, 0.0, 0.0, 0.0}, &u2), Status::Ok);
+  EXPECT_NEAR(u2, b0 * 0.02 + b1 * 0.01 - a1 * u1, 1e-9);
+}
+
 }  // namespace
 }  // namespace rigbench

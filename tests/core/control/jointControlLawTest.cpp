@@ -127,5 +127,47 @@ TEST_F(JointControlLawTest, DefaultConfigurationIsValid) {
   EXPECT_TRUE(config.isValid(&error)) << error;
 }
 
+TEST_F(JointControlLawTest, RetunedPdGainsGiveTheNewTorqueAtTheNextTick) {
+  JointControlLaw law(config, hold);
+  JointControlOutput out;
+  const SensorFrame f = frameAt(config.geometry, 0.28, 0.0);
+  law.reset(f);
+  ASSERT_EQ(law.step(f, &out), Status::Ok);
+  JointControlLawConfig next = config;
+  next.pd.gains.kp = 900.0;
+  next.pd.inertiaEstimate = 0.8;
+  ASSERT_TRUE(isRetunable(law.config(), next, nullptr));
+  law.retune(next);
+  ASSERT_EQ(law.step(f, &out), Status::Ok);
+  // Still at rest: tau = I^ Kp e with the new values.
+  EXPECT_NEAR(out.torque, 0.8 * 900.0 * 0.02, 1e-9);
+  EXPECT_DOUBLE_EQ(law.config().pd.gains.kp, 900.0);
+}
+
+TEST_F(JointControlLawTest, RetuneAcceptsAllocationPreloadAndLimitsButNotTheControllerKind) {
+  JointControlLawConfig next = config;
+  next.preloadN = 100.0;
+  next.variableBandwidthFaN = 50.0;
+  next.maxPushForce = 800.0;
+  std::string error;
+  EXPECT_TRUE(isRetunable(config, next, &error)) << error;
+
+  next = config;
+  next.controller = ControllerKind::RobustPid;
+  EXPECT_FALSE(isRetunable(config, next, &error));
+  EXPECT_NE(error.find("controller = pd -> pid"), std::string::npos) << error;
+  EXPECT_NE(error.find("disarm"), std::string::npos) << error;
+
+  next = config;
+  next.geometry.r += 1e-3;
+  EXPECT_FALSE(isRetunable(config, next, &error));
+  EXPECT_NE(error.find("geometry"), std::string::npos) << error;
+
+  next = config;
+  next.pd.gains.kp = -1.0;  // invalid in itself: the configuration's own message
+  EXPECT_FALSE(isRetunable(config, next, &error));
+  EXPECT_NE(error.find("kp = -1"), std::string::npos) << error;
+}
+
 }  // namespace
 }  // namespace rigbench

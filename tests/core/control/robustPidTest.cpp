@@ -79,5 +79,33 @@ TEST(RobustPid, UnstableGainsAreRefusedAtConstruction) {
   EXPECT_THROW(RobustPid pid(c), std::invalid_argument);
 }
 
+// Retuning keeps I^ Ki int e: right after a change of Ki and I^ the torque is
+// I^new (Kp e + Kd e') + (integral torque before) + I^new Ki_new e Ts (this step's integration).
+TEST(RobustPid, RetuningKeepsTheIntegralTorqueSoTheJointIsNotKicked) {
+  RobustPid pid(RobustPidConfig{});
+  double tau = 0.0;
+  for (int k = 0; k < 200; ++k) ASSERT_EQ(pid.update({0.05, 0.0, 0.0, 0.0, 0.0}, &tau), Status::Ok);
+  const double integralTorque = 0.71 * 248.1 * 200 * 0.05 * 1e-3;
+  ASSERT_NEAR(0.71 * 248.1 * pid.state().integral, integralTorque, 1e-12);
+
+  RobustPidConfig next;
+  next.gains = PidGains{200.0, 30.0, 600.0};
+  next.inertiaEstimate = 0.8;
+  pid.retune(next);
+  EXPECT_NEAR(0.8 * 600.0 * pid.state().integral, integralTorque, 1e-12);
+  ASSERT_EQ(pid.update({0.05, 0.0, 0.0, 0.0, 0.0}, &tau), Status::Ok);
+  EXPECT_NEAR(tau, 0.8 * 200.0 * 0.05 + integralTorque + 0.8 * 600.0 * 0.05 * 1e-3, 1e-12);
+}
+
+TEST(RobustPid, RetuningToASmallerIntegralLimitClampsTheIntegral) {
+  RobustPid pid(RobustPidConfig{});
+  double tau = 0.0;
+  for (int k = 0; k < 1000; ++k) ASSERT_EQ(pid.update({0.1, 0.0, 0.0, 0.0, 0.0}, &tau), Status::Ok);
+  RobustPidConfig next;
+  next.integralTorqueLimit = 0.5;  // below the 0.71 * 248.1 * 0.1 = 17.6 N m accumulated
+  pid.retune(next);
+  EXPECT_NEAR(0.71 * 248.1 * pid.state().integral, 0.5, 1e-12);
+}
+
 }  // namespace
 }  // namespace rigbench
