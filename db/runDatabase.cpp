@@ -314,6 +314,25 @@ void migrateToV2(sqlite3* db, const std::string& path,
   exec("ALTER TABLE runs DROP COLUMN tags;");
 }
 
+/// Version 3: events may be parameter changes made while armed (kind 'parameter_change'). SQLite
+/// cannot alter a CHECK constraint, so the events table is rebuilt with its rows and index.
+void migrateToV3(const std::function<void(const std::string&)>& exec) {
+  exec(
+      "CREATE TABLE events_v3("
+      "id INTEGER PRIMARY KEY, "
+      "run_id INTEGER NOT NULL REFERENCES runs(id) ON DELETE CASCADE, "
+      "t REAL NOT NULL, "
+      "kind TEXT NOT NULL CHECK(kind IN "
+      "('contact', 'trip', 'mode_switch', 'annotation', 'parameter_change')), "
+      "text TEXT NOT NULL DEFAULT '', "
+      "payload_json TEXT NOT NULL DEFAULT '');"
+      "INSERT INTO events_v3(id, run_id, t, kind, text, payload_json) "
+      "SELECT id, run_id, t, kind, text, payload_json FROM events;"
+      "DROP TABLE events;"
+      "ALTER TABLE events_v3 RENAME TO events;"
+      "CREATE INDEX events_run ON events(run_id, t);");
+}
+
 }  // namespace
 
 void RunDatabase::Impl::migrateAndRecover() {
@@ -347,6 +366,7 @@ void RunDatabase::Impl::migrateAndRecover() {
       auto run = [this](const std::string& sql) { exec(sql); };
       if (fileVersion < 1) exec(kSchemaV1);
       if (fileVersion < 2) migrateToV2(db, path, run);
+      if (fileVersion < 3) migrateToV3(run);
       exec("PRAGMA application_id = " + std::to_string(kApplicationId));
       exec("PRAGMA user_version = " + std::to_string(kSchemaVersion));
       exec("COMMIT");

@@ -35,7 +35,8 @@ E fromString(const char* what, const std::string& text, const char* const (&name
 
 const char* const kKindNames[] = {"model", "calibration"};
 const char* const kStatusNames[] = {"recording", "completed", "aborted", "tripped", "interrupted"};
-const char* const kEventNames[] = {"contact", "trip", "mode_switch", "annotation"};
+const char* const kEventNames[] = {"contact", "trip", "mode_switch", "annotation",
+                                   "parameter_change"};
 }  // namespace
 
 const char* toString(ParameterSetKind kind) { return kKindNames[static_cast<int>(kind)]; }

@@ -116,8 +116,8 @@ struct ChannelSpec {
 };
 
 /// Kinds of events in a run.
-enum class EventKind { Contact, Trip, ModeSwitch, Annotation };
-/// "contact", "trip", "mode_switch", "annotation".
+enum class EventKind { Contact, Trip, ModeSwitch, Annotation, ParameterChange };
+/// "contact", "trip", "mode_switch", "annotation", "parameter_change".
 const char* toString(EventKind kind);
 /// Inverse of toString(EventKind). @throws std::invalid_argument for any other text.
 EventKind eventKindFromString(const std::string& text);

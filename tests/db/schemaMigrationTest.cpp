@@ -27,7 +27,7 @@ TEST(SchemaMigration, AStoredVersion1FileIsUpgradedInPlaceAndKeepsItsRunsSamples
   }
   {
     RunDatabase db(path);
-    EXPECT_EQ(db.schemaVersion(), 2);
+    EXPECT_EQ(db.schemaVersion(), RunDatabase::kSchemaVersion);
     const RunInfo first = db.run(1);
     EXPECT_EQ(first.rigName, "joint prototype");
     EXPECT_EQ(first.status, RunStatus::Completed);
@@ -43,9 +43,15 @@ TEST(SchemaMigration, AStoredVersion1FileIsUpgradedInPlaceAndKeepsItsRunsSamples
     ASSERT_EQ(db.findRuns(f).size(), 1u);
     db.addTag(2, "after, upgrade");  // commas are fine in a tag now
     EXPECT_EQ(db.run(2).spec.tags, std::vector<std::string>{"after, upgrade"});
+    // v3: the rebuilt events table kept the v1 row and takes parameter changes.
+    db.addEvent(1, Event{0, 0.002, EventKind::ParameterChange, "pd.gains.kp: 632 -> 700", ""});
+    const std::vector<Event> events = db.events(1);
+    ASSERT_EQ(events.size(), 2u);
+    EXPECT_EQ(events[0].kind, EventKind::Annotation);
+    EXPECT_EQ(events[1].kind, EventKind::ParameterChange);
   }
   test::RawDb raw(path);
-  EXPECT_EQ(raw.scalar("PRAGMA user_version"), "2");
+  EXPECT_EQ(raw.scalar("PRAGMA user_version"), "3");
   EXPECT_EQ(raw.scalar("PRAGMA integrity_check"), "ok");
   EXPECT_EQ(raw.scalar("SELECT count(*) FROM pragma_table_info('runs') WHERE name = 'tags'"), "0");
   EXPECT_EQ(raw.scalar("PRAGMA foreign_key_check"), "");
