@@ -64,6 +64,7 @@ ControlLoop::ControlLoop(const ControlLoopConfig& config, JointControlLaw& law,
       supervisor_(supervisor),
       rig_(rig),
       telemetry_(telemetry),
+      law_(law),
       tick_(law, supervisor, rig, telemetry),
       jitter_(config.jitterBinWidth, config.jitterBins),
       overrunLog_(config.overrunLogCapacity) {}
@@ -220,6 +221,8 @@ void ControlLoop::loop() noexcept {
         if (runPeriods >= target) break;
       }
     }
+    if (retune_ != nullptr)
+      retune_->applyPending(law_, tick, static_cast<double>(runPeriods) * period_);
     trip = tick_.step(static_cast<double>(runPeriods) * period_, now, tick, paused);
     ++tick;
     ticks_.store(tick, std::memory_order_release);
@@ -266,6 +269,13 @@ ExperimentResult ControlLoop::wait() {
     result_.drops.push_back({telemetry_.consumerName(i), telemetry_.drops(i) - before});
   }
   return result_;
+}
+
+void ControlLoop::attachRetuneChannel(RetuneChannel* channel) {
+  if (running() || thread_.joinable()) {
+    throw std::logic_error("ControlLoop.attachRetuneChannel: a run is active");
+  }
+  retune_ = channel;
 }
 
 ExperimentResult ControlLoop::run() {

@@ -14,6 +14,7 @@
 #include "core/control/rigInterface.h"
 #include "hw/controlTick.h"
 #include "hw/jitterStatistics.h"
+#include "hw/retuneChannel.h"
 #include "hw/runResult.h"
 #include "hw/safetySupervisor.h"
 #include "hw/telemetry.h"
@@ -77,6 +78,12 @@ class ControlLoop {
   /// start() then wait().
   ExperimentResult run();
 
+  /// Parameter changes while armed: from the next start() on, every tick first applies the
+  /// changes queued in `channel` (which must outlive the run), so a change takes effect at a tick
+  /// boundary and never in the middle of one. nullptr detaches.
+  /// @throws std::logic_error while a run is active.
+  void attachRetuneChannel(RetuneChannel* channel);
+
   /// Pauses (true) or resumes (false): while paused the run time and the trajectory stop, the
   /// joint is held at the desired angle of the pause instant, and supervision and telemetry go
   /// on. Any thread.
@@ -104,6 +111,8 @@ class ControlLoop {
   SafetySupervisor& supervisor_;
   RigInterface& rig_;
   Telemetry& telemetry_;
+  JointControlLaw& law_;
+  RetuneChannel* retune_ = nullptr;
   ControlTick tick_;
   JitterHistogram jitter_;
   std::vector<OverrunRecord> overrunLog_;  // sized at construction; overrunCount_ entries used

@@ -26,7 +26,8 @@ HInfLead::HInfLead(const HInfLeadConfig& config) : config_(config) {
 
 void HInfLead::retune(const HInfLeadConfig& config) noexcept {
   config_ = config;
-  section_ = hInfLeadTustinSection(config_.spec.omegaA, config_.inertiaEstimate, config_.sampleTime);
+  section_ =
+      hInfLeadTustinSection(config_.spec.omegaA, config_.inertiaEstimate, config_.sampleTime);
 }
 
 Status HInfLead::doUpdate(const PositionControllerInput& in, double* torque) noexcept {

@@ -104,8 +104,10 @@ bool isRetunable(const JointControlLawConfig& running, const JointControlLawConf
   const char* fixed = "is fixed for a run: disarm to change it";
   v.require(next.controller == running.controller, "controller",
             std::string(toString(running.controller)) + " -> " + toString(next.controller), fixed)
-      .require(sameGeometry(next.geometry, running.geometry), "geometry", std::string("changed"), fixed)
-      .require(sameVelocityEstimator(next.velocity, running.velocity), "velocity", std::string("changed"), fixed)
+      .require(sameGeometry(next.geometry, running.geometry), "geometry", std::string("changed"),
+               fixed)
+      .require(sameVelocityEstimator(next.velocity, running.velocity), "velocity",
+               std::string("changed"), fixed)
       .require(next.contact.forceStepThreshold == running.contact.forceStepThreshold &&
                    next.contact.actuator == running.contact.actuator,
                "contact", std::string("changed"), fixed)

@@ -55,7 +55,8 @@ TEST(RunDatabase, AFileFromANewerSchemaIsRefusedWithAClearMessageAndLeftUnchange
     FAIL() << "a version 99 file was opened";
   } catch (const std::runtime_error& e) {
     const std::string message = e.what();
-    EXPECT_NE(message.find("schema version 99 is newer than this program's " + std::to_string(RunDatabase::kSchemaVersion)),
+    EXPECT_NE(message.find("schema version 99 is newer than this program's " +
+                           std::to_string(RunDatabase::kSchemaVersion)),
               std::string::npos)
         << message;
   }

@@ -432,6 +432,37 @@ TEST(ControlLoopThreads, PauseFromAnotherThreadStopsTheRunTimeAndHoldsTheJoint) 
   EXPECT_NEAR(samples.back().angle, samples.back().desiredAngle, 0.01);
 }
 
+TEST(ControlLoopThreads, AGainChangeFromAnotherThreadTakesEffectAtATickBoundary) {
+  Bench b({}, wallClockConfig(0.4), Bench::wallClockRig());
+  RetuneChannel channel(b.law.config());
+  b.loop->attachRetuneChannel(&channel);
+  JointControlLawConfig next = b.law.config();
+  next.pd.gains.kp = 400.0;
+  next.pd.gains.kd = 28.0;
+  std::uint64_t id = 0;
+  std::thread operatorThread([&] {
+    waitForTicks(*b.loop, 100);
+    id = channel.offer(next, nullptr);
+  });
+  const ExperimentResult r = b.loop->run();
+  operatorThread.join();
+  ASSERT_EQ(r.outcome, RunOutcome::Completed) << describe(r.trip);
+  RetuneRecord record;
+  ASSERT_TRUE(channel.collectApplied(&record));
+  EXPECT_EQ(record.id, id);
+  EXPECT_GE(record.tick, 100u);
+  EXPECT_LT(record.tick, r.ticks);
+  EXPECT_DOUBLE_EQ(b.law.config().pd.gains.kp, 400.0);
+  // The tick that took the change computed its torque with the new gains: at that sample
+  // tau = I^ (gamma_des'' + Kp e + Kd e') with the samples' own values.
+  for (const TelemetrySample& s : b.drain()) {
+    if (s.tick != record.tick) continue;
+    const double tau = 0.71 * (s.desiredAcceleration + 400.0 * (s.desiredAngle - s.angle) +
+                               28.0 * (s.desiredVelocity - s.velocity));
+    EXPECT_NEAR(s.torque, tau, 1e-9);
+  }
+}
+
 // --- telemetry and real time ------------------------------------------------------------------
 
 TEST(ControlLoopTelemetry, AStalledConsumerDropsAndCountsWhileTheLoopKeepsItsPeriod) {
