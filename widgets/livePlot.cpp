@@ -18,6 +18,7 @@
 #include <qwt_plot_canvas.h>
 #include <qwt_plot_curve.h>
 #include <qwt_plot_directpainter.h>
+#include <qwt_plot_marker.h>
 #include <qwt_series_data.h>
 
 #include "widgets/livePlotCursors.h"
@@ -35,6 +36,13 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kScrollKeep = 0.75;
 // Extra room when a value leaves the y range, so that a growing signal does not refit every frame.
 constexpr double kGrowthMargin = 0.25;
+// Marks of run events are the plot items of this type (so they can be removed without the curves).
+constexpr int kEventMarkerRtti = QwtPlotItem::Rtti_PlotUserItem + 17;
+
+class EventMarker final : public QwtPlotMarker {
+ public:
+  int rtti() const override { return kEventMarkerRtti; }
+};
 
 /// QwtSeriesData over a vector of points the plot owns and appends to.
 class PointVectorData : public QwtSeriesData<QPointF> {
@@ -98,6 +106,32 @@ struct LivePlot::Impl {
   std::size_t incrementalPaints = 0;
   int columnsUsed = 0;
   std::vector<MinMaxDecimator::Point> scratch;
+  std::vector<std::pair<double, QString>> events;
+
+  /// Puts event `index`'s line on every panel (its label on the first).
+  void attachEventMarker(std::size_t index) {
+    for (std::size_t k = 0; k < panels.size(); ++k) {
+      auto* m = new EventMarker();  // owned by the plot
+      m->setLineStyle(QwtPlotMarker::VLine);
+      m->setLinePen(QPen(QColor(110, 110, 110), 1.0, Qt::DotLine));
+      m->setXValue(events[index].first);
+      if (k == 0) {
+        QwtText text(events[index].second);
+        QFont font = panels[k]->plot->axisFont(QwtPlot::xBottom);
+        text.setFont(font);
+        text.setColor(QColor(80, 80, 80));
+        m->setLabel(text);
+        m->setLabelAlignment(Qt::AlignRight | Qt::AlignTop);
+        m->setLabelOrientation(Qt::Vertical);
+      }
+      m->attach(panels[k]->plot);
+    }
+  }
+
+  void clearEvents() {
+    events.clear();
+    for (auto& p : panels) p->plot->detachItems(kEventMarkerRtti, true);
+  }
 
   const LiveChannelBuffer& viewData() const { return frozen && frozenData ? *frozenData : *buffer; }
 
@@ -181,6 +215,7 @@ struct LivePlot::Impl {
       panels[i]->plot->setAxisTitle(QwtPlot::xBottom, QString());
     }
     detail::alignLeftAxes(plots);
+    for (std::size_t i = 0; i < events.size(); ++i) attachEventMarker(i);
     cursors->setPlots(plots);
     needsRebuild = true;
   }
@@ -311,6 +346,7 @@ struct LivePlot::Impl {
   void append(const hw::TelemetrySample& s) {
     if (!buffer->empty() && s.time < buffer->time(buffer->size() - 1)) {
       buffer->clear();
+      clearEvents();
       needsRebuild = true;
     }
     buffer->append(s);
@@ -525,6 +561,14 @@ void LivePlot::poll() {
 }
 
 void LivePlot::pushForTest(const hw::TelemetrySample& sample) { impl_->append(sample); }
+
+void LivePlot::addEventMarker(double timeS, const QString& label) {
+  impl_->events.emplace_back(timeS, label);
+  impl_->attachEventMarker(impl_->events.size() - 1);
+  impl_->needsRebuild = true;  // a full replot draws the line
+}
+
+std::vector<std::pair<double, QString>> LivePlot::eventMarkers() const { return impl_->events; }
 
 std::uint64_t LivePlot::drops() const { return impl_->ring ? impl_->ring->drops() : 0; }
 

@@ -99,6 +99,13 @@ class LivePlot : public QWidget {
   /// The readout as shown under the plots.
   QString cursorText() const;
 
+  /// Marks an event of the run (a parameter change, a contact) at `timeS` [s, run time] with a
+  /// vertical line on every plot, labelled on the top one (keep `label` short: a few words). A new
+  /// run (its clock restarting) clears the marks with the data.
+  void addEventMarker(double timeS, const QString& label);
+  /// The marks shown, oldest first.
+  std::vector<std::pair<double, QString>> eventMarkers() const;
+
   /// Drains the ring and updates the view once (what the timer does).
   void poll();
   /// Appends a sample as if it came from the ring (for tests and replays; no ring needed).

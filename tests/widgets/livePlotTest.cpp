@@ -208,6 +208,25 @@ TEST_F(LivePlotTest, ANewRunWhoseClockRestartsClearsTheOldData) {
   EXPECT_DOUBLE_EQ(plot.timeAxis().first, 0.0);
 }
 
+TEST_F(LivePlotTest, EventMarksAreKeptForTheRunAndClearedWithItsData) {
+  LivePlot plot;
+  plot.setRefreshing(false);
+  for (std::uint64_t k = 0; k < 2000; ++k) plot.pushForTest(sampleAt(k));
+  plot.addEventMarker(1.234, QStringLiteral("gains #1"));
+  plot.poll();
+  ASSERT_EQ(plot.eventMarkers().size(), 1U);
+  EXPECT_DOUBLE_EQ(plot.eventMarkers()[0].first, 1.234);
+  plot.setChannels({LiveChannel::Angle, LiveChannel::Torque});  // rebuilt plots keep the marks
+  EXPECT_EQ(plot.eventMarkers().size(), 1U);
+  plot.resize(900, 600);
+  plot.show();
+  plot.poll();
+  saveScreenshot(plot, "livePlotEventMarker.png");
+  for (std::uint64_t k = 0; k < 10; ++k) plot.pushForTest(sampleAt(k));  // the clock restarts
+  plot.poll();
+  EXPECT_TRUE(plot.eventMarkers().empty());
+}
+
 TEST_F(LivePlotTest, RefusesBadSettingsNamingTheField) {
   LivePlot plot;
   try {
