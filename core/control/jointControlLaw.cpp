@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "core/allocation/forceAllocation.h"
@@ -116,6 +117,38 @@ bool isRetunable(const JointControlLawConfig& running, const JointControlLawConf
       .require(next.hinf.sampleTime == running.hinf.sampleTime, "hinf.sampleTime",
                next.hinf.sampleTime, fixed);
   return v.report(error);
+}
+
+std::string describeRetune(const JointControlLawConfig& a, const JointControlLawConfig& b) {
+  std::ostringstream out;
+  out.precision(6);
+  auto field = [&out](const char* name, auto before, auto after) {
+    if (before == after) return;
+    if (out.tellp() > 0) out << ", ";
+    out << name << ' ' << before << " -> " << after;
+  };
+  field("pd.kp", a.pd.gains.kp, b.pd.gains.kp);
+  field("pd.kd", a.pd.gains.kd, b.pd.gains.kd);
+  field("pd.inertiaEstimate", a.pd.inertiaEstimate, b.pd.inertiaEstimate);
+  field("pd.feedforward", a.pd.feedforward, b.pd.feedforward);
+  field("pid.kp", a.pid.gains.kp, b.pid.gains.kp);
+  field("pid.kd", a.pid.gains.kd, b.pid.gains.kd);
+  field("pid.ki", a.pid.gains.ki, b.pid.gains.ki);
+  field("pid.inertiaEstimate", a.pid.inertiaEstimate, b.pid.inertiaEstimate);
+  field("pid.feedforward", a.pid.feedforward, b.pid.feedforward);
+  field("pid.integralTorqueLimit", a.pid.integralTorqueLimit, b.pid.integralTorqueLimit);
+  field("pid.torqueLimit", a.pid.torqueLimit, b.pid.torqueLimit);
+  field("hinf.omegaA", a.hinf.spec.omegaA, b.hinf.spec.omegaA);
+  field("hinf.inertiaEstimate", a.hinf.inertiaEstimate, b.hinf.inertiaEstimate);
+  field("hinf.feedforward", a.hinf.feedforward, b.hinf.feedforward);
+  field("allocation", std::string(toString(a.allocation)), std::string(toString(b.allocation)));
+  field("preloadN", a.preloadN, b.preloadN);
+  field("variableBandwidthFaN", a.variableBandwidthFaN, b.variableBandwidthFaN);
+  field("contactRegulation", a.contactRegulation, b.contactRegulation);
+  field("contactTorque", a.contactTorque, b.contactTorque);
+  field("maxPushForce", a.maxPushForce, b.maxPushForce);
+  field("maxPullForce", a.maxPullForce, b.maxPullForce);
+  return out.str();
 }
 
 void JointControlLaw::retune(const JointControlLawConfig& next) noexcept {

@@ -61,6 +61,10 @@ struct JointControlLawConfig {
 bool isRetunable(const JointControlLawConfig& running, const JointControlLawConfig& next,
                  std::string* error);
 
+/// The tunable fields that differ between `before` and `after`, as "field old -> new" joined by
+/// ", " (e.g. "pd.kp 632 -> 700, preloadN 0 -> 50"); empty when none differ. Setup side.
+std::string describeRetune(const JointControlLawConfig& before, const JointControlLawConfig& after);
+
 /// What one tick computed, for the command, the telemetry and the supervisor.
 struct JointControlOutput {
   CommandFrame command;

@@ -144,6 +144,16 @@ TEST_F(JointControlLawTest, RetunedPdGainsGiveTheNewTorqueAtTheNextTick) {
   EXPECT_DOUBLE_EQ(law.config().pd.gains.kp, 900.0);
 }
 
+TEST_F(JointControlLawTest, DescribeRetuneListsExactlyTheChangedFields) {
+  JointControlLawConfig next = config;
+  EXPECT_EQ(describeRetune(config, next), "");
+  next.pd.gains.kp = 700.0;
+  next.preloadN = 50.0;
+  next.allocation = AllocationKind::MinimumInfinityNorm;
+  EXPECT_EQ(describeRetune(config, next),
+            "pd.kp 632 -> 700, allocation min_2norm -> min_infnorm, preloadN 0 -> 50");
+}
+
 TEST_F(JointControlLawTest, RetuneAcceptsAllocationPreloadAndLimitsButNotTheControllerKind) {
   JointControlLawConfig next = config;
   next.preloadN = 100.0;
