@@ -66,3 +66,9 @@ if(TARGET app_tests)
   target_compile_definitions(app_tests PRIVATE
     RIGBENCH_SCREENSHOT_DIR="${CMAKE_BINARY_DIR}/screenshots")
 endif()
+
+# hw_tests compare the runtime on the simulated backend with the offline simulator
+# (tests/hw/lockstepMatchesOfflineTest.cpp), so they link the sim layer too.
+if(TARGET hw_tests AND TARGET rigbench_sim)
+  target_link_libraries(hw_tests PRIVATE rigbench_sim)
+endif()
