@@ -30,3 +30,14 @@ if(RIGBENCH_GUI_SOURCES AND TARGET rigbench_widgets AND TARGET rigbench_sim AND 
   rigbench_target(rigbench)
   target_link_libraries(rigbench PRIVATE rigbench_app)
 endif()
+
+# rig-emulator: the rig's controller card on the network (docs/emulator.md). Its logic is the
+# library rigbench_emulator, so that tests can run an emulator in-process.
+if(TARGET rigbench_sim AND TARGET rigbench_hw)
+  add_library(rigbench_emulator STATIC "${CMAKE_CURRENT_SOURCE_DIR}/emulator/rigEmulator.cpp")
+  rigbench_target(rigbench_emulator)
+  target_link_libraries(rigbench_emulator PUBLIC rigbench_hw rigbench_sim)
+  add_executable(rig-emulator "${CMAKE_CURRENT_SOURCE_DIR}/emulator/main.cpp")
+  rigbench_target(rig-emulator)
+  target_link_libraries(rig-emulator PRIVATE rigbench_emulator CLI11::CLI11)
+endif()

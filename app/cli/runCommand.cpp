@@ -15,6 +15,7 @@
 #include "core/params/parameterFile.h"
 #include "db/runDatabase.h"
 #include "hw/experiment.h"
+#include "hw/networkedRig.h"
 
 namespace rigbench::cli {
 
@@ -23,6 +24,7 @@ namespace {
 struct RunOptions {
   std::string config;
   std::string backend = "sim";
+  std::string rigAddress = "127.0.0.1:47800";
   std::string parameterFile;
   std::string controller;
   std::string allocation;
@@ -100,7 +102,8 @@ hw::Experiment buildExperiment(const RunOptions& o) {
                                 "': use standard, via_points, step, sinusoid, chirp or prbs");
   }
   // The sim backend runs in lockstep: as fast as possible unless the wall clock is asked for.
-  e.loop.asFastAsPossible = !o.realtime;
+  // Every other backend (a rig on its own clock) runs on the wall clock.
+  e.loop.asFastAsPossible = !o.realtime && o.backend == "sim";
   return e;
 }
 
@@ -127,6 +130,30 @@ void printResult(const app::SessionResult& r, std::ostream& out) {
   if (r.run != 0) out << "recorded     run " << r.run << " (" << r.framesRecorded << " frames)\n";
 }
 
+/// The link's counters after a run on a networked rig (nothing for other backends).
+void printLink(const RigInterface& rig, std::ostream& out) {
+  const auto* net = dynamic_cast<const hw::NetworkedRig*>(&rig);
+  if (net == nullptr) return;
+  if (!net->armError().empty()) out << "rig          " << net->armError() << "\n";
+  const hw::LinkStatistics l = net->statistics();
+  out << "link         " << l.framesReceived << " frames received, " << l.lost << " lost, "
+      << l.late << " late, " << l.duplicate << " duplicate, " << l.outOfOrder
+      << " out-of-order, " << l.malformed << " malformed; " << l.commandsSent
+      << " commands sent, " << l.sendFailures << " send failures\n";
+  out << "link timing  max transit " << formatNumber(l.maxTransit * 1e3, 4)
+      << " ms, handshake round trip " << formatNumber(l.handshakeRoundTrip * 1e3, 4)
+      << " ms, clock offset " << formatNumber(l.clockOffset, 6) << " s\n";
+  if (l.safeStateUnixTime > 0.0) {
+    // Unix times with microseconds, so a test can compare them with a kill's time stamp.
+    std::ostringstream times;
+    times.setf(std::ios::fixed);
+    times.precision(6);
+    times << "link times   last frame at unix " << l.lastFrameUnixTime
+          << " s, safe state at unix " << l.safeStateUnixTime << " s\n";
+    out << times.str();
+  }
+}
+
 int runRun(const RunOptions& o) {
   try {
     const hw::Experiment experiment = buildExperiment(o);
@@ -140,7 +167,7 @@ int runRun(const RunOptions& o) {
     const std::string params =
         o.parameterFile.empty() ? defaultParameterFilePath() : o.parameterFile;
     std::unique_ptr<RigInterface> rig =
-        app::makeBackend(o.backend, app::BackendOptions{params, o.initialAngle});
+        app::makeBackend(o.backend, app::BackendOptions{params, o.initialAngle, o.rigAddress});
 
     app::SessionOptions options;
     if (!o.noRecord) options.databasePath = o.db.empty() ? db::defaultDatabasePath() : o.db;
@@ -166,6 +193,7 @@ int runRun(const RunOptions& o) {
     gSession = nullptr;
     std::cerr << "\n";
     printResult(result, std::cout);
+    printLink(*rig, std::cout);
     switch (result.result.outcome) {
       case hw::RunOutcome::Completed:
         return 0;
@@ -193,7 +221,16 @@ void addRunCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("run", "Run an experiment on a rig backend and record it");
   cmd->add_option("--config", o->config, "Experiment configuration (JSON, rigbench-experiment/1)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--backend", o->backend, "Backend: sim")->capture_default_str();
+  std::string backends;
+  for (const app::BackendChoice& b : app::availableBackends()) {
+    backends += (backends.empty() ? "" : ", ") + b.name;
+  }
+  cmd->add_option("--backend", o->backend,
+                  "Backend: " + backends +
+                      " (emulator: a running rig-emulator at --rig-address, on the wall clock)")
+      ->capture_default_str();
+  cmd->add_option("--rig-address", o->rigAddress, "HOST:PORT of the rig-emulator")
+      ->capture_default_str();
   cmd->add_option("--params", o->parameterFile, "Rig parameter file (TOML)");
   cmd->add_option("--controller", o->controller, "pd, pid or hinf");
   cmd->add_option("--allocation", o->allocation, "min_2norm or min_infnorm");

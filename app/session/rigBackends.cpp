@@ -2,13 +2,16 @@
 
 #include <stdexcept>
 
+#include "hw/networkedRig.h"
 #include "sim/actuatorConfig.h"
 #include "sim/jointConfig.h"
 #include "sim/simulatedRig.h"
 
 namespace rigbench::app {
 
-std::vector<BackendChoice> availableBackends() { return {{"sim", "Simulated rig (sim)"}}; }
+std::vector<BackendChoice> availableBackends() {
+  return {{"sim", "Simulated rig (sim)"}, {"emulator", "Networked rig-emulator (emulator)"}};
+}
 
 std::unique_ptr<RigInterface> makeBackend(const std::string& name, const BackendOptions& options) {
   if (name == "sim") {
@@ -16,6 +19,11 @@ std::unique_ptr<RigInterface> makeBackend(const std::string& name, const Backend
         options.parameterFile.empty() ? sim::defaultRigFile() : options.parameterFile;
     return std::make_unique<sim::SimulatedRig>(sim::loadJointSimulatorConfig(file),
                                                options.initialAngle);
+  }
+  if (name == "emulator") {
+    hw::NetworkedRigConfig config;
+    hw::parseRigAddress(options.rigAddress, &config);
+    return std::make_unique<hw::NetworkedRig>(config);
   }
   std::string known;
   for (const BackendChoice& b : availableBackends()) known += (known.empty() ? "" : ", ") + b.name;

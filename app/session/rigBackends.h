@@ -21,15 +21,18 @@ struct BackendChoice {
 struct BackendOptions {
   std::string parameterFile;  ///< rig model (TOML) for "sim"; empty: resources/rig.toml
   double initialAngle = 0.0;  ///< [rad] the simulated arm at rest at the start
+  /// "HOST:PORT" of a running rig-emulator for "emulator" (hw::NetworkedRig).
+  std::string rigAddress = "127.0.0.1:47800";
 };
 
 /// The backends this build offers, in the order a UI lists them ("sim" first: the default).
 std::vector<BackendChoice> availableBackends();
 
-/// Builds the backend named `name` ("sim": the full nonlinear joint simulator in lockstep).
+/// Builds the backend named `name` ("sim": the full nonlinear joint simulator in lockstep;
+/// "emulator": a rig-emulator at options.rigAddress over UDP, on the wall clock).
 /// Setup code.
-/// @throws std::invalid_argument for an unknown name (the message lists the known ones) or a bad
-///   parameter file; as the backend's constructor otherwise.
+/// @throws std::invalid_argument for an unknown name (the message lists the known ones), a bad
+///   parameter file or a bad rig address; as the backend's constructor otherwise.
 std::unique_ptr<RigInterface> makeBackend(const std::string& name, const BackendOptions& options);
 
 }  // namespace rigbench::app

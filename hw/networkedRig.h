@@ -1,0 +1,151 @@
+#pragma once
+/// @file networkedRig.h
+/// The networked rig backend ("emulator"): a RigInterface over a non-blocking UDP socket that
+/// speaks the rig link protocol (hw/udpProtocol.h, docs/protocol.md) with a rig controller card,
+/// here the `rig-emulator`. Not lockstep: the rig runs on its own clock and streams a sensor frame
+/// each of its periods; read() keeps the newest, write() sends one command frame.
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+
+#include "core/control/rigInterface.h"
+#include "hw/udpProtocol.h"
+
+namespace rigbench::hw {
+
+/// Where the rig is and the link's timing. SI units.
+struct NetworkedRigConfig {
+  std::string host = "127.0.0.1";  ///< numeric IPv4 address or host name of the rig
+  int port = udp::kDefaultPort;    ///< UDP port, in [1, 65535]
+  double armTimeout = 0.5;         ///< [s] > 0: arm() gives up when the handshake takes longer
+  double retryInterval = 0.05;     ///< [s] > 0: arm() resends an unanswered request this often
+  /// [s] > 0: read() returns Error when no fresh frame has arrived for longer. The supervisor's
+  /// watchdog (SupervisorLimits::watchdogTimeout) is what trips the run.
+  double linkTimeout = 0.05;
+  double heartbeatInterval = 0.1;  ///< [s] > 0: a heartbeat is sent when nothing was sent longer
+  /// [s] > 0: a sensor frame whose transit (arrival minus its time stamp, corrected by the clock
+  /// offset measured in the handshake) exceeds this is counted late (it is still used).
+  double lateThreshold = 0.002;
+  double controlPeriod = 1e-3;  ///< [s] > 0: the workbench's period, announced in the Hello
+
+  /// @return false, with every broken rule (field, value, rule) in `error`.
+  bool isValid(std::string* error) const;
+};
+
+/// Parses "HOST:PORT" (or "HOST", then the port is udp::kDefaultPort) into `config`.
+/// @throws std::invalid_argument naming the address and the rule (empty host, port not a number
+///   in [1, 65535]).
+void parseRigAddress(const std::string& address, NetworkedRigConfig* config);
+
+/// What the link did since the last arm(). Counts of sensor frames unless stated.
+struct LinkStatistics {
+  std::uint64_t framesReceived = 0;  ///< valid sensor frames of this session (any order)
+  std::uint64_t lost = 0;            ///< sequence numbers skipped and not received later (gaps)
+  std::uint64_t late = 0;            ///< first copies whose transit exceeded lateThreshold
+  std::uint64_t duplicate = 0;       ///< frames whose sequence had been received already
+  std::uint64_t outOfOrder = 0;      ///< frames older than the newest received (first copy)
+  std::uint64_t malformed = 0;       ///< datagrams decode() refused (size, magic, version, CRC)
+  std::uint64_t foreign = 0;         ///< valid packets of another session or unexpected type
+  std::uint64_t commandsSent = 0;    ///< command frames handed to the socket
+  std::uint64_t sendFailures = 0;    ///< packets the socket refused (buffer full, unreachable)
+  std::uint64_t linkTimeouts = 0;    ///< read() calls that returned Error for the link timeout
+  double maxTransit = 0.0;           ///< [s] largest offset-corrected transit of a newest frame
+  double clockOffset = 0.0;          ///< [s] rig clock minus workbench clock (handshake)
+  double handshakeRoundTrip = 0.0;   ///< [s] round trip of the handshake exchange used
+  /// [s] Unix time (CLOCK_REALTIME) of the newest fresh frame's arrival; 0 before one.
+  double lastFrameUnixTime = 0.0;
+  /// [s] Unix time of the first safeState() since arm(); 0 if none (a trip or an abort).
+  double safeStateUnixTime = 0.0;
+};
+
+/// A rig over UDP.
+///
+/// Threading as RigInterface; statistics() may be called from any thread (atomic counters).
+class NetworkedRig final : public RigInterface {
+ public:
+  /// Resolves the address and opens a non-blocking UDP socket "connected" to it (datagrams from
+  /// other sources are discarded by the kernel). Sends nothing yet.
+  /// @throws std::invalid_argument for an invalid configuration or an address that does not
+  ///   resolve; std::runtime_error when the socket cannot be opened (with errno's text).
+  explicit NetworkedRig(const NetworkedRigConfig& config);
+  ~NetworkedRig() override;
+
+  /// Drains the socket without blocking, keeps the newest sensor frame by sequence number
+  /// (duplicates and older frames are counted and ignored) and sends a heartbeat when nothing
+  /// was sent for heartbeatInterval.
+  /// @return Ok with the newest frame (the previous one again when nothing newer arrived: the
+  ///   supervisor sees it is not fresh); Error when not armed, when no frame has arrived yet,
+  ///   when the rig refused (shutting down), or when no fresh frame arrived for linkTimeout.
+  /// @note real-time safe: no allocation, no locks, only non-blocking socket calls; never throws.
+  Status read(SensorFrame* out) noexcept override;
+
+  /// Sends one command frame (non-blocking; a full socket buffer drops it, counted).
+  /// @return Ok; InvalidInput for a non-finite force (nothing sent); Error when not armed.
+  /// @note real-time safe: no allocation, no locks, one non-blocking send; never throws.
+  Status write(const CommandFrame& command) noexcept override;
+
+  /// The handshake: Hello until the rig answers with a Hello of this session, then ArmRequest
+  /// until an ArmAck with armed = true; each resent every retryInterval, all within armTimeout.
+  /// Measures the clock offset and resets the statistics. Setup code: blocks up to armTimeout.
+  /// @return Ok; Error with armError() e.g. "no rig-emulator answered at 127.0.0.1:47800
+  ///   within 500 ms" or "rig-emulator at 127.0.0.1:47800 refused: busy (...)".
+  Status arm() override;
+
+  /// Sends a zero-force command and a Disarm (three copies: idempotent, not acknowledged; the
+  /// rig's own command and session timeouts cover their loss). Never throws.
+  Status disarm() noexcept override;
+
+  /// Sends a zero-force command now; every later write() sends zero force until the next arm().
+  /// @note real-time safe: no allocation, no locks, one non-blocking send; never throws.
+  void safeState() noexcept override;
+
+  const char* name() const override { return "emulator"; }
+  bool lockstep() const override { return false; }
+
+  /// The counters since the last arm() (any thread; each field is read atomically).
+  LinkStatistics statistics() const noexcept;
+  /// Why the last arm() failed (empty after a successful one). Setup thread.
+  const std::string& armError() const { return armError_; }
+  /// "HOST:PORT" as configured.
+  std::string address() const;
+  bool armed() const noexcept { return armed_.load(std::memory_order_acquire); }
+  const NetworkedRigConfig& config() const { return config_; }
+
+ private:
+  bool sendPacket(udp::Packet& packet) noexcept;  // stamps session, time; counts failures
+  // 1: a packet of this session; 0: nothing more to read; -1: skip it (counted).
+  int receive(udp::Packet* packet, std::int64_t* arrivalNs) noexcept;
+  void acceptSensorFrame(const udp::Packet& packet, std::int64_t arrivalNs) noexcept;
+  void sendCommand(const std::array<double, 2>& force, std::uint32_t flags) noexcept;
+
+  NetworkedRigConfig config_;
+  int socket_ = -1;
+  std::atomic<bool> armed_{false};
+  bool safe_ = false;
+  bool refused_ = false;  // the rig said it is shutting down
+  std::uint32_t session_ = 0;
+  std::uint64_t controlSequence_ = 0;
+  std::uint64_t commandSequence_ = 0;
+  std::int64_t clockOffsetNs_ = 0;    // rig clock - our CLOCK_REALTIME
+  std::int64_t newestArrivalNs_ = 0;  // CLOCK_REALTIME arrival of newest_
+  std::int64_t lastSendNs_ = 0;       // CLOCK_MONOTONIC of the last packet sent
+  std::string armError_;
+
+  // Newest frame and the receive window: bit i of window_ set = sequence newest_ - i received.
+  bool haveFrame_ = false;
+  bool fresh_ = false;  // a newer frame arrived since the last read()
+  SensorFrame newest_;
+  std::uint64_t window_ = 0;
+  std::int64_t lastFreshNs_ = 0;  // CLOCK_MONOTONIC of the last read() that found a newer frame
+
+  struct Counters {
+    std::atomic<std::uint64_t> framesReceived{0}, lost{0}, late{0}, duplicate{0}, outOfOrder{0},
+        malformed{0}, foreign{0}, commandsSent{0}, sendFailures{0}, linkTimeouts{0};
+    std::atomic<std::int64_t> maxTransitNs{0}, lastFrameUnixNs{0}, safeStateUnixNs{0},
+        clockOffsetNs{0}, roundTripNs{0};
+  };
+  Counters counters_;
+};
+
+}  // namespace rigbench::hw
