@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -21,13 +23,14 @@
 #include <QToolBar>
 #include <QUndoStack>
 
-#include "app/session/rigBackends.h"
 #include "app/gui/runPlot.h"
 #include "app/session/experimentSession.h"
+#include "app/session/rigBackends.h"
 #include "core/control/jointControlLaw.h"
 #include "db/runDatabase.h"
 #include "db/runRecorder.h"
 #include "hw/controlLoop.h"
+#include "hw/retuneChannel.h"
 #include "hw/safetySupervisor.h"
 #include "hw/telemetry.h"
 #include "widgets/bodeView.h"
@@ -70,6 +73,11 @@ struct MainWindow::Run {
   std::unique_ptr<hw::SafetySupervisor> supervisor;
   std::unique_ptr<hw::ControlLoop> loop;
   std::unique_ptr<db::RunRecorder> recorder;
+  // Gain changes while running: the hand-off to the control thread, what each change is (by id),
+  // and the newest panel configuration not yet handed off (all slots were in flight).
+  std::unique_ptr<hw::RetuneChannel> retune;
+  std::map<std::uint64_t, std::string> retuneTexts;
+  std::optional<JointControlLawConfig> pendingRetune;
   std::vector<double> frame = std::vector<double>(kRecordedChannelCount);
   bool started = false;
   QElapsedTimer wall;
@@ -242,12 +250,71 @@ void MainWindow::updateDesignViews() {
 }
 
 void MainWindow::configurationChanged() {
-  // An armed run was built from the previous configuration: never start that one.
-  if (run_ && !run_->started) {
+  if (running()) {
+    // Only the controller panel is live while running: its gains go to the control thread,
+    // checked, and take effect at a tick boundary (collectRetunes() records when).
+    try {
+      run_->pendingRetune = currentExperiment().law;
+      offerPendingRetune();
+    } catch (const std::exception& e) {
+      setStatus(QStringLiteral("Not applied: ") + q(e.what()), true);
+    }
+  } else if (run_) {
+    // An armed run was built from the previous configuration: never start that one. Arm again
+    // with the new one (refused, with the reason, if it is invalid or infeasible).
     releaseRun();
-    setStatus(QStringLiteral("Disarmed: the configuration changed; arm again"), false);
+    if (arm()) {
+      setStatus(QStringLiteral("Re-armed with the changed configuration"), false);
+    } else {
+      setStatus(
+          QStringLiteral("Disarmed: the changed configuration cannot be armed: ") + statusMessage(),
+          true);
+    }
   }
   updateButtons();
+}
+
+void MainWindow::offerPendingRetune() {
+  Run& r = *run_;
+  if (!r.pendingRetune || r.retune->inFlight() == hw::RetuneChannel::kSlots) return;
+  const JointControlLawConfig next = *r.pendingRetune;
+  const std::string change = describeRetune(r.retune->offered(), next);
+  std::string error;
+  if (change.empty() && isRetunable(r.retune->offered(), next, &error)) {
+    r.pendingRetune.reset();  // nothing the control thread would see changed
+    return;
+  }
+  r.pendingRetune.reset();
+  const std::uint64_t id = r.retune->offer(next, &error);
+  if (id == 0) {
+    setStatus(QStringLiteral("Not applied while running: ") + q(error), true);
+    return;
+  }
+  r.retuneTexts[id] = change;
+  setStatus(QStringLiteral("Gain change sent to the control thread: ") + q(change), false);
+}
+
+void MainWindow::collectRetunes() {
+  Run& r = *run_;
+  hw::RetuneRecord record;
+  while (r.retune->collectApplied(&record)) {
+    const std::string text = r.retuneTexts[record.id];
+    r.retuneTexts.erase(record.id);
+    ++appliedRetunes_;
+    const std::string payload = "{\"tick\": " + std::to_string(record.tick) +
+                                ", \"change\": " + std::to_string(record.id) + "}";
+    try {
+      r.recorder->addEvent(
+          db::Event{0, record.runTime, db::EventKind::ParameterChange, text, payload});
+    } catch (const std::exception& e) {
+      setStatus(QStringLiteral("Recording the gain change failed: ") + q(e.what()), true);
+    }
+    livePlot_->addEventMarker(record.runTime, QStringLiteral("gains #%1").arg(appliedRetunes_));
+    setStatus(q("Gains applied at t = " + formatNumber(record.runTime, 4) + " s (tick " +
+                std::to_string(record.tick) + "): " + text),
+              false);
+  }
+  offerPendingRetune();
 }
 
 hw::Experiment MainWindow::currentExperiment() const {
@@ -290,6 +357,8 @@ bool MainWindow::arm() {
     run->supervisor = std::make_unique<hw::SafetySupervisor>(run->experiment.limits, *run->rig);
     run->loop = std::make_unique<hw::ControlLoop>(run->experiment.loop, *run->law, *run->supervisor,
                                                   *run->rig, run->telemetry);
+    run->retune = std::make_unique<hw::RetuneChannel>(run->experiment.law);
+    run->loop->attachRetuneChannel(run->retune.get());
     hw::Telemetry::Ring* live = &run->telemetry.addConsumer("live plot", 1 << 15);
     run_ = std::move(run);
     livePlot_->setSampleRateHz(run_->experiment.loop.rateHz);
@@ -322,6 +391,7 @@ bool MainWindow::start() {
     r.recorder = std::make_unique<db::RunRecorder>(databasePath_);
     r.recorder->begin(spec, recordedChannels(r.experiment.loop.rateHz));
     plot_->clear();
+    appliedRetunes_ = 0;
     const std::string warning = r.loop->start();
     r.started = true;
     r.wall.start();
@@ -419,6 +489,7 @@ void MainWindow::poll() {
   if (!running()) return;
   Run& r = *run_;
   drainTelemetry();
+  collectRetunes();
   plot_->refresh();
   const double elapsed = static_cast<double>(r.wall.elapsed()) * 1e-3;
   if (elapsed > 0.0) {
@@ -440,6 +511,8 @@ void MainWindow::finishRun() {
   // Drain what the control thread published after the last poll.
   r.started = false;
   drainTelemetry();
+  collectRetunes();  // changes applied after the last poll; any still pending missed the run
+  r.pendingRetune.reset();
   plot_->refresh();
   db::RunOutcome outcome;
   outcome.status = storedStatus(result.outcome);
@@ -514,7 +587,7 @@ void MainWindow::updateButtons() {
   abortAction_->setEnabled(active || run_ != nullptr);
   acknowledgeAction_->setEnabled(!active && tripLatched_);
   backend_->setEnabled(!active);
-  controller_->setEnabled(!active);
+  controller_->setEnabled(true);  // live: gain changes while running are applied at a tick
   trajectory_->setEnabled(!active);
 }
 

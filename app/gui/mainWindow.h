@@ -103,6 +103,9 @@ class MainWindow : public QMainWindow {
   /// The emergency-stop action (shortcuts Esc and F12).
   QAction* emergencyStopAction() const { return emergencyStopAction_; }
 
+  /// Gain changes of the running experiment applied by the control thread so far.
+  int appliedRetunes() const { return appliedRetunes_; }
+
   /// Duration of the next run [s] and whether a lockstep backend runs without the wall clock.
   void setRunDuration(double seconds);
   void setAsFastAsPossible(bool on);
@@ -118,7 +121,9 @@ class MainWindow : public QMainWindow {
   void buildActions();
   void buildDocks();
   void updateDesignViews();
-  void configurationChanged();  // disarms an armed run that has not started
+  void configurationChanged();  // retunes a running run; re-arms an armed one that has not started
+  void offerPendingRetune();    // hands the newest panel gains to the control thread
+  void collectRetunes();        // changes the control thread applied -> events, marks, status
   void poll();                  // GUI timer: drain telemetry, update the plot and status bar
   void finishRun();             // after the control thread ended
   void drainTelemetry();
@@ -162,6 +167,7 @@ class MainWindow : public QMainWindow {
   QLabel* messageLabel_ = nullptr;
   QTimer* timer_ = nullptr;
 
+  int appliedRetunes_ = 0;
   bool tripLatched_ = false;
   std::string tripText_;
   std::optional<hw::ExperimentResult> lastResult_;

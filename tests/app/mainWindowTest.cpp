@@ -172,7 +172,7 @@ TEST(MainWindow, PauseHoldsTheRunAndAbortRecordsItAsAborted) {
   EXPECT_EQ(runs[0].status, db::RunStatus::Aborted);
 }
 
-TEST(MainWindow, ChangingTheDesignAfterArmingDisarms) {
+TEST(MainWindow, ChangingTheDesignAfterArmingReArmsWithTheNewDesign) {
   application();
   Fixture f;
   MainWindow w(f.options());
@@ -180,9 +180,70 @@ TEST(MainWindow, ChangingTheDesignAfterArmingDisarms) {
   widgets::ControllerDesignParameters p = w.controllerPanel()->parameters();
   p.pdZeta = 0.9;
   w.controllerPanel()->setParameters(p);
-  EXPECT_TRUE(w.statusMessage().startsWith(QStringLiteral("Disarmed")))
+  EXPECT_TRUE(w.statusMessage().startsWith(QStringLiteral("Re-armed")))
       << w.statusMessage().toStdString();
-  EXPECT_TRUE(w.arm());
+  ASSERT_TRUE(w.start());
+  ASSERT_TRUE(waitForEnd(w, 30000));
+  db::RunDatabase database(f.options().databasePath);
+  // The recorded configuration is the new design: Kd = 2 zeta omega_n with zeta 0.9.
+  const std::string config = database.run(w.lastRunId()).spec.configJson;
+  const double omegaN = p.pdOmegaN;
+  EXPECT_NE(config.find(std::to_string(2.0 * 0.9 * omegaN).substr(0, 5)), std::string::npos)
+      << config;
+}
+
+TEST(MainWindow, AGainChangeWhileRunningIsAppliedAtATickAndRecordedAsAnEvent) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  w.show();
+  w.setRunDuration(1.5);
+  ASSERT_TRUE(w.start()) << w.statusMessage().toStdString();
+  QElapsedTimer t;
+  t.start();
+  while (w.running() && w.plottedSamples() < 300 && t.elapsed() < 20000) {
+    QApplication::processEvents(QEventLoop::AllEvents, 20);
+  }
+  ASSERT_TRUE(w.running());
+  EXPECT_TRUE(w.controllerPanel()->isEnabled());
+  widgets::ControllerDesignParameters p = w.controllerPanel()->parameters();
+  p.pdOmegaN = 20.0;  // Kp = omega_n^2 = 400, Kd = 2 zeta omega_n
+  w.controllerPanel()->setParameters(p);
+  ASSERT_TRUE(waitForEnd(w, 30000));
+  ASSERT_EQ(w.lastResult()->outcome, hw::RunOutcome::Completed) << w.statusMessage().toStdString();
+  EXPECT_EQ(w.appliedRetunes(), 1);
+
+  db::RunDatabase database(f.options().databasePath);
+  std::vector<db::Event> changes;
+  for (const db::Event& e : database.events(w.lastRunId())) {
+    if (e.kind == db::EventKind::ParameterChange) changes.push_back(e);
+  }
+  ASSERT_EQ(changes.size(), 1u);
+  EXPECT_NE(changes[0].text.find("pd.kp 632 -> 400"), std::string::npos) << changes[0].text;
+  EXPECT_GT(changes[0].timeS, 0.2);
+  EXPECT_LT(changes[0].timeS, 1.5);
+  EXPECT_NE(changes[0].payloadJson.find("\"tick\""), std::string::npos);
+  // The stored run's configuration stays the one it started with; the event holds the change.
+  EXPECT_NE(database.run(w.lastRunId()).spec.configJson.find("632"), std::string::npos);
+}
+
+TEST(MainWindow, AControllerKindChangeWhileRunningIsRefusedWithTheReason) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  w.setRunDuration(30.0);
+  ASSERT_TRUE(w.start()) << w.statusMessage().toStdString();
+  widgets::ControllerDesignParameters p = w.controllerPanel()->parameters();
+  p.controller = ControllerKind::HInfLead;
+  w.controllerPanel()->setParameters(p);
+  EXPECT_TRUE(w.statusMessage().contains(QStringLiteral("controller = pd -> hinf")))
+      << w.statusMessage().toStdString();
+  EXPECT_TRUE(w.statusMessage().contains(QStringLiteral("disarm")))
+      << w.statusMessage().toStdString();
+  w.abort();
+  ASSERT_TRUE(waitForEnd(w, 30000));
+  EXPECT_EQ(w.appliedRetunes(), 0);
+  EXPECT_EQ(w.lastResult()->outcome, hw::RunOutcome::Aborted);
 }
 
 TEST(MainWindow, AnInfeasibleMoveCannotBeArmed) {
