@@ -1,0 +1,122 @@
+// Proves that NetworkedRig's real-time calls (read, write, safeState) allocate nothing, with
+// frames, duplicates, gaps and garbage arriving and a heartbeat falling due.
+#include <chrono>
+#include <stdexcept>
+#include <thread>
+
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "hw/networkedRig.h"
+#include "hw/udpProtocol.h"
+
+#include "support/allocationCounter.h"
+
+namespace rigbench::hw {
+namespace {
+
+std::int64_t monotonicNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+
+// A minimal rig: answers the handshake once, then sends frames on request.
+class Peer {
+ public:
+  Peer() {
+    fd_ = ::socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0)
+      throw std::runtime_error("bind");
+    socklen_t n = sizeof a;
+    getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &n);
+    port_ = ntohs(a.sin_port);
+  }
+  ~Peer() { ::close(fd_); }
+  int port() const { return port_; }
+  void handshake() {
+    for (int i = 0; i < 20; ++i) {
+      pollfd fd{fd_, POLLIN, 0};
+      if (::poll(&fd, 1, 1000) <= 0) return;
+      std::uint8_t bytes[512];
+      socklen_t n = sizeof to_;
+      const ssize_t size =
+          ::recvfrom(fd_, bytes, sizeof bytes, 0, reinterpret_cast<sockaddr*>(&to_), &n);
+      udp::Packet p;
+      if (size <= 0 || udp::decode(bytes, static_cast<std::size_t>(size), &p) != Status::Ok)
+        continue;
+      session_ = p.session;
+      udp::Packet r;
+      r.session = p.session;
+      r.requestSequence = p.sequence;
+      r.timeNs = monotonicNs();
+      r.type = p.type == udp::PacketType::Hello ? udp::PacketType::Hello : udp::PacketType::ArmAck;
+      r.armed = true;
+      send(r);
+      if (p.type == udp::PacketType::ArmRequest) return;
+    }
+  }
+  void send(const udp::Packet& p) {
+    std::uint8_t bytes[udp::kMaxPacketSize];
+    std::size_t size = 0;
+    udp::encode(p, bytes, sizeof bytes, &size);
+    ::sendto(fd_, bytes, size, 0, reinterpret_cast<const sockaddr*>(&to_), sizeof to_);
+  }
+  void frame(std::uint64_t sequence) {
+    SensorFrame f;
+    f.sequence = sequence;
+    send(udp::sensorPacket(f, session_, monotonicNs(), 0, 0));
+  }
+  void garbage() {
+    const std::uint8_t bytes[30] = {7};
+    ::sendto(fd_, bytes, sizeof bytes, 0, reinterpret_cast<const sockaddr*>(&to_), sizeof to_);
+  }
+
+ private:
+  int fd_ = -1;
+  int port_ = 0;
+  sockaddr_in to_{};
+  std::uint32_t session_ = 0;
+};
+
+TEST(NetworkedRigAllocation, ReadWriteAndSafeStateAllocateNothing) {
+  Peer peer;
+  NetworkedRigConfig config;
+  config.port = peer.port();
+  config.heartbeatInterval = 0.005;  // so that heartbeats are sent inside the counted loop
+  NetworkedRig rig(config);
+  std::thread handshake([&] { peer.handshake(); });
+  ASSERT_EQ(rig.arm(), Status::Ok) << rig.armError();
+  handshake.join();
+
+  SensorFrame frame;
+  CommandFrame command;
+  int reads = 0;
+  test::AllocationCounter guard;
+  for (std::uint64_t k = 1; k <= 200; ++k) {
+    peer.frame(k % 7 == 0 ? k + 1 : k);  // gaps and, one later, a duplicate
+    if (k % 50 == 0) peer.garbage();
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+    if (rig.read(&frame) == Status::Ok) ++reads;
+    command.force = {static_cast<double>(k), -static_cast<double>(k)};
+    EXPECT_EQ(rig.write(command), Status::Ok);
+  }
+  rig.safeState();
+  EXPECT_EQ(rig.write(command), Status::Ok);
+  const LinkStatistics s = rig.statistics();
+  EXPECT_EQ(guard.allocations(), 0u);
+  EXPECT_GT(reads, 150);
+  EXPECT_GT(s.duplicate, 0u);
+  EXPECT_EQ(s.malformed, 4u);
+}
+
+}  // namespace
+}  // namespace rigbench::hw
