@@ -370,13 +370,15 @@ std::string RigEmulator::run(const std::atomic<bool>& stop) {
     }
     if (stop.load(std::memory_order_acquire)) break;
     handlePackets(now);
-    // A late wake-up: the plant went on in the meantime; simulate the missed periods too (their
-    // frames are not sent, so the workbench sees a gap).
+    // A late wake-up: the plant went on in the meantime; simulate the missed periods too and send
+    // their frames in a burst (the card's samples are late, not lost; the workbench keeps the
+    // newest).
     const std::int64_t missed = std::min<std::int64_t>((now - next) / periodNs_, kMaxCatchUp);
     if (missed > 0) bump(counters_.overruns);
-    for (std::int64_t k = 0; k < missed; ++k) simulatePeriod(now);
-    simulatePeriod(now);
-    sendFrame(now);
+    for (std::int64_t k = 0; k <= missed; ++k) {
+      simulatePeriod(now);
+      sendFrame(now);
+    }
     sendDue(now);
     next += (1 + (now - next) / periodNs_) * periodNs_;
   }

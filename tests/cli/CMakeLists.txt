@@ -25,3 +25,17 @@ if(TARGET rigbench-cli AND TARGET rigbench_session)
            COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                    -P "${CMAKE_CURRENT_SOURCE_DIR}/runRecordsAnExperiment.cmake")
 endif()
+# End to end over loopback with the real rig-emulator (started by withEmulator.sh on a port the
+# kernel picks, so these run in parallel; the helper never leaves an emulator running).
+if(TARGET rigbench-cli AND TARGET rigbench_session AND TARGET rig-emulator)
+  foreach(script emulatorRunRecordsAnExperiment emulatorRunCountsInjectedFaults
+                 killedEmulatorTripsTheWatchdog)
+    add_test(NAME Cli.${script}
+             COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli>
+                     -DEMULATOR=$<TARGET_FILE:rig-emulator>
+                     -DHELPER=${CMAKE_CURRENT_SOURCE_DIR}/withEmulator.sh
+                     -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+                     -P "${CMAKE_CURRENT_SOURCE_DIR}/${script}.cmake")
+    set_tests_properties(Cli.${script} PROPERTIES TIMEOUT 120)
+  endforeach()
+endif()
