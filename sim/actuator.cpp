@@ -49,6 +49,7 @@ void Actuator::reset(double pistonPosition) {
   x_ = {f / config_.mechanics.sensorStiffness, 0.0, 0.0, 0.0, 0.0, 0.0};
   steps_ = 0;
   pistonPosition_ = pistonPosition;
+  supplyPressure_ = config_.supplyPressure;
   rng_.seed(config_.sensors.seed);
   normal_.reset();
   heldForce_ = f;
@@ -107,9 +108,9 @@ Status Actuator::step(const ActuatorInput& input, ActuatorOutput* out) {
 
   const double xTilde = hysteresis_.update(current);
   const double xv = valve_.step(xTilde);
-  const double fTilde = force_.force(xv);
+  const double fTilde = force_.force(xv, supplyPressure_);
   heldForce_ = fluid_.step(fTilde);
-  heldCurve_ = damping_.curve(xv - nullPosition_);
+  heldCurve_ = damping_.curve(xv - nullPosition_, supplyPressure_);
   heldCommand_ = input.forceCommand;
   heldPistonVelocity_ = input.pistonVelocity;
 
@@ -147,7 +148,16 @@ Status Actuator::step(const ActuatorInput& input, ActuatorOutput* out) {
   out->valveStaticPosition = xTilde;
   out->valvePosition = xv;
   out->pistonPosition = pistonPosition_;
+  out->supplyPressure = supplyPressure_;
+  const double v = out->relativeVelocity;
+  out->supplyFlow = v > 0.0 ? config_.force.pushArea * v : -config_.force.pullArea * v;
   return status;
+}
+
+Status Actuator::setSupplyPressure(double pressure) {
+  if (!std::isfinite(pressure) || pressure < 0.0) return Status::InvalidInput;
+  supplyPressure_ = pressure;
+  return Status::Ok;
 }
 
 double restCurrentOffset(const ActuatorConfig& config) {

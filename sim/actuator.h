@@ -57,6 +57,10 @@ struct ActuatorOutput {
   double deflection = 0.0;           ///< m, load-cell deflection x_s
   double relativeVelocity = 0.0;     ///< m/s, v_rel = v_p + x_s'
   double pistonPosition = 0.0;       ///< m, x_p, integral of the imposed piston velocity
+  double supplyPressure = 0.0;       ///< Pa, P_s in force over the period
+  /// m^3/s, flow drawn from the supply by the piston over the period: the filling chamber's area
+  /// times |v_rel| (A1 v_rel when extending, A2 |v_rel| when retracting)
+  double supplyFlow = 0.0;
 };
 
 /// Running state of the continuous part: x_s, x_s', filtered v_rel, F_f, lead-lag (x1, x2).
@@ -83,6 +87,14 @@ class Actuator {
   ForceLoop forceLoop() const { return loop_; }
   /// Sets the piston position x_p (m), e.g. from the joint's kinematics. @note real-time safe.
   void setPistonPosition(double position) { pistonPosition_ = position; }
+  /// Sets the supply pressure P_s (Pa, finite, >= 0) used from the next step on by the static
+  /// force characteristic F~ (eq. 2.8, linear in P_s) and the damping amplitude (P_s / P_ref).
+  /// reset() restores config().supplyPressure.
+  /// @return Ok, or InvalidInput (nothing changed) for a negative or non-finite value.
+  /// @note real-time safe: no allocation, no locks, no I/O.
+  Status setSupplyPressure(double pressure);
+  /// Supply pressure in force (Pa).
+  double supplyPressure() const { return supplyPressure_; }
 
   const ActuatorConfig& config() const { return config_; }
   const ValveHysteresis& hysteresis() const { return hysteresis_; }
@@ -111,6 +123,7 @@ class Actuator {
   ActuatorContinuousState x_{};
   std::int64_t steps_ = 0;
   double pistonPosition_ = 0.0;
+  double supplyPressure_ = 0.0;  // Pa
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   boost::numeric::odeint::runge_kutta4<ActuatorContinuousState> stepper_;

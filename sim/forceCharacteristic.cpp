@@ -41,6 +41,14 @@ double ForceCharacteristic::force(double valvePosition) const {
   return stallPressure_ * (config_.pushArea * p1 - config_.pullArea * p2);
 }
 
+double ForceCharacteristic::force(double valvePosition, double supplyPressure) const {
+  double p1 = 0.0;
+  double p2 = 0.0;
+  chamberPressures(valvePosition, &p1, &p2);
+  return config_.stallPressureRatio * supplyPressure *
+         (config_.pushArea * p1 - config_.pullArea * p2);
+}
+
 double ForceCharacteristic::maxPush() const { return stallPressure_ * config_.pushArea; }
 double ForceCharacteristic::maxPull() const { return -stallPressure_ * config_.pullArea; }
 

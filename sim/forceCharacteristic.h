@@ -16,9 +16,13 @@ class ForceCharacteristic {
   /// @throws std::invalid_argument if a field is out of range (names it).
   ForceCharacteristic(const ForceCharacteristicConfig& config, double supplyPressure);
 
-  /// F~(x_v) in N for a valve position in m.
+  /// F~(x_v) in N for a valve position in m, at the supply pressure given at construction.
   /// @note real-time safe: no allocation, no locks, no I/O.
   double force(double valvePosition) const;
+  /// F~(x_v) in N at the supply pressure `supplyPressure` (Pa, >= 0): eq. 2.8 with
+  /// P~s = stallPressureRatio * supplyPressure, so the force scales linearly with it.
+  /// @note real-time safe: no allocation, no locks, no I/O.
+  double force(double valvePosition, double supplyPressure) const;
 
   /// Normalised chamber pressures P1/P~s and P2/P~s at x_v (each in [0, 1]).
   void chamberPressures(double valvePosition, double* p1, double* p2) const;
@@ -30,7 +34,7 @@ class ForceCharacteristic {
 
  private:
   ForceCharacteristicConfig config_;
-  double stallPressure_ = 0.0;
+  double stallPressure_ = 0.0;  // Pa, P~s at the construction supply pressure
 };
 
 }  // namespace rigbench::sim

@@ -43,10 +43,11 @@ double MonotoneCubic::operator()(double t) const {
          (-2.0 * s3 + 3.0 * s2) * y_[i + 1] + (s3 - s2) * h * slope_[i + 1];
 }
 
+void DampingCurve::prepare() { base = tanhByExp(sharpness * offset); }
+
 double DampingCurve::force(double velocity) const {
   const double magnitude = std::abs(velocity);
-  const double shaped =
-      amplitude * (std::tanh(sharpness * (magnitude + offset)) - std::tanh(sharpness * offset));
+  const double shaped = amplitude * (tanhByExp(sharpness * (magnitude + offset)) - base);
   const double sign = velocity > 0.0 ? 1.0 : (velocity < 0.0 ? -1.0 : 0.0);
   return shaped * sign + linear * velocity;
 }
@@ -55,7 +56,8 @@ HydraulicDamping::HydraulicDamping(const DampingConfig& config, double supplyPre
   std::string error;
   if (!config.isValid(&error)) throw std::invalid_argument(error);
   Validator("HydraulicDamping").positive("supplyPressure", supplyPressure).throwIfInvalid();
-  scale_ = supplyPressure / config.referencePressure;
+  supplyPressure_ = supplyPressure;
+  referencePressure_ = config.referencePressure;
   linear_ = config.linear;
   amplitude_ = MonotoneCubic(config.openings, config.amplitudes, config.knotCount);
   sharpness_ = MonotoneCubic(config.openings, config.sharpness, config.knotCount);
@@ -63,8 +65,15 @@ HydraulicDamping::HydraulicDamping(const DampingConfig& config, double supplyPre
 }
 
 DampingCurve HydraulicDamping::curve(double opening) const {
+  return curve(opening, supplyPressure_);
+}
+
+DampingCurve HydraulicDamping::curve(double opening, double supplyPressure) const {
   const double o = std::abs(opening);
-  return DampingCurve{scale_ * amplitude_(o), sharpness_(o), offset_(o), linear_};
+  DampingCurve c{(supplyPressure / referencePressure_) * amplitude_(o), sharpness_(o), offset_(o),
+                 linear_, 0.0};
+  c.prepare();
+  return c;
 }
 
 }  // namespace rigbench::sim

@@ -6,11 +6,21 @@
 /// (Fritsch-Carlson PCHIP) interpolants of their knot values, held constant beyond the last knot.
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 
 #include "sim/actuatorConfig.h"
 
 namespace rigbench::sim {
+
+/// tanh(x) through one std::exp: sgn(x) (1 - e) / (1 + e) with e = exp(-2|x|), exactly odd.
+/// Absolute error below 1e-15 everywhere; about three times
+/// cheaper than glibc's std::tanh (which goes through expm1), and the damping and joint friction
+/// evaluate it in every derivative of the integration. @note real-time safe.
+inline double tanhByExp(double x) {
+  const double e = std::exp(-2.0 * std::abs(x));  // in (0, 1]: no overflow
+  return std::copysign((1.0 - e) / (1.0 + e), x);
+}
 
 /// Shape-preserving cubic Hermite interpolant over at most kMaxDampingKnots knots.
 class MonotoneCubic {
@@ -35,6 +45,9 @@ struct DampingCurve {
   double sharpness = 0.0;  ///< s/m
   double offset = 0.0;     ///< m/s
   double linear = 0.0;     ///< N s/m
+  double base = 0.0;       ///< tanhByExp(sharpness * offset): the tanh term at v = 0 (hoisted)
+  /// Fills `base` from sharpness and offset (call after setting them by hand).
+  void prepare();
   /// F_d at velocity v (m/s), odd in v. @note real-time safe.
   double force(double velocity) const;
 };
@@ -45,13 +58,18 @@ class HydraulicDamping {
   /// 0.
   HydraulicDamping(const DampingConfig& config, double supplyPressure);
 
-  /// Curve for the valve opening |x_v - x_null| in m. @note real-time safe.
+  /// Curve for the valve opening |x_v - x_null| in m at the supply pressure given at construction.
+  /// @note real-time safe.
   DampingCurve curve(double opening) const;
+  /// Curve for the valve opening (m) at supply pressure `supplyPressure` (Pa, >= 0): the
+  /// amplitude scales with supplyPressure / referencePressure. @note real-time safe.
+  DampingCurve curve(double opening, double supplyPressure) const;
   /// F_d for opening (m) and velocity (m/s). @note real-time safe.
   double force(double opening, double velocity) const { return curve(opening).force(velocity); }
 
  private:
-  double scale_ = 1.0;
+  double supplyPressure_ = 1.0;     // Pa, given at construction
+  double referencePressure_ = 1.0;  // Pa, of the fitted amplitudes
   double linear_ = 0.0;
   MonotoneCubic amplitude_;
   MonotoneCubic sharpness_;

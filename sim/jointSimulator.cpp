@@ -110,7 +110,7 @@ void JointSimulator::reset(double angle) noexcept {
 void JointSimulator::derivatives(const JointMechanicalState& x,
                                  JointMechanicalState& dxdt) const noexcept {
   const JointFrictionConfig& f = config_.friction;
-  const double friction = f.viscous * x[1] + f.coulomb * std::tanh(x[1] / f.coulombVelocity);
+  const double friction = f.viscous * x[1] + f.coulomb * tanhByExp(x[1] / f.coulombVelocity);
   const double contact = contactForce(config_.contact, x[0], x[1]).torque;
   if (!shaftFlexible_) {
     const double acceleration = (heldActuatorTorque_ - friction + contact) / config_.inertia;
@@ -146,11 +146,9 @@ Status JointSimulator::stepPlant(const std::array<double, 2>& forceCommand) noex
   const double rho0[2] = {config_.geometry.rho10, config_.geometry.rho20};
   Actuator* actuators[2] = {&actuator1_, &actuator2_};
 
-  // Supply pressure from the flow both actuators drew over the last step.
-  double flow = 0.0;
-  for (std::size_t i = 0; i < 2; ++i) {
-    flow += config_.actuator.force.pushArea * std::abs(signals_.pistonVelocity[i]);
-  }
+  // Supply pressure from the flow both actuators drew over the last step; it enters each
+  // actuator's static force characteristic and damping (sim::Actuator::setSupplyPressure).
+  const double flow = outputs_[0].supplyFlow + outputs_[1].supplyFlow;
   const double pressureRatio =
       supplyPressureRatio(e.supplyPressureDrop, config_.actuator.supplyPressure, flow);
 
@@ -167,6 +165,9 @@ Status JointSimulator::stepPlant(const std::array<double, 2>& forceCommand) noex
     const double xp = rho(k) - rho0[i] + deflection;
     const double vp = jac(k) * hubRate;
     actuators[i]->setPistonPosition(xp);
+    if (e.supplyPressureDrop.enabled) {
+      actuators[i]->setSupplyPressure(pressureRatio * config_.actuator.supplyPressure);
+    }
     ActuatorInput input;
     input.forceCommand = command[i];
     input.pistonVelocity = vp;
@@ -174,10 +175,7 @@ Status JointSimulator::stepPlant(const std::array<double, 2>& forceCommand) noex
     if (s == Status::InvalidInput) return s;
     status = worse(status, s);
     const ActuatorOutput& out = outputs_[i];
-    // Without a per-step supply pressure in sim::Actuator, the drop scales the hydraulic force
-    // reaching the arm (docs/model.md section 5).
-    double load = out.forceOnLoad - (1.0 - pressureRatio) * out.hydraulicForce;
-    load -= pistonFriction(e.pistonFriction, vp, pressureRatio);
+    const double load = out.forceOnLoad - pistonFriction(e.pistonFriction, vp, pressureRatio);
     torque += jac(k) * load;
     signals_.forceCommand[i] = command[i];
     signals_.sensedForce[i] = out.sensedForce;

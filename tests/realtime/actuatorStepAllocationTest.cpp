@@ -3,12 +3,13 @@
 
 #include "sim/actuator.h"
 #include "sim/actuatorConfig.h"
+
 #include "support/allocationCounter.h"
 
 namespace rigbench::sim {
 namespace {
 
-TEST(ActuatorStepAllocation, LeadLagStepWithNoiseAndAMovingPistonAllocatesNothing) {
+TEST(ActuatorStepAllocation, LeadLagStepWithNoiseAMovingPistonAndAVaryingSupplyAllocatesNothing) {
   ActuatorConfig c = loadActuatorConfig(defaultRigFile());
   c.sensors.forceNoise = 0.5;
   c.sensors.lvdtNoise = 1e-5;
@@ -18,7 +19,10 @@ TEST(ActuatorStepAllocation, LeadLagStepWithNoiseAndAMovingPistonAllocatesNothin
   in.forceCommand = 100.0;
   in.pistonVelocity = 0.01;
   test::AllocationCounter guard;
-  for (int k = 0; k < 1000; ++k) actuator.step(in, &out);
+  for (int k = 0; k < 1000; ++k) {
+    actuator.setSupplyPressure((1.0 - 1e-4 * (k % 100)) * c.supplyPressure);
+    actuator.step(in, &out);
+  }
   EXPECT_EQ(guard.allocations(), 0u);
 }
 

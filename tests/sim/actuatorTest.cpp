@@ -139,6 +139,46 @@ TEST(Actuator, SupplyPressureScalesTheStallForces) {
   EXPECT_NEAR(staticForce(c, 2.0), 0.5 * full, c.friction.coulomb);
 }
 
+TEST(Actuator, SupplyPressureSetAtRunTimeActsLikeTheConfiguredOne) {
+  // Open loop at full current: running at half pressure via setSupplyPressure gives the same
+  // response, step by step, as an actuator configured at half pressure (only F~ and F_d change).
+  ActuatorConfig c = rig();
+  ActuatorConfig half = c;
+  half.supplyPressure *= 0.5;
+  Actuator driven(c, ForceLoop::OpenLoop);
+  Actuator configured(half, ForceLoop::OpenLoop);
+  ActuatorOutput a;
+  ActuatorOutput b;
+  driven.step(ActuatorInput{}, &a);
+  configured.step(ActuatorInput{}, &b);
+  ASSERT_EQ(driven.setSupplyPressure(half.supplyPressure), Status::Ok);
+  EXPECT_EQ(driven.supplyPressure(), half.supplyPressure);
+  ActuatorInput in;
+  in.currentCommand = 0.8;
+  in.pistonVelocity = 0.005;
+  for (int k = 0; k < 500; ++k) {
+    driven.step(in, &a);
+    configured.step(in, &b);
+    EXPECT_NEAR(a.staticForce, b.staticForce, 1e-9) << k;
+    // The two differ only by the rest state (F~ at the trim, well under 1 N, at two pressures):
+    // within one force count.
+    EXPECT_NEAR(a.sensedForce, b.sensedForce, c.sensors.forceResolution) << k;
+    EXPECT_NEAR(a.dampingForce, b.dampingForce, c.sensors.forceResolution) << k;
+    EXPECT_EQ(a.valvePosition, b.valvePosition) << k;
+    EXPECT_EQ(a.supplyPressure, half.supplyPressure);
+  }
+  // Pushing, the fixed piston velocity draws A1 v_rel from the supply.
+  EXPECT_NEAR(a.supplyFlow, c.force.pushArea * a.relativeVelocity, 1e-15);
+  const double ratio =
+      a.staticForce / ForceCharacteristic(c.force, c.supplyPressure).force(a.valvePosition);
+  EXPECT_NEAR(ratio, 0.5, 1e-12);
+  EXPECT_EQ(driven.setSupplyPressure(-1.0), Status::InvalidInput);
+  EXPECT_EQ(driven.setSupplyPressure(std::nan("")), Status::InvalidInput);
+  EXPECT_EQ(driven.supplyPressure(), half.supplyPressure);
+  driven.reset();
+  EXPECT_EQ(driven.supplyPressure(), c.supplyPressure);
+}
+
 TEST(Actuator, NonFiniteInputIsRejectedWithoutTouchingState) {
   Actuator actuator(rig(), ForceLoop::Proportional);
   ActuatorOutput out;
@@ -159,8 +199,8 @@ TEST(Actuator, InvalidConfigurationThrowsNamingTheField) {
 }
 
 TEST(Actuator, FinerIntegrationGivesTheSameResponse) {
-  // The RK4 step (50 us) resolves the continuous part: 16 substeps change a step response by
-  // well under the force A/D resolution.
+  // The shipped RK4 step (100 us) resolves the continuous part: 16 substeps change a step
+  // response by well under the force A/D resolution.
   ActuatorConfig coarse = rig();
   ActuatorConfig fine = coarse;
   fine.substeps = 16;

@@ -65,6 +65,19 @@ TEST(ForceCharacteristic, ScalesWithSupplyPressure) {
   }
 }
 
+TEST(ForceCharacteristic, RunTimeSupplyPressureEqualsTheOneGivenAtConstruction) {
+  // The supply pressure is an input of eq. 2.8: force(x, P) is the characteristic built at P.
+  const ActuatorConfig c = rig();
+  const ForceCharacteristic nominal(c.force, c.supplyPressure);
+  for (const double ratio : {0.3, 0.7, 1.0, 1.2}) {
+    const ForceCharacteristic built(c.force, ratio * c.supplyPressure);
+    for (double x = -4e-5; x <= 4e-5; x += 5e-6) {
+      EXPECT_NEAR(nominal.force(x, ratio * c.supplyPressure), built.force(x), 1e-9) << ratio;
+    }
+  }
+  EXPECT_EQ(nominal.force(2e-6, c.supplyPressure), nominal.force(2e-6));
+}
+
 TEST(ForceCharacteristic, NullPositionHasZeroForce) {
   const ActuatorConfig c = rig();
   const ForceCharacteristic f(c.force, c.supplyPressure);

@@ -70,6 +70,30 @@ TEST(HydraulicDamping, AmplitudeScalesWithSupplyPressure) {
               0.5 * (nominal.force(0.0, v) - c.damping.linear * v), 1e-9);
 }
 
+TEST(HydraulicDamping, RunTimeSupplyPressureEqualsTheOneGivenAtConstruction) {
+  const ActuatorConfig c = rig();
+  const HydraulicDamping nominal(c.damping, c.supplyPressure);
+  const HydraulicDamping low(c.damping, 0.6 * c.supplyPressure);
+  for (const double v : {-0.03, -0.001, 0.0, 0.004, 0.02}) {
+    for (const double opening : {0.0, 5e-6, 1.5e-5}) {
+      EXPECT_NEAR(nominal.curve(opening, 0.6 * c.supplyPressure).force(v), low.force(opening, v),
+                  1e-9);
+    }
+  }
+  EXPECT_EQ(nominal.curve(4e-6, c.supplyPressure).force(0.01), nominal.force(4e-6, 0.01));
+}
+
+TEST(HydraulicDamping, TanhByExpAgreesWithStdTanhToRoundOff) {
+  double worst = 0.0;
+  for (double x = -40.0; x <= 40.0; x += 0.001)
+    worst = std::max(worst, std::abs(tanhByExp(x) - std::tanh(x)));
+  EXPECT_LT(worst, 1e-15);
+  EXPECT_EQ(tanhByExp(0.0), 0.0);
+  EXPECT_EQ(tanhByExp(-3.0), -tanhByExp(3.0));
+  EXPECT_EQ(tanhByExp(1e300), 1.0);
+  EXPECT_EQ(tanhByExp(-1e300), -1.0);
+}
+
 TEST(HydraulicDamping, BadKnotsThrowNamingTheField) {
   DampingConfig config = rig().damping;
   config.openings[3] = config.openings[2];

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -243,12 +244,61 @@ TEST(JointEffects, SupplyPressureDropActsOnlyWhileTheActuatorsDrawFlow) {
   for (const JointSignals& s : b.signals) lowest = std::min(lowest, s.pressureRatio);
   EXPECT_LT(lowest, 1.0);
   for (const JointSignals& s : a.signals) EXPECT_EQ(s.pressureRatio, 1.0);
-  // At rest (the first sample, before any motion) there is no drop.
+  // At rest (the first sample, before any motion) there is no drop beyond the trace of flow the
+  // load cells' settling after reset draws (v_rel = v_p + x_s'): under 0.01 %.
   JointSimulator sim(on);
   sim.reset(0.3);
   sim.stepControlPeriod(CommandFrame{});
-  EXPECT_NEAR(sim.signals().pressureRatio, 1.0, 1e-6);
+  EXPECT_NEAR(sim.signals().pressureRatio, 1.0, 1e-4);
   EXPECT_GT(maxDifference(a, b, angleOf), 1e-5);
+}
+
+TEST(JointEffects, SupplyPressureDropReachesTheActuatorsAsTheirSupplyPressure) {
+  JointSimulatorConfig on = nominal();
+  on.effects.supplyPressureDrop.enabled = true;
+  JointSimulator sim(on);
+  sim.reset(0.3);
+  const double ps = on.actuator.supplyPressure;
+  double lowest = 1.0;
+  for (int k = 0; k < 200; ++k) {
+    CommandFrame c;
+    c.force = {200.0, -200.0};
+    sim.stepControlPeriod(c);
+    const double ratio = sim.signals().pressureRatio;
+    lowest = std::min(lowest, ratio);
+    // Both actuators run at the one, dropped supply pressure (it acts through F~ and F_d).
+    EXPECT_DOUBLE_EQ(sim.actuator(0).supplyPressure(), ratio * ps) << k;
+    EXPECT_DOUBLE_EQ(sim.actuator(1).supplyPressure(), ratio * ps) << k;
+  }
+  EXPECT_LT(lowest, 0.999);
+  sim.reset(0.3);
+  EXPECT_EQ(sim.actuator(0).supplyPressure(), ps);
+}
+
+TEST(JointEffects, SupplyPressureDropChangesNothingWhileNoFlowIsDrawn) {
+  // Holding zero commands from rest, the pistons barely move: the run with the drop on is the
+  // nominal run to within the effect of that tiny flow (arm angle to 1e-9 rad, force to 1 mN).
+  JointSimulatorConfig off = nominal();
+  JointSimulatorConfig on = off;
+  on.effects.supplyPressureDrop.enabled = true;
+  auto hold = [](const JointSimulatorConfig& c) {
+    JointSimulator sim(c);
+    sim.reset(0.3);
+    Trace t;
+    for (int k = 0; k < 100; ++k) {
+      sim.stepControlPeriod(CommandFrame{});
+      t.signals.push_back(sim.signals());
+      t.sensors.push_back(sim.sensors());
+    }
+    return t;
+  };
+  const Trace a = hold(off);
+  const Trace b = hold(on);
+  double lowest = 1.0;
+  for (const JointSignals& s : b.signals) lowest = std::min(lowest, s.pressureRatio);
+  EXPECT_GT(lowest, 1.0 - 1e-4);  // the load cells' settling draws a trace of flow
+  EXPECT_LT(maxDifference(a, b, angleOf), 1e-9);
+  EXPECT_LT(maxDifference(a, b, sensedForce1), 1e-3);
 }
 
 TEST(JointEffects, MountComplianceLengthensThePistonStrokeUnderPushOnly) {
