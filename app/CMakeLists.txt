@@ -31,7 +31,7 @@ if(RIGBENCH_GUI_SOURCES AND TARGET rigbench_widgets AND TARGET rigbench_sim AND 
   target_link_libraries(rigbench PRIVATE rigbench_app)
 endif()
 
-# rig-emulator: the rig's controller card on the network (docs/emulator.md). Its logic is the
+# rig-emulator: the rig's controller card on the network (docs/protocol.md). Its logic is the
 # library rigbench_emulator, so that tests can run an emulator in-process.
 if(TARGET rigbench_sim AND TARGET rigbench_hw)
   add_library(rigbench_emulator STATIC "${CMAKE_CURRENT_SOURCE_DIR}/emulator/rigEmulator.cpp")

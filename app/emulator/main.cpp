@@ -1,4 +1,4 @@
-// rig-emulator: the rig's embedded controller card on the network (docs/emulator.md).
+// rig-emulator: the rig's embedded controller card on the network (docs/protocol.md).
 #include <atomic>
 #include <csignal>
 #include <iostream>
@@ -90,11 +90,12 @@ int main(int argc, char** argv) {
     sigaction(SIGINT, &action, nullptr);
     sigaction(SIGTERM, &action, nullptr);
 
+    const std::string warning = emulator.setUpScheduling();
+    if (!warning.empty()) std::cerr << "rig-emulator: warning: " << warning << "\n";
     std::cout << "rig-emulator listening on " << emulator.address() << std::endl;
     std::cerr << "rig-emulator: period " << config.rig.controlPeriod * 1e3 << " ms, model "
               << params << (effects.empty() ? "" : ", effects " + effects) << "\n";
-    const std::string warning = emulator.run(gStop);
-    if (!warning.empty()) std::cerr << "rig-emulator: warning: " << warning << "\n";
+    emulator.run(gStop);
     const auto s = emulator.statistics();
     std::cerr << "rig-emulator: stopped after " << s.periods << " periods (" << s.overruns
               << " overruns); " << s.sessions << " sessions, " << s.framesSent << " frames sent, "

@@ -343,7 +343,7 @@ void RigEmulator::sendDue(std::int64_t nowNs) {
   held_.erase(held_.begin(), held_.begin() + static_cast<std::ptrdiff_t>(sent));
 }
 
-std::string RigEmulator::run(const std::atomic<bool>& stop) {
+std::string RigEmulator::setUpScheduling() {
   std::string warning;
   if (config_.priority > 0) {
     sched_param param{};
@@ -355,7 +355,10 @@ std::string RigEmulator::run(const std::atomic<bool>& stop) {
     }
   }
   prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);  // wake-ups within 1 ns of the deadline asked
+  return warning;
+}
 
+void RigEmulator::run(const std::atomic<bool>& stop) {
   std::int64_t next = monotonicNs() + periodNs_;
   while (!stop.load(std::memory_order_acquire)) {
     // Until the deadline: answer packets as they arrive (prompt handshake replies).
@@ -390,7 +393,6 @@ std::string RigEmulator::run(const std::atomic<bool>& stop) {
     reply(bye, peer_);
     connected_ = armed_ = false;
   }
-  return warning;
 }
 
 }  // namespace rigbench::emulator

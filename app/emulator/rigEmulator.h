@@ -87,12 +87,16 @@ class RigEmulator {
   /// "ADDRESS:PORT" bound.
   std::string address() const;
 
+  /// Asks SCHED_FIFO at config.priority for the calling thread (nothing when it is 0) and a
+  /// 1 ns timer slack. Call from the thread that will call run().
+  /// @return a warning when SCHED_FIFO was refused (empty otherwise).
+  std::string setUpScheduling();
+
   /// Runs the card until `stop` becomes true: each period (absolute deadlines) it handles the
   /// packets received, steps the simulator one control period with the command in force and
   /// sends the sensor frame to the session's workbench. On stop it tells the workbench it is
   /// shutting down. Blocks; call from one thread.
-  /// @return a warning when SCHED_FIFO was asked for and refused (empty otherwise).
-  std::string run(const std::atomic<bool>& stop);
+  void run(const std::atomic<bool>& stop);
 
   EmulatorStatistics statistics() const;
 
