@@ -137,7 +137,8 @@ BareResult bareLoop(const Options& o) {
       }
       timespec now{};
       clock_gettime(CLOCK_MONOTONIC, &now);
-      const long long late = (now.tv_sec - next.tv_sec) * 1000000000LL + (now.tv_nsec - next.tv_nsec);
+      const long long late =
+          (now.tv_sec - next.tv_sec) * 1000000000LL + (now.tv_nsec - next.tv_nsec);
       histogram.record(1e-9 * static_cast<double>(late));
       if (late >= period) {  // as the control loop: skip the missed periods, keep the phase
         ++r.overruns;
@@ -201,16 +202,17 @@ struct LoopRun {
 };
 
 LoopRun controlLoop(const Options& o) {
-  const sim::JointSimulatorConfig config = sim::loadJointSimulatorConfig(sim::defaultRigFile());
+  // The plant's control period follows --rate (the simulator refuses a rate that is not a whole
+  // number of its 0.2 ms plant steps).
+  sim::JointSimulatorConfig config = sim::loadJointSimulatorConfig(sim::defaultRigFile());
+  config.controlPeriod = 1.0 / o.rateHz;
   sim::SimulatedRig simulated(config, 0.3);
   TimingRig rig(simulated, static_cast<std::size_t>(o.seconds * o.rateHz) + 16);
 
   hw::Experiment e;
   e.name = "loop jitter bench";
   e.backend = simulated.name();
-  sim::JointSimulatorConfig atRate = config;
-  atRate.controlPeriod = 1.0 / o.rateHz;
-  e.law = sim::standardControlLaw(atRate, ControllerKind::Pd);
+  e.law = sim::standardControlLaw(config, ControllerKind::Pd);
   e.trajectory.kind = hw::TrajectoryKind::Sinusoid;
   e.trajectory.offset = 0.3;
   e.trajectory.amplitude = 0.2;
@@ -234,9 +236,9 @@ LoopRun controlLoop(const Options& o) {
   spec.backend = simulated.name();
   spec.sampleRateHz = o.rateHz;
   const std::vector<db::ChannelSpec> channels = {
-      {"t", "s", o.rateHz},     {"gamma_des", "rad", o.rateHz}, {"gamma", "rad", o.rateHz},
-      {"f1_cmd", "N", o.rateHz}, {"f2_cmd", "N", o.rateHz},     {"lvdt1", "m", o.rateHz},
-      {"lvdt2", "m", o.rateHz},  {"fs1", "N", o.rateHz},        {"fs2", "N", o.rateHz}};
+      {"t", "s", o.rateHz},      {"gamma_des", "rad", o.rateHz}, {"gamma", "rad", o.rateHz},
+      {"f1_cmd", "N", o.rateHz}, {"f2_cmd", "N", o.rateHz},      {"lvdt1", "m", o.rateHz},
+      {"lvdt2", "m", o.rateHz},  {"fs1", "N", o.rateHz},         {"fs2", "N", o.rateHz}};
   recorder.begin(spec, channels);
 
   LoopRun out;
@@ -253,9 +255,9 @@ LoopRun controlLoop(const Options& o) {
     for (;;) {
       const bool last = done.load(std::memory_order_acquire);
       while (record.tryPop(&s, 1)) {
-        const double frame[] = {s.time,   s.desiredAngle,   s.angle,
-                                s.forceCommand[0], s.forceCommand[1], s.lvdt[0],
-                                s.lvdt[1], s.sensedForce[0], s.sensedForce[1]};
+        const double frame[] = {
+            s.time,    s.desiredAngle, s.angle,          s.forceCommand[0], s.forceCommand[1],
+            s.lvdt[0], s.lvdt[1],      s.sensedForce[0], s.sensedForce[1]};
         recorder.appendFrame(frame, sizeof frame / sizeof frame[0]);
       }
       if (last) break;
@@ -321,16 +323,18 @@ int main(int argc, char** argv) {
     const hw::ExperimentResult& r = loop.result;
     getloadavg(load, 3);
 
-    std::printf("conditions (bare / loop): SCHED_FIFO 80 %s / %s, mlockall %s / %s, CPU pinning %s\n",
-                o.realtime ? yesNo(bare.fifo).c_str() : "not asked",
-                o.realtime ? yesNo(r.realtimeScheduling).c_str() : "not asked",
-                yesNo(bare.locked).c_str(), yesNo(r.memoryLocked).c_str(),
-                o.cpu < 0 ? "none" : (std::to_string(o.cpu) + (r.pinned ? "" : " refused")).c_str());
+    std::printf(
+        "conditions (bare / loop): SCHED_FIFO 80 %s / %s, mlockall %s / %s, CPU pinning %s\n",
+        o.realtime ? yesNo(bare.fifo).c_str() : "not asked",
+        o.realtime ? yesNo(r.realtimeScheduling).c_str() : "not asked", yesNo(bare.locked).c_str(),
+        yesNo(r.memoryLocked).c_str(),
+        o.cpu < 0 ? "none" : (std::to_string(o.cpu) + (r.pinned ? "" : " refused")).c_str());
     if (!r.warning.empty()) std::printf("loop warning: %s\n", r.warning.c_str());
-    std::printf("loop: sim::SimulatedRig (full joint simulator in write()), PD on a 0.5 Hz sinusoid, "
-                "outcome %s, %llu ticks, %llu skipped periods; load average %.2f at the end\n",
-                hw::toString(r.outcome), static_cast<unsigned long long>(r.ticks),
-                static_cast<unsigned long long>(r.skippedPeriods), load[0]);
+    std::printf(
+        "loop: sim::SimulatedRig (full joint simulator in write()), PD on a 0.5 Hz sinusoid, "
+        "outcome %s, %llu ticks, %llu skipped periods; load average %.2f at the end\n",
+        hw::toString(r.outcome), static_cast<unsigned long long>(r.ticks),
+        static_cast<unsigned long long>(r.skippedPeriods), load[0]);
     std::printf("\nwake-up latency past the deadline [us]\n");
     std::printf("  %-26s %8s %8s %8s %8s %8s %9s\n", "", "p50", "p99", "p99.9", "max", "mean",
                 "overruns");
@@ -345,15 +349,16 @@ int main(int argc, char** argv) {
     for (const auto& d : r.drops) {
       std::printf("%s drops %llu; ", d.name.c_str(), static_cast<unsigned long long>(d.drops));
     }
-    std::printf("live plot drained %llu samples at 25 Hz; RunRecorder drops %llu, frames "
-                "committed %llu\n",
-                static_cast<unsigned long long>(loop.plotSamples),
-                static_cast<unsigned long long>(loop.recorderDrops),
-                static_cast<unsigned long long>(loop.framesCommitted));
+    std::printf(
+        "live plot drained %llu samples at 25 Hz; RunRecorder drops %llu, frames "
+        "committed %llu\n",
+        static_cast<unsigned long long>(loop.plotSamples),
+        static_cast<unsigned long long>(loop.recorderDrops),
+        static_cast<unsigned long long>(loop.framesCommitted));
     const double period = 1.0 / o.rateHz;
     std::printf("\ntime per tick [us] and as a fraction of the period\n");
-    std::printf("  %-46s %8s %8s %8s    %6s %6s %6s\n", "", "median", "p99", "max", "median",
-                "p99", "max");
+    std::printf("  %-46s %8s %8s %8s    %6s %6s %6s\n", "", "median", "p99", "max", "median", "p99",
+                "max");
     std::vector<double> compute = loop.compute, plant = loop.plant;
     std::vector<double> total(compute.size());
     for (std::size_t i = 0; i < compute.size(); ++i) total[i] = compute[i] + plant[i];

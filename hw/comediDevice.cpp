@@ -77,9 +77,9 @@ unsigned ComediDevice::rangeCount(unsigned subdevice, unsigned channel) const {
 }
 
 DaqRange ComediDevice::range(unsigned subdevice, unsigned channel, unsigned range) const {
-  const comedi_range* r =
-      range < rangeCount(subdevice, channel) ? comedi_get_range(device_, subdevice, channel, range)
-                                             : nullptr;
+  const comedi_range* r = range < rangeCount(subdevice, channel)
+                              ? comedi_get_range(device_, subdevice, channel, range)
+                              : nullptr;
   if (r == nullptr) {
     throw std::invalid_argument(fileName_ + ": subdevice " + std::to_string(subdevice) +
                                 " channel " + std::to_string(channel) + " has no range " +
@@ -96,7 +96,7 @@ DaqRange ComediDevice::range(unsigned subdevice, unsigned channel, unsigned rang
 Status ComediDevice::configureDigitalOutput(unsigned subdevice, unsigned channel) {
   if (kind(subdevice) == DaqSubdeviceKind::DigitalOutput) return Status::Ok;
   return comedi_dio_config(device_, subdevice, channel, COMEDI_OUTPUT) >= 0 ? Status::Ok
-                                                                             : Status::Error;
+                                                                            : Status::Error;
 }
 
 Status ComediDevice::readAnalog(unsigned subdevice, unsigned channel, unsigned range,

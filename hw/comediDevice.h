@@ -30,8 +30,8 @@ class ComediDevice final : public DaqDevice {
   Status configureDigitalOutput(unsigned subdevice, unsigned channel) override;
 
   /// @note real-time safe: no allocation, no locks; one comedi_data_read (ioctl).
-  Status readAnalog(unsigned subdevice, unsigned channel, unsigned range,
-                    AnalogReference reference, std::uint32_t* counts) noexcept override;
+  Status readAnalog(unsigned subdevice, unsigned channel, unsigned range, AnalogReference reference,
+                    std::uint32_t* counts) noexcept override;
   /// @note real-time safe: no allocation, no locks; one comedi_data_write (ioctl).
   Status writeAnalog(unsigned subdevice, unsigned channel, unsigned range,
                      AnalogReference reference, std::uint32_t counts) noexcept override;

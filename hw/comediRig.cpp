@@ -52,8 +52,8 @@ ComediRig::ComediRig(const DaqChannelMap& map, DaqDevice& device)
     const auto chan = static_cast<unsigned>(map_.arm.channel);
     if (device_.configureDigitalOutput(sub, chan) != Status::Ok) {
       throw std::invalid_argument("DaqChannelMap.arm: " + device_.fileName() +
-                                  " refused to make subdevice " + std::to_string(sub) +
-                                  " line " + std::to_string(chan) + " an output");
+                                  " refused to make subdevice " + std::to_string(sub) + " line " +
+                                  std::to_string(chan) + " an output");
     }
   }
   safeState();  // a fresh rig starts de-energised, whatever the outputs held before

@@ -79,9 +79,9 @@ void checkStatic(const DaqChannelMap& m, Problems* p) {
       const DaqAnalogChannel& x = *all[a].channel;
       const DaqAnalogChannel& y = *all[b].channel;
       if (x.connected() && y.connected() && x.subdevice == y.subdevice && x.channel == y.channel) {
-        p->add(all[a].name + ".channel", x.channel,
-               "duplicate channel: " + where(x.subdevice, x.channel) + " is already " +
-                   all[b].name);
+        p->add(
+            all[a].name + ".channel", x.channel,
+            "duplicate channel: " + where(x.subdevice, x.channel) + " is already " + all[b].name);
       }
     }
   }
@@ -196,8 +196,7 @@ class Reader {
     }
   }
 
-  void number(const toml::table& t, const std::string& prefix, const char* key,
-              double* out) const {
+  void number(const toml::table& t, const std::string& prefix, const char* key, double* out) const {
     const toml::node* n = t.get(key);
     if (n == nullptr) return;
     if (const auto v = n->value<double>(); v && (n->is_floating_point() || n->is_integer())) {
@@ -210,16 +209,19 @@ class Reader {
   void integer(const toml::table& t, const std::string& prefix, const char* key, int* out) const {
     const toml::node* n = t.get(key);
     if (n == nullptr) return;
-    if (!n->is_integer()) fail(prefix + key, std::string("expected an integer, got ") + typeName(*n));
+    if (!n->is_integer())
+      fail(prefix + key, std::string("expected an integer, got ") + typeName(*n));
     const std::int64_t v = *n->value<std::int64_t>();
-    if (v < -1000000 || v > 1000000) fail(prefix + key, "integer " + std::to_string(v) + " too large");
+    if (v < -1000000 || v > 1000000)
+      fail(prefix + key, "integer " + std::to_string(v) + " too large");
     *out = static_cast<int>(v);
   }
 
   void boolean(const toml::table& t, const std::string& prefix, const char* key, bool* out) const {
     const toml::node* n = t.get(key);
     if (n == nullptr) return;
-    if (!n->is_boolean()) fail(prefix + key, std::string("expected a boolean, got ") + typeName(*n));
+    if (!n->is_boolean())
+      fail(prefix + key, std::string("expected a boolean, got ") + typeName(*n));
     *out = *n->value<bool>();
   }
 
@@ -264,8 +266,7 @@ AnalogReference referenceNamed(const Reader& r, const std::string& name) {
   if (name == "common") return AnalogReference::Common;
   if (name == "differential") return AnalogReference::Differential;
   if (name == "other") return AnalogReference::Other;
-  r.fail("analogReference",
-         "'" + name + "' must be one of ground, common, differential, other");
+  r.fail("analogReference", "'" + name + "' must be one of ground, common, differential, other");
 }
 
 }  // namespace
@@ -304,8 +305,8 @@ DaqChannelMap parseDaqChannelMap(const std::string& text, const std::string& sec
     if (t == nullptr) r.fail(section, "no such table");
   }
   DaqChannelMap m;
-  std::vector<std::string> known = {"schema", "device", "analogReference", "minForceCommand",
-                                    "maxForceCommand", "arm"};
+  std::vector<std::string> known = {"schema",          "device",          "analogReference",
+                                    "minForceCommand", "maxForceCommand", "arm"};
   for (const char* s : {"lvdt", "loadCell", "valveCurrent", "forceCommand"}) {
     for (int i = 0; i < 2; ++i) known.push_back(daqSignalName(s, i));
   }
@@ -347,6 +348,8 @@ DaqChannelMap loadDaqChannelMap(const std::string& path, const std::string& sect
   return parseDaqChannelMap(text.str(), section, path);
 }
 
-std::string defaultDaqChannelMapFile() { return std::string(RIGBENCH_RESOURCE_DIR) + "/comedi.toml"; }
+std::string defaultDaqChannelMapFile() {
+  return std::string(RIGBENCH_RESOURCE_DIR) + "/comedi.toml";
+}
 
 }  // namespace rigbench::hw

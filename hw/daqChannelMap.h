@@ -35,7 +35,7 @@ struct DaqDigitalLine {
 /// rig of resources/comedi.toml (12-bit converters on +-10 V; LVDT 1.78e-5 m, load cell 0.37 N
 /// and force command 0.49 N per count; valve currents and their channels not connected).
 struct DaqChannelMap {
-  std::string device = "/dev/comedi0";  ///< device file, non-empty
+  std::string device = "/dev/comedi0";                  ///< device file, non-empty
   AnalogReference reference = AnalogReference::Ground;  ///< of every analog channel
   /// Piston displacement [m] (inputs, required).
   std::array<DaqAnalogChannel, 2> lvdt{{{0, 0, 0, 3.64455e-3, 0.0}, {0, 1, 0, 3.64455e-3, 0.0}}};

@@ -1,8 +1,6 @@
 // The Comedi backend against a scripted card (fakeDaqDevice.h): count <-> SI scales (hand-computed
 // from the map and the converter range, and the thesis's 12-bit resolutions), clamping, the safe
 // state, the arm line, read failures, and refused maps.
-#include "hw/comediRig.h"
-
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -11,13 +9,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "hw/comediRig.h"
 #include "hw/fakeDaqDevice.h"
 
 namespace rigbench::hw {
 namespace {
 
-using ::testing::HasSubstr;
 using test::FakeDaqDevice;
+using ::testing::HasSubstr;
 
 std::string refusal(const DaqChannelMap& map, FakeDaqDevice& card) {
   try {
@@ -64,9 +63,9 @@ TEST(ComediRig, CountsConvertToSiThroughTheConverterRange) {
 TEST(ComediRig, OffsetAndAUnipolarRangeScaleAsHandComputed) {
   FakeDaqDevice card({1000, 0.0, 5.0});  // 5 mV per count
   DaqChannelMap map;
-  map.lvdt[1] = {0, 1, 0, -0.002, 0.005};  // m = 0.005 - 0.002 V
+  map.lvdt[1] = {0, 1, 0, -0.002, 0.005};      // m = 0.005 - 0.002 V
   map.valveCurrent[0] = {0, 4, 0, 0.4, -1.0};  // A = -1 + 0.4 V
-  map.forceCommand[0].offset = -250.0;  // zero force at 2.5 V: inside [0, 5] V
+  map.forceCommand[0].offset = -250.0;         // zero force at 2.5 V: inside [0, 5] V
   map.forceCommand[1].offset = -250.0;
   ComediRig rig(map, card);
   card.setInput(1, 200);  // 1 V

@@ -1,12 +1,12 @@
 // The channel map's TOML form: the shipped resources/comedi.toml is the nominal map, a map can
 // live in a section of a larger file, optional signals left out are not connected, and bad files
 // are refused naming the file and key.
-#include "hw/daqChannelMap.h"
-
 #include <stdexcept>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "hw/daqChannelMap.h"
 
 namespace rigbench::hw {
 namespace {

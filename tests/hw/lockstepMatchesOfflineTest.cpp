@@ -117,10 +117,10 @@ void expectSameTrajectory(const Case& c) {
     force.update(s.sensedForce[1], offline.fs2[k], k);
   }
   EXPECT_EQ(k, samples);
-  std::printf("[ lockstep ] %-34s max |difference|: angle %.3g rad, desired %.3g rad, torque "
-              "%.3g N m, commands %.3g N, LVDTs %.3g m, load cells %.3g N\n",
-              c.label, angle.value, desired.value, torque.value, command.value, lvdt.value,
-              force.value);
+  std::printf(
+      "[ lockstep ] %-34s max |difference|: angle %.3g rad, desired %.3g rad, torque "
+      "%.3g N m, commands %.3g N, LVDTs %.3g m, load cells %.3g N\n",
+      c.label, angle.value, desired.value, torque.value, command.value, lvdt.value, force.value);
   EXPECT_LE(angle.value, angle.tolerance()) << "at tick " << angle.tick;
   EXPECT_LE(desired.value, desired.tolerance()) << "at tick " << desired.tick;
   EXPECT_LE(torque.value, torque.tolerance()) << "at tick " << torque.tick;
