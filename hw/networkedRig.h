@@ -40,7 +40,7 @@ void parseRigAddress(const std::string& address, NetworkedRigConfig* config);
 
 /// What the link did since the last arm(). Counts of sensor frames unless stated.
 struct LinkStatistics {
-  std::uint64_t framesReceived = 0;  ///< valid sensor frames of this session (any order)
+  std::uint64_t framesReceived = 0;  ///< sensor frames of this session, first copies (any order)
   std::uint64_t lost = 0;            ///< sequence numbers skipped and not received later (gaps)
   std::uint64_t late = 0;            ///< first copies whose transit exceeded lateThreshold
   std::uint64_t duplicate = 0;       ///< frames whose sequence had been received already

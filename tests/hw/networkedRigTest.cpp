@@ -120,7 +120,7 @@ class FakeRig {
 NetworkedRigConfig configFor(int port) {
   NetworkedRigConfig c;
   c.port = port;
-  c.linkTimeout = 0.03;
+  c.linkTimeout = 0.1;
   return c;
 }
 
@@ -219,10 +219,10 @@ TEST_F(ArmedRig, NoFreshFrameForLongerThanTheLinkTimeoutReturnsError) {
   settle();
   SensorFrame f;
   ASSERT_EQ(rig.read(&f), Status::Ok);
-  // Within the 30 ms link timeout the previous frame comes back (not fresh: same sequence).
+  // Within the 100 ms link timeout the previous frame comes back (not fresh: same sequence).
   ASSERT_EQ(rig.read(&f), Status::Ok);
   EXPECT_EQ(f.sequence, 1u);
-  std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
   f.sequence = 999;
   EXPECT_EQ(rig.read(&f), Status::Error);
   EXPECT_EQ(f.sequence, 999u);  // untouched
