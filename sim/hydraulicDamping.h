@@ -14,9 +14,9 @@
 namespace rigbench::sim {
 
 /// tanh(x) through one std::exp: sgn(x) (1 - e) / (1 + e) with e = exp(-2|x|), exactly odd.
-/// Absolute error below 1e-15 everywhere; about three times
-/// cheaper than glibc's std::tanh (which goes through expm1), and the damping and joint friction
-/// evaluate it in every derivative of the integration. @note real-time safe.
+/// Absolute error below 1e-15 everywhere; about three times cheaper than glibc's std::tanh (which
+/// goes through expm1), and the damping and the joint friction evaluate it in every derivative of
+/// the integration. @note real-time safe.
 inline double tanhByExp(double x) {
   const double e = std::exp(-2.0 * std::abs(x));  // in (0, 1]: no overflow
   return std::copysign((1.0 - e) / (1.0 + e), x);
