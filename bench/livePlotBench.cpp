@@ -65,7 +65,7 @@ struct Fixture {
     plot.setRefreshing(false);
     plot.setWindowSeconds(kWindowS);
     std::vector<LiveChannel> channels = allLiveChannels();
-    channels.pop_back();  // 16 of the 17
+    channels.resize(16);  // all but the two 0/1 flags
     plot.setChannels(channels);
     plot.resize(1600, 1200);
     plot.show();

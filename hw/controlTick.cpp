@@ -48,6 +48,7 @@ Trip ControlTick::step(double runTime, double now, std::uint64_t tick, bool paus
   s.forceCommand = trip.tripped() ? std::array<double, 2>{0.0, 0.0} : output_.command.force;
   s.sensedForce = frame_.force;
   s.lvdt = frame_.lvdt;
+  s.valveCurrent = frame_.valveCurrent;
   s.contact = output_.contact;
   s.saturated = output_.saturated;
   s.paused = paused;

@@ -7,6 +7,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -31,10 +32,13 @@ struct TelemetrySample {
   std::array<double, 2> forceCommand{};  ///< [N] force set-points sent
   std::array<double, 2> sensedForce{};   ///< [N] load cells
   std::array<double, 2> lvdt{};          ///< [m]
-  bool contact = false;                  ///< contact detected
-  bool saturated = false;                ///< a force command was clipped
-  bool paused = false;                   ///< the run was paused at this tick
-  Status status = Status::Ok;            ///< the control law's status
+  /// [A] valve currents, when the backend measures them (NaN otherwise).
+  std::array<double, 2> valveCurrent{std::numeric_limits<double>::quiet_NaN(),
+                                     std::numeric_limits<double>::quiet_NaN()};
+  bool contact = false;        ///< contact detected
+  bool saturated = false;      ///< a force command was clipped
+  bool paused = false;         ///< the run was paused at this tick
+  Status status = Status::Ok;  ///< the control law's status
 };
 
 /// The fan-out: consumers register before a run; during the run push() offers every sample to

@@ -155,6 +155,8 @@ struct LivePlot::Impl {
         s.sensedForce = {buffer->value(LiveChannel::SensedForce1, i),
                          buffer->value(LiveChannel::SensedForce2, i)};
         s.lvdt = {buffer->value(LiveChannel::Length1, i), buffer->value(LiveChannel::Length2, i)};
+        s.valveCurrent = {buffer->value(LiveChannel::ValveCurrent1, i),
+                          buffer->value(LiveChannel::ValveCurrent2, i)};
         s.contact = buffer->value(LiveChannel::Contact, i) != 0.0;
         s.saturated = buffer->value(LiveChannel::Saturated, i) != 0.0;
         fresh->append(s);

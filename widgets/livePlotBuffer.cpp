@@ -51,6 +51,10 @@ std::string channelName(LiveChannel channel) {
       return "LVDT 1";
     case LiveChannel::Length2:
       return "LVDT 2";
+    case LiveChannel::ValveCurrent1:
+      return "i1";
+    case LiveChannel::ValveCurrent2:
+      return "i2";
     case LiveChannel::Contact:
       return "contact";
     case LiveChannel::Saturated:
@@ -67,6 +71,7 @@ std::string channelUnit(LiveChannel channel) {
   if (q == "torque") return "N m";
   if (q == "force" || q == "force error") return "N";
   if (q == "length") return "m";
+  if (q == "valve current") return "A";
   return "-";
 }
 
@@ -95,6 +100,9 @@ std::string channelQuantity(LiveChannel channel) {
     case LiveChannel::Length1:
     case LiveChannel::Length2:
       return "length";
+    case LiveChannel::ValveCurrent1:
+    case LiveChannel::ValveCurrent2:
+      return "valve current";
     case LiveChannel::Contact:
     case LiveChannel::Saturated:
       return "flag";
@@ -134,6 +142,10 @@ double channelValue(LiveChannel channel, const hw::TelemetrySample& s) noexcept 
       return s.lvdt[0];
     case LiveChannel::Length2:
       return s.lvdt[1];
+    case LiveChannel::ValveCurrent1:
+      return s.valveCurrent[0];
+    case LiveChannel::ValveCurrent2:
+      return s.valveCurrent[1];
     case LiveChannel::Contact:
       return s.contact ? 1.0 : 0.0;
     case LiveChannel::Saturated:

@@ -29,12 +29,14 @@ enum class LiveChannel {
   ForceError2,          ///< f2 set-point - load cell 2 [N]
   Length1,              ///< LVDT 1 [m]
   Length2,              ///< LVDT 2 [m]
+  ValveCurrent1,        ///< valve 1 current [A] (NaN when the backend does not measure it)
+  ValveCurrent2,        ///< valve 2 current [A]
   Contact,              ///< contact detected, 0 or 1 [-]
   Saturated,            ///< a force command was clipped, 0 or 1 [-]
 };
 
 /// Number of LiveChannel values.
-constexpr std::size_t kLiveChannelCount = 17;
+constexpr std::size_t kLiveChannelCount = 19;
 
 /// Every channel, in declaration order.
 std::vector<LiveChannel> allLiveChannels();

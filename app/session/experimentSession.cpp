@@ -32,6 +32,8 @@ void recordedFrame(const hw::TelemetrySample& s, double* frame) noexcept {
                                                 s.lvdt[1],
                                                 s.sensedForce[0],
                                                 s.sensedForce[1],
+                                                s.valveCurrent[0],
+                                                s.valveCurrent[1],
                                                 s.contact ? 1.0 : 0.0,
                                                 s.saturated ? 1.0 : 0.0,
                                                 static_cast<double>(static_cast<int>(s.status))};
@@ -65,6 +67,8 @@ std::vector<db::ChannelSpec> recordedChannels(double rateHz) {
           {"lvdt2", "m", rateHz},
           {"fs1", "N", rateHz},
           {"fs2", "N", rateHz},
+          {"i1", "A", rateHz},
+          {"i2", "A", rateHz},
           {"contact", "", rateHz},
           {"saturated", "", rateHz},
           {"status", "", rateHz}};

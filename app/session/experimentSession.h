@@ -45,7 +45,7 @@ struct SessionResult {
 std::vector<db::ChannelSpec> recordedChannels(double rateHz);
 
 /// Number of recorded channels (the size of a frame).
-inline constexpr std::size_t kRecordedChannelCount = 16;
+inline constexpr std::size_t kRecordedChannelCount = 18;
 
 /// Fills `frame` (kRecordedChannelCount values, in recordedChannels() order) from one sample.
 /// @note real-time safe: no allocation.

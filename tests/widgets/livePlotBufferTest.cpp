@@ -24,7 +24,7 @@ hw::TelemetrySample sampleAt(double t) {
   return s;
 }
 
-TEST(LiveChannels, SeventeenChannelsEachWithANameAUnitAndAQuantity) {
+TEST(LiveChannels, EveryChannelHasANameAUnitAndAQuantity) {
   const std::vector<LiveChannel> all = allLiveChannels();
   ASSERT_EQ(all.size(), kLiveChannelCount);
   EXPECT_GE(all.size(), 16U);
@@ -35,6 +35,7 @@ TEST(LiveChannels, SeventeenChannelsEachWithANameAUnitAndAQuantity) {
   }
   EXPECT_EQ(channelUnit(LiveChannel::Torque), "N m");
   EXPECT_EQ(channelUnit(LiveChannel::Length1), "m");
+  EXPECT_EQ(channelUnit(LiveChannel::ValveCurrent2), "A");
 }
 
 TEST(LiveChannels, DerivedChannelsAreDifferencesOfTheSample) {

@@ -34,6 +34,7 @@ hw::TelemetrySample sampleAt(std::uint64_t tick) {
   s.forceCommand = {200.0 + 50.0 * std::sin(3.0 * t), 200.0 - 50.0 * std::sin(3.0 * t)};
   s.sensedForce = {s.forceCommand[0] - 2.0, s.forceCommand[1] + 1.5};
   s.lvdt = {0.003 + 1e-4 * std::sin(t), 0.003 - 1e-4 * std::sin(t)};
+  s.valveCurrent = {0.1 * std::sin(3.0 * t), -0.1 * std::sin(3.0 * t)};
   s.contact = std::fmod(t, 2.0) > 1.0;
   s.saturated = false;
   return s;
@@ -41,7 +42,7 @@ hw::TelemetrySample sampleAt(std::uint64_t tick) {
 
 std::vector<LiveChannel> sixteenChannels() {
   std::vector<LiveChannel> all = allLiveChannels();
-  all.pop_back();  // every channel but "saturated": 16
+  all.resize(16);  // every channel but the two 0/1 flags
   return all;
 }
 
