@@ -43,6 +43,10 @@ foreach(layer sim hw db widgets app)
     rigbench_test_suite(${layer}_tests ${layer} rigbench_${layer})
   endif()
 endforeach()
+# The rig-emulator's card logic (app/emulator), in-process against hw::NetworkedRig.
+if(TARGET rigbench_emulator)
+  rigbench_test_suite(emulator_tests emulator rigbench_emulator)
+endif()
 
 # Widget tests write their screenshots (QWidget::grab) under the build tree, to be looked at.
 if(TARGET widgets_tests)

@@ -1,0 +1,167 @@
+// The rig-emulator's card logic in-process: a RigEmulator on its own thread (port 0) and
+// hw::NetworkedRig workbenches talking to it over loopback.
+#include <atomic>
+#include <chrono>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "app/emulator/rigEmulator.h"
+#include "hw/networkedRig.h"
+#include "sim/actuatorConfig.h"
+
+namespace rigbench::emulator {
+namespace {
+
+EmulatorConfig defaultConfig() {
+  EmulatorConfig c;
+  c.rig = sim::loadJointSimulatorConfig(sim::defaultRigFile());
+  c.port = 0;
+  return c;
+}
+
+/// An emulator running on a thread for the lifetime of the object.
+class RunningEmulator {
+ public:
+  explicit RunningEmulator(const EmulatorConfig& config) : emulator_(config) {
+    thread_ = std::thread([this] { emulator_.run(stop_); });
+  }
+  ~RunningEmulator() { stop(); }
+  void stop() {
+    stop_.store(true);
+    if (thread_.joinable()) thread_.join();
+  }
+  RigEmulator& emulator() { return emulator_; }
+  hw::NetworkedRigConfig rigConfig() const {
+    hw::NetworkedRigConfig c;
+    c.port = emulator_.port();
+    return c;
+  }
+
+ private:
+  RigEmulator emulator_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+/// Reads and writes `force` every millisecond for `seconds` (a crude 1 kHz loop).
+int drive(hw::NetworkedRig& rig, double seconds, double force, bool write = true) {
+  SensorFrame frame;
+  std::uint64_t last = 0;
+  int fresh = 0;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    if (rig.read(&frame) == Status::Ok && frame.sequence != last) {
+      last = frame.sequence;
+      ++fresh;
+      CommandFrame c;
+      c.force = {force, force};
+      if (write) rig.write(c);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return fresh;
+}
+
+TEST(RigEmulator, AWorkbenchArmsReceivesFramesAndItsCommandsAreApplied) {
+  RunningEmulator card(defaultConfig());
+  hw::NetworkedRig rig(card.rigConfig());
+  ASSERT_EQ(rig.arm(), Status::Ok) << rig.armError();
+  const int fresh = drive(rig, 0.3, 10.0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the last commands land
+  const EmulatorStatistics e = card.emulator().statistics();
+  const hw::LinkStatistics l = rig.statistics();
+  // Of about 300 periods; the reading thread runs at normal priority on a shared, loaded VM.
+  EXPECT_GT(fresh, 30);
+  EXPECT_EQ(e.sessions, 1u);
+  EXPECT_EQ(e.commandsApplied, l.commandsSent);
+  EXPECT_EQ(e.commandsStale, 0u);
+  EXPECT_EQ(l.lost, 0u);  // nothing injected: loopback loses nothing
+  EXPECT_EQ(l.duplicate + l.outOfOrder + l.malformed, 0u);
+  EXPECT_GE(e.framesSent, l.framesReceived);
+}
+
+TEST(RigEmulator, ASecondWorkbenchIsRefusedAsBusyWhileTheFirstHoldsTheSession) {
+  RunningEmulator card(defaultConfig());
+  hw::NetworkedRig first(card.rigConfig());
+  ASSERT_EQ(first.arm(), Status::Ok) << first.armError();
+  hw::NetworkedRig second(card.rigConfig());
+  EXPECT_EQ(second.arm(), Status::Error);
+  EXPECT_NE(second.armError().find("refused: busy"), std::string::npos) << second.armError();
+  // Once the first disarms (the session ends), the second may arm.
+  first.disarm();
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(second.arm(), Status::Ok) << second.armError();
+}
+
+TEST(RigEmulator, CommandsThatStopArriveMeanZeroForceAfterTheCommandTimeout) {
+  EmulatorConfig config = defaultConfig();
+  config.commandTimeout = 0.02;
+  RunningEmulator card(config);
+  hw::NetworkedRig rig(card.rigConfig());
+  ASSERT_EQ(rig.arm(), Status::Ok) << rig.armError();
+  drive(rig, 0.05, 5.0);
+  const std::uint64_t before = card.emulator().statistics().commandTimeouts;
+  drive(rig, 0.2, 5.0, false);  // reading only: heartbeats keep the session, no commands
+  // About 180 of the 200 periods are past the 20 ms command timeout.
+  EXPECT_GT(card.emulator().statistics().commandTimeouts, before + 100);
+}
+
+TEST(RigEmulator, InjectedDropsAreTheWorkbenchsLostFrames) {
+  EmulatorConfig config = defaultConfig();
+  config.faults.drop = 0.3;
+  config.faults.seed = 11;
+  RunningEmulator card(config);
+  hw::NetworkedRig rig(card.rigConfig());
+  ASSERT_EQ(rig.arm(), Status::Ok) << rig.armError();
+  drive(rig, 0.3, 0.0);
+  card.stop();
+  SensorFrame frame;
+  rig.read(&frame);  // the last frames in flight
+  const std::uint64_t dropped = card.emulator().statistics().framesDropped;
+  const std::uint64_t lost = rig.statistics().lost;
+  EXPECT_GT(dropped, 50u);  // about 0.3 x 300
+  // Drops during the handshake and after the last frame received are not gaps the rig can see
+  // (a few, more if the test thread is descheduled during the handshake).
+  EXPECT_LE(lost, dropped);
+  EXPECT_GE(lost + 30, dropped);
+}
+
+TEST(RigEmulator, AStoppingEmulatorTellsItsWorkbenchWhichThenReadsError) {
+  RunningEmulator card(defaultConfig());
+  hw::NetworkedRig rig(card.rigConfig());
+  ASSERT_EQ(rig.arm(), Status::Ok) << rig.armError();
+  drive(rig, 0.02, 0.0);
+  card.stop();
+  SensorFrame frame;
+  EXPECT_EQ(rig.read(&frame), Status::Error);  // the Refuse(shutting down), at once
+}
+
+TEST(RigEmulator, BadConfigurationAndUnknownEffectsAreRefusedNamingThem) {
+  EmulatorConfig c = defaultConfig();
+  c.bindAddress = "localhost";
+  c.faults.drop = 1.5;
+  std::string error;
+  EXPECT_FALSE(c.isValid(&error));
+  EXPECT_NE(error.find("bindAddress"), std::string::npos) << error;
+  EXPECT_NE(error.find("faults.drop = 1.5"), std::string::npos) << error;
+  EXPECT_THROW(RigEmulator{c}, std::invalid_argument);
+
+  sim::UnmodelledEffectsConfig effects;
+  enableEffects("backlash,lvdt_noise", &effects);
+  EXPECT_TRUE(effects.backlash.enabled);
+  EXPECT_TRUE(effects.lvdtNoise.enabled);
+  EXPECT_FALSE(effects.resonance.enabled);
+  try {
+    enableEffects("backlash,wobble", &effects);
+    ADD_FAILURE() << "an unknown effect was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'wobble'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("piston_friction"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace rigbench::emulator
