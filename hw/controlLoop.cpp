@@ -10,6 +10,7 @@
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
+#include <time.h>
 
 #include "core/common/validation.h"
 
@@ -171,6 +172,23 @@ void ControlLoop::setUpThread() {
   result_.warning = warning;
 }
 
+namespace {
+
+// Sleeps until `deadline` on an absolute timer. steady_clock is CLOCK_MONOTONIC with libstdc++ on
+// Linux; std::this_thread::sleep_until converts to a relative sleep (libstdc++ 12), so a
+// preemption between its clock read and the sleep would oversleep by that long.
+void sleepUntil(std::chrono::steady_clock::time_point deadline) noexcept {
+  const auto ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(deadline.time_since_epoch()).count();
+  timespec at{};
+  at.tv_sec = static_cast<time_t>(ns / 1000000000);
+  at.tv_nsec = static_cast<long>(ns % 1000000000);
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr) == EINTR) {
+  }
+}
+
+}  // namespace
+
 void ControlLoop::loop() noexcept {
   using Clock = std::chrono::steady_clock;
   const auto period = std::chrono::nanoseconds(std::llround(1e9 / config_.rateHz));
@@ -194,7 +212,7 @@ void ControlLoop::loop() noexcept {
     const bool paused = pause_.load(std::memory_order_acquire);
     double now = static_cast<double>(elapsed) * period_;
     if (!fast) {
-      std::this_thread::sleep_until(next);
+      sleepUntil(next);
       const Clock::time_point wake = Clock::now();
       const auto late = wake - next;
       jitter_.record(std::chrono::duration<double>(late).count());
