@@ -180,7 +180,7 @@ struct MatFile {
 }  // namespace
 
 void exportRunMat(const RunDatabase& db, RunId runId, const std::string& path,
-                  const MatExportOptions& options) {
+                  const MatExportOptions& options, const Progress& progress) {
   if (options.variableName.empty() || matFieldName(options.variableName) != options.variableName) {
     throw std::invalid_argument("MatExportOptions.variableName = '" + options.variableName +
                                 "': must be a MATLAB identifier");
@@ -192,10 +192,14 @@ void exportRunMat(const RunDatabase& db, RunId runId, const std::string& path,
   top.add("time", doubles(db.readChannel(runId, "t"), true));
   Struct values;
   Struct units;
-  for (const ChannelSpec& c : channels) {
+  for (std::size_t i = 0; i < channels.size(); ++i) {
+    reportProgress(progress, static_cast<double>(i) / static_cast<double>(channels.size()),
+                   "MAT export");
+    const ChannelSpec& c = channels[i];
     units.add(c.name, text(c.unit));
     if (c.name != "t") values.add(c.name, doubles(db.readChannel(runId, c.name), true));
   }
+  reportProgress(progress, 1.0, "MAT export");
   top.add("channels", values.build(nullptr));
   top.add("units", units.build(nullptr));
   top.add("config_json", text(run.spec.configJson));

@@ -20,6 +20,7 @@
 
 #include <string>
 
+#include "db/progress.h"
 #include "db/runDatabase.h"
 
 namespace rigbench::db {
@@ -37,7 +38,9 @@ std::string matFieldName(const std::string& name);
 /// Writes one run to `path` (overwritten).
 /// @throws std::out_of_range for an unknown run; std::invalid_argument for a bad variable
 ///   name; std::runtime_error when matio cannot create or write the file.
+/// `progress` (may be empty) sees the fraction of channels read; returning false stops with
+/// Cancelled before the file is created (so nothing is left behind).
 void exportRunMat(const RunDatabase& db, RunId run, const std::string& path,
-                  const MatExportOptions& options = {});
+                  const MatExportOptions& options = {}, const Progress& progress = {});
 
 }  // namespace rigbench::db

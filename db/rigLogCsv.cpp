@@ -356,7 +356,7 @@ void writeMetadataLine(std::ostream& out, const std::string& key, const nlohmann
 }
 }  // namespace
 
-void writeRigLog(const RigLog& log, std::ostream& out) {
+void writeRigLog(const RigLog& log, std::ostream& out, const Progress& progress) {
   if (log.columns.size() != log.columnNames.size()) {
     throw std::invalid_argument("RigLog: " + std::to_string(log.columnNames.size()) +
                                 " column names but " + std::to_string(log.columns.size()) +
@@ -391,19 +391,25 @@ void writeRigLog(const RigLog& log, std::ostream& out) {
     out << (c == 0 ? "" : ",") << log.columnNames[c];
   }
   out << '\n';
-  for (std::size_t r = 0; r < log.rowCount(); ++r) {
+  const std::size_t rows = log.rowCount();
+  constexpr std::size_t kRowsPerReport = 8192;
+  for (std::size_t r = 0; r < rows; ++r) {
+    if (r % kRowsPerReport == 0) {
+      reportProgress(progress, static_cast<double>(r) / static_cast<double>(rows), "rig-log write");
+    }
     for (std::size_t c = 0; c < log.columns.size(); ++c) {
       if (c > 0) out << ',';
       writeNumber(out, log.columns[c][r]);
     }
     out << '\n';
   }
+  reportProgress(progress, 1.0, "rig-log write");
 }
 
-void writeRigLogFile(const RigLog& log, const std::string& path) {
+void writeRigLogFile(const RigLog& log, const std::string& path, const Progress& progress) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) throw std::runtime_error("rig log " + path + ": cannot open for writing");
-  writeRigLog(log, out);
+  writeRigLog(log, out, progress);
   out.flush();
   if (!out) throw std::runtime_error("rig log " + path + ": write failed");
 }

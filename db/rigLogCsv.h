@@ -12,6 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "db/progress.h"
+
 namespace rigbench::db {
 
 /// The "format" metadata value of version 1.
@@ -97,8 +99,10 @@ RigLog readRigLogFile(const std::string& path);
 /// infinities as empty fields.
 /// @throws std::invalid_argument when the columns differ in length or a column name is empty,
 ///   repeated or holds ',' or a line end, or a string value would read back as JSON.
-void writeRigLog(const RigLog& log, std::ostream& out);
-/// Writes to a file. @throws std::runtime_error when the file cannot be written.
-void writeRigLogFile(const RigLog& log, const std::string& path);
+/// `progress` (may be empty) sees the fraction of rows written; returning false stops the write
+/// with Cancelled.
+void writeRigLog(const RigLog& log, std::ostream& out, const Progress& progress = {});
+/// Writes to a file. @throws std::runtime_error when the file cannot be written; Cancelled.
+void writeRigLogFile(const RigLog& log, const std::string& path, const Progress& progress = {});
 
 }  // namespace rigbench::db

@@ -1,6 +1,9 @@
 #include "db/rigLogTransfer.h"
 
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 
@@ -85,7 +88,7 @@ RigLogImportResult importRigLogFile(RunDatabase& db, const std::string& path,
   return importRigLog(db, log, options);
 }
 
-RigLog exportRigLog(const RunDatabase& db, RunId runId) {
+RigLog exportRigLog(const RunDatabase& db, RunId runId, const Progress& progress) {
   const RunInfo run = db.run(runId);
   RigLog log;
   const nlohmann::json config = nlohmann::json::parse(run.spec.configJson, nullptr, false);
@@ -116,10 +119,14 @@ RigLog exportRigLog(const RunDatabase& db, RunId runId) {
     log.metadata["sample_rate_hz"] = config["sample_rate_hz"];  // 1000 stays 1000, not 1000.0
   }
 
-  for (const ChannelSpec& channel : db.channels(runId)) {
-    log.columnNames.push_back(channel.name);
-    log.columns.push_back(db.readChannel(runId, channel.name));
+  const std::vector<ChannelSpec> channels = db.channels(runId);
+  for (std::size_t c = 0; c < channels.size(); ++c) {
+    reportProgress(progress, static_cast<double>(c) / static_cast<double>(channels.size()),
+                   "rig-log export");
+    log.columnNames.push_back(channels[c].name);
+    log.columns.push_back(db.readChannel(runId, channels[c].name));
   }
+  reportProgress(progress, 1.0, "rig-log export");
   const std::size_t rows = log.rowCount();
   for (const std::string& required : rigLogRequiredColumns()) {
     if (log.column(required) == nullptr) {
@@ -132,8 +139,25 @@ RigLog exportRigLog(const RunDatabase& db, RunId runId) {
   return log;
 }
 
-void exportRigLogFile(const RunDatabase& db, RunId run, const std::string& path) {
-  writeRigLogFile(exportRigLog(db, run), path);
+void exportRigLogFile(const RunDatabase& db, RunId run, const std::string& path,
+                      const Progress& progress) {
+  const auto half = [&progress](double offset) -> Progress {
+    if (!progress) return {};
+    return [&progress, offset](double f) { return progress(offset + 0.5 * f); };
+  };
+  const RigLog log = exportRigLog(db, run, half(0.0));
+  const std::string part = path + ".part";
+  try {
+    writeRigLogFile(log, part, half(0.5));
+  } catch (...) {
+    std::remove(part.c_str());
+    throw;
+  }
+  if (std::rename(part.c_str(), path.c_str()) != 0) {
+    const std::string reason = std::strerror(errno);
+    std::remove(part.c_str());
+    throw std::runtime_error("rig log " + path + ": cannot rename " + part + " (" + reason + ")");
+  }
 }
 
 }  // namespace rigbench::db

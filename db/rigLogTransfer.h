@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "db/progress.h"
 #include "db/rigLogCsv.h"
 #include "db/runDatabase.h"
 
@@ -44,10 +45,15 @@ RigLogImportResult importRigLog(RunDatabase& db, const RigLog& log,
 RigLogImportResult importRigLogFile(RunDatabase& db, const std::string& path,
                                     const RigLogImportOptions& options = {});
 
-/// The rig log of a stored run (all samples, metadata as described above).
-/// @throws std::out_of_range for an unknown run.
-RigLog exportRigLog(const RunDatabase& db, RunId run);
-/// Writes exportRigLog(db, run) to a file. @throws std::runtime_error when it cannot be written.
-void exportRigLogFile(const RunDatabase& db, RunId run, const std::string& path);
+/// The rig log of a stored run (all samples, metadata as described above). `progress` sees the
+/// fraction of channels read.
+/// @throws std::out_of_range for an unknown run; Cancelled when `progress` returns false.
+RigLog exportRigLog(const RunDatabase& db, RunId run, const Progress& progress = {});
+/// Writes exportRigLog(db, run) to a file: first to `path`.part, renamed to `path` when complete,
+/// so a cancelled or failed export leaves no partial file (and an existing `path` untouched).
+/// `progress` sees reading as the first half and writing as the second.
+/// @throws std::runtime_error when it cannot be written; Cancelled when `progress` returns false.
+void exportRigLogFile(const RunDatabase& db, RunId run, const std::string& path,
+                      const Progress& progress = {});
 
 }  // namespace rigbench::db

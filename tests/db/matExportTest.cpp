@@ -1,5 +1,6 @@
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <limits>
 #include <memory>
 
@@ -127,6 +128,18 @@ TEST(MatExport, AMat5FileReadBackWithMatioHoldsTheChannelsTimeUnitsAndConfigurat
   const RunId run = makeRun(db);
   exportRunMat(db, run, dir.file("run.mat"));
   checkFile(dir.file("run.mat"), db, run);
+}
+
+TEST(MatExport, ACancelledExportCreatesNoFile) {
+  test::TempDir dir;
+  RunDatabase db(dir.file("runs.db"));
+  const RunId run = makeRun(db);
+  int calls = 0;
+  EXPECT_THROW(
+      exportRunMat(db, run, dir.file("run.mat"), {}, [&calls](double) { return ++calls < 3; }),
+      Cancelled);
+  EXPECT_EQ(calls, 3);
+  EXPECT_FALSE(std::ifstream(dir.file("run.mat")).good());
 }
 
 TEST(MatExport, AMat73FileReadBackWithMatioHoldsTheSameContent) {

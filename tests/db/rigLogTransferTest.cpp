@@ -1,7 +1,10 @@
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <limits>
 #include <random>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -80,6 +83,40 @@ TEST(RigLogTransfer, ExportingARunAndImportingItAgainGivesTheSameSamplesAndMetad
   EXPECT_EQ(info.status, RunStatus::Completed);
   EXPECT_EQ(info.spec.backend, "import");
   EXPECT_EQ(db.channels(imported.run)[3].unit, "m");  // lvdt1, from the format's column table
+}
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(RigLogTransfer, ExportProgressRisesToOneAndACancelLeavesNoFileAndTheOldOneUntouched) {
+  test::TempDir dir;
+  RunDatabase db(dir.file("runs.db"));
+  const RunId run = makeRun(db);
+  const std::string csv = dir.file("run.csv");
+  std::vector<double> seen;
+  exportRigLogFile(db, run, csv, [&seen](double f) {
+    seen.push_back(f);
+    return true;
+  });
+  ASSERT_FALSE(seen.empty());
+  EXPECT_DOUBLE_EQ(seen.front(), 0.0);
+  EXPECT_DOUBLE_EQ(seen.back(), 1.0);
+  EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+  const std::string before = readText(csv);
+
+  // Cancelled while writing (past the half): the complete earlier file is kept, no .part left.
+  EXPECT_THROW(exportRigLogFile(db, run, csv, [](double f) { return f < 0.6; }), Cancelled);
+  EXPECT_EQ(readText(csv), before);
+  EXPECT_FALSE(std::ifstream(csv + ".part").good());
+  // Cancelled while reading: nothing is written at all.
+  const std::string fresh = dir.file("fresh.csv");
+  EXPECT_THROW(exportRigLogFile(db, run, fresh, [](double f) { return f < 0.2; }), Cancelled);
+  EXPECT_FALSE(std::ifstream(fresh).good());
+  EXPECT_FALSE(std::ifstream(fresh + ".part").good());
 }
 
 TEST(RigLogTransfer, ImportingTheExampleFileAndExportingItKeepsEveryMetadataKeyAndColumn) {
