@@ -12,6 +12,7 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QMessageBox>
+#include <QProgressDialog>
 #include <QPushButton>
 #include <QSortFilterProxyModel>
 #include <QSplitter>
@@ -158,10 +159,27 @@ RunBrowser::RunBrowser(QWidget* parent) : QWidget(parent), impl_(std::make_uniqu
           this, tr("Export data"), QStringLiteral("run%1.csv").arg(impl_->opened[0]),
           tr("Rig log CSV (*.csv);;MATLAB file (*.mat)"));
       if (path.isEmpty()) return;
-      if (path.endsWith(QStringLiteral(".mat"), Qt::CaseInsensitive)) {
-        exportMat(path.toStdString());
-      } else {
-        exportCsv(path.toStdString());
+      // A long run takes seconds to export: show progress (after 0.4 s) and let Cancel stop it.
+      QProgressDialog dialog(tr("Exporting run %1 to %2").arg(impl_->opened[0]).arg(path),
+                             tr("Cancel"), 0, 1000, this);
+      dialog.setWindowModality(Qt::WindowModal);
+      dialog.setMinimumDuration(400);
+      const db::Progress progress = [&dialog](double f) {
+        dialog.setValue(static_cast<int>(f * 1000.0));  // processes events while modal
+        return !dialog.wasCanceled();
+      };
+      try {
+        if (path.endsWith(QStringLiteral(".mat"), Qt::CaseInsensitive)) {
+          exportMat(path.toStdString(), progress);
+        } else {
+          exportCsv(path.toStdString(), progress);
+        }
+      } catch (const db::Cancelled&) {
+        dialog.reset();
+        QMessageBox::information(this, tr("Export cancelled"),
+                                 tr("The export was cancelled: %1 was not written (a file of that "
+                                    "name from before is unchanged).")
+                                     .arg(path));
       }
     });
   });
@@ -233,14 +251,14 @@ void RunBrowser::exportPlot(const std::string& path) const {
   impl_->plot->exportFigure(path);
 }
 
-void RunBrowser::exportCsv(const std::string& path) const {
+void RunBrowser::exportCsv(const std::string& path, const db::Progress& progress) const {
   impl_->requireOpen("exportCsv");
-  db::exportRigLogFile(*impl_->database, impl_->opened[0], path);
+  db::exportRigLogFile(*impl_->database, impl_->opened[0], path, progress);
 }
 
-void RunBrowser::exportMat(const std::string& path) const {
+void RunBrowser::exportMat(const std::string& path, const db::Progress& progress) const {
   impl_->requireOpen("exportMat");
-  db::exportRunMat(*impl_->database, impl_->opened[0], path);
+  db::exportRunMat(*impl_->database, impl_->opened[0], path, {}, progress);
 }
 
 ChannelPlot& RunBrowser::channelPlot() { return *impl_->plot; }

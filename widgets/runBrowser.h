@@ -9,6 +9,7 @@
 
 #include <QWidget>
 
+#include "db/progress.h"
 #include "db/runDatabase.h"
 
 class QSortFilterProxyModel;
@@ -59,10 +60,11 @@ class RunBrowser : public QWidget {
   /// Writes the review plots (format by extension: .png, .svg, .pdf).
   /// @throws std::logic_error when no run is open; as renderFigure.
   void exportPlot(const std::string& path) const;
-  /// Writes the reference run as a rig-log CSV (exportRigLogFile).
-  void exportCsv(const std::string& path) const;
-  /// Writes the reference run as a MAT file (exportRunMat).
-  void exportMat(const std::string& path) const;
+  /// Writes the reference run as a rig-log CSV (exportRigLogFile). The export button runs it
+  /// with a progress dialog whose Cancel stops it (db::Cancelled, nothing written).
+  void exportCsv(const std::string& path, const db::Progress& progress = {}) const;
+  /// Writes the reference run as a MAT file (exportRunMat); progress as exportCsv().
+  void exportMat(const std::string& path, const db::Progress& progress = {}) const;
 
   ChannelPlot& channelPlot();
   RunTableModel& model();

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <QFile>
+#include <QFileInfo>
 #include <QPixmap>
 #include <QSvgRenderer>
 #include <QTableView>
@@ -195,6 +196,23 @@ TEST_F(RunBrowserTest, EveryExportWritesAValidFile) {
   EXPECT_EQ(mat.substr(0, 10), "MATLAB 5.0");
 
   EXPECT_THROW(browser.exportPlot(path("run.bmp")), std::runtime_error);
+}
+
+TEST_F(RunBrowserTest, ACancelledDataExportWritesNothing) {
+  RunBrowser browser;
+  browser.setDatabase(db_.get());
+  browser.openRuns({first_});
+  double last = -1.0;
+  const db::Progress cancelHalfway = [&last](double f) {
+    last = f;
+    return f < 0.5;
+  };
+  EXPECT_THROW(browser.exportCsv(path("cancelled.csv"), cancelHalfway), db::Cancelled);
+  EXPECT_GE(last, 0.5);
+  EXPECT_FALSE(QFileInfo::exists(QString::fromStdString(path("cancelled.csv"))));
+  EXPECT_FALSE(QFileInfo::exists(QString::fromStdString(path("cancelled.csv.part"))));
+  EXPECT_THROW(browser.exportMat(path("cancelled.mat"), cancelHalfway), db::Cancelled);
+  EXPECT_FALSE(QFileInfo::exists(QString::fromStdString(path("cancelled.mat"))));
 }
 
 TEST_F(RunBrowserTest, LongRunsAreReadDecimatedAndKeepTheirExtremes) {
