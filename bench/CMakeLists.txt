@@ -14,3 +14,7 @@ endforeach()
 if(TARGET rigbench_widgets AND TARGET livePlotBench)
   target_link_libraries(livePlotBench PRIVATE rigbench_widgets)
 endif()
+# The GUI jitter bench opens the workbench window.
+if(TARGET rigbench_app AND TARGET guiJitterBench)
+  target_link_libraries(guiJitterBench PRIVATE rigbench_app)
+endif()

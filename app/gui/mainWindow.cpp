@@ -323,8 +323,10 @@ hw::Experiment MainWindow::currentExperiment() const {
   e.backend = backend_->currentData().toString().toStdString();
   e.loop.duration = duration_->value();
   e.loop.asFastAsPossible = fast_->isChecked();
-  // An operator's workstation: normal priority, no memory lock (the loop warns when refused).
-  e.loop.realtimePriority = false;
+  // The control thread asks for SCHED_FIFO so that the GUI thread cannot delay it (refused
+  // without the privilege: the run goes on at normal priority and the status bar says so). No
+  // mlockall: it would lock the whole GUI process's memory, not just the loop's.
+  e.loop.realtimePriority = true;
   e.loop.lockMemory = false;
   controller_->applyTo(&e);
   e.trajectory = trajectory_->spec();
