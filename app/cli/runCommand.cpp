@@ -137,9 +137,9 @@ void printLink(const RigInterface& rig, std::ostream& out) {
   if (!net->armError().empty()) out << "rig          " << net->armError() << "\n";
   const hw::LinkStatistics l = net->statistics();
   out << "link         " << l.framesReceived << " frames received, " << l.lost << " lost, "
-      << l.late << " late, " << l.duplicate << " duplicate, " << l.outOfOrder
-      << " out-of-order, " << l.malformed << " malformed; " << l.commandsSent
-      << " commands sent, " << l.sendFailures << " send failures\n";
+      << l.late << " late, " << l.duplicate << " duplicate, " << l.outOfOrder << " out-of-order, "
+      << l.malformed << " malformed; " << l.commandsSent << " commands sent, " << l.sendFailures
+      << " send failures\n";
   out << "link timing  max transit " << formatNumber(l.maxTransit * 1e3, 4)
       << " ms, handshake round trip " << formatNumber(l.handshakeRoundTrip * 1e3, 4)
       << " ms, clock offset " << formatNumber(l.clockOffset, 6) << " s\n";
@@ -148,8 +148,8 @@ void printLink(const RigInterface& rig, std::ostream& out) {
     std::ostringstream times;
     times.setf(std::ios::fixed);
     times.precision(6);
-    times << "link times   last frame at unix " << l.lastFrameUnixTime
-          << " s, safe state at unix " << l.safeStateUnixTime << " s\n";
+    times << "link times   last frame at unix " << l.lastFrameUnixTime << " s, safe state at unix "
+          << l.safeStateUnixTime << " s\n";
     out << times.str();
   }
 }
