@@ -18,6 +18,7 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QLabel>
+#include <QMouseEvent>
 #include <QPushButton>
 #include <QStackedWidget>
 #include <QTableView>
@@ -26,6 +27,8 @@
 #include <qwt_plot.h>
 #include <qwt_plot_curve.h>
 #include <qwt_plot_marker.h>
+#include <qwt_scale_map.h>
+#include <qwt_symbol.h>
 
 #include "core/allocation/forceAllocation.h"
 #include "core/kinematics/jointKinematics.h"
@@ -246,7 +249,8 @@ struct TrajectoryDesigner::Ui {
   QDoubleSpinBox* seed = nullptr;
   QCheckBox* logarithmic = nullptr;
   QLabel* status = nullptr;
-  std::vector<PreviewPlot> plots;  // gamma, gamma', gamma'', rho', force
+  std::vector<PreviewPlot> plots;      // gamma, gamma', gamma'', rho', force
+  QwtPlotCurve* viaMarkers = nullptr;  // the draggable via points on the gamma plot
 };
 
 TrajectoryDesigner::TrajectoryDesigner(QWidget* parent)
@@ -367,6 +371,22 @@ TrajectoryDesigner::TrajectoryDesigner(QWidget* parent)
   auto* right = new QVBoxLayout;
   top->addLayout(right, 1);
   ui_->plots.push_back(makePlot("\u03b3 [rad]", {"\u03b3"}, false));
+  {
+    // The via points as draggable handles on the gamma plot (symbols only, not in the legend).
+    QwtPlot* gamma = ui_->plots[0].plot;
+    gamma->setObjectName(QStringLiteral("gammaPlot"));
+    ui_->viaMarkers = new QwtPlotCurve(QStringLiteral("via points"));
+    ui_->viaMarkers->setStyle(QwtPlotCurve::NoCurve);
+    ui_->viaMarkers->setSymbol(new QwtSymbol(QwtSymbol::Ellipse, QBrush(Qt::white),
+                                             QPen(detail::seriesColor(0), 1.5), QSize(9, 9)));
+    ui_->viaMarkers->setRenderHint(QwtPlotItem::RenderAntialiased);
+    ui_->viaMarkers->setItemAttribute(QwtPlotItem::Legend, false);
+    ui_->viaMarkers->setZ(ui_->plots[0].curves[0]->z() + 1.0);
+    ui_->viaMarkers->attach(gamma);
+    gamma->canvas()->setMouseTracking(true);
+    gamma->canvas()->installEventFilter(this);
+    gamma->canvas()->setToolTip(QStringLiteral("Drag a via point to move it (one undo step)"));
+  }
   ui_->plots.push_back(makePlot("\u03b3' [rad/s]", {"\u03b3'"}, false));
   ui_->plots.push_back(makePlot("\u03b3'' [rad/s\u00b2]", {"\u03b3''"}, true));
   ui_->plots.push_back(makePlot("\u03c1' [cm/s]", {"actuator 1", "actuator 2"}, false));
@@ -444,7 +464,18 @@ void TrajectoryDesigner::showSpecInWidgets() {
   ui_->kind->setCurrentIndex(static_cast<int>(s.kind));
   ui_->pages->setCurrentIndex(static_cast<int>(s.kind));
   if (model_->times() != s.times || model_->angles() != s.positions) {
-    model_->setPoints(s.times, s.positions);
+    if (model_->rowCount() == static_cast<int>(s.times.size()) &&
+        s.times.size() == s.positions.size()) {
+      // Same points, other values (a drag or an undo of one): updated in place, so that the
+      // table keeps its selection.
+      for (std::size_t i = 0; i < s.times.size(); ++i) {
+        if (model_->times()[i] != s.times[i] || model_->angles()[i] != s.positions[i]) {
+          model_->setPoint(static_cast<int>(i), s.times[i], s.positions[i]);
+        }
+      }
+    } else {
+      model_->setPoints(s.times, s.positions);
+    }
   }
   const auto& fields = numericFields();
   for (std::size_t i = 0; i < fields.size(); ++i) ui_->fieldSpins[i]->setValue(fields[i].ref(s));
@@ -558,8 +589,24 @@ void TrajectoryDesigner::redraw() {
         const double pad = 0.08 * (high - low);
         plot.plot->setAxisScale(QwtPlot::yLeft, low - pad, high + pad);
       };
-  fitWithLimits(ui_->plots[3], {&p.actuatorVelocity[0], &p.actuatorVelocity[1]}, 100.0);
-  fitWithLimits(ui_->plots[4], {&p.actuatorForce[0], &p.actuatorForce[1]}, 1.0);
+  // While the mouse drags a via point the scales stay, so that the point stays under the mouse.
+  if (!mouseDragging_ && !p.time.empty()) {
+    fitWithLimits(ui_->plots[3], {&p.actuatorVelocity[0], &p.actuatorVelocity[1]}, 100.0);
+    fitWithLimits(ui_->plots[4], {&p.actuatorForce[0], &p.actuatorForce[1]}, 1.0);
+    // A margin round gamma and before t = 0, so that no via point's handle sits on the frame.
+    const double end = p.time.back();
+    for (PreviewPlot& plot : ui_->plots) {
+      plot.plot->setAxisScale(QwtPlot::xBottom, -0.04 * end, end);
+    }
+    const auto [low, high] = std::minmax_element(p.position.begin(), p.position.end());
+    const double pad = std::fmax(0.08 * (*high - *low), 0.01);
+    ui_->plots[0].plot->setAxisScale(QwtPlot::yLeft, *low - pad, *high + pad);
+  }
+  const bool via = spec_.kind == hw::TrajectoryKind::ViaPoints;
+  const std::size_t points = std::min(spec_.times.size(), spec_.positions.size());
+  ui_->viaMarkers->setSamples(spec_.times.data(), spec_.positions.data(),
+                              via ? static_cast<int>(points) : 0);
+  ui_->viaMarkers->setVisible(via);
   const bool mark = !feasible_ && !p.time.empty();
   for (PreviewPlot& plot : ui_->plots) {
     plot.violation->setVisible(mark);
@@ -570,6 +617,109 @@ void TrajectoryDesigner::redraw() {
   ui_->status->setStyleSheet(feasible_ ? QStringLiteral("QLabel { color: #006000; }")
                                        : QStringLiteral("QLabel { color: #b00000; "
                                                         "font-weight: bold; }"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Dragging via points
+
+bool TrajectoryDesigner::dragViaPoint(int index, double timeS, double angleRad) {
+  const int n = static_cast<int>(std::min(spec_.times.size(), spec_.positions.size()));
+  if (spec_.kind != hw::TrajectoryKind::ViaPoints || index < 0 || index >= n ||
+      !std::isfinite(timeS) || !std::isfinite(angleRad) ||
+      (dragIndex_ >= 0 && dragIndex_ != index)) {
+    return false;
+  }
+  if (dragIndex_ < 0) {
+    dragIndex_ = index;
+    dragStart_ = spec_;
+  }
+  const auto i = static_cast<std::size_t>(index);
+  const double low = index > 0 ? spec_.times[i - 1] + kMinViaPointGap : 0.0;
+  const double high = index + 1 < n ? spec_.times[i + 1] - kMinViaPointGap
+                                    : std::numeric_limits<double>::infinity();
+  hw::TrajectorySpec s = spec_;
+  // Neighbours closer than two gaps (typed into the table): the time stays where it is.
+  s.times[i] = low <= high ? std::clamp(timeS, low, high) : spec_.times[i];
+  s.positions[i] = angleRad;
+  if (s.times[i] != spec_.times[i] || s.positions[i] != spec_.positions[i]) applySpec(s);
+  return true;
+}
+
+void TrajectoryDesigner::finishViaPointDrag() {
+  if (dragIndex_ < 0) return;
+  const int index = dragIndex_;
+  dragIndex_ = -1;
+  if (trajectoryToJson(spec_) == trajectoryToJson(dragStart_)) return;
+  auto* command = new SetTrajectoryCommand(this, dragStart_, spec_);
+  command->setText(QStringLiteral("drag via point %1").arg(index + 1));
+  undo_->push(command);  // redo() re-applies the spec already shown
+}
+
+int TrajectoryDesigner::viaPointAt(const QPoint& canvasPos) const {
+  if (spec_.kind != hw::TrajectoryKind::ViaPoints) return -1;
+  const QwtPlot* plot = ui_->plots[0].plot;
+  const QwtScaleMap x = plot->canvasMap(QwtPlot::xBottom);
+  const QwtScaleMap y = plot->canvasMap(QwtPlot::yLeft);
+  int best = -1;
+  double bestDistance = std::numeric_limits<double>::infinity();
+  const std::size_t n = std::min(spec_.times.size(), spec_.positions.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = x.transform(spec_.times[i]) - canvasPos.x();
+    const double dy = y.transform(spec_.positions[i]) - canvasPos.y();
+    if (std::fabs(dx) <= kPickRadiusPx && std::fabs(dy) <= kPickRadiusPx &&
+        std::hypot(dx, dy) < bestDistance) {
+      best = static_cast<int>(i);
+      bestDistance = std::hypot(dx, dy);
+    }
+  }
+  return best;
+}
+
+bool TrajectoryDesigner::eventFilter(QObject* watched, QEvent* event) {
+  QWidget* canvas = ui_->plots[0].plot->canvas();
+  if (watched != canvas) return QWidget::eventFilter(watched, event);
+  const auto type = event->type();
+  if (type != QEvent::MouseButtonPress && type != QEvent::MouseMove &&
+      type != QEvent::MouseButtonRelease) {
+    return QWidget::eventFilter(watched, event);
+  }
+  const auto* mouse = static_cast<QMouseEvent*>(event);
+  const QPoint pos = mouse->pos();
+  if (type == QEvent::MouseButtonPress && mouse->button() == Qt::LeftButton) {
+    const int index = viaPointAt(pos);
+    if (index < 0 || dragIndex_ >= 0) return false;
+    dragIndex_ = index;
+    dragStart_ = spec_;
+    mouseDragging_ = true;
+    canvas->setCursor(Qt::ClosedHandCursor);
+    return true;
+  }
+  if (type == QEvent::MouseMove && mouseDragging_) {
+    const QwtPlot* plot = ui_->plots[0].plot;
+    dragViaPoint(dragIndex_, plot->canvasMap(QwtPlot::xBottom).invTransform(pos.x()),
+                 plot->canvasMap(QwtPlot::yLeft).invTransform(pos.y()));
+    return true;
+  }
+  if (type == QEvent::MouseButtonRelease && mouse->button() == Qt::LeftButton && mouseDragging_) {
+    mouseDragging_ = false;
+    finishViaPointDrag();
+    redraw();  // the scales fit the move again
+    if (viaPointAt(pos) >= 0) {
+      canvas->setCursor(Qt::OpenHandCursor);
+    } else {
+      canvas->unsetCursor();
+    }
+    return true;
+  }
+  if (type == QEvent::MouseMove) {
+    // Hover: an open hand over a via point says it can be dragged.
+    if (viaPointAt(pos) >= 0) {
+      canvas->setCursor(Qt::OpenHandCursor);
+    } else {
+      canvas->unsetCursor();
+    }
+  }
+  return false;
 }
 
 void TrajectoryDesigner::saveToFile(const QString& path) const {

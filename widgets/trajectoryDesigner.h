@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <QByteArray>
+#include <QPoint>
 #include <QString>
 #include <QWidget>
 
@@ -68,6 +69,26 @@ class TrajectoryDesigner : public QWidget {
   QString statusText() const;
   const TrajectoryPreview& preview() const { return preview_; }
 
+  /// Smallest time between neighbouring via points that a drag leaves [s].
+  static constexpr double kMinViaPointGap = 0.01;
+  /// Half the size of the square around a via point's marker that picks it with the mouse [px].
+  static constexpr int kPickRadiusPx = 6;
+
+  /// Moves via point `index` of a via-points move to (timeS [s], angleRad [rad]) as one step of a
+  /// drag, as the mouse does on the gamma plot: the time is clamped to
+  /// [previous time + kMinViaPointGap, next time - kMinViaPointGap] (the first point to >= 0 s,
+  /// the last one open above); the angle is not clamped (a stroke beyond the actuators' limits is
+  /// refused and marked like any infeasible move). The table, the curves and the feasibility
+  /// update at once; the first call opens a drag, finishViaPointDrag() makes the whole drag one
+  /// undo step. @return false (nothing changes) when the move is not of kind ViaPoints, `index`
+  /// is out of range, a value is not finite or another point is being dragged.
+  bool dragViaPoint(int index, double timeS, double angleRad);
+  /// Closes the open drag: pushes one undo command from the spec before the drag to the current
+  /// one (none when nothing moved). Does nothing without an open drag.
+  void finishViaPointDrag();
+  /// The via point being dragged, -1 when none.
+  int draggedViaPoint() const { return dragIndex_; }
+
   QUndoStack* undoStack() const { return undo_; }
   ViaPointModel* viaPointModel() const { return model_; }
 
@@ -82,8 +103,14 @@ class TrajectoryDesigner : public QWidget {
   /// The shown move changed (feasible or not).
   void trajectoryChanged();
 
+ protected:
+  /// Mouse handling of the gamma plot's canvas: press near a via point, drag, release.
+  bool eventFilter(QObject* watched, QEvent* event) override;
+
  private:
   friend class SetTrajectoryCommand;
+  /// The via point whose marker is within kPickRadiusPx of `canvasPos` (the nearest), else -1.
+  int viaPointAt(const QPoint& canvasPos) const;
   void applySpec(const hw::TrajectorySpec& spec);  // without the undo stack
   void editedFromWidgets();
   void showSpecInWidgets();
@@ -102,6 +129,9 @@ class TrajectoryDesigner : public QWidget {
   FeasibilityReport report_;
   TrajectoryPreview preview_;
   bool updating_ = false;
+  int dragIndex_ = -1;            // via point being dragged, -1 when none
+  bool mouseDragging_ = false;    // the drag is driven by the mouse on the canvas
+  hw::TrajectorySpec dragStart_;  // the spec when the drag began (the undo command's before)
 };
 
 }  // namespace rigbench::widgets

@@ -15,6 +15,14 @@ void ViaPointModel::setPoints(const std::vector<double>& times, const std::vecto
   endResetModel();
 }
 
+bool ViaPointModel::setPoint(int row, double time, double angle) {
+  if (row < 0 || row >= rowCount() || !std::isfinite(time) || !std::isfinite(angle)) return false;
+  times_[static_cast<std::size_t>(row)] = time;
+  angles_[static_cast<std::size_t>(row)] = angle;
+  emit dataChanged(index(row, kTime), index(row, kAngle), {Qt::DisplayRole, Qt::EditRole});
+  return true;
+}
+
 bool ViaPointModel::insertPoint(int row, double time, double angle) {
   if (row < 0 || row > rowCount()) return false;
   beginInsertRows(QModelIndex(), row, row);

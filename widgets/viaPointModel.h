@@ -22,6 +22,9 @@ class ViaPointModel : public QAbstractTableModel {
   const std::vector<double>& times() const { return times_; }
   const std::vector<double>& angles() const { return angles_; }
 
+  /// Sets both values of point `row` (one dataChanged for the row); @return false for a row out
+  /// of range or a value that is not finite.
+  bool setPoint(int row, double time, double angle);
   /// Inserts a point before `row` (0..rowCount()); @return false for a row out of range.
   bool insertPoint(int row, double time, double angle);
 

@@ -1,11 +1,18 @@
 #include <cmath>
+#include <limits>
+#include <utility>
 
 #include <gtest/gtest.h>
 
 #include <QAbstractItemModelTester>
 #include <QTemporaryDir>
+#include <QTest>
 #include <QUndoStack>
+#include <QWindow>
+#include <qwt_plot.h>
+#include <qwt_scale_map.h>
 
+#include "core/trajectory/linearParabolicBlend.h"
 #include "core/trajectory/standardTrajectory.h"
 #include "widgets/trajectoryDesigner.h"
 #include "widgets/viaPointModel.h"
@@ -104,6 +111,191 @@ TEST(TrajectoryDesigner, EditsInTheTableAreUndoneAndRedone) {
   designer.undoStack()->redo();
   EXPECT_DOUBLE_EQ(designer.spec().positions[1], 0.3);
   EXPECT_DOUBLE_EQ(model->angles()[1], 0.3);
+}
+
+// The canvas pixel of (t [s], gamma [rad]) on the designer's gamma plot, from its axis maps.
+QPoint gammaPixel(const QwtPlot& plot, double t, double gamma) {
+  return {qRound(plot.canvasMap(QwtPlot::xBottom).transform(t)),
+          qRound(plot.canvasMap(QwtPlot::yLeft).transform(gamma))};
+}
+
+// What one pixel of the gamma plot is worth in time [s] and angle [rad].
+std::pair<double, double> pixelWorth(const QwtPlot& plot) {
+  const QwtScaleMap x = plot.canvasMap(QwtPlot::xBottom);
+  const QwtScaleMap y = plot.canvasMap(QwtPlot::yLeft);
+  return {std::fabs(x.invTransform(1.0) - x.invTransform(0.0)),
+          std::fabs(y.invTransform(1.0) - y.invTransform(0.0))};
+}
+
+// A designer shown on screen (offscreen platform) so that its plots have their layout.
+struct ShownDesigner {
+  TrajectoryDesigner designer;
+  QwtPlot* gamma = nullptr;
+  explicit ShownDesigner(const hw::TrajectorySpec& spec) {
+    designer.setSpec(spec);
+    designer.resize(1000, 760);
+    designer.show();
+    EXPECT_TRUE(QTest::qWaitForWindowExposed(&designer));
+    gamma = designer.findChild<QwtPlot*>(QStringLiteral("gammaPlot"));
+    EXPECT_NE(gamma, nullptr);
+    gamma->replot();
+  }
+  QWindow* window() { return designer.windowHandle(); }
+  // A canvas pixel in the designer window's coordinates.
+  QPoint inWindow(const QPoint& canvasPixel) const {
+    return gamma->canvas()->mapTo(&designer, canvasPixel);
+  }
+  // Press on `from`, move in `steps` steps to `to`, (optionally screenshot), release.
+  void drag(const QPoint& from, const QPoint& to, int steps, const std::string& screenshot = {}) {
+    QTest::mousePress(window(), Qt::LeftButton, Qt::NoModifier, inWindow(from));
+    for (int k = 1; k <= steps; ++k) {
+      QTest::mouseMove(window(), inWindow(from + (to - from) * k / steps));
+    }
+    if (!screenshot.empty()) {
+      designer.grab().save(QString::fromStdString(test::screenshotPath(screenshot)));
+    }
+    QTest::mouseRelease(window(), Qt::LeftButton, Qt::NoModifier, inWindow(to));
+  }
+};
+
+TEST(TrajectoryDesigner, DraggingAViaPointUpdatesTableAndCurvesLiveAndIsOneUndoStep) {
+  test::application();
+  TrajectoryDesigner designer;
+  const hw::TrajectorySpec start = viaPoints({0.0, 1.0, 1.25, 2.25}, {0.0, 0.5, 0.5, 0.0}, 10.0);
+  designer.setSpec(start);
+  ViaPointModel* model = designer.viaPointModel();
+  const int before = designer.undoStack()->count();
+  int changes = 0;
+  QObject::connect(&designer, &TrajectoryDesigner::trajectoryChanged, [&changes] { ++changes; });
+  for (int k = 1; k <= 5; ++k) {
+    ASSERT_TRUE(designer.dragViaPoint(1, 1.0 - 0.02 * k, 0.5 - 0.02 * k));
+    // Live: the table and the curves follow every step, no undo command yet.
+    EXPECT_DOUBLE_EQ(model->times()[1], 1.0 - 0.02 * k);
+    EXPECT_DOUBLE_EQ(model->angles()[1], 0.5 - 0.02 * k);
+    EXPECT_EQ(model->data(model->index(1, ViaPointModel::kAngle)).toString(),
+              QString::number(0.5 - 0.02 * k, 'g', 6));
+    EXPECT_EQ(designer.undoStack()->count(), before);
+  }
+  EXPECT_EQ(changes, 5);
+  EXPECT_EQ(designer.draggedViaPoint(), 1);
+  // Another point cannot be taken while one is dragged.
+  EXPECT_FALSE(designer.dragViaPoint(2, 1.3, 0.5));
+  designer.finishViaPointDrag();
+  EXPECT_EQ(designer.draggedViaPoint(), -1);
+  EXPECT_EQ(designer.undoStack()->count(), before + 1);
+  // The preview is core's LSPB through the moved point.
+  const LinearParabolicBlend moved({0.0, 0.9, 1.25, 2.25}, {0.0, 0.4, 0.5, 0.0}, 10.0);
+  const TrajectoryPreview& p = designer.preview();
+  for (std::size_t k = 0; k < p.time.size(); k += 89) {
+    EXPECT_NEAR(p.position[k], moved.sample(p.time[k]).position, 1e-12);
+    EXPECT_NEAR(p.velocity[k], moved.sample(p.time[k]).velocity, 1e-12);
+  }
+  designer.undoStack()->undo();
+  EXPECT_EQ(trajectoryToJson(designer.spec()), trajectoryToJson(start));
+  EXPECT_EQ(model->times(), start.times);
+  EXPECT_EQ(model->angles(), start.positions);
+  designer.undoStack()->redo();
+  EXPECT_NEAR(designer.spec().times[1], 0.9, 1e-15);
+  EXPECT_NEAR(designer.spec().positions[1], 0.4, 1e-15);
+  // A drag that moves nothing adds no undo step.
+  const int count = designer.undoStack()->count();
+  ASSERT_TRUE(designer.dragViaPoint(2, 1.25, 0.5));
+  designer.finishViaPointDrag();
+  EXPECT_EQ(designer.undoStack()->count(), count);
+}
+
+TEST(TrajectoryDesigner, DraggedTimesStayBetweenTheNeighboursAndBadDragsAreRefused) {
+  test::application();
+  TrajectoryDesigner designer;
+  designer.setSpec(viaPoints({0.0, 1.0, 1.25, 2.25}, {0.0, 0.5, 0.5, 0.0}, 10.0));
+  const double gap = TrajectoryDesigner::kMinViaPointGap;
+  ASSERT_TRUE(designer.dragViaPoint(1, 5.0, 0.5));
+  EXPECT_DOUBLE_EQ(designer.spec().times[1], 1.25 - gap);
+  ASSERT_TRUE(designer.dragViaPoint(1, -3.0, 0.5));
+  EXPECT_DOUBLE_EQ(designer.spec().times[1], 0.0 + gap);
+  designer.finishViaPointDrag();
+  ASSERT_TRUE(designer.dragViaPoint(0, -1.0, 0.1));
+  EXPECT_DOUBLE_EQ(designer.spec().times[0], 0.0);  // the move starts at t >= 0
+  designer.finishViaPointDrag();
+  ASSERT_TRUE(designer.dragViaPoint(3, 9.0, 0.0));
+  EXPECT_DOUBLE_EQ(designer.spec().times[3], 9.0);  // the last point is open above
+  designer.finishViaPointDrag();
+  const std::string json = trajectoryToJson(designer.spec()).toStdString();
+  EXPECT_FALSE(designer.dragViaPoint(4, 1.0, 0.1));
+  EXPECT_FALSE(designer.dragViaPoint(-1, 1.0, 0.1));
+  EXPECT_FALSE(designer.dragViaPoint(1, std::nan(""), 0.1));
+  EXPECT_FALSE(designer.dragViaPoint(1, 0.5, std::numeric_limits<double>::infinity()));
+  hw::TrajectorySpec step;
+  step.kind = hw::TrajectoryKind::Step;
+  designer.setSpec(step);
+  EXPECT_FALSE(designer.dragViaPoint(0, 0.5, 0.1));  // only via points can be dragged
+  designer.undoStack()->undo();
+  EXPECT_EQ(trajectoryToJson(designer.spec()).toStdString(), json);
+}
+
+TEST(TrajectoryDesigner, AMouseDragOnTheGammaPlotMovesTheViaPointUnderTheMouse) {
+  test::application();
+  const hw::TrajectorySpec start = viaPoints({0.0, 1.0, 1.25, 2.25}, {0.0, 0.5, 0.5, 0.0}, 10.0);
+  ShownDesigner shown(start);
+  TrajectoryDesigner& designer = shown.designer;
+  QWidget* canvas = shown.gamma->canvas();
+  // Hovering over a marker shows the open hand; elsewhere the default cursor.
+  QTest::mouseMove(shown.window(), shown.inWindow(gammaPixel(*shown.gamma, 1.25, 0.5)));
+  EXPECT_EQ(canvas->cursor().shape(), Qt::OpenHandCursor);
+  QTest::mouseMove(shown.window(), shown.inWindow(gammaPixel(*shown.gamma, 0.5, 0.0)));
+  EXPECT_EQ(canvas->cursor().shape(), Qt::ArrowCursor);
+
+  const int before = designer.undoStack()->count();
+  const auto [dt, dgamma] = pixelWorth(*shown.gamma);
+  // Press 3 px off the marker of point 2 (t = 1 s, 0.5 rad), drag to (0.85 s, 0.4 rad).
+  const QPoint from = gammaPixel(*shown.gamma, 1.0, 0.5) + QPoint(2, -3);
+  const QPoint to = gammaPixel(*shown.gamma, 0.85, 0.4);
+  shown.drag(from, to, 8, "trajectoryDesigner_drag.png");
+  EXPECT_NEAR(designer.spec().times[1], 0.85, dt);
+  EXPECT_NEAR(designer.spec().positions[1], 0.4, dgamma);
+  EXPECT_EQ(designer.viaPointModel()->times()[1], designer.spec().times[1]);
+  EXPECT_EQ(designer.viaPointModel()->angles()[1], designer.spec().positions[1]);
+  EXPECT_TRUE(designer.feasible()) << designer.statusText().toStdString();
+  EXPECT_EQ(designer.undoStack()->count(), before + 1);  // the whole drag is one step
+  EXPECT_EQ(designer.draggedViaPoint(), -1);
+  // The other points did not move.
+  for (std::size_t i : {0u, 2u, 3u}) {
+    EXPECT_EQ(designer.spec().times[i], start.times[i]);
+    EXPECT_EQ(designer.spec().positions[i], start.positions[i]);
+  }
+  designer.undoStack()->undo();
+  EXPECT_EQ(trajectoryToJson(designer.spec()), trajectoryToJson(start));
+  EXPECT_EQ(designer.viaPointModel()->times(), start.times);
+
+  // A press away from every marker moves nothing and adds no undo step.
+  const int count = designer.undoStack()->count();
+  shown.drag(gammaPixel(*shown.gamma, 0.5, 0.25) + QPoint(0, 20), to, 4);
+  EXPECT_EQ(trajectoryToJson(designer.spec()), trajectoryToJson(start));
+  EXPECT_EQ(designer.undoStack()->count(), count);
+}
+
+TEST(TrajectoryDesigner, AMouseDragThatMakesTheMoveTooFastIsRefusedAndMarked) {
+  test::application();
+  // Feasible at first: 0 -> 0.5 rad in 1 s, blends of 30 rad/s^2 within the force range.
+  const hw::TrajectorySpec start = viaPoints({0.0, 1.0, 1.5}, {0.0, 0.5, 0.5}, 30.0);
+  ShownDesigner shown(start);
+  TrajectoryDesigner& designer = shown.designer;
+  ASSERT_TRUE(designer.feasible()) << designer.statusText().toStdString();
+  // Dragged to t = 0.4 s: about 1.4 rad/s, beyond 3.5 cm/s of actuator travel.
+  shown.drag(gammaPixel(*shown.gamma, 1.0, 0.5), gammaPixel(*shown.gamma, 0.4, 0.5), 6);
+  const auto [dt, dgamma] = pixelWorth(*shown.gamma);
+  EXPECT_NEAR(designer.spec().times[1], 0.4, dt);
+  EXPECT_FALSE(designer.feasible());
+  EXPECT_NE(designer.report().reason.find("velocity"), std::string::npos)
+      << designer.report().reason;
+  EXPECT_GT(designer.report().time, 0.0);
+  EXPECT_LT(designer.report().time, designer.spec().times[1]);
+  EXPECT_TRUE(designer.statusText().startsWith(QStringLiteral("Refused: t = ")));
+  designer.grab().save(
+      QString::fromStdString(test::screenshotPath("trajectoryDesigner_dragRefused.png")));
+  designer.undoStack()->undo();
+  EXPECT_TRUE(designer.feasible());
+  EXPECT_EQ(trajectoryToJson(designer.spec()), trajectoryToJson(start));
 }
 
 TEST(TrajectoryDesigner, SavedMovesLoadBackUnchangedForEveryKind) {
