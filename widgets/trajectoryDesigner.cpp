@@ -412,6 +412,11 @@ TrajectoryDesigner::TrajectoryDesigner(QWidget* parent)
   connect(ui_->kind, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
           [this] { editedFromWidgets(); });
   connect(model_, &QAbstractItemModel::dataChanged, this, [this] { editedFromWidgets(); });
+  // Any other edit, undo or redo during a drag ends the drag (it then adds no undo step).
+  connect(undo_, &QUndoStack::indexChanged, this, [this] {
+    dragIndex_ = -1;
+    mouseDragging_ = false;
+  });
 
   hw::TrajectorySpec initial;
   initial.times = {0.0, 1.0, 1.25, 2.25};

@@ -84,7 +84,8 @@ class TrajectoryDesigner : public QWidget {
   /// is out of range, a value is not finite or another point is being dragged.
   bool dragViaPoint(int index, double timeS, double angleRad);
   /// Closes the open drag: pushes one undo command from the spec before the drag to the current
-  /// one (none when nothing moved). Does nothing without an open drag.
+  /// one (none when nothing moved). Does nothing without an open drag. Any other edit, undo or
+  /// redo while a drag is open ends the drag without an undo step of its own.
   void finishViaPointDrag();
   /// The via point being dragged, -1 when none.
   int draggedViaPoint() const { return dragIndex_; }

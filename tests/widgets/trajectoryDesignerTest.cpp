@@ -197,6 +197,14 @@ TEST(TrajectoryDesigner, DraggingAViaPointUpdatesTableAndCurvesLiveAndIsOneUndoS
   designer.undoStack()->redo();
   EXPECT_NEAR(designer.spec().times[1], 0.9, 1e-15);
   EXPECT_NEAR(designer.spec().positions[1], 0.4, 1e-15);
+  // An undo during a drag ends it: finishing then adds no undo step.
+  ASSERT_TRUE(designer.dragViaPoint(2, 1.3, 0.45));
+  designer.undoStack()->undo();
+  EXPECT_EQ(designer.draggedViaPoint(), -1);
+  EXPECT_EQ(trajectoryToJson(designer.spec()), trajectoryToJson(start));
+  designer.finishViaPointDrag();
+  EXPECT_EQ(designer.undoStack()->index(), before);
+  designer.undoStack()->redo();
   // A drag that moves nothing adds no undo step.
   const int count = designer.undoStack()->count();
   ASSERT_TRUE(designer.dragViaPoint(2, 1.25, 0.5));
