@@ -166,8 +166,11 @@ int runRun(const RunOptions& o) {
     }
     const std::string params =
         o.parameterFile.empty() ? defaultParameterFilePath() : o.parameterFile;
-    std::unique_ptr<RigInterface> rig =
-        app::makeBackend(o.backend, app::BackendOptions{params, o.initialAngle, o.rigAddress});
+    app::BackendOptions backendOptions;
+    backendOptions.parameterFile = params;
+    backendOptions.initialAngle = o.initialAngle;
+    backendOptions.rigAddress = o.rigAddress;
+    std::unique_ptr<RigInterface> rig = app::makeBackend(o.backend, backendOptions);
 
     app::SessionOptions options;
     if (!o.noRecord) options.databasePath = o.db.empty() ? db::defaultDatabasePath() : o.db;
