@@ -15,6 +15,7 @@
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
 #include <QLabel>
+#include <QLineEdit>
 #include <QPushButton>
 #include <QSettings>
 #include <QStatusBar>
@@ -196,6 +197,42 @@ void MainWindow::buildActions() {
   backend_->setToolTip(QStringLiteral("Backend the experiment runs on"));
   bar->addWidget(new QLabel(QStringLiteral(" Backend ")));
   bar->addWidget(backend_);
+  // Where the backend is: the rig-emulator's HOST:PORT, or the DAQ card's channel map file.
+  backendTarget_ = new QLineEdit;
+  backendTarget_->setMinimumWidth(150);
+  bar->addWidget(backendTarget_);
+  auto backendSelected = [this] {
+    const QString name = backend_->currentData().toString();
+    const bool lockstep = name == QStringLiteral("sim");
+    backendTarget_->setVisible(!lockstep);
+    if (name == QStringLiteral("emulator")) {
+      backendTarget_->setPlaceholderText(QStringLiteral("127.0.0.1:47800"));
+      backendTarget_->setToolTip(QStringLiteral("HOST:PORT of a running rig-emulator"));
+      backendTarget_->setText(rigAddress_);
+    } else if (name == QStringLiteral("comedi")) {
+      backendTarget_->setPlaceholderText(
+          QStringLiteral("channel map (default resources/comedi.toml)"));
+      backendTarget_->setToolTip(QStringLiteral("Channel and scale map of the DAQ card (TOML)"));
+      backendTarget_->setText(daqMapFile_);
+    }
+    // Only a lockstep backend can run without the wall clock.
+    if (fast_ != nullptr) {
+      fast_->setEnabled(lockstep);
+      if (!lockstep) fast_->setChecked(false);
+    }
+  };
+  connect(backendTarget_, &QLineEdit::textEdited, this, [this](const QString& text) {
+    if (backend_->currentData().toString() == QStringLiteral("emulator")) {
+      rigAddress_ = text;
+    } else {
+      daqMapFile_ = text;
+    }
+    configurationChanged();
+  });
+  connect(backend_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this, backendSelected] {
+    backendSelected();
+    configurationChanged();
+  });
   duration_ = new QDoubleSpinBox;
   duration_->setRange(0.01, 3600.0);
   duration_->setDecimals(2);
@@ -206,6 +243,7 @@ void MainWindow::buildActions() {
   fast_ = new QCheckBox(QStringLiteral("as fast as possible"));
   fast_->setToolTip(QStringLiteral("Lockstep backends only: run without the wall clock"));
   bar->addWidget(fast_);
+  backendSelected();
   bar->addSeparator();
 
   armAction_ = bar->addAction(QStringLiteral("Arm"), this, [this] { arm(); });
@@ -352,8 +390,11 @@ bool MainWindow::arm() {
     std::string error;
     if (!run->experiment.isValid(&error)) throw std::invalid_argument(error);
     run->trajectory = hw::makeTrajectory(run->experiment.trajectory);
-    run->rig = makeBackend(run->experiment.backend,
-                           BackendOptions{"", run->trajectory->sample(0.0).position});
+    BackendOptions where;
+    where.initialAngle = run->trajectory->sample(0.0).position;
+    if (!rigAddress_.isEmpty()) where.rigAddress = rigAddress_.toStdString();
+    where.daqMapFile = daqMapFile_.toStdString();
+    run->rig = makeBackend(run->experiment.backend, where);
     run->ring = &run->telemetry.addConsumer("gui", 1 << 16);
     run->law = std::make_unique<JointControlLaw>(run->experiment.law, *run->trajectory);
     run->supervisor = std::make_unique<hw::SafetySupervisor>(run->experiment.limits, *run->rig);
@@ -474,6 +515,17 @@ std::size_t MainWindow::plottedSamples() const { return plot_->sampleCount(); }
 QString MainWindow::statusMessage() const { return messageLabel_->text(); }
 QString MainWindow::supervisorText() const { return supervisorLabel_->text(); }
 
+bool MainWindow::selectBackend(const std::string& name, const std::string& target) {
+  const int index = backend_->findData(q(name));
+  if (index < 0) return false;
+  if (!target.empty()) (name == "emulator" ? rigAddress_ : daqMapFile_) = q(target);
+  if (index == backend_->currentIndex()) {
+    backendTarget_->setText(name == "emulator" ? rigAddress_ : daqMapFile_);
+  }
+  backend_->setCurrentIndex(index);
+  return true;
+}
+
 void MainWindow::setRunDuration(double seconds) { duration_->setValue(seconds); }
 void MainWindow::setAsFastAsPossible(bool on) { fast_->setChecked(on); }
 
@@ -589,6 +641,7 @@ void MainWindow::updateButtons() {
   abortAction_->setEnabled(active || run_ != nullptr);
   acknowledgeAction_->setEnabled(!active && tripLatched_);
   backend_->setEnabled(!active);
+  backendTarget_->setEnabled(!active);
   controller_->setEnabled(true);  // live: gain changes while running are applied at a tick
   trajectory_->setEnabled(!active);
 }
@@ -608,6 +661,9 @@ void MainWindow::saveSettings() const {
   s->setValue(QStringLiteral("trajectory"), widgets::trajectoryToJson(trajectory_->spec()));
   s->setValue(QStringLiteral("run/duration"), duration_->value());
   s->setValue(QStringLiteral("run/asFastAsPossible"), fast_->isChecked());
+  s->setValue(QStringLiteral("run/backend"), backend_->currentData());
+  s->setValue(QStringLiteral("run/rigAddress"), rigAddress_);
+  s->setValue(QStringLiteral("run/daqMapFile"), daqMapFile_);
   QStringList recent = s->value(QStringLiteral("recentDatabases")).toStringList();
   recent.removeAll(q(databasePath_));
   recent.prepend(q(databasePath_));
@@ -630,7 +686,13 @@ void MainWindow::restoreSettings() {
     }
   }
   duration_->setValue(s->value(QStringLiteral("run/duration"), duration_->value()).toDouble());
-  fast_->setChecked(s->value(QStringLiteral("run/asFastAsPossible"), false).toBool());
+  rigAddress_ = s->value(QStringLiteral("run/rigAddress"), rigAddress_).toString();
+  daqMapFile_ = s->value(QStringLiteral("run/daqMapFile"), daqMapFile_).toString();
+  const int backend =
+      backend_->findData(s->value(QStringLiteral("run/backend"), QStringLiteral("sim")));
+  if (backend >= 0) backend_->setCurrentIndex(backend);
+  fast_->setChecked(s->value(QStringLiteral("run/asFastAsPossible"), false).toBool() &&
+                    fast_->isEnabled());
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {

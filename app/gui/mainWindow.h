@@ -22,6 +22,7 @@
 class QAction;
 class QCheckBox;
 class QComboBox;
+class QLineEdit;
 class QDoubleSpinBox;
 class QLabel;
 class QPushButton;
@@ -106,6 +107,11 @@ class MainWindow : public QMainWindow {
   /// Gain changes of the running experiment applied by the control thread so far.
   int appliedRetunes() const { return appliedRetunes_; }
 
+  /// Selects the backend of the next run (a name of availableBackends()) and, for the emulator
+  /// or a DAQ card, where it is ("HOST:PORT" or a channel-map file; empty keeps the current one).
+  /// @return false for a name the list does not have.
+  bool selectBackend(const std::string& name, const std::string& target = "");
+
   /// Duration of the next run [s] and whether a lockstep backend runs without the wall clock.
   void setRunDuration(double seconds);
   void setAsFastAsPossible(bool on);
@@ -150,6 +156,9 @@ class MainWindow : public QMainWindow {
   std::unique_ptr<db::RunDatabase> database_;  // the browser's connection
 
   QComboBox* backend_ = nullptr;
+  QLineEdit* backendTarget_ = nullptr;  // emulator address or DAQ map file, per backend
+  QString rigAddress_;                  // empty: BackendOptions' default
+  QString daqMapFile_;                  // empty: resources/comedi.toml
   QDoubleSpinBox* duration_ = nullptr;
   QCheckBox* fast_ = nullptr;
   QAction* armAction_ = nullptr;

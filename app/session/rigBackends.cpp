@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "hw/comediRig.h"
 #include "hw/networkedRig.h"
 #include "sim/actuatorConfig.h"
 #include "sim/jointConfig.h"
@@ -10,7 +11,9 @@
 namespace rigbench::app {
 
 std::vector<BackendChoice> availableBackends() {
-  return {{"sim", "Simulated rig (sim)"}, {"emulator", "Networked rig-emulator (emulator)"}};
+  return {{"sim", "Simulated rig (sim)"},
+          {"emulator", "Networked rig-emulator (emulator)"},
+          {"comedi", "DAQ card through Comedi (comedi)"}};
 }
 
 std::unique_ptr<RigInterface> makeBackend(const std::string& name, const BackendOptions& options) {
@@ -25,6 +28,7 @@ std::unique_ptr<RigInterface> makeBackend(const std::string& name, const Backend
     hw::parseRigAddress(options.rigAddress, &config);
     return std::make_unique<hw::NetworkedRig>(config);
   }
+  if (name == "comedi") return hw::makeComediRig(options.daqMapFile);
   std::string known;
   for (const BackendChoice& b : availableBackends()) known += (known.empty() ? "" : ", ") + b.name;
   throw std::invalid_argument("backend '" + name + "' is not known here (known: " + known + ")");

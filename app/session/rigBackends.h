@@ -23,16 +23,21 @@ struct BackendOptions {
   double initialAngle = 0.0;  ///< [rad] the simulated arm at rest at the start
   /// "HOST:PORT" of a running rig-emulator for "emulator" (hw::NetworkedRig).
   std::string rigAddress = "127.0.0.1:47800";
+  /// Channel and scale map (TOML) of the DAQ card for "comedi"; empty: resources/comedi.toml.
+  std::string daqMapFile = "";
 };
 
 /// The backends this build offers, in the order a UI lists them ("sim" first: the default).
 std::vector<BackendChoice> availableBackends();
 
 /// Builds the backend named `name` ("sim": the full nonlinear joint simulator in lockstep;
-/// "emulator": a rig-emulator at options.rigAddress over UDP, on the wall clock).
+/// "emulator": a rig-emulator at options.rigAddress over UDP, on the wall clock; "comedi": a DAQ
+/// card through libcomedi with the channel map options.daqMapFile, on the wall clock).
 /// Setup code.
 /// @throws std::invalid_argument for an unknown name (the message lists the known ones), a bad
-///   parameter file or a bad rig address; as the backend's constructor otherwise.
+///   parameter file, a bad rig address or a bad channel map; std::runtime_error when the card
+///   cannot be opened ("no DAQ card: cannot open /dev/comedi0 (...)"); as the backend's
+///   constructor otherwise.
 std::unique_ptr<RigInterface> makeBackend(const std::string& name, const BackendOptions& options);
 
 }  // namespace rigbench::app

@@ -246,6 +246,24 @@ TEST(MainWindow, AControllerKindChangeWhileRunningIsRefusedWithTheReason) {
   EXPECT_EQ(w.lastResult()->outcome, hw::RunOutcome::Aborted);
 }
 
+TEST(MainWindow, TheBackendListOffersEveryBackendAndAMissingCardIsRefusedNamingTheDevice) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  w.setAsFastAsPossible(true);
+  EXPECT_FALSE(w.selectBackend("nonsense"));
+  ASSERT_TRUE(w.selectBackend("emulator", "127.0.0.1:1"));
+  EXPECT_EQ(w.currentExperiment().backend, "emulator");
+  EXPECT_FALSE(w.currentExperiment().loop.asFastAsPossible);  // only the simulator runs lockstep
+  ASSERT_TRUE(w.selectBackend("comedi"));
+  EXPECT_FALSE(w.arm());
+  EXPECT_TRUE(w.statusMessage().contains(QStringLiteral("no DAQ card: cannot open /dev/comedi0")))
+      << w.statusMessage().toStdString();
+  EXPECT_FALSE(w.running());
+  ASSERT_TRUE(w.selectBackend("sim"));
+  EXPECT_TRUE(w.arm()) << w.statusMessage().toStdString();
+}
+
 TEST(MainWindow, AnInfeasibleMoveCannotBeArmed) {
   application();
   Fixture f;
