@@ -200,11 +200,13 @@ void MainWindow::buildActions() {
   // Where the backend is: the rig-emulator's HOST:PORT, or the DAQ card's channel map file.
   backendTarget_ = new QLineEdit;
   backendTarget_->setMinimumWidth(150);
-  bar->addWidget(backendTarget_);
-  auto backendSelected = [this] {
+  backendTarget_->setMaximumWidth(260);
+  // A widget in a tool bar is shown and hidden through its action.
+  QAction* backendTargetAction = bar->addWidget(backendTarget_);
+  auto backendSelected = [this, backendTargetAction] {
     const QString name = backend_->currentData().toString();
     const bool lockstep = name == QStringLiteral("sim");
-    backendTarget_->setVisible(!lockstep);
+    backendTargetAction->setVisible(!lockstep);
     if (name == QStringLiteral("emulator")) {
       backendTarget_->setPlaceholderText(QStringLiteral("127.0.0.1:47800"));
       backendTarget_->setToolTip(QStringLiteral("HOST:PORT of a running rig-emulator"));

@@ -255,6 +255,9 @@ TEST(MainWindow, TheBackendListOffersEveryBackendAndAMissingCardIsRefusedNamingT
   ASSERT_TRUE(w.selectBackend("emulator", "127.0.0.1:1"));
   EXPECT_EQ(w.currentExperiment().backend, "emulator");
   EXPECT_FALSE(w.currentExperiment().loop.asFastAsPossible);  // only the simulator runs lockstep
+  w.show();
+  QApplication::processEvents();
+  w.grab().save(screenshotPath("mainWindow_emulatorBackend.png"));
   ASSERT_TRUE(w.selectBackend("comedi"));
   EXPECT_FALSE(w.arm());
   EXPECT_TRUE(w.statusMessage().contains(QStringLiteral("no DAQ card: cannot open /dev/comedi0")))
