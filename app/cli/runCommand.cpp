@@ -25,6 +25,7 @@ struct RunOptions {
   std::string config;
   std::string backend = "sim";
   std::string rigAddress = "127.0.0.1:47800";
+  std::string daqMap;
   std::string parameterFile;
   std::string controller;
   std::string allocation;
@@ -170,6 +171,7 @@ int runRun(const RunOptions& o) {
     backendOptions.parameterFile = params;
     backendOptions.initialAngle = o.initialAngle;
     backendOptions.rigAddress = o.rigAddress;
+    backendOptions.daqMapFile = o.daqMap;
     std::unique_ptr<RigInterface> rig = app::makeBackend(o.backend, backendOptions);
 
     app::SessionOptions options;
@@ -234,6 +236,9 @@ void addRunCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--rig-address", o->rigAddress, "HOST:PORT of the rig-emulator")
       ->capture_default_str();
+  cmd->add_option("--daq-map", o->daqMap,
+                  "Channel and scale map of the DAQ card for --backend comedi (TOML; default "
+                  "resources/comedi.toml)");
   cmd->add_option("--params", o->parameterFile, "Rig parameter file (TOML)");
   cmd->add_option("--controller", o->controller, "pd, pid or hinf");
   cmd->add_option("--allocation", o->allocation, "min_2norm or min_infnorm");
