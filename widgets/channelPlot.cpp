@@ -254,7 +254,11 @@ struct ChannelPlot::Impl {
           m->setLinePen(QPen(QColor(110, 110, 110), 1.0, Qt::DotLine));
           m->setXValue(e.timeS);
           if (k == 0) {
-            m->setLabel(QwtText(toQString(std::string(db::toString(e.kind)) + ": " + e.text)));
+            // A vertical label must fit the plot's height: long texts (a parameter change lists
+            // every changed gain) are cut; the whole text is in the run's events.
+            std::string label = std::string(db::toString(e.kind)) + ": " + e.text;
+            if (label.size() > 40) label = label.substr(0, 37) + "...";
+            m->setLabel(QwtText(toQString(label)));
             m->setLabelAlignment(Qt::AlignRight | Qt::AlignBottom);
             m->setLabelOrientation(Qt::Vertical);
           }
