@@ -14,8 +14,12 @@
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
+#include <QFileDialog>
 #include <QLabel>
 #include <QLineEdit>
+#include <QMenu>
+#include <QMenuBar>
+#include <QMessageBox>
 #include <QPushButton>
 #include <QSettings>
 #include <QStatusBar>
@@ -98,6 +102,7 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
   setCentralWidget(central);
   buildDocks();
   buildActions();
+  buildMenus();
   try {
     database_ = std::make_unique<db::RunDatabase>(databasePath_);
     browser_->setDatabase(database_.get());
@@ -279,6 +284,86 @@ void MainWindow::buildActions() {
   connect(emergencyButton_, &QPushButton::clicked, emergencyStopAction_, &QAction::trigger);
   emergencyButton_->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Fixed);
   safety->addWidget(emergencyButton_);
+}
+
+void MainWindow::buildMenus() {
+  QMenu* file = menuBar()->addMenu(QStringLiteral("&File"));
+  file->addAction(QStringLiteral("&Open run database..."), this, [this] {
+    const QString path = QFileDialog::getOpenFileName(
+        this, QStringLiteral("Open run database"), q(databasePath_),
+        QStringLiteral("RigBench run databases (*.db *.sqlite);;All files (*)"));
+    if (!path.isEmpty()) openDatabase(path.toStdString());
+  });
+  recentMenu_ = file->addMenu(QStringLiteral("&Recent databases"));
+  connect(recentMenu_, &QMenu::aboutToShow, this, [this] {
+    recentMenu_->clear();
+    for (const QString& path : recentDatabases()) {
+      recentMenu_->addAction(path, this, [this, path] { openDatabase(path.toStdString()); });
+    }
+  });
+  file->addSeparator();
+  QAction* quit = file->addAction(QStringLiteral("&Quit"), this, [this] { close(); });
+  quit->setShortcut(QKeySequence::Quit);
+
+  QMenu* runMenu = menuBar()->addMenu(QStringLiteral("&Run"));
+  for (QAction* a : {armAction_, startAction_, pauseAction_, abortAction_, acknowledgeAction_}) {
+    runMenu->addAction(a);
+  }
+  runMenu->addSeparator();
+  runMenu->addAction(emergencyStopAction_);
+
+  // The dock and tool-bar toggles Qt builds for this window.
+  QMenu* view = menuBar()->addMenu(QStringLiteral("&View"));
+  connect(view, &QMenu::aboutToShow, this, [this, view] {
+    view->clear();
+    if (QMenu* toggles = createPopupMenu()) {
+      for (QAction* a : toggles->actions()) view->addAction(a);
+      toggles->setParent(view);  // keeps the actions alive while the menu shows them
+    }
+  });
+
+  QMenu* help = menuBar()->addMenu(QStringLiteral("&Help"));
+  help->addAction(QStringLiteral("&About RigBench"), this, [this] {
+    QMessageBox::about(
+        this, QStringLiteral("About RigBench"),
+        QStringLiteral("<b>RigBench workbench 0.1.0</b><p>Runs and reviews experiments on the "
+                       "redundantly actuated hydraulic joint of Boulet (McGill, 1992): two "
+                       "jet-pipe actuators on one revolute joint.</p><p>Run database: %1</p>")
+            .arg(q(databasePath_).toHtmlEscaped()));
+  });
+}
+
+bool MainWindow::openDatabase(const std::string& path) {
+  if (running() || run_) {
+    setStatus(QStringLiteral("Open the database after the run (disarm first)"), true);
+    return false;
+  }
+  try {
+    auto opened = std::make_unique<db::RunDatabase>(path);
+    browser_->setDatabase(opened.get());
+    database_ = std::move(opened);
+    databasePath_ = path;
+    browser_->setToolTip(QString());
+    rememberDatabase();
+    setStatus(q("Run database: " + path), false);
+    return true;
+  } catch (const std::exception& e) {
+    setStatus(q("Cannot open run database " + path + ": " + e.what()), true);
+    return false;
+  }
+}
+
+QStringList MainWindow::recentDatabases() const {
+  return settings()->value(QStringLiteral("recentDatabases")).toStringList();
+}
+
+void MainWindow::rememberDatabase() const {
+  auto s = settings();
+  QStringList recent = s->value(QStringLiteral("recentDatabases")).toStringList();
+  recent.removeAll(q(databasePath_));
+  recent.prepend(q(databasePath_));
+  while (recent.size() > 8) recent.removeLast();
+  s->setValue(QStringLiteral("recentDatabases"), recent);
 }
 
 void MainWindow::updateDesignViews() {
@@ -666,11 +751,8 @@ void MainWindow::saveSettings() const {
   s->setValue(QStringLiteral("run/backend"), backend_->currentData());
   s->setValue(QStringLiteral("run/rigAddress"), rigAddress_);
   s->setValue(QStringLiteral("run/daqMapFile"), daqMapFile_);
-  QStringList recent = s->value(QStringLiteral("recentDatabases")).toStringList();
-  recent.removeAll(q(databasePath_));
-  recent.prepend(q(databasePath_));
-  while (recent.size() > 8) recent.removeLast();
-  s->setValue(QStringLiteral("recentDatabases"), recent);
+  s.reset();  // one QSettings object on the file at a time
+  rememberDatabase();
 }
 
 void MainWindow::restoreSettings() {

@@ -15,6 +15,7 @@
 #include <string>
 
 #include <QMainWindow>
+#include <QStringList>
 
 #include "hw/experiment.h"
 #include "hw/runResult.h"
@@ -23,6 +24,7 @@ class QAction;
 class QCheckBox;
 class QComboBox;
 class QLineEdit;
+class QMenu;
 class QDoubleSpinBox;
 class QLabel;
 class QPushButton;
@@ -107,6 +109,13 @@ class MainWindow : public QMainWindow {
   /// Gain changes of the running experiment applied by the control thread so far.
   int appliedRetunes() const { return appliedRetunes_; }
 
+  /// Opens another run database: the run browser shows its runs and the next runs are recorded
+  /// there; it joins the recent databases (File menu). Refused while armed or running.
+  /// @return false with the reason in statusMessage().
+  bool openDatabase(const std::string& path);
+  /// The databases opened before, newest first (at most 8).
+  QStringList recentDatabases() const;
+
   /// Selects the backend of the next run (a name of availableBackends()) and, for the emulator
   /// or a DAQ card, where it is ("HOST:PORT" or a channel-map file; empty keeps the current one).
   /// @return false for a name the list does not have.
@@ -126,6 +135,8 @@ class MainWindow : public QMainWindow {
  private:
   void buildActions();
   void buildDocks();
+  void buildMenus();
+  void rememberDatabase() const;  // puts databasePath_ first in the recent list
   void updateDesignViews();
   void configurationChanged();  // retunes a running run; re-arms an armed one that has not started
   void offerPendingRetune();    // hands the newest panel gains to the control thread
@@ -155,6 +166,7 @@ class MainWindow : public QMainWindow {
   widgets::RunBrowser* browser_ = nullptr;
   std::unique_ptr<db::RunDatabase> database_;  // the browser's connection
 
+  QMenu* recentMenu_ = nullptr;
   QComboBox* backend_ = nullptr;
   QLineEdit* backendTarget_ = nullptr;  // emulator address or DAQ map file, per backend
   QString rigAddress_;                  // empty: BackendOptions' default

@@ -6,6 +6,7 @@
 #include <QApplication>
 #include <QDir>
 #include <QElapsedTimer>
+#include <QFile>
 #include <QTemporaryDir>
 
 #include "app/gui/mainWindow.h"
@@ -265,6 +266,38 @@ TEST(MainWindow, TheBackendListOffersEveryBackendAndAMissingCardIsRefusedNamingT
   EXPECT_FALSE(w.running());
   ASSERT_TRUE(w.selectBackend("sim"));
   EXPECT_TRUE(w.arm()) << w.statusMessage().toStdString();
+}
+
+TEST(MainWindow, OpeningAnotherDatabaseRecordsThereAndJoinsTheRecentList) {
+  application();
+  Fixture f;
+  const std::string other = f.dir.filePath(QStringLiteral("other.sqlite")).toStdString();
+  {
+    MainWindow w(f.options());
+    ASSERT_TRUE(w.openDatabase(other)) << w.statusMessage().toStdString();
+    EXPECT_EQ(w.databasePath(), other);
+    w.setRunDuration(0.2);
+    w.setAsFastAsPossible(true);
+    ASSERT_TRUE(w.start());
+    EXPECT_FALSE(w.openDatabase(f.options().databasePath));  // not while running
+    ASSERT_TRUE(waitForEnd(w, 30000));
+    EXPECT_EQ(w.runBrowser()->visibleRunCount(), 1);
+    const QStringList recent = w.recentDatabases();
+    ASSERT_GE(recent.size(), 1);
+    EXPECT_EQ(recent.front().toStdString(), other);
+    // A file that is not a run database is refused with the reason, and nothing changes.
+    const std::string bogus = f.dir.filePath(QStringLiteral("bogus.db")).toStdString();
+    QFile text(QString::fromStdString(bogus));
+    ASSERT_TRUE(text.open(QIODevice::WriteOnly));
+    text.write("not sqlite at all, just text long enough to be a header............");
+    text.close();
+    EXPECT_FALSE(w.openDatabase(bogus));
+    EXPECT_TRUE(w.statusMessage().contains(QStringLiteral("Cannot open run database")))
+        << w.statusMessage().toStdString();
+    EXPECT_EQ(w.databasePath(), other);
+  }
+  EXPECT_EQ(db::RunDatabase(other).findRuns().size(), 1u);
+  EXPECT_TRUE(db::RunDatabase(f.options().databasePath).findRuns().empty());
 }
 
 TEST(MainWindow, AnInfeasibleMoveCannotBeArmed) {
