@@ -15,31 +15,18 @@
 #include <unistd.h>
 
 #include "hw/networkedRig.h"
+#include "hw/udpProtocol.h"
+#include "support/loopbackUdp.h"
 
 namespace rigbench::hw {
 namespace {
 
-std::int64_t monotonicNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
+using test::monotonicNs;
 
 /// The rig side: a bound socket; answer() plays the handshake on a thread.
 class FakeRig {
  public:
-  FakeRig() {
-    fd_ = ::socket(AF_INET, SOCK_DGRAM, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-      throw std::runtime_error("bind");
-    }
-    socklen_t n = sizeof a;
-    getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &n);
-    port_ = ntohs(a.sin_port);
-  }
+  FakeRig() : fd_(test::bindLoopbackUdp(&port_)) {}
   ~FakeRig() {
     if (thread_.joinable()) thread_.join();
     ::close(fd_);
@@ -110,8 +97,8 @@ class FakeRig {
   std::uint32_t session() const { return session_; }
 
  private:
+  int port_ = 0;  // before fd_: the constructor fills it while binding fd_
   int fd_ = -1;
-  int port_ = 0;
   sockaddr_in workbench_{};
   std::uint32_t session_ = 0;
   std::thread thread_;

@@ -16,30 +16,17 @@
 #include "hw/udpProtocol.h"
 
 #include "support/allocationCounter.h"
+#include "support/loopbackUdp.h"
 
 namespace rigbench::hw {
 namespace {
 
-std::int64_t monotonicNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
+using test::monotonicNs;
 
 // A minimal rig: answers the handshake once, then sends frames on request.
 class Peer {
  public:
-  Peer() {
-    fd_ = ::socket(AF_INET, SOCK_DGRAM, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0)
-      throw std::runtime_error("bind");
-    socklen_t n = sizeof a;
-    getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &n);
-    port_ = ntohs(a.sin_port);
-  }
+  Peer() : fd_(test::bindLoopbackUdp(&port_)) {}
   ~Peer() { ::close(fd_); }
   int port() const { return port_; }
   void handshake() {
@@ -81,8 +68,8 @@ class Peer {
   }
 
  private:
+  int port_ = 0;  // before fd_: the constructor fills it while binding fd_
   int fd_ = -1;
-  int port_ = 0;
   sockaddr_in to_{};
   std::uint32_t session_ = 0;
 };
