@@ -432,7 +432,11 @@ TrajectoryDesigner::TrajectoryDesigner(QWidget* parent)
   applySpec(initial);
 }
 
-TrajectoryDesigner::~TrajectoryDesigner() = default;
+TrajectoryDesigner::~TrajectoryDesigner() {
+  // The undo stack is a child, destroyed by ~QWidget after this object's own members: its last
+  // signals must not reach the lambdas that use them.
+  disconnect(undo_, nullptr, this, nullptr);
+}
 
 void TrajectoryDesigner::setRig(const JointGeometry& geometry, const ActuatorLimits& limits,
                                 double inertia) {
