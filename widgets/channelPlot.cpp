@@ -249,19 +249,16 @@ struct ChannelPlot::Impl {
       const std::vector<db::Event> events = database->events(runs[0]);
       for (std::size_t k = 0; k < plots.size(); ++k) {
         for (const db::Event& e : events) {
+          // A vertical label must fit a short plot's height: an annotation shows its text, other
+          // events their kind first; long texts (a gain change lists every changed gain) are
+          // cut, the whole text stays in the run's events.
+          std::string label = e.kind == db::EventKind::Annotation ? e.text
+                              : e.kind == db::EventKind::ParameterChange
+                                  ? "gains: " + e.text
+                                  : std::string(db::toString(e.kind)) + ": " + e.text;
+          if (label.size() > 24) label = label.substr(0, 22) + "..";
           auto* m = new QwtPlotMarker();
-          m->setLineStyle(QwtPlotMarker::VLine);
-          m->setLinePen(QPen(QColor(110, 110, 110), 1.0, Qt::DotLine));
-          m->setXValue(e.timeS);
-          if (k == 0) {
-            // A vertical label must fit the plot's height: long texts (a parameter change lists
-            // every changed gain) are cut; the whole text is in the run's events.
-            std::string label = std::string(db::toString(e.kind)) + ": " + e.text;
-            if (label.size() > 40) label = label.substr(0, 37) + "...";
-            m->setLabel(QwtText(toQString(label)));
-            m->setLabelAlignment(Qt::AlignRight | Qt::AlignBottom);
-            m->setLabelOrientation(Qt::Vertical);
-          }
+          detail::styleEventLine(*m, *plots[k], e.timeS, k == 0 ? toQString(label) : QString());
           m->attach(plots[k]);
         }
       }
@@ -416,11 +413,7 @@ std::size_t ChannelPlot::curvePointCount(db::RunId run, const std::string& chann
 }
 
 void ChannelPlot::setCursor(int index, std::optional<double> timeS) {
-  if (index != 0 && index != 1) {
-    throw std::out_of_range("ChannelPlot.setCursor: index " + std::to_string(index) +
-                            " (cursors are 0 and 1)");
-  }
-  impl_->cursors->set(index, timeS);
+  impl_->cursors->set(index, timeS, "ChannelPlot");
 }
 
 CursorReadout ChannelPlot::cursorReadout() const {

@@ -112,18 +112,8 @@ struct LivePlot::Impl {
   void attachEventMarker(std::size_t index) {
     for (std::size_t k = 0; k < panels.size(); ++k) {
       auto* m = new EventMarker();  // owned by the plot
-      m->setLineStyle(QwtPlotMarker::VLine);
-      m->setLinePen(QPen(QColor(110, 110, 110), 1.0, Qt::DotLine));
-      m->setXValue(events[index].first);
-      if (k == 0) {
-        QwtText text(events[index].second);
-        QFont font = panels[k]->plot->axisFont(QwtPlot::xBottom);
-        text.setFont(font);
-        text.setColor(QColor(80, 80, 80));
-        m->setLabel(text);
-        m->setLabelAlignment(Qt::AlignRight | Qt::AlignTop);
-        m->setLabelOrientation(Qt::Vertical);
-      }
+      detail::styleEventLine(*m, *panels[k]->plot, events[index].first,
+                             k == 0 ? events[index].second : QString());
       m->attach(panels[k]->plot);
     }
   }
@@ -528,11 +518,7 @@ void LivePlot::freeze(bool frozen) {
 bool LivePlot::isFrozen() const { return impl_->frozen; }
 
 void LivePlot::setCursor(int index, std::optional<double> timeS) {
-  if (index != 0 && index != 1) {
-    throw std::out_of_range("LivePlot.setCursor: index " + std::to_string(index) +
-                            " (cursors are 0 and 1)");
-  }
-  impl_->cursors->set(index, timeS);
+  impl_->cursors->set(index, timeS, "LivePlot");
 }
 
 CursorReadout LivePlot::cursorReadout() const {

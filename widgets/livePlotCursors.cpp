@@ -1,6 +1,8 @@
 #include "widgets/livePlotCursors.h"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include <QPen>
 #include <qwt_picker_machine.h>
@@ -52,8 +54,12 @@ void MeasurementCursors::setPlots(const std::vector<QwtPlot*>& plots) {
   updateMarkers();
 }
 
-void MeasurementCursors::set(int index, std::optional<double> timeS) {
-  times_.at(static_cast<std::size_t>(index)) = timeS;
+void MeasurementCursors::set(int index, std::optional<double> timeS, const char* owner) {
+  if (index != 0 && index != 1) {
+    throw std::out_of_range(std::string(owner) + ".setCursor: index " + std::to_string(index) +
+                            " (cursors are 0 and 1)");
+  }
+  times_[static_cast<std::size_t>(index)] = timeS;
   updateMarkers();
   emit changed();
 }

@@ -30,7 +30,8 @@ class MeasurementCursors : public QObject {
   /// them. Pass only plots not passed before (the views rebuild their stack from new plots).
   void setPlots(const std::vector<QwtPlot*>& plots);
   /// Places cursor `index` (0 or 1) at `timeS`, or hides it (nullopt).
-  void set(int index, std::optional<double> timeS);
+  /// @throws std::out_of_range for another index, naming `owner` (the view's class).
+  void set(int index, std::optional<double> timeS, const char* owner = "MeasurementCursors");
   std::optional<double> time(int index) const { return times_.at(static_cast<std::size_t>(index)); }
 
  signals:

@@ -16,6 +16,7 @@
 #include <qwt_plot_curve.h>
 #include <qwt_plot_grid.h>
 #include <qwt_plot_layout.h>
+#include <qwt_plot_marker.h>
 #include <qwt_scale_draw.h>
 #include <qwt_scale_engine.h>
 #include <qwt_scale_widget.h>
@@ -178,6 +179,20 @@ void alignLeftAxes(const std::vector<QwtPlot*>& plots) {
   for (QwtPlot* p : plots) {
     p->axisWidget(QwtPlot::yLeft)->scaleDraw()->setMinimumExtent(extent);
   }
+}
+
+void styleEventLine(QwtPlotMarker& marker, const QwtPlot& plot, double timeS,
+                    const QString& label) {
+  marker.setLineStyle(QwtPlotMarker::VLine);
+  marker.setLinePen(QPen(QColor(110, 110, 110), 1.0, Qt::DotLine));
+  marker.setXValue(timeS);
+  if (label.isEmpty()) return;
+  QwtText text(label);
+  text.setFont(plot.axisFont(QwtPlot::xBottom));
+  text.setColor(QColor(80, 80, 80));
+  marker.setLabel(text);
+  marker.setLabelAlignment(Qt::AlignRight | Qt::AlignBottom);  // the text starts at the bottom
+  marker.setLabelOrientation(Qt::Vertical);
 }
 
 }  // namespace rigbench::widgets::detail

@@ -17,6 +17,7 @@
 
 class QwtPlot;
 class QwtPlotCurve;
+class QwtPlotMarker;
 
 namespace rigbench::widgets::detail {
 
@@ -57,5 +58,10 @@ void setLogX(QwtPlot& plot);
 
 /// Make the left axes of stacked plots equally wide so that their canvases line up.
 void alignLeftAxes(const std::vector<QwtPlot*>& plots);
+
+/// Styles `marker` as the mark of a run event at `timeS` on `plot`: a grey dotted vertical line,
+/// with `label` (empty: none) written vertically from its bottom in the plot's tick-label font. The
+/// caller attaches it. Keep labels short: they must fit the plot's height.
+void styleEventLine(QwtPlotMarker& marker, const QwtPlot& plot, double timeS, const QString& label);
 
 }  // namespace rigbench::widgets::detail

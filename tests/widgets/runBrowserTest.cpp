@@ -160,6 +160,14 @@ TEST_F(RunBrowserTest, AnnotationsAreStoredOnTheRun) {
   EXPECT_EQ(events[0].kind, db::EventKind::Annotation);
   EXPECT_DOUBLE_EQ(events[0].timeS, 0.002);
   EXPECT_EQ(events[0].text, "valve noise");
+  // A long event text (a gain change lists every changed gain) is cut on the plot, kept whole.
+  const std::string change = "pd.kp 632 -> 400, pd.kd 35.7 -> 28.4, preloadN 0 -> 50";
+  db_->addEvent(first_, db::Event{0, 0.003, db::EventKind::ParameterChange, change, ""});
+  browser.openRuns({first_});
+  browser.resize(1200, 800);
+  browser.show();
+  saveScreenshot(browser, "runBrowserEvents.png");
+  EXPECT_EQ(db_->events(first_).back().text, change);
 }
 
 TEST_F(RunBrowserTest, EveryExportWritesAValidFile) {
