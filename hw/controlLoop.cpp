@@ -215,7 +215,6 @@ void ControlLoop::loop() noexcept {
       sleepUntil(next);
       const Clock::time_point wake = Clock::now();
       const auto late = wake - next;
-      jitter_.record(std::chrono::duration<double>(late).count());
       now = std::chrono::duration<double>(wake - start).count();
       if (late >= period) {
         // Whole periods missed: skip them, keep the phase of the absolute deadlines.
@@ -238,6 +237,9 @@ void ControlLoop::loop() noexcept {
         runPeriods_.store(runPeriods, std::memory_order_release);
         if (runPeriods >= target) break;
       }
+      // Only wake-ups that run a tick are measured (jitter.samples = ticks): one that skipped
+      // past the end of the run above ran none.
+      jitter_.record(std::chrono::duration<double>(late).count());
     }
     if (retune_ != nullptr)
       retune_->applyPending(law_, tick, static_cast<double>(runPeriods) * period_);

@@ -539,6 +539,19 @@ TEST(ControlLoopRealTime, AStalledTickSkipsWholePeriodsAndTimeStampsTheOverrun) 
   EXPECT_DOUBLE_EQ(r.runTime, 0.2);
 }
 
+// A stall in the last ticks makes the wake-up skip past the end of the run: that wake-up runs no
+// tick, so it is not a jitter sample either (the counting rule jitter.samples = ticks holds).
+TEST(ControlLoopRealTime, AnOverrunThatEndsTheRunIsNotCountedAsAJitterSample) {
+  Bench b({}, wallClockConfig(0.1), Bench::wallClockRig());
+  b.rig.stallOnce(97, std::chrono::microseconds(5000));  // 5 periods late, 2 were left
+  const ExperimentResult r = b.loop->run();
+  ASSERT_EQ(r.outcome, RunOutcome::Completed) << describe(r.trip);
+  EXPECT_EQ(r.ticks + r.skippedPeriods, 100u);
+  EXPECT_GE(r.overruns, 1u);
+  EXPECT_EQ(r.jitter.samples, r.ticks);
+  EXPECT_DOUBLE_EQ(r.runTime, 0.1);
+}
+
 // --- configuration ----------------------------------------------------------------------------
 
 TEST(ControlLoopConfig, DefaultsAreValid) {
