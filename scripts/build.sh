@@ -4,14 +4,17 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 kind=${1:-release}; shift || true
 jobs=$(nproc 2>/dev/null || echo 2)
+# A compiler cache, where one is installed, makes rebuilds of other checkouts cheap.
+launcher=()
+if command -v ccache >/dev/null 2>&1; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 case "$kind" in
   release)
-    cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DRIGBENCH_WERROR=ON >/dev/null ;;
+    cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DRIGBENCH_WERROR=ON "${launcher[@]}" >/dev/null ;;
   sanitize)
     # Debug build with AddressSanitizer and UndefinedBehaviorSanitizer; -O1 keeps the simulator
     # tests fast enough while keeping stack traces readable.
     cmake -S . -B build/sanitize -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" \
-      -DRIGBENCH_WERROR=ON -DRIGBENCH_SANITIZERS="address;undefined" -DRIGBENCH_BUILD_BENCH=OFF >/dev/null ;;
+      -DRIGBENCH_WERROR=ON -DRIGBENCH_SANITIZERS="address;undefined" -DRIGBENCH_BUILD_BENCH=OFF "${launcher[@]}" >/dev/null ;;
   *) echo "build.sh: unknown build kind '$kind' (release|sanitize)" >&2; exit 2 ;;
 esac
 if [ $# -gt 0 ]; then
