@@ -14,3 +14,14 @@ if(RIGBENCH_SANITIZERS)
   endif()
   add_link_options(-fsanitize=${_rb_san})
 endif()
+
+# Coverage-guided fuzzing of the parsers (tests/fuzz, scripts/fuzz.sh): clang's libFuzzer.
+# Every target is instrumented for coverage; the fuzz executables link libFuzzer's main.
+option(RIGBENCH_FUZZ "Build the parsers' libFuzzer targets (clang only; see scripts/fuzz.sh)" OFF)
+if(RIGBENCH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "RIGBENCH_FUZZ needs clang (libFuzzer); CMAKE_CXX_COMPILER is "
+                        "${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()

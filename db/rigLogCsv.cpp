@@ -1,5 +1,6 @@
 #include "db/rigLogCsv.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -83,6 +84,10 @@ const char* toString(RigLogRule rule) {
       return "empty time field";
     case RigLogRule::TimeNotIncreasing:
       return "time not strictly increasing";
+    case RigLogRule::InvalidUtf8:
+      return "not UTF-8 text";
+    case RigLogRule::TooLarge:
+      return "metadata value too large";
   }
   return "unknown rule";
 }
@@ -105,12 +110,14 @@ std::string trim(const std::string& s) {
   return s.substr(b, e - b + 1);
 }
 
+/// The fields of a line as written (not trimmed: a number with spaces around it is not a number
+/// of the format).
 std::vector<std::string> splitFields(const std::string& line) {
   std::vector<std::string> fields;
   std::size_t start = 0;
   while (true) {
     const auto comma = line.find(',', start);
-    fields.push_back(trim(line.substr(start, comma - start)));
+    fields.push_back(line.substr(start, comma - start));
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
@@ -121,13 +128,116 @@ std::vector<std::string> splitFields(const std::string& line) {
 bool parseNumber(const std::string& text, double* value) {
   const char* begin = text.data();
   const char* end = text.data() + text.size();
-  if (begin != end && *begin == '+') ++begin;
+  if (begin != end && *begin == '+') {
+    ++begin;
+    if (begin != end && *begin == '-') return false;  // "+-1" is no number
+  }
   if (begin == end) return false;
   // from_chars also takes "inf" and "nan"; the format wants decimal numbers only.
   const char c = *begin == '-' && begin + 1 != end ? begin[1] : *begin;
   if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '.')) return false;
   const auto result = std::from_chars(begin, end, *value);
   return result.ec == std::errc() && result.ptr == end && std::isfinite(*value);
+}
+
+/// Deepest nesting of '{' and '[' outside JSON strings; stops counting past `limit`.
+int jsonNestingDepth(const std::string& text, int limit) {
+  int depth = 0;
+  int deepest = 0;
+  bool inString = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (inString) {
+      if (c == '\\') {
+        ++i;
+      } else if (c == '"') {
+        inString = false;
+      }
+    } else if (c == '"') {
+      inString = true;
+    } else if (c == '{' || c == '[') {
+      deepest = std::max(deepest, ++depth);
+      if (deepest > limit) return deepest;
+    } else if (c == '}' || c == ']') {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
+/// ISO 8601 date or date and time: YYYY-MM-DD, optionally followed by THH:MM[:SS[.fraction]]
+/// and Z or +-HH:MM (a space may stand for the T). Checks ranges, not the calendar's month
+/// lengths.
+bool isIso8601(const std::string& s) {
+  auto digits = [&](std::size_t at, std::size_t n, int lo, int hi) {
+    if (at + n > s.size()) return false;
+    int v = 0;
+    for (std::size_t i = at; i < at + n; ++i) {
+      if (!std::isdigit(static_cast<unsigned char>(s[i]))) return false;
+      v = 10 * v + (s[i] - '0');
+    }
+    return v >= lo && v <= hi;
+  };
+  if (!(digits(0, 4, 0, 9999) && s.size() >= 10 && s[4] == '-' && digits(5, 2, 1, 12) &&
+        s[7] == '-' && digits(8, 2, 1, 31)))
+    return false;
+  if (s.size() == 10) return true;
+  if (!(s[10] == 'T' || s[10] == ' ') || !digits(11, 2, 0, 23) || s.size() < 16 || s[13] != ':' ||
+      !digits(14, 2, 0, 59))
+    return false;
+  std::size_t at = 16;
+  if (at < s.size() && s[at] == ':') {
+    if (!digits(at + 1, 2, 0, 60)) return false;
+    at += 3;
+    if (at < s.size() && s[at] == '.') {
+      const std::size_t start = ++at;
+      while (at < s.size() && std::isdigit(static_cast<unsigned char>(s[at]))) ++at;
+      if (at == start) return false;
+    }
+  }
+  if (at == s.size()) return true;
+  if (s[at] == 'Z') return at + 1 == s.size();
+  if (s[at] == '+' || s[at] == '-') {
+    return s.size() == at + 6 && digits(at + 1, 2, 0, 23) && s[at + 3] == ':' &&
+           digits(at + 4, 2, 0, 59);
+  }
+  return false;
+}
+
+/// Length of the valid UTF-8 prefix of `text` (text.size() when all of it is valid): no
+/// overlong forms, no surrogates, nothing above U+10FFFF.
+std::size_t validUtf8Prefix(const std::string& text) {
+  const auto* b = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t n = text.size();
+  std::size_t i = 0;
+  while (i < n) {
+    const unsigned c = b[i];
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    std::size_t len = 0;
+    unsigned lo = 0x80, hi = 0xBF;  // allowed range of the second byte
+    if (c >= 0xC2 && c <= 0xDF) {
+      len = 2;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      len = 3;
+      if (c == 0xE0) lo = 0xA0;
+      if (c == 0xED) hi = 0x9F;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      len = 4;
+      if (c == 0xF0) lo = 0x90;
+      if (c == 0xF4) hi = 0x8F;
+    } else {
+      return i;
+    }
+    if (i + len > n || b[i + 1] < lo || b[i + 1] > hi) return i;
+    for (std::size_t k = 2; k < len; ++k) {
+      if (b[i + k] < 0x80 || b[i + k] > 0xBF) return i;
+    }
+    i += len;
+  }
+  return n;
 }
 
 /// The metadata value rule of the format.
@@ -184,6 +294,13 @@ RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
       std::string text = content.substr(start, end - start);
       if (!text.empty() && text.back() == '\r') text.pop_back();
       if (number == 1 && text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);  // UTF-8 BOM
+      if (const std::size_t valid = validUtf8Prefix(text); valid != text.size()) {
+        std::ostringstream d;
+        d << "byte " << valid + 1 << " of the line (0x" << std::hex << std::uppercase
+          << static_cast<unsigned>(static_cast<unsigned char>(text[valid]))
+          << ") does not begin or continue a UTF-8 character";
+        throw RigLogError(sourceName, number, 0, "", RigLogRule::InvalidUtf8, d.str());
+      }
       if (!trim(text).empty()) lines.push_back({number, std::move(text)});
       start = end + 1;
     }
@@ -213,9 +330,21 @@ RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
       fail(l.number, 0, "", RigLogRule::MissingFormatLine,
            "the first line must be '# format: rig-log-csv/1', found key '" + key + "'");
     }
+    const std::string valueText = trim(body.substr(colon + 1));
+    if (valueText.size() > kRigLogMaxMetadataBytes) {
+      fail(l.number, 0, "", RigLogRule::TooLarge,
+           "key '" + key + "': the value has " + std::to_string(valueText.size()) +
+               " bytes, at most " + std::to_string(kRigLogMaxMetadataBytes) + " are read");
+    }
+    if (const int depth = jsonNestingDepth(valueText, kRigLogMaxJsonDepth);
+        depth > kRigLogMaxJsonDepth) {
+      fail(l.number, 0, "", RigLogRule::TooLarge,
+           "key '" + key + "': JSON nested deeper than " + std::to_string(kRigLogMaxJsonDepth) +
+               " levels");
+    }
     nlohmann::json value;
     std::string problem;
-    if (!parseMetadataValue(trim(body.substr(colon + 1)), &value, &problem)) {
+    if (!parseMetadataValue(valueText, &value, &problem)) {
       fail(l.number, 0, "", RigLogRule::BadMetadata, "key '" + key + "': " + problem);
     }
     if (!log.metadata.emplace(key, value).second) {
@@ -226,6 +355,11 @@ RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
            "format is " + value.dump() + ", this reader knows " + kRigLogFormat);
     }
     if (key == "sample_rate_hz") sampleRateLine = l.number;
+    if (key == "started_at" && !(value.is_string() && isIso8601(value.get<std::string>()))) {
+      fail(l.number, 0, "", RigLogRule::BadMetadata,
+           "started_at = '" + valueText +
+               "': must be an ISO 8601 time such as 2026-11-02T10:15:00Z");
+    }
   }
   if (next == 0) {
     fail(lines[0].number, 0, "", RigLogRule::MissingFormatLine,
@@ -250,6 +384,7 @@ RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
   // Header.
   const Line& header = lines[next++];
   log.columnNames = splitFields(header.text);
+  for (std::string& name : log.columnNames) name = trim(name);  // "t, f1_cmd" names t and f1_cmd
   std::set<std::string> seen;
   for (std::size_t c = 0; c < log.columnNames.size(); ++c) {
     const std::string& name = log.columnNames[c];
@@ -289,10 +424,11 @@ RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
     for (std::size_t c = 0; c < width; ++c) {
       double value = std::numeric_limits<double>::quiet_NaN();
       if (!fields[c].empty() && !parseNumber(fields[c], &value)) {
+        const bool spaced = fields[c].find_first_of(" \t") != std::string::npos;
         fail(l.number, c + 1, log.columnNames[c], RigLogRule::NonNumericField,
-             "'" + fields[c] +
-                 "' is not a finite decimal number (leave the field empty for "
-                 "'not recorded')");
+             "'" + fields[c] + "' is not a finite decimal number" +
+                 (spaced ? std::string(" (a number is written without spaces or tabs)")
+                         : std::string(" (leave the field empty for 'not recorded')")));
       }
       log.columns[c].push_back(value);
     }
@@ -316,6 +452,14 @@ RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
       }
     }
     previousT = t;
+  }
+  if (!endsWithNewline && next < lines.size()) {
+    const Line& last = lines.back();
+    const auto comma = last.text.rfind(',');
+    log.warnings.push_back("line " + std::to_string(last.number) +
+                           ": the file ends without a line end, so its last field ('" +
+                           last.text.substr(comma == std::string::npos ? 0 : comma + 1) +
+                           "') may have been cut short");
   }
   return log;
 }

@@ -40,6 +40,9 @@ struct RigLog {
   std::vector<std::string> columnNames;      ///< in file order
   std::vector<std::vector<double>> columns;  ///< columns[c][row]; NaN for an empty field
   RigLogTiming timing;                       ///< filled by parseRigLog()
+  /// What the reader accepted but a person should know, one sentence each, starting with the
+  /// line ("line 7: ..."): a last line without its line end (its last field may be cut).
+  std::vector<std::string> warnings;
 
   std::size_t rowCount() const { return columns.empty() ? 0 : columns[0].size(); }
   /// The values of a column, or nullptr when there is none of that name.
@@ -63,7 +66,14 @@ enum class RigLogRule {
   NonNumericField,        ///< a field that is not a finite decimal number (nor empty)
   EmptyTime,              ///< a row without time
   TimeNotIncreasing,      ///< t not strictly greater than in the row before
+  InvalidUtf8,            ///< bytes that are not UTF-8 (the column is the byte of the line)
+  TooLarge,               ///< a metadata value longer or more deeply nested than the limits
 };
+
+/// Limits on what one metadata value may hold, so that no file can exhaust the reader's stack
+/// or memory (a JSON value nested 80,000 levels deep, a line of gigabytes).
+inline constexpr std::size_t kRigLogMaxMetadataBytes = 64 * 1024;  ///< bytes of one value
+inline constexpr int kRigLogMaxJsonDepth = 32;  ///< nesting of '{' and '[' in one value
 /// Short text of a rule, e.g. "time not strictly increasing".
 const char* toString(RigLogRule rule);
 

@@ -69,6 +69,7 @@ RigLogImportResult importRigLog(RunDatabase& db, const RigLog& log,
   RigLogImportResult result;
   result.rows = log.rowCount();
   result.timing = log.timing;
+  result.warnings = log.warnings;
   RunDatabase::Transaction tx(db);
   if (auto it = log.metadata.find("rig"); it != log.metadata.end()) {
     spec.rigId = db.findOrAddRig(textOf(it->second));

@@ -31,7 +31,8 @@ struct RigLogImportOptions {
 struct RigLogImportResult {
   RunId run = 0;
   std::size_t rows = 0;
-  RigLogTiming timing;  ///< intervals off the nominal rate (reported, not an error)
+  RigLogTiming timing;                ///< intervals off the nominal rate (reported, not an error)
+  std::vector<std::string> warnings;  ///< RigLog::warnings of the file (accepted, but worth a look)
 };
 
 /// Stores a parsed rig log as a new, completed run, in one transaction: on any error nothing is

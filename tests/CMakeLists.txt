@@ -54,6 +54,27 @@ if(TARGET widgets_tests)
     RIGBENCH_SCREENSHOT_DIR="${CMAKE_BINARY_DIR}/screenshots")
 endif()
 
+# Fuzz targets (tests/fuzz/<parser>Fuzz.cpp, one LLVMFuzzerTestOneInput each). Every build has a
+# corpus replayer per target, and ctest runs the parser's corpus of bad files through it (under
+# the sanitizers in the sanitize build). With -DRIGBENCH_FUZZ=ON (clang) the libFuzzer binary
+# <name>_fuzz is built too; scripts/fuzz.sh runs each for a bounded time.
+#   rigbench_fuzz_target(<name> <corpus dir under tests/data> <libraries...>)
+function(rigbench_fuzz_target name corpus)
+  add_executable(${name}_replay fuzz/${name}Fuzz.cpp fuzz/corpusReplayMain.cpp)
+  target_link_libraries(${name}_replay PRIVATE rigbench_warnings ${ARGN})
+  add_test(NAME Fuzz.${name}ReplaysItsCorpus
+           COMMAND ${name}_replay "${CMAKE_CURRENT_SOURCE_DIR}/data/${corpus}")
+  set_tests_properties(Fuzz.${name}ReplaysItsCorpus PROPERTIES LABELS fuzz)
+  if(RIGBENCH_FUZZ)
+    add_executable(${name}_fuzz fuzz/${name}Fuzz.cpp)
+    target_link_libraries(${name}_fuzz PRIVATE rigbench_warnings ${ARGN})
+    target_link_options(${name}_fuzz PRIVATE -fsanitize=fuzzer)
+  endif()
+endfunction()
+if(TARGET rigbench_db)
+  rigbench_fuzz_target(rigLogCsv db rigbench_db)
+endif()
+
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt")
   add_subdirectory(cli)
 endif()

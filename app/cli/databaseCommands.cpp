@@ -225,6 +225,9 @@ int runImport(const ImportOptions& o) {
                     << r.timing.worstLine << ")";
         }
         std::cout << "\n";
+        for (const std::string& w : r.warnings) {
+          std::cerr << "rigbench-cli import: warning: " << file << ": " << w << "\n";
+        }
       } catch (const std::exception& e) {
         // One file's refusal leaves the database as it was and does not stop the others.
         std::cerr << "rigbench-cli import: refused " << file << ": " << e.what() << "\n";

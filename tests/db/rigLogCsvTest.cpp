@@ -199,5 +199,103 @@ TEST(RigLogCsv, TheWriterRefusesWhatCouldNotBeReadBack) {
   EXPECT_THROW(writeRigLog(log, out), std::invalid_argument);
 }
 
+// Issue 12: inputs found by fuzzing that were accepted or crashed the reader. Each file of
+// tests/data/db/bad/ is refused with its rule, its line and, where it is one field, its column.
+TEST(RigLogCsv, EveryFileOfTheBadCorpusIsRefusedNamingItsRuleLineAndColumn) {
+  struct Case {
+    const char* file;
+    RigLogRule rule;
+    std::size_t line;
+    std::size_t column;
+  };
+  const Case cases[] = {
+      {"plusMinusNumber.csv", RigLogRule::NonNumericField, 5, 2},
+      {"leadingSpaceNumber.csv", RigLogRule::NonNumericField, 5, 3},
+      {"leadingTabNumber.csv", RigLogRule::NonNumericField, 5, 4},
+      {"invalidUtf8.csv", RigLogRule::InvalidUtf8, 3, 0},
+      {"startedAtYesterday.csv", RigLogRule::BadMetadata, 3, 0},
+      {"deeplyNestedJson.csv", RigLogRule::TooLarge, 3, 0},
+      {"hugeMetadataValue.csv", RigLogRule::TooLarge, 3, 0},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.file);
+    const RigLogError e = refusedFile(std::string("bad/") + c.file);
+    EXPECT_EQ(e.rule(), c.rule) << e.what();
+    EXPECT_EQ(e.line(), c.line) << e.what();
+    EXPECT_EQ(e.column(), c.column) << e.what();
+  }
+}
+
+TEST(RigLogCsv, ANumberWithSpacesOrTwoSignsIsNotANumberOfTheFormat) {
+  for (const char* field : {"+-1", "-+1", " 1", "1 ", "\t1", "1\t", " ", "++1", "--1"}) {
+    SCOPED_TRACE(field);
+    const RigLogError e = refused(kHead + kHeader + "0," + field + ",0,0,0,0,0\n");
+    EXPECT_EQ(e.rule(), RigLogRule::NonNumericField);
+    EXPECT_EQ(e.column(), 2u);
+  }
+  // What the format allows stays allowed: one sign, exponents, an empty field.
+  const RigLog log = parse(kHead + kHeader + "0,+1.5e1,-2E-1,.5,,0,0\n");
+  EXPECT_EQ(log.column("f1_cmd")->at(0), 15.0);
+  EXPECT_EQ(log.column("f2_cmd")->at(0), -0.2);
+  EXPECT_EQ(log.column("lvdt1")->at(0), 0.5);
+  EXPECT_TRUE(std::isnan(log.column("lvdt2")->at(0)));
+}
+
+TEST(RigLogCsv, InvalidUtf8IsRefusedWithTheLineAndTheByte) {
+  const RigLogError e = refused(kHead + "# notes: ok\n# rig: a\xC3(b\n" + kHeader);
+  EXPECT_EQ(e.rule(), RigLogRule::InvalidUtf8);
+  EXPECT_EQ(e.line(), 4u);
+  EXPECT_NE(std::string(e.what()).find("byte 9"), std::string::npos) << e.what();
+  // Overlong '/' (C0 AF), a UTF-16 surrogate (ED A0 80) and a code point above U+10FFFF.
+  for (const char* bad : {"\xC0\xAF", "\xED\xA0\x80", "\xF4\x90\x80\x80"}) {
+    EXPECT_EQ(refused(kHead + "# rig: " + bad + "\n" + kHeader).rule(), RigLogRule::InvalidUtf8);
+  }
+  // Valid multi-byte text is kept as written.
+  const RigLog log = parse(kHead + "# rig: caf\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x94\xA7\n" + kHeader);
+  EXPECT_EQ(log.metadata.at("rig"), "caf\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x94\xA7");
+}
+
+TEST(RigLogCsv, StartedAtMustBeAnIso8601Time) {
+  for (const char* good : {"2026-11-02", "2026-11-02T10:15", "2026-11-02T10:15:00Z",
+                           "2026-11-02 10:15:00.250+01:00", "2026-11-02T10:15:59-05:30"}) {
+    SCOPED_TRACE(good);
+    EXPECT_EQ(parse(kHead + "# started_at: " + good + "\n" + kHeader).metadata.at("started_at"),
+              good);
+  }
+  for (const char* bad : {"yesterday", "2026-13-02", "2026-11-02T25:00", "2026-11-02T10:15Z+",
+                          "2026/11/02", "20261102", "2026-11-02T10:15:00.Z"}) {
+    SCOPED_TRACE(bad);
+    const RigLogError e = refused(kHead + "# started_at: " + bad + "\n" + kHeader);
+    EXPECT_EQ(e.rule(), RigLogRule::BadMetadata);
+    EXPECT_EQ(e.line(), 3u);
+  }
+}
+
+TEST(RigLogCsv, JsonNestedBeyondTheLimitIsRefusedWithoutExhaustingTheStack) {
+  // 80,000 levels crashed the reader (stack overflow) before the limit.
+  const std::string deep = std::string(80000, '[') + std::string(80000, ']');
+  const RigLogError e = refused(kHead + "# gains: " + deep + "\n" + kHeader);
+  EXPECT_EQ(e.rule(), RigLogRule::TooLarge);
+  EXPECT_EQ(e.line(), 3u);
+  // At the limit the value is read; brackets inside strings do not count.
+  const std::string atLimit =
+      std::string(kRigLogMaxJsonDepth, '[') + std::string(kRigLogMaxJsonDepth, ']');
+  EXPECT_TRUE(
+      parse(kHead + "# gains: " + atLimit + "\n" + kHeader).metadata.at("gains").is_array());
+  const std::string quoted = "{\"a\": \"" + std::string(100, '[') + "\\\"\"}";
+  EXPECT_TRUE(
+      parse(kHead + "# gains: " + quoted + "\n" + kHeader).metadata.at("gains").is_object());
+}
+
+TEST(RigLogCsv, ALastLineWithoutItsLineEndIsTakenWithAWarningNamingItsLastField) {
+  const RigLog log = readRigLogFile(kData + "lastLineWithoutLineEnd.csv");
+  EXPECT_EQ(log.rowCount(), 2u);
+  EXPECT_EQ(log.column("fs2")->at(1), 26.0);
+  ASSERT_EQ(log.warnings.size(), 1u);
+  EXPECT_NE(log.warnings[0].find("line 5"), std::string::npos) << log.warnings[0];
+  EXPECT_NE(log.warnings[0].find("'26'"), std::string::npos) << log.warnings[0];
+  EXPECT_TRUE(parse(kHead + kHeader + "0,0,0,0,0,0,0\n").warnings.empty());
+}
+
 }  // namespace
 }  // namespace rigbench::db
