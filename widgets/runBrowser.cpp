@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include <QCoreApplication>
 #include <QDoubleSpinBox>
-#include <QFileDialog>
+#include <QElapsedTimer>
 #include <QHBoxLayout>
 #include <QHeaderView>
-#include <QInputDialog>
 #include <QItemSelectionModel>
 #include <QLabel>
 #include <QLineEdit>
@@ -22,6 +22,7 @@
 #include "db/matExport.h"
 #include "db/rigLogTransfer.h"
 #include "widgets/channelPlot.h"
+#include "widgets/nonModalDialogs.h"
 #include "widgets/plotStyle.h"
 #include "widgets/runTableModel.h"
 
@@ -109,11 +110,13 @@ RunBrowser::RunBrowser(QWidget* parent) : QWidget(parent), impl_(std::make_uniqu
   splitter->setSizes({220, 680});
   impl_->table->setMinimumHeight(120);
 
+  // Every dialog here is non-modal (widgets/nonModalDialogs.h): the main window's emergency stop
+  // stays clickable while one is open.
   auto guarded = [this](auto action) {
     try {
       action();
     } catch (const std::exception& e) {
-      QMessageBox::warning(this, tr("Run browser"), QString::fromStdString(e.what()));
+      showMessage(this, QMessageBox::Warning, tr("Run browser"), QString::fromStdString(e.what()));
     }
   };
   auto openSelected = [this, guarded] {
@@ -132,55 +135,74 @@ RunBrowser::RunBrowser(QWidget* parent) : QWidget(parent), impl_(std::make_uniqu
   connect(impl_->tolerance, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
           [this, guarded](double v) { guarded([this, v] { impl_->plot->setTolerance(v); }); });
   connect(annotateButton, &QPushButton::clicked, this, [this, guarded] {
-    guarded([this] {
+    guarded([this, guarded] {
       impl_->requireOpen("annotate");
       const auto t = impl_->plot->cursorReadout().t1;
       if (!t) throw std::logic_error("Place cursor C1 (left click on a plot) first.");
-      bool ok = false;
-      const QString text =
-          QInputDialog::getText(this, tr("Annotate run %1").arg(impl_->opened[0]),
-                                tr("Note at t = %1 s:").arg(*t), QLineEdit::Normal, QString(), &ok);
-      if (ok && !text.isEmpty()) annotate(*t, text.toStdString());
+      const double at = *t;
+      askText(this, tr("Annotate run %1").arg(impl_->opened[0]), tr("Note at t = %1 s:").arg(at),
+              [this, guarded, at](const QString& text) {
+                guarded([this, at, &text] { annotate(at, text.toStdString()); });
+              });
     });
   });
   connect(exportPlotButton, &QPushButton::clicked, this, [this, guarded] {
-    guarded([this] {
+    guarded([this, guarded] {
       impl_->requireOpen("exportPlot");
-      const QString path = QFileDialog::getSaveFileName(
-          this, tr("Export plot"), QStringLiteral("run%1.png").arg(impl_->opened[0]),
-          tr("PNG image (*.png);;SVG drawing (*.svg);;PDF document (*.pdf)"));
-      if (!path.isEmpty()) exportPlot(path.toStdString());
+      askFile(this, true, tr("Export plot"), QStringLiteral("run%1.png").arg(impl_->opened[0]),
+              tr("PNG image (*.png);;SVG drawing (*.svg);;PDF document (*.pdf)"),
+              [this, guarded](const QString& path) {
+                guarded([this, &path] { exportPlot(path.toStdString()); });
+              });
     });
   });
-  connect(exportDataButton, &QPushButton::clicked, this, [this, guarded] {
-    guarded([this] {
-      impl_->requireOpen("exportData");
-      const QString path = QFileDialog::getSaveFileName(
-          this, tr("Export data"), QStringLiteral("run%1.csv").arg(impl_->opened[0]),
-          tr("Rig log CSV (*.csv);;MATLAB file (*.mat)"));
-      if (path.isEmpty()) return;
-      // A long run takes seconds to export: show progress (after 0.4 s) and let Cancel stop it.
-      QProgressDialog dialog(tr("Exporting run %1 to %2").arg(impl_->opened[0]).arg(path),
-                             tr("Cancel"), 0, 1000, this);
-      dialog.setWindowModality(Qt::WindowModal);
-      dialog.setMinimumDuration(400);
-      const db::Progress progress = [&dialog](double f) {
-        dialog.setValue(static_cast<int>(f * 1000.0));  // processes events while modal
-        return !dialog.wasCanceled();
-      };
-      try {
-        if (path.endsWith(QStringLiteral(".mat"), Qt::CaseInsensitive)) {
-          exportMat(path.toStdString(), progress);
-        } else {
-          exportCsv(path.toStdString(), progress);
-        }
-      } catch (const db::Cancelled&) {
-        dialog.reset();
-        QMessageBox::information(this, tr("Export cancelled"),
-                                 tr("The export was cancelled: %1 was not written (a file of that "
-                                    "name from before is unchanged).")
-                                     .arg(path));
+  const auto exportData = [this](const QString& path) {
+    // A long run takes seconds to export: show progress (after 0.4 s) and let Cancel stop it.
+    // The progress box blocks no window; the browser is disabled until the export ends instead.
+    QProgressDialog dialog(tr("Exporting run %1 to %2").arg(impl_->opened[0]).arg(path),
+                           tr("Cancel"), 0, 1000, this);
+    dialog.setWindowModality(Qt::NonModal);
+    dialog.setMinimumDuration(400);
+    setEnabled(false);
+    QElapsedTimer sinceEvents;
+    sinceEvents.start();
+    const db::Progress progress = [&dialog, &sinceEvents](double f) {
+      dialog.setValue(static_cast<int>(f * 1000.0));
+      // A non-modal progress box does not process events itself: the GUI timer (telemetry, the
+      // run's end) and Cancel need them, at the GUI's own pace.
+      if (sinceEvents.elapsed() >= 20) {
+        QCoreApplication::processEvents();
+        sinceEvents.restart();
       }
+      return !dialog.wasCanceled();
+    };
+    try {
+      if (path.endsWith(QStringLiteral(".mat"), Qt::CaseInsensitive)) {
+        exportMat(path.toStdString(), progress);
+      } else {
+        exportCsv(path.toStdString(), progress);
+      }
+      setEnabled(true);
+    } catch (const db::Cancelled&) {
+      setEnabled(true);
+      dialog.reset();
+      showMessage(this, QMessageBox::Information, tr("Export cancelled"),
+                  tr("The export was cancelled: %1 was not written (a file of that "
+                     "name from before is unchanged).")
+                      .arg(path));
+    } catch (...) {
+      setEnabled(true);
+      throw;
+    }
+  };
+  connect(exportDataButton, &QPushButton::clicked, this, [this, guarded, exportData] {
+    guarded([this, guarded, exportData] {
+      impl_->requireOpen("exportData");
+      askFile(this, true, tr("Export data"), QStringLiteral("run%1.csv").arg(impl_->opened[0]),
+              tr("Rig log CSV (*.csv);;MATLAB file (*.mat)"),
+              [guarded, exportData](const QString& path) {
+                guarded([&exportData, &path] { exportData(path); });
+              });
     });
   });
 }

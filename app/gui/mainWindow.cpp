@@ -14,7 +14,6 @@
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
-#include <QFileDialog>
 #include <QLabel>
 #include <QLineEdit>
 #include <QMenu>
@@ -28,6 +27,7 @@
 #include <QToolBar>
 #include <QUndoStack>
 
+#include "app/gui/emergencyStopKeys.h"
 #include "app/gui/runPlot.h"
 #include "app/session/experimentSession.h"
 #include "app/session/rigBackends.h"
@@ -41,6 +41,7 @@
 #include "widgets/bodeView.h"
 #include "widgets/controllerPanel.h"
 #include "widgets/livePlot.h"
+#include "widgets/nonModalDialogs.h"
 #include "widgets/nyquistView.h"
 #include "widgets/runBrowser.h"
 #include "widgets/trajectoryDesigner.h"
@@ -270,12 +271,18 @@ void MainWindow::buildActions() {
   emergencyStopAction_->setToolTip(QStringLiteral("Emergency stop (Esc or F12)"));
   connect(emergencyStopAction_, &QAction::triggered, this, [this] { emergencyStop(); });
   addAction(emergencyStopAction_);
+  // The keys act from any window, a modal dialog's too (the action's own shortcuts are ignored
+  // while a dialog blocks this window); the filter claims them before any shortcut sees them.
+  auto* keys = new EmergencyStopKeys(this);
+  connect(keys, &EmergencyStopKeys::pressed, emergencyStopAction_, &QAction::trigger);
   // The emergency stop gets a toolbar row of its own, so that it is never pushed into the
   // toolbar's overflow menu.
   addToolBarBreak();
   auto* safety = addToolBar(QStringLiteral("Emergency stop"));
   safety->setObjectName(QStringLiteral("safetyToolBar"));
   safety->setMovable(false);
+  safety->setFloatable(false);
+  safetyToolBar_ = safety;
   emergencyButton_ = new QPushButton(QStringLiteral("EMERGENCY STOP  (Esc / F12)"));
   emergencyButton_->setMinimumHeight(44);
   emergencyButton_->setStyleSheet(QStringLiteral(
@@ -288,11 +295,12 @@ void MainWindow::buildActions() {
 
 void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu(QStringLiteral("&File"));
+  // Dialogs of this window are non-modal (widgets/nonModalDialogs.h): the emergency-stop button
+  // stays clickable while one is open.
   file->addAction(QStringLiteral("&Open run database..."), this, [this] {
-    const QString path = QFileDialog::getOpenFileName(
-        this, QStringLiteral("Open run database"), q(databasePath_),
-        QStringLiteral("RigBench run databases (*.db *.sqlite);;All files (*)"));
-    if (!path.isEmpty()) openDatabase(path.toStdString());
+    widgets::askFile(this, false, QStringLiteral("Open run database"), q(databasePath_),
+                     QStringLiteral("RigBench run databases (*.db *.sqlite);;All files (*)"),
+                     [this](const QString& path) { openDatabase(path.toStdString()); });
   });
   recentMenu_ = file->addMenu(QStringLiteral("&Recent databases"));
   connect(recentMenu_, &QMenu::aboutToShow, this, [this] {
@@ -314,6 +322,7 @@ void MainWindow::buildMenus() {
 
   // The dock and tool-bar toggles Qt builds for this window.
   QMenu* view = menuBar()->addMenu(QStringLiteral("&View"));
+  // createPopupMenu() leaves out the emergency-stop bar: it cannot be hidden.
   connect(view, &QMenu::aboutToShow, this, [this, view] {
     view->clear();
     if (QMenu* toggles = createPopupMenu()) {
@@ -323,14 +332,22 @@ void MainWindow::buildMenus() {
   });
 
   QMenu* help = menuBar()->addMenu(QStringLiteral("&Help"));
-  help->addAction(QStringLiteral("&About RigBench"), this, [this] {
-    QMessageBox::about(
-        this, QStringLiteral("About RigBench"),
-        QStringLiteral("<b>RigBench workbench 0.1.0</b><p>Runs and reviews experiments on the "
-                       "redundantly actuated hydraulic joint of Boulet (McGill, 1992): two "
-                       "jet-pipe actuators on one revolute joint.</p><p>Run database: %1</p>")
-            .arg(q(databasePath_).toHtmlEscaped()));
-  });
+  help->addAction(QStringLiteral("&About RigBench"), this, [this] { showAbout(); });
+}
+
+QWidget* MainWindow::showAbout() {
+  return widgets::showMessage(
+      this, QMessageBox::Information, QStringLiteral("About RigBench"),
+      QStringLiteral("<b>RigBench workbench 0.1.0</b><p>Runs and reviews experiments on the "
+                     "redundantly actuated hydraulic joint of Boulet (McGill, 1992): two "
+                     "jet-pipe actuators on one revolute joint.</p><p>Run database: %1</p>")
+          .arg(q(databasePath_).toHtmlEscaped()));
+}
+
+QMenu* MainWindow::createPopupMenu() {
+  QMenu* menu = QMainWindow::createPopupMenu();
+  if (menu && safetyToolBar_) menu->removeAction(safetyToolBar_->toggleViewAction());
+  return menu;
 }
 
 bool MainWindow::openDatabase(const std::string& path) {

@@ -30,6 +30,7 @@ class QLabel;
 class QPushButton;
 class QSettings;
 class QTimer;
+class QToolBar;
 
 namespace rigbench::widgets {
 class BodeView;
@@ -103,8 +104,16 @@ class MainWindow : public QMainWindow {
   /// The status bar's texts, for tests and scripts.
   QString statusMessage() const;
   QString supervisorText() const;
-  /// The emergency-stop action (shortcuts Esc and F12).
+  /// The emergency-stop action (Esc and F12 from any window of the application, a modal
+  /// dialog's included; the red button of the window's emergency-stop bar).
   QAction* emergencyStopAction() const { return emergencyStopAction_; }
+  QPushButton* emergencyStopButton() const { return emergencyButton_; }
+  /// Help > About: a non-modal box (deleted when closed), like every dialog of the window, so
+  /// that the emergency-stop button stays clickable.
+  QWidget* showAbout();
+  /// The View menu and the tool-bar context menu: Qt's dock and tool-bar toggles without the
+  /// emergency-stop bar, which cannot be hidden.
+  QMenu* createPopupMenu() override;
 
   /// Gain changes of the running experiment applied by the control thread so far.
   int appliedRetunes() const { return appliedRetunes_; }
@@ -180,6 +189,7 @@ class MainWindow : public QMainWindow {
   QAction* acknowledgeAction_ = nullptr;
   QAction* emergencyStopAction_ = nullptr;
   QPushButton* emergencyButton_ = nullptr;
+  QToolBar* safetyToolBar_ = nullptr;
   QLabel* rateLabel_ = nullptr;
   QLabel* jitterLabel_ = nullptr;
   QLabel* overrunLabel_ = nullptr;

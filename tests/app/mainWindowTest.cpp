@@ -1,4 +1,6 @@
 #include <algorithm>
+#include <cstdio>
+#include <memory>
 
 #include <gtest/gtest.h>
 
@@ -7,7 +9,13 @@
 #include <QDir>
 #include <QElapsedTimer>
 #include <QFile>
+#include <QGuiApplication>
+#include <QMenu>
+#include <QMessageBox>
+#include <QPushButton>
 #include <QTemporaryDir>
+#include <QTest>
+#include <QTimer>
 
 #include "app/gui/mainWindow.h"
 #include "db/runDatabase.h"
@@ -144,6 +152,106 @@ TEST(MainWindow, TheEmergencyStopShortcutTripsTheSupervisorAndBlocksReArming) {
   ASSERT_EQ(runs.size(), 1u);
   EXPECT_EQ(runs[0].status, db::RunStatus::Tripped);
   EXPECT_NE(runs[0].tripReason.find("emergency_stop"), std::string::npos) << runs[0].tripReason;
+}
+
+/// Processes events for `ms` milliseconds.
+void spin(int ms) {
+  QElapsedTimer t;
+  t.start();
+  while (t.elapsed() < ms) QApplication::processEvents(QEventLoop::AllEvents, 5);
+}
+
+/// A wall-clock run of 30 s, 200 ms under way.
+void startLongRun(MainWindow& w) {
+  w.show();
+  w.setRunDuration(30.0);
+  ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
+  ASSERT_TRUE(w.start()) << w.statusMessage().toStdString();
+  spin(200);
+  ASSERT_TRUE(w.running());
+}
+
+/// After the stop acted (synchronously), the run must end by the GUI tick after next (40 ms
+/// each); on a loaded machine the timer can fire late, so the bound is 0.5 s of wall clock.
+void expectEmergencyTripSoon(MainWindow& w) {
+  EXPECT_EQ(w.statusMessage(), QStringLiteral("EMERGENCY STOP"));
+  QElapsedTimer t;
+  t.start();
+  while (w.running() && t.elapsed() < 500) QApplication::processEvents(QEventLoop::AllEvents, 5);
+  std::printf("run ended %lld ms after the stop key\n", static_cast<long long>(t.elapsed()));
+  ASSERT_FALSE(w.running());
+  ASSERT_TRUE(w.lastResult().has_value());
+  EXPECT_EQ(w.lastResult()->outcome, hw::RunOutcome::Tripped);
+  EXPECT_EQ(w.lastResult()->trip.what, hw::TripReason::EmergencyStop);
+  EXPECT_TRUE(w.supervisorText().contains(QStringLiteral("emergency_stop")))
+      << w.supervisorText().toStdString();
+}
+
+TEST(MainWindow, F12InsideAModalDialogTripsTheRun) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  startLongRun(w);
+  // Any application-modal dialog (one a library or the platform opens): Qt ignores the blocked
+  // window's shortcuts, application-wide ones too, while it is open.
+  QMessageBox box(QMessageBox::Question, QStringLiteral("modal"), QStringLiteral("modal"),
+                  QMessageBox::Ok, &w);
+  box.setWindowModality(Qt::ApplicationModal);
+  bool checked = false;
+  QTimer::singleShot(100, &box, [&] {
+    EXPECT_EQ(QApplication::activeModalWidget(), &box);
+    QTest::keyClick(&box, Qt::Key_F12);
+    expectEmergencyTripSoon(w);
+    checked = true;
+    box.done(0);
+  });
+  box.exec();
+  EXPECT_TRUE(checked);
+  EXPECT_TRUE(w.tripLatched());
+}
+
+TEST(MainWindow, EscInTheAboutBoxTripsTheRunAndTheBoxBlocksNoWindow) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  startLongRun(w);
+  QWidget* about = w.showAbout();
+  ASSERT_NE(about, nullptr);
+  QApplication::processEvents();
+  // Nothing blocks the main window: its red button takes clicks.
+  EXPECT_EQ(QApplication::activeModalWidget(), nullptr);
+  EXPECT_EQ(QGuiApplication::modalWindow(), nullptr);
+  EXPECT_TRUE(about->isVisible());
+  QTest::keyClick(about, Qt::Key_Escape);
+  expectEmergencyTripSoon(w);
+  EXPECT_TRUE(about->isVisible());  // Esc stopped the rig; it did not close the box
+  about->close();
+}
+
+TEST(MainWindow, TheRedButtonTripsTheRunWhileTheAboutBoxIsOpen) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  startLongRun(w);
+  QWidget* about = w.showAbout();
+  QApplication::processEvents();
+  ASSERT_EQ(QGuiApplication::modalWindow(), nullptr);
+  QTest::mouseClick(w.emergencyStopButton(), Qt::LeftButton);
+  expectEmergencyTripSoon(w);
+  about->close();
+}
+
+TEST(MainWindow, TheEmergencyStopBarCannotBeHiddenFromTheViewMenu) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  std::unique_ptr<QMenu> menu(w.createPopupMenu());
+  ASSERT_NE(menu, nullptr);
+  EXPECT_FALSE(menu->actions().isEmpty());  // the docks' toggles are there
+  for (const QAction* a : menu->actions()) {
+    EXPECT_FALSE(a->text().contains(QStringLiteral("Emergency"), Qt::CaseInsensitive))
+        << a->text().toStdString();
+  }
 }
 
 TEST(MainWindow, PauseHoldsTheRunAndAbortRecordsItAsAborted) {
