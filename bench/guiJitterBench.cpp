@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
   // Phase 2: window open, the experiment started from the UI.
   window.show();
   QApplication::processEvents();
-  if (!window.start()) {
+  if (!window.arm() || !window.start()) {
     std::fprintf(stderr, "guiJitterBench: the window refused to start: %s\n",
                  window.statusMessage().toStdString().c_str());
     return 1;

@@ -30,7 +30,7 @@ int screenshots(rigbench::app::MainWindow& window, const QString& dir) {
   QEventLoop wait;
   QObject::connect(&window, &rigbench::app::MainWindow::runFinished, &wait, &QEventLoop::quit);
   QTimer::singleShot(60000, &wait, &QEventLoop::quit);
-  if (!window.start()) {
+  if (!window.arm() || !window.start()) {
     std::fprintf(stderr, "rigbench: %s\n", window.statusMessage().toStdString().c_str());
     return 1;
   }

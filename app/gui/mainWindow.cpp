@@ -254,9 +254,12 @@ void MainWindow::buildActions() {
   backendSelected();
   bar->addSeparator();
 
+  // Arm has no key (a deliberate click); Start (Ctrl+R) starts only an armed run.
   armAction_ = bar->addAction(QStringLiteral("Arm"), this, [this] { arm(); });
+  armAction_->setToolTip(QStringLiteral("Build and check the experiment; the rig is armed"));
   startAction_ = bar->addAction(QStringLiteral("Start"), this, [this] { start(); });
   startAction_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
+  startAction_->setToolTip(QStringLiteral("Start the armed run (Ctrl+R)"));
   pauseAction_ =
       bar->addAction(QStringLiteral("Pause"), this, [this](bool checked) { pause(checked); });
   pauseAction_->setCheckable(true);
@@ -525,7 +528,17 @@ bool MainWindow::arm() {
 
 bool MainWindow::start() {
   if (running()) return false;
-  if (!run_ && !arm()) return false;
+  // Arming and starting are two deliberate actions: start only what the operator armed.
+  if (tripLatched_) {
+    setStatus(QStringLiteral("Refused: acknowledge the trip first (") + q(tripText_) +
+                  QStringLiteral("), then arm"),
+              true);
+    return false;
+  }
+  if (!run_) {
+    setStatus(QStringLiteral("Refused: arm first (Run > Arm), then start"), true);
+    return false;
+  }
   Run& r = *run_;
   try {
     db::RunSpec spec;
@@ -575,21 +588,32 @@ void MainWindow::abort() {
 }
 
 void MainWindow::emergencyStop() {
-  if (run_ && run_->supervisor) {
+  if (running()) {
+    // The control thread trips at its next tick; poll() records the trip. Pressed again: the
+    // request is already there, nothing more to do.
     run_->supervisor->emergencyStop();
-    if (!running()) {
-      run_->rig->safeState();
-      run_->supervisor->disarm();
-    }
+    setStatus(QStringLiteral("EMERGENCY STOP"), true);
+    updateButtons();
+    return;
   }
-  if (!running()) {
-    releaseRun();
-    tripLatched_ = true;
-    tripText_ = "emergency_stop: operator";
-    setFitted(supervisorLabel_, QStringLiteral("supervisor: TRIPPED (emergency_stop)"));
-    supervisorLabel_->setStyleSheet(
-        QStringLiteral("QLabel { background: #d00000; color: white; font-weight: bold; }"));
+  if (!run_) {
+    // Nothing armed: no backend is connected, nothing to put in a safe state, nothing to latch
+    // (docs/workbench.md). A latched trip stays as it is.
+    setStatus(tripLatched_ ? QStringLiteral("Emergency stop: the trip is latched already")
+                           : QStringLiteral("Emergency stop: nothing is armed (no rig connected)"),
+              tripLatched_);
+    return;
   }
+  // Armed, not started: the backend goes to its safe state and the trip latches (once).
+  run_->supervisor->emergencyStop();
+  run_->rig->safeState();
+  run_->supervisor->disarm();
+  releaseRun();
+  tripLatched_ = true;
+  tripText_ = "emergency_stop: operator, armed run not started";
+  setFitted(supervisorLabel_, QStringLiteral("supervisor: TRIPPED (emergency_stop)"));
+  supervisorLabel_->setStyleSheet(
+      QStringLiteral("QLabel { background: #d00000; color: white; font-weight: bold; }"));
   setStatus(QStringLiteral("EMERGENCY STOP"), true);
   updateButtons();
 }
@@ -740,7 +764,7 @@ void MainWindow::updateButtons() {
   const bool active = running();
   const bool designOk = controller_->isValid() && trajectory_->feasible();
   armAction_->setEnabled(!active && !run_ && !tripLatched_ && designOk);
-  startAction_->setEnabled(!active && !tripLatched_ && designOk);
+  startAction_->setEnabled(!active && run_ != nullptr && !tripLatched_ && designOk);
   pauseAction_->setEnabled(active);
   abortAction_->setEnabled(active || run_ != nullptr);
   acknowledgeAction_->setEnabled(!active && tripLatched_);

@@ -80,14 +80,18 @@ class MainWindow : public QMainWindow {
   /// (false, reason in statusMessage()) for an invalid or infeasible experiment, while a run is
   /// active, or while a trip is unacknowledged.
   bool arm();
-  /// Arms if needed and starts the control thread and the recorder. @return false if refused.
+  /// Starts the armed run (control thread and recorder). Refused (false, the reason in
+  /// statusMessage()) unless arm() succeeded first and no trip is latched: one action never arms
+  /// and starts.
   bool start();
   /// Pauses (true) or resumes the running experiment.
   void pause(bool paused);
   /// Ends the running experiment (outcome aborted).
   void abort();
-  /// The emergency stop: the supervisor trips on the next tick (or, without a run, the backend
-  /// is put in its safe state and the trip is latched). Re-arming needs acknowledgeTrip().
+  /// The emergency stop. Running: the supervisor trips on the next tick. Armed, not started: the
+  /// backend goes to its safe state, the run is disarmed and a trip latches. Nothing armed:
+  /// nothing to stop, no trip (and a latched trip is never latched twice). Re-arming after a trip
+  /// needs acknowledgeTrip().
   void emergencyStop();
   /// Clears a latched trip, so that arm() is allowed again.
   void acknowledgeTrip();

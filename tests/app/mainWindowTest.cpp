@@ -89,6 +89,7 @@ TEST(MainWindow, ASimulatedRunFromTheUiFillsThePlotAndIsRecordedAsCompleted) {
   MainWindow w(f.options());
   w.show();
   w.setRunDuration(0.5);  // on the wall clock, as an operator runs it
+  ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
   ASSERT_TRUE(w.start()) << w.statusMessage().toStdString();
   EXPECT_TRUE(w.running());
   ASSERT_TRUE(waitForEnd(w, 30000));
@@ -127,6 +128,7 @@ TEST(MainWindow, TheEmergencyStopShortcutTripsTheSupervisorAndBlocksReArming) {
   MainWindow w(f.options());
   w.show();
   w.setRunDuration(30.0);
+  ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
   ASSERT_TRUE(w.start());
   QElapsedTimer t;
   t.start();
@@ -254,12 +256,57 @@ TEST(MainWindow, TheEmergencyStopBarCannotBeHiddenFromTheViewMenu) {
   }
 }
 
+TEST(MainWindow, CtrlRStartsOnlyARunTheOperatorArmed) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  w.setRunDuration(0.3);
+  w.show();
+  w.activateWindow();
+  ASSERT_TRUE(QTest::qWaitForWindowActive(&w));
+  QTest::keyClick(&w, Qt::Key_R, Qt::ControlModifier);
+  spin(50);
+  EXPECT_FALSE(w.running());  // one key does not arm and start
+  EXPECT_FALSE(w.start());
+  EXPECT_TRUE(w.statusMessage().contains(QStringLiteral("arm first")))
+      << w.statusMessage().toStdString();
+  ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
+  EXPECT_FALSE(w.running());  // arming does not start either
+  QTest::keyClick(&w, Qt::Key_R, Qt::ControlModifier);
+  EXPECT_TRUE(w.running());
+  ASSERT_TRUE(waitForEnd(w, 30000));
+  EXPECT_EQ(w.lastResult()->outcome, hw::RunOutcome::Completed);
+}
+
+TEST(MainWindow, EscWithNothingArmedLatchesNoTripAndOnAnArmedRunLatchesOne) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  w.show();
+  QTest::keyClick(&w, Qt::Key_Escape);
+  QTest::keyClick(&w, Qt::Key_Escape);
+  EXPECT_FALSE(w.tripLatched());  // nothing was armed: nothing to stop
+  EXPECT_TRUE(w.statusMessage().contains(QStringLiteral("nothing is armed")))
+      << w.statusMessage().toStdString();
+  EXPECT_TRUE(w.arm()) << w.statusMessage().toStdString();
+  QTest::keyClick(&w, Qt::Key_Escape);
+  EXPECT_TRUE(w.tripLatched());  // an armed rig was put in its safe state
+  EXPECT_FALSE(w.start());       // disarmed and latched
+  QTest::keyClick(&w, Qt::Key_Escape);
+  EXPECT_TRUE(w.statusMessage().contains(QStringLiteral("latched already")))
+      << w.statusMessage().toStdString();
+  w.acknowledgeTrip();  // one acknowledgement clears it
+  EXPECT_FALSE(w.tripLatched());
+  EXPECT_TRUE(w.arm()) << w.statusMessage().toStdString();
+}
+
 TEST(MainWindow, PauseHoldsTheRunAndAbortRecordsItAsAborted) {
   application();
   Fixture f;
   MainWindow w(f.options());
   w.show();
   w.setRunDuration(30.0);
+  ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
   ASSERT_TRUE(w.start());
   QElapsedTimer t;
   t.start();
@@ -307,6 +354,7 @@ TEST(MainWindow, AGainChangeWhileRunningIsAppliedAtATickAndRecordedAsAnEvent) {
   MainWindow w(f.options());
   w.show();
   w.setRunDuration(1.5);
+  ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
   ASSERT_TRUE(w.start()) << w.statusMessage().toStdString();
   QElapsedTimer t;
   t.start();
@@ -341,6 +389,7 @@ TEST(MainWindow, AControllerKindChangeWhileRunningIsRefusedWithTheReason) {
   Fixture f;
   MainWindow w(f.options());
   w.setRunDuration(30.0);
+  ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
   ASSERT_TRUE(w.start()) << w.statusMessage().toStdString();
   widgets::ControllerDesignParameters p = w.controllerPanel()->parameters();
   p.controller = ControllerKind::HInfLead;
@@ -386,6 +435,7 @@ TEST(MainWindow, OpeningAnotherDatabaseRecordsThereAndJoinsTheRecentList) {
     EXPECT_EQ(w.databasePath(), other);
     w.setRunDuration(0.2);
     w.setAsFastAsPossible(true);
+    ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
     ASSERT_TRUE(w.start());
     EXPECT_FALSE(w.openDatabase(f.options().databasePath));  // not while running
     ASSERT_TRUE(waitForEnd(w, 30000));
