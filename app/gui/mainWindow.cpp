@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include <QAction>
 #include <QCheckBox>
@@ -699,7 +701,8 @@ void MainWindow::finishRun() {
   db::RunOutcome outcome;
   outcome.status = storedStatus(result.outcome);
   if (result.trip.tripped()) outcome.tripReason = hw::describe(result.trip);
-  if (result.outcome == hw::RunOutcome::Aborted) outcome.tripReason = "aborted by the operator";
+  if (result.outcome == hw::RunOutcome::Aborted) outcome.tripReason = abortReason_;
+  abortReason_ = "aborted by the operator";
   outcome.statistics.jitterP50S = result.jitter.p50;
   outcome.statistics.jitterP99S = result.jitter.p99;
   outcome.statistics.jitterP999S = result.jitter.p999;
@@ -820,10 +823,48 @@ void MainWindow::restoreSettings() {
                     fast_->isEnabled());
 }
 
+void MainWindow::setQuitQuestion(std::function<bool(const QString&)> ask) {
+  quitQuestion_ = std::move(ask);
+}
+
 void MainWindow::closeEvent(QCloseEvent* event) {
+  if (running() && !quitConfirmed_) {
+    const QString question =
+        QStringLiteral("A run is going (%1 s of %2 s). Stop it (recorded as aborted) and quit?")
+            .arg(static_cast<double>(run_->wall.elapsed()) * 1e-3, 0, 'f', 1)
+            .arg(run_->experiment.loop.duration);
+    if (quitQuestion_) {
+      if (!quitQuestion_(question)) {
+        event->ignore();
+        setStatus(QStringLiteral("Quit cancelled: the run goes on"), false);
+        return;
+      }
+    } else {
+      // Asked without blocking the window: the emergency stop stays clickable meanwhile.
+      event->ignore();
+      QMessageBox* box = widgets::showMessage(this, QMessageBox::Question,
+                                              QStringLiteral("Quit RigBench"), question);
+      box->setStandardButtons(QMessageBox::Yes | QMessageBox::No);
+      box->setDefaultButton(QMessageBox::No);
+      connect(box, &QMessageBox::finished, this, [this](int answer) {
+        if (answer != QMessageBox::Yes) {
+          setStatus(QStringLiteral("Quit cancelled: the run goes on"), false);
+          return;
+        }
+        quitConfirmed_ = true;
+        close();
+      });
+      return;
+    }
+  }
+  quitConfirmed_ = false;
   if (running()) {
+    // Stop safely before anything goes away: abort, wait for the control thread, record.
+    abortReason_ = "aborted: the operator quit the workbench during the run";
     run_->loop->abort();
     finishRun();
+  } else if (run_) {
+    releaseRun();  // an armed run that never started: disarm
   }
   saveSettings();
   QMainWindow::closeEvent(event);

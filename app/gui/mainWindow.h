@@ -10,6 +10,7 @@
 /// configuration kept in QSettings.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -134,6 +135,12 @@ class MainWindow : public QMainWindow {
   /// @return false for a name the list does not have.
   bool selectBackend(const std::string& name, const std::string& target = "");
 
+  /// Replaces the question asked when the window is closed (Ctrl+Q, the window's close button)
+  /// during a run: `ask(question)` returns true to stop the run and quit, false to go on. Without
+  /// one, a non-modal Yes/No box asks. On yes the run is aborted, the control thread joined and
+  /// the run recorded as aborted before the window closes.
+  void setQuitQuestion(std::function<bool(const QString&)> ask);
+
   /// Duration of the next run [s] and whether a lockstep backend runs without the wall clock.
   void setRunDuration(double seconds);
   void setAsFastAsPossible(bool on);
@@ -204,6 +211,9 @@ class MainWindow : public QMainWindow {
 
   int appliedRetunes_ = 0;
   bool tripLatched_ = false;
+  std::function<bool(const QString&)> quitQuestion_;
+  bool quitConfirmed_ = false;
+  std::string abortReason_ = "aborted by the operator";  // of the next aborted run, recorded
   std::string tripText_;
   std::optional<hw::ExperimentResult> lastResult_;
   std::int64_t lastRunId_ = 0;

@@ -300,6 +300,54 @@ TEST(MainWindow, EscWithNothingArmedLatchesNoTripAndOnAnArmedRunLatchesOne) {
   EXPECT_TRUE(w.arm()) << w.statusMessage().toStdString();
 }
 
+TEST(MainWindow, QuitDuringARunAsksAndOnYesStopsAndRecordsTheRunFirst) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  startLongRun(w);
+  int asked = 0;
+  QString question;
+  w.setQuitQuestion([&](const QString& q) {
+    ++asked;
+    question = q;
+    return false;
+  });
+  EXPECT_FALSE(w.close());  // answered no: the run goes on
+  EXPECT_EQ(asked, 1);
+  EXPECT_TRUE(question.contains(QStringLiteral("Stop it"))) << question.toStdString();
+  EXPECT_TRUE(w.isVisible());
+  EXPECT_TRUE(w.running());
+  w.setQuitQuestion([&](const QString&) {
+    ++asked;
+    return true;
+  });
+  EXPECT_TRUE(w.close());
+  EXPECT_EQ(asked, 2);
+  EXPECT_FALSE(w.running());  // the control thread was joined before the window closed
+  ASSERT_TRUE(w.lastResult().has_value());
+  EXPECT_EQ(w.lastResult()->outcome, hw::RunOutcome::Aborted);
+  EXPECT_LT(w.lastResult()->runTime, 30.0);
+  db::RunDatabase database(f.options().databasePath);
+  const std::vector<db::RunInfo> runs = database.findRuns();
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].status, db::RunStatus::Aborted);
+  EXPECT_NE(runs[0].tripReason.find("quit"), std::string::npos) << runs[0].tripReason;
+}
+
+TEST(MainWindow, QuitWithoutARunDoesNotAsk) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  w.show();
+  int asked = 0;
+  w.setQuitQuestion([&](const QString&) {
+    ++asked;
+    return false;
+  });
+  EXPECT_TRUE(w.close());
+  EXPECT_EQ(asked, 0);
+}
+
 TEST(MainWindow, PauseHoldsTheRunAndAbortRecordsItAsAborted) {
   application();
   Fixture f;
