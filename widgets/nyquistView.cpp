@@ -8,6 +8,7 @@
 
 #include <QEvent>
 #include <QLabel>
+#include <QTimer>
 #include <QVBoxLayout>
 #include <qwt_picker_machine.h>
 #include <qwt_plot.h>
@@ -67,6 +68,7 @@ struct NyquistView::Impl {
   std::vector<DesignVerdict> verdicts;
   std::vector<std::unique_ptr<Branch>> branches;
   std::string verdictText;
+  bool replotPending = false;
 
   void addBranch(std::unique_ptr<Branch> branch, const QString& title, const QPen& pen,
                  bool legend) {
@@ -151,12 +153,29 @@ std::string NyquistView::verdictText() const { return impl_->verdictText; }
 
 bool NyquistView::eventFilter(QObject* watched, QEvent* event) {
   if (watched == impl_->plot->canvas() && event->type() == QEvent::Resize) {
-    applyWindow();
+    // Never replot from inside a resize: a replot lays the axes out again, which can resize the
+    // canvas again, and so on until the stack overflows (PD -> robust PID -> PD crashed the
+    // workbench). The scales change here; the replot runs once, later, from the event loop.
+    if (setEqualScales()) scheduleReplot();
   }
   return QWidget::eventFilter(watched, event);
 }
 
+void NyquistView::scheduleReplot() {
+  if (impl_->replotPending) return;
+  impl_->replotPending = true;
+  QTimer::singleShot(0, this, [this] {
+    impl_->replotPending = false;
+    impl_->plot->replot();
+  });
+}
+
 void NyquistView::applyWindow() {
+  setEqualScales();
+  impl_->plot->replot();
+}
+
+bool NyquistView::setEqualScales() {
   Impl& d = *impl_;
   // Equal scale: widen whichever interval is short for the canvas's aspect ratio.
   const QWidget* canvas = d.plot->canvas();
@@ -170,9 +189,17 @@ void NyquistView::applyWindow() {
   reHigh = reMid + 0.5 * unitsPerPixel * width;
   imLow = imMid - 0.5 * unitsPerPixel * height;
   imHigh = imMid + 0.5 * unitsPerPixel * height;
+  const QwtInterval re = d.plot->axisInterval(QwtPlot::xBottom);
+  const QwtInterval im = d.plot->axisInterval(QwtPlot::yLeft);
+  const double tolerance = 1e-9 * unitsPerPixel * std::max(width, height);
+  const bool same = std::abs(re.minValue() - reLow) <= tolerance &&
+                    std::abs(re.maxValue() - reHigh) <= tolerance &&
+                    std::abs(im.minValue() - imLow) <= tolerance &&
+                    std::abs(im.maxValue() - imHigh) <= tolerance;
+  if (same) return false;
   d.plot->setAxisScale(QwtPlot::xBottom, reLow, reHigh);
   d.plot->setAxisScale(QwtPlot::yLeft, imLow, imHigh);
-  d.plot->replot();
+  return true;
 }
 
 void NyquistView::rebuild() {

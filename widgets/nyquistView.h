@@ -47,7 +47,9 @@ class NyquistView : public QWidget {
 
  private:
   void rebuild();
-  void applyWindow();
+  void applyWindow();     // equal scales and a replot, now (never from a resize)
+  bool setEqualScales();  // the axis scales for the canvas's size; false when unchanged
+  void scheduleReplot();  // one replot from the event loop
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

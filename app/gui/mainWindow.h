@@ -70,6 +70,7 @@ class MainWindow : public QMainWindow {
   widgets::ControllerPanel* controllerPanel() const { return controller_; }
   widgets::TrajectoryDesigner* trajectoryDesigner() const { return trajectory_; }
   widgets::BodeView* bodeView() const { return bode_; }
+  widgets::NyquistView* nyquistView() const { return nyquist_; }
   widgets::LivePlot* livePlot() const { return livePlot_; }
   widgets::RunBrowser* runBrowser() const { return browser_; }
 

@@ -13,6 +13,7 @@
 #include <QMenu>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QTabWidget>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QTimer>
@@ -22,6 +23,7 @@
 #include "widgets/bodeView.h"
 #include "widgets/controllerPanel.h"
 #include "widgets/livePlot.h"
+#include "widgets/nyquistView.h"
 #include "widgets/runBrowser.h"
 #include "widgets/trajectoryDesigner.h"
 
@@ -346,6 +348,35 @@ TEST(MainWindow, QuitWithoutARunDoesNotAsk) {
   });
   EXPECT_TRUE(w.close());
   EXPECT_EQ(asked, 0);
+}
+
+TEST(MainWindow, SwitchingPdToRobustPidToPdWithTheNyquistTabShownDoesNotCrash) {
+  // Reproduced three times by an operator: the Nyquist view's resize handler replotted, the
+  // replot resized the canvas again, and the stack overflowed.
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  w.resize(1366, 768);
+  w.show();
+  QTabWidget* tabs = nullptr;
+  for (QWidget* p = w.nyquistView()->parentWidget(); p != nullptr && tabs == nullptr;
+       p = p->parentWidget()) {
+    tabs = qobject_cast<QTabWidget*>(p);
+  }
+  ASSERT_NE(tabs, nullptr);
+  tabs->setCurrentWidget(w.nyquistView());
+  spin(50);
+  ASSERT_TRUE(w.nyquistView()->isVisible());
+  for (ControllerKind kind : {ControllerKind::RobustPid, ControllerKind::Pd,
+                              ControllerKind::RobustPid, ControllerKind::Pd}) {
+    widgets::ControllerDesignParameters p = w.controllerPanel()->parameters();
+    p.controller = kind;
+    w.controllerPanel()->setParameters(p);
+    spin(50);
+  }
+  EXPECT_TRUE(w.nyquistView()->verdictText().rfind("PD: closed loop stable", 0) == 0)
+      << w.nyquistView()->verdictText();
+  w.grab().save(screenshotPath("mainWindow_nyquistAfterSwitching.png"));
 }
 
 TEST(MainWindow, PauseHoldsTheRunAndAbortRecordsItAsAborted) {

@@ -60,6 +60,23 @@ TEST_F(NyquistViewTest, PidWithTooSmallAnInertiaEstimateIsShownUnstable) {
       view.grab().save(QString::fromStdString(test::screenshotPath("nyquistPidLowEstimate.png"))));
 }
 
+TEST_F(NyquistViewTest, ResizesAndDesignChangesNeverReplotFromInsideAResize) {
+  // The workbench crashed (stack overflow) switching PD -> robust PID -> PD with this view shown:
+  // a resize replotted, the replot changed the axis labels, the layout resized the canvas again.
+  const std::vector<DesignCurve> designs = test::thesisDesigns();
+  NyquistView view;
+  view.show();
+  int step = 0;
+  for (int width = 300; width <= 1000; width += 53) {
+    for (int height = 300; height <= 900; height += 61) {
+      view.setDesigns({designs[static_cast<std::size_t>(step++ % 2)]});
+      view.resize(width, height);
+      QApplication::processEvents();
+    }
+  }
+  EXPECT_THAT(view.verdictText(), HasSubstr("closed loop stable"));
+}
+
 TEST_F(NyquistViewTest, BadViewWindowIsRefused) {
   NyquistView view;
   EXPECT_THROW(view.setViewWindow(1.0, -1.0, -1.0, 1.0), std::invalid_argument);
