@@ -14,6 +14,7 @@
 #include <QMessageBox>
 #include <QProgressDialog>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QSortFilterProxyModel>
 #include <QSplitter>
 #include <QTableView>
@@ -103,8 +104,14 @@ RunBrowser::RunBrowser(QWidget* parent) : QWidget(parent), impl_(std::make_uniqu
   bottomLayout->setContentsMargins(0, 0, 0, 0);
   impl_->title = new QLabel(tr("Select a run and press Review (or double-click it)."), bottom);
   bottomLayout->addWidget(impl_->title);
-  impl_->plot = new ChannelPlot(bottom);
-  bottomLayout->addWidget(impl_->plot, 1);
+  impl_->plot = new ChannelPlot;
+  // The review plots scroll: overlaying runs adds plots, and the browser must not force its
+  // height on the window.
+  auto* plots = new QScrollArea(bottom);
+  plots->setWidget(impl_->plot);
+  plots->setWidgetResizable(true);
+  plots->setFrameShape(QFrame::NoFrame);
+  bottomLayout->addWidget(plots, 1);
   splitter->setStretchFactor(0, 1);
   splitter->setStretchFactor(1, 3);
   splitter->setSizes({220, 680});

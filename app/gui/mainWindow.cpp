@@ -16,12 +16,15 @@
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
+#include <QGuiApplication>
 #include <QLabel>
 #include <QLineEdit>
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QScreen>
+#include <QScrollArea>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTabWidget>
@@ -58,6 +61,16 @@ QString q(const std::string& s) { return QString::fromStdString(s); }
 void setFitted(QLabel* label, const QString& text) {
   label->setText(text);
   label->setMinimumWidth(std::max(label->minimumWidth(), label->sizeHint().width()));
+}
+
+/// `w` in a scroll area that takes its size: a panel shows scroll bars instead of forcing its
+/// minimum size on the window (which must fit a 1366 x 768 laptop screen in every state).
+QScrollArea* scrollable(QWidget* w) {
+  auto* area = new QScrollArea;
+  area->setWidget(w);
+  area->setWidgetResizable(true);
+  area->setFrameShape(QFrame::NoFrame);
+  return area;
 }
 
 std::string formatNumber(double v, int precision) {
@@ -100,8 +113,8 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
   livePlot_ = new widgets::LivePlot;
   livePlot_->setWindowSeconds(10.0);
   auto* central = new QTabWidget;
-  central->addTab(livePlot_, QStringLiteral("Live (scrolling)"));
-  central->addTab(plot_, QStringLiteral("Whole run"));
+  central->addTab(scrollable(livePlot_), QStringLiteral("Live (scrolling)"));
+  central->addTab(scrollable(plot_), QStringLiteral("Whole run"));
   setCentralWidget(central);
   buildDocks();
   buildActions();
@@ -147,10 +160,19 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
           &MainWindow::updateDesignViews);
   connect(trajectory_, &widgets::TrajectoryDesigner::trajectoryChanged, this,
           &MainWindow::configurationChanged);
+  // The default size, within the screen (a 1366 x 768 laptop included); then the saved layout,
+  // if any, over it.
+  QSize size(1600, 1000);
+  if (const QScreen* screen = QGuiApplication::primaryScreen()) {
+    size = size.boundedTo(screen->availableGeometry().size());
+  }
+  resize(size);
+  if (auto* traj = findChild<QDockWidget*>(QStringLiteral("trajectoryDock"))) {
+    resizeDocks({traj}, {std::max(200, size.height() * 3 / 10)}, Qt::Vertical);
+  }
   if (options_.restoreSettings) restoreSettings();
   updateDesignViews();
   updateButtons();
-  resize(1600, 1000);
 }
 
 MainWindow::~MainWindow() {
@@ -175,7 +197,7 @@ void MainWindow::buildDocks() {
                            Qt::DockWidgetArea area) {
     auto* d = new QDockWidget(title, this);
     d->setObjectName(name);
-    d->setWidget(w);
+    d->setWidget(scrollable(w));
     addDockWidget(area, d);
     return d;
   };
@@ -193,7 +215,6 @@ void MainWindow::buildDocks() {
       dock(browser_, QStringLiteral("Runs"), QStringLiteral("runsDock"), Qt::BottomDockWidgetArea);
   tabifyDockWidget(traj, runs);
   traj->raise();
-  resizeDocks({traj}, {380}, Qt::Vertical);
   resizeDocks({frequency}, {430}, Qt::Horizontal);
 }
 

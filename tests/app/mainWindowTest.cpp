@@ -7,12 +7,14 @@
 #include <QAction>
 #include <QApplication>
 #include <QDir>
+#include <QDockWidget>
 #include <QElapsedTimer>
 #include <QFile>
 #include <QGuiApplication>
 #include <QMenu>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QStatusBar>
 #include <QTabWidget>
 #include <QTemporaryDir>
 #include <QTest>
@@ -377,6 +379,51 @@ TEST(MainWindow, SwitchingPdToRobustPidToPdWithTheNyquistTabShownDoesNotCrash) {
   EXPECT_TRUE(w.nyquistView()->verdictText().rfind("PD: closed loop stable", 0) == 0)
       << w.nyquistView()->verdictText();
   w.grab().save(screenshotPath("mainWindow_nyquistAfterSwitching.png"));
+}
+
+/// The window's smallest size in its current state, printed for the record.
+QSize minimumOf(MainWindow& w, const char* state) {
+  QApplication::processEvents();
+  const QSize m = w.minimumSizeHint().expandedTo(w.minimumSize());
+  std::printf("minimum size %s: %d x %d\n", state, m.width(), m.height());
+  return m;
+}
+
+TEST(MainWindow, FitsALaptopScreenWhileReviewingOverlayingAndAfterRedocking) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  w.show();
+  const QSize laptop(1366, 768);
+  const auto fits = [&laptop](const QSize& m) {
+    return m.width() <= laptop.width() && m.height() <= laptop.height();
+  };
+  EXPECT_TRUE(fits(minimumOf(w, "at start")));
+  w.setRunDuration(0.3);
+  w.setAsFastAsPossible(true);
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
+    ASSERT_TRUE(w.start());
+    ASSERT_TRUE(waitForEnd(w, 30000));
+  }
+  EXPECT_TRUE(fits(minimumOf(w, "after two runs")));
+  const std::int64_t second = w.lastRunId();
+  w.runBrowser()->openRuns({second});
+  EXPECT_TRUE(fits(minimumOf(w, "reviewing a run")));
+  w.runBrowser()->openRuns({second - 1, second});
+  EXPECT_TRUE(fits(minimumOf(w, "overlaying two runs")));
+  for (QDockWidget* dock : w.findChildren<QDockWidget*>()) {
+    dock->setFloating(true);
+    QApplication::processEvents();
+    dock->setFloating(false);
+  }
+  EXPECT_TRUE(fits(minimumOf(w, "after re-docking every dock")));
+  w.resize(laptop);
+  QApplication::processEvents();
+  EXPECT_EQ(w.size(), laptop);
+  // The status bar (rate, overruns, supervisor) is inside the window at that size.
+  EXPECT_LE(w.statusBar()->geometry().bottom(), laptop.height());
+  w.grab().save(screenshotPath("mainWindow_1366x768.png"));
 }
 
 TEST(MainWindow, PauseHoldsTheRunAndAbortRecordsItAsAborted) {
