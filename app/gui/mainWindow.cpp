@@ -158,6 +158,24 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
 
   connect(controller_, &widgets::ControllerPanel::designChanged, this,
           &MainWindow::updateDesignViews);
+  // Settings are written when they change (a moment later, once per burst of changes), not only
+  // on a clean close: a crash or a killed session keeps them.
+  saveTimer_ = new QTimer(this);
+  saveTimer_->setSingleShot(true);
+  saveTimer_->setInterval(300);
+  connect(saveTimer_, &QTimer::timeout, this, &MainWindow::saveSettings);
+  const auto changed = [this] { saveTimer_->start(); };
+  connect(controller_, &widgets::ControllerPanel::designChanged, this, changed);
+  connect(trajectory_, &widgets::TrajectoryDesigner::trajectoryChanged, this, changed);
+  connect(duration_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, changed);
+  connect(fast_, &QCheckBox::toggled, this, changed);
+  connect(backend_, qOverload<int>(&QComboBox::currentIndexChanged), this, changed);
+  connect(backendTarget_, &QLineEdit::textEdited, this, changed);
+  for (QDockWidget* d : findChildren<QDockWidget*>()) {
+    connect(d, &QDockWidget::dockLocationChanged, this, changed);
+    connect(d, &QDockWidget::topLevelChanged, this, changed);
+    connect(d, &QDockWidget::visibilityChanged, this, changed);
+  }
   connect(trajectory_, &widgets::TrajectoryDesigner::trajectoryChanged, this,
           &MainWindow::configurationChanged);
   // The default size, within the screen (a 1366 x 768 laptop included); then the saved layout,

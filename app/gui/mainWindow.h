@@ -55,7 +55,8 @@ struct MainWindowOptions {
   std::string databasePath;
   /// Settings file (INI); empty: the per-user QSettings of "RigBench/rigbench".
   std::string settingsPath;
-  /// Read the last layout and configuration at start-up (written back at close either way).
+  /// Read the last layout and configuration at start-up (written back when they change and at
+  /// close either way).
   bool restoreSettings = true;
 };
 
@@ -209,6 +210,7 @@ class MainWindow : public QMainWindow {
   QLabel* supervisorLabel_ = nullptr;
   QLabel* messageLabel_ = nullptr;
   QTimer* timer_ = nullptr;
+  QTimer* saveTimer_ = nullptr;  // settings written 300 ms after the last change
 
   int appliedRetunes_ = 0;
   bool tripLatched_ = false;

@@ -14,6 +14,7 @@
 #include <QMenu>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QSettings>
 #include <QStatusBar>
 #include <QTabWidget>
 #include <QTemporaryDir>
@@ -424,6 +425,26 @@ TEST(MainWindow, FitsALaptopScreenWhileReviewingOverlayingAndAfterRedocking) {
   // The status bar (rate, overruns, supervisor) is inside the window at that size.
   EXPECT_LE(w.statusBar()->geometry().bottom(), laptop.height());
   w.grab().save(screenshotPath("mainWindow_1366x768.png"));
+}
+
+TEST(MainWindow, AChangedSettingIsInTheSettingsFileWithoutClosingTheWindow) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  w.show();
+  widgets::ControllerDesignParameters p = w.controllerPanel()->parameters();
+  p.controller = ControllerKind::HInfLead;
+  p.omegaA = 12.0;
+  w.controllerPanel()->setParameters(p);
+  w.setRunDuration(7.25);
+  spin(600);  // no close: as if the program crashed now
+  ASSERT_TRUE(w.isVisible());
+  QSettings s(QString::fromStdString(f.options().settingsPath), QSettings::IniFormat);
+  const QVariantMap controller = s.value(QStringLiteral("controller")).toMap();
+  EXPECT_EQ(controller.value(QStringLiteral("controller")).toInt(),
+            static_cast<int>(ControllerKind::HInfLead));
+  EXPECT_EQ(controller.value(QStringLiteral("omegaA")).toDouble(), 12.0);
+  EXPECT_EQ(s.value(QStringLiteral("run/duration")).toDouble(), 7.25);
 }
 
 TEST(MainWindow, PauseHoldsTheRunAndAbortRecordsItAsAborted) {
