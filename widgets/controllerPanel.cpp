@@ -1,7 +1,9 @@
 #include "widgets/controllerPanel.h"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
+#include <regex>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -18,6 +20,7 @@
 
 #include "core/lti/transferFunction.h"
 #include "widgets/plotStyle.h"
+#include "widgets/readableSpinBox.h"
 
 namespace rigbench::widgets {
 
@@ -34,10 +37,10 @@ std::string number(double v, int precision = 4) {
   return out.str();
 }
 
-QDoubleSpinBox* makeSpin(double min, double max, double value, int decimals, const QString& unit) {
-  auto* s = new QDoubleSpinBox;
+/// A spin box showing 4 significant digits and keeping the full value (ReadableSpinBox).
+QDoubleSpinBox* makeSpin(double min, double max, double value, const QString& unit) {
+  auto* s = new ReadableSpinBox;
   s->setRange(min, max);
-  s->setDecimals(decimals);
   s->setValue(value);
   s->setSuffix(unit.isEmpty() ? unit : QLatin1Char(' ') + unit);
   s->setKeyboardTracking(false);
@@ -114,8 +117,8 @@ ControllerPanel::ControllerPanel(QWidget* parent) : QWidget(parent) {
   {
     auto* page = new QWidget;
     auto* f = new QFormLayout(page);
-    pdOmegaN_ = makeSpin(-1e4, 1e4, d.pdOmegaN, 8, QStringLiteral("rad/s"));
-    pdZeta_ = makeSpin(-100, 100, d.pdZeta, 10, QString());
+    pdOmegaN_ = makeSpin(-1e4, 1e4, d.pdOmegaN, QStringLiteral("rad/s"));
+    pdZeta_ = makeSpin(-100, 100, d.pdZeta, QString());
     f->addRow(QStringLiteral("\u03c9n (error dynamics)"), pdOmegaN_);
     f->addRow(QStringLiteral("\u03b6"), pdZeta_);
     pages_->addWidget(page);
@@ -123,11 +126,11 @@ ControllerPanel::ControllerPanel(QWidget* parent) : QWidget(parent) {
   {
     auto* page = new QWidget;
     auto* f = new QFormLayout(page);
-    pidOmegaN_ = makeSpin(-1e4, 1e4, d.pidInnerOmegaN, 9, QStringLiteral("rad/s"));
-    pidZeta_ = makeSpin(-100, 100, d.pidInnerZeta, 10, QString());
-    pidPoleReal_ = makeSpin(-1e4, 1e4, d.pidPoleReal, 6, QStringLiteral("rad/s"));
-    pidPoleImag_ = makeSpin(-1e4, 1e4, d.pidPoleImag, 4, QStringLiteral("rad/s"));
-    pidPole3_ = makeSpin(-1e4, 1e4, d.pidPole3, 6, QStringLiteral("rad/s"));
+    pidOmegaN_ = makeSpin(-1e4, 1e4, d.pidInnerOmegaN, QStringLiteral("rad/s"));
+    pidZeta_ = makeSpin(-100, 100, d.pidInnerZeta, QString());
+    pidPoleReal_ = makeSpin(-1e4, 1e4, d.pidPoleReal, QStringLiteral("rad/s"));
+    pidPoleImag_ = makeSpin(-1e4, 1e4, d.pidPoleImag, QStringLiteral("rad/s"));
+    pidPole3_ = makeSpin(-1e4, 1e4, d.pidPole3, QStringLiteral("rad/s"));
     f->addRow(QStringLiteral("Inner \u03c9n"), pidOmegaN_);
     f->addRow(QStringLiteral("Inner \u03b6"), pidZeta_);
     f->addRow(QStringLiteral("Poles p1,2 real"), pidPoleReal_);
@@ -138,7 +141,7 @@ ControllerPanel::ControllerPanel(QWidget* parent) : QWidget(parent) {
   {
     auto* page = new QWidget;
     auto* f = new QFormLayout(page);
-    omegaA_ = makeSpin(-1e4, 1e4, d.omegaA, 3, QStringLiteral("rad/s"));
+    omegaA_ = makeSpin(-1e4, 1e4, d.omegaA, QStringLiteral("rad/s"));
     f->addRow(QStringLiteral("\u03c9a (weighting corner)"), omegaA_);
     pages_->addWidget(page);
   }
@@ -163,17 +166,17 @@ ControllerPanel::ControllerPanel(QWidget* parent) : QWidget(parent) {
 
   auto* common = new QGroupBox(QStringLiteral("Plant, allocation and force loops"));
   auto* cf = new QFormLayout(common);
-  inertiaEstimate_ = makeSpin(-100, 100, d.inertiaEstimate, 4, QStringLiteral("kg m\u00b2"));
-  inertia_ = makeSpin(-100, 100, d.inertia, 4, QStringLiteral("kg m\u00b2"));
+  inertiaEstimate_ = makeSpin(-100, 100, d.inertiaEstimate, QStringLiteral("kg m\u00b2"));
+  inertia_ = makeSpin(-100, 100, d.inertia, QStringLiteral("kg m\u00b2"));
   feedforward_ = new QCheckBox(QStringLiteral("feed \u03b3des'' forward"));
   feedforward_->setChecked(d.feedforward);
   allocation_ = new QComboBox;
   allocation_->addItem(QStringLiteral("minimum 2-norm"));
   allocation_->addItem(QStringLiteral("minimum \u221e-norm"));
-  preload_ = makeSpin(-2000, 2000, d.preloadN, 1, QStringLiteral("N"));
-  fa_ = makeSpin(-2000, 2000, d.variableBandwidthFaN, 1, QStringLiteral("N"));
+  preload_ = makeSpin(-2000, 2000, d.preloadN, QStringLiteral("N"));
+  fa_ = makeSpin(-2000, 2000, d.variableBandwidthFaN, QStringLiteral("N"));
   contact_ = new QCheckBox(QStringLiteral("force regulation after contact"));
-  contactTorque_ = makeSpin(-100, 100, d.contactTorque, 3, QStringLiteral("N m"));
+  contactTorque_ = makeSpin(-100, 100, d.contactTorque, QStringLiteral("N m"));
   forceLoop_ = new QComboBox;
   for (const char* name : hw::kForceLoopNames) forceLoop_->addItem(QString::fromLatin1(name));
   forceLoop_->setCurrentText(toQString(d.forceLoop));
@@ -323,33 +326,69 @@ std::string ControllerPanel::summaryText() const {
   return out.str();
 }
 
-void ControllerPanel::markInvalidFields() {
+QDoubleSpinBox* ControllerPanel::fieldNamed(const std::string& field) const {
   const ControllerKind kind = static_cast<ControllerKind>(controller_->currentIndex());
-  // Validator messages read "<where>.<field> = <value>: <rule>".
-  const auto names = [this](const char* field) {
-    return error_.find(std::string(".") + field + " =") != std::string::npos;
-  };
-  const std::vector<std::pair<QDoubleSpinBox*, bool>> marks = {
-      {pdOmegaN_, kind == ControllerKind::Pd && names("omegaN")},
-      {pdZeta_, kind == ControllerKind::Pd && names("zeta")},
-      {pidOmegaN_, kind == ControllerKind::RobustPid && names("omegaN")},
-      {pidZeta_, kind == ControllerKind::RobustPid && names("zeta")},
-      {pidPoleReal_,
-       kind == ControllerKind::RobustPid && (error_.find("robustPoles[0]") != std::string::npos ||
-                                             error_.find("robustPoles[1]") != std::string::npos)},
-      {pidPole3_,
-       kind == ControllerKind::RobustPid && error_.find("robustPoles[2]") != std::string::npos},
-      {omegaA_, kind == ControllerKind::HInfLead && names("omegaA")},
-      {inertiaEstimate_, names("inertiaEstimate")},
-      {inertia_, names("inertia")},
-      {preload_, names("preloadN")},
-      {fa_, names("variableBandwidthFaN")},
-      {contactTorque_, names("contactTorque")},
-  };
-  for (const auto& [spin, bad] : marks) {
-    spin->setStyleSheet(bad ? QStringLiteral("QDoubleSpinBox { background: #ffd0d0; }")
-                            : QString());
-    spin->setToolTip(bad ? toQString(error_) : QString());
+  const auto starts = [&field](const char* prefix) { return field.rfind(prefix, 0) == 0; };
+  if (field == "omegaN" || field == "zeta") {
+    // designPd: the PD's own error dynamics, or the robust PID's inner loop.
+    if (kind == ControllerKind::Pd) return field == "omegaN" ? pdOmegaN_ : pdZeta_;
+    if (kind == ControllerKind::RobustPid) return field == "omegaN" ? pidOmegaN_ : pidZeta_;
+    return nullptr;
+  }
+  if (starts("robustPoles[0].imag")) return pidPoleImag_;
+  if (starts("robustPoles[0]") || starts("robustPoles[1]")) return pidPoleReal_;
+  if (starts("robustPoles[2]")) return pidPole3_;
+  const std::vector<std::pair<const char*, QDoubleSpinBox*>> plain = {
+      {"omegaA", omegaA_},           {"inertiaEstimate", inertiaEstimate_},
+      {"inertia", inertia_},         {"preloadN", preload_},
+      {"variableBandwidthFaN", fa_}, {"contactTorque", contactTorque_}};
+  for (const auto& [name, spin] : plain) {
+    if (field == name) return spin;
+  }
+  return nullptr;
+}
+
+void ControllerPanel::translateError() {
+  // The core's messages read "<where>.<field> = <value>: <rule>", nested for a configuration
+  // inside another ("JointControlLawConfig.pd = 0: PdComputedTorqueConfig.inertiaEstimate =
+  // 0: ..."), "; "-separated. The operator gets each innermost violation once, named as the
+  // panel labels the field, with its unit: "Pole p3 = 1 rad/s: every robust pole must be ...".
+  static const std::regex violation(R"(([A-Za-z][\w ()]*?)\.([\w\[\]\.]+) = ([^:;]*): )");
+  std::vector<std::string> texts;
+  std::vector<QDoubleSpinBox*> bad;
+  const std::string& core = coreError_;
+  auto it = std::sregex_iterator(core.begin(), core.end(), violation);
+  for (; it != std::sregex_iterator(); ++it) {
+    const std::smatch& m = *it;
+    const std::size_t ruleStart = static_cast<std::size_t>(m.position(0) + m.length(0));
+    const std::size_t ruleEnd = std::min(core.find("; ", ruleStart), core.size());
+    const std::string rule = core.substr(ruleStart, ruleEnd - ruleStart);
+    std::smatch nested;
+    if (std::regex_search(rule, nested, violation, std::regex_constants::match_continuous)) {
+      continue;  // not innermost: the nested violation is the next match
+    }
+    std::string text;
+    if (QDoubleSpinBox* spin = fieldNamed(m[2].str())) {
+      const auto* form = qobject_cast<QFormLayout*>(spin->parentWidget()->layout());
+      const auto* label = form ? qobject_cast<QLabel*>(form->labelForField(spin)) : nullptr;
+      const std::string name =
+          label ? label->text().toStdString() : spin->objectName().toStdString();
+      text = name + " = " + m[3].str() + spin->suffix().toStdString() + ": " + rule;
+      if (std::find(bad.begin(), bad.end(), spin) == bad.end()) bad.push_back(spin);
+    } else {
+      text = m[1].str() + "." + m[2].str() + " = " + m[3].str() + ": " + rule;
+    }
+    if (std::find(texts.begin(), texts.end(), text) == texts.end()) texts.push_back(text);
+  }
+  error_.clear();
+  for (const std::string& t : texts) error_ += (error_.empty() ? "" : "; ") + t;
+  if (error_.empty()) error_ = core;  // not a validator message: as it is
+
+  for (QDoubleSpinBox* spin : findChildren<QDoubleSpinBox*>()) {
+    const bool marked = std::find(bad.begin(), bad.end(), spin) != bad.end();
+    spin->setStyleSheet(marked ? QStringLiteral("QDoubleSpinBox { background: #ffd0d0; }")
+                               : QString());
+    spin->setToolTip(marked ? toQString(error_) : QString());
   }
 }
 
@@ -425,7 +464,6 @@ void ControllerPanel::recompute() {
   if (updating_) return;
   const ControllerDesignParameters p = parameters();
   valid_ = false;
-  error_.clear();
   try {
     switch (p.controller) {
       case ControllerKind::Pd:
@@ -450,10 +488,11 @@ void ControllerPanel::recompute() {
     if (!probe.law.isValid(&error)) throw std::invalid_argument(error);
     margins_ = lti::margins(loopFor(p, pd_, pid_.gains));
     valid_ = true;
+    coreError_.clear();
   } catch (const std::exception& e) {
-    error_ = e.what();
+    coreError_ = e.what();
   }
-  markInvalidFields();
+  translateError();
   summary_->setText(toQString(summaryText()));
   summary_->setStyleSheet(valid_ ? QString() : QStringLiteral("QLabel { color: #b00000; }"));
   emit designChanged();

@@ -61,7 +61,9 @@ class ControllerPanel : public QWidget {
   ControllerDesignParameters parameters() const;
 
   /// True when the current parameters give a valid design; otherwise `error` (if not null) gets
-  /// the core's validation message, which is also shown in red on the panel.
+  /// the reason for the operator, also shown in red on the panel: each of the core's violations
+  /// once, the field named as the panel labels it, with its unit (e.g. "Pole p3 = 1 rad/s: every
+  /// robust pole must be finite with real part < 0").
   bool isValid(std::string* error = nullptr) const;
 
   /// The gains of the current design (valid only when isValid()).
@@ -74,7 +76,7 @@ class ControllerPanel : public QWidget {
   /// @throws std::logic_error when the design is invalid.
   DesignCurve designCurve() const;
   /// Object names of the inputs the validation message names (marked red on the panel), e.g.
-  /// "pdZeta" for "designPd.zeta = 0: must be finite and > 0"; empty while valid.
+  /// "pdZeta" for the core's "designPd.zeta = 0: must be finite and > 0"; empty while valid.
   QStringList invalidFields() const;
   /// The text beside the design: gains and margins, or the validation message.
   std::string summaryText() const;
@@ -96,7 +98,9 @@ class ControllerPanel : public QWidget {
 
  private:
   void recompute();
-  void markInvalidFields();
+  /// error_ from coreError_: each violation once, named by the panel's label; marks the fields.
+  void translateError();
+  QDoubleSpinBox* fieldNamed(const std::string& field) const;  // the input a core field is
 
   QComboBox* controller_ = nullptr;
   QStackedWidget* pages_ = nullptr;
@@ -120,7 +124,8 @@ class ControllerPanel : public QWidget {
   QLabel* summary_ = nullptr;
 
   bool valid_ = false;
-  std::string error_;
+  std::string error_;      // for the operator: the panel's labels, each violation once
+  std::string coreError_;  // the core's message, as thrown
   PdGains pd_;
   RobustPidDesign pid_;
   lti::Margins margins_{};

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <QDoubleSpinBox>
+
 #include "core/design/pdDesign.h"
 #include "core/lti/frequencyAnalysis.h"
 #include "widgets/controllerPanel.h"
@@ -67,7 +69,7 @@ TEST(ControllerPanel, RobustPidAndLeadDesignsMatchTheOracleMargins) {
   EXPECT_TRUE(std::isinf(panel.margins().gainMargin));
 }
 
-TEST(ControllerPanel, InvalidDampingIsMarkedWithTheCoreMessage) {
+TEST(ControllerPanel, InvalidDampingIsMarkedAndNamedAsThePanelLabelsIt) {
   test::application();
   ControllerPanel panel;
   ControllerDesignParameters p;
@@ -75,8 +77,7 @@ TEST(ControllerPanel, InvalidDampingIsMarkedWithTheCoreMessage) {
   panel.setParameters(p);
   std::string error;
   EXPECT_FALSE(panel.isValid(&error));
-  EXPECT_NE(error.find("designPd"), std::string::npos) << error;
-  EXPECT_NE(error.find("zeta"), std::string::npos) << error;
+  EXPECT_EQ(error, "\u03b6 = 0: must be finite and > 0");
   EXPECT_NE(panel.summaryText().find(error), std::string::npos);
   EXPECT_EQ(panel.invalidFields(), QStringList{QStringLiteral("pdZeta")});
   hw::Experiment e;
@@ -95,12 +96,59 @@ TEST(ControllerPanel, PreloadWithTheInfinityNormIsRefusedByTheLawValidation) {
   panel.setParameters(p);
   std::string error;
   EXPECT_FALSE(panel.isValid(&error));
-  EXPECT_NE(error.find("preload"), std::string::npos) << error;
+  EXPECT_EQ(error.rfind("Pre-load F_pl = 50 N: must be 0 with the infinity-norm allocation", 0), 0u)
+      << error;
   EXPECT_EQ(panel.invalidFields(), QStringList{QStringLiteral("preloadN")});
   p.preloadN = 0.0;
   panel.setParameters(p);
   EXPECT_TRUE(panel.isValid());
   EXPECT_TRUE(panel.invalidFields().isEmpty());
+}
+
+TEST(ControllerPanel, ARobustPoleIsNamedAsThePanelLabelsItNotByItsIndex) {
+  test::application();
+  ControllerPanel panel;
+  ControllerDesignParameters p;
+  p.controller = ControllerKind::RobustPid;
+  p.pidPole3 = 1.0;
+  panel.setParameters(p);
+  std::string error;
+  EXPECT_FALSE(panel.isValid(&error));
+  EXPECT_EQ(error, "Pole p3 = 1 rad/s: every robust pole must be finite with real part < 0");
+  EXPECT_EQ(panel.invalidFields(), QStringList{QStringLiteral("pidPole3")});
+}
+
+TEST(ControllerPanel, AnInertiaEstimateOfZeroIsReportedOnceNotOncePerController) {
+  test::application();
+  ControllerPanel panel;
+  ControllerDesignParameters p;
+  p.inertiaEstimate = 0.0;
+  panel.setParameters(p);
+  std::string error;
+  EXPECT_FALSE(panel.isValid(&error));
+  const std::string expected = "Inertia estimate I^ = 0 kg m\u00b2: must be finite and > 0";
+  EXPECT_EQ(error, expected);
+  EXPECT_EQ(error.find("JointControlLawConfig"), std::string::npos);
+  EXPECT_EQ(panel.invalidFields(), QStringList{QStringLiteral("inertiaEstimate")});
+}
+
+TEST(ControllerPanel, SpinBoxesShowFourSignificantDigitsAndKeepTheFullValue) {
+  test::application();
+  ControllerPanel panel;
+  auto* omegaN = panel.findChild<QDoubleSpinBox*>(QStringLiteral("pdOmegaN"));
+  auto* zeta = panel.findChild<QDoubleSpinBox*>(QStringLiteral("pdZeta"));
+  ASSERT_NE(omegaN, nullptr);
+  ASSERT_NE(zeta, nullptr);
+  EXPECT_EQ(omegaN->text(), QStringLiteral("25.14 rad/s"));
+  EXPECT_EQ(zeta->text(), QStringLiteral("0.71"));
+  // Inside: the thesis value, so the gains stay Kp 632, Kd 35.7 (oracle-values.md).
+  EXPECT_DOUBLE_EQ(panel.parameters().pdOmegaN, 25.13961018);
+  EXPECT_NEAR(panel.pdGains().kp, 632.0, 1e-5);
+  // Confirming the field without an edit keeps the full value, not the 25.14 shown.
+  omegaN->setFocus();
+  omegaN->interpretText();
+  EXPECT_DOUBLE_EQ(omegaN->value(), 25.13961018);
+  EXPECT_NEAR(panel.pdGains().kd, 35.7, 1e-6);
 }
 
 TEST(ControllerPanel, AppliesEveryChoiceToTheExperimentAtTheLoopRate) {
