@@ -115,6 +115,7 @@ struct BodeView::Impl {
   QwtPlot* phase = nullptr;
   QLabel* summary = nullptr;
   std::vector<DesignCurve> designs;
+  std::string noDesignReason;  // shown (red) instead of "No design selected."
   ShownFunctions shown;
   FrequencySpan span;
   std::vector<DesignMargins> margins;
@@ -190,6 +191,13 @@ BodeView::~BodeView() {
 
 void BodeView::setDesigns(std::vector<DesignCurve> designs) {
   impl_->designs = std::move(designs);
+  impl_->noDesignReason.clear();
+  rebuild();
+}
+
+void BodeView::showNoDesign(const std::string& reason) {
+  impl_->designs.clear();
+  impl_->noDesignReason = reason;
   rebuild();
 }
 
@@ -348,9 +356,14 @@ void BodeView::rebuild() {
     }
   }
   if (d.designs.empty()) {
-    summary << "No design selected.";
+    summary << (d.noDesignReason.empty()
+                    ? std::string("No design selected.")
+                    : toQString(d.noDesignReason).toHtmlEscaped().toStdString());
   }
   d.summary->setText(toQString(summary.str()));
+  QPalette palette = d.summary->palette();
+  palette.setColor(QPalette::WindowText, d.noDesignReason.empty() ? Qt::black : QColor(176, 0, 0));
+  d.summary->setPalette(palette);
 
   for (QwtPlot* plot : {d.magnitude, d.phase}) {
     plot->setAxisScale(QwtPlot::xBottom, d.span.minRadPerS, wHigh);

@@ -34,6 +34,9 @@ class BodeView : public QWidget {
   /// Replaces the designs (drawn in palette order) and recomputes every curve and annotation.
   /// @throws std::invalid_argument if S or T of a loop is not proper (1 + L vanishes at infinity).
   void setDesigns(std::vector<DesignCurve> designs);
+  /// Draws no design and says why under the plots, in red (e.g. the panel's design is invalid:
+  /// the view must not keep showing the last valid one).
+  void showNoDesign(const std::string& reason);
   void setShown(ShownFunctions shown);
   ShownFunctions shown() const;
   /// @throws std::invalid_argument for an invalid span (see FrequencySpan::isValid).

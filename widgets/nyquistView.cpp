@@ -69,6 +69,7 @@ struct NyquistView::Impl {
   std::vector<std::unique_ptr<Branch>> branches;
   std::string verdictText;
   bool replotPending = false;
+  std::string noDesignReason;  // shown (red) instead of "No design selected."
 
   void addBranch(std::unique_ptr<Branch> branch, const QString& title, const QPen& pen,
                  bool legend) {
@@ -120,6 +121,13 @@ NyquistView::~NyquistView() {
 
 void NyquistView::setDesigns(std::vector<DesignCurve> designs) {
   impl_->designs = std::move(designs);
+  impl_->noDesignReason.clear();
+  rebuild();
+}
+
+void NyquistView::showNoDesign(const std::string& reason) {
+  impl_->designs.clear();
+  impl_->noDesignReason = reason;
   rebuild();
 }
 
@@ -269,9 +277,13 @@ void NyquistView::rebuild() {
          << "</b> <small>(" << toQString(verdict.explanation).toHtmlEscaped().toStdString()
          << ")</small>";
   }
-  if (d.designs.empty()) {
+  if (d.designs.empty() && d.noDesignReason.empty()) {
     text << "No design selected.";
     rich << "No design selected.";
+  } else if (d.designs.empty()) {
+    text << d.noDesignReason;
+    rich << "<font color=\"#b00000\">" << toQString(d.noDesignReason).toHtmlEscaped().toStdString()
+         << "</font>";
   }
   d.verdictText = text.str();
   d.verdictLabel->setText(toQString(rich.str()));

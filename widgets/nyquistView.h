@@ -30,6 +30,8 @@ class NyquistView : public QWidget {
 
   /// Replaces the designs and recomputes the curves and verdicts (the plant is not used here).
   void setDesigns(std::vector<DesignCurve> designs);
+  /// Draws no design and says why under the plot, in red (e.g. the panel's design is invalid).
+  void showNoDesign(const std::string& reason);
   /// @throws std::invalid_argument for an invalid span (see FrequencySpan::isValid).
   void setFrequencySpan(FrequencySpan span);
   /// The visible part of the plane (kept at equal scale on both axes, so the unit circle is

@@ -22,18 +22,21 @@
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QPlainTextEdit>
 #include <QPushButton>
 #include <QScreen>
 #include <QScrollArea>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTabWidget>
+#include <QTime>
 #include <QTimer>
 #include <QToolBar>
 #include <QUndoStack>
 
 #include "app/gui/emergencyStopKeys.h"
 #include "app/gui/runPlot.h"
+#include "app/gui/tripText.h"
 #include "app/session/experimentSession.h"
 #include "app/session/rigBackends.h"
 #include "core/control/jointControlLaw.h"
@@ -99,6 +102,10 @@ struct MainWindow::Run {
   std::unique_ptr<hw::RetuneChannel> retune;
   std::map<std::uint64_t, std::string> retuneTexts;
   std::optional<JointControlLawConfig> pendingRetune;
+  // The panel's parameters of the gains the control thread has (or has been handed), and those
+  // of pendingRetune: a refused change puts the panel back to what runs.
+  widgets::ControllerDesignParameters runningPanel;
+  widgets::ControllerDesignParameters pendingPanel;
   std::vector<double> frame = std::vector<double>(kRecordedChannelCount);
   bool started = false;
   QElapsedTimer wall;
@@ -231,7 +238,16 @@ void MainWindow::buildDocks() {
   browser_ = new widgets::RunBrowser;
   QDockWidget* runs =
       dock(browser_, QStringLiteral("Runs"), QStringLiteral("runsDock"), Qt::BottomDockWidgetArea);
+  messages_ = new QPlainTextEdit;
+  messages_->setReadOnly(true);
+  messages_->setLineWrapMode(QPlainTextEdit::WidgetWidth);
+  messages_->setMaximumBlockCount(2000);
+  auto* log = new QDockWidget(QStringLiteral("Messages"), this);
+  log->setObjectName(QStringLiteral("messagesDock"));
+  log->setWidget(messages_);
+  addDockWidget(Qt::BottomDockWidgetArea, log);
   tabifyDockWidget(traj, runs);
+  tabifyDockWidget(runs, log);
   traj->raise();
   resizeDocks({frequency}, {430}, Qt::Horizontal);
 }
@@ -428,9 +444,15 @@ void MainWindow::rememberDatabase() const {
 }
 
 void MainWindow::updateDesignViews() {
-  if (controller_->isValid()) {
+  std::string error;
+  if (controller_->isValid(&error)) {
     bode_->setDesigns({controller_->designCurve()});
     nyquist_->setDesigns({controller_->designCurve()});
+  } else {
+    // Never the last valid design beside an invalid panel: what is shown is what would run.
+    const std::string reason = "Invalid design, nothing drawn: " + error;
+    bode_->showNoDesign(reason);
+    nyquist_->showNoDesign(reason);
   }
   configurationChanged();
 }
@@ -441,9 +463,12 @@ void MainWindow::configurationChanged() {
     // checked, and take effect at a tick boundary (collectRetunes() records when).
     try {
       run_->pendingRetune = currentExperiment().law;
+      run_->pendingPanel = controller_->parameters();
       offerPendingRetune();
     } catch (const std::exception& e) {
-      setStatus(QStringLiteral("Not applied: ") + q(e.what()), true);
+      setStatus(
+          QStringLiteral("Not applied (the run goes on with the gains it had): ") + q(e.what()),
+          true);
     }
   } else if (run_) {
     // An armed run was built from the previous configuration: never start that one. Arm again
@@ -473,9 +498,15 @@ void MainWindow::offerPendingRetune() {
   r.pendingRetune.reset();
   const std::uint64_t id = r.retune->offer(next, &error);
   if (id == 0) {
-    setStatus(QStringLiteral("Not applied while running: ") + q(error), true);
+    setStatus(QStringLiteral("Not applied while running: ") + q(error) +
+                  QStringLiteral(" (the panel shows the running design again)"),
+              true);
+    // What is shown is what runs: back to the running design (its own change is empty, so
+    // this offers nothing).
+    controller_->setParameters(r.runningPanel);
     return;
   }
+  r.runningPanel = r.pendingPanel;
   r.retuneTexts[id] = change;
   setStatus(QStringLiteral("Gain change sent to the control thread: ") + q(change), false);
 }
@@ -595,6 +626,7 @@ bool MainWindow::start() {
     appliedRetunes_ = 0;
     const std::string warning = r.loop->start();
     r.started = true;
+    r.runningPanel = controller_->parameters();
     r.wall.start();
     pauseAction_->setChecked(false);
     setStatus(warning.empty() ? QStringLiteral("Running") : q("Running (" + warning + ")"), false);
@@ -683,6 +715,7 @@ std::size_t MainWindow::plottedSamples() const { return plot_->sampleCount(); }
 
 QString MainWindow::statusMessage() const { return messageLabel_->text(); }
 QString MainWindow::supervisorText() const { return supervisorLabel_->text(); }
+QString MainWindow::messageLog() const { return messages_->toPlainText(); }
 
 bool MainWindow::selectBackend(const std::string& name, const std::string& target) {
   const int index = backend_->findData(q(name));
@@ -739,7 +772,7 @@ void MainWindow::finishRun() {
   plot_->refresh();
   db::RunOutcome outcome;
   outcome.status = storedStatus(result.outcome);
-  if (result.trip.tripped()) outcome.tripReason = hw::describe(result.trip);
+  if (result.trip.tripped()) outcome.tripReason = tripText(result.trip);
   if (result.outcome == hw::RunOutcome::Aborted) outcome.tripReason = abortReason_;
   abortReason_ = "aborted by the operator";
   outcome.statistics.jitterP50S = result.jitter.p50;
@@ -776,7 +809,7 @@ void MainWindow::finishRun() {
   setFitted(dropLabel_, QStringLiteral("drops %1").arg(outcome.statistics.drops));
   if (result.outcome == hw::RunOutcome::Tripped) {
     tripLatched_ = true;
-    tripText_ = hw::describe(result.trip);
+    tripText_ = tripText(result.trip);
     // The short name here; the whole record in the message field and the tool tip.
     setFitted(supervisorLabel_, q(std::string("supervisor: TRIPPED (") + result.trip.name() + ")"));
     supervisorLabel_->setToolTip(q(tripText_));
@@ -799,6 +832,16 @@ void MainWindow::finishRun() {
 
 void MainWindow::setStatus(const QString& text, bool error) {
   messageLabel_->setText(text);
+  // The status field is one line and cuts a long refusal: the tool tip and the Messages dock
+  // (wrapped, time-stamped) have it whole.
+  messageLabel_->setToolTip(text);
+  if (messages_ != nullptr && text != lastMessage_) {
+    lastMessage_ = text;
+    messages_->appendHtml(QStringLiteral("<span style=\"color:%1\">%2 %3</span>")
+                              .arg(error ? QStringLiteral("#b00000") : QStringLiteral("#000000"),
+                                   QTime::currentTime().toString(QStringLiteral("HH:mm:ss")),
+                                   text.toHtmlEscaped()));
+  }
   messageLabel_->setStyleSheet(error ? QStringLiteral("QLabel { color: #b00000; }") : QString());
 }
 

@@ -28,6 +28,7 @@ class QLineEdit;
 class QMenu;
 class QDoubleSpinBox;
 class QLabel;
+class QPlainTextEdit;
 class QPushButton;
 class QSettings;
 class QTimer;
@@ -111,6 +112,9 @@ class MainWindow : public QMainWindow {
   /// The status bar's texts, for tests and scripts.
   QString statusMessage() const;
   QString supervisorText() const;
+  /// Every status message so far, one per line with its time (the Messages dock): a long
+  /// refusal is there whole, wrapped.
+  QString messageLog() const;
   /// The emergency-stop action (Esc and F12 from any window of the application, a modal
   /// dialog's included; the red button of the window's emergency-stop bar).
   QAction* emergencyStopAction() const { return emergencyStopAction_; }
@@ -209,6 +213,8 @@ class MainWindow : public QMainWindow {
   QLabel* dropLabel_ = nullptr;
   QLabel* supervisorLabel_ = nullptr;
   QLabel* messageLabel_ = nullptr;
+  QPlainTextEdit* messages_ = nullptr;  // the Messages dock
+  QString lastMessage_;
   QTimer* timer_ = nullptr;
   QTimer* saveTimer_ = nullptr;  // settings written 300 ms after the last change
 

@@ -159,6 +159,31 @@ TEST(MainWindow, TheEmergencyStopShortcutTripsTheSupervisorAndBlocksReArming) {
   ASSERT_EQ(runs.size(), 1u);
   EXPECT_EQ(runs[0].status, db::RunStatus::Tripped);
   EXPECT_NE(runs[0].tripReason.find("emergency_stop"), std::string::npos) << runs[0].tripReason;
+  // The operator's stop has no measured value: none is shown, never "operator = nan".
+  EXPECT_EQ(runs[0].tripReason.find("nan"), std::string::npos) << runs[0].tripReason;
+}
+
+TEST(MainWindow, AnInvalidDesignIsNotDrawnAsIfItWereTheLastValidOne) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  ASSERT_EQ(w.bodeView()->annotatedMargins().size(), 1u);
+  widgets::ControllerDesignParameters p = w.controllerPanel()->parameters();
+  p.pdZeta = 0.0;
+  w.controllerPanel()->setParameters(p);
+  EXPECT_TRUE(w.bodeView()->annotatedMargins().empty());
+  EXPECT_NE(w.bodeView()->annotationText().find("Invalid design, nothing drawn: \u03b6 = 0"),
+            std::string::npos)
+      << w.bodeView()->annotationText();
+  EXPECT_TRUE(w.nyquistView()->verdicts().empty());
+  EXPECT_NE(w.nyquistView()->verdictText().find("Invalid design"), std::string::npos)
+      << w.nyquistView()->verdictText();
+  w.show();
+  QApplication::processEvents();
+  w.grab().save(screenshotPath("mainWindow_invalidDesign.png"));
+  p.pdZeta = 0.9;
+  w.controllerPanel()->setParameters(p);
+  EXPECT_EQ(w.bodeView()->annotatedMargins().size(), 1u);
 }
 
 /// Processes events for `ms` milliseconds.
@@ -545,6 +570,12 @@ TEST(MainWindow, AControllerKindChangeWhileRunningIsRefusedWithTheReason) {
       << w.statusMessage().toStdString();
   EXPECT_TRUE(w.statusMessage().contains(QStringLiteral("disarm")))
       << w.statusMessage().toStdString();
+  // What is shown is what runs: the panel is back on PD, the views with it.
+  EXPECT_EQ(w.controllerPanel()->parameters().controller, ControllerKind::Pd);
+  ASSERT_EQ(w.bodeView()->annotatedMargins().size(), 1u);
+  EXPECT_NEAR(w.bodeView()->annotatedMargins()[0].margins.phaseMarginDeg, 65.68235916, 1e-5);
+  // The refusal stays readable whole, wrapped, in the Messages dock.
+  EXPECT_TRUE(w.messageLog().contains(w.statusMessage())) << w.messageLog().toStdString();
   w.abort();
   ASSERT_TRUE(waitForEnd(w, 30000));
   EXPECT_EQ(w.appliedRetunes(), 0);
