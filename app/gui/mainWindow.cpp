@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include <QAction>
 #include <QCheckBox>
@@ -14,21 +16,27 @@
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
-#include <QFileDialog>
+#include <QGuiApplication>
 #include <QLabel>
 #include <QLineEdit>
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QPlainTextEdit>
 #include <QPushButton>
+#include <QScreen>
+#include <QScrollArea>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTabWidget>
+#include <QTime>
 #include <QTimer>
 #include <QToolBar>
 #include <QUndoStack>
 
+#include "app/gui/emergencyStopKeys.h"
 #include "app/gui/runPlot.h"
+#include "app/gui/tripText.h"
 #include "app/session/experimentSession.h"
 #include "app/session/rigBackends.h"
 #include "core/control/jointControlLaw.h"
@@ -41,6 +49,7 @@
 #include "widgets/bodeView.h"
 #include "widgets/controllerPanel.h"
 #include "widgets/livePlot.h"
+#include "widgets/nonModalDialogs.h"
 #include "widgets/nyquistView.h"
 #include "widgets/runBrowser.h"
 #include "widgets/trajectoryDesigner.h"
@@ -55,6 +64,16 @@ QString q(const std::string& s) { return QString::fromStdString(s); }
 void setFitted(QLabel* label, const QString& text) {
   label->setText(text);
   label->setMinimumWidth(std::max(label->minimumWidth(), label->sizeHint().width()));
+}
+
+/// `w` in a scroll area that takes its size: a panel shows scroll bars instead of forcing its
+/// minimum size on the window (which must fit a 1366 x 768 laptop screen in every state).
+QScrollArea* scrollable(QWidget* w) {
+  auto* area = new QScrollArea;
+  area->setWidget(w);
+  area->setWidgetResizable(true);
+  area->setFrameShape(QFrame::NoFrame);
+  return area;
 }
 
 std::string formatNumber(double v, int precision) {
@@ -83,6 +102,10 @@ struct MainWindow::Run {
   std::unique_ptr<hw::RetuneChannel> retune;
   std::map<std::uint64_t, std::string> retuneTexts;
   std::optional<JointControlLawConfig> pendingRetune;
+  // The panel's parameters of the gains the control thread has (or has been handed), and those
+  // of pendingRetune: a refused change puts the panel back to what runs.
+  widgets::ControllerDesignParameters runningPanel;
+  widgets::ControllerDesignParameters pendingPanel;
   std::vector<double> frame = std::vector<double>(kRecordedChannelCount);
   bool started = false;
   QElapsedTimer wall;
@@ -97,8 +120,8 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
   livePlot_ = new widgets::LivePlot;
   livePlot_->setWindowSeconds(10.0);
   auto* central = new QTabWidget;
-  central->addTab(livePlot_, QStringLiteral("Live (scrolling)"));
-  central->addTab(plot_, QStringLiteral("Whole run"));
+  central->addTab(scrollable(livePlot_), QStringLiteral("Live (scrolling)"));
+  central->addTab(scrollable(plot_), QStringLiteral("Whole run"));
   setCentralWidget(central);
   buildDocks();
   buildActions();
@@ -142,12 +165,39 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
 
   connect(controller_, &widgets::ControllerPanel::designChanged, this,
           &MainWindow::updateDesignViews);
+  // Settings are written when they change (a moment later, once per burst of changes), not only
+  // on a clean close: a crash or a killed session keeps them.
+  saveTimer_ = new QTimer(this);
+  saveTimer_->setSingleShot(true);
+  saveTimer_->setInterval(300);
+  connect(saveTimer_, &QTimer::timeout, this, &MainWindow::saveSettings);
+  const auto changed = [this] { saveTimer_->start(); };
+  connect(controller_, &widgets::ControllerPanel::designChanged, this, changed);
+  connect(trajectory_, &widgets::TrajectoryDesigner::trajectoryChanged, this, changed);
+  connect(duration_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, changed);
+  connect(fast_, &QCheckBox::toggled, this, changed);
+  connect(backend_, qOverload<int>(&QComboBox::currentIndexChanged), this, changed);
+  connect(backendTarget_, &QLineEdit::textEdited, this, changed);
+  for (QDockWidget* d : findChildren<QDockWidget*>()) {
+    connect(d, &QDockWidget::dockLocationChanged, this, changed);
+    connect(d, &QDockWidget::topLevelChanged, this, changed);
+    connect(d, &QDockWidget::visibilityChanged, this, changed);
+  }
   connect(trajectory_, &widgets::TrajectoryDesigner::trajectoryChanged, this,
           &MainWindow::configurationChanged);
+  // The default size, within the screen (a 1366 x 768 laptop included); then the saved layout,
+  // if any, over it.
+  QSize size(1600, 1000);
+  if (const QScreen* screen = QGuiApplication::primaryScreen()) {
+    size = size.boundedTo(screen->availableGeometry().size());
+  }
+  resize(size);
+  if (auto* traj = findChild<QDockWidget*>(QStringLiteral("trajectoryDock"))) {
+    resizeDocks({traj}, {std::max(200, size.height() * 3 / 10)}, Qt::Vertical);
+  }
   if (options_.restoreSettings) restoreSettings();
   updateDesignViews();
   updateButtons();
-  resize(1600, 1000);
 }
 
 MainWindow::~MainWindow() {
@@ -172,7 +222,7 @@ void MainWindow::buildDocks() {
                            Qt::DockWidgetArea area) {
     auto* d = new QDockWidget(title, this);
     d->setObjectName(name);
-    d->setWidget(w);
+    d->setWidget(scrollable(w));
     addDockWidget(area, d);
     return d;
   };
@@ -188,9 +238,17 @@ void MainWindow::buildDocks() {
   browser_ = new widgets::RunBrowser;
   QDockWidget* runs =
       dock(browser_, QStringLiteral("Runs"), QStringLiteral("runsDock"), Qt::BottomDockWidgetArea);
+  messages_ = new QPlainTextEdit;
+  messages_->setReadOnly(true);
+  messages_->setLineWrapMode(QPlainTextEdit::WidgetWidth);
+  messages_->setMaximumBlockCount(2000);
+  auto* log = new QDockWidget(QStringLiteral("Messages"), this);
+  log->setObjectName(QStringLiteral("messagesDock"));
+  log->setWidget(messages_);
+  addDockWidget(Qt::BottomDockWidgetArea, log);
   tabifyDockWidget(traj, runs);
+  tabifyDockWidget(runs, log);
   traj->raise();
-  resizeDocks({traj}, {380}, Qt::Vertical);
   resizeDocks({frequency}, {430}, Qt::Horizontal);
 }
 
@@ -253,9 +311,12 @@ void MainWindow::buildActions() {
   backendSelected();
   bar->addSeparator();
 
+  // Arm has no key (a deliberate click); Start (Ctrl+R) starts only an armed run.
   armAction_ = bar->addAction(QStringLiteral("Arm"), this, [this] { arm(); });
+  armAction_->setToolTip(QStringLiteral("Build and check the experiment; the rig is armed"));
   startAction_ = bar->addAction(QStringLiteral("Start"), this, [this] { start(); });
   startAction_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
+  startAction_->setToolTip(QStringLiteral("Start the armed run (Ctrl+R)"));
   pauseAction_ =
       bar->addAction(QStringLiteral("Pause"), this, [this](bool checked) { pause(checked); });
   pauseAction_->setCheckable(true);
@@ -270,12 +331,18 @@ void MainWindow::buildActions() {
   emergencyStopAction_->setToolTip(QStringLiteral("Emergency stop (Esc or F12)"));
   connect(emergencyStopAction_, &QAction::triggered, this, [this] { emergencyStop(); });
   addAction(emergencyStopAction_);
+  // The keys act from any window, a modal dialog's too (the action's own shortcuts are ignored
+  // while a dialog blocks this window); the filter claims them before any shortcut sees them.
+  auto* keys = new EmergencyStopKeys(this);
+  connect(keys, &EmergencyStopKeys::pressed, emergencyStopAction_, &QAction::trigger);
   // The emergency stop gets a toolbar row of its own, so that it is never pushed into the
   // toolbar's overflow menu.
   addToolBarBreak();
   auto* safety = addToolBar(QStringLiteral("Emergency stop"));
   safety->setObjectName(QStringLiteral("safetyToolBar"));
   safety->setMovable(false);
+  safety->setFloatable(false);
+  safetyToolBar_ = safety;
   emergencyButton_ = new QPushButton(QStringLiteral("EMERGENCY STOP  (Esc / F12)"));
   emergencyButton_->setMinimumHeight(44);
   emergencyButton_->setStyleSheet(QStringLiteral(
@@ -288,11 +355,12 @@ void MainWindow::buildActions() {
 
 void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu(QStringLiteral("&File"));
+  // Dialogs of this window are non-modal (widgets/nonModalDialogs.h): the emergency-stop button
+  // stays clickable while one is open.
   file->addAction(QStringLiteral("&Open run database..."), this, [this] {
-    const QString path = QFileDialog::getOpenFileName(
-        this, QStringLiteral("Open run database"), q(databasePath_),
-        QStringLiteral("RigBench run databases (*.db *.sqlite);;All files (*)"));
-    if (!path.isEmpty()) openDatabase(path.toStdString());
+    widgets::askFile(this, false, QStringLiteral("Open run database"), q(databasePath_),
+                     QStringLiteral("RigBench run databases (*.db *.sqlite);;All files (*)"),
+                     [this](const QString& path) { openDatabase(path.toStdString()); });
   });
   recentMenu_ = file->addMenu(QStringLiteral("&Recent databases"));
   connect(recentMenu_, &QMenu::aboutToShow, this, [this] {
@@ -314,6 +382,7 @@ void MainWindow::buildMenus() {
 
   // The dock and tool-bar toggles Qt builds for this window.
   QMenu* view = menuBar()->addMenu(QStringLiteral("&View"));
+  // createPopupMenu() leaves out the emergency-stop bar: it cannot be hidden.
   connect(view, &QMenu::aboutToShow, this, [this, view] {
     view->clear();
     if (QMenu* toggles = createPopupMenu()) {
@@ -323,14 +392,22 @@ void MainWindow::buildMenus() {
   });
 
   QMenu* help = menuBar()->addMenu(QStringLiteral("&Help"));
-  help->addAction(QStringLiteral("&About RigBench"), this, [this] {
-    QMessageBox::about(
-        this, QStringLiteral("About RigBench"),
-        QStringLiteral("<b>RigBench workbench 0.1.0</b><p>Runs and reviews experiments on the "
-                       "redundantly actuated hydraulic joint of Boulet (McGill, 1992): two "
-                       "jet-pipe actuators on one revolute joint.</p><p>Run database: %1</p>")
-            .arg(q(databasePath_).toHtmlEscaped()));
-  });
+  help->addAction(QStringLiteral("&About RigBench"), this, [this] { showAbout(); });
+}
+
+QWidget* MainWindow::showAbout() {
+  return widgets::showMessage(
+      this, QMessageBox::Information, QStringLiteral("About RigBench"),
+      QStringLiteral("<b>RigBench workbench 0.1.0</b><p>Runs and reviews experiments on the "
+                     "redundantly actuated hydraulic joint of Boulet (McGill, 1992): two "
+                     "jet-pipe actuators on one revolute joint.</p><p>Run database: %1</p>")
+          .arg(q(databasePath_).toHtmlEscaped()));
+}
+
+QMenu* MainWindow::createPopupMenu() {
+  QMenu* menu = QMainWindow::createPopupMenu();
+  if (menu && safetyToolBar_) menu->removeAction(safetyToolBar_->toggleViewAction());
+  return menu;
 }
 
 bool MainWindow::openDatabase(const std::string& path) {
@@ -367,9 +444,15 @@ void MainWindow::rememberDatabase() const {
 }
 
 void MainWindow::updateDesignViews() {
-  if (controller_->isValid()) {
+  std::string error;
+  if (controller_->isValid(&error)) {
     bode_->setDesigns({controller_->designCurve()});
     nyquist_->setDesigns({controller_->designCurve()});
+  } else {
+    // Never the last valid design beside an invalid panel: what is shown is what would run.
+    const std::string reason = "Invalid design, nothing drawn: " + error;
+    bode_->showNoDesign(reason);
+    nyquist_->showNoDesign(reason);
   }
   configurationChanged();
 }
@@ -380,9 +463,12 @@ void MainWindow::configurationChanged() {
     // checked, and take effect at a tick boundary (collectRetunes() records when).
     try {
       run_->pendingRetune = currentExperiment().law;
+      run_->pendingPanel = controller_->parameters();
       offerPendingRetune();
     } catch (const std::exception& e) {
-      setStatus(QStringLiteral("Not applied: ") + q(e.what()), true);
+      setStatus(
+          QStringLiteral("Not applied (the run goes on with the gains it had): ") + q(e.what()),
+          true);
     }
   } else if (run_) {
     // An armed run was built from the previous configuration: never start that one. Arm again
@@ -412,9 +498,15 @@ void MainWindow::offerPendingRetune() {
   r.pendingRetune.reset();
   const std::uint64_t id = r.retune->offer(next, &error);
   if (id == 0) {
-    setStatus(QStringLiteral("Not applied while running: ") + q(error), true);
+    setStatus(QStringLiteral("Not applied while running: ") + q(error) +
+                  QStringLiteral(" (the panel shows the running design again)"),
+              true);
+    // What is shown is what runs: back to the running design (its own change is empty, so
+    // this offers nothing).
+    controller_->setParameters(r.runningPanel);
     return;
   }
+  r.runningPanel = r.pendingPanel;
   r.retuneTexts[id] = change;
   setStatus(QStringLiteral("Gain change sent to the control thread: ") + q(change), false);
 }
@@ -508,7 +600,17 @@ bool MainWindow::arm() {
 
 bool MainWindow::start() {
   if (running()) return false;
-  if (!run_ && !arm()) return false;
+  // Arming and starting are two deliberate actions: start only what the operator armed.
+  if (tripLatched_) {
+    setStatus(QStringLiteral("Refused: acknowledge the trip first (") + q(tripText_) +
+                  QStringLiteral("), then arm"),
+              true);
+    return false;
+  }
+  if (!run_) {
+    setStatus(QStringLiteral("Refused: arm first (Run > Arm), then start"), true);
+    return false;
+  }
   Run& r = *run_;
   try {
     db::RunSpec spec;
@@ -524,6 +626,7 @@ bool MainWindow::start() {
     appliedRetunes_ = 0;
     const std::string warning = r.loop->start();
     r.started = true;
+    r.runningPanel = controller_->parameters();
     r.wall.start();
     pauseAction_->setChecked(false);
     setStatus(warning.empty() ? QStringLiteral("Running") : q("Running (" + warning + ")"), false);
@@ -558,21 +661,32 @@ void MainWindow::abort() {
 }
 
 void MainWindow::emergencyStop() {
-  if (run_ && run_->supervisor) {
+  if (running()) {
+    // The control thread trips at its next tick; poll() records the trip. Pressed again: the
+    // request is already there, nothing more to do.
     run_->supervisor->emergencyStop();
-    if (!running()) {
-      run_->rig->safeState();
-      run_->supervisor->disarm();
-    }
+    setStatus(QStringLiteral("EMERGENCY STOP"), true);
+    updateButtons();
+    return;
   }
-  if (!running()) {
-    releaseRun();
-    tripLatched_ = true;
-    tripText_ = "emergency_stop: operator";
-    setFitted(supervisorLabel_, QStringLiteral("supervisor: TRIPPED (emergency_stop)"));
-    supervisorLabel_->setStyleSheet(
-        QStringLiteral("QLabel { background: #d00000; color: white; font-weight: bold; }"));
+  if (!run_) {
+    // Nothing armed: no backend is connected, nothing to put in a safe state, nothing to latch
+    // (docs/workbench.md). A latched trip stays as it is.
+    setStatus(tripLatched_ ? QStringLiteral("Emergency stop: the trip is latched already")
+                           : QStringLiteral("Emergency stop: nothing is armed (no rig connected)"),
+              tripLatched_);
+    return;
   }
+  // Armed, not started: the backend goes to its safe state and the trip latches (once).
+  run_->supervisor->emergencyStop();
+  run_->rig->safeState();
+  run_->supervisor->disarm();
+  releaseRun();
+  tripLatched_ = true;
+  tripText_ = "emergency_stop: operator, armed run not started";
+  setFitted(supervisorLabel_, QStringLiteral("supervisor: TRIPPED (emergency_stop)"));
+  supervisorLabel_->setStyleSheet(
+      QStringLiteral("QLabel { background: #d00000; color: white; font-weight: bold; }"));
   setStatus(QStringLiteral("EMERGENCY STOP"), true);
   updateButtons();
 }
@@ -601,6 +715,7 @@ std::size_t MainWindow::plottedSamples() const { return plot_->sampleCount(); }
 
 QString MainWindow::statusMessage() const { return messageLabel_->text(); }
 QString MainWindow::supervisorText() const { return supervisorLabel_->text(); }
+QString MainWindow::messageLog() const { return messages_->toPlainText(); }
 
 bool MainWindow::selectBackend(const std::string& name, const std::string& target) {
   const int index = backend_->findData(q(name));
@@ -657,8 +772,9 @@ void MainWindow::finishRun() {
   plot_->refresh();
   db::RunOutcome outcome;
   outcome.status = storedStatus(result.outcome);
-  if (result.trip.tripped()) outcome.tripReason = hw::describe(result.trip);
-  if (result.outcome == hw::RunOutcome::Aborted) outcome.tripReason = "aborted by the operator";
+  if (result.trip.tripped()) outcome.tripReason = tripText(result.trip);
+  if (result.outcome == hw::RunOutcome::Aborted) outcome.tripReason = abortReason_;
+  abortReason_ = "aborted by the operator";
   outcome.statistics.jitterP50S = result.jitter.p50;
   outcome.statistics.jitterP99S = result.jitter.p99;
   outcome.statistics.jitterP999S = result.jitter.p999;
@@ -693,7 +809,7 @@ void MainWindow::finishRun() {
   setFitted(dropLabel_, QStringLiteral("drops %1").arg(outcome.statistics.drops));
   if (result.outcome == hw::RunOutcome::Tripped) {
     tripLatched_ = true;
-    tripText_ = hw::describe(result.trip);
+    tripText_ = tripText(result.trip);
     // The short name here; the whole record in the message field and the tool tip.
     setFitted(supervisorLabel_, q(std::string("supervisor: TRIPPED (") + result.trip.name() + ")"));
     supervisorLabel_->setToolTip(q(tripText_));
@@ -716,6 +832,16 @@ void MainWindow::finishRun() {
 
 void MainWindow::setStatus(const QString& text, bool error) {
   messageLabel_->setText(text);
+  // The status field is one line and cuts a long refusal: the tool tip and the Messages dock
+  // (wrapped, time-stamped) have it whole.
+  messageLabel_->setToolTip(text);
+  if (messages_ != nullptr && text != lastMessage_) {
+    lastMessage_ = text;
+    messages_->appendHtml(QStringLiteral("<span style=\"color:%1\">%2 %3</span>")
+                              .arg(error ? QStringLiteral("#b00000") : QStringLiteral("#000000"),
+                                   QTime::currentTime().toString(QStringLiteral("HH:mm:ss")),
+                                   text.toHtmlEscaped()));
+  }
   messageLabel_->setStyleSheet(error ? QStringLiteral("QLabel { color: #b00000; }") : QString());
 }
 
@@ -723,7 +849,7 @@ void MainWindow::updateButtons() {
   const bool active = running();
   const bool designOk = controller_->isValid() && trajectory_->feasible();
   armAction_->setEnabled(!active && !run_ && !tripLatched_ && designOk);
-  startAction_->setEnabled(!active && !tripLatched_ && designOk);
+  startAction_->setEnabled(!active && run_ != nullptr && !tripLatched_ && designOk);
   pauseAction_->setEnabled(active);
   abortAction_->setEnabled(active || run_ != nullptr);
   acknowledgeAction_->setEnabled(!active && tripLatched_);
@@ -779,10 +905,48 @@ void MainWindow::restoreSettings() {
                     fast_->isEnabled());
 }
 
+void MainWindow::setQuitQuestion(std::function<bool(const QString&)> ask) {
+  quitQuestion_ = std::move(ask);
+}
+
 void MainWindow::closeEvent(QCloseEvent* event) {
+  if (running() && !quitConfirmed_) {
+    const QString question =
+        QStringLiteral("A run is going (%1 s of %2 s). Stop it (recorded as aborted) and quit?")
+            .arg(static_cast<double>(run_->wall.elapsed()) * 1e-3, 0, 'f', 1)
+            .arg(run_->experiment.loop.duration);
+    if (quitQuestion_) {
+      if (!quitQuestion_(question)) {
+        event->ignore();
+        setStatus(QStringLiteral("Quit cancelled: the run goes on"), false);
+        return;
+      }
+    } else {
+      // Asked without blocking the window: the emergency stop stays clickable meanwhile.
+      event->ignore();
+      QMessageBox* box = widgets::showMessage(this, QMessageBox::Question,
+                                              QStringLiteral("Quit RigBench"), question);
+      box->setStandardButtons(QMessageBox::Yes | QMessageBox::No);
+      box->setDefaultButton(QMessageBox::No);
+      connect(box, &QMessageBox::finished, this, [this](int answer) {
+        if (answer != QMessageBox::Yes) {
+          setStatus(QStringLiteral("Quit cancelled: the run goes on"), false);
+          return;
+        }
+        quitConfirmed_ = true;
+        close();
+      });
+      return;
+    }
+  }
+  quitConfirmed_ = false;
   if (running()) {
+    // Stop safely before anything goes away: abort, wait for the control thread, record.
+    abortReason_ = "aborted: the operator quit the workbench during the run";
     run_->loop->abort();
     finishRun();
+  } else if (run_) {
+    releaseRun();  // an armed run that never started: disarm
   }
   saveSettings();
   QMainWindow::closeEvent(event);

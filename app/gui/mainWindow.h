@@ -10,6 +10,7 @@
 /// configuration kept in QSettings.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -27,9 +28,11 @@ class QLineEdit;
 class QMenu;
 class QDoubleSpinBox;
 class QLabel;
+class QPlainTextEdit;
 class QPushButton;
 class QSettings;
 class QTimer;
+class QToolBar;
 
 namespace rigbench::widgets {
 class BodeView;
@@ -53,7 +56,8 @@ struct MainWindowOptions {
   std::string databasePath;
   /// Settings file (INI); empty: the per-user QSettings of "RigBench/rigbench".
   std::string settingsPath;
-  /// Read the last layout and configuration at start-up (written back at close either way).
+  /// Read the last layout and configuration at start-up (written back when they change and at
+  /// close either way).
   bool restoreSettings = true;
 };
 
@@ -68,6 +72,7 @@ class MainWindow : public QMainWindow {
   widgets::ControllerPanel* controllerPanel() const { return controller_; }
   widgets::TrajectoryDesigner* trajectoryDesigner() const { return trajectory_; }
   widgets::BodeView* bodeView() const { return bode_; }
+  widgets::NyquistView* nyquistView() const { return nyquist_; }
   widgets::LivePlot* livePlot() const { return livePlot_; }
   widgets::RunBrowser* runBrowser() const { return browser_; }
 
@@ -79,14 +84,18 @@ class MainWindow : public QMainWindow {
   /// (false, reason in statusMessage()) for an invalid or infeasible experiment, while a run is
   /// active, or while a trip is unacknowledged.
   bool arm();
-  /// Arms if needed and starts the control thread and the recorder. @return false if refused.
+  /// Starts the armed run (control thread and recorder). Refused (false, the reason in
+  /// statusMessage()) unless arm() succeeded first and no trip is latched: one action never arms
+  /// and starts.
   bool start();
   /// Pauses (true) or resumes the running experiment.
   void pause(bool paused);
   /// Ends the running experiment (outcome aborted).
   void abort();
-  /// The emergency stop: the supervisor trips on the next tick (or, without a run, the backend
-  /// is put in its safe state and the trip is latched). Re-arming needs acknowledgeTrip().
+  /// The emergency stop. Running: the supervisor trips on the next tick. Armed, not started: the
+  /// backend goes to its safe state, the run is disarmed and a trip latches. Nothing armed:
+  /// nothing to stop, no trip (and a latched trip is never latched twice). Re-arming after a trip
+  /// needs acknowledgeTrip().
   void emergencyStop();
   /// Clears a latched trip, so that arm() is allowed again.
   void acknowledgeTrip();
@@ -103,8 +112,19 @@ class MainWindow : public QMainWindow {
   /// The status bar's texts, for tests and scripts.
   QString statusMessage() const;
   QString supervisorText() const;
-  /// The emergency-stop action (shortcuts Esc and F12).
+  /// Every status message so far, one per line with its time (the Messages dock): a long
+  /// refusal is there whole, wrapped.
+  QString messageLog() const;
+  /// The emergency-stop action (Esc and F12 from any window of the application, a modal
+  /// dialog's included; the red button of the window's emergency-stop bar).
   QAction* emergencyStopAction() const { return emergencyStopAction_; }
+  QPushButton* emergencyStopButton() const { return emergencyButton_; }
+  /// Help > About: a non-modal box (deleted when closed), like every dialog of the window, so
+  /// that the emergency-stop button stays clickable.
+  QWidget* showAbout();
+  /// The View menu and the tool-bar context menu: Qt's dock and tool-bar toggles without the
+  /// emergency-stop bar, which cannot be hidden.
+  QMenu* createPopupMenu() override;
 
   /// Gain changes of the running experiment applied by the control thread so far.
   int appliedRetunes() const { return appliedRetunes_; }
@@ -120,6 +140,12 @@ class MainWindow : public QMainWindow {
   /// or a DAQ card, where it is ("HOST:PORT" or a channel-map file; empty keeps the current one).
   /// @return false for a name the list does not have.
   bool selectBackend(const std::string& name, const std::string& target = "");
+
+  /// Replaces the question asked when the window is closed (Ctrl+Q, the window's close button)
+  /// during a run: `ask(question)` returns true to stop the run and quit, false to go on. Without
+  /// one, a non-modal Yes/No box asks. On yes the run is aborted, the control thread joined and
+  /// the run recorded as aborted before the window closes.
+  void setQuitQuestion(std::function<bool(const QString&)> ask);
 
   /// Duration of the next run [s] and whether a lockstep backend runs without the wall clock.
   void setRunDuration(double seconds);
@@ -180,16 +206,23 @@ class MainWindow : public QMainWindow {
   QAction* acknowledgeAction_ = nullptr;
   QAction* emergencyStopAction_ = nullptr;
   QPushButton* emergencyButton_ = nullptr;
+  QToolBar* safetyToolBar_ = nullptr;
   QLabel* rateLabel_ = nullptr;
   QLabel* jitterLabel_ = nullptr;
   QLabel* overrunLabel_ = nullptr;
   QLabel* dropLabel_ = nullptr;
   QLabel* supervisorLabel_ = nullptr;
   QLabel* messageLabel_ = nullptr;
+  QPlainTextEdit* messages_ = nullptr;  // the Messages dock
+  QString lastMessage_;
   QTimer* timer_ = nullptr;
+  QTimer* saveTimer_ = nullptr;  // settings written 300 ms after the last change
 
   int appliedRetunes_ = 0;
   bool tripLatched_ = false;
+  std::function<bool(const QString&)> quitQuestion_;
+  bool quitConfirmed_ = false;
+  std::string abortReason_ = "aborted by the operator";  // of the next aborted run, recorded
   std::string tripText_;
   std::optional<hw::ExperimentResult> lastResult_;
   std::int64_t lastRunId_ = 0;

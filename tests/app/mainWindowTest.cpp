@@ -1,19 +1,32 @@
 #include <algorithm>
+#include <cstdio>
+#include <memory>
 
 #include <gtest/gtest.h>
 
 #include <QAction>
 #include <QApplication>
 #include <QDir>
+#include <QDockWidget>
 #include <QElapsedTimer>
 #include <QFile>
+#include <QGuiApplication>
+#include <QMenu>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QSettings>
+#include <QStatusBar>
+#include <QTabWidget>
 #include <QTemporaryDir>
+#include <QTest>
+#include <QTimer>
 
 #include "app/gui/mainWindow.h"
 #include "db/runDatabase.h"
 #include "widgets/bodeView.h"
 #include "widgets/controllerPanel.h"
 #include "widgets/livePlot.h"
+#include "widgets/nyquistView.h"
 #include "widgets/runBrowser.h"
 #include "widgets/trajectoryDesigner.h"
 
@@ -81,6 +94,7 @@ TEST(MainWindow, ASimulatedRunFromTheUiFillsThePlotAndIsRecordedAsCompleted) {
   MainWindow w(f.options());
   w.show();
   w.setRunDuration(0.5);  // on the wall clock, as an operator runs it
+  ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
   ASSERT_TRUE(w.start()) << w.statusMessage().toStdString();
   EXPECT_TRUE(w.running());
   ASSERT_TRUE(waitForEnd(w, 30000));
@@ -119,6 +133,7 @@ TEST(MainWindow, TheEmergencyStopShortcutTripsTheSupervisorAndBlocksReArming) {
   MainWindow w(f.options());
   w.show();
   w.setRunDuration(30.0);
+  ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
   ASSERT_TRUE(w.start());
   QElapsedTimer t;
   t.start();
@@ -144,6 +159,317 @@ TEST(MainWindow, TheEmergencyStopShortcutTripsTheSupervisorAndBlocksReArming) {
   ASSERT_EQ(runs.size(), 1u);
   EXPECT_EQ(runs[0].status, db::RunStatus::Tripped);
   EXPECT_NE(runs[0].tripReason.find("emergency_stop"), std::string::npos) << runs[0].tripReason;
+  // The operator's stop has no measured value: none is shown, never "operator = nan".
+  EXPECT_EQ(runs[0].tripReason.find("nan"), std::string::npos) << runs[0].tripReason;
+}
+
+TEST(MainWindow, AnInvalidDesignIsNotDrawnAsIfItWereTheLastValidOne) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  ASSERT_EQ(w.bodeView()->annotatedMargins().size(), 1u);
+  widgets::ControllerDesignParameters p = w.controllerPanel()->parameters();
+  p.pdZeta = 0.0;
+  w.controllerPanel()->setParameters(p);
+  EXPECT_TRUE(w.bodeView()->annotatedMargins().empty());
+  EXPECT_NE(w.bodeView()->annotationText().find("Invalid design, nothing drawn: \u03b6 = 0"),
+            std::string::npos)
+      << w.bodeView()->annotationText();
+  EXPECT_TRUE(w.nyquistView()->verdicts().empty());
+  EXPECT_NE(w.nyquistView()->verdictText().find("Invalid design"), std::string::npos)
+      << w.nyquistView()->verdictText();
+  w.show();
+  QApplication::processEvents();
+  w.grab().save(screenshotPath("mainWindow_invalidDesign.png"));
+  p.pdZeta = 0.9;
+  w.controllerPanel()->setParameters(p);
+  EXPECT_EQ(w.bodeView()->annotatedMargins().size(), 1u);
+}
+
+/// Processes events for `ms` milliseconds.
+void spin(int ms) {
+  QElapsedTimer t;
+  t.start();
+  while (t.elapsed() < ms) QApplication::processEvents(QEventLoop::AllEvents, 5);
+}
+
+/// A wall-clock run of 30 s, 200 ms under way.
+void startLongRun(MainWindow& w) {
+  w.show();
+  w.setRunDuration(30.0);
+  ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
+  ASSERT_TRUE(w.start()) << w.statusMessage().toStdString();
+  spin(200);
+  ASSERT_TRUE(w.running());
+}
+
+/// After the stop acted (synchronously), the run must end by the GUI tick after next (40 ms
+/// each); on a loaded machine the timer can fire late, so the bound is 0.5 s of wall clock.
+void expectEmergencyTripSoon(MainWindow& w) {
+  EXPECT_EQ(w.statusMessage(), QStringLiteral("EMERGENCY STOP"));
+  QElapsedTimer t;
+  t.start();
+  while (w.running() && t.elapsed() < 500) QApplication::processEvents(QEventLoop::AllEvents, 5);
+  std::printf("run ended %lld ms after the stop key\n", static_cast<long long>(t.elapsed()));
+  ASSERT_FALSE(w.running());
+  ASSERT_TRUE(w.lastResult().has_value());
+  EXPECT_EQ(w.lastResult()->outcome, hw::RunOutcome::Tripped);
+  EXPECT_EQ(w.lastResult()->trip.what, hw::TripReason::EmergencyStop);
+  EXPECT_TRUE(w.supervisorText().contains(QStringLiteral("emergency_stop")))
+      << w.supervisorText().toStdString();
+}
+
+TEST(MainWindow, F12InsideAModalDialogTripsTheRun) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  startLongRun(w);
+  // Any application-modal dialog (one a library or the platform opens): Qt ignores the blocked
+  // window's shortcuts, application-wide ones too, while it is open.
+  QMessageBox box(QMessageBox::Question, QStringLiteral("modal"), QStringLiteral("modal"),
+                  QMessageBox::Ok, &w);
+  box.setWindowModality(Qt::ApplicationModal);
+  bool checked = false;
+  QTimer::singleShot(100, &box, [&] {
+    EXPECT_EQ(QApplication::activeModalWidget(), &box);
+    QTest::keyClick(&box, Qt::Key_F12);
+    expectEmergencyTripSoon(w);
+    checked = true;
+    box.done(0);
+  });
+  box.exec();
+  EXPECT_TRUE(checked);
+  EXPECT_TRUE(w.tripLatched());
+}
+
+TEST(MainWindow, EscInTheAboutBoxTripsTheRunAndTheBoxBlocksNoWindow) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  startLongRun(w);
+  QWidget* about = w.showAbout();
+  ASSERT_NE(about, nullptr);
+  QApplication::processEvents();
+  // Nothing blocks the main window: its red button takes clicks.
+  EXPECT_EQ(QApplication::activeModalWidget(), nullptr);
+  EXPECT_EQ(QGuiApplication::modalWindow(), nullptr);
+  EXPECT_TRUE(about->isVisible());
+  QTest::keyClick(about, Qt::Key_Escape);
+  expectEmergencyTripSoon(w);
+  EXPECT_TRUE(about->isVisible());  // Esc stopped the rig; it did not close the box
+  about->close();
+}
+
+TEST(MainWindow, TheRedButtonTripsTheRunWhileTheAboutBoxIsOpen) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  startLongRun(w);
+  QWidget* about = w.showAbout();
+  QApplication::processEvents();
+  ASSERT_EQ(QGuiApplication::modalWindow(), nullptr);
+  QTest::mouseClick(w.emergencyStopButton(), Qt::LeftButton);
+  expectEmergencyTripSoon(w);
+  about->close();
+}
+
+TEST(MainWindow, TheEmergencyStopBarCannotBeHiddenFromTheViewMenu) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  std::unique_ptr<QMenu> menu(w.createPopupMenu());
+  ASSERT_NE(menu, nullptr);
+  EXPECT_FALSE(menu->actions().isEmpty());  // the docks' toggles are there
+  for (const QAction* a : menu->actions()) {
+    EXPECT_FALSE(a->text().contains(QStringLiteral("Emergency"), Qt::CaseInsensitive))
+        << a->text().toStdString();
+  }
+}
+
+TEST(MainWindow, CtrlRStartsOnlyARunTheOperatorArmed) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  w.setRunDuration(0.3);
+  w.show();
+  w.activateWindow();
+  ASSERT_TRUE(QTest::qWaitForWindowActive(&w));
+  QTest::keyClick(&w, Qt::Key_R, Qt::ControlModifier);
+  spin(50);
+  EXPECT_FALSE(w.running());  // one key does not arm and start
+  EXPECT_FALSE(w.start());
+  EXPECT_TRUE(w.statusMessage().contains(QStringLiteral("arm first")))
+      << w.statusMessage().toStdString();
+  ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
+  EXPECT_FALSE(w.running());  // arming does not start either
+  QTest::keyClick(&w, Qt::Key_R, Qt::ControlModifier);
+  EXPECT_TRUE(w.running());
+  ASSERT_TRUE(waitForEnd(w, 30000));
+  EXPECT_EQ(w.lastResult()->outcome, hw::RunOutcome::Completed);
+}
+
+TEST(MainWindow, EscWithNothingArmedLatchesNoTripAndOnAnArmedRunLatchesOne) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  w.show();
+  QTest::keyClick(&w, Qt::Key_Escape);
+  QTest::keyClick(&w, Qt::Key_Escape);
+  EXPECT_FALSE(w.tripLatched());  // nothing was armed: nothing to stop
+  EXPECT_TRUE(w.statusMessage().contains(QStringLiteral("nothing is armed")))
+      << w.statusMessage().toStdString();
+  EXPECT_TRUE(w.arm()) << w.statusMessage().toStdString();
+  QTest::keyClick(&w, Qt::Key_Escape);
+  EXPECT_TRUE(w.tripLatched());  // an armed rig was put in its safe state
+  EXPECT_FALSE(w.start());       // disarmed and latched
+  QTest::keyClick(&w, Qt::Key_Escape);
+  EXPECT_TRUE(w.statusMessage().contains(QStringLiteral("latched already")))
+      << w.statusMessage().toStdString();
+  w.acknowledgeTrip();  // one acknowledgement clears it
+  EXPECT_FALSE(w.tripLatched());
+  EXPECT_TRUE(w.arm()) << w.statusMessage().toStdString();
+}
+
+TEST(MainWindow, QuitDuringARunAsksAndOnYesStopsAndRecordsTheRunFirst) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  startLongRun(w);
+  int asked = 0;
+  QString question;
+  w.setQuitQuestion([&](const QString& q) {
+    ++asked;
+    question = q;
+    return false;
+  });
+  EXPECT_FALSE(w.close());  // answered no: the run goes on
+  EXPECT_EQ(asked, 1);
+  EXPECT_TRUE(question.contains(QStringLiteral("Stop it"))) << question.toStdString();
+  EXPECT_TRUE(w.isVisible());
+  EXPECT_TRUE(w.running());
+  w.setQuitQuestion([&](const QString&) {
+    ++asked;
+    return true;
+  });
+  EXPECT_TRUE(w.close());
+  EXPECT_EQ(asked, 2);
+  EXPECT_FALSE(w.running());  // the control thread was joined before the window closed
+  ASSERT_TRUE(w.lastResult().has_value());
+  EXPECT_EQ(w.lastResult()->outcome, hw::RunOutcome::Aborted);
+  EXPECT_LT(w.lastResult()->runTime, 30.0);
+  db::RunDatabase database(f.options().databasePath);
+  const std::vector<db::RunInfo> runs = database.findRuns();
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].status, db::RunStatus::Aborted);
+  EXPECT_NE(runs[0].tripReason.find("quit"), std::string::npos) << runs[0].tripReason;
+}
+
+TEST(MainWindow, QuitWithoutARunDoesNotAsk) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  w.show();
+  int asked = 0;
+  w.setQuitQuestion([&](const QString&) {
+    ++asked;
+    return false;
+  });
+  EXPECT_TRUE(w.close());
+  EXPECT_EQ(asked, 0);
+}
+
+TEST(MainWindow, SwitchingPdToRobustPidToPdWithTheNyquistTabShownDoesNotCrash) {
+  // Reproduced three times by an operator: the Nyquist view's resize handler replotted, the
+  // replot resized the canvas again, and the stack overflowed.
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  w.resize(1366, 768);
+  w.show();
+  QTabWidget* tabs = nullptr;
+  for (QWidget* p = w.nyquistView()->parentWidget(); p != nullptr && tabs == nullptr;
+       p = p->parentWidget()) {
+    tabs = qobject_cast<QTabWidget*>(p);
+  }
+  ASSERT_NE(tabs, nullptr);
+  tabs->setCurrentWidget(w.nyquistView());
+  spin(50);
+  ASSERT_TRUE(w.nyquistView()->isVisible());
+  for (ControllerKind kind : {ControllerKind::RobustPid, ControllerKind::Pd,
+                              ControllerKind::RobustPid, ControllerKind::Pd}) {
+    widgets::ControllerDesignParameters p = w.controllerPanel()->parameters();
+    p.controller = kind;
+    w.controllerPanel()->setParameters(p);
+    spin(50);
+  }
+  EXPECT_TRUE(w.nyquistView()->verdictText().rfind("PD: closed loop stable", 0) == 0)
+      << w.nyquistView()->verdictText();
+  w.grab().save(screenshotPath("mainWindow_nyquistAfterSwitching.png"));
+}
+
+/// The window's smallest size in its current state, printed for the record.
+QSize minimumOf(MainWindow& w, const char* state) {
+  QApplication::processEvents();
+  const QSize m = w.minimumSizeHint().expandedTo(w.minimumSize());
+  std::printf("minimum size %s: %d x %d\n", state, m.width(), m.height());
+  return m;
+}
+
+TEST(MainWindow, FitsALaptopScreenWhileReviewingOverlayingAndAfterRedocking) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  w.show();
+  const QSize laptop(1366, 768);
+  const auto fits = [&laptop](const QSize& m) {
+    return m.width() <= laptop.width() && m.height() <= laptop.height();
+  };
+  EXPECT_TRUE(fits(minimumOf(w, "at start")));
+  w.setRunDuration(0.3);
+  w.setAsFastAsPossible(true);
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
+    ASSERT_TRUE(w.start());
+    ASSERT_TRUE(waitForEnd(w, 30000));
+  }
+  EXPECT_TRUE(fits(minimumOf(w, "after two runs")));
+  const std::int64_t second = w.lastRunId();
+  w.runBrowser()->openRuns({second});
+  EXPECT_TRUE(fits(minimumOf(w, "reviewing a run")));
+  w.runBrowser()->openRuns({second - 1, second});
+  EXPECT_TRUE(fits(minimumOf(w, "overlaying two runs")));
+  for (QDockWidget* dock : w.findChildren<QDockWidget*>()) {
+    dock->setFloating(true);
+    QApplication::processEvents();
+    dock->setFloating(false);
+  }
+  EXPECT_TRUE(fits(minimumOf(w, "after re-docking every dock")));
+  w.resize(laptop);
+  QApplication::processEvents();
+  EXPECT_EQ(w.size(), laptop);
+  // The status bar (rate, overruns, supervisor) is inside the window at that size.
+  EXPECT_LE(w.statusBar()->geometry().bottom(), laptop.height());
+  w.grab().save(screenshotPath("mainWindow_1366x768.png"));
+}
+
+TEST(MainWindow, AChangedSettingIsInTheSettingsFileWithoutClosingTheWindow) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  w.show();
+  widgets::ControllerDesignParameters p = w.controllerPanel()->parameters();
+  p.controller = ControllerKind::HInfLead;
+  p.omegaA = 12.0;
+  w.controllerPanel()->setParameters(p);
+  w.setRunDuration(7.25);
+  spin(600);  // no close: as if the program crashed now
+  ASSERT_TRUE(w.isVisible());
+  QSettings s(QString::fromStdString(f.options().settingsPath), QSettings::IniFormat);
+  const QVariantMap controller = s.value(QStringLiteral("controller")).toMap();
+  EXPECT_EQ(controller.value(QStringLiteral("controller")).toInt(),
+            static_cast<int>(ControllerKind::HInfLead));
+  EXPECT_EQ(controller.value(QStringLiteral("omegaA")).toDouble(), 12.0);
+  EXPECT_EQ(s.value(QStringLiteral("run/duration")).toDouble(), 7.25);
 }
 
 TEST(MainWindow, PauseHoldsTheRunAndAbortRecordsItAsAborted) {
@@ -152,6 +478,7 @@ TEST(MainWindow, PauseHoldsTheRunAndAbortRecordsItAsAborted) {
   MainWindow w(f.options());
   w.show();
   w.setRunDuration(30.0);
+  ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
   ASSERT_TRUE(w.start());
   QElapsedTimer t;
   t.start();
@@ -199,6 +526,7 @@ TEST(MainWindow, AGainChangeWhileRunningIsAppliedAtATickAndRecordedAsAnEvent) {
   MainWindow w(f.options());
   w.show();
   w.setRunDuration(1.5);
+  ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
   ASSERT_TRUE(w.start()) << w.statusMessage().toStdString();
   QElapsedTimer t;
   t.start();
@@ -233,6 +561,7 @@ TEST(MainWindow, AControllerKindChangeWhileRunningIsRefusedWithTheReason) {
   Fixture f;
   MainWindow w(f.options());
   w.setRunDuration(30.0);
+  ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
   ASSERT_TRUE(w.start()) << w.statusMessage().toStdString();
   widgets::ControllerDesignParameters p = w.controllerPanel()->parameters();
   p.controller = ControllerKind::HInfLead;
@@ -241,6 +570,12 @@ TEST(MainWindow, AControllerKindChangeWhileRunningIsRefusedWithTheReason) {
       << w.statusMessage().toStdString();
   EXPECT_TRUE(w.statusMessage().contains(QStringLiteral("disarm")))
       << w.statusMessage().toStdString();
+  // What is shown is what runs: the panel is back on PD, the views with it.
+  EXPECT_EQ(w.controllerPanel()->parameters().controller, ControllerKind::Pd);
+  ASSERT_EQ(w.bodeView()->annotatedMargins().size(), 1u);
+  EXPECT_NEAR(w.bodeView()->annotatedMargins()[0].margins.phaseMarginDeg, 65.68235916, 1e-5);
+  // The refusal stays readable whole, wrapped, in the Messages dock.
+  EXPECT_TRUE(w.messageLog().contains(w.statusMessage())) << w.messageLog().toStdString();
   w.abort();
   ASSERT_TRUE(waitForEnd(w, 30000));
   EXPECT_EQ(w.appliedRetunes(), 0);
@@ -278,6 +613,7 @@ TEST(MainWindow, OpeningAnotherDatabaseRecordsThereAndJoinsTheRecentList) {
     EXPECT_EQ(w.databasePath(), other);
     w.setRunDuration(0.2);
     w.setAsFastAsPossible(true);
+    ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
     ASSERT_TRUE(w.start());
     EXPECT_FALSE(w.openDatabase(f.options().databasePath));  // not while running
     ASSERT_TRUE(waitForEnd(w, 30000));
