@@ -179,7 +179,15 @@ json toJsonValue(const SupervisorLimits& l) {
               {"frozenSamples", l.frozenSamples},
               {"frozenLvdtMotion", number(l.frozenLvdtMotion)},
               {"frozenForceMotion", number(l.frozenForceMotion)},
-              {"watchdogTimeout", number(l.watchdogTimeout)}};
+              {"watchdogTimeout", number(l.watchdogTimeout)},
+              {"linkStartupGrace", number(l.linkStartupGrace)},
+              {"maxSaturationTime", number(l.maxSaturationTime)},
+              {"oscillationCornerHz", number(l.oscillationCornerHz)},
+              {"oscillationAmplitude", number(l.oscillationAmplitude)},
+              {"oscillationSwings", l.oscillationSwings},
+              {"oscillationTime", number(l.oscillationTime)},
+              {"maxTrackingError", number(l.maxTrackingError)},
+              {"trackingErrorTime", number(l.trackingErrorTime)}};
 }
 
 json toJsonValue(const Trip& t) {
@@ -501,6 +509,14 @@ void readLimits(Reader& r, SupervisorLimits* l) {
   r.number("frozenLvdtMotion", &l->frozenLvdtMotion);
   r.number("frozenForceMotion", &l->frozenForceMotion);
   r.number("watchdogTimeout", &l->watchdogTimeout);
+  r.number("linkStartupGrace", &l->linkStartupGrace);
+  r.number("maxSaturationTime", &l->maxSaturationTime);
+  r.number("oscillationCornerHz", &l->oscillationCornerHz);
+  r.number("oscillationAmplitude", &l->oscillationAmplitude);
+  r.integer("oscillationSwings", &l->oscillationSwings);
+  r.number("oscillationTime", &l->oscillationTime);
+  r.number("maxTrackingError", &l->maxTrackingError);
+  r.number("trackingErrorTime", &l->trackingErrorTime);
 }
 
 }  // namespace

@@ -31,7 +31,20 @@ bool SupervisorLimits::isValid(std::string* error) const {
                "must be 0 (off) or >= 2")
       .nonNegative("frozenLvdtMotion", frozenLvdtMotion)
       .nonNegative("frozenForceMotion", frozenForceMotion)
-      .positive("watchdogTimeout", watchdogTimeout);
+      .positive("watchdogTimeout", watchdogTimeout)
+      .positive("linkStartupGrace", linkStartupGrace);
+  // A detector's limit may be +inf (off); its times must be finite.
+  const auto limitOrOff = [&v](const char* field, double value) {
+    v.require(value > 0.0 && !std::isnan(value), field, value, "must be > 0 (inf: off)");
+  };
+  limitOrOff("maxSaturationTime", maxSaturationTime);
+  v.positive("oscillationCornerHz", oscillationCornerHz);
+  limitOrOff("oscillationAmplitude", oscillationAmplitude);
+  v.require(oscillationSwings >= 2 && oscillationSwings <= 32, "oscillationSwings",
+            oscillationSwings, "must lie in [2, 32]")
+      .positive("oscillationTime", oscillationTime);
+  limitOrOff("maxTrackingError", maxTrackingError);
+  v.positive("trackingErrorTime", trackingErrorTime);
   return v.report(error);
 }
 
@@ -63,6 +76,12 @@ const char* toString(TripReason reason) noexcept {
       return "control_law_failure";
     case TripReason::BackendFailure:
       return "backend_failure";
+    case TripReason::ForceSaturation:
+      return "force_saturation";
+    case TripReason::Oscillation:
+      return "oscillation";
+    case TripReason::TrackingError:
+      return "tracking_error";
   }
   return "unknown";
 }
@@ -84,6 +103,8 @@ const SupervisorLimits& validated(const SupervisorLimits& limits) {
   if (!limits.isValid(&error)) throw std::invalid_argument(error);
   return limits;
 }
+
+constexpr double kPi = 3.14159265358979323846;
 
 bool sameBits(double a, double b) noexcept { return std::memcmp(&a, &b, sizeof(double)) == 0; }
 
@@ -125,6 +146,11 @@ void SafetySupervisor::beginRun(double now) noexcept {
   stretchOtherLvdt_.fill(0.0);
   stretchCommand_.fill({0.0, 0.0});
   previousCommand_.fill(0.0);
+  runStart_ = now;
+  haveDynamics_ = false;
+  lastCheck_ = now;
+  saturatedFor_ = previousError_ = highPassed_ = swingPeak_ = trackingFor_ = 0.0;
+  swingSide_ = swingCount_ = swingNext_ = 0;
 }
 
 bool SafetySupervisor::isFresh(const SensorFrame& frame) const noexcept {
@@ -152,9 +178,12 @@ Trip SafetySupervisor::noFreshFrame(double now, std::uint64_t tick) noexcept {
     return raise(make(TripReason::EmergencyStop, "operator", 0, nan, nan, now, tick));
   }
   const double silence = now - lastFreshTime_;
-  if (silence > limits_.watchdogTimeout) {
-    return raise(make(TripReason::CommunicationLost, "frame", 0, silence, limits_.watchdogTimeout,
-                      now, tick));
+  // The start-up grace: a longer silence is allowed while the link's stream settles.
+  const double timeout = now - runStart_ < limits_.linkStartupGrace
+                             ? std::max(limits_.watchdogTimeout, limits_.linkStartupGrace)
+                             : limits_.watchdogTimeout;
+  if (silence > timeout) {
+    return raise(make(TripReason::CommunicationLost, "frame", 0, silence, timeout, now, tick));
   }
   return Trip{};
 }
@@ -281,6 +310,72 @@ Trip SafetySupervisor::limitChecks(const SensorFrame& f, const JointControlOutpu
   return Trip{};
 }
 
+Trip SafetySupervisor::dynamicChecks(const JointControlOutput& out, double now,
+                                     std::uint64_t tick) noexcept {
+  const double error = out.desired.position - out.angle;
+  if (!haveDynamics_) {  // the first checked tick: history starts here
+    haveDynamics_ = true;
+    lastCheck_ = now;
+    previousError_ = error;
+    return Trip{};
+  }
+  const double dt = std::max(0.0, now - lastCheck_);
+  lastCheck_ = now;
+
+  // Sustained saturation: a clock up while clipped, down while not.
+  saturatedFor_ = out.saturated ? saturatedFor_ + dt : std::max(0.0, saturatedFor_ - dt);
+  if (saturatedFor_ > limits_.maxSaturationTime) {
+    const int actuator = std::fabs(out.command.force[1]) > std::fabs(out.command.force[0]) ? 2 : 1;
+    return make(TripReason::ForceSaturation, "saturated time", actuator, saturatedFor_,
+                limits_.maxSaturationTime, now, tick);
+  }
+
+  // Oscillation: first-order high-pass y_k = a (y_{k-1} + e_k - e_{k-1}), a = tau / (tau + dt),
+  // tau = 1 / (2 pi fc); then swings of y across the hysteresis band +-oscillationAmplitude.
+  const bool tracking = !out.contact;  // after contact the law regulates force
+  const double tau = 1.0 / (2.0 * kPi * limits_.oscillationCornerHz);
+  const double a = tau / (tau + dt);
+  highPassed_ = a * (highPassed_ + error - previousError_);
+  previousError_ = error;
+  swingPeak_ = std::max(swingPeak_, std::fabs(highPassed_));
+  const double band = limits_.oscillationAmplitude;
+  const int side = highPassed_ > band ? 1 : highPassed_ < -band ? -1 : 0;
+  if (!tracking) {
+    swingSide_ = swingCount_ = 0;
+  } else if (side != 0 && side != swingSide_) {
+    if (swingSide_ != 0) {  // from one side of the band to the other: a swing
+      swingTimes_[static_cast<std::size_t>(swingNext_)] = now;
+      swingPeaks_[static_cast<std::size_t>(swingNext_)] = swingPeak_;
+      swingNext_ = (swingNext_ + 1) % kMaxSwings;
+      swingCount_ = std::min(swingCount_ + 1, kMaxSwings);
+      const int n = limits_.oscillationSwings;
+      if (swingCount_ >= n) {
+        // The n-th newest swing and the peak over the n swings.
+        double peak = 0.0;
+        int oldest = swingNext_;
+        for (int i = 1; i <= n; ++i) {
+          oldest = (swingNext_ - i + kMaxSwings) % kMaxSwings;
+          peak = std::max(peak, swingPeaks_[static_cast<std::size_t>(oldest)]);
+        }
+        if (now - swingTimes_[static_cast<std::size_t>(oldest)] <= limits_.oscillationTime) {
+          return make(TripReason::Oscillation, "high-passed tracking error", 0, peak, band, now,
+                      tick);
+        }
+      }
+    }
+    swingSide_ = side;
+    swingPeak_ = std::fabs(highPassed_);
+  }
+
+  // Tracking error beyond its limit for trackingErrorTime.
+  trackingFor_ = tracking && std::fabs(error) > limits_.maxTrackingError ? trackingFor_ + dt : 0.0;
+  if (trackingFor_ >= limits_.trackingErrorTime) {
+    return make(TripReason::TrackingError, "tracking error", 0, error, limits_.maxTrackingError,
+                now, tick);
+  }
+  return Trip{};
+}
+
 Trip SafetySupervisor::check(const SensorFrame& frame, const JointControlOutput& output,
                              Status lawStatus, double now, std::uint64_t tick) noexcept {
   if (tripped()) return last_;
@@ -290,6 +385,7 @@ Trip SafetySupervisor::check(const SensorFrame& frame, const JointControlOutput&
   }
   Trip t = sensorSanity(frame, output, now, tick);
   if (!t.tripped()) t = limitChecks(frame, output, lawStatus, now, tick);
+  if (!t.tripped()) t = dynamicChecks(output, now, tick);
 
   // History for the next tick: the watchdog and the frozen-sensor references.
   haveFrame_ = true;

@@ -46,6 +46,39 @@ struct SupervisorLimits {
   /// [s] > 0: longest time without a fresh frame (larger sequence number) before the
   /// communication watchdog trips.
   double watchdogTimeout = 0.05;
+  /// [s] > 0: start-up grace of the link. Until this much loop time has passed since the run
+  /// began, the watchdog trips only on a silence longer than max(watchdogTimeout,
+  /// linkStartupGrace): a rig's first frames may come late (a 51 ms gap was seen at the start of
+  /// an emulator run) while its stream settles.
+  double linkStartupGrace = 0.25;
+
+  // Limit cycles and lost tracking (checked on every fresh frame; `inf` disables a detector).
+  /// [s] > 0, inf disables: sustained force saturation. A saturation clock counts up by the tick's
+  /// time step while a force command is clipped (the control law's `saturated` flag) and down at
+  /// the same rate (not below 0) while none is; it trips `force_saturation` when it passes this.
+  /// Continuous saturation trips after exactly this long; a 50 % duty cycle never.
+  double maxSaturationTime = 0.5;
+  /// [Hz] > 0: corner of the first-order high-pass applied to the tracking error
+  /// e = gamma_des - gamma before the oscillation detector looks at it (removes the slow error
+  /// of a move and a constant offset).
+  double oscillationCornerHz = 5.0;
+  /// [rad] > 0, inf disables: a swing is the high-passed error passing from beyond
+  /// +oscillationAmplitude to beyond -oscillationAmplitude (or back): hysteresis, so noise
+  /// around zero is no swing.
+  double oscillationAmplitude = 0.005;
+  /// Swings, in [2, 32], that make an oscillation when they all fall within oscillationTime;
+  /// `oscillation` trips at the last of them (the first excursion out of the band is no swing). The
+  /// default, 8 swings (4 cycles) within 0.5 s, sees limit cycles from about 8 Hz up; a step
+  /// response (one or two overshoots) never trips.
+  int oscillationSwings = 8;
+  /// [s] > 0: the window that oscillationSwings swings must fall within.
+  double oscillationTime = 0.5;
+  /// [rad] > 0, inf disables: largest |tracking error| |gamma_des - gamma|; `tracking_error`
+  /// trips when it stays above for trackingErrorTime. Both tracking checks are suspended after
+  /// contact (the law then regulates force, not position).
+  double maxTrackingError = 0.1;
+  /// [s] > 0: how long the tracking error must stay above maxTrackingError.
+  double trackingErrorTime = 0.2;
 
   /// @return false, with every broken rule (field, value, rule) in `error`.
   bool isValid(std::string* error) const;
@@ -66,6 +99,9 @@ enum class TripReason : std::uint8_t {
   VelocityLimit,      ///< |joint velocity| above maxVelocity
   ControlLawFailure,  ///< the control law returned an error status (singular, invalid input)
   BackendFailure,     ///< the backend refused a command
+  ForceSaturation,    ///< a force command at its clip limit for longer than maxSaturationTime
+  Oscillation,        ///< the high-passed tracking error swung too often, too far, too fast
+  TrackingError,      ///< |gamma_des - gamma| above maxTrackingError for trackingErrorTime
 };
 
 /// snake_case name ("sensor_frozen", ...), never allocates.
@@ -126,7 +162,8 @@ class SafetySupervisor {
 
   /// Checks one tick, in this order: emergency stop; sensor sanity (not finite, out of range,
   /// frozen); stroke; sensed force; valve current; the control law's status; joint angle; joint
-  /// velocity; force command. A violation calls trip().
+  /// velocity; force command; sustained saturation; oscillation; tracking error. A violation
+  /// calls trip().
   /// @param frame this tick's fresh frame; @param output what the control law computed from it;
   /// @param lawStatus the control law's return value; @param now run time [s]; @param tick index.
   /// @return the latched trip (tripped() false when everything is within its limits).
@@ -169,6 +206,7 @@ class SafetySupervisor {
   Trip limitChecks(const SensorFrame& frame, const JointControlOutput& output, Status lawStatus,
                    double now, std::uint64_t tick) noexcept;
   void updateFrozen(const SensorFrame& frame) noexcept;
+  Trip dynamicChecks(const JointControlOutput& output, double now, std::uint64_t tick) noexcept;
   Trip raise(const Trip& t) noexcept;
 
   SupervisorLimits limits_;
@@ -189,6 +227,24 @@ class SafetySupervisor {
   std::array<double, 4> stretchOtherLvdt_{};
   std::array<std::array<double, 2>, 4> stretchCommand_{};
   std::array<double, 2> previousCommand_{};  // the command written at the previous tick
+  double runStart_ = 0.0;
+  // Limit-cycle detectors: the time of the previous checked tick, the saturation clock, the
+  // high-pass state (previous error and output), the swing detector (side of the hysteresis,
+  // peak since the last swing, a ring of the last swings' times and peaks) and the time the
+  // tracking error has been beyond its limit.
+  static constexpr int kMaxSwings = 32;
+  bool haveDynamics_ = false;
+  double lastCheck_ = 0.0;
+  double saturatedFor_ = 0.0;
+  double previousError_ = 0.0;
+  double highPassed_ = 0.0;
+  int swingSide_ = 0;
+  double swingPeak_ = 0.0;
+  std::array<double, kMaxSwings> swingTimes_{};
+  std::array<double, kMaxSwings> swingPeaks_{};
+  int swingCount_ = 0;  // swings recorded (saturates at kMaxSwings); the newest at swingNext_ - 1
+  int swingNext_ = 0;
+  double trackingFor_ = 0.0;
 };
 
 }  // namespace rigbench::hw

@@ -96,6 +96,14 @@ Experiment unusualExperiment() {
   s.frozenLvdtMotion = 1e-4 / 3.0;
   s.frozenForceMotion = 2.0 / 3.0;
   s.watchdogTimeout = 0.03 / 7.0;
+  s.linkStartupGrace = 0.4 / 3.0;
+  s.maxSaturationTime = 0.7 / 3.0;
+  s.oscillationCornerHz = 7.0 / 3.0;
+  s.oscillationAmplitude = std::numeric_limits<double>::infinity();  // off
+  s.oscillationSwings = 13;
+  s.oscillationTime = 0.13 / 3.0;
+  s.maxTrackingError = 0.2 / 3.0;
+  s.trackingErrorTime = 0.17 / 3.0;
   return e;
 }
 
@@ -183,6 +191,14 @@ void expectSame(const Experiment& a, const Experiment& b) {
   EXPECT_EQ(s.frozenLvdtMotion, t.frozenLvdtMotion);
   EXPECT_EQ(s.frozenForceMotion, t.frozenForceMotion);
   EXPECT_EQ(s.watchdogTimeout, t.watchdogTimeout);
+  EXPECT_EQ(s.linkStartupGrace, t.linkStartupGrace);
+  EXPECT_EQ(s.maxSaturationTime, t.maxSaturationTime);
+  EXPECT_EQ(s.oscillationCornerHz, t.oscillationCornerHz);
+  EXPECT_EQ(s.oscillationAmplitude, t.oscillationAmplitude);
+  EXPECT_EQ(s.oscillationSwings, t.oscillationSwings);
+  EXPECT_EQ(s.oscillationTime, t.oscillationTime);
+  EXPECT_EQ(s.maxTrackingError, t.maxTrackingError);
+  EXPECT_EQ(s.trackingErrorTime, t.trackingErrorTime);
 }
 
 TEST(Experiment, DefaultsAreValid) {

@@ -131,6 +131,7 @@ TEST(SafetySupervisor, AFrameIsFreshOnlyWithANewerSequence) {
 TEST(SafetySupervisor, TheWatchdogTripsOnlyAfterItsTimeout) {
   SupervisorLimits l;
   l.watchdogTimeout = 0.01;
+  l.linkStartupGrace = 0.005;  // over before the silence (the grace has its own test)
   IdealJointRig rig;
   SafetySupervisor s(l, rig);
   s.beginRun(0.0);
@@ -218,6 +219,197 @@ TEST(SafetySupervisor, DescribeNamesWhatWhenValueAndLimit) {
   EXPECT_EQ(describe(t),
             "velocity_limit: joint velocity = 0.5 (limit 0.3) at t = 0.612 s, tick 612");
   EXPECT_EQ(describe(Trip{}), "not tripped");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Limit cycles and lost tracking, on synthetic ticks at 1 kHz. The frozen-sensor rule is off here
+// (the synthetic load cells do not follow the commands).
+
+SupervisorLimits dynamicLimits() {
+  SupervisorLimits l;
+  l.frozenSamples = 0;
+  return l;
+}
+
+/// Feeds `seconds` of ticks at 1 kHz; `at(t)` gives the control law's output at run time t.
+/// @return the first trip (tripped() false if none).
+template <typename Output>
+Trip feed(SafetySupervisor& s, double seconds, Output at) {
+  s.acknowledge();  // a trip of the previous feed
+  s.beginRun(0.0);
+  const auto ticks = static_cast<std::uint64_t>(std::llround(seconds * 1e3));
+  for (std::uint64_t k = 0; k <= ticks; ++k) {
+    const double t = static_cast<double>(k) * 1e-3;
+    const Trip trip = s.check(frame(k + 1), at(t), Status::Ok, t, k);
+    if (trip.tripped()) return trip;
+  }
+  return Trip{};
+}
+
+JointControlOutput tracking(double desired, double angle, bool saturated = false) {
+  JointControlOutput out = output(saturated ? 900.0 : 100.0, saturated ? -700.0 : -100.0);
+  out.desired.position = desired;
+  out.angle = angle;
+  out.saturated = saturated;
+  return out;
+}
+
+TEST(SupervisorLimits, TheLimitCycleDetectorsAreValidatedAndMayBeSwitchedOff) {
+  SupervisorLimits l;
+  l.maxSaturationTime = 0.0;
+  l.oscillationCornerHz = -5.0;
+  l.oscillationAmplitude = std::nan("");
+  l.oscillationSwings = 33;
+  l.oscillationTime = INFINITY;
+  l.maxTrackingError = -0.1;
+  l.trackingErrorTime = 0.0;
+  l.linkStartupGrace = 0.0;
+  std::string error;
+  EXPECT_FALSE(l.isValid(&error));
+  for (const char* expected :
+       {"SupervisorLimits.maxSaturationTime = 0: must be > 0 (inf: off)",
+        "SupervisorLimits.oscillationCornerHz = -5: must be finite and > 0",
+        "SupervisorLimits.oscillationAmplitude = nan: must be > 0 (inf: off)",
+        "SupervisorLimits.oscillationSwings = 33: must lie in [2, 32]",
+        "SupervisorLimits.oscillationTime = inf: must be finite and > 0",
+        "SupervisorLimits.maxTrackingError = -0.1: must be > 0 (inf: off)",
+        "SupervisorLimits.trackingErrorTime = 0: must be finite and > 0",
+        "SupervisorLimits.linkStartupGrace = 0: must be finite and > 0"}) {
+    EXPECT_NE(error.find(expected), std::string::npos) << expected << " not in: " << error;
+  }
+  SupervisorLimits off;
+  off.maxSaturationTime = off.oscillationAmplitude = off.maxTrackingError = INFINITY;
+  EXPECT_TRUE(off.isValid(&error)) << error;
+}
+
+TEST(SafetySupervisor, ContinuousSaturationTripsAfterMaxSaturationTime) {
+  IdealJointRig rig;
+  SupervisorLimits l = dynamicLimits();
+  l.maxSaturationTime = 0.5;
+  SafetySupervisor s(l, rig);
+  // Saturated from t = 0.2 s on: the clock passes 0.5 s at t = 0.7 s (within one tick).
+  const Trip t = feed(s, 2.0, [](double time) { return tracking(0.0, 0.0, time >= 0.2); });
+  ASSERT_EQ(t.what, TripReason::ForceSaturation) << describe(t);
+  EXPECT_STREQ(t.name(), "force_saturation");
+  EXPECT_NEAR(t.time, 0.7, 1.5e-3);
+  EXPECT_EQ(t.limit, 0.5);
+  EXPECT_GT(t.value, 0.5);
+  EXPECT_EQ(t.actuator, 1);  // |900| > |-700|
+  EXPECT_EQ(rig.safeStateCalls(), 1);
+}
+
+TEST(SafetySupervisor, SaturationHalfOfTheTimeOrInShortBurstsNeverTrips) {
+  IdealJointRig rig;
+  SafetySupervisor s(dynamicLimits(), rig);
+  // Every other tick for 5 s: the clock goes up and down by one tick.
+  EXPECT_FALSE(feed(s, 5.0, [](double t) {
+                 return tracking(0.0, 0.0, std::lround(t * 1e3) % 2 == 0);
+               }).tripped());
+  // 0.4 s bursts (below 0.5 s) every second.
+  EXPECT_FALSE(
+      feed(s, 5.0, [](double t) { return tracking(0.0, 0.0, std::fmod(t, 1.0) < 0.4); }).tripped());
+}
+
+TEST(SafetySupervisor, ALimitCycleOfTheTrackingErrorTripsAtItsEighthSwing) {
+  IdealJointRig rig;
+  SafetySupervisor s(dynamicLimits(), rig);  // 5 Hz high-pass, +-5 mrad, 8 swings in 0.5 s
+  // A 20 Hz, 20 mrad limit cycle from t = 1 s (high-passed: 19.4 mrad, 14 deg ahead). The
+  // high-passed error first leaves the band at about t = 1.001 s and swings to the other side
+  // every half period (25 ms) after that: the 8th swing, and the trip, come near
+  // t = 1.001 + 8 x 0.025 = 1.201 s.
+  const Trip t = feed(s, 3.0, [](double time) {
+    const double e =
+        time >= 1.0 ? 0.02 * std::sin(2.0 * 3.141592653589793 * 20.0 * (time - 1.0)) : 0.0;
+    return tracking(0.3, 0.3 - e);
+  });
+  ASSERT_EQ(t.what, TripReason::Oscillation) << describe(t);
+  EXPECT_STREQ(t.name(), "oscillation");
+  EXPECT_GT(t.time, 1.19);
+  EXPECT_LT(t.time, 1.21);
+  // The peak of the high-passed error: its steady 19.4 mrad, a little more in the first cycles
+  // (the start transient of the high-pass).
+  EXPECT_GT(t.value, 0.0194);
+  EXPECT_LT(t.value, 0.022);
+  EXPECT_EQ(t.limit, 0.005);
+}
+
+TEST(SafetySupervisor, ASlowTrackingErrorAStepAndSmallNoiseAreNoOscillation) {
+  IdealJointRig rig;
+  SafetySupervisor s(dynamicLimits(), rig);
+  constexpr double kTwoPi = 2.0 * 3.141592653589793;
+  // 30 mrad at 0.5 Hz (a lagging move): the 5 Hz high-pass leaves 3 mrad, inside the band.
+  EXPECT_FALSE(feed(s, 6.0, [=](double t) {
+                 return tracking(0.3, 0.3 - 0.03 * std::sin(kTwoPi * 0.5 * t));
+               }).tripped());
+  // A 0.2 rad step of the desired angle with a damped response (two overshoots): at most three
+  // swings.
+  EXPECT_FALSE(feed(s, 3.0, [=](double t) {
+                 const double u = t - 1.0;
+                 const double angle =
+                     u < 0.0 ? 0.2 : 0.4 - 0.2 * std::exp(-4.0 * u) * std::cos(kTwoPi * 2.0 * u);
+                 return tracking(u < 0.0 ? 0.2 : 0.4, angle);
+               }).tripped());
+  // 1 mrad of 100 Hz noise: inside the band, however often it changes sign.
+  EXPECT_FALSE(feed(s, 2.0, [=](double t) {
+                 return tracking(0.3, 0.3 + 0.001 * std::sin(kTwoPi * 100 * t));
+               }).tripped());
+  // 12 mrad at 4 Hz (slower than the detector's band): attenuated to 7.6 mrad, 8 swings take
+  // 0.875 s > 0.5 s.
+  EXPECT_FALSE(feed(s, 4.0, [=](double t) {
+                 return tracking(0.3, 0.3 + 0.012 * std::sin(kTwoPi * 4 * t));
+               }).tripped());
+}
+
+TEST(SafetySupervisor, ATrackingErrorBeyondItsLimitForTrackingErrorTimeTrips) {
+  IdealJointRig rig;
+  SafetySupervisor s(dynamicLimits(), rig);  // 0.1 rad for 0.2 s
+  // 0.15 rad behind from t = 1 s (a stalled arm): trips at t = 1.2 s.
+  const Trip t = feed(s, 3.0, [](double time) { return tracking(0.4, time >= 1.0 ? 0.25 : 0.4); });
+  ASSERT_EQ(t.what, TripReason::TrackingError) << describe(t);
+  EXPECT_STREQ(t.name(), "tracking_error");
+  EXPECT_NEAR(t.time, 1.2, 1.5e-3);
+  EXPECT_NEAR(t.value, 0.15, 1e-12);
+  EXPECT_EQ(t.limit, 0.1);
+  // 0.15 s beyond the limit, then back: no trip.
+  EXPECT_FALSE(feed(s, 3.0, [](double time) {
+                 return tracking(0.4, time >= 1.0 && time < 1.15 ? 0.28 : 0.4 - 0.001 * time);
+               }).tripped());
+}
+
+TEST(SafetySupervisor, AfterContactTheTrackingChecksAreSuspended) {
+  IdealJointRig rig;
+  SafetySupervisor s(dynamicLimits(), rig);
+  // The arm blocked by an obstacle 0.3 rad short of the desired angle, contact detected.
+  EXPECT_FALSE(feed(s, 2.0, [](double) {
+                 JointControlOutput out = tracking(0.5, 0.2);
+                 out.contact = true;
+                 return out;
+               }).tripped());
+}
+
+TEST(SafetySupervisor, TheWatchdogAllowsTheLinkStartupGraceAtTheStartOfARun) {
+  IdealJointRig rig;
+  SupervisorLimits l;
+  l.watchdogTimeout = 0.05;
+  l.linkStartupGrace = 0.25;
+  SafetySupervisor s(l, rig);
+  s.beginRun(0.0);
+  // No frame for 0.2 s at the start (beyond the 50 ms watchdog, within the grace): no trip.
+  EXPECT_FALSE(s.noFreshFrame(0.2, 200).tripped());
+  EXPECT_FALSE(s.check(frame(1), output(), Status::Ok, 0.2, 200).tripped());
+  EXPECT_FALSE(s.noFreshFrame(0.24, 240).tripped());
+  // After the grace the watchdog is 50 ms again.
+  EXPECT_FALSE(s.check(frame(2), output(), Status::Ok, 0.3, 300).tripped());
+  const Trip t = s.noFreshFrame(0.351, 351);
+  EXPECT_EQ(t.what, TripReason::CommunicationLost);
+  EXPECT_EQ(t.limit, 0.05);
+  // No frame at all: the longest silence allowed at the start is the grace itself.
+  SafetySupervisor fresh(l, rig);
+  fresh.beginRun(0.0);
+  EXPECT_FALSE(fresh.noFreshFrame(0.249, 249).tripped());
+  const Trip g = fresh.noFreshFrame(0.2501, 250);
+  EXPECT_EQ(g.what, TripReason::CommunicationLost);
+  EXPECT_DOUBLE_EQ(g.value, 0.2501);
 }
 
 }  // namespace
