@@ -33,6 +33,7 @@ bool Experiment::isValid(std::string* error) const {
   check(trajectory.isValid(&part), "trajectory");
   check(loop.isValid(&part), "loop");
   check(limits.isValid(&part), "limits");
+  check(checks.isValid(&part), "checks");
   if (loop.rateHz > 0.0) {
     const double period = 1.0 / loop.rateHz;
     auto samePeriod = [&](const char* field, double t) {
@@ -190,6 +191,12 @@ json toJsonValue(const SupervisorLimits& l) {
               {"trackingErrorTime", number(l.trackingErrorTime)}};
 }
 
+json toJsonValue(const RunChecks& c) {
+  return json{{"plantInertia", number(c.plantInertia)},
+              {"maxCrossoverFraction", number(c.maxCrossoverFraction)},
+              {"settleMargin", number(c.settleMargin)}};
+}
+
 json toJsonValue(const Trip& t) {
   return json{{"what", t.name()},        {"signal", t.signal}, {"actuator", t.actuator},
               {"time", number(t.time)},  {"tick", t.tick},     {"value", number(t.value)},
@@ -207,7 +214,9 @@ std::string toJson(const Experiment& e) {
          {"law", toJsonValue(e.law)},
          {"trajectory", toJsonValue(e.trajectory)},
          {"loop", toJsonValue(e.loop)},
-         {"limits", toJsonValue(e.limits)}};
+         {"limits", toJsonValue(e.limits)},
+         {"checks", toJsonValue(e.checks)},
+         {"overrideDesignCheck", e.overrideDesignCheck}};
   return j.dump(2);
 }
 
@@ -519,6 +528,12 @@ void readLimits(Reader& r, SupervisorLimits* l) {
   r.number("trackingErrorTime", &l->trackingErrorTime);
 }
 
+void readChecks(Reader& r, RunChecks* c) {
+  r.number("plantInertia", &c->plantInertia);
+  r.number("maxCrossoverFraction", &c->maxCrossoverFraction);
+  r.number("settleMargin", &c->settleMargin);
+}
+
 }  // namespace
 
 Experiment experimentFromJson(const std::string& text) {
@@ -544,12 +559,32 @@ Experiment experimentFromJson(const std::string& text) {
   r.object("trajectory", [&e](Reader& t) { readTrajectory(t, &e.trajectory); });
   r.object("loop", [&e](Reader& l) { readLoop(l, &e.loop); });
   r.object("limits", [&e](Reader& l) { readLimits(l, &e.limits); });
+  r.object("checks", [&e](Reader& c) { readChecks(c, &e.checks); });
+  r.boolean("overrideDesignCheck", &e.overrideDesignCheck);
   r.finish();
   return e;
 }
 
 // ---------------------------------------------------------------------------------------------
 // Running
+
+PreRunVerdict preRunCheck(const Experiment& e) {
+  PreRunVerdict v;
+  v.design = checkDesign(e.law, e.loop.rateHz, e.checks);
+  if (v.design.passed()) {
+    v.reason = v.design.reason;
+  } else if (e.overrideDesignCheck) {
+    v.overridden = true;
+    v.reason = "design check overridden by the operator: " + v.design.reason;
+  } else {
+    v.refused = true;
+    std::string why = v.design.reason;
+    if (!why.empty() && why.back() == '.') why.pop_back();
+    v.reason = "the design check failed: " + why +
+               "; to run it anyway: --override-design-check (recorded with the run)";
+  }
+  return v;
+}
 
 ExperimentResult runExperiment(const Experiment& experiment, RigInterface& rig,
                                Telemetry& telemetry) {
@@ -559,11 +594,24 @@ ExperimentResult runExperiment(const Experiment& experiment, RigInterface& rig,
     throw std::invalid_argument("Experiment.backend = '" + experiment.backend +
                                 "': the rig given is '" + rig.name() + "'");
   }
+  const PreRunVerdict verdict = preRunCheck(experiment);
+  if (verdict.refused) {
+    ExperimentResult refused;
+    refused.outcome = RunOutcome::Refused;
+    refused.rateHz = experiment.loop.rateHz;
+    refused.asFastAsPossible = experiment.loop.asFastAsPossible;
+    refused.warning = "arm refused: " + verdict.reason;
+    return refused;
+  }
   const std::unique_ptr<Trajectory> trajectory = makeTrajectory(experiment.trajectory);
   JointControlLaw law(experiment.law, *trajectory);
   SafetySupervisor supervisor(experiment.limits, rig);
   ControlLoop loop(experiment.loop, law, supervisor, rig, telemetry);
-  return loop.run();
+  ExperimentResult result = loop.run();
+  if (verdict.overridden) {
+    result.warning = verdict.reason + (result.warning.empty() ? "" : "; " + result.warning);
+  }
+  return result;
 }
 
 }  // namespace rigbench::hw

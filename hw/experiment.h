@@ -9,6 +9,7 @@
 #include "core/control/jointControlLaw.h"
 #include "core/control/rigInterface.h"
 #include "hw/controlLoop.h"
+#include "hw/designCheck.h"
 #include "hw/runResult.h"
 #include "hw/safetySupervisor.h"
 #include "hw/telemetry.h"
@@ -34,6 +35,10 @@ struct Experiment {
   TrajectorySpec trajectory;
   ControlLoopConfig loop;  ///< rate, duration, scheduling
   SupervisorLimits limits;
+  RunChecks checks;  ///< rules of the pre-run checks (design check, run long enough for its move)
+  /// Run even when the design check fails (the operator's explicit decision). Stored with the
+  /// experiment, so every recorded run says whether it was overridden.
+  bool overrideDesignCheck = false;
 
   /// Every part valid, and every sample time of the control law (velocity estimator, PID,
   /// H-inf lead) equal to the loop period 1 / loop.rateHz (relative 1e-9).
@@ -54,8 +59,26 @@ Experiment experimentFromJson(const std::string& text);
 /// JSON of a result (outcome, trip, jitter, counts, drops, warnings); for reports.
 std::string toJson(const ExperimentResult& result);
 
-/// Runs an experiment on a backend: validates it, builds its trajectory, control law, supervisor
-/// and loop, runs to the end and returns the result. Setup code; blocks for the run.
+/// The verdict of the pre-run design check of an experiment (hw/designCheck.h: its law at its
+/// loop rate, with its checks).
+struct PreRunVerdict {
+  bool refused = false;     ///< the design failed and was not overridden: do not arm
+  bool overridden = false;  ///< the design failed and overrideDesignCheck is set: arm, and say so
+  /// For a refusal "the design check failed: <reason> (override: --override-design-check)";
+  /// for an override "design check overridden by the operator: <reason>"; else the passing
+  /// verdict with its margins.
+  std::string reason;
+  SampledLoopCheck design;
+};
+
+/// Checks an experiment's design before it is armed. Setup code.
+/// @throws std::invalid_argument as checkDesign().
+PreRunVerdict preRunCheck(const Experiment& experiment);
+
+/// Runs an experiment on a backend: validates it, checks its design (preRunCheck: a refused
+/// design ends with outcome Refused and the reason in the warning, nothing armed; an overridden
+/// one runs with the reason at the head of the warning), builds its trajectory, control law,
+/// supervisor and loop, runs to the end and returns the result. Setup code; blocks for the run.
 /// @throws std::invalid_argument for an invalid experiment or when rig.name() differs from
 ///   experiment.backend.
 ExperimentResult runExperiment(const Experiment& experiment, RigInterface& rig,

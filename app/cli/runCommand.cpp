@@ -39,6 +39,7 @@ struct RunOptions {
   bool noFeedforward = false;
   bool realtime = false;
   bool noRecord = false;
+  bool overrideDesignCheck = false;
   std::string db;
   std::string notes;
   std::vector<std::string> tags;
@@ -102,6 +103,7 @@ hw::Experiment buildExperiment(const RunOptions& o) {
     throw std::invalid_argument("--trajectory = '" + o.trajectory +
                                 "': use standard, via_points, step, sinusoid, chirp or prbs");
   }
+  if (o.overrideDesignCheck) e.overrideDesignCheck = true;
   // The sim backend runs in lockstep: as fast as possible unless the wall clock is asked for.
   // Every other backend (a rig on its own clock) runs on the wall clock.
   e.loop.asFastAsPossible = !o.realtime && o.backend == "sim";
@@ -254,6 +256,9 @@ void addRunCommand(CLI::App& app) {
   cmd->add_flag("--no-feedforward", o->noFeedforward, "Do not feed gamma_des'' forward");
   cmd->add_flag("--realtime", o->realtime,
                 "Run on the wall clock (else lockstep, as fast as possible)");
+  cmd->add_flag("--override-design-check", o->overrideDesignCheck,
+                "Run a design that fails the sampled-loop check (unstable at the loop rate, or a "
+                "crossover beyond 0.2 pi/T); the override is recorded with the run");
   cmd->add_option("--db", o->db, "Run database (default: " + db::defaultDatabasePath(false) + ")");
   cmd->add_flag("--no-record", o->noRecord, "Do not record the run");
   cmd->add_option("--notes", o->notes, "Notes stored with the run");

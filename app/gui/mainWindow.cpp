@@ -476,6 +476,9 @@ bool MainWindow::arm() {
     run->experiment = currentExperiment();
     std::string error;
     if (!run->experiment.isValid(&error)) throw std::invalid_argument(error);
+    // The sampled loop must be stable with a crossover the loop rate supports (hw/designCheck.h).
+    const hw::PreRunVerdict verdict = hw::preRunCheck(run->experiment);
+    if (verdict.refused) throw std::invalid_argument(verdict.reason);
     run->trajectory = hw::makeTrajectory(run->experiment.trajectory);
     BackendOptions where;
     where.initialAngle = run->trajectory->sample(0.0).position;

@@ -85,6 +85,16 @@ SessionResult ExperimentSession::run() {
     throw std::invalid_argument("Experiment.backend = '" + experiment_.backend +
                                 "': the rig given is '" + rig_.name() + "'");
   }
+  // The design is checked before anything is armed or recorded: a refusal records no run.
+  const hw::PreRunVerdict verdict = hw::preRunCheck(experiment_);
+  if (verdict.refused) {
+    SessionResult refused;
+    refused.result.outcome = hw::RunOutcome::Refused;
+    refused.result.rateHz = experiment_.loop.rateHz;
+    refused.result.asFastAsPossible = experiment_.loop.asFastAsPossible;
+    refused.result.warning = "arm refused: " + verdict.reason;
+    return refused;
+  }
   const std::unique_ptr<Trajectory> trajectory = hw::makeTrajectory(experiment_.trajectory);
   JointControlLaw law(experiment_.law, *trajectory);
   hw::SafetySupervisor supervisor(experiment_.limits, rig_);
@@ -106,6 +116,10 @@ SessionResult ExperimentSession::run() {
     spec.notes = options_.notes;
     spec.tags = options_.tags;
     out.run = recorder->begin(spec, recordedChannels(experiment_.loop.rateHz));
+    // The override is in the stored experiment JSON; the event puts the reason on the run.
+    if (verdict.overridden) {
+      recorder->addEvent({0, 0.0, db::EventKind::Annotation, verdict.reason, ""});
+    }
   }
 
   std::atomic<bool> finished{false};
@@ -157,6 +171,10 @@ SessionResult ExperimentSession::run() {
   }
   finished.store(true, std::memory_order_release);
   pump.join();
+  if (verdict.overridden) {
+    out.result.warning =
+        verdict.reason + (out.result.warning.empty() ? "" : "; " + out.result.warning);
+  }
 
   if (recorder) {
     db::RunOutcome outcome;

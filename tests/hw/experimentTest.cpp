@@ -104,6 +104,10 @@ Experiment unusualExperiment() {
   s.oscillationTime = 0.13 / 3.0;
   s.maxTrackingError = 0.2 / 3.0;
   s.trackingErrorTime = 0.17 / 3.0;
+  e.checks.plantInertia = 0.7 / 3.0;
+  e.checks.maxCrossoverFraction = 0.5 / 3.0;
+  e.checks.settleMargin = 0.1 / 3.0;
+  e.overrideDesignCheck = true;
   return e;
 }
 
@@ -199,6 +203,10 @@ void expectSame(const Experiment& a, const Experiment& b) {
   EXPECT_EQ(s.oscillationTime, t.oscillationTime);
   EXPECT_EQ(s.maxTrackingError, t.maxTrackingError);
   EXPECT_EQ(s.trackingErrorTime, t.trackingErrorTime);
+  EXPECT_EQ(a.checks.plantInertia, b.checks.plantInertia);
+  EXPECT_EQ(a.checks.maxCrossoverFraction, b.checks.maxCrossoverFraction);
+  EXPECT_EQ(a.checks.settleMargin, b.checks.settleMargin);
+  EXPECT_EQ(a.overrideDesignCheck, b.overrideDesignCheck);
 }
 
 TEST(Experiment, DefaultsAreValid) {

@@ -55,6 +55,7 @@ TEST(LimitCycleSupervision, PdWithKp1e8TripsOnSaturationOrOscillationWithinASeco
   const sim::JointSimulatorConfig config = sim::loadJointSimulatorConfig(sim::defaultRigFile());
   Experiment e = simulated(config, ControllerKind::Pd, 8.0);
   e.law.pd.gains.kp = 1e8;
+  e.overrideDesignCheck = true;  // the design check refuses it; the supervisor is tested here
   const Observed o = run(e, config);
   ASSERT_EQ(o.result.outcome, RunOutcome::Tripped) << "the limit cycle ran to the end";
   const TripReason why = o.result.trip.what;
