@@ -220,6 +220,7 @@ LoopRun controlLoop(const Options& o) {
   e.trajectory.duration = o.seconds;
   e.loop.rateHz = o.rateHz;
   e.loop.duration = o.seconds;
+  e.checks.settleMargin = 0.0;  // the sinusoid runs to the end of the run: nothing to settle
   e.loop.realtimePriority = o.realtime;
   e.loop.cpu = o.cpu;
 

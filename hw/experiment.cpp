@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -30,10 +31,25 @@ bool Experiment::isValid(std::string* error) const {
   v.require(knownLoop, "forceLoop", 0.0,
             "'" + forceLoop + "' must be one of open_loop, proportional, lead_lag");
   check(law.isValid(&part), "law");
-  check(trajectory.isValid(&part), "trajectory");
+  const bool trajectoryOk = trajectory.isValid(&part);
+  check(trajectoryOk, "trajectory");
   check(loop.isValid(&part), "loop");
   check(limits.isValid(&part), "limits");
-  check(checks.isValid(&part), "checks");
+  const bool checksOk = checks.isValid(&part);
+  check(checksOk, "checks");
+  // A run shorter than its move would end with the arm in motion.
+  if (trajectoryOk && checksOk && std::isfinite(loop.duration)) {
+    const double move = makeTrajectory(trajectory)->duration();
+    const double needed = move + checks.settleMargin;
+    if (loop.duration < needed) {
+      std::ostringstream rule;
+      rule << "the run is shorter than its move: the trajectory (" << toString(trajectory.kind)
+           << ") lasts " << move << " s, and the run must last at least that plus the settle "
+           << "margin checks.settleMargin = " << checks.settleMargin << " s, " << needed
+           << " s, to end with the arm at rest";
+      v.require(false, "duration", loop.duration, rule.str());
+    }
+  }
   if (loop.rateHz > 0.0) {
     const double period = 1.0 / loop.rateHz;
     auto samePeriod = [&](const char* field, double t) {

@@ -40,8 +40,10 @@ struct Experiment {
   /// experiment, so every recorded run says whether it was overridden.
   bool overrideDesignCheck = false;
 
-  /// Every part valid, and every sample time of the control law (velocity estimator, PID,
-  /// H-inf lead) equal to the loop period 1 / loop.rateHz (relative 1e-9).
+  /// Every part valid, every sample time of the control law (velocity estimator, PID,
+  /// H-inf lead) equal to the loop period 1 / loop.rateHz (relative 1e-9), and a run long enough
+  /// for its move: loop.duration >= the trajectory's duration + checks.settleMargin (the
+  /// message names both times).
   /// @return false, with every broken rule (field, value, rule) in `error`.
   bool isValid(std::string* error) const;
 };

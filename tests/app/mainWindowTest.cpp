@@ -80,16 +80,18 @@ TEST(MainWindow, ASimulatedRunFromTheUiFillsThePlotAndIsRecordedAsCompleted) {
   Fixture f;
   MainWindow w(f.options());
   w.show();
-  w.setRunDuration(0.5);  // on the wall clock, as an operator runs it
+  // On the wall clock, as an operator runs it; the standard trajectory's 2.25 s and the 0.25 s
+  // settle margin (a shorter run is refused).
+  w.setRunDuration(2.5);
   ASSERT_TRUE(w.start()) << w.statusMessage().toStdString();
   EXPECT_TRUE(w.running());
   ASSERT_TRUE(waitForEnd(w, 30000));
   ASSERT_TRUE(w.lastResult().has_value());
   EXPECT_EQ(w.lastResult()->outcome, hw::RunOutcome::Completed) << w.statusMessage().toStdString();
   EXPECT_EQ(w.plottedSamples(), w.lastResult()->ticks);
-  // Every period of the 0.5 s at 1 kHz is a tick or a period skipped after an overrun (a loaded
+  // Every period of the 2.5 s at 1 kHz is a tick or a period skipped after an overrun (a loaded
   // machine); every tick is plotted.
-  EXPECT_EQ(w.lastResult()->ticks + w.lastResult()->skippedPeriods, 500u);
+  EXPECT_EQ(w.lastResult()->ticks + w.lastResult()->skippedPeriods, 2500u);
   EXPECT_GT(w.plottedSamples(), 250u);
   EXPECT_EQ(w.livePlot()->collectedSamples() + w.livePlot()->drops(), w.lastResult()->ticks);
   EXPECT_GT(w.livePlot()->bufferedSamples(), 0u);
@@ -198,7 +200,7 @@ TEST(MainWindow, AGainChangeWhileRunningIsAppliedAtATickAndRecordedAsAnEvent) {
   Fixture f;
   MainWindow w(f.options());
   w.show();
-  w.setRunDuration(1.5);
+  w.setRunDuration(2.5);
   ASSERT_TRUE(w.start()) << w.statusMessage().toStdString();
   QElapsedTimer t;
   t.start();
@@ -276,7 +278,7 @@ TEST(MainWindow, OpeningAnotherDatabaseRecordsThereAndJoinsTheRecentList) {
     MainWindow w(f.options());
     ASSERT_TRUE(w.openDatabase(other)) << w.statusMessage().toStdString();
     EXPECT_EQ(w.databasePath(), other);
-    w.setRunDuration(0.2);
+    w.setRunDuration(2.5);
     w.setAsFastAsPossible(true);
     ASSERT_TRUE(w.start());
     EXPECT_FALSE(w.openDatabase(f.options().databasePath));  // not while running

@@ -6,7 +6,7 @@ set(db "${work}/runs.db")
 
 execute_process(COMMAND bash "${HELPER}" "${work}" 0 "${EMULATOR}" --seed 3 --
                         "${CLI}" run --backend emulator --rig-address @ADDRESS@ --db "${db}"
-                        --controller pid --duration 1.0 --tag emulator
+                        --controller pid --duration 2.5 --tag emulator
                 OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "run on the emulator exited with ${rc}\n${out}\n${err}")
@@ -29,8 +29,8 @@ endif()
 # bound leaves room for a loaded machine.
 string(REGEX MATCH "recorded     run 1 \\(([0-9]+) frames\\)" _ "${out}")
 set(frames "${CMAKE_MATCH_1}")
-if(frames LESS 700)
-  message(FATAL_ERROR "only ${frames} of about 1000 frames recorded:\n${out}")
+if(frames LESS 1750)
+  message(FATAL_ERROR "only ${frames} of about 2500 frames recorded:\n${out}")
 endif()
 
 execute_process(COMMAND "${CLI}" show --db "${db}" 1 --json OUTPUT_VARIABLE show RESULT_VARIABLE rc)
@@ -48,7 +48,7 @@ endif()
 
 # Nobody answering at the address: refused with the clear message, exit code 7.
 execute_process(COMMAND "${CLI}" run --backend emulator --rig-address 127.0.0.1:9 --no-record
-                        --duration 0.5
+                        --duration 2.5
                 OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
 string(FIND "${out}" "no rig-emulator answered at 127.0.0.1:9 within 500 ms" at)
 if(NOT rc EQUAL 7 OR at EQUAL -1)

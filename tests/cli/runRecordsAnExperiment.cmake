@@ -5,13 +5,13 @@ file(REMOVE_RECURSE "${work}")
 file(MAKE_DIRECTORY "${work}")
 set(db "${work}/runs.db")
 
-execute_process(COMMAND "${CLI}" run --db "${db}" --controller pid --duration 1.0
+execute_process(COMMAND "${CLI}" run --db "${db}" --controller pid --duration 2.5
                         --write-config "${work}/experiment.json" --tag ci
                 OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "run exited with ${rc}\n${out}\n${err}")
 endif()
-foreach(expected "outcome      completed" "ticks        1000" "overruns" "drops" "recorded     run 1 (1000 frames)")
+foreach(expected "outcome      completed" "ticks        2500" "overruns" "drops" "recorded     run 1 (2500 frames)")
   string(FIND "${out}" "${expected}" at)
   if(at EQUAL -1)
     message(FATAL_ERROR "run output lacks '${expected}':\n${out}")
@@ -23,7 +23,7 @@ string(JSON outcome GET "${show}" status)
 string(JSON samples GET "${show}" sample_count)
 string(JSON controller GET "${show}" controller)
 string(JSON channels LENGTH "${show}" channels)
-if(NOT outcome STREQUAL "completed" OR NOT samples EQUAL 1000 OR NOT controller STREQUAL "pid"
+if(NOT outcome STREQUAL "completed" OR NOT samples EQUAL 2500 OR NOT controller STREQUAL "pid"
    OR channels LESS 13)
   message(FATAL_ERROR "stored run: ${outcome}, ${samples} samples, ${controller}, ${channels} channels")
 endif()

@@ -348,19 +348,41 @@ TEST(Experiment, InvalidPartsAreNamed) {
   }
 }
 
+TEST(Experiment, ARunShorterThanItsMoveIsRefusedNamingBothTimes) {
+  Experiment e;  // the standard trajectory: 2.25 s
+  e.loop.duration = 1.0;
+  std::string error;
+  EXPECT_FALSE(e.isValid(&error));
+  EXPECT_TRUE(contains(error,
+                       "Experiment.duration = 1: the run is shorter than its move: the trajectory "
+                       "(standard) lasts 2.25 s, and the run must last at least that plus the "
+                       "settle margin checks.settleMargin = 0.25 s, 2.5 s"))
+      << error;
+  e.loop.duration = 2.5;
+  EXPECT_TRUE(e.isValid(&error)) << error;
+  // A sinusoid of 3 s needs 3.25 s; a smaller settle margin is the experiment's own choice.
+  e.trajectory.kind = TrajectoryKind::Sinusoid;
+  e.trajectory.duration = 3.0;
+  e.loop.duration = 3.0;
+  EXPECT_FALSE(e.isValid(&error));
+  EXPECT_TRUE(contains(error, "lasts 3 s")) << error;
+  e.checks.settleMargin = 0.0;
+  EXPECT_TRUE(e.isValid(&error)) << error;
+}
+
 TEST(Experiment, RunsOnItsBackendToAResult) {
   Experiment e;
   e.backend = "ideal";
   e.loop.asFastAsPossible = true;
   e.loop.realtimePriority = false;
   e.loop.lockMemory = false;
-  e.loop.duration = 1.0;
+  e.loop.duration = 2.5;  // the standard trajectory's 2.25 s and the 0.25 s settle margin
   test::IdealJointRig rig;
   Telemetry telemetry;
-  telemetry.addConsumer("recorder", 2048);
+  telemetry.addConsumer("recorder", 4096);
   const ExperimentResult r = runExperiment(e, rig, telemetry);
   EXPECT_EQ(r.outcome, RunOutcome::Completed);
-  EXPECT_EQ(r.ticks, 1000u);
+  EXPECT_EQ(r.ticks, 2500u);
   ASSERT_EQ(r.drops.size(), 1u);
   EXPECT_EQ(r.drops[0].drops, 0u);
   const std::string report = toJson(r);

@@ -148,7 +148,7 @@ TEST(LockstepMatchesOffline, HInfLeadOnTheStandardTrajectory) {
 
 TEST(LockstepMatchesOffline, PidWithVariableBandwidthOnAStepFromRestAwayFromZero) {
   expectSameTrajectory({"pid + Fa 200 N, step 0.2 -> 0.4 rad", ControllerKind::RobustPid,
-                        step(1.0, 0.2, 0.4, 3.0), 0.2, 3.0, 200.0});
+                        step(1.0, 0.2, 0.4, 2.75), 0.2, 3.0, 200.0});
 }
 
 }  // namespace
