@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <future>
+#include <sstream>
 #include <stdexcept>
 
 #include <pthread.h>
@@ -40,7 +41,8 @@ bool ControlLoopConfig::isValid(std::string* error) const {
       .require(overrunLogCapacity >= 1, "overrunLogCapacity",
                static_cast<double>(overrunLogCapacity), "must be >= 1")
       .positive("jitterBinWidth", jitterBinWidth)
-      .require(jitterBins >= 1, "jitterBins", static_cast<double>(jitterBins), "must be >= 1");
+      .require(jitterBins >= 1, "jitterBins", static_cast<double>(jitterBins), "must be >= 1")
+      .require(startTolerance > 0.0, "startTolerance", startTolerance, "must be > 0 (inf: off)");
   return v.report(error);
 }
 
@@ -202,7 +204,7 @@ void ControlLoop::loop() noexcept {
   Trip trip;
   const Clock::time_point start = Clock::now();
   Clock::time_point next = start;
-  tick_.begin(0.0);
+  tick_.begin(0.0, config_.startTolerance);
 
   while (true) {
     if (abort_.load(std::memory_order_acquire)) {
@@ -246,6 +248,10 @@ void ControlLoop::loop() noexcept {
     trip = tick_.step(static_cast<double>(runPeriods) * period_, now, tick, paused);
     ++tick;
     ticks_.store(tick, std::memory_order_release);
+    if (tick_.startRefused()) {  // the arm is not at the trajectory's start: nothing commanded
+      outcome = RunOutcome::Refused;
+      break;
+    }
     if (paused) {
       ++pausedTicks;
       ++pausedPeriods;
@@ -280,6 +286,15 @@ ExperimentResult ControlLoop::wait() {
   thread_.join();
   supervisor_.disarm();
   telemetry_.seal(false);
+  if (result_.outcome == RunOutcome::Refused && tick_.startRefused()) {
+    std::ostringstream why;
+    why << "refused at the start: the arm is at " << tick_.startAngle()
+        << " rad and the trajectory starts at " << tick_.startTarget() << " rad, "
+        << std::fabs(tick_.startAngle() - tick_.startTarget())
+        << " rad apart (start tolerance loop.startTolerance = " << config_.startTolerance
+        << " rad); nothing was commanded: move the arm to the start first";
+    result_.warning = why.str() + (result_.warning.empty() ? "" : "; " + result_.warning);
+  }
   result_.jitter = jitter_.stats();
   result_.overrunLog.assign(overrunLog_.begin(),
                             overrunLog_.begin() + static_cast<std::ptrdiff_t>(overrunCount_));

@@ -39,6 +39,12 @@ struct ControlLoopConfig {
       1024;                        ///< overruns recorded with time stamps (>= 1); all are counted
   double jitterBinWidth = 1e-6;    ///< [s] > 0, histogram resolution
   std::size_t jitterBins = 20000;  ///< >= 1; range = bins * width (20 ms by default)
+  /// [rad] > 0, inf: off. At the run's first fresh frame the measured joint angle must lie within
+  /// this of the trajectory's start; otherwise nothing is commanded, the rig goes to its safe
+  /// state and the run ends with outcome Refused, the warning naming both angles (no move to the
+  /// start at full force: an arm at rest at 0.4 rad was once driven to 0 rad with both actuators
+  /// saturated).
+  double startTolerance = 0.01;
 
   /// @return false, with every broken rule (field, value, rule) in `error`.
   bool isValid(std::string* error) const;

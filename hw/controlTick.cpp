@@ -1,11 +1,16 @@
 #include "hw/controlTick.h"
 
+#include <cmath>
+
 namespace rigbench::hw {
 
-void ControlTick::begin(double now) noexcept {
+void ControlTick::begin(double now, double startTolerance) noexcept {
   supervisor_.beginRun(now);
   first_ = true;
   stale_ = 0;
+  startTolerance_ = startTolerance;
+  startRefused_ = false;
+  startAngle_ = startTarget_ = std::numeric_limits<double>::quiet_NaN();
 }
 
 Trip ControlTick::step(double runTime, double now, std::uint64_t tick, bool paused) noexcept {
@@ -14,6 +19,7 @@ Trip ControlTick::step(double runTime, double now, std::uint64_t tick, bool paus
     ++stale_;
     return supervisor_.noFreshFrame(now, tick);
   }
+  const bool first = first_;
   if (first_) {
     law_.reset(frame_);
     first_ = false;
@@ -21,6 +27,16 @@ Trip ControlTick::step(double runTime, double now, std::uint64_t tick, bool paus
   SensorFrame lawFrame = frame_;
   lawFrame.time = runTime;
   const Status lawStatus = law_.step(lawFrame, &output_);
+  if (first && (lawStatus == Status::Ok || lawStatus == Status::Saturated)) {
+    // Where the arm is against where the trajectory starts (the law's desired angle now).
+    startAngle_ = output_.angle;
+    startTarget_ = output_.desired.position;
+    if (!(std::fabs(startAngle_ - startTarget_) <= startTolerance_)) {
+      startRefused_ = true;
+      rig_.safeState();
+      return Trip{};
+    }
+  }
   Trip trip = supervisor_.check(frame_, output_, lawStatus, now, tick);
   if (!trip.tripped()) {
     const Status writeStatus = rig_.write(output_.command);

@@ -3,6 +3,7 @@
 /// One tick of the control thread: read -> control law -> supervisor -> write -> telemetry.
 
 #include <cstdint>
+#include <limits>
 
 #include "core/control/jointControlLaw.h"
 #include "core/control/rigInterface.h"
@@ -22,9 +23,11 @@ class ControlTick {
   ControlTick& operator=(const ControlTick&) = delete;
 
   /// Starts a run at loop time `now` [s]: the supervisor's history restarts, and the control law
-  /// is reset at the first fresh frame.
+  /// is reset at the first fresh frame. At that frame the measured angle must lie within
+  /// `startTolerance` [rad] of the trajectory's start (inf: no check); otherwise step() commands
+  /// nothing, puts the rig in its safe state and startRefused() becomes true.
   /// @note real-time safe.
-  void begin(double now) noexcept;
+  void begin(double now, double startTolerance = std::numeric_limits<double>::infinity()) noexcept;
 
   /// One tick. Reads a frame; without a fresh one, only the watchdog (and emergency stop) are
   /// checked and nothing is written. Otherwise the control law runs on the frame with its time
@@ -39,6 +42,11 @@ class ControlTick {
 
   /// Ticks of this run without a fresh frame.
   std::uint64_t staleFrames() const noexcept { return stale_; }
+  /// True once the first fresh frame found the arm away from the trajectory's start.
+  bool startRefused() const noexcept { return startRefused_; }
+  /// [rad] The measured angle and the trajectory's start at the first fresh frame (NaN before).
+  double startAngle() const noexcept { return startAngle_; }
+  double startTarget() const noexcept { return startTarget_; }
 
  private:
   JointControlLaw& law_;
@@ -49,6 +57,10 @@ class ControlTick {
   JointControlOutput output_;
   bool first_ = true;
   std::uint64_t stale_ = 0;
+  double startTolerance_ = std::numeric_limits<double>::infinity();
+  bool startRefused_ = false;
+  double startAngle_ = std::numeric_limits<double>::quiet_NaN();
+  double startTarget_ = std::numeric_limits<double>::quiet_NaN();
 };
 
 }  // namespace rigbench::hw

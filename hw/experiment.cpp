@@ -180,7 +180,8 @@ json toJsonValue(const ControlLoopConfig& c) {
               {"cpu", c.cpu},
               {"overrunLogCapacity", c.overrunLogCapacity},
               {"jitterBinWidth", number(c.jitterBinWidth)},
-              {"jitterBins", c.jitterBins}};
+              {"jitterBins", c.jitterBins},
+              {"startTolerance", number(c.startTolerance)}};
 }
 
 json toJsonValue(const SupervisorLimits& l) {
@@ -518,6 +519,7 @@ void readLoop(Reader& r, ControlLoopConfig* c) {
   r.integer("overrunLogCapacity", &c->overrunLogCapacity);
   r.number("jitterBinWidth", &c->jitterBinWidth);
   r.integer("jitterBins", &c->jitterBins);
+  r.number("startTolerance", &c->startTolerance);
 }
 
 void readLimits(Reader& r, SupervisorLimits* l) {

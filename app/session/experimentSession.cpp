@@ -184,7 +184,8 @@ SessionResult ExperimentSession::run() {
     } else if (out.result.outcome == hw::RunOutcome::Aborted) {
       outcome.tripReason = "aborted by the operator";
     } else if (out.result.outcome == hw::RunOutcome::Refused) {
-      outcome.tripReason = "refused: the rig could not be armed";
+      outcome.tripReason =
+          out.result.warning.empty() ? "refused: the rig could not be armed" : out.result.warning;
     }
     const hw::JitterStats& j = out.result.jitter;
     outcome.statistics = {j.p50, j.p99, j.p999, j.max, out.result.overruns, 0};
