@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -30,9 +31,25 @@ bool Experiment::isValid(std::string* error) const {
   v.require(knownLoop, "forceLoop", 0.0,
             "'" + forceLoop + "' must be one of open_loop, proportional, lead_lag");
   check(law.isValid(&part), "law");
-  check(trajectory.isValid(&part), "trajectory");
+  const bool trajectoryOk = trajectory.isValid(&part);
+  check(trajectoryOk, "trajectory");
   check(loop.isValid(&part), "loop");
   check(limits.isValid(&part), "limits");
+  const bool checksOk = checks.isValid(&part);
+  check(checksOk, "checks");
+  // A run shorter than its move would end with the arm in motion.
+  if (trajectoryOk && checksOk && std::isfinite(loop.duration)) {
+    const double move = makeTrajectory(trajectory)->duration();
+    const double needed = move + checks.settleMargin;
+    if (loop.duration < needed) {
+      std::ostringstream rule;
+      rule << "the run is shorter than its move: the trajectory (" << toString(trajectory.kind)
+           << ") lasts " << move << " s, and the run must last at least that plus the settle "
+           << "margin checks.settleMargin = " << checks.settleMargin << " s, " << needed
+           << " s, to end with the arm at rest";
+      v.require(false, "duration", loop.duration, rule.str());
+    }
+  }
   if (loop.rateHz > 0.0) {
     const double period = 1.0 / loop.rateHz;
     auto samePeriod = [&](const char* field, double t) {
@@ -163,7 +180,8 @@ json toJsonValue(const ControlLoopConfig& c) {
               {"cpu", c.cpu},
               {"overrunLogCapacity", c.overrunLogCapacity},
               {"jitterBinWidth", number(c.jitterBinWidth)},
-              {"jitterBins", c.jitterBins}};
+              {"jitterBins", c.jitterBins},
+              {"startTolerance", number(c.startTolerance)}};
 }
 
 json toJsonValue(const SupervisorLimits& l) {
@@ -179,7 +197,21 @@ json toJsonValue(const SupervisorLimits& l) {
               {"frozenSamples", l.frozenSamples},
               {"frozenLvdtMotion", number(l.frozenLvdtMotion)},
               {"frozenForceMotion", number(l.frozenForceMotion)},
-              {"watchdogTimeout", number(l.watchdogTimeout)}};
+              {"watchdogTimeout", number(l.watchdogTimeout)},
+              {"linkStartupGrace", number(l.linkStartupGrace)},
+              {"maxSaturationTime", number(l.maxSaturationTime)},
+              {"oscillationCornerHz", number(l.oscillationCornerHz)},
+              {"oscillationAmplitude", number(l.oscillationAmplitude)},
+              {"oscillationSwings", l.oscillationSwings},
+              {"oscillationTime", number(l.oscillationTime)},
+              {"maxTrackingError", number(l.maxTrackingError)},
+              {"trackingErrorTime", number(l.trackingErrorTime)}};
+}
+
+json toJsonValue(const RunChecks& c) {
+  return json{{"plantInertia", number(c.plantInertia)},
+              {"maxCrossoverFraction", number(c.maxCrossoverFraction)},
+              {"settleMargin", number(c.settleMargin)}};
 }
 
 json toJsonValue(const Trip& t) {
@@ -199,7 +231,9 @@ std::string toJson(const Experiment& e) {
          {"law", toJsonValue(e.law)},
          {"trajectory", toJsonValue(e.trajectory)},
          {"loop", toJsonValue(e.loop)},
-         {"limits", toJsonValue(e.limits)}};
+         {"limits", toJsonValue(e.limits)},
+         {"checks", toJsonValue(e.checks)},
+         {"overrideDesignCheck", e.overrideDesignCheck}};
   return j.dump(2);
 }
 
@@ -485,6 +519,7 @@ void readLoop(Reader& r, ControlLoopConfig* c) {
   r.integer("overrunLogCapacity", &c->overrunLogCapacity);
   r.number("jitterBinWidth", &c->jitterBinWidth);
   r.integer("jitterBins", &c->jitterBins);
+  r.number("startTolerance", &c->startTolerance);
 }
 
 void readLimits(Reader& r, SupervisorLimits* l) {
@@ -501,6 +536,20 @@ void readLimits(Reader& r, SupervisorLimits* l) {
   r.number("frozenLvdtMotion", &l->frozenLvdtMotion);
   r.number("frozenForceMotion", &l->frozenForceMotion);
   r.number("watchdogTimeout", &l->watchdogTimeout);
+  r.number("linkStartupGrace", &l->linkStartupGrace);
+  r.number("maxSaturationTime", &l->maxSaturationTime);
+  r.number("oscillationCornerHz", &l->oscillationCornerHz);
+  r.number("oscillationAmplitude", &l->oscillationAmplitude);
+  r.integer("oscillationSwings", &l->oscillationSwings);
+  r.number("oscillationTime", &l->oscillationTime);
+  r.number("maxTrackingError", &l->maxTrackingError);
+  r.number("trackingErrorTime", &l->trackingErrorTime);
+}
+
+void readChecks(Reader& r, RunChecks* c) {
+  r.number("plantInertia", &c->plantInertia);
+  r.number("maxCrossoverFraction", &c->maxCrossoverFraction);
+  r.number("settleMargin", &c->settleMargin);
 }
 
 }  // namespace
@@ -528,12 +577,32 @@ Experiment experimentFromJson(const std::string& text) {
   r.object("trajectory", [&e](Reader& t) { readTrajectory(t, &e.trajectory); });
   r.object("loop", [&e](Reader& l) { readLoop(l, &e.loop); });
   r.object("limits", [&e](Reader& l) { readLimits(l, &e.limits); });
+  r.object("checks", [&e](Reader& c) { readChecks(c, &e.checks); });
+  r.boolean("overrideDesignCheck", &e.overrideDesignCheck);
   r.finish();
   return e;
 }
 
 // ---------------------------------------------------------------------------------------------
 // Running
+
+PreRunVerdict preRunCheck(const Experiment& e) {
+  PreRunVerdict v;
+  v.design = checkDesign(e.law, e.loop.rateHz, e.checks);
+  if (v.design.passed()) {
+    v.reason = v.design.reason;
+  } else if (e.overrideDesignCheck) {
+    v.overridden = true;
+    v.reason = "design check overridden by the operator: " + v.design.reason;
+  } else {
+    v.refused = true;
+    std::string why = v.design.reason;
+    if (!why.empty() && why.back() == '.') why.pop_back();
+    v.reason = "the design check failed: " + why +
+               "; to run it anyway: --override-design-check (recorded with the run)";
+  }
+  return v;
+}
 
 ExperimentResult runExperiment(const Experiment& experiment, RigInterface& rig,
                                Telemetry& telemetry) {
@@ -543,11 +612,24 @@ ExperimentResult runExperiment(const Experiment& experiment, RigInterface& rig,
     throw std::invalid_argument("Experiment.backend = '" + experiment.backend +
                                 "': the rig given is '" + rig.name() + "'");
   }
+  const PreRunVerdict verdict = preRunCheck(experiment);
+  if (verdict.refused) {
+    ExperimentResult refused;
+    refused.outcome = RunOutcome::Refused;
+    refused.rateHz = experiment.loop.rateHz;
+    refused.asFastAsPossible = experiment.loop.asFastAsPossible;
+    refused.warning = "arm refused: " + verdict.reason;
+    return refused;
+  }
   const std::unique_ptr<Trajectory> trajectory = makeTrajectory(experiment.trajectory);
   JointControlLaw law(experiment.law, *trajectory);
   SafetySupervisor supervisor(experiment.limits, rig);
   ControlLoop loop(experiment.loop, law, supervisor, rig, telemetry);
-  return loop.run();
+  ExperimentResult result = loop.run();
+  if (verdict.overridden) {
+    result.warning = verdict.reason + (result.warning.empty() ? "" : "; " + result.warning);
+  }
+  return result;
 }
 
 }  // namespace rigbench::hw

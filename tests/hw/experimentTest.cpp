@@ -96,6 +96,18 @@ Experiment unusualExperiment() {
   s.frozenLvdtMotion = 1e-4 / 3.0;
   s.frozenForceMotion = 2.0 / 3.0;
   s.watchdogTimeout = 0.03 / 7.0;
+  s.linkStartupGrace = 0.4 / 3.0;
+  s.maxSaturationTime = 0.7 / 3.0;
+  s.oscillationCornerHz = 7.0 / 3.0;
+  s.oscillationAmplitude = std::numeric_limits<double>::infinity();  // off
+  s.oscillationSwings = 13;
+  s.oscillationTime = 0.13 / 3.0;
+  s.maxTrackingError = 0.2 / 3.0;
+  s.trackingErrorTime = 0.17 / 3.0;
+  e.checks.plantInertia = 0.7 / 3.0;
+  e.checks.maxCrossoverFraction = 0.5 / 3.0;
+  e.checks.settleMargin = 0.1 / 3.0;
+  e.overrideDesignCheck = true;
   return e;
 }
 
@@ -183,6 +195,18 @@ void expectSame(const Experiment& a, const Experiment& b) {
   EXPECT_EQ(s.frozenLvdtMotion, t.frozenLvdtMotion);
   EXPECT_EQ(s.frozenForceMotion, t.frozenForceMotion);
   EXPECT_EQ(s.watchdogTimeout, t.watchdogTimeout);
+  EXPECT_EQ(s.linkStartupGrace, t.linkStartupGrace);
+  EXPECT_EQ(s.maxSaturationTime, t.maxSaturationTime);
+  EXPECT_EQ(s.oscillationCornerHz, t.oscillationCornerHz);
+  EXPECT_EQ(s.oscillationAmplitude, t.oscillationAmplitude);
+  EXPECT_EQ(s.oscillationSwings, t.oscillationSwings);
+  EXPECT_EQ(s.oscillationTime, t.oscillationTime);
+  EXPECT_EQ(s.maxTrackingError, t.maxTrackingError);
+  EXPECT_EQ(s.trackingErrorTime, t.trackingErrorTime);
+  EXPECT_EQ(a.checks.plantInertia, b.checks.plantInertia);
+  EXPECT_EQ(a.checks.maxCrossoverFraction, b.checks.maxCrossoverFraction);
+  EXPECT_EQ(a.checks.settleMargin, b.checks.settleMargin);
+  EXPECT_EQ(a.overrideDesignCheck, b.overrideDesignCheck);
 }
 
 TEST(Experiment, DefaultsAreValid) {
@@ -324,19 +348,41 @@ TEST(Experiment, InvalidPartsAreNamed) {
   }
 }
 
+TEST(Experiment, ARunShorterThanItsMoveIsRefusedNamingBothTimes) {
+  Experiment e;  // the standard trajectory: 2.25 s
+  e.loop.duration = 1.0;
+  std::string error;
+  EXPECT_FALSE(e.isValid(&error));
+  EXPECT_TRUE(contains(error,
+                       "Experiment.duration = 1: the run is shorter than its move: the trajectory "
+                       "(standard) lasts 2.25 s, and the run must last at least that plus the "
+                       "settle margin checks.settleMargin = 0.25 s, 2.5 s"))
+      << error;
+  e.loop.duration = 2.5;
+  EXPECT_TRUE(e.isValid(&error)) << error;
+  // A sinusoid of 3 s needs 3.25 s; a smaller settle margin is the experiment's own choice.
+  e.trajectory.kind = TrajectoryKind::Sinusoid;
+  e.trajectory.duration = 3.0;
+  e.loop.duration = 3.0;
+  EXPECT_FALSE(e.isValid(&error));
+  EXPECT_TRUE(contains(error, "lasts 3 s")) << error;
+  e.checks.settleMargin = 0.0;
+  EXPECT_TRUE(e.isValid(&error)) << error;
+}
+
 TEST(Experiment, RunsOnItsBackendToAResult) {
   Experiment e;
   e.backend = "ideal";
   e.loop.asFastAsPossible = true;
   e.loop.realtimePriority = false;
   e.loop.lockMemory = false;
-  e.loop.duration = 1.0;
+  e.loop.duration = 2.5;  // the standard trajectory's 2.25 s and the 0.25 s settle margin
   test::IdealJointRig rig;
   Telemetry telemetry;
-  telemetry.addConsumer("recorder", 2048);
+  telemetry.addConsumer("recorder", 4096);
   const ExperimentResult r = runExperiment(e, rig, telemetry);
   EXPECT_EQ(r.outcome, RunOutcome::Completed);
-  EXPECT_EQ(r.ticks, 1000u);
+  EXPECT_EQ(r.ticks, 2500u);
   ASSERT_EQ(r.drops.size(), 1u);
   EXPECT_EQ(r.drops[0].drops, 0u);
   const std::string report = toJson(r);
