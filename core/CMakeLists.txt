@@ -48,3 +48,11 @@ endforeach()
 if(TARGET rigbench_core_params)
   target_link_libraries(rigbench_core_params PRIVATE tomlplusplus::tomlplusplus)
 endif()
+
+# diagnosis: spectra by FFTW (pkg-config), chi-square tails by Boost.Math (headers).
+if(TARGET rigbench_core_diagnosis)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+  find_package(Boost 1.74 REQUIRED)
+  target_link_libraries(rigbench_core_diagnosis PRIVATE PkgConfig::FFTW3 Boost::headers)
+endif()

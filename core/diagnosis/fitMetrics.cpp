@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -46,13 +47,17 @@ double normalisedRmsError(const std::vector<double>& measured,
   const double mean = sum / static_cast<double>(count);
   double error = 0.0;
   double spread = 0.0;
+  double low = std::numeric_limits<double>::infinity();
+  double high = -low;
   for (std::size_t i = 0; i < measured.size(); ++i) {
     if (std::isfinite(measured[i]) && std::isfinite(simulated[i])) {
       error += (measured[i] - simulated[i]) * (measured[i] - simulated[i]);
       spread += (measured[i] - mean) * (measured[i] - mean);
+      low = std::min(low, measured[i]);
+      high = std::max(high, measured[i]);
     }
   }
-  if (!(spread > 0.0)) {
+  if (!(spread > 0.0) || low == high) {  // exactly constant, whatever the mean's rounding
     std::ostringstream out;
     out << "normalisedRmsError: the measured signal is constant (" << mean << ") over its " << count
         << " finite samples: NRMSE is undefined";

@@ -39,7 +39,8 @@ inline constexpr int kNoiseFloorDifferenceOrder = 3;
 /// degree k a constant, which the median removes) and to the quantisation steps of a slow signal
 /// (most differences are exactly 0, so is the median). On a quantised signal that moves faster
 /// than that, the quantisation error is white-like and counts in the estimate (about
-/// sqrt(sigma^2 + q^2/12)), never more than the largest quantisation error q/2 when sigma = 0.
+/// sqrt(sigma^2 + q^2/12)); with sigma = 0 it stays below the largest rounding error q/2 (tested
+/// on 12-bit sines of 0.02 to 5 Hz at 1 kHz).
 /// Assumes the samples are equally spaced; the result is >= 0.
 /// @throws std::invalid_argument if fewer than 8 differences can be formed (a signal shorter than
 ///         k + 8 finite consecutive samples, in total).

@@ -57,6 +57,8 @@ TEST(NormalisedRmsError, RefusesDifferentLengthsTooFewPairsAndAConstantMeasureme
   EXPECT_THROW(normalisedRmsError({1.0, 2.0}, {1.0}), std::invalid_argument);
   EXPECT_THROW(normalisedRmsError({1.0, nan, 2.0}, {1.0, 2.0, nan}), std::invalid_argument);
   EXPECT_THROW(normalisedRmsError({4.0, 4.0, 4.0}, {1.0, 2.0, 3.0}), std::invalid_argument);
+  EXPECT_THROW(normalisedRmsError(std::vector<double>(7, 0.1), std::vector<double>(7, 0.0)),
+               std::invalid_argument);
   EXPECT_THROW(fitPercent({}, {}), std::invalid_argument);
   try {
     normalisedRmsError({1.0, 2.0, 3.0}, {1.0, 2.0});
