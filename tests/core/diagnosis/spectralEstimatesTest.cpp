@@ -1,0 +1,185 @@
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/diagnosis/spectralEstimates.h"
+
+namespace rigbench::diagnosis {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::vector<double> whiteNoise(std::size_t n, unsigned seed, double sigma) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, sigma);
+  std::vector<double> e(n);
+  for (double& v : e) v = noise(rng);
+  return e;
+}
+
+double variance(const std::vector<double>& x) {
+  double mean = 0.0;
+  for (double v : x) mean += v / static_cast<double>(x.size());
+  double s = 0.0;
+  for (double v : x) s += (v - mean) * (v - mean);
+  return s / static_cast<double>(x.size());
+}
+
+TEST(WelchPowerSpectrum, OfWhiteNoiseIsTwiceTheVarianceOverTheSampleRate) {
+  const double sigma = 0.3;
+  const double fs = 500.0;
+  const std::vector<double> x = whiteNoise(1 << 16, 1, sigma);
+  const PowerSpectrum s = welchPowerSpectrum(x, WelchOptions{fs, 256, 0.5});
+  ASSERT_EQ(s.frequencyHz.size(), 129u);
+  EXPECT_DOUBLE_EQ(s.resolutionHz, fs / 256.0);
+  EXPECT_DOUBLE_EQ(s.frequencyHz[128], fs / 2.0);
+  EXPECT_EQ(s.segments, (65536u - 256u) / 128u + 1u);
+  // Every interior bin averages 511 segments (relative scatter about 1/sqrt(511 * 0.9) = 5 %),
+  // their mean 127 bins more.
+  double mean = 0.0;
+  for (std::size_t k = 1; k < 128; ++k) {
+    EXPECT_NEAR(s.density[k], 2.0 * sigma * sigma / fs, 0.25 * 2.0 * sigma * sigma / fs) << k;
+    mean += s.density[k] / 127.0;
+  }
+  EXPECT_NEAR(mean, 2.0 * sigma * sigma / fs, 0.02 * 2.0 * sigma * sigma / fs);
+}
+
+TEST(WelchPowerSpectrum, SatisfiesParsevalExactlyForOneSegment) {
+  // One segment: sum_k S[k] df = sum (w (x - mean))^2 / sum w^2 by Parseval's theorem of the DFT.
+  const std::size_t m = 128;
+  const std::vector<double> x = whiteNoise(m, 2, 1.7);
+  double mean = 0.0;
+  for (double v : x) mean += v / static_cast<double>(m);
+  double windowed = 0.0;
+  double windowPower = 0.0;
+  for (std::size_t n = 0; n < m; ++n) {
+    const double w = 0.5 - 0.5 * std::cos(2.0 * kPi * static_cast<double>(n) / m);
+    windowed += w * w * (x[n] - mean) * (x[n] - mean);
+    windowPower += w * w;
+  }
+  const PowerSpectrum s = welchPowerSpectrum(x, WelchOptions{100.0, m, 0.5});
+  EXPECT_EQ(s.segments, 1u);
+  double total = 0.0;
+  for (double d : s.density) total += d * s.resolutionHz;
+  EXPECT_NEAR(total, windowed / windowPower, 1e-12 * total);
+}
+
+TEST(WelchPowerSpectrum, ItsIntegralIsTheVarianceOfALongSignal) {
+  const std::vector<double> x = whiteNoise(40000, 3, 2.0);
+  const PowerSpectrum s = welchPowerSpectrum(x, WelchOptions{1000.0, 512, 0.5});
+  double total = 0.0;
+  for (double d : s.density) total += d * s.resolutionHz;
+  EXPECT_NEAR(total, variance(x), 0.03 * variance(x));
+}
+
+TEST(WelchPowerSpectrum, PutsASinesPowerHalfTheSquaredAmplitudeAtItsFrequency) {
+  const double fs = 1000.0;
+  const double amplitude = 0.5;
+  const double f0 = 70.0;
+  std::vector<double> x(20000);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    x[i] = amplitude * std::sin(2.0 * kPi * f0 * static_cast<double>(i) / fs);
+  }
+  const PowerSpectrum s = welchPowerSpectrum(x, WelchOptions{fs, 1000, 0.5});
+  std::size_t peak = 0;
+  for (std::size_t k = 0; k < s.density.size(); ++k) {
+    if (s.density[k] > s.density[peak]) peak = k;
+  }
+  EXPECT_DOUBLE_EQ(s.frequencyHz[peak], f0);
+  double power = 0.0;  // Hann leaks into the two neighbours
+  for (std::size_t k = peak - 2; k <= peak + 2; ++k) power += s.density[k] * s.resolutionHz;
+  EXPECT_NEAR(power, amplitude * amplitude / 2.0, 1e-6);
+}
+
+TEST(WelchPowerSpectrum, LeavesOutSegmentsWithMissingSamples) {
+  std::vector<double> x = whiteNoise(1024, 4, 1.0);
+  x[10] = std::numeric_limits<double>::quiet_NaN();  // in segments starting at 0 only
+  const PowerSpectrum s = welchPowerSpectrum(x, WelchOptions{1000.0, 256, 0.5});
+  EXPECT_EQ(s.segments, 7u - 1u);
+  for (double d : s.density) EXPECT_TRUE(std::isfinite(d));
+}
+
+TEST(WelchPowerSpectrum, RefusesBadOptionsAndSignalsShorterThanASegment) {
+  const std::vector<double> x = whiteNoise(100, 5, 1.0);
+  EXPECT_THROW(welchPowerSpectrum(x, WelchOptions{1000.0, 256, 0.5}), std::invalid_argument);
+  std::string error;
+  EXPECT_FALSE((WelchOptions{0.0, 64, 0.5}).isValid(&error));
+  EXPECT_NE(error.find("sampleRateHz = 0"), std::string::npos) << error;
+  EXPECT_FALSE((WelchOptions{1000.0, 63, 0.5}).isValid(&error));
+  EXPECT_NE(error.find("segmentLength = 63"), std::string::npos) << error;
+  EXPECT_FALSE((WelchOptions{1000.0, 64, 0.99}).isValid(&error));
+  EXPECT_NE(error.find("overlap = 0.99"), std::string::npos) << error;
+  EXPECT_THROW(welchCrossSpectrum(x, whiteNoise(99, 5, 1.0), WelchOptions{1000.0, 64, 0.5}),
+               std::invalid_argument);
+}
+
+TEST(WelchCrossSpectrum, OfASignalWithAScaledCopyIsTheScaledPowerSpectrum) {
+  const std::vector<double> x = whiteNoise(4096, 6, 1.0);
+  std::vector<double> y = x;
+  for (double& v : y) v *= -3.0;
+  const WelchOptions options{1000.0, 256, 0.5};
+  const PowerSpectrum sxx = welchPowerSpectrum(x, options);
+  const CrossSpectrum sxy = welchCrossSpectrum(x, y, options);
+  for (std::size_t k = 0; k < sxx.density.size(); ++k) {
+    EXPECT_NEAR(sxy.density[k].real(), -3.0 * sxx.density[k], 1e-12 + 1e-9 * sxx.density[k]);
+    EXPECT_NEAR(sxy.density[k].imag(), 0.0, 1e-12 + 1e-9 * sxx.density[k]);
+  }
+}
+
+TEST(EstimateFrequencyResponse, RecoversAFirstOrderFilterWhereCoherenceIsHigh) {
+  // y[k] = a y[k-1] + b u[k-1] + v[k]: H(e^jw) = b e^-jw / (1 - a e^-jw); u white, v small white.
+  const double a = 0.9;
+  const double b = 0.5;
+  const double fs = 1000.0;
+  const std::vector<double> u = whiteNoise(1 << 16, 7, 1.0);
+  const std::vector<double> v = whiteNoise(u.size(), 8, 0.05);
+  std::vector<double> y;
+  double previousY = 0.0;
+  double previousU = 0.0;
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    previousY = a * previousY + b * previousU;
+    previousU = u[k];
+    y.push_back(previousY + v[k]);
+  }
+  const FrequencyResponseEstimate h = estimateFrequencyResponse(u, y, WelchOptions{fs, 512, 0.5});
+  int checked = 0;
+  for (std::size_t k = 1; k + 1 < h.frequencyHz.size(); ++k) {
+    if (h.coherence[k] <= 0.9) continue;
+    const double w = 2.0 * kPi * h.frequencyHz[k] / fs;
+    const std::complex<double> z1 = std::polar(1.0, -w);
+    const std::complex<double> expected = b * z1 / (1.0 - a * z1);
+    EXPECT_NEAR(std::abs(h.response[k]) / std::abs(expected), 1.0, 0.05) << h.frequencyHz[k];
+    EXPECT_NEAR(std::arg(h.response[k] / expected) * 180.0 / kPi, 0.0, 3.0) << h.frequencyHz[k];
+    EXPECT_LE(h.coherence[k], 1.0);
+    ++checked;
+  }
+  // |H| falls from 5 at DC to 0.26 at Nyquist, against output noise of 0.05: coherent almost
+  // everywhere.
+  EXPECT_GT(checked, 200);
+}
+
+TEST(EstimateFrequencyResponse, CoherenceIsLowForAnUnrelatedOutput) {
+  const std::vector<double> u = whiteNoise(1 << 15, 9, 1.0);
+  const std::vector<double> y = whiteNoise(u.size(), 10, 1.0);
+  const FrequencyResponseEstimate h =
+      estimateFrequencyResponse(u, y, WelchOptions{1000.0, 256, 0.5});
+  double mean = 0.0;
+  for (double c : h.coherence) mean += c / static_cast<double>(h.coherence.size());
+  // Expected coherence of independent signals is about 1 / (effective segments) ~ 1/230.
+  EXPECT_LT(mean, 0.02);
+}
+
+TEST(DefaultSegmentLength, GivesAtLeastEightHalfOverlappingSegments) {
+  EXPECT_EQ(defaultSegmentLength(5000), 1024u);
+  EXPECT_EQ(defaultSegmentLength(100), 16u);
+  EXPECT_EQ(defaultSegmentLength(1000000), 4096u);
+  EXPECT_THROW(defaultSegmentLength(15), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rigbench::diagnosis
