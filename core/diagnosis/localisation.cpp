@@ -412,6 +412,31 @@ std::vector<FrequencyResponseMismatch> compareFrequencyResponses(
   return mismatches;
 }
 
+double residualEnergyBetween(const std::vector<double>& t, const std::vector<double>& e,
+                             double start, double end) {
+  if (t.size() != e.size()) {
+    std::ostringstream out;
+    out << "residualEnergyBetween: t has " << t.size() << " samples, e " << e.size()
+        << ": they must be the same length";
+    throw std::invalid_argument(out.str());
+  }
+  double energy = 0.0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] >= start && t[i] <= end && std::isfinite(e[i])) energy += e[i] * e[i];
+  }
+  return energy;
+}
+
+double bandPower(const PowerSpectrum& psd, double fLowHz, double fHighHz) {
+  double power = 0.0;
+  for (std::size_t k = 0; k < psd.density.size() && k < psd.frequencyHz.size(); ++k) {
+    if (psd.frequencyHz[k] >= fLowHz && psd.frequencyHz[k] <= fHighHz) {
+      power += psd.density[k] * psd.resolutionHz;
+    }
+  }
+  return power;
+}
+
 LocalisationReport localise(const LocalisationInput& input, const LocalisationOptions& options) {
   std::string error;
   if (!options.isValid(&error)) throw std::invalid_argument(error);
@@ -505,7 +530,11 @@ LocalisationReport localise(const LocalisationInput& input, const LocalisationOp
     }
     c.windows =
         findTimeWindows(input.t, e, c.floorSigma, options.windowSeconds, options.windowFactor);
-    c.residualSpectrum = welchPowerSpectrum(e, welch);
+    try {
+      c.residualSpectrum = welchPowerSpectrum(e, welch);
+    } catch (const std::invalid_argument& problem) {
+      throw std::invalid_argument("localise: channel \"" + name + "\": " + problem.what());
+    }
     c.floorDensity = 2.0 * c.floorSigma * c.floorSigma / fs;
     c.bands = findFrequencyBands(c.residualSpectrum, c.floorDensity, options.bandFactor);
     c.regions = binRegions(regions, e, c.floorSigma, tally.sumSquares, options);

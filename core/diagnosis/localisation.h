@@ -184,4 +184,17 @@ std::vector<FrequencyResponseMismatch> compareFrequencyResponses(
     const FrequencyResponseEstimate& measured, const FrequencyResponseEstimate& simulated,
     double magnitudeDb, double phaseDeg, double coherence, std::size_t* coherentBins = nullptr);
 
+// Before/after on the same scale. The region bins' edges depend on the measured signals only, so
+// the reports of the nominal and of an augmented replay of the same run have the same bins; time
+// windows and bands are found from each residual, so measure the "before" ones on the "after"
+// residual with these.
+
+/// Sum of e^2 over the finite samples with start <= t <= end [unit^2].
+/// @throws std::invalid_argument if t and e differ in length.
+double residualEnergyBetween(const std::vector<double>& t, const std::vector<double>& e,
+                             double start, double end);
+
+/// Power of psd in [fLowHz, fHighHz]: sum of S df over the bins whose centre lies inside [unit^2].
+double bandPower(const PowerSpectrum& psd, double fLowHz, double fHighHz);
+
 }  // namespace rigbench::diagnosis

@@ -321,6 +321,21 @@ TEST(LocalisationOptions, NamesTheFieldTheValueAndTheRule) {
   EXPECT_THROW(localise(exactReplay(10), o), std::invalid_argument);
 }
 
+TEST(ResidualEnergyBetween, SumsTheSquaresInsideTheInterval) {
+  const std::vector<double> t = {0.0, 0.1, 0.2, 0.3};
+  const std::vector<double> e = {1.0, 2.0, std::nan(""), 3.0};
+  EXPECT_DOUBLE_EQ(residualEnergyBetween(t, e, 0.05, 0.3), 4.0 + 9.0);
+  EXPECT_THROW(residualEnergyBetween(t, {1.0}, 0.0, 1.0), std::invalid_argument);
+}
+
+TEST(BandPower, IntegratesTheDensityOverTheBand) {
+  PowerSpectrum psd;
+  psd.frequencyHz = {0.0, 1.0, 2.0, 3.0};
+  psd.density = {5.0, 1.0, 2.0, 4.0};
+  psd.resolutionHz = 1.0;
+  EXPECT_DOUBLE_EQ(bandPower(psd, 0.5, 2.5), 3.0);
+}
+
 TEST(MovingRms, IsTheRmsOverACentredWindow) {
   const std::vector<double> e = {3.0, 3.0, 3.0, 0.0, 0.0, 4.0};
   const std::vector<double> rms = movingRms(e, 3);
