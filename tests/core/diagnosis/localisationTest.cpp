@@ -162,7 +162,8 @@ TEST(Localise, ReadsAnExtraWhiteNoiseOnTheMeasurementAsANoiseMismatchNotAGap) {
   std::mt19937 rng(110);
   std::normal_distribution<double> extra(0.0, 3e-5);
   for (double& x : in.measured["lvdt2"]) x += extra(rng);
-  const ChannelResidualReport* lvdt2 = localise(in, LocalisationOptions{}).channel("lvdt2");
+  const LocalisationReport report = localise(in, LocalisationOptions{});
+  const ChannelResidualReport* lvdt2 = report.channel("lvdt2");
   EXPECT_NEAR(lvdt2->measuredFloorSigma, std::hypot(3e-5, 2e-6), 3e-6);
   EXPECT_NEAR(lvdt2->simulatedFloorSigma, 2e-6, 2e-7);
   EXPECT_TRUE(lvdt2->measuredNoiseExceedsSimulated);
@@ -280,7 +281,8 @@ TEST(Localise, DoesNotCallTheRoundingOfAQuantisedMeasurementAGap) {
     in.simulated["lvdt1"][i] = x;
     in.measured["lvdt1"][i] = q * std::round(x / q);
   }
-  const ChannelResidualReport* lvdt1 = localise(in, LocalisationOptions{}).channel("lvdt1");
+  const LocalisationReport report = localise(in, LocalisationOptions{});
+  const ChannelResidualReport* lvdt1 = report.channel("lvdt1");
   EXPECT_GE(lvdt1->measuredFloorSigma, q / std::sqrt(12.0) - 1e-12);
   EXPECT_FALSE(lvdt1->significant) << lvdt1->ratioToFloor;
   EXPECT_TRUE(lvdt1->windows.empty());
