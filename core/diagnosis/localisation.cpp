@@ -10,6 +10,7 @@
 #include "core/common/validation.h"
 #include "core/diagnosis/fitMetrics.h"
 #include "core/diagnosis/measurementFloor.h"
+#include "core/diagnosis/modelSelection.h"
 
 namespace rigbench::diagnosis {
 namespace {
@@ -60,20 +61,21 @@ std::vector<double> leastSquaresSlope(const std::vector<double>& x, std::size_t 
   return slope;
 }
 
-// Shared bookkeeping of a set of samples: count, sum of e^2.
+// Shared bookkeeping of a set of samples: count, sum of e^2, and of the floor's variance.
 struct EnergyTally {
   std::size_t samples = 0;
   double sumSquares = 0.0;
-  void add(double e) {
+  double floorEnergy = 0.0;
+  void add(double e, double floorVariance = 0.0) {
     if (!std::isfinite(e)) return;
     ++samples;
     sumSquares += e * e;
+    floorEnergy += floorVariance;
   }
 };
 
 OperatingRegionBin scoreBin(std::string variable, double low, double high, const EnergyTally& tally,
-                            double floorSigma, double totalEnergy,
-                            const LocalisationOptions& options) {
+                            double totalEnergy, const LocalisationOptions& options) {
   OperatingRegionBin bin;
   bin.variable = std::move(variable);
   bin.low = low;
@@ -82,9 +84,9 @@ OperatingRegionBin scoreBin(std::string variable, double low, double high, const
   bin.enoughSamples = tally.samples >= options.minBinSamples;
   if (!bin.enoughSamples) return bin;
   bin.residualRms = std::sqrt(tally.sumSquares / static_cast<double>(tally.samples));
-  bin.ratioToFloor = floorSigma > 0.0 ? bin.residualRms / floorSigma : 0.0;
-  const double excess =
-      tally.sumSquares - static_cast<double>(tally.samples) * floorSigma * floorSigma;
+  bin.ratioToFloor =
+      tally.floorEnergy > 0.0 ? std::sqrt(tally.sumSquares / tally.floorEnergy) : 0.0;
+  const double excess = tally.sumSquares - tally.floorEnergy;
   bin.score = totalEnergy > 0.0 ? std::max(0.0, excess) / totalEnergy : 0.0;
   bin.aboveFloor = bin.ratioToFloor > options.regionFactor;
   return bin;
@@ -92,9 +94,9 @@ OperatingRegionBin scoreBin(std::string variable, double low, double high, const
 
 // Equal-width bins of `variable` over [low, high] (values outside go to the outer bins).
 void binContinuous(const std::string& name, const std::vector<double>& variable, double low,
-                   double high, int bins, const std::vector<double>& e, double floorSigma,
-                   double totalEnergy, const LocalisationOptions& options,
-                   std::vector<OperatingRegionBin>& out) {
+                   double high, int bins, const std::vector<double>& e,
+                   const std::vector<double>& floorVariance, double totalEnergy,
+                   const LocalisationOptions& options, std::vector<OperatingRegionBin>& out) {
   if (!std::isfinite(low) || !std::isfinite(high) || !(high > low)) return;
   std::vector<EnergyTally> tallies(static_cast<std::size_t>(bins));
   const double width = (high - low) / bins;
@@ -102,26 +104,27 @@ void binContinuous(const std::string& name, const std::vector<double>& variable,
     if (!std::isfinite(variable[i])) continue;
     const int b =
         std::clamp(static_cast<int>(std::floor((variable[i] - low) / width)), 0, bins - 1);
-    tallies[static_cast<std::size_t>(b)].add(e[i]);
+    tallies[static_cast<std::size_t>(b)].add(e[i], floorVariance[i]);
   }
   for (int b = 0; b < bins; ++b) {
     out.push_back(scoreBin(name, low + b * width, low + (b + 1) * width,
-                           tallies[static_cast<std::size_t>(b)], floorSigma, totalEnergy, options));
+                           tallies[static_cast<std::size_t>(b)], totalEnergy, options));
   }
 }
 
 // Two bins, value 0 and value 1, of a 0/1 indicator (NaN: sample left out).
 void binIndicator(const std::string& name, const std::vector<double>& indicator,
-                  const std::vector<double>& e, double floorSigma, double totalEnergy,
-                  const LocalisationOptions& options, std::vector<OperatingRegionBin>& out) {
+                  const std::vector<double>& e, const std::vector<double>& floorVariance,
+                  double totalEnergy, const LocalisationOptions& options,
+                  std::vector<OperatingRegionBin>& out) {
   EnergyTally off;
   EnergyTally on;
   for (std::size_t i = 0; i < e.size(); ++i) {
     if (!std::isfinite(indicator[i])) continue;
-    (indicator[i] > 0.5 ? on : off).add(e[i]);
+    (indicator[i] > 0.5 ? on : off).add(e[i], floorVariance[i]);
   }
-  out.push_back(scoreBin(name, 0.0, 0.0, off, floorSigma, totalEnergy, options));
-  out.push_back(scoreBin(name, 1.0, 1.0, on, floorSigma, totalEnergy, options));
+  out.push_back(scoreBin(name, 0.0, 0.0, off, totalEnergy, options));
+  out.push_back(scoreBin(name, 1.0, 1.0, on, totalEnergy, options));
 }
 
 // The operating-region variables of a run, computed once for all channels.
@@ -169,21 +172,21 @@ RegionVariables regionVariables(const LocalisationInput& input, double fs,
 }
 
 std::vector<OperatingRegionBin> binRegions(const RegionVariables& r, const std::vector<double>& e,
-                                           double floorSigma, double totalEnergy,
-                                           const LocalisationOptions& options) {
+                                           const std::vector<double>& floorVariance,
+                                           double totalEnergy, const LocalisationOptions& options) {
   std::vector<OperatingRegionBin> bins;
-  binContinuous("angle", r.angle, r.angleLow, r.angleHigh, options.angleBins, e, floorSigma,
+  binContinuous("angle", r.angle, r.angleLow, r.angleHigh, options.angleBins, e, floorVariance,
                 totalEnergy, options, bins);
   binContinuous("velocity", r.velocity, -r.velocityMax, r.velocityMax, options.velocityBins, e,
-                floorSigma, totalEnergy, options, bins);
+                floorVariance, totalEnergy, options, bins);
   if (!r.force.empty()) {
-    binContinuous("force", r.force, 0.0, r.forceMax, options.forceBins, e, floorSigma, totalEnergy,
-                  options, bins);
+    binContinuous("force", r.force, 0.0, r.forceMax, options.forceBins, e, floorVariance,
+                  totalEnergy, options, bins);
   }
   if (!r.highFlow.empty())
-    binIndicator("high_flow", r.highFlow, e, floorSigma, totalEnergy, options, bins);
+    binIndicator("high_flow", r.highFlow, e, floorVariance, totalEnergy, options, bins);
   if (!r.contact.empty())
-    binIndicator("contact", r.contact, e, floorSigma, totalEnergy, options, bins);
+    binIndicator("contact", r.contact, e, floorVariance, totalEnergy, options, bins);
   return bins;
 }
 
@@ -262,27 +265,46 @@ std::vector<double> movingRms(const std::vector<double>& e, std::size_t window) 
 
 std::vector<TimeWindow> findTimeWindows(const std::vector<double>& t, const std::vector<double>& e,
                                         double floorSigma, double windowSeconds, double factor) {
-  if (t.size() != e.size() || t.size() < 2) {
-    throw std::invalid_argument("findTimeWindows: t and e must have the same length, >= 2");
-  }
   if (!(floorSigma > 0.0)) {
     std::ostringstream out;
     out << "findTimeWindows: floorSigma = " << floorSigma << ": must be > 0";
     throw std::invalid_argument(out.str());
   }
+  return findTimeWindows(t, e, std::vector<double>(e.size(), floorSigma * floorSigma),
+                         windowSeconds, factor);
+}
+
+std::vector<TimeWindow> findTimeWindows(const std::vector<double>& t, const std::vector<double>& e,
+                                        const std::vector<double>& floorVariance,
+                                        double windowSeconds, double factor) {
+  if (t.size() != e.size() || t.size() < 2 || floorVariance.size() != e.size()) {
+    throw std::invalid_argument(
+        "findTimeWindows: t, e and floorVariance must have the same length, >= 2");
+  }
   const double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
   const auto window = static_cast<std::size_t>(std::max(1L, std::lround(windowSeconds / dt)));
   const std::vector<double> rms = movingRms(e, window);
+  // The floor over the same windows: the moving mean of its variance.
+  std::vector<double> floorRoot(floorVariance.size());
+  for (std::size_t i = 0; i < floorRoot.size(); ++i) {
+    if (!(floorVariance[i] > 0.0)) {
+      std::ostringstream out;
+      out << "findTimeWindows: floorVariance[" << i << "] = " << floorVariance[i]
+          << ": must be > 0";
+      throw std::invalid_argument(out.str());
+    }
+    floorRoot[i] = std::sqrt(floorVariance[i]);
+  }
+  const std::vector<double> floorRms = movingRms(floorRoot, window);
   double total = 0.0;
   for (double v : e) {
     if (std::isfinite(v)) total += v * v;
   }
-  const double threshold = factor * floorSigma;
 
   // Runs of window centres above the threshold, as index ranges [first, last].
   std::vector<std::pair<std::size_t, std::size_t>> runs;
   for (std::size_t i = 0; i < rms.size(); ++i) {
-    if (!(rms[i] > threshold)) continue;
+    if (!(rms[i] > factor * floorRms[i])) continue;
     if (!runs.empty() && i - runs.back().second <= window) {
       runs.back().second = i;  // less than one window from the last: the same stretch
     } else {
@@ -295,15 +317,15 @@ std::vector<TimeWindow> findTimeWindows(const std::vector<double>& t, const std:
     w.start = t[first];
     w.end = t[last];
     EnergyTally tally;
+    double floorEnergy = 0.0;
     for (std::size_t i = first; i <= last; ++i) {
+      if (std::isfinite(e[i])) floorEnergy += floorVariance[i];
       tally.add(e[i]);
-      if (std::isfinite(rms[i])) w.peakRatio = std::max(w.peakRatio, rms[i] / floorSigma);
+      if (std::isfinite(rms[i])) w.peakRatio = std::max(w.peakRatio, rms[i] / floorRms[i]);
     }
     if (tally.samples > 0) {
-      w.rmsRatio = std::sqrt(tally.sumSquares / static_cast<double>(tally.samples)) / floorSigma;
-      const double excess =
-          tally.sumSquares - static_cast<double>(tally.samples) * floorSigma * floorSigma;
-      w.score = total > 0.0 ? std::max(0.0, excess) / total : 0.0;
+      w.rmsRatio = std::sqrt(tally.sumSquares / floorEnergy);
+      w.score = total > 0.0 ? std::max(0.0, tally.sumSquares - floorEnergy) / total : 0.0;
     }
     windows.push_back(w);
   }
@@ -319,13 +341,31 @@ std::vector<FrequencyBand> findFrequencyBands(const PowerSpectrum& psd, double f
     out << "findFrequencyBands: floorDensity = " << floorDensity << ": must be > 0";
     throw std::invalid_argument(out.str());
   }
+  return findFrequencyBands(psd, std::vector<double>(psd.density.size(), floorDensity), factor);
+}
+
+std::vector<FrequencyBand> findFrequencyBands(const PowerSpectrum& psd,
+                                              const std::vector<double>& floorDensity,
+                                              double factor) {
   const std::size_t bins = psd.density.size();
+  if (floorDensity.size() != bins) {
+    throw std::invalid_argument(
+        "findFrequencyBands: floorDensity must have one value per frequency of the spectrum");
+  }
+  for (std::size_t k = 1; k < bins; ++k) {
+    if (!(floorDensity[k] > 0.0)) {
+      std::ostringstream out;
+      out << "findFrequencyBands: floorDensity[" << k << "] = " << floorDensity[k]
+          << ": must be > 0";
+      throw std::invalid_argument(out.str());
+    }
+  }
   const double df = psd.resolutionHz;
   double total = 0.0;
-  for (double s : psd.density) total += s * df;
+  for (double v : psd.density) total += v * df;
   std::vector<std::pair<std::size_t, std::size_t>> runs;
   for (std::size_t k = 1; k < bins; ++k) {
-    if (!(psd.density[k] > factor * floorDensity)) continue;
+    if (!(psd.density[k] > factor * floorDensity[k])) continue;
     if (!runs.empty() && k - runs.back().second <= 2) {
       runs.back().second = k;  // a single bin below does not split a band
     } else {
@@ -342,9 +382,9 @@ std::vector<FrequencyBand> findFrequencyBands(const PowerSpectrum& psd, double f
     double excess = 0.0;
     for (std::size_t k = first; k <= last; ++k) {
       energy += psd.density[k] * df;
-      excess += std::max(0.0, psd.density[k] - floorDensity) * df;
-      if (psd.density[k] / floorDensity > b.peakRatio) {
-        b.peakRatio = psd.density[k] / floorDensity;
+      excess += std::max(0.0, psd.density[k] - floorDensity[k]) * df;
+      if (psd.density[k] / floorDensity[k] > b.peakRatio) {
+        b.peakRatio = psd.density[k] / floorDensity[k];
         b.peakHz = psd.frequencyHz[k];
       }
     }
@@ -505,17 +545,55 @@ LocalisationReport localise(const LocalisationInput& input, const LocalisationOp
     c.residualMean = sum / count;
     c.measuredFloorSigma = measurementFloorSigma(measured);
     c.simulatedFloorSigma = measurementFloorSigma(simulated);
-    c.floorSigma = std::hypot(c.measuredFloorSigma, c.simulatedFloorSigma);
+    const double whiteFloor = std::hypot(c.measuredFloorSigma, c.simulatedFloorSigma);
     c.measuredNoiseExceedsSimulated =
         c.measuredFloorSigma > options.channelFactor * c.simulatedFloorSigma;
     // A channel without any noise or rounding on either side (a noise-free replay of a
     // noise-free signal): the floor is the values' own rounding.
-    if (!(c.floorSigma > 0.0)) {
-      const double scale = std::max(std::abs(quantile(absolute(measured), 1.0)), 1.0);
-      c.floorSigma = 1e-12 * scale;
+    const double minimumFloor = 1e-12 * std::max(std::abs(quantile(absolute(measured), 1.0)), 1.0);
+    const double whiteVariance =
+        std::max(whiteFloor, minimumFloor) * std::max(whiteFloor, minimumFloor);
+
+    // The floor, sample by sample: the white measurement floor, or where a second replay with
+    // other noise seeds is given, the local power of the difference of the two replays if larger
+    // (the noise the closed loop propagates into its outputs, which a perfect model leaves too).
+    std::vector<double> floorVariance(n, whiteVariance);
+    std::vector<double> replayDifference;
+    double chiSquareDof = count;
+    const auto againIt = input.simulatedAgain.find(name);
+    if (againIt != input.simulatedAgain.end()) {
+      requireLength(againIt->second, n, "simulatedAgain channel \"" + name + "\"", false);
+      replayDifference.resize(n);
+      EnergyTally replay;
+      for (std::size_t i = 0; i < n; ++i) {
+        replayDifference[i] = againIt->second[i] - simulated[i];
+        replay.add(replayDifference[i]);
+      }
+      if (replay.samples >= 64) {
+        c.replayFloorSigma = std::sqrt(replay.sumSquares / static_cast<double>(replay.samples));
+        const auto window =
+            static_cast<std::size_t>(std::max(1L, std::lround(options.windowSeconds * fs)));
+        const std::vector<double> local = movingRms(replayDifference, window);
+        for (std::size_t i = 0; i < n; ++i) {
+          if (std::isfinite(local[i]))
+            floorVariance[i] = std::max(whiteVariance, local[i] * local[i]);
+        }
+        try {
+          chiSquareDof = effectiveSampleCount(replayDifference);
+        } catch (const std::invalid_argument&) {
+          // An identical second replay (no noise at all): keep the white floor's N.
+        }
+      }
     }
+    double floorEnergy = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (std::isfinite(e[i])) floorEnergy += floorVariance[i];
+    }
+    c.floorSigma = std::sqrt(floorEnergy / count);
     c.ratioToFloor = c.residualRms / c.floorSigma;
-    c.pValue = chiSquareUpperTail(tally.sumSquares / (c.floorSigma * c.floorSigma), count);
+    // sum e^2 / floor^2 ~ chi2(N) for white floor noise; a coloured floor has fewer independent
+    // samples, N_eff of the replay difference, and the statistic scales with them.
+    c.pValue = chiSquareUpperTail(chiSquareDof * c.ratioToFloor * c.ratioToFloor, chiSquareDof);
     c.significant = c.ratioToFloor > options.channelFactor && c.pValue < chiSquareAlpha;
     try {
       c.nrmse = normalisedRmsError(measured, simulated);
@@ -529,15 +607,30 @@ LocalisationReport localise(const LocalisationInput& input, const LocalisationOp
       // default, an empty autocorrelation with p = 1.
     }
     c.windows =
-        findTimeWindows(input.t, e, c.floorSigma, options.windowSeconds, options.windowFactor);
+        findTimeWindows(input.t, e, floorVariance, options.windowSeconds, options.windowFactor);
     try {
       c.residualSpectrum = welchPowerSpectrum(e, welch);
+      c.floorDensity = 2.0 * whiteVariance / fs;
+      c.floorSpectrum.assign(c.residualSpectrum.density.size(), c.floorDensity);
+      if (c.replayFloorSigma > 0.0) {
+        // Smoothed over +-4 bins: a single replay difference's periodogram scatters as much as
+        // the residual's; averaging 9 bins makes the floor's own scatter small beside bandFactor.
+        const PowerSpectrum replay = welchPowerSpectrum(replayDifference, welch);
+        const std::size_t bins = replay.density.size();
+        for (std::size_t k = 0; k < bins; ++k) {
+          const std::size_t lo = k >= 4 ? k - 4 : 0;
+          const std::size_t hi = std::min(bins - 1, k + 4);
+          double mean = 0.0;
+          for (std::size_t j = lo; j <= hi; ++j) mean += replay.density[j];
+          mean /= static_cast<double>(hi - lo + 1);
+          c.floorSpectrum[k] = std::max(c.floorDensity, mean);
+        }
+      }
     } catch (const std::invalid_argument& problem) {
       throw std::invalid_argument("localise: channel \"" + name + "\": " + problem.what());
     }
-    c.floorDensity = 2.0 * c.floorSigma * c.floorSigma / fs;
-    c.bands = findFrequencyBands(c.residualSpectrum, c.floorDensity, options.bandFactor);
-    c.regions = binRegions(regions, e, c.floorSigma, tally.sumSquares, options);
+    c.bands = findFrequencyBands(c.residualSpectrum, c.floorSpectrum, options.bandFactor);
+    c.regions = binRegions(regions, e, floorVariance, tally.sumSquares, options);
     report.channels.push_back(std::move(c));
   }
 

@@ -32,6 +32,11 @@ struct LocalisationInput {
   std::map<std::string, std::vector<double>> measured;
   /// The same channels from the replay; a channel is localised when it is in both maps.
   std::map<std::string, std::vector<double>> simulated;
+  /// Optional, per channel: the same replay once more with other noise seeds. Its difference to
+  /// `simulated` is what a perfect model would leave: the measurement noise and the noise the
+  /// closed loop propagates into its outputs (a controller reacting to LVDT noise moves the
+  /// forces far above the load cell's own noise). Where given, it raises the floor to that.
+  std::map<std::string, std::vector<double>> simulatedAgain;
   std::vector<double> gammaDes;  ///< [rad] reference; empty: no frequency-response comparison
   std::vector<double> i1;        ///< [A] valve currents as measured; empty (either): no
   std::vector<double> i2;        ///<     "both valves drawing high flow" bins
@@ -121,21 +126,30 @@ struct ChannelResidualReport {
   double residualMean = 0.0;
   double measuredFloorSigma = 0.0;   ///< measurementFloorSigma(measured)
   double simulatedFloorSigma = 0.0;  ///< measurementFloorSigma(simulated)
-  double floorSigma = 0.0;           ///< sqrt(measured^2 + simulated^2), see the file comment
+  /// RMS(simulatedAgain - simulated), the perfect-model residual; 0 without simulatedAgain.
+  double replayFloorSigma = 0.0;
+  /// The floor: sqrt of the mean over the samples of the floor variance, which is
+  /// measured^2 + simulated^2 (floors), raised where simulatedAgain is given to the moving mean
+  /// square (over windowSeconds) of simulatedAgain - simulated.
+  double floorSigma = 0.0;
   /// measuredFloorSigma > channelFactor * simulatedFloorSigma: the rig is noisier than the model
   /// says. Extra white noise raises the measured floor with the residual, so it shows here and
   /// not as a significant residual.
   bool measuredNoiseExceedsSimulated = false;
   double ratioToFloor = 0.0;  ///< residualRms / floorSigma (0 if both are 0)
-  /// P(chi2(N) >= sum e^2 / floor^2): the chance that white floor noise is this large.
+  /// P(chi2(N) >= N RMS(e)^2 / floor^2): the chance that floor noise is this large; N the finite
+  /// samples, or with simulatedAgain the effective samples of the replay difference.
   double pValue = 1.0;
   bool significant = false;  ///< ratioToFloor > channelFactor and pValue < 1 - confidence
   /// normalisedRmsError(measured, simulated); NaN where the measured channel is constant.
   double nrmse = 0.0;
-  WhitenessResult whiteness;                ///< of e, lag defaultWhitenessLag(N)
-  std::vector<TimeWindow> windows;          ///< by score, largest first
-  PowerSpectrum residualSpectrum;           ///< Welch PSD of e
-  double floorDensity = 0.0;                ///< 2 floorSigma^2 / fs [unit^2/Hz]
+  WhitenessResult whiteness;        ///< of e, lag defaultWhitenessLag(N)
+  std::vector<TimeWindow> windows;  ///< by score, largest first
+  PowerSpectrum residualSpectrum;   ///< Welch PSD of e
+  double floorDensity = 0.0;        ///< white level 2 (measured^2 + simulated^2) / fs [unit^2/Hz]
+  /// What the bands were compared with, per frequency of residualSpectrum: floorDensity, raised
+  /// where simulatedAgain is given to the PSD of the replay difference (smoothed over 9 bins).
+  std::vector<double> floorSpectrum;
   std::vector<FrequencyBand> bands;         ///< by score, largest first
   std::vector<OperatingRegionBin> regions;  ///< grouped by variable, in increasing value
 };
@@ -158,7 +172,8 @@ struct LocalisationReport {
 /// Localise the gap of one run.
 /// @throws std::invalid_argument if !options.isValid(), t has fewer than 64 samples or is not
 ///         strictly increasing, "gamma" is missing from measured or simulated, a signal's length
-///         differs from t's (naming it), or no channel is in both maps.
+///         differs from t's (naming it), a channel has fewer than 64 samples where both sides
+///         are finite or no Welch segment of finite samples (naming the channel).
 LocalisationReport localise(const LocalisationInput& input, const LocalisationOptions& options);
 
 // The pieces, for the engine's before/after comparisons and for tests.
@@ -171,10 +186,19 @@ std::vector<double> movingRms(const std::vector<double>& e, std::size_t window);
 /// less than one window apart; score as in TimeWindow. floorSigma > 0.
 std::vector<TimeWindow> findTimeWindows(const std::vector<double>& t, const std::vector<double>& e,
                                         double floorSigma, double windowSeconds, double factor);
+/// The same against a floor that varies in time: floorVariance[i] > 0 per sample [unit^2]; a
+/// window is flagged when its RMS > factor * the RMS of the floor over the same window.
+std::vector<TimeWindow> findTimeWindows(const std::vector<double>& t, const std::vector<double>& e,
+                                        const std::vector<double>& floorVariance,
+                                        double windowSeconds, double factor);
 
 /// Bands where psd.density > factor * floorDensity (bins 1 .. M/2; DC is the segments' removed
 /// mean), merged across a single bin below; score as in FrequencyBand. floorDensity > 0.
 std::vector<FrequencyBand> findFrequencyBands(const PowerSpectrum& psd, double floorDensity,
+                                              double factor);
+/// The same against a floor density per frequency of psd (each > 0 from bin 1 on).
+std::vector<FrequencyBand> findFrequencyBands(const PowerSpectrum& psd,
+                                              const std::vector<double>& floorDensity,
                                               double factor);
 
 /// Bands where measured and simulated responses differ (see LocalisationOptions), merged across

@@ -288,6 +288,64 @@ TEST(Localise, DoesNotCallTheRoundingOfAQuantisedMeasurementAGap) {
   EXPECT_TRUE(lvdt1->windows.empty());
 }
 
+// Coloured noise of standard deviation sigma: white noise through y[k] = 0.95 y[k-1] + w[k], as a
+// closed loop turns sensor noise into slow force and angle wander.
+std::vector<double> loopNoise(std::size_t n, double sigma, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> w(0.0, sigma * std::sqrt(1.0 - 0.95 * 0.95));
+  std::vector<double> y;
+  double previous = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    previous = 0.95 * previous + w(rng);
+    y.push_back(previous);
+  }
+  return y;
+}
+
+TEST(Localise, WithASecondReplayTakesTheNoiseTheLoopPropagatesAsFloor) {
+  // Measured, simulated and the second replay each carry their own realisation of 10 floors of
+  // loop noise on fs1: the measurement floor alone calls that a gap, the replay floor does not.
+  LocalisationInput in = exactReplay(12);
+  const double sigma = 10.0 * kNoise.at("fs1");
+  const std::vector<double> a = loopNoise(kSamples, sigma, 120);
+  const std::vector<double> b = loopNoise(kSamples, sigma, 121);
+  const std::vector<double> c = loopNoise(kSamples, sigma, 122);
+  std::vector<double> again = in.simulated["fs1"];
+  std::mt19937 rng(123);
+  std::normal_distribution<double> noise(0.0, kNoise.at("fs1"));
+  for (std::size_t i = 0; i < kSamples; ++i) {
+    in.measured["fs1"][i] += a[i];
+    in.simulated["fs1"][i] += b[i];
+    again[i] = in.simulated["fs1"][i] - b[i] + c[i] + noise(rng);
+  }
+  const LocalisationReport without = localise(in, LocalisationOptions{});
+  EXPECT_TRUE(without.channel("fs1")->significant);
+  EXPECT_FALSE(without.channel("fs1")->bands.empty());
+
+  in.simulatedAgain["fs1"] = again;
+  const LocalisationReport with = localise(in, LocalisationOptions{});
+  const ChannelResidualReport* fs1 = with.channel("fs1");
+  // Both differences have variance 2 sigma^2 (+ 2 white floors^2): the floors agree.
+  EXPECT_NEAR(fs1->replayFloorSigma, std::sqrt(2.0) * sigma, 0.2 * std::sqrt(2.0) * sigma);
+  EXPECT_NEAR(fs1->ratioToFloor, 1.0, 0.2);
+  EXPECT_FALSE(fs1->significant);
+  EXPECT_TRUE(fs1->windows.empty());
+  EXPECT_TRUE(fs1->bands.empty());
+  for (const OperatingRegionBin& bin : fs1->regions) EXPECT_FALSE(bin.aboveFloor) << bin.variable;
+  // The other channels have no second replay and keep their white floor.
+  EXPECT_EQ(with.channel("fs2")->replayFloorSigma, 0.0);
+
+  // A real gap on top is still found: a 30 Hz burst of 8 times the loop noise from 2.0 to 2.5 s
+  // (RMS 5.7 sigma against the local floor sqrt(2) sigma, which scatters: the loop noise is slow).
+  for (std::size_t i = 2000; i < 2500; ++i) {
+    in.measured["fs1"][i] += 8.0 * sigma * std::sin(2.0 * kPi * 30.0 * in.t[i]);
+  }
+  const LocalisationReport gap = localise(in, LocalisationOptions{});
+  ASSERT_EQ(gap.channel("fs1")->windows.size(), 1u);
+  EXPECT_NEAR(gap.channel("fs1")->windows.front().start, 2.0, 0.05);
+  EXPECT_NEAR(gap.channel("fs1")->windows.front().end, 2.5, 0.05);
+}
+
 TEST(Localise, RefusesBadInputNamingIt) {
   auto message = [](const LocalisationInput& in) {
     try {
