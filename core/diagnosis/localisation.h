@@ -9,6 +9,9 @@
 /// Floors (measurementFloor.h): sigma_floor = sqrt(sigma_m^2 + sigma_s^2), sigma_m and sigma_s
 /// the measurement floors of the measured and simulated channel: the residual's standard
 /// deviation if the model were exact up to independent white noise and rounding on both sides.
+/// On a closed-loop run that is too low for the forces and the angle (the loop turns sensor noise
+/// into slow wander): give a second replay with other noise seeds (simulatedAgain) and the floor
+/// is raised to the difference of the two replays, per sample and per frequency.
 /// Thresholds are stated in LocalisationOptions; why they are what they are in
 /// docs/diagnosisAnalysis.md.
 ///
