@@ -12,7 +12,7 @@ set(RIGBENCH_CORE_PARTS
   "control:kinematics,allocation,trajectory,filters,design"
   "params:kinematics,trajectory"
   "calibration:kinematics"
-  "diagnosis:lti,filters")
+  "diagnosis:")
 
 add_library(rigbench_core_common INTERFACE)
 target_include_directories(rigbench_core_common INTERFACE "${PROJECT_SOURCE_DIR}")
@@ -47,4 +47,12 @@ endforeach()
 
 if(TARGET rigbench_core_params)
   target_link_libraries(rigbench_core_params PRIVATE tomlplusplus::tomlplusplus)
+endif()
+
+# diagnosis: spectra by FFTW (pkg-config), chi-square tails by Boost.Math (headers).
+if(TARGET rigbench_core_diagnosis)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+  find_package(Boost 1.74 REQUIRED)
+  target_link_libraries(rigbench_core_diagnosis PRIVATE PkgConfig::FFTW3 Boost::headers)
 endif()
