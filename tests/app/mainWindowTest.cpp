@@ -292,7 +292,8 @@ TEST(MainWindow, CtrlRStartsOnlyARunTheOperatorArmed) {
   application();
   Fixture f;
   MainWindow w(f.options());
-  w.setRunDuration(0.3);
+  w.setRunDuration(2.5);  // the standard trajectory's 2.25 s and the settle margin
+  w.setAsFastAsPossible(true);
   w.show();
   w.activateWindow();
   ASSERT_TRUE(QTest::qWaitForWindowActive(&w));
@@ -427,7 +428,7 @@ TEST(MainWindow, FitsALaptopScreenWhileReviewingOverlayingAndAfterRedocking) {
     return m.width() <= laptop.width() && m.height() <= laptop.height();
   };
   EXPECT_TRUE(fits(minimumOf(w, "at start")));
-  w.setRunDuration(0.3);
+  w.setRunDuration(2.5);  // the standard trajectory's 2.25 s and the settle margin
   w.setAsFastAsPossible(true);
   for (int i = 0; i < 2; ++i) {
     ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
