@@ -26,6 +26,7 @@ Trip ControlTick::step(double runTime, double now, std::uint64_t tick, bool paus
   }
   SensorFrame lawFrame = frame_;
   lawFrame.time = runTime;
+  law_.hold(paused);  // a pause holds the desired angle at rest (JointControlLaw::hold)
   const Status lawStatus = law_.step(lawFrame, &output_);
   if (first && (lawStatus == Status::Ok || lawStatus == Status::Saturated)) {
     // Where the arm is against where the trajectory starts (the law's desired angle now).

@@ -232,6 +232,10 @@ Status JointControlLaw::step(const SensorFrame& frame, JointControlOutput* out) 
   out->velocity = jointVelocity(out->jacobian, rhoDot);
 
   out->desired = trajectory_.sample(frame.time);
+  if (hold_) {
+    out->desired.velocity = 0.0;
+    out->desired.acceleration = 0.0;
+  }
   const int watched = config_.contact.actuator - 1;
   out->contact = config_.contactRegulation && contact_.update(frame.force[watched], frame.time);
 

@@ -104,6 +104,16 @@ class JointControlLaw {
   /// @note real-time safe: no allocation, no locks, no I/O; never throws.
   void retune(const JointControlLawConfig& next) noexcept;
 
+  /// Holds (true) or releases the desired motion. While held, step() aims at the trajectory's
+  /// angle at frame.time with zero desired velocity and acceleration, so a pause (whose clock
+  /// stands still) holds the arm where it was asked to be instead of chasing a frozen desired
+  /// velocity. Controller memory carries on: the robust PID keeps integrating the hold error
+  /// (stiff at DC, as designed) and the H-inf lead its filter state; on release the trajectory
+  /// resumes from the same time, so the desired angle is continuous.
+  /// @note real-time safe: no allocation, no locks, no I/O; never throws.
+  void hold(bool on) noexcept { hold_ = on; }
+  bool holding() const noexcept { return hold_; }
+
   const JointControlLawConfig& config() const { return config_; }
 
  private:
@@ -117,6 +127,7 @@ class JointControlLaw {
   RobustPid pid_;
   HInfLead hinf_;
   ContactDetector contact_;
+  bool hold_ = false;
 };
 
 }  // namespace rigbench
