@@ -43,6 +43,7 @@
 #include "db/runDatabase.h"
 #include "db/runRecorder.h"
 #include "hw/controlLoop.h"
+#include "hw/networkedRig.h"
 #include "hw/retuneChannel.h"
 #include "hw/safetySupervisor.h"
 #include "hw/telemetry.h"
@@ -51,6 +52,7 @@
 #include "widgets/livePlot.h"
 #include "widgets/nonModalDialogs.h"
 #include "widgets/nyquistView.h"
+#include "widgets/rigStatusPanel.h"
 #include "widgets/runBrowser.h"
 #include "widgets/trajectoryDesigner.h"
 
@@ -235,6 +237,11 @@ void MainWindow::buildDocks() {
   views->addTab(nyquist_, QStringLiteral("Nyquist"));
   QDockWidget* frequency = dock(views, QStringLiteral("Frequency response of the design"),
                                 QStringLiteral("frequencyDock"), Qt::RightDockWidgetArea);
+  rigStatus_ = new widgets::RigStatusPanel;
+  QDockWidget* status = dock(rigStatus_, QStringLiteral("Rig status"),
+                             QStringLiteral("rigStatusDock"), Qt::RightDockWidgetArea);
+  tabifyDockWidget(frequency, status);
+  frequency->raise();
   browser_ = new widgets::RunBrowser;
   QDockWidget* runs =
       dock(browser_, QStringLiteral("Runs"), QStringLiteral("runsDock"), Qt::BottomDockWidgetArea);
@@ -624,7 +631,19 @@ bool MainWindow::start() {
     r.recorder->begin(spec, recordedChannels(r.experiment.loop.rateHz));
     plot_->clear();
     appliedRetunes_ = 0;
+    rigStatus_->setLimits(r.experiment.limits);
+    rigStatus_->setLink(r.experiment.backend == "emulator"
+                            ? QStringLiteral("waiting for frames")
+                            : q(r.experiment.backend + ": no network link"),
+                        true);
     const std::string warning = r.loop->start();
+    if (r.experiment.loop.asFastAsPossible) {
+      rigStatus_->setRealtime(QStringLiteral("not asked (lockstep, as fast as possible)"), true);
+    } else if (warning.empty()) {
+      rigStatus_->setRealtime(QStringLiteral("SCHED_FIFO granted"), true);
+    } else {
+      rigStatus_->setRealtime(q(warning), false);
+    }
     r.started = true;
     r.runningPanel = controller_->parameters();
     r.wall.start();
@@ -734,10 +753,24 @@ void MainWindow::setAsFastAsPossible(bool on) { fast_->setChecked(on); }
 void MainWindow::drainTelemetry() {
   Run& r = *run_;
   hw::TelemetrySample s;
+  bool any = false;
   while (r.ring->tryPop(&s, 1)) {
+    any = true;
     plot_->append(s);
     recordedFrame(s, r.frame.data());
     r.recorder->appendFrame(r.frame.data(), r.frame.size());
+  }
+  if (any) rigStatus_->showSample(s);  // the newest sample
+  if (auto* link = dynamic_cast<const hw::NetworkedRig*>(r.rig.get())) {
+    const hw::LinkStatistics l = link->statistics();
+    rigStatus_->setLink(QStringLiteral("%1 frames, %2 lost, %3 late, %4 link time-outs; largest "
+                                       "transit %5 ms")
+                            .arg(l.framesReceived)
+                            .arg(l.lost)
+                            .arg(l.late)
+                            .arg(l.linkTimeouts)
+                            .arg(l.maxTransit * 1e3, 0, 'f', 2),
+                        l.lost == 0 && l.linkTimeouts == 0);
   }
 }
 

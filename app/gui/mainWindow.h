@@ -39,6 +39,7 @@ class BodeView;
 class ControllerPanel;
 class LivePlot;
 class NyquistView;
+class RigStatusPanel;
 class RunBrowser;
 class TrajectoryDesigner;
 }  // namespace rigbench::widgets
@@ -73,6 +74,9 @@ class MainWindow : public QMainWindow {
   widgets::TrajectoryDesigner* trajectoryDesigner() const { return trajectory_; }
   widgets::BodeView* bodeView() const { return bode_; }
   widgets::NyquistView* nyquistView() const { return nyquist_; }
+  /// The Rig status dock: channel readouts against the supervisor's limits, real-time priority,
+  /// link.
+  widgets::RigStatusPanel* rigStatus() const { return rigStatus_; }
   widgets::LivePlot* livePlot() const { return livePlot_; }
   widgets::RunBrowser* runBrowser() const { return browser_; }
 
@@ -187,6 +191,7 @@ class MainWindow : public QMainWindow {
   widgets::TrajectoryDesigner* trajectory_ = nullptr;
   widgets::BodeView* bode_ = nullptr;
   widgets::NyquistView* nyquist_ = nullptr;
+  widgets::RigStatusPanel* rigStatus_ = nullptr;
   RunPlot* plot_ = nullptr;
   widgets::LivePlot* livePlot_ = nullptr;
   widgets::RunBrowser* browser_ = nullptr;

@@ -27,6 +27,7 @@
 #include "widgets/controllerPanel.h"
 #include "widgets/livePlot.h"
 #include "widgets/nyquistView.h"
+#include "widgets/rigStatusPanel.h"
 #include "widgets/runBrowser.h"
 #include "widgets/trajectoryDesigner.h"
 
@@ -125,6 +126,14 @@ TEST(MainWindow, ASimulatedRunFromTheUiFillsThePlotAndIsRecordedAsCompleted) {
   }
   ASSERT_EQ(w.runBrowser()->visibleRunCount(), 1);
   EXPECT_EQ(w.runBrowser()->visibleRunId(0), w.lastRunId());
+  // The rig status shows the last sample: the standard move ends at rest at 0 rad, inside the
+  // supervisor's angle band, with the priority the control thread got.
+  using Rs = widgets::RigStatusPanel;
+  EXPECT_EQ(w.rigStatus()->limitText(Rs::Angle), QStringLiteral("-0.25 \u2026 0.85 rad"));
+  EXPECT_NE(w.rigStatus()->valueText(Rs::Angle), QStringLiteral("\u2014"));
+  EXPECT_LT(w.rigStatus()->usedFraction(Rs::Angle), 0.9);
+  EXPECT_TRUE(w.rigStatus()->realtimeText().contains(QStringLiteral("SCHED_FIFO")))
+      << w.rigStatus()->realtimeText().toStdString();
 }
 
 TEST(MainWindow, TheEmergencyStopShortcutTripsTheSupervisorAndBlocksReArming) {
