@@ -44,6 +44,14 @@ class EventMarker final : public QwtPlotMarker {
   int rtti() const override { return kEventMarkerRtti; }
 };
 
+// The supervisor's limits of a quantity: dashed red horizontal lines.
+constexpr int kLimitLineRtti = QwtPlotItem::Rtti_PlotUserItem + 18;
+
+class LimitLine final : public QwtPlotMarker {
+ public:
+  int rtti() const override { return kLimitLineRtti; }
+};
+
 /// QwtSeriesData over a vector of points the plot owns and appends to.
 class PointVectorData : public QwtSeriesData<QPointF> {
  public:
@@ -107,6 +115,26 @@ struct LivePlot::Impl {
   int columnsUsed = 0;
   std::vector<MinMaxDecimator::Point> scratch;
   std::vector<std::pair<double, QString>> events;
+  std::map<std::string, std::pair<double, double>> limits;  // quantity -> (low, high)
+
+  /// Draws the limit lines of every panel whose quantity has limits (not part of the y fit: a
+  /// line shows once the data come near it).
+  void attachLimitLines() {
+    for (auto& p : panels) {
+      p->plot->detachItems(kLimitLineRtti, true);
+      const auto it = limits.find(p->quantity);
+      if (it == limits.end()) continue;
+      for (double value : {it->second.first, it->second.second}) {
+        auto* line = new LimitLine();  // owned by the plot
+        line->setLineStyle(QwtPlotMarker::HLine);
+        line->setLinePen(QColor(200, 0, 0), 1.0, Qt::DashLine);
+        line->setYValue(value);
+        line->setItemAttribute(QwtPlotItem::AutoScale, false);
+        line->setZ(5.0);
+        line->attach(p->plot);
+      }
+    }
+  }
 
   /// Puts event `index`'s line on every panel (its label on the first).
   void attachEventMarker(std::size_t index) {
@@ -208,6 +236,7 @@ struct LivePlot::Impl {
     }
     detail::alignLeftAxes(plots);
     for (std::size_t i = 0; i < events.size(); ++i) attachEventMarker(i);
+    attachLimitLines();
     cursors->setPlots(plots);
     needsRebuild = true;
   }
@@ -549,6 +578,34 @@ void LivePlot::poll() {
 }
 
 void LivePlot::pushForTest(const hw::TelemetrySample& sample) { impl_->append(sample); }
+
+void LivePlot::setLimitLines(const std::string& quantity, double low, double high) {
+  if (!(std::isfinite(low) && std::isfinite(high) && low < high)) {
+    throw std::invalid_argument("LivePlot.setLimitLines: " + quantity + " [" + std::to_string(low) +
+                                ", " + std::to_string(high) + "]: needs finite low < high");
+  }
+  impl_->limits[quantity] = {low, high};
+  impl_->attachLimitLines();
+  for (auto& p : impl_->panels) p->plot->replot();
+}
+
+void LivePlot::clearLimitLines() {
+  impl_->limits.clear();
+  impl_->attachLimitLines();
+  for (auto& p : impl_->panels) p->plot->replot();
+}
+
+std::vector<double> LivePlot::limitLines(const std::string& quantity) const {
+  std::vector<double> values;
+  for (const auto& p : impl_->panels) {
+    if (p->quantity != quantity) continue;
+    for (const QwtPlotItem* item : p->plot->itemList(kLimitLineRtti)) {
+      values.push_back(static_cast<const QwtPlotMarker*>(item)->yValue());
+    }
+  }
+  std::sort(values.begin(), values.end());
+  return values;
+}
 
 void LivePlot::addEventMarker(double timeS, const QString& label) {
   impl_->events.emplace_back(timeS, label);

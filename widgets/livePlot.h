@@ -103,6 +103,14 @@ class LivePlot : public QWidget {
   /// vertical line on every plot, labelled on the top one (keep `label` short: a few words). A new
   /// run (its clock restarting) clears the marks with the data.
   void addEventMarker(double timeS, const QString& label);
+  /// Draws the supervisor's limits of `quantity` (a channelQuantity(): "angle", "force",
+  /// "length", ...) as dashed red lines on its plot; they are not part of the y fit, so a line
+  /// shows once the data come near it. Kept across channel changes and runs until cleared.
+  /// @throws std::invalid_argument unless low < high, both finite.
+  void setLimitLines(const std::string& quantity, double low, double high);
+  void clearLimitLines();
+  /// The limit lines drawn on the plot of `quantity`, ascending (empty if none or not shown).
+  std::vector<double> limitLines(const std::string& quantity) const;
   /// The marks shown, oldest first.
   std::vector<std::pair<double, QString>> eventMarkers() const;
 

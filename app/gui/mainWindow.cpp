@@ -632,6 +632,10 @@ bool MainWindow::start() {
     plot_->clear();
     appliedRetunes_ = 0;
     rigStatus_->setLimits(r.experiment.limits);
+    const hw::SupervisorLimits& limits = r.experiment.limits;
+    livePlot_->setLimitLines("angle", limits.minAngle, limits.maxAngle);
+    livePlot_->setLimitLines("force", -limits.maxForce, limits.maxForce);
+    livePlot_->setLimitLines("length", limits.minLvdt, limits.maxLvdt);
     rigStatus_->setLink(r.experiment.backend == "emulator"
                             ? QStringLiteral("waiting for frames")
                             : q(r.experiment.backend + ": no network link"),

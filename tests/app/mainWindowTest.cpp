@@ -134,6 +134,8 @@ TEST(MainWindow, ASimulatedRunFromTheUiFillsThePlotAndIsRecordedAsCompleted) {
   EXPECT_LT(w.rigStatus()->usedFraction(Rs::Angle), 0.9);
   EXPECT_TRUE(w.rigStatus()->realtimeText().contains(QStringLiteral("SCHED_FIFO")))
       << w.rigStatus()->realtimeText().toStdString();
+  // The live plot draws the run's supervisor limits (resources defaults: -0.25 .. 0.85 rad).
+  EXPECT_EQ(w.livePlot()->limitLines("angle"), (std::vector<double>{-0.25, 0.85}));
 }
 
 TEST(MainWindow, TheEmergencyStopShortcutTripsTheSupervisorAndBlocksReArming) {

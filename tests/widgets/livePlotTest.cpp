@@ -112,6 +112,22 @@ TEST_F(LivePlotTest, AFullRingDropsOnTheProducerSideAndTheCountIsShown) {
   EXPECT_EQ(plot.collectedSamples(), 64U);
 }
 
+TEST_F(LivePlotTest, TheSupervisorsLimitsAreDrawnOnTheirQuantitysPlot) {
+  LivePlot plot;
+  plot.setChannels({LiveChannel::Angle, LiveChannel::SensedForce1, LiveChannel::Length1});
+  plot.setLimitLines("force", -1000.0, 1000.0);
+  plot.setLimitLines("angle", -0.25, 0.85);
+  EXPECT_EQ(plot.limitLines("force"), (std::vector<double>{-1000.0, 1000.0}));
+  EXPECT_EQ(plot.limitLines("angle"), (std::vector<double>{-0.25, 0.85}));
+  EXPECT_TRUE(plot.limitLines("length").empty());
+  // Kept when the channels change (the plots are rebuilt).
+  plot.setChannels({LiveChannel::SensedForce1, LiveChannel::SensedForce2});
+  EXPECT_EQ(plot.limitLines("force"), (std::vector<double>{-1000.0, 1000.0}));
+  EXPECT_THROW(plot.setLimitLines("force", 1.0, -1.0), std::invalid_argument);
+  plot.clearLimitLines();
+  EXPECT_TRUE(plot.limitLines("force").empty());
+}
+
 TEST_F(LivePlotTest, FreezeKeepsTheViewWhileDataAreStillCollected) {
   hw::Telemetry telemetry;
   LivePlot plot;
