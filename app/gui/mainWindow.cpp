@@ -197,6 +197,14 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
   if (auto* traj = findChild<QDockWidget*>(QStringLiteral("trajectoryDock"))) {
     resizeDocks({traj}, {std::max(200, size.height() * 3 / 10)}, Qt::Vertical);
   }
+  // Side docks in proportion: the controller panel readable without scrolling at 1366 px.
+  auto* left = findChild<QDockWidget*>(QStringLiteral("controllerDock"));
+  auto* right = findChild<QDockWidget*>(QStringLiteral("frequencyDock"));
+  if (left && right) {
+    resizeDocks({left, right},
+                {std::max(260, size.width() / 4), std::max(300, size.width() * 7 / 25)},
+                Qt::Horizontal);
+  }
   if (options_.restoreSettings) restoreSettings();
   updateDesignViews();
   updateButtons();
@@ -256,7 +264,6 @@ void MainWindow::buildDocks() {
   tabifyDockWidget(traj, runs);
   tabifyDockWidget(runs, log);
   traj->raise();
-  resizeDocks({frequency}, {430}, Qt::Horizontal);
 }
 
 void MainWindow::buildActions() {
