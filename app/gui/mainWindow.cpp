@@ -657,6 +657,10 @@ bool MainWindow::start() {
     }
     r.started = true;
     r.runningPanel = controller_->parameters();
+    // The figures of the last run must not pass for this one's: they are measured at its end.
+    setFitted(jitterLabel_, QStringLiteral("jitter p99 \u2014 (at the end of the run)"));
+    jitterLabel_->setToolTip(QString());
+    setFitted(overrunLabel_, QStringLiteral("overruns \u2014"));
     r.wall.start();
     pauseAction_->setChecked(false);
     setStatus(warning.empty() ? QStringLiteral("Running") : q("Running (" + warning + ")"), false);
@@ -745,6 +749,7 @@ std::size_t MainWindow::plottedSamples() const { return plot_->sampleCount(); }
 
 QString MainWindow::statusMessage() const { return messageLabel_->text(); }
 QString MainWindow::supervisorText() const { return supervisorLabel_->text(); }
+QString MainWindow::jitterText() const { return jitterLabel_->text(); }
 QString MainWindow::messageLog() const { return messages_->toPlainText(); }
 
 bool MainWindow::selectBackend(const std::string& name, const std::string& target) {

@@ -116,6 +116,7 @@ class MainWindow : public QMainWindow {
   /// The status bar's texts, for tests and scripts.
   QString statusMessage() const;
   QString supervisorText() const;
+  QString jitterText() const;
   /// Every status message so far, one per line with its time (the Messages dock): a long
   /// refusal is there whole, wrapped.
   QString messageLog() const;

@@ -126,6 +126,14 @@ TEST(MainWindow, ASimulatedRunFromTheUiFillsThePlotAndIsRecordedAsCompleted) {
   }
   ASSERT_EQ(w.runBrowser()->visibleRunCount(), 1);
   EXPECT_EQ(w.runBrowser()->visibleRunId(0), w.lastRunId());
+  // A second run: while it runs, the status bar does not show the first run's jitter as its own.
+  EXPECT_TRUE(w.jitterText().contains(QStringLiteral("\u00b5s"))) << w.jitterText().toStdString();
+  ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
+  ASSERT_TRUE(w.start());
+  EXPECT_TRUE(w.jitterText().contains(QStringLiteral("at the end of the run")))
+      << w.jitterText().toStdString();
+  ASSERT_TRUE(waitForEnd(w, 30000));
+  EXPECT_TRUE(w.jitterText().contains(QStringLiteral("\u00b5s"))) << w.jitterText().toStdString();
   // The rig status shows the last sample: the standard move ends at rest at 0 rad, inside the
   // supervisor's angle band, with the priority the control thread got.
   using Rs = widgets::RigStatusPanel;
