@@ -1,13 +1,14 @@
 #pragma once
 /// @file mainWindow.h
 /// The workbench's main window: dock panels (controller, trajectory, Bode and Nyquist views of the
-/// selected design) around a central plot of the running experiment; backend selection (the
-/// simulated rig by default); arm, start, pause, abort and a prominent emergency stop (button,
-/// Esc and F12) driving hw::ControlLoop on its own thread; a status bar with loop rate, jitter,
-/// overruns, telemetry drops and the supervisor's state (red, with the reason, on a trip);
-/// completed runs recorded in the run database (db::RunRecorder) and listed in the run browser;
-/// layout and last
-/// configuration kept in QSettings.
+/// selected design, rig status, messages), each in a scroll area so that the window fits a
+/// 1366 x 768 screen, around a central plot of the running experiment; backend selection (the
+/// simulated rig by default); arm, then start (two actions), pause, abort and a prominent
+/// emergency stop (button, Esc and F12 from any window, dialogs non-modal) driving
+/// hw::ControlLoop on its own thread; a status bar with loop rate, jitter, overruns, telemetry
+/// drops and the supervisor's state (red, with the reason, on a trip); completed runs recorded in
+/// the run database (db::RunRecorder) and listed in the run browser; quitting during a run asks
+/// and stops it safely first; layout and last configuration kept in QSettings as they change.
 
 #include <cstdint>
 #include <functional>
