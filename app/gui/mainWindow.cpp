@@ -43,6 +43,7 @@
 #include "db/runDatabase.h"
 #include "db/runRecorder.h"
 #include "hw/controlLoop.h"
+#include "hw/networkedRig.h"
 #include "hw/retuneChannel.h"
 #include "hw/safetySupervisor.h"
 #include "hw/telemetry.h"
@@ -51,6 +52,7 @@
 #include "widgets/livePlot.h"
 #include "widgets/nonModalDialogs.h"
 #include "widgets/nyquistView.h"
+#include "widgets/rigStatusPanel.h"
 #include "widgets/runBrowser.h"
 #include "widgets/trajectoryDesigner.h"
 
@@ -195,6 +197,14 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
   if (auto* traj = findChild<QDockWidget*>(QStringLiteral("trajectoryDock"))) {
     resizeDocks({traj}, {std::max(200, size.height() * 3 / 10)}, Qt::Vertical);
   }
+  // Side docks in proportion: the controller panel readable without scrolling at 1366 px.
+  auto* left = findChild<QDockWidget*>(QStringLiteral("controllerDock"));
+  auto* right = findChild<QDockWidget*>(QStringLiteral("frequencyDock"));
+  if (left && right) {
+    resizeDocks({left, right},
+                {std::max(260, size.width() / 4), std::max(300, size.width() * 7 / 25)},
+                Qt::Horizontal);
+  }
   if (options_.restoreSettings) restoreSettings();
   updateDesignViews();
   updateButtons();
@@ -235,6 +245,11 @@ void MainWindow::buildDocks() {
   views->addTab(nyquist_, QStringLiteral("Nyquist"));
   QDockWidget* frequency = dock(views, QStringLiteral("Frequency response of the design"),
                                 QStringLiteral("frequencyDock"), Qt::RightDockWidgetArea);
+  rigStatus_ = new widgets::RigStatusPanel;
+  QDockWidget* status = dock(rigStatus_, QStringLiteral("Rig status"),
+                             QStringLiteral("rigStatusDock"), Qt::RightDockWidgetArea);
+  tabifyDockWidget(frequency, status);
+  frequency->raise();
   browser_ = new widgets::RunBrowser;
   QDockWidget* runs =
       dock(browser_, QStringLiteral("Runs"), QStringLiteral("runsDock"), Qt::BottomDockWidgetArea);
@@ -249,7 +264,6 @@ void MainWindow::buildDocks() {
   tabifyDockWidget(traj, runs);
   tabifyDockWidget(runs, log);
   traj->raise();
-  resizeDocks({frequency}, {430}, Qt::Horizontal);
 }
 
 void MainWindow::buildActions() {
@@ -627,9 +641,29 @@ bool MainWindow::start() {
     r.recorder->begin(spec, recordedChannels(r.experiment.loop.rateHz));
     plot_->clear();
     appliedRetunes_ = 0;
+    rigStatus_->setLimits(r.experiment.limits);
+    const hw::SupervisorLimits& limits = r.experiment.limits;
+    livePlot_->setLimitLines("angle", limits.minAngle, limits.maxAngle);
+    livePlot_->setLimitLines("force", -limits.maxForce, limits.maxForce);
+    livePlot_->setLimitLines("length", limits.minLvdt, limits.maxLvdt);
+    rigStatus_->setLink(r.experiment.backend == "emulator"
+                            ? QStringLiteral("waiting for frames")
+                            : q(r.experiment.backend + ": no network link"),
+                        true);
     const std::string warning = r.loop->start();
+    if (r.experiment.loop.asFastAsPossible) {
+      rigStatus_->setRealtime(QStringLiteral("not asked (lockstep, as fast as possible)"), true);
+    } else if (warning.empty()) {
+      rigStatus_->setRealtime(QStringLiteral("SCHED_FIFO granted"), true);
+    } else {
+      rigStatus_->setRealtime(q(warning), false);
+    }
     r.started = true;
     r.runningPanel = controller_->parameters();
+    // The figures of the last run must not pass for this one's: they are measured at its end.
+    setFitted(jitterLabel_, QStringLiteral("jitter p99 \u2014 (at the end of the run)"));
+    jitterLabel_->setToolTip(QString());
+    setFitted(overrunLabel_, QStringLiteral("overruns \u2014"));
     r.wall.start();
     pauseAction_->setChecked(false);
     setStatus(warning.empty() ? QStringLiteral("Running") : q("Running (" + warning + ")"), false);
@@ -718,6 +752,7 @@ std::size_t MainWindow::plottedSamples() const { return plot_->sampleCount(); }
 
 QString MainWindow::statusMessage() const { return messageLabel_->text(); }
 QString MainWindow::supervisorText() const { return supervisorLabel_->text(); }
+QString MainWindow::jitterText() const { return jitterLabel_->text(); }
 QString MainWindow::messageLog() const { return messages_->toPlainText(); }
 
 bool MainWindow::selectBackend(const std::string& name, const std::string& target) {
@@ -737,10 +772,24 @@ void MainWindow::setAsFastAsPossible(bool on) { fast_->setChecked(on); }
 void MainWindow::drainTelemetry() {
   Run& r = *run_;
   hw::TelemetrySample s;
+  bool any = false;
   while (r.ring->tryPop(&s, 1)) {
+    any = true;
     plot_->append(s);
     recordedFrame(s, r.frame.data());
     r.recorder->appendFrame(r.frame.data(), r.frame.size());
+  }
+  if (any) rigStatus_->showSample(s);  // the newest sample
+  if (auto* link = dynamic_cast<const hw::NetworkedRig*>(r.rig.get())) {
+    const hw::LinkStatistics l = link->statistics();
+    rigStatus_->setLink(QStringLiteral("%1 frames, %2 lost, %3 late, %4 link time-outs; largest "
+                                       "transit %5 ms")
+                            .arg(l.framesReceived)
+                            .arg(l.lost)
+                            .arg(l.late)
+                            .arg(l.linkTimeouts)
+                            .arg(l.maxTransit * 1e3, 0, 'f', 2),
+                        l.lost == 0 && l.linkTimeouts == 0);
   }
 }
 

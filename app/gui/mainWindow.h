@@ -1,13 +1,14 @@
 #pragma once
 /// @file mainWindow.h
 /// The workbench's main window: dock panels (controller, trajectory, Bode and Nyquist views of the
-/// selected design) around a central plot of the running experiment; backend selection (the
-/// simulated rig by default); arm, start, pause, abort and a prominent emergency stop (button,
-/// Esc and F12) driving hw::ControlLoop on its own thread; a status bar with loop rate, jitter,
-/// overruns, telemetry drops and the supervisor's state (red, with the reason, on a trip);
-/// completed runs recorded in the run database (db::RunRecorder) and listed in the run browser;
-/// layout and last
-/// configuration kept in QSettings.
+/// selected design, rig status, messages), each in a scroll area so that the window fits a
+/// 1366 x 768 screen, around a central plot of the running experiment; backend selection (the
+/// simulated rig by default); arm, then start (two actions), pause, abort and a prominent
+/// emergency stop (button, Esc and F12 from any window, dialogs non-modal) driving
+/// hw::ControlLoop on its own thread; a status bar with loop rate, jitter, overruns, telemetry
+/// drops and the supervisor's state (red, with the reason, on a trip); completed runs recorded in
+/// the run database (db::RunRecorder) and listed in the run browser; quitting during a run asks
+/// and stops it safely first; layout and last configuration kept in QSettings as they change.
 
 #include <cstdint>
 #include <functional>
@@ -39,6 +40,7 @@ class BodeView;
 class ControllerPanel;
 class LivePlot;
 class NyquistView;
+class RigStatusPanel;
 class RunBrowser;
 class TrajectoryDesigner;
 }  // namespace rigbench::widgets
@@ -73,6 +75,9 @@ class MainWindow : public QMainWindow {
   widgets::TrajectoryDesigner* trajectoryDesigner() const { return trajectory_; }
   widgets::BodeView* bodeView() const { return bode_; }
   widgets::NyquistView* nyquistView() const { return nyquist_; }
+  /// The Rig status dock: channel readouts against the supervisor's limits, real-time priority,
+  /// link.
+  widgets::RigStatusPanel* rigStatus() const { return rigStatus_; }
   widgets::LivePlot* livePlot() const { return livePlot_; }
   widgets::RunBrowser* runBrowser() const { return browser_; }
 
@@ -112,6 +117,7 @@ class MainWindow : public QMainWindow {
   /// The status bar's texts, for tests and scripts.
   QString statusMessage() const;
   QString supervisorText() const;
+  QString jitterText() const;
   /// Every status message so far, one per line with its time (the Messages dock): a long
   /// refusal is there whole, wrapped.
   QString messageLog() const;
@@ -187,6 +193,7 @@ class MainWindow : public QMainWindow {
   widgets::TrajectoryDesigner* trajectory_ = nullptr;
   widgets::BodeView* bode_ = nullptr;
   widgets::NyquistView* nyquist_ = nullptr;
+  widgets::RigStatusPanel* rigStatus_ = nullptr;
   RunPlot* plot_ = nullptr;
   widgets::LivePlot* livePlot_ = nullptr;
   widgets::RunBrowser* browser_ = nullptr;

@@ -27,6 +27,7 @@
 #include "widgets/controllerPanel.h"
 #include "widgets/livePlot.h"
 #include "widgets/nyquistView.h"
+#include "widgets/rigStatusPanel.h"
 #include "widgets/runBrowser.h"
 #include "widgets/trajectoryDesigner.h"
 
@@ -127,6 +128,24 @@ TEST(MainWindow, ASimulatedRunFromTheUiFillsThePlotAndIsRecordedAsCompleted) {
   }
   ASSERT_EQ(w.runBrowser()->visibleRunCount(), 1);
   EXPECT_EQ(w.runBrowser()->visibleRunId(0), w.lastRunId());
+  // A second run: while it runs, the status bar does not show the first run's jitter as its own.
+  EXPECT_TRUE(w.jitterText().contains(QStringLiteral("\u00b5s"))) << w.jitterText().toStdString();
+  ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
+  ASSERT_TRUE(w.start());
+  EXPECT_TRUE(w.jitterText().contains(QStringLiteral("at the end of the run")))
+      << w.jitterText().toStdString();
+  ASSERT_TRUE(waitForEnd(w, 30000));
+  EXPECT_TRUE(w.jitterText().contains(QStringLiteral("\u00b5s"))) << w.jitterText().toStdString();
+  // The rig status shows the last sample: the standard move ends at rest at 0 rad, inside the
+  // supervisor's angle band, with the priority the control thread got.
+  using Rs = widgets::RigStatusPanel;
+  EXPECT_EQ(w.rigStatus()->limitText(Rs::Angle), QStringLiteral("-0.25 \u2026 0.85 rad"));
+  EXPECT_NE(w.rigStatus()->valueText(Rs::Angle), QStringLiteral("\u2014"));
+  EXPECT_LT(w.rigStatus()->usedFraction(Rs::Angle), 0.9);
+  EXPECT_TRUE(w.rigStatus()->realtimeText().contains(QStringLiteral("SCHED_FIFO")))
+      << w.rigStatus()->realtimeText().toStdString();
+  // The live plot draws the run's supervisor limits (resources defaults: -0.25 .. 0.85 rad).
+  EXPECT_EQ(w.livePlot()->limitLines("angle"), (std::vector<double>{-0.25, 0.85}));
 }
 
 TEST(MainWindow, TheEmergencyStopShortcutTripsTheSupervisorAndBlocksReArming) {
