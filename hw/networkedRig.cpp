@@ -417,3 +417,87 @@ Status NetworkedRig::arm() {
 }
 
 }  // namespace rigbench::hw
+
+namespace rigbench::hw {
+
+Status NetworkedRig::probe(SensorFrame* state) {
+  if (armed()) {
+    armError_ = "probe: the rig at " + address() + " is armed";
+    return Status::Error;
+  }
+  armError_.clear();
+  const long timeoutMs = std::lround(config_.armTimeout * 1e3);
+  std::random_device entropy;
+  do {
+    session_ = static_cast<std::uint32_t>(entropy());
+  } while (session_ == 0);
+  const std::int64_t deadline = monotonicNs() + toNs(config_.armTimeout);
+  const std::int64_t retry = toNs(config_.retryInterval);
+  bool answered = false;
+  std::int64_t lastHello = 0;
+  std::uint64_t helloSequence = 0;
+  Status result = Status::Error;
+  for (;;) {
+    const std::int64_t now = monotonicNs();
+    if (now >= deadline) {
+      armError_ = answered ? "rig-emulator at " + address() +
+                                 " answered but sent no sensor frame "
+                                 "within " +
+                                 std::to_string(timeoutMs) + " ms"
+                           : "no rig-emulator answered at " + address() + " within " +
+                                 std::to_string(timeoutMs) + " ms";
+      break;
+    }
+    if (!answered && (helloSequence == 0 || now - lastHello >= retry)) {
+      udp::Packet hello;
+      hello.type = udp::PacketType::Hello;
+      hello.sequence = helloSequence = ++controlSequence_;
+      hello.periodNs = static_cast<std::uint32_t>(toNs(config_.controlPeriod));
+      sendPacket(hello);
+      lastHello = now;
+    }
+    const std::int64_t wait = std::min(deadline, lastHello + retry) - now;
+    pollfd fd{socket_, POLLIN, 0};
+    ::poll(&fd, 1, static_cast<int>(std::max<std::int64_t>(1, wait / 1000000)));
+    udp::Packet reply;
+    std::int64_t arrival = 0;
+    int got = 0;
+    bool done = false;
+    while ((got = receive(&reply, &arrival)) != 0) {
+      if (got < 0) continue;
+      if (reply.type == udp::PacketType::Refuse) {
+        armError_ = "rig-emulator at " + address() + " refused: " + toString(reply.reason);
+        done = true;
+        break;
+      }
+      if (reply.type == udp::PacketType::Hello) answered = true;
+      if (answered && reply.type == udp::PacketType::SensorFrame) {
+        if (state != nullptr) *state = udp::toSensorFrame(reply);
+        result = Status::Ok;
+        done = true;
+        break;
+      }
+    }
+    if (done) break;
+  }
+  if (answered) {  // end the session: the run's arm() opens its own
+    for (int i = 0; i < 3; ++i) {
+      udp::Packet p;
+      p.type = udp::PacketType::Disarm;
+      p.sequence = ++controlSequence_;
+      sendPacket(p);
+    }
+  }
+  session_ = 0;
+  return result;
+}
+
+Status linkHandshake(RigInterface& rig, std::string* error, SensorFrame* state) {
+  auto* net = dynamic_cast<NetworkedRig*>(&rig);
+  if (net == nullptr) return Status::Ok;
+  const Status s = net->probe(state);
+  if (s != Status::Ok && error != nullptr) *error = net->armError();
+  return s;
+}
+
+}  // namespace rigbench::hw

@@ -33,6 +33,11 @@ struct NetworkedRigConfig {
   bool isValid(std::string* error) const;
 };
 
+/// The handshake a backend needs before it may be armed: NetworkedRig::probe() for a networked
+/// rig (the rig answered and its state is known), nothing for the others. Setup code.
+/// @return Ok, or Error with the reason (naming the address) in `error`.
+Status linkHandshake(RigInterface& rig, std::string* error, SensorFrame* state = nullptr);
+
 /// Parses "HOST:PORT" (or "HOST", then the port is udp::kDefaultPort) into `config`.
 /// @throws std::invalid_argument naming the address and the rule (empty host, port not a number
 ///   in [1, 65535]).
@@ -91,6 +96,16 @@ class NetworkedRig final : public RigInterface {
   /// @return Ok; Error with armError() e.g. "no rig-emulator answered at 127.0.0.1:47800
   ///   within 500 ms" or "rig-emulator at 127.0.0.1:47800 refused: busy (...)".
   Status arm() override;
+
+  /// The link handshake before arming: Hello until the rig answers with a Hello of a new
+  /// session, then waits for its first sensor frame (the rig's state: angle, forces), all within
+  /// armTimeout; then ends the session with a Disarm so the run's arm() starts a fresh one.
+  /// Nothing is energised. Setup code: blocks up to armTimeout. Not while armed.
+  /// @param state receives the rig's first frame (may be nullptr).
+  /// @return Ok; Error with armError(), e.g. "no rig-emulator answered at 127.0.0.1:47800 within
+  ///   500 ms", "rig-emulator at ... refused: busy (...)" or "... answered but sent no sensor
+  ///   frame within 500 ms".
+  Status probe(SensorFrame* state);
 
   /// Sends a zero-force command and a Disarm (three copies: idempotent, not acknowledged; the
   /// rig's own command and session timeouts cover their loss). Never throws.

@@ -35,6 +35,7 @@
 #include "db/runDatabase.h"
 #include "db/runRecorder.h"
 #include "hw/controlLoop.h"
+#include "hw/networkedRig.h"
 #include "hw/retuneChannel.h"
 #include "hw/safetySupervisor.h"
 #include "hw/telemetry.h"
@@ -485,6 +486,11 @@ bool MainWindow::arm() {
     if (!rigAddress_.isEmpty()) where.rigAddress = rigAddress_.toStdString();
     where.daqMapFile = daqMapFile_.toStdString();
     run->rig = makeBackend(run->experiment.backend, where);
+    // Armed only when the rig answered and its state is known (a networked rig's handshake).
+    std::string linkError;
+    if (hw::linkHandshake(*run->rig, &linkError) != Status::Ok) {
+      throw std::runtime_error(linkError);
+    }
     run->ring = &run->telemetry.addConsumer("gui", 1 << 16);
     run->law = std::make_unique<JointControlLaw>(run->experiment.law, *run->trajectory);
     run->supervisor = std::make_unique<hw::SafetySupervisor>(run->experiment.limits, *run->rig);

@@ -2,6 +2,7 @@
 // hw::NetworkedRig workbenches talking to it over loopback.
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -9,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "app/emulator/rigEmulator.h"
+#include "hw/experiment.h"
 #include "hw/networkedRig.h"
 #include "sim/actuatorConfig.h"
 
@@ -137,6 +139,36 @@ TEST(RigEmulator, AStoppingEmulatorTellsItsWorkbenchWhichThenReadsError) {
   card.stop();
   SensorFrame frame;
   EXPECT_EQ(rig.read(&frame), Status::Error);  // the Refuse(shutting down), at once
+}
+
+TEST(RigEmulator, TheHandshakeBeforeArmingKnowsTheRigsStateAndLeavesTheRigFreeToArm) {
+  EmulatorConfig config = defaultConfig();
+  config.initialAngle = 0.3;
+  RunningEmulator card(config);
+  hw::NetworkedRig rig(card.rigConfig());
+  SensorFrame state;
+  std::string error;
+  ASSERT_EQ(hw::linkHandshake(rig, &error, &state), Status::Ok) << error;
+  EXPECT_GT(state.sequence, 0u);  // a sensor frame of the rig: its state is known
+  EXPECT_TRUE(std::isfinite(state.lvdt[0]) && std::isfinite(state.lvdt[1]));
+  EXPECT_FALSE(rig.armed());  // nothing energised
+  // The handshake ended its session: the run's arm is not refused as busy.
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(rig.arm(), Status::Ok) << rig.armError();
+}
+
+TEST(RigEmulator, AWallClockRunStartsWithinTheLinkGraceAndCompletes) {
+  RunningEmulator card(defaultConfig());  // the arm at rest at 0 rad, the trajectory's start
+  hw::NetworkedRig rig(card.rigConfig());
+  hw::Experiment e;
+  e.backend = "emulator";
+  e.law.controller = ControllerKind::Pd;
+  e.loop.realtimePriority = false;
+  e.loop.lockMemory = false;
+  hw::Telemetry telemetry;
+  const hw::ExperimentResult r = hw::runExperiment(e, rig, telemetry);
+  EXPECT_EQ(r.outcome, hw::RunOutcome::Completed) << hw::describe(r.trip) << " " << r.warning;
+  EXPECT_EQ(e.limits.linkStartupGrace, 0.25);
 }
 
 TEST(RigEmulator, BadConfigurationAndUnknownEffectsAreRefusedNamingThem) {

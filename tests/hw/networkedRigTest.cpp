@@ -16,6 +16,7 @@
 
 #include "hw/networkedRig.h"
 #include "hw/udpProtocol.h"
+
 #include "support/loopbackUdp.h"
 
 namespace rigbench::hw {
@@ -279,6 +280,17 @@ TEST(NetworkedRig, ArmWithoutAnAnsweringRigGivesAClearErrorAfterTheTimeout) {
   EXPECT_EQ(hello.type, udp::PacketType::Hello);
   EXPECT_NE(hello.session, 0u);
   EXPECT_EQ(hello.periodNs, 1000000u);
+}
+
+TEST(NetworkedRig, TheHandshakeBeforeArmingWithNoRigListeningNamesTheAddress) {
+  FakeRig silent;  // bound, never answers
+  NetworkedRig rig(configFor(silent.port()));
+  std::string error;
+  SensorFrame state;
+  EXPECT_EQ(linkHandshake(rig, &error, &state), Status::Error);
+  EXPECT_EQ(error, "no rig-emulator answered at 127.0.0.1:" + std::to_string(silent.port()) +
+                       " within 500 ms");
+  EXPECT_FALSE(rig.armed());
 }
 
 TEST(NetworkedRig, ARefusalIsReportedWithItsReason) {
