@@ -335,4 +335,16 @@ TEST(MainWindow, TheLastConfigurationIsRestoredFromTheSettings) {
 }
 
 }  // namespace
+TEST(MainWindow, ArmingOnTheEmulatorWithNobodyListeningIsRefusedNamingTheAddress) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  ASSERT_TRUE(w.selectBackend("emulator", "127.0.0.1:9"));  // discard port: nobody answers
+  EXPECT_FALSE(w.arm());
+  EXPECT_TRUE(w.statusMessage().contains(
+      QStringLiteral("no rig-emulator answered at 127.0.0.1:9 within 500 ms")))
+      << w.statusMessage().toStdString();
+  EXPECT_FALSE(w.running());
+}
+
 }  // namespace rigbench::app
