@@ -347,4 +347,22 @@ TEST(MainWindow, ArmingOnTheEmulatorWithNobodyListeningIsRefusedNamingTheAddress
   EXPECT_FALSE(w.running());
 }
 
+TEST(MainWindow, AnUnstableSampledDesignIsRefusedAtArmWithTheReason) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  widgets::ControllerDesignParameters p = w.controllerPanel()->parameters();
+  p.controller = ControllerKind::RobustPid;
+  p.inertiaEstimate = 0.07;  // below the 0.0789 at which the PID loop goes unstable (X7)
+  w.controllerPanel()->setParameters(p);
+  EXPECT_FALSE(w.arm());
+  EXPECT_TRUE(w.statusMessage().contains(QStringLiteral("the design check failed: robust PID")))
+      << w.statusMessage().toStdString();
+  EXPECT_TRUE(w.statusMessage().contains(QStringLiteral("unstable")))
+      << w.statusMessage().toStdString();
+  p.inertiaEstimate = 0.71;
+  w.controllerPanel()->setParameters(p);
+  EXPECT_TRUE(w.arm()) << w.statusMessage().toStdString();
+}
+
 }  // namespace rigbench::app
