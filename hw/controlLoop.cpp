@@ -42,7 +42,8 @@ bool ControlLoopConfig::isValid(std::string* error) const {
                static_cast<double>(overrunLogCapacity), "must be >= 1")
       .positive("jitterBinWidth", jitterBinWidth)
       .require(jitterBins >= 1, "jitterBins", static_cast<double>(jitterBins), "must be >= 1")
-      .require(startTolerance > 0.0, "startTolerance", startTolerance, "must be > 0 (inf: off)");
+      .require(startTolerance > 0.0, "startTolerance", startTolerance, "must be > 0 (inf: off)")
+      .positive("moveToStartVelocity", moveToStartVelocity);
   return v.report(error);
 }
 
@@ -194,7 +195,7 @@ void sleepUntil(std::chrono::steady_clock::time_point deadline) noexcept {
 void ControlLoop::loop() noexcept {
   using Clock = std::chrono::steady_clock;
   const auto period = std::chrono::nanoseconds(std::llround(1e9 / config_.rateHz));
-  const auto target =
+  auto target =
       static_cast<std::uint64_t>(std::max(1LL, std::llround(config_.duration * config_.rateHz)));
   const bool fast = config_.asFastAsPossible;
 
@@ -204,7 +205,8 @@ void ControlLoop::loop() noexcept {
   Trip trip;
   const Clock::time_point start = Clock::now();
   Clock::time_point next = start;
-  tick_.begin(0.0, config_.startTolerance);
+  tick_.begin(0.0, config_.startTolerance, config_.moveToStart ? ramp_ : nullptr);
+  bool extended = false;
 
   while (true) {
     if (abort_.load(std::memory_order_acquire)) {
@@ -252,6 +254,11 @@ void ControlLoop::loop() noexcept {
       outcome = RunOutcome::Refused;
       break;
     }
+    if (!extended && ramp_ != nullptr && ramp_->rampDuration() > 0.0) {
+      // A move to the start was prepended: the run lasts that much longer.
+      extended = true;
+      target += static_cast<std::uint64_t>(std::llround(ramp_->rampDuration() * config_.rateHz));
+    }
     if (paused) {
       ++pausedTicks;
       ++pausedPeriods;
@@ -295,6 +302,13 @@ ExperimentResult ControlLoop::wait() {
         << " rad); nothing was commanded: move the arm to the start first";
     result_.warning = why.str() + (result_.warning.empty() ? "" : "; " + result_.warning);
   }
+  if (ramp_ != nullptr && ramp_->rampDuration() > 0.0) {
+    std::ostringstream moved;
+    moved << "moved to the start first: " << ramp_->from() << " -> " << ramp_->to()
+          << " rad at up to " << config_.moveToStartVelocity << " rad/s in "
+          << ramp_->rampDuration() << " s; the run was extended by that long";
+    result_.warning = moved.str() + (result_.warning.empty() ? "" : "; " + result_.warning);
+  }
   result_.jitter = jitter_.stats();
   result_.overrunLog.assign(overrunLog_.begin(),
                             overrunLog_.begin() + static_cast<std::ptrdiff_t>(overrunCount_));
@@ -311,6 +325,13 @@ void ControlLoop::attachRetuneChannel(RetuneChannel* channel) {
     throw std::logic_error("ControlLoop.attachRetuneChannel: a run is active");
   }
   retune_ = channel;
+}
+
+void ControlLoop::attachStartRamp(StartRamp* ramp) {
+  if (running() || thread_.joinable()) {
+    throw std::logic_error("ControlLoop.attachStartRamp: a run is active");
+  }
+  ramp_ = ramp;
 }
 
 ExperimentResult ControlLoop::run() {

@@ -17,6 +17,7 @@
 #include "hw/retuneChannel.h"
 #include "hw/runResult.h"
 #include "hw/safetySupervisor.h"
+#include "hw/startRamp.h"
 #include "hw/telemetry.h"
 
 namespace rigbench::hw {
@@ -45,6 +46,13 @@ struct ControlLoopConfig {
   /// start at full force: an arm at rest at 0.4 rad was once driven to 0 rad with both actuators
   /// saturated).
   double startTolerance = 0.01;
+  /// Instead of refusing an arm away from the start, prepend a slow move to it (needs a StartRamp
+  /// attached with attachStartRamp(); the run is extended by the ramp's duration, and the warning
+  /// says so).
+  bool moveToStart = false;
+  /// [rad/s] > 0: peak velocity of that move (a half cosine; for 0.4 rad at 0.1 rad/s it lasts
+  /// 6.3 s with a peak acceleration of 0.05 rad/s^2, far from the force limits).
+  double moveToStartVelocity = 0.1;
 
   /// @return false, with every broken rule (field, value, rule) in `error`.
   bool isValid(std::string* error) const;
@@ -90,6 +98,10 @@ class ControlLoop {
   /// @throws std::logic_error while a run is active.
   void attachRetuneChannel(RetuneChannel* channel);
 
+  /// The ramp the control law's trajectory runs through (it must be the law's trajectory), used
+  /// when moveToStart is set. nullptr detaches. @throws std::logic_error while a run is active.
+  void attachStartRamp(StartRamp* ramp);
+
   /// Pauses (true) or resumes (false): while paused the run time and the trajectory stop, the
   /// joint is held at the desired angle of the pause instant, and supervision and telemetry go
   /// on. Any thread.
@@ -119,6 +131,7 @@ class ControlLoop {
   Telemetry& telemetry_;
   JointControlLaw& law_;
   RetuneChannel* retune_ = nullptr;
+  StartRamp* ramp_ = nullptr;
   ControlTick tick_;
   JitterHistogram jitter_;
   std::vector<OverrunRecord> overrunLog_;  // sized at construction; overrunCount_ entries used

@@ -4,7 +4,9 @@
 
 namespace rigbench::hw {
 
-void ControlTick::begin(double now, double startTolerance) noexcept {
+void ControlTick::begin(double now, double startTolerance, StartRamp* ramp) noexcept {
+  ramp_ = ramp;
+  if (ramp_ != nullptr) ramp_->clear();
   supervisor_.beginRun(now);
   first_ = true;
   stale_ = 0;
@@ -26,15 +28,21 @@ Trip ControlTick::step(double runTime, double now, std::uint64_t tick, bool paus
   }
   SensorFrame lawFrame = frame_;
   lawFrame.time = runTime;
-  const Status lawStatus = law_.step(lawFrame, &output_);
+  Status lawStatus = law_.step(lawFrame, &output_);
   if (first && (lawStatus == Status::Ok || lawStatus == Status::Saturated)) {
     // Where the arm is against where the trajectory starts (the law's desired angle now).
     startAngle_ = output_.angle;
     startTarget_ = output_.desired.position;
     if (!(std::fabs(startAngle_ - startTarget_) <= startTolerance_)) {
-      startRefused_ = true;
-      rig_.safeState();
-      return Trip{};
+      if (ramp_ == nullptr || !std::isfinite(startAngle_)) {
+        startRefused_ = true;
+        rig_.safeState();
+        return Trip{};
+      }
+      // Move there slowly: the ramp starts where the arm is, the law starts again on it.
+      ramp_->begin(startAngle_);
+      law_.reset(frame_);
+      lawStatus = law_.step(lawFrame, &output_);
     }
   }
   Trip trip = supervisor_.check(frame_, output_, lawStatus, now, tick);

@@ -8,6 +8,7 @@
 #include "core/control/jointControlLaw.h"
 #include "core/control/rigInterface.h"
 #include "hw/safetySupervisor.h"
+#include "hw/startRamp.h"
 #include "hw/telemetry.h"
 
 namespace rigbench::hw {
@@ -25,9 +26,12 @@ class ControlTick {
   /// Starts a run at loop time `now` [s]: the supervisor's history restarts, and the control law
   /// is reset at the first fresh frame. At that frame the measured angle must lie within
   /// `startTolerance` [rad] of the trajectory's start (inf: no check); otherwise step() commands
-  /// nothing, puts the rig in its safe state and startRefused() becomes true.
+  /// nothing, puts the rig in its safe state and startRefused() becomes true. With a `ramp` (the
+  /// law's trajectory) such an arm is not refused: the ramp begins at the measured angle, the law
+  /// restarts on it and the tick goes on.
   /// @note real-time safe.
-  void begin(double now, double startTolerance = std::numeric_limits<double>::infinity()) noexcept;
+  void begin(double now, double startTolerance = std::numeric_limits<double>::infinity(),
+             StartRamp* ramp = nullptr) noexcept;
 
   /// One tick. Reads a frame; without a fresh one, only the watchdog (and emergency stop) are
   /// checked and nothing is written. Otherwise the control law runs on the frame with its time
@@ -59,6 +63,7 @@ class ControlTick {
   std::uint64_t stale_ = 0;
   double startTolerance_ = std::numeric_limits<double>::infinity();
   bool startRefused_ = false;
+  StartRamp* ramp_ = nullptr;
   double startAngle_ = std::numeric_limits<double>::quiet_NaN();
   double startTarget_ = std::numeric_limits<double>::quiet_NaN();
 };

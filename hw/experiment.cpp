@@ -181,7 +181,9 @@ json toJsonValue(const ControlLoopConfig& c) {
               {"overrunLogCapacity", c.overrunLogCapacity},
               {"jitterBinWidth", number(c.jitterBinWidth)},
               {"jitterBins", c.jitterBins},
-              {"startTolerance", number(c.startTolerance)}};
+              {"startTolerance", number(c.startTolerance)},
+              {"moveToStart", c.moveToStart},
+              {"moveToStartVelocity", number(c.moveToStartVelocity)}};
 }
 
 json toJsonValue(const SupervisorLimits& l) {
@@ -520,6 +522,8 @@ void readLoop(Reader& r, ControlLoopConfig* c) {
   r.number("jitterBinWidth", &c->jitterBinWidth);
   r.integer("jitterBins", &c->jitterBins);
   r.number("startTolerance", &c->startTolerance);
+  r.boolean("moveToStart", &c->moveToStart);
+  r.number("moveToStartVelocity", &c->moveToStartVelocity);
 }
 
 void readLimits(Reader& r, SupervisorLimits* l) {
@@ -622,9 +626,11 @@ ExperimentResult runExperiment(const Experiment& experiment, RigInterface& rig,
     return refused;
   }
   const std::unique_ptr<Trajectory> trajectory = makeTrajectory(experiment.trajectory);
-  JointControlLaw law(experiment.law, *trajectory);
+  StartRamp ramp(*trajectory, experiment.loop.moveToStartVelocity);
+  JointControlLaw law(experiment.law, ramp);
   SafetySupervisor supervisor(experiment.limits, rig);
   ControlLoop loop(experiment.loop, law, supervisor, rig, telemetry);
+  loop.attachStartRamp(&ramp);
   ExperimentResult result = loop.run();
   if (verdict.overridden) {
     result.warning = verdict.reason + (result.warning.empty() ? "" : "; " + result.warning);

@@ -40,6 +40,7 @@ struct RunOptions {
   bool realtime = false;
   bool noRecord = false;
   bool overrideDesignCheck = false;
+  bool moveToStart = false;
   std::string db;
   std::string notes;
   std::vector<std::string> tags;
@@ -104,6 +105,7 @@ hw::Experiment buildExperiment(const RunOptions& o) {
                                 "': use standard, via_points, step, sinusoid, chirp or prbs");
   }
   if (o.overrideDesignCheck) e.overrideDesignCheck = true;
+  if (o.moveToStart) e.loop.moveToStart = true;
   // The sim backend runs in lockstep: as fast as possible unless the wall clock is asked for.
   // Every other backend (a rig on its own clock) runs on the wall clock.
   e.loop.asFastAsPossible = !o.realtime && o.backend == "sim";
@@ -259,6 +261,10 @@ void addRunCommand(CLI::App& app) {
   cmd->add_flag("--override-design-check", o->overrideDesignCheck,
                 "Run a design that fails the sampled-loop check (unstable at the loop rate, or a "
                 "crossover beyond 0.2 pi/T); the override is recorded with the run");
+  cmd->add_flag("--move-to-start", o->moveToStart,
+                "An arm away from the trajectory's start (beyond loop.startTolerance, 0.01 rad) is "
+                "moved there first at up to loop.moveToStartVelocity (0.1 rad/s), extending the "
+                "run, instead of being refused");
   cmd->add_option("--db", o->db, "Run database (default: " + db::defaultDatabasePath(false) + ")");
   cmd->add_flag("--no-record", o->noRecord, "Do not record the run");
   cmd->add_option("--notes", o->notes, "Notes stored with the run");

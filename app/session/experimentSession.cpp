@@ -96,12 +96,14 @@ SessionResult ExperimentSession::run() {
     return refused;
   }
   const std::unique_ptr<Trajectory> trajectory = hw::makeTrajectory(experiment_.trajectory);
-  JointControlLaw law(experiment_.law, *trajectory);
+  hw::StartRamp ramp(*trajectory, experiment_.loop.moveToStartVelocity);  // loop.moveToStart
+  JointControlLaw law(experiment_.law, ramp);
   hw::SafetySupervisor supervisor(experiment_.limits, rig_);
   hw::Telemetry telemetry;
   hw::Telemetry::Ring& ring = telemetry.addConsumer("recorder", kRecorderRing);
   if (options_.addConsumers) options_.addConsumers(telemetry);
   hw::ControlLoop loop(experiment_.loop, law, supervisor, rig_, telemetry);
+  loop.attachStartRamp(&ramp);
 
   SessionResult out;
   std::unique_ptr<db::RunRecorder> recorder;

@@ -4,6 +4,7 @@
 // straight to the standard trajectory's 0 rad with both actuators saturated.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -11,6 +12,7 @@
 #include "hw/controlLoop.h"
 #include "hw/experiment.h"
 #include "hw/idealJointRig.h"
+#include "hw/startRamp.h"
 #include "sim/jointConfig.h"
 #include "sim/jointExperiments.h"
 #include "sim/simulatedRig.h"
@@ -106,6 +108,55 @@ TEST(MoveToStart, TheStartToleranceIsValidatedAndStoredWithTheExperiment) {
   Experiment e;
   e.loop.startTolerance = 0.02;
   EXPECT_EQ(experimentFromJson(toJson(e)).loop.startTolerance, 0.02);
+}
+
+TEST(MoveToStart, WithTheOptionTheSimulatedRigAt0p4RadIsMovedSlowlyAndTheRunExtended) {
+  const sim::JointSimulatorConfig config = sim::loadJointSimulatorConfig(sim::defaultRigFile());
+  Experiment e;
+  e.backend = "sim";
+  e.law = sim::standardControlLaw(config, ControllerKind::Pd);
+  e.loop.rateHz = 1.0 / config.controlPeriod;
+  e.loop.asFastAsPossible = true;
+  e.loop.moveToStart = true;  // at up to 0.1 rad/s
+  sim::SimulatedRig rig(config, 0.4);
+  Telemetry telemetry;
+  Telemetry::Ring& ring = telemetry.addConsumer("check", 1 << 15);
+  const ExperimentResult r = runExperiment(e, rig, telemetry);
+  ASSERT_EQ(r.outcome, RunOutcome::Completed) << describe(r.trip) << r.warning;
+  // 0.4 rad along a half cosine at a peak of 0.1 rad/s: pi 0.4 / (2 x 0.1) = 6.28 s more.
+  const double ramp = 3.14159265358979323846 * 0.4 / (2.0 * 0.1);
+  EXPECT_NEAR(r.runTime, 2.5 + ramp, 0.01);
+  EXPECT_TRUE(contains(r.warning, "moved to the start first: 0.39")) << r.warning;
+  TelemetrySample s;
+  double peakForce = 0.0, peakDesiredVelocity = 0.0, peakVelocity = 0.0;
+  while (ring.tryPop(&s, 1)) {
+    if (s.time >= ramp) break;  // the move to the start only
+    peakForce = std::max({peakForce, std::fabs(s.forceCommand[0]), std::fabs(s.forceCommand[1])});
+    peakDesiredVelocity = std::max(peakDesiredVelocity, std::fabs(s.desiredVelocity));
+    peakVelocity = std::max(peakVelocity, std::fabs(s.velocity));
+  }
+  EXPECT_LE(peakDesiredVelocity, 0.1 + 1e-12);
+  EXPECT_LT(peakVelocity, 0.12);  // the estimate follows it, with some noise
+  EXPECT_LT(peakForce, 0.3 * 700.0) << "far below the clip limits (-700 / 900 N)";
+  std::printf("[ move to start ] peak |force| %.1f N, peak |velocity| %.4f rad/s over %.2f s\n",
+              peakForce, peakVelocity, ramp);
+}
+
+TEST(StartRamp, AHalfCosineFromTheArmToTheStartAtThePeakVelocityThenTheTrajectoryShifted) {
+  const LinearParabolicBlend standard = standardTrajectory();  // 0 rad at t = 0
+  StartRamp ramp(standard, 0.1);
+  EXPECT_EQ(ramp.rampDuration(), 0.0);
+  EXPECT_EQ(ramp.sample(1.0).position, standard.sample(1.0).position);
+  ramp.begin(0.4);
+  const double T = 3.14159265358979323846 * 0.4 / 0.2;  // pi |delta| / (2 v)
+  EXPECT_NEAR(ramp.rampDuration(), T, 1e-12);
+  EXPECT_NEAR(ramp.sample(0.0).position, 0.4, 1e-12);
+  EXPECT_NEAR(ramp.sample(T / 2).position, 0.2, 1e-12);
+  EXPECT_NEAR(ramp.sample(T / 2).velocity, -0.1, 1e-12);  // the peak, at the middle
+  EXPECT_NEAR(ramp.sample(T - 1e-9).position, 0.0, 1e-9);
+  EXPECT_EQ(ramp.sample(T + 1.0).position, standard.sample(1.0).position);
+  EXPECT_NEAR(ramp.duration(), standard.duration() + T, 1e-12);
+  EXPECT_THROW(StartRamp(standard, 0.0), std::invalid_argument);
 }
 
 }  // namespace
