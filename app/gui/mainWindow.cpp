@@ -591,6 +591,11 @@ bool MainWindow::arm() {
     if (!rigAddress_.isEmpty()) where.rigAddress = rigAddress_.toStdString();
     where.daqMapFile = daqMapFile_.toStdString();
     run->rig = makeBackend(run->experiment.backend, where);
+    // Armed only when the rig answered and its state is known (a networked rig's handshake).
+    std::string linkError;
+    if (hw::linkHandshake(*run->rig, &linkError) != Status::Ok) {
+      throw std::runtime_error(linkError);
+    }
     run->ring = &run->telemetry.addConsumer("gui", 1 << 16);
     run->law = std::make_unique<JointControlLaw>(run->experiment.law, *run->trajectory);
     run->supervisor = std::make_unique<hw::SafetySupervisor>(run->experiment.limits, *run->rig);
