@@ -45,13 +45,6 @@ double MonotoneCubic::operator()(double t) const {
 
 void DampingCurve::prepare() { base = tanhByExp(sharpness * offset); }
 
-double DampingCurve::force(double velocity) const {
-  const double magnitude = std::abs(velocity);
-  const double shaped = amplitude * (tanhByExp(sharpness * (magnitude + offset)) - base);
-  const double sign = velocity > 0.0 ? 1.0 : (velocity < 0.0 ? -1.0 : 0.0);
-  return shaped * sign + linear * velocity;
-}
-
 HydraulicDamping::HydraulicDamping(const DampingConfig& config, double supplyPressure) {
   std::string error;
   if (!config.isValid(&error)) throw std::invalid_argument(error);

@@ -16,9 +16,14 @@ namespace rigbench::sim {
 /// tanh(x) through one std::exp: sgn(x) (1 - e) / (1 + e) with e = exp(-2|x|), exactly odd.
 /// Absolute error below 1e-15 everywhere; about three times cheaper than glibc's std::tanh (which
 /// goes through expm1), and the damping and the joint friction evaluate it in every derivative of
-/// the integration. @note real-time safe.
+/// the integration. From |x| >= 19 on it returns sgn(x) without the exp: there e <= exp(-38) <
+/// 2^-54, so 1 - e and 1 + e both round to 1 and the quotient is exactly 1 (the same bits as the
+/// formula; it also skips glibc's slow underflow path of exp for the joint friction's saturated
+/// sign, |gamma'| / 1e-3 rad/s up to 1e3). @note real-time safe.
 inline double tanhByExp(double x) {
-  const double e = std::exp(-2.0 * std::abs(x));  // in (0, 1]: no overflow
+  const double magnitude = std::abs(x);
+  if (magnitude >= 19.0) return std::copysign(1.0, x);
+  const double e = std::exp(-2.0 * magnitude);  // in (0, 1]: no overflow
   return std::copysign((1.0 - e) / (1.0 + e), x);
 }
 
@@ -49,7 +54,13 @@ struct DampingCurve {
   /// Fills `base` from sharpness and offset (call after setting them by hand).
   void prepare();
   /// F_d at velocity v (m/s), odd in v. @note real-time safe.
-  double force(double velocity) const;
+  double force(double velocity) const {
+    // Inline: the actuator's RK4 evaluates it in every derivative.
+    const double magnitude = std::abs(velocity);
+    const double shaped = amplitude * (tanhByExp(sharpness * (magnitude + offset)) - base);
+    const double sign = velocity > 0.0 ? 1.0 : (velocity < 0.0 ? -1.0 : 0.0);
+    return shaped * sign + linear * velocity;
+  }
 };
 
 class HydraulicDamping {

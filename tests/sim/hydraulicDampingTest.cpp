@@ -1,5 +1,6 @@
 #include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <boost/numeric/odeint/integrate/integrate_const.hpp>
@@ -92,6 +93,27 @@ TEST(HydraulicDamping, TanhByExpAgreesWithStdTanhToRoundOff) {
   EXPECT_EQ(tanhByExp(-3.0), -tanhByExp(3.0));
   EXPECT_EQ(tanhByExp(1e300), 1.0);
   EXPECT_EQ(tanhByExp(-1e300), -1.0);
+}
+
+TEST(HydraulicDamping, TanhByExpSaturatesExactlyWhereTheFormulaRoundsToOne) {
+  // From |x| = 19 on tanhByExp skips the exp: e = exp(-2|x|) <= exp(-38) < 2^-54, where the
+  // quotient (1 - e) / (1 + e) of the formula is already exactly 1 in double: the shortcut gives
+  // the formula's bits.
+  const double e = std::exp(-38.0);
+  EXPECT_LT(e, std::ldexp(1.0, -54));
+  auto formula = [](double x) {
+    const double ex = std::exp(-2.0 * std::abs(x));
+    return std::copysign((1.0 - ex) / (1.0 + ex), x);
+  };
+  for (double x = 19.0; x <= 800.0; x += 0.0137) {
+    ASSERT_EQ(tanhByExp(x), formula(x)) << x;
+    ASSERT_EQ(tanhByExp(-x), formula(-x)) << -x;
+    ASSERT_EQ(tanhByExp(x), 1.0) << x;
+  }
+  // Just below the threshold the formula is still used and is not yet 1 everywhere below it.
+  EXPECT_LT(tanhByExp(18.0), 1.0);
+  EXPECT_EQ(tanhByExp(std::numeric_limits<double>::infinity()), 1.0);
+  EXPECT_TRUE(std::isnan(tanhByExp(std::numeric_limits<double>::quiet_NaN())));
 }
 
 TEST(HydraulicDamping, BadKnotsThrowNamingTheField) {
