@@ -58,31 +58,35 @@ void Actuator::reset(double pistonPosition) {
   heldCurve_ = damping_.curve(xv - nullPosition_);
 }
 
-void Actuator::derivatives(const ActuatorContinuousState& x, ActuatorContinuousState& dxdt) const {
+template <class State>
+void Actuator::derivatives(const State& x, std::size_t offset, State& dxdt) const {
   const MechanicsConfig& m = config_.mechanics;
-  const double relativeVelocity = heldPistonVelocity_ + x[1];
-  const double damping = heldCurve_.force(x[2]);
-  dxdt[0] = x[1];
-  dxdt[1] =
-      (heldForce_ - damping - x[3] - m.sensorStiffness * x[0] - m.sensorDamping * x[1]) / m.mass;
-  dxdt[2] = velocityPole_ * (relativeVelocity - x[2]);
-  dxdt[3] =
-      dahlFrictionRate(x[3], relativeVelocity, config_.friction.sigma, config_.friction.coulomb);
+  const double* xi = x.data() + offset;
+  double* di = dxdt.data() + offset;
+  const double relativeVelocity = heldPistonVelocity_ + xi[1];
+  const double damping = heldCurve_.force(xi[2]);
+  di[0] = xi[1];
+  di[1] =
+      (heldForce_ - damping - xi[3] - m.sensorStiffness * xi[0] - m.sensorDamping * xi[1]) / m.mass;
+  di[2] = velocityPole_ * (relativeVelocity - xi[2]);
+  di[3] =
+      dahlFrictionRate(xi[3], relativeVelocity, config_.friction.sigma, config_.friction.coulomb);
   if (loop_ == ForceLoop::LeadLag) {
-    const double error = heldCommand_ - m.sensorStiffness * x[0];
-    dxdt[4] = x[5];
-    dxdt[5] = -leadLag_.a0 * x[4] - leadLag_.a1 * x[5] + error;
+    const double error = heldCommand_ - m.sensorStiffness * xi[0];
+    di[4] = xi[5];
+    di[5] = -leadLag_.a0 * xi[4] - leadLag_.a1 * xi[5] + error;
   } else {
-    dxdt[4] = 0.0;
-    dxdt[5] = 0.0;
+    di[4] = 0.0;
+    di[5] = 0.0;
   }
 }
 
-Status Actuator::step(const ActuatorInput& input, ActuatorOutput* out) {
-  if (out == nullptr || !std::isfinite(input.forceCommand) ||
-      !std::isfinite(input.currentCommand) || !std::isfinite(input.pistonVelocity)) {
-    return Status::InvalidInput;
-  }
+bool Actuator::isFinite(const ActuatorInput& input) {
+  return std::isfinite(input.forceCommand) && std::isfinite(input.currentCommand) &&
+         std::isfinite(input.pistonVelocity);
+}
+
+Status Actuator::beginStep(const ActuatorInput& input) {
   const ControllerConfig& c = config_.controller;
   const double ks = config_.mechanics.sensorStiffness;
   const double sensed = ks * x_[0];
@@ -113,22 +117,21 @@ Status Actuator::step(const ActuatorInput& input, ActuatorOutput* out) {
   heldCurve_ = damping_.curve(xv - nullPosition_, supplyPressure_);
   heldCommand_ = input.forceCommand;
   heldPistonVelocity_ = input.pistonVelocity;
+  stepCurrent_ = current;
+  stepStaticPosition_ = xTilde;
+  stepValvePosition_ = xv;
+  stepStaticForce_ = fTilde;
+  return status;
+}
 
-  const double dt = config_.samplePeriod / config_.substeps;
-  double t = time();
-  auto system = [this](const ActuatorContinuousState& x, ActuatorContinuousState& dxdt, double) {
-    derivatives(x, dxdt);
-  };
-  for (int i = 0; i < config_.substeps; ++i) {
-    stepper_.do_step(system, x_, t, dt);
-    t += dt;
-  }
+void Actuator::endStep(const ActuatorInput& input, ActuatorOutput* out) {
   // The exact Dahl flow never leaves [-F_c, F_c]; keep the discrete one there too.
   x_[3] = std::clamp(x_[3], -config_.friction.coulomb, config_.friction.coulomb);
   ++steps_;
   pistonPosition_ += input.pistonVelocity * config_.samplePeriod;
 
   const SensorConfig& s = config_.sensors;
+  const double ks = config_.mechanics.sensorStiffness;
   out->time = time();
   out->deflection = x_[0];
   out->sensedForce = ks * x_[0];
@@ -143,14 +146,63 @@ Status Actuator::step(const ActuatorInput& input, ActuatorOutput* out) {
   out->frictionForce = x_[3];
   out->hydraulicForce = heldForce_;
   out->forceOnLoad = heldForce_ - out->dampingForce - out->frictionForce;
-  out->staticForce = fTilde;
-  out->valveCurrent = current;
-  out->valveStaticPosition = xTilde;
-  out->valvePosition = xv;
+  out->staticForce = stepStaticForce_;
+  out->valveCurrent = stepCurrent_;
+  out->valveStaticPosition = stepStaticPosition_;
+  out->valvePosition = stepValvePosition_;
   out->pistonPosition = pistonPosition_;
   out->supplyPressure = supplyPressure_;
   const double v = out->relativeVelocity;
   out->supplyFlow = v > 0.0 ? config_.force.pushArea * v : -config_.force.pullArea * v;
+}
+
+Status Actuator::step(const ActuatorInput& input, ActuatorOutput* out) {
+  if (out == nullptr || !isFinite(input)) return Status::InvalidInput;
+  const Status status = beginStep(input);
+  const double dt = config_.samplePeriod / config_.substeps;
+  double t = time();
+  auto system = [this](const ActuatorContinuousState& x, ActuatorContinuousState& dxdt, double) {
+    derivatives(x, 0, dxdt);
+  };
+  for (int i = 0; i < config_.substeps; ++i) {
+    stepper_.do_step(system, x_, t, dt);
+    t += dt;
+  }
+  endStep(input, out);
+  return status;
+}
+
+std::array<Status, 2> Actuator::stepPair(Actuator& a, const ActuatorInput& inputA,
+                                         ActuatorOutput* outA, Actuator& b,
+                                         const ActuatorInput& inputB, ActuatorOutput* outB) {
+  if (outA == nullptr || outB == nullptr || !isFinite(inputA) || !isFinite(inputB) ||
+      a.config_.samplePeriod != b.config_.samplePeriod ||
+      a.config_.substeps != b.config_.substeps) {
+    const Status statusA = a.step(inputA, outA);
+    return {statusA, b.step(inputB, outB)};
+  }
+  const std::array<Status, 2> status{a.beginStep(inputA), b.beginStep(inputB)};
+  // The same runge_kutta4 as step() on the two states side by side: odeint's algebra works entry
+  // by entry, so each half sees exactly the operations of its own 6-entry integration.
+  using PairState = std::array<double, 12>;
+  PairState x{};
+  std::copy(a.x_.begin(), a.x_.end(), x.begin());
+  std::copy(b.x_.begin(), b.x_.end(), x.begin() + 6);
+  const double dt = a.config_.samplePeriod / a.config_.substeps;
+  double t = a.time();
+  auto system = [&a, &b](const PairState& state, PairState& dxdt, double) {
+    a.derivatives(state, 0, dxdt);
+    b.derivatives(state, 6, dxdt);
+  };
+  boost::numeric::odeint::runge_kutta4<PairState> stepper;
+  for (int i = 0; i < a.config_.substeps; ++i) {
+    stepper.do_step(system, x, t, dt);
+    t += dt;
+  }
+  std::copy(x.begin(), x.begin() + 6, a.x_.begin());
+  std::copy(x.begin() + 6, x.end(), b.x_.begin());
+  a.endStep(inputA, outA);
+  b.endStep(inputB, outB);
   return status;
 }
 

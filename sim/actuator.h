@@ -12,6 +12,7 @@
 /// relative to the cylinder is v_rel = v_p + x_s'.
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <random>
 
@@ -83,6 +84,19 @@ class Actuator {
   /// @note real-time safe: no allocation, no locks, no I/O.
   Status step(const ActuatorInput& input, ActuatorOutput* out);
 
+  /// Advances `a` and `b` one sample period each with the same results, bit for bit, as
+  /// a.step(inputA, outA) followed by b.step(inputB, outB), but with their continuous parts
+  /// integrated in one RK4 on the joined 12-entry state, so that the two independent derivative
+  /// evaluations of every stage overlap in the CPU (the joint's hot path). Actuators with different
+  /// sample periods or substeps are simply stepped one after the other.
+  /// @return the two statuses as step() gives them (an InvalidInput one leaves that actuator and
+  /// its
+  ///   output untouched; the other still advances).
+  /// @note real-time safe: no allocation, no locks, no I/O.
+  static std::array<Status, 2> stepPair(Actuator& a, const ActuatorInput& inputA,
+                                        ActuatorOutput* outA, Actuator& b,
+                                        const ActuatorInput& inputB, ActuatorOutput* outB);
+
   void setForceLoop(ForceLoop loop) { loop_ = loop; }
   ForceLoop forceLoop() const { return loop_; }
   /// Sets the piston position x_p (m), e.g. from the joint's kinematics. @note real-time safe.
@@ -106,7 +120,16 @@ class Actuator {
   double nullPosition() const { return nullPosition_; }
 
  private:
-  void derivatives(const ActuatorContinuousState& x, ActuatorContinuousState& dxdt) const;
+  // step() in three parts, so that stepPair() can integrate two actuators together:
+  // beginStep: controller, valve current, hysteresis, G(z), F~, D(z), damping curve; sets the
+  //   inputs held over the period (the caller has checked that the input is finite).
+  // derivatives: the continuous part at state x[offset .. offset + 5] with the held inputs.
+  // endStep: friction clip, piston position, sensors and outputs after the integration.
+  Status beginStep(const ActuatorInput& input);
+  template <class State>
+  void derivatives(const State& x, std::size_t offset, State& dxdt) const;
+  void endStep(const ActuatorInput& input, ActuatorOutput* out);
+  static bool isFinite(const ActuatorInput& input);
 
   ActuatorConfig config_;
   ForceLoop loop_;
@@ -133,6 +156,11 @@ class Actuator {
   double heldCommand_ = 0.0;
   double heldPistonVelocity_ = 0.0;
   DampingCurve heldCurve_;
+  // Values of the current period's discrete part, from beginStep() to endStep().
+  double stepCurrent_ = 0.0;
+  double stepStaticPosition_ = 0.0;
+  double stepValvePosition_ = 0.0;
+  double stepStaticForce_ = 0.0;
 };
 
 /// Trim current (A) that puts the actuator at rest at F~ = 0: the current whose virgin-curve

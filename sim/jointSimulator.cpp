@@ -152,8 +152,7 @@ Status JointSimulator::stepPlant(const std::array<double, 2>& forceCommand) noex
   const double pressureRatio =
       supplyPressureRatio(e.supplyPressureDrop, config_.actuator.supplyPressure, flow);
 
-  Status status = Status::Ok;
-  double torque = 0.0;
+  std::array<ActuatorInput, 2> inputs{};
   for (std::size_t i = 0; i < 2; ++i) {
     const auto k = static_cast<Eigen::Index>(i);
     // The mount yields under the load force of the previous step (quasi-static, massless). Its
@@ -163,17 +162,26 @@ Status JointSimulator::stepPlant(const std::array<double, 2>& forceCommand) noex
     const double deflection = mountDeflection(e.mountCompliance, outputs_[i].forceOnLoad);
     mountDeflection_[i] = deflection;
     const double xp = rho(k) - rho0[i] + deflection;
-    const double vp = jac(k) * hubRate;
     actuators[i]->setPistonPosition(xp);
     if (e.supplyPressureDrop.enabled) {
       actuators[i]->setSupplyPressure(pressureRatio * config_.actuator.supplyPressure);
     }
-    ActuatorInput input;
-    input.forceCommand = command[i];
-    input.pistonVelocity = vp;
-    const Status s = actuators[i]->step(input, &outputs_[i]);
-    if (s == Status::InvalidInput) return s;
-    status = worse(status, s);
+    inputs[i].forceCommand = command[i];
+    inputs[i].pistonVelocity = jac(k) * hubRate;
+  }
+  // A non-finite piston velocity (a diverged arm) is refused before either actuator advances.
+  if (!std::isfinite(inputs[0].pistonVelocity) || !std::isfinite(inputs[1].pistonVelocity)) {
+    return Status::InvalidInput;
+  }
+  const std::array<Status, 2> stepped =
+      Actuator::stepPair(actuator1_, inputs[0], &outputs_[0], actuator2_, inputs[1], &outputs_[1]);
+
+  Status status = Status::Ok;
+  double torque = 0.0;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    const double vp = inputs[i].pistonVelocity;
+    status = worse(status, stepped[i]);
     const ActuatorOutput& out = outputs_[i];
     const double load = out.forceOnLoad - pistonFriction(e.pistonFriction, vp, pressureRatio);
     torque += jac(k) * load;

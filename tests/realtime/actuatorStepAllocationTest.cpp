@@ -26,5 +26,24 @@ TEST(ActuatorStepAllocation, LeadLagStepWithNoiseAMovingPistonAndAVaryingSupplyA
   EXPECT_EQ(guard.allocations(), 0u);
 }
 
+TEST(ActuatorStepAllocation, PairStepOfTwoNoisyActuatorsAllocatesNothing) {
+  ActuatorConfig c = loadActuatorConfig(defaultRigFile());
+  c.sensors.forceNoise = 0.5;
+  c.sensors.lvdtNoise = 1e-5;
+  Actuator a(c, ForceLoop::LeadLag);
+  Actuator b(c, ForceLoop::LeadLag);
+  ActuatorOutput outA;
+  ActuatorOutput outB;
+  ActuatorInput in;
+  in.forceCommand = 100.0;
+  in.pistonVelocity = 0.01;
+  test::AllocationCounter guard;
+  for (int k = 0; k < 1000; ++k) {
+    b.setSupplyPressure((1.0 - 1e-4 * (k % 100)) * c.supplyPressure);
+    Actuator::stepPair(a, in, &outA, b, in, &outB);
+  }
+  EXPECT_EQ(guard.allocations(), 0u);
+}
+
 }  // namespace
 }  // namespace rigbench::sim
