@@ -30,18 +30,38 @@ MonotoneCubic::MonotoneCubic(const std::array<double, kMaxDampingKnots>& x,
   }
 }
 
-double MonotoneCubic::operator()(double t) const {
-  if (t <= x_[0]) return y_[0];
-  if (t >= x_[n_ - 1]) return y_[n_ - 1];
+MonotoneCubic::Basis MonotoneCubic::locate(double t) const {
+  Basis b;
+  if (t <= x_[0]) {
+    b.clamp = -1;
+    return b;
+  }
+  if (t >= x_[n_ - 1]) {
+    b.clamp = 1;
+    return b;
+  }
   std::size_t i = 0;
   while (i + 2 < n_ && t > x_[i + 1]) ++i;
   const double h = x_[i + 1] - x_[i];
   const double s = (t - x_[i]) / h;
   const double s2 = s * s;
   const double s3 = s2 * s;
-  return (2.0 * s3 - 3.0 * s2 + 1.0) * y_[i] + (s3 - 2.0 * s2 + s) * h * slope_[i] +
-         (-2.0 * s3 + 3.0 * s2) * y_[i + 1] + (s3 - s2) * h * slope_[i + 1];
+  b.segment = i;
+  b.h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
+  b.h10 = (s3 - 2.0 * s2 + s) * h;
+  b.h01 = -2.0 * s3 + 3.0 * s2;
+  b.h11 = (s3 - s2) * h;
+  return b;
 }
+
+double MonotoneCubic::operator()(const Basis& b) const {
+  if (b.clamp < 0) return y_[0];
+  if (b.clamp > 0) return y_[n_ - 1];
+  const std::size_t i = b.segment;
+  return b.h00 * y_[i] + b.h10 * slope_[i] + b.h01 * y_[i + 1] + b.h11 * slope_[i + 1];
+}
+
+double MonotoneCubic::operator()(double t) const { return (*this)(locate(t)); }
 
 void DampingCurve::prepare() { base = tanhByExp(sharpness * offset); }
 
@@ -63,7 +83,9 @@ DampingCurve HydraulicDamping::curve(double opening) const {
 
 DampingCurve HydraulicDamping::curve(double opening, double supplyPressure) const {
   const double o = std::abs(opening);
-  DampingCurve c{(supplyPressure / referencePressure_) * amplitude_(o), sharpness_(o), offset_(o),
+  // The three interpolants share the knots (config.openings): one search, one basis.
+  const MonotoneCubic::Basis b = amplitude_.locate(o);
+  DampingCurve c{(supplyPressure / referencePressure_) * amplitude_(b), sharpness_(b), offset_(b),
                  linear_, 0.0};
   c.prepare();
   return c;

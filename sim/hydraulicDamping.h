@@ -37,6 +37,19 @@ class MonotoneCubic {
   /// Value at t (clamped to the knot range). @note real-time safe.
   double operator()(double t) const;
 
+  /// Where t falls among the knots, with the cubic Hermite basis there: lets interpolants that
+  /// share the knots evaluate at t from one search and one basis (HydraulicDamping::curve).
+  struct Basis {
+    std::size_t segment = 0;  ///< i: t in (x_i, x_i+1]
+    int clamp = 0;            ///< -1: t <= first knot, +1: t >= last knot, 0 inside
+    double h00 = 0.0, h10 = 0.0, h01 = 0.0, h11 = 0.0;  ///< h10, h11 include the knot spacing
+  };
+  /// @note real-time safe.
+  Basis locate(double t) const;
+  /// Value with a basis from locate() of an interpolant with the same knots: the same number as
+  /// operator()(t). @note real-time safe.
+  double operator()(const Basis& basis) const;
+
  private:
   std::size_t n_ = 0;
   std::array<double, kMaxDampingKnots> x_{};

@@ -111,7 +111,8 @@ void JointSimulator::derivatives(const JointMechanicalState& x,
                                  JointMechanicalState& dxdt) const noexcept {
   const JointFrictionConfig& f = config_.friction;
   const double friction = f.viscous * x[1] + f.coulomb * tanhByExp(x[1] / f.coulombVelocity);
-  const double contact = contactForce(config_.contact, x[0], x[1]).torque;
+  const double contact =
+      config_.contact.enabled ? contactForce(config_.contact, x[0], x[1]).torque : 0.0;
   if (!shaftFlexible_) {
     const double acceleration = (heldActuatorTorque_ - friction + contact) / config_.inertia;
     dxdt = {x[1], acceleration, x[1], acceleration};
@@ -141,9 +142,13 @@ Status JointSimulator::stepPlant(const std::array<double, 2>& forceCommand) noex
 
   const double hub = x_[2];
   const double hubRate = x_[3];
-  const Eigen::Vector2d rho = inverseKinematics(config_.geometry, hub);
-  const Eigen::Vector2d jac = jacobian(config_.geometry, hub);
-  const double rho0[2] = {config_.geometry.rho10, config_.geometry.rho20};
+  const JointGeometry& g = config_.geometry;
+  const Eigen::Vector2d rho = inverseKinematics(g, hub);
+  // rigbench::jacobian(g, hub), term for term, from the lengths just computed (it would compute
+  // them again; jointSimulatorTest checks the piston velocities against it).
+  const Eigen::Vector2d jac(g.lambda1() * g.r * std::sin(hub) / rho(0),
+                            -g.lambda2() * g.r * std::sin(g.psi - hub) / rho(1));
+  const double rho0[2] = {g.rho10, g.rho20};
   Actuator* actuators[2] = {&actuator1_, &actuator2_};
 
   // Supply pressure from the flow both actuators drew over the last step; it enters each

@@ -68,6 +68,23 @@ TEST(JointSimulator, PistonsFollowTheInverseKinematicsOfTheArm) {
   }
 }
 
+TEST(JointSimulator, PistonVelocitiesAreTheJacobianTimesTheHubRateExactly) {
+  // v_p,i = J_i(theta_h) theta_h' at the start of each plant step, to the bit of
+  // rigbench::jacobian (the simulator reuses its lengths instead of calling it).
+  const JointSimulatorConfig c = nominal();
+  JointSimulator sim(c);
+  sim.reset(0.3);
+  for (int k = 0; k < 2000; ++k) {
+    const double s = (k / 500) % 2 == 0 ? 1.0 : -1.0;
+    const JointMechanicalState before = sim.mechanicalState();
+    ASSERT_NE(sim.stepPlant({s * 60.0, -s * 60.0}), Status::InvalidInput);
+    const Eigen::Vector2d j = jacobian(c.geometry, before[2]);
+    ASSERT_EQ(sim.signals().pistonVelocity[0], j(0) * before[3]) << k;
+    ASSERT_EQ(sim.signals().pistonVelocity[1], j(1) * before[3]) << k;
+  }
+  EXPECT_GT(std::abs(sim.mechanicalState()[1]), 1e-3);  // the arm did move
+}
+
 TEST(JointSimulator, MeasuredLvdtIsPistonPlusDeflectionWithinQuantisationAndNoise) {
   JointSimulatorConfig c = nominal();
   c.sensors.lvdtNoise = 0.0;
