@@ -2,7 +2,8 @@
 // the 1 kHz joint control law (PD, minimum 2-norm allocation) on the standard trajectory, in
 // lockstep with the 5 kHz plant (two actuators with lead-lag force loops, arm, sensors), one
 // thread. Reports simulated seconds per wall second (target: at least 100), and per second of this
-// thread's CPU time (the same on an idle machine; higher when other processes share the cores).
+// thread's CPU time (the same on an idle machine; higher when other processes share the cores;
+// target for the sim-to-real diagnosis, issue 11: 500). docs/model.md, "Real-time factor".
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -57,7 +58,7 @@ void closedLoopJoint(benchmark::State& state) {
   state.counters["usPerControlPeriod"] = 1e6 * wall / (simulated / config.controlPeriod);
   std::printf(
       "joint simulation (%s, controller in the loop): %.1f simulated s per wall s "
-      "(target >= 100), %.1f per CPU s of this thread\n",
+      "(target >= 100), %.1f per CPU s of this thread (target >= 500)\n",
       toString(law.controller), factor, simulated / cpu);
 }
 BENCHMARK(closedLoopJoint)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(1.0);
