@@ -16,9 +16,14 @@ namespace rigbench::sim {
 /// tanh(x) through one std::exp: sgn(x) (1 - e) / (1 + e) with e = exp(-2|x|), exactly odd.
 /// Absolute error below 1e-15 everywhere; about three times cheaper than glibc's std::tanh (which
 /// goes through expm1), and the damping and the joint friction evaluate it in every derivative of
-/// the integration. @note real-time safe.
+/// the integration. From |x| >= 19 on it returns sgn(x) without the exp: there e <= exp(-38) <
+/// 2^-54, so 1 - e and 1 + e both round to 1 and the quotient is exactly 1 (the same bits as the
+/// formula; it also skips glibc's slow underflow path of exp for the joint friction's saturated
+/// sign, |gamma'| / 1e-3 rad/s up to 1e3). @note real-time safe.
 inline double tanhByExp(double x) {
-  const double e = std::exp(-2.0 * std::abs(x));  // in (0, 1]: no overflow
+  const double magnitude = std::abs(x);
+  if (magnitude >= 19.0) return std::copysign(1.0, x);
+  const double e = std::exp(-2.0 * magnitude);  // in (0, 1]: no overflow
   return std::copysign((1.0 - e) / (1.0 + e), x);
 }
 
@@ -31,6 +36,19 @@ class MonotoneCubic {
                 const std::array<double, kMaxDampingKnots>& y, std::size_t n);
   /// Value at t (clamped to the knot range). @note real-time safe.
   double operator()(double t) const;
+
+  /// Where t falls among the knots, with the cubic Hermite basis there: lets interpolants that
+  /// share the knots evaluate at t from one search and one basis (HydraulicDamping::curve).
+  struct Basis {
+    std::size_t segment = 0;  ///< i: t in (x_i, x_i+1]
+    int clamp = 0;            ///< -1: t <= first knot, +1: t >= last knot, 0 inside
+    double h00 = 0.0, h10 = 0.0, h01 = 0.0, h11 = 0.0;  ///< h10, h11 include the knot spacing
+  };
+  /// @note real-time safe.
+  Basis locate(double t) const;
+  /// Value with a basis from locate() of an interpolant with the same knots: the same number as
+  /// operator()(t). @note real-time safe.
+  double operator()(const Basis& basis) const;
 
  private:
   std::size_t n_ = 0;
@@ -49,7 +67,13 @@ struct DampingCurve {
   /// Fills `base` from sharpness and offset (call after setting them by hand).
   void prepare();
   /// F_d at velocity v (m/s), odd in v. @note real-time safe.
-  double force(double velocity) const;
+  double force(double velocity) const {
+    // Inline: the actuator's RK4 evaluates it in every derivative.
+    const double magnitude = std::abs(velocity);
+    const double shaped = amplitude * (tanhByExp(sharpness * (magnitude + offset)) - base);
+    const double sign = velocity > 0.0 ? 1.0 : (velocity < 0.0 ? -1.0 : 0.0);
+    return shaped * sign + linear * velocity;
+  }
 };
 
 class HydraulicDamping {

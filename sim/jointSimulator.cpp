@@ -111,7 +111,8 @@ void JointSimulator::derivatives(const JointMechanicalState& x,
                                  JointMechanicalState& dxdt) const noexcept {
   const JointFrictionConfig& f = config_.friction;
   const double friction = f.viscous * x[1] + f.coulomb * tanhByExp(x[1] / f.coulombVelocity);
-  const double contact = contactForce(config_.contact, x[0], x[1]).torque;
+  const double contact =
+      config_.contact.enabled ? contactForce(config_.contact, x[0], x[1]).torque : 0.0;
   if (!shaftFlexible_) {
     const double acceleration = (heldActuatorTorque_ - friction + contact) / config_.inertia;
     dxdt = {x[1], acceleration, x[1], acceleration};
@@ -141,9 +142,13 @@ Status JointSimulator::stepPlant(const std::array<double, 2>& forceCommand) noex
 
   const double hub = x_[2];
   const double hubRate = x_[3];
-  const Eigen::Vector2d rho = inverseKinematics(config_.geometry, hub);
-  const Eigen::Vector2d jac = jacobian(config_.geometry, hub);
-  const double rho0[2] = {config_.geometry.rho10, config_.geometry.rho20};
+  const JointGeometry& g = config_.geometry;
+  const Eigen::Vector2d rho = inverseKinematics(g, hub);
+  // rigbench::jacobian(g, hub), term for term, from the lengths just computed (it would compute
+  // them again; jointSimulatorTest checks the piston velocities against it).
+  const Eigen::Vector2d jac(g.lambda1() * g.r * std::sin(hub) / rho(0),
+                            -g.lambda2() * g.r * std::sin(g.psi - hub) / rho(1));
+  const double rho0[2] = {g.rho10, g.rho20};
   Actuator* actuators[2] = {&actuator1_, &actuator2_};
 
   // Supply pressure from the flow both actuators drew over the last step; it enters each
@@ -152,8 +157,7 @@ Status JointSimulator::stepPlant(const std::array<double, 2>& forceCommand) noex
   const double pressureRatio =
       supplyPressureRatio(e.supplyPressureDrop, config_.actuator.supplyPressure, flow);
 
-  Status status = Status::Ok;
-  double torque = 0.0;
+  std::array<ActuatorInput, 2> inputs{};
   for (std::size_t i = 0; i < 2; ++i) {
     const auto k = static_cast<Eigen::Index>(i);
     // The mount yields under the load force of the previous step (quasi-static, massless). Its
@@ -163,17 +167,26 @@ Status JointSimulator::stepPlant(const std::array<double, 2>& forceCommand) noex
     const double deflection = mountDeflection(e.mountCompliance, outputs_[i].forceOnLoad);
     mountDeflection_[i] = deflection;
     const double xp = rho(k) - rho0[i] + deflection;
-    const double vp = jac(k) * hubRate;
     actuators[i]->setPistonPosition(xp);
     if (e.supplyPressureDrop.enabled) {
       actuators[i]->setSupplyPressure(pressureRatio * config_.actuator.supplyPressure);
     }
-    ActuatorInput input;
-    input.forceCommand = command[i];
-    input.pistonVelocity = vp;
-    const Status s = actuators[i]->step(input, &outputs_[i]);
-    if (s == Status::InvalidInput) return s;
-    status = worse(status, s);
+    inputs[i].forceCommand = command[i];
+    inputs[i].pistonVelocity = jac(k) * hubRate;
+  }
+  // A non-finite piston velocity (a diverged arm) is refused before either actuator advances.
+  if (!std::isfinite(inputs[0].pistonVelocity) || !std::isfinite(inputs[1].pistonVelocity)) {
+    return Status::InvalidInput;
+  }
+  const std::array<Status, 2> stepped =
+      Actuator::stepPair(actuator1_, inputs[0], &outputs_[0], actuator2_, inputs[1], &outputs_[1]);
+
+  Status status = Status::Ok;
+  double torque = 0.0;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    const double vp = inputs[i].pistonVelocity;
+    status = worse(status, stepped[i]);
     const ActuatorOutput& out = outputs_[i];
     const double load = out.forceOnLoad - pistonFriction(e.pistonFriction, vp, pressureRatio);
     torque += jac(k) * load;
