@@ -18,3 +18,7 @@ endif()
 if(TARGET rigbench_app AND TARGET guiJitterBench)
   target_link_libraries(guiJitterBench PRIVATE rigbench_app)
 endif()
+# The sim-to-real diagnosis bench (docs/diagnosis.md, "Speed").
+if(TARGET rigbench_sim_diagnosis AND TARGET diagnosisEngineBench)
+  target_link_libraries(diagnosisEngineBench PRIVATE rigbench_sim_diagnosis)
+endif()

@@ -1,0 +1,36 @@
+#pragma once
+/// @file boundedSimplex.h
+/// A derivative-free bounded minimiser for small, noisy, non-smooth costs (the output-error cost
+/// of a simulator with backlash, friction and a delay quantised to plant steps): Nelder-Mead on
+/// the unit box, the box kept by reflecting a coordinate at its faces; in one dimension a grid
+/// scan followed by golden-section refinement. A hard evaluation budget. Setup code.
+
+#include <functional>
+#include <vector>
+
+namespace rigbench::diagnosis {
+
+struct SimplexOptions {
+  int maxEvaluations = 40;      ///< hard budget, >= 2
+  double initialStep = 0.25;    ///< simplex edge in unit-box coordinates
+  double tolerance = 1e-3;      ///< stop when the simplex is this small (unit box) ...
+  double costTolerance = 1e-4;  ///< ... and its costs agree to this relative spread
+  int gridPoints = 7;           ///< first scan in one dimension (>= 3)
+  /// > 0: a local search around `start` (warm start): in one dimension golden-section in
+  /// [start - localRadius, start + localRadius] without the grid scan.
+  double localRadius = 0.0;
+};
+
+struct SimplexResult {
+  std::vector<double> x;  ///< best point, unit-box coordinates in [0, 1]
+  double cost = 0.0;
+  int evaluations = 0;
+  bool stopped = false;  ///< the cost function asked to stop (returned NaN)
+};
+
+/// Minimises cost(u) over u in [0, 1]^n from `start`. A NaN cost stops the search (used for
+/// cancellation); the best point so far is returned.
+SimplexResult minimiseInUnitBox(const std::function<double(const std::vector<double>&)>& cost,
+                                std::vector<double> start, const SimplexOptions& options);
+
+}  // namespace rigbench::diagnosis
