@@ -11,7 +11,7 @@ file(GLOB RIGBENCH_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cl
 add_executable(rigbench-cli ${RIGBENCH_CLI_SOURCES})
 rigbench_target(rigbench-cli)
 target_link_libraries(rigbench-cli PRIVATE rigbench_core rigbench_session rigbench_widgets
-                      CLI11::CLI11 nlohmann_json::nlohmann_json)
+                      rigbench_sim_diagnosis CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # app/gui: the workbench. Its main window is the library rigbench_app (so that tests/app can
 # drive it); `rigbench` is main.cpp on top.

@@ -3,6 +3,7 @@
 
 #include "app/cli/databaseCommands.h"
 #include "app/cli/designCommand.h"
+#include "app/cli/diagnoseCommand.h"
 #include "app/cli/reproduceCommand.h"
 #include "app/cli/runCommand.h"
 
@@ -11,6 +12,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   rigbench::cli::addDesignCommand(app);
   rigbench::cli::addDatabaseCommands(app);
+  rigbench::cli::addDiagnoseCommand(app);
   rigbench::cli::addReproduceCommand(app);
   rigbench::cli::addRunCommand(app);
   try {

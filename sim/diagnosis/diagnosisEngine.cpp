@@ -14,6 +14,7 @@
 #include <time.h>
 
 #include "core/diagnosis/fitMetrics.h"
+#include "core/diagnosis/modelSelection.h"
 #include "sim/diagnosis/boundedSimplex.h"
 
 namespace rigbench::diagnosis {
@@ -135,29 +136,6 @@ double safeNoiseFloor(const std::vector<double>& x) {
   } catch (const std::exception&) {
     return 0.0;
   }
-}
-
-/// Correlation length (samples) of a residual: first lag where its autocorrelation drops below
-/// 1/e (at most 500).
-double correlationLength(const std::vector<double>& r) {
-  std::vector<double> x;
-  x.reserve(r.size());
-  for (double v : r) {
-    if (std::isfinite(v)) x.push_back(v);
-  }
-  if (x.size() < 16) return 1.0;
-  const double mean = std::accumulate(x.begin(), x.end(), 0.0) / static_cast<double>(x.size());
-  for (double& v : x) v -= mean;
-  double c0 = 0.0;
-  for (double v : x) c0 += v * v;
-  if (!(c0 > 0.0)) return 1.0;
-  const std::size_t maxLag = std::min<std::size_t>(500, x.size() / 4);
-  for (std::size_t lag = 1; lag < maxLag; ++lag) {
-    double c = 0.0;
-    for (std::size_t k = lag; k < x.size(); ++k) c += x[k] * x[k - lag];
-    if (c / c0 < std::exp(-1.0)) return static_cast<double>(lag);
-  }
-  return static_cast<double>(maxLag);
 }
 
 /// Residual energy of a run over its floors, over samples [skip, n).
@@ -528,15 +506,20 @@ DiagnosisResult Engine::run() {
       d.channels.push_back(name);
       d.weights.push_back(weight);
       d.floors.push_back(std::sqrt(floor2));
-      taus.push_back(correlationLength(resid));
+      try {
+        taus.push_back(effectiveSampleCount(resid));
+      } catch (const std::exception&) {
+        taus.push_back(1.0);
+      }
     }
     if (d.channels.empty()) {
       throw std::invalid_argument(d.run->source + ": no channel to compare");
     }
+    // Effective independent samples of the run (median over its channels' residuals).
     std::nth_element(taus.begin(), taus.begin() + taus.size() / 2, taus.end());
-    const double tau = std::max(1.0, taus[taus.size() / 2]);
-    d.effectiveSamples = static_cast<double>(d.run->size() - d.skip) / tau;
-    d.fitEffectiveSamples = static_cast<double>(d.fitSamples - d.skip) / tau;
+    d.effectiveSamples = std::max(1.0, taus[taus.size() / 2]);
+    d.fitEffectiveSamples = d.effectiveSamples * static_cast<double>(d.fitSamples - d.skip) /
+                            static_cast<double>(d.run->size() - d.skip);
     d.lvdtNoiseMeasured = 0.5 * (safeNoiseFloor(d.run->measured.at("lvdt1")) +
                                  safeNoiseFloor(d.run->measured.at("lvdt2")));
     d.lvdtNoiseSimulated =

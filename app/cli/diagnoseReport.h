@@ -1,0 +1,51 @@
+#pragma once
+/// @file diagnoseReport.h
+/// What `rigbench-cli diagnose` writes (docs/diagnosis.md): diagnosis.json (schema
+/// rigbench-diagnosis/1), report.md with its PNG figures, from a diagnosis result and the
+/// localisation of every run before and after (core/diagnosis/localisation.h).
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/diagnosis/localisation.h"
+#include "sim/diagnosis/diagnosisEngine.h"
+
+namespace rigbench::cli {
+
+/// The localisation of one run: free-running replay before (nominal) and after (augmented), and
+/// the re-initialised replays (whose time windows are not smeared by drift).
+struct RunLocalisation {
+  diagnosis::LocalisationReport before, after;
+  diagnosis::LocalisationReport reinitBefore, reinitAfter;
+  bool ok = false;
+  std::string error;
+};
+
+/// Localises every run of `result` (same order as result.replays).
+std::vector<RunLocalisation> localiseRuns(const diagnosis::DiagnosisResult& result,
+                                          double windowSeconds);
+
+/// Inputs named in the report.
+struct DiagnoseContext {
+  std::string parameterFile;
+  std::string catalogueFile;
+  std::vector<std::string> command;  ///< argv, for the report
+  int jobs = 1;
+};
+
+/// The JSON document (Contract 2 and the rest, docs/diagnosis.md "Schema").
+nlohmann::json diagnosisJson(const diagnosis::DiagnosisResult& result,
+                             const std::vector<RunLocalisation>& localisation,
+                             const DiagnoseContext& context);
+
+/// Writes DIR/report.md and its figures (PNG, unless noFigures).
+/// @throws std::runtime_error naming a file that cannot be written.
+void writeDiagnosisReport(const diagnosis::DiagnosisResult& result,
+                          const std::vector<RunLocalisation>& localisation,
+                          const DiagnoseContext& context, const std::filesystem::path& dir,
+                          bool noFigures);
+
+}  // namespace rigbench::cli
