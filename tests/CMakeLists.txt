@@ -43,6 +43,10 @@ foreach(layer sim hw db widgets app)
     rigbench_test_suite(${layer}_tests ${layer} rigbench_${layer})
   endif()
 endforeach()
+# The sim-to-real diagnosis (sim/diagnosis, core/diagnosis; the blind suite adds its tests here).
+if(TARGET rigbench_sim_diagnosis)
+  rigbench_test_suite(diagnosis_tests diagnosis rigbench_sim_diagnosis)
+endif()
 # The rig-emulator's card logic (app/emulator), in-process against hw::NetworkedRig.
 if(TARGET rigbench_emulator)
   rigbench_test_suite(emulator_tests emulator rigbench_emulator)

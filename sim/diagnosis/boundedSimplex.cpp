@@ -9,11 +9,8 @@ namespace rigbench::diagnosis {
 
 namespace {
 
-/// Folds a coordinate back into [0, 1] (reflection at the faces).
-double fold(double u) {
-  u = std::fmod(std::abs(u), 2.0);
-  return u > 1.0 ? 2.0 - u : u;
-}
+/// Projects a coordinate onto [0, 1] (the vertex is moved onto the face it crossed).
+double fold(double u) { return std::clamp(u, 0.0, 1.0); }
 
 struct Evaluator {
   const std::function<double(const std::vector<double>&)>& cost;

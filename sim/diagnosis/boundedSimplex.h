@@ -2,8 +2,9 @@
 /// @file boundedSimplex.h
 /// A derivative-free bounded minimiser for small, noisy, non-smooth costs (the output-error cost
 /// of a simulator with backlash, friction and a delay quantised to plant steps): Nelder-Mead on
-/// the unit box, the box kept by reflecting a coordinate at its faces; in one dimension a grid
-/// scan followed by golden-section refinement. A hard evaluation budget. Setup code.
+/// the unit box, the box kept by projecting a vertex that leaves it onto the face it crossed; in
+/// one dimension a grid scan followed by golden-section refinement. A hard evaluation budget. Setup
+/// code.
 
 #include <functional>
 #include <vector>

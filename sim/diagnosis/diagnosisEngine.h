@@ -25,7 +25,7 @@ struct DiagnosisOptions {
   double fitSecondsPerRun = 3.0;     ///< each diagnosis run is fitted on its first seconds (0: all)
   double skipSeconds = 0.05;         ///< start-up transient left out of every comparison
   double windowSeconds = 0.25;       ///< re-initialised replay window (0.05..5 s)
-  double leadInSeconds = 0.1;        ///< re-initialised replay lead-in before each window
+  double leadInSeconds = 0.3;        ///< re-initialised replay lead-in before each window
   int budgetBase = 8;                ///< evaluations per fit: budgetBase + budgetPerParameter k
   int budgetPerParameter = 8;
   int pairsFromTopSingles = 3;  ///< pairs are fitted among this many best singles
