@@ -39,3 +39,11 @@ if(TARGET rigbench-cli AND TARGET rigbench_session AND TARGET rig-emulator)
     set_tests_properties(Cli.${script} PROPERTIES TIMEOUT 120)
   endforeach()
 endif()
+# The sim-to-real diagnosis end to end (docs/diagnosis.md): three short simulated runs.
+if(TARGET rigbench-cli AND TARGET rigbench_sim_diagnosis)
+  add_test(NAME Cli.DiagnoseWritesVerdictReportAndAugmentedModel
+           COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+                   -P "${CMAKE_CURRENT_SOURCE_DIR}/diagnoseWritesVerdictReportAndModel.cmake")
+  set_tests_properties(Cli.DiagnoseWritesVerdictReportAndAugmentedModel PROPERTIES
+                       ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 300)
+endif()

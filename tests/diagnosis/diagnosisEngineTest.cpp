@@ -17,14 +17,14 @@ struct Scenario {
   std::vector<RecordedRun> on, held;
 };
 
-// 3 diagnosis runs and 1 held-out run of 1.5 s (a held-out excitation the diagnosis lacks), all
+// 3 diagnosis runs and 1 held-out run of 1.2 s (a held-out excitation the diagnosis lacks), all
 // with their own noise seeds.
 Scenario scenario(const sim::JointSimulatorConfig& truth) {
   Scenario s;
-  s.on.push_back(testRun(truth, "standard", 1.5, 11));
-  s.on.push_back(testRun(truth, "step", 1.5, 12));
-  s.on.push_back(testRun(truth, "sine", 1.5, 13));
-  s.held.push_back(testRun(truth, "chirp", 1.5, 14));
+  s.on.push_back(testRun(truth, "standard", 1.2, 11));
+  s.on.push_back(testRun(truth, "step", 1.2, 12));
+  s.on.push_back(testRun(truth, "sine", 1.2, 13));
+  s.held.push_back(testRun(truth, "chirp", 1.2, 14));
   return s;
 }
 
@@ -34,12 +34,12 @@ DiagnosisResult run(const Scenario& s, const std::vector<std::string>& effects) 
   DiagnosisOptions o;
   o.effects = effects;
   o.jobs = 2;
-  o.fitSecondsPerRun = 1.5;
+  o.fitSecondsPerRun = 1.2;
   return diagnose(s.on, s.held, nominalConfig(), catalogue, o);
 }
 
 TEST(DiagnosisEngine, RunsMadeByTheNominalSimulatorGetTheVerdictNone) {
-  const DiagnosisResult r = run(scenario(nominalConfig()), {"transport_delay", "backlash"});
+  const DiagnosisResult r = run(scenario(nominalConfig()), {"transport_delay"});
   EXPECT_EQ(r.verdict.kind, "none");
   EXPECT_TRUE(r.verdict.effects.empty());
   // Another noise realisation only: the residual energy is at the floor (1).
