@@ -674,10 +674,56 @@ DiagnosisResult Engine::run() {
   for (const auto& f : fitted) {
     if (f.noiseFit) noiseFit = &f;
   }
+  // A higher LVDT noise than the model's: its level measured against the nominal simulation's.
+  double measuredNoise = 0.0, simulatedNoise = 0.0;
+  for (const RunData* d : fitRuns()) {
+    measuredNoise += d->lvdtNoiseMeasured;
+    simulatedNoise += d->lvdtNoiseSimulated;
+  }
+  const double q = nominal_.actuator.sensors.lvdtResolution;
+  result.lvdtNoiseRatio = measuredNoise / std::max(simulatedNoise, 0.3 * q * fitRuns().size());
+  const bool noiseExcess = noiseFit != nullptr && result.lvdtNoiseRatio > o_.noiseExcessRatio;
+  bool atFloor =
+      std::max(result.nominalFitEnergy, result.nominalHeldOutEnergy) <= o_.noneThreshold;
+  if (noiseExcess && !atFloor) {
+    // The extra LVDT noise also travels round the loop into the forces and commands, coloured:
+    // judge "at the floor" against floors made by the simulator with the fitted noise level.
+    std::vector<double> energies(runs_.size());
+    parallel(runs_.size(), [&](std::size_t i) {
+      RunData d = runs_[i];
+      sim::JointSimulatorConfig a = configFor(noiseFit->composite, noiseFit->unit, d.base);
+      sim::JointSimulatorConfig b = a;
+      b.sensors.seed = o_.floorSeed + 7 * i + 3;
+      const ChannelMap sa = simulate(a, *d.run, 0), sb = simulate(b, *d.run, 0);
+      for (std::size_t c = 0; c < d.channels.size(); ++c) {
+        std::vector<double> diff(d.run->size(), kNaN);
+        for (std::size_t k = d.skip; k < diff.size(); ++k) {
+          diff[k] = sa.at(d.channels[c])[k] - sb.at(d.channels[c])[k];
+        }
+        const double pair = variance(diff) / 2.0;
+        d.floors[c] = std::sqrt(std::max(d.floors[c] * d.floors[c], 2.0 * pair));
+      }
+      energies[i] = runEnergy(d, d.nominal, d.run->size());
+    });
+    double fitE = 0.0, heldE = 0.0;
+    int fitN = 0, heldN = 0;
+    for (std::size_t i = 0; i < runs_.size(); ++i) {
+      if (!runs_[i].heldOut) {
+        fitE += energies[i];
+        ++fitN;
+      }
+      if (runs_[i].heldOut == given_) {
+        heldE += energies[i];
+        ++heldN;
+      }
+    }
+    atFloor = std::max(fitE / fitN, heldE / heldN) <= o_.noneThreshold;
+    progress("diagnose: LVDT noise " + std::to_string(result.lvdtNoiseRatio) +
+             " x the model's; nominal residual energy against the noisy floor " +
+             std::to_string(fitE / fitN) + " / " + std::to_string(heldE / heldN));
+  }
   Verdict& v = result.verdict;
   const Fitted* winner = nullptr;
-  const bool atFloor =
-      std::max(result.nominalFitEnergy, result.nominalHeldOutEnergy) <= o_.noneThreshold;
   if (atFloor) {
     v.kind = "none";
     v.confidence = std::clamp(
@@ -728,16 +774,7 @@ DiagnosisResult Engine::run() {
                  " % of the held-out gap above the floor";
     }
   }
-  // A higher LVDT noise than the model's (measured against the winner's simulation).
-  double measuredNoise = 0.0, simulatedNoise = 0.0;
-  for (const RunData* d : fitRuns()) {
-    measuredNoise += d->lvdtNoiseMeasured;
-    simulatedNoise += d->lvdtNoiseSimulated;
-  }
-  const double q = nominal_.actuator.sensors.lvdtResolution;
-  result.lvdtNoiseRatio = measuredNoise / std::max(simulatedNoise, 0.3 * q * fitRuns().size());
-  if (noiseFit != nullptr && result.lvdtNoiseRatio > o_.noiseExcessRatio &&
-      (v.kind == "none" || v.kind == "effect" || v.kind == "nominal")) {
+  if (noiseExcess && (v.kind == "none" || v.kind == "effect" || v.kind == "nominal")) {
     const double conf =
         std::clamp((result.lvdtNoiseRatio - 1.0) / result.lvdtNoiseRatio, 0.5, 0.99);
     if (v.kind == "none") {
