@@ -38,7 +38,14 @@ int main(int argc, char** argv) {
   const sim::JointSimulatorConfig nominal = sim::loadJointSimulatorConfig(sim::defaultRigFile());
   const EffectsCatalogue catalogue = loadEffectsCatalogue(defaultEffectsCataloguePath(), nominal);
   sim::JointSimulatorConfig truth = nominal;
-  if (effect != "none") {
+  if (effect == "nominal") {
+    // Slightly-off nominal parameters: inertia=, valveGain=, leadLagGain=.
+    for (const auto& [k, v] : values) {
+      if (k == "inertia") truth.inertia = v;
+      if (k == "valveGain") truth.actuator.valve.gain = v;
+      if (k == "leadLagGain") truth.actuator.controller.leadLagGain = v;
+    }
+  } else if (effect != "none") {
     const CandidateSpec* spec = catalogue.find(effect);
     if (spec == nullptr) {
       std::cerr << "unknown effect " << effect << "\n";

@@ -683,8 +683,7 @@ DiagnosisResult Engine::run() {
   const double q = nominal_.actuator.sensors.lvdtResolution;
   result.lvdtNoiseRatio = measuredNoise / std::max(simulatedNoise, 0.3 * q * fitRuns().size());
   const bool noiseExcess = noiseFit != nullptr && result.lvdtNoiseRatio > o_.noiseExcessRatio;
-  bool atFloor =
-      std::max(result.nominalFitEnergy, result.nominalHeldOutEnergy) <= o_.noneThreshold;
+  bool atFloor = std::max(result.nominalFitEnergy, result.nominalHeldOutEnergy) <= o_.noneThreshold;
   if (noiseExcess && !atFloor) {
     // The extra LVDT noise also travels round the loop into the forces and commands, coloured:
     // judge "at the floor" against floors made by the simulator with the fitted noise level.
