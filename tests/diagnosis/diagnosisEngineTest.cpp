@@ -83,6 +83,19 @@ TEST(DiagnosisEngine, RecoversAKnownBacklashWidthWithinFifteenPercent) {
   EXPECT_DOUBLE_EQ(augmented.inertia, 0.71);
 }
 
+TEST(DiagnosisEngine, AHigherLvdtNoiseIsNamedWithItsLevelMatched) {
+  // 3e-5 m against the model's 2e-6 m: the noise cannot be fitted by output error (one random
+  // realisation against another); its level is matched, within 15 %.
+  sim::JointSimulatorConfig truth = nominalConfig();
+  truth.effects.lvdtNoise.enabled = true;
+  truth.effects.lvdtNoise.noise = 3e-5;
+  const DiagnosisResult r = run(scenario(truth), {"lvdt_noise"});
+  ASSERT_EQ(r.verdict.kind, "effect");
+  ASSERT_EQ(r.verdict.effects, std::vector<std::string>{"lvdt_noise"});
+  EXPECT_NEAR(r.verdict.parameters.at("lvdt_noise.noise"), 3e-5, 0.15 * 3e-5);
+  EXPECT_GT(r.lvdtNoiseRatio, 3.0);
+}
+
 TEST(DiagnosisEngine, RefusesNoRunsAndASingleRunWithoutHeldOutRuns) {
   const EffectsCatalogue catalogue =
       loadEffectsCatalogue(defaultEffectsCataloguePath(), nominalConfig());
