@@ -771,6 +771,19 @@ DiagnosisResult Engine::run() {
       v.reason = best->composite.name() + " removes " +
                  std::to_string(static_cast<int>(std::round(100 * std::min(1.0, phi)))) +
                  " % of the held-out gap above the floor";
+      // A parameter pinned at its bound: the truth may lie beyond the catalogue's range (an
+      // error larger than the refit's tolerance, an effect in another form).
+      std::vector<std::string> pinned;
+      const std::vector<std::string> keys = parameterKeys(best->composite);
+      for (std::size_t i = 0; i < best->unit.size() && i < keys.size(); ++i) {
+        if (best->unit[i] < 0.01 || best->unit[i] > 0.99) pinned.push_back(keys[i]);
+      }
+      if (!pinned.empty()) {
+        v.confidence *= 0.7;
+        v.reason += "; at the bound of its range:";
+        for (const auto& k : pinned) v.reason += " " + k;
+        v.reason += " (the truth may lie beyond it)";
+      }
     }
   }
   if (noiseExcess && (v.kind == "none" || v.kind == "effect" || v.kind == "nominal")) {
