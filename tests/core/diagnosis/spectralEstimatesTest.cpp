@@ -3,6 +3,7 @@
 #include <limits>
 #include <random>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -172,6 +173,23 @@ TEST(EstimateFrequencyResponse, CoherenceIsLowForAnUnrelatedOutput) {
   for (double c : h.coherence) mean += c / static_cast<double>(h.coherence.size());
   // Expected coherence of independent signals is about 1 / (effective segments) ~ 1/230.
   EXPECT_LT(mean, 0.02);
+}
+
+TEST(WelchPowerSpectrum, GivesTheSameAnswerFromConcurrentThreads) {
+  // FFTW's planner is not thread-safe; the estimates serialise it, so parallel fits may call them.
+  const std::vector<double> x = whiteNoise(8192, 11, 1.0);
+  const PowerSpectrum serial = welchPowerSpectrum(x, WelchOptions{1000.0, 512, 0.5});
+  std::vector<PowerSpectrum> results(4);
+  std::vector<std::thread> threads;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    threads.emplace_back([&, i] {
+      for (int repeat = 0; repeat < 20; ++repeat) {
+        results[i] = welchPowerSpectrum(x, WelchOptions{1000.0, 512, 0.5});
+      }
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  for (const PowerSpectrum& r : results) EXPECT_EQ(r.density, serial.density);
 }
 
 TEST(DefaultSegmentLength, GivesAtLeastEightHalfOverlappingSegments) {
