@@ -162,7 +162,8 @@ TEST(Localise, ReadsAnExtraWhiteNoiseOnTheMeasurementAsANoiseMismatchNotAGap) {
   std::mt19937 rng(110);
   std::normal_distribution<double> extra(0.0, 3e-5);
   for (double& x : in.measured["lvdt2"]) x += extra(rng);
-  const ChannelResidualReport* lvdt2 = localise(in, LocalisationOptions{}).channel("lvdt2");
+  const LocalisationReport report = localise(in, LocalisationOptions{});
+  const ChannelResidualReport* lvdt2 = report.channel("lvdt2");
   EXPECT_NEAR(lvdt2->measuredFloorSigma, std::hypot(3e-5, 2e-6), 3e-6);
   EXPECT_NEAR(lvdt2->simulatedFloorSigma, 2e-6, 2e-7);
   EXPECT_TRUE(lvdt2->measuredNoiseExceedsSimulated);
@@ -280,10 +281,69 @@ TEST(Localise, DoesNotCallTheRoundingOfAQuantisedMeasurementAGap) {
     in.simulated["lvdt1"][i] = x;
     in.measured["lvdt1"][i] = q * std::round(x / q);
   }
-  const ChannelResidualReport* lvdt1 = localise(in, LocalisationOptions{}).channel("lvdt1");
+  const LocalisationReport report = localise(in, LocalisationOptions{});
+  const ChannelResidualReport* lvdt1 = report.channel("lvdt1");
   EXPECT_GE(lvdt1->measuredFloorSigma, q / std::sqrt(12.0) - 1e-12);
   EXPECT_FALSE(lvdt1->significant) << lvdt1->ratioToFloor;
   EXPECT_TRUE(lvdt1->windows.empty());
+}
+
+// Coloured noise of standard deviation sigma: white noise through y[k] = 0.95 y[k-1] + w[k], as a
+// closed loop turns sensor noise into slow force and angle wander.
+std::vector<double> loopNoise(std::size_t n, double sigma, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> w(0.0, sigma * std::sqrt(1.0 - 0.95 * 0.95));
+  std::vector<double> y;
+  double previous = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    previous = 0.95 * previous + w(rng);
+    y.push_back(previous);
+  }
+  return y;
+}
+
+TEST(Localise, WithASecondReplayTakesTheNoiseTheLoopPropagatesAsFloor) {
+  // Measured, simulated and the second replay each carry their own realisation of 10 floors of
+  // loop noise on fs1: the measurement floor alone calls that a gap, the replay floor does not.
+  LocalisationInput in = exactReplay(12);
+  const double sigma = 10.0 * kNoise.at("fs1");
+  const std::vector<double> a = loopNoise(kSamples, sigma, 120);
+  const std::vector<double> b = loopNoise(kSamples, sigma, 121);
+  const std::vector<double> c = loopNoise(kSamples, sigma, 122);
+  std::vector<double> again = in.simulated["fs1"];
+  std::mt19937 rng(123);
+  std::normal_distribution<double> noise(0.0, kNoise.at("fs1"));
+  for (std::size_t i = 0; i < kSamples; ++i) {
+    in.measured["fs1"][i] += a[i];
+    in.simulated["fs1"][i] += b[i];
+    again[i] = in.simulated["fs1"][i] - b[i] + c[i] + noise(rng);
+  }
+  const LocalisationReport without = localise(in, LocalisationOptions{});
+  EXPECT_TRUE(without.channel("fs1")->significant);
+  EXPECT_FALSE(without.channel("fs1")->bands.empty());
+
+  in.simulatedAgain["fs1"] = again;
+  const LocalisationReport with = localise(in, LocalisationOptions{});
+  const ChannelResidualReport* fs1 = with.channel("fs1");
+  // Both differences have variance 2 sigma^2 (+ 2 white floors^2): the floors agree.
+  EXPECT_NEAR(fs1->replayFloorSigma, std::sqrt(2.0) * sigma, 0.2 * std::sqrt(2.0) * sigma);
+  EXPECT_NEAR(fs1->ratioToFloor, 1.0, 0.2);
+  EXPECT_FALSE(fs1->significant);
+  EXPECT_TRUE(fs1->windows.empty());
+  EXPECT_TRUE(fs1->bands.empty());
+  for (const OperatingRegionBin& bin : fs1->regions) EXPECT_FALSE(bin.aboveFloor) << bin.variable;
+  // The other channels have no second replay and keep their white floor.
+  EXPECT_EQ(with.channel("fs2")->replayFloorSigma, 0.0);
+
+  // A real gap on top is still found: a 30 Hz burst of 8 times the loop noise from 2.0 to 2.5 s
+  // (RMS 5.7 sigma against the local floor sqrt(2) sigma, which scatters: the loop noise is slow).
+  for (std::size_t i = 2000; i < 2500; ++i) {
+    in.measured["fs1"][i] += 8.0 * sigma * std::sin(2.0 * kPi * 30.0 * in.t[i]);
+  }
+  const LocalisationReport gap = localise(in, LocalisationOptions{});
+  ASSERT_EQ(gap.channel("fs1")->windows.size(), 1u);
+  EXPECT_NEAR(gap.channel("fs1")->windows.front().start, 2.0, 0.05);
+  EXPECT_NEAR(gap.channel("fs1")->windows.front().end, 2.5, 0.05);
 }
 
 TEST(Localise, RefusesBadInputNamingIt) {
@@ -319,6 +379,21 @@ TEST(LocalisationOptions, NamesTheFieldTheValueAndTheRule) {
   EXPECT_NE(error.find("velocityBins = 5: must be even"), std::string::npos) << error;
   EXPECT_NE(error.find("windowFactor = 0.9: must be finite and > 1"), std::string::npos) << error;
   EXPECT_THROW(localise(exactReplay(10), o), std::invalid_argument);
+}
+
+TEST(ResidualEnergyBetween, SumsTheSquaresInsideTheInterval) {
+  const std::vector<double> t = {0.0, 0.1, 0.2, 0.3};
+  const std::vector<double> e = {1.0, 2.0, std::nan(""), 3.0};
+  EXPECT_DOUBLE_EQ(residualEnergyBetween(t, e, 0.05, 0.3), 4.0 + 9.0);
+  EXPECT_THROW(residualEnergyBetween(t, {1.0}, 0.0, 1.0), std::invalid_argument);
+}
+
+TEST(BandPower, IntegratesTheDensityOverTheBand) {
+  PowerSpectrum psd;
+  psd.frequencyHz = {0.0, 1.0, 2.0, 3.0};
+  psd.density = {5.0, 1.0, 2.0, 4.0};
+  psd.resolutionHz = 1.0;
+  EXPECT_DOUBLE_EQ(bandPower(psd, 0.5, 2.5), 3.0);
 }
 
 TEST(MovingRms, IsTheRmsOverACentredWindow) {
