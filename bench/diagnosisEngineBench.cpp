@@ -2,6 +2,7 @@
 // target < 60 s on the 2-core machine), and the share of it spent simulating. Usage:
 //   diagnosisEngineBench [effect|none] [key=value ...] [--jobs N] [--seconds S]
 // e.g. `diagnosisEngineBench backlash width=0.005`. Prints the verdict, the time and the share.
+// BENCH_RUNS_ONLY=1: make the runs and stop; BENCH_WRITE_DIR=DIR: write them as rig-log CSV.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -66,6 +67,10 @@ int main(int argc, char** argv) {
     const auto trajectory = excitationTrajectory(kind, seconds, 1 + static_cast<unsigned>(i));
     const db::RigLog log =
         simulatedRigLog(c, law, *trajectory, seconds, trajectory->sample(0.0).position, kind);
+    // BENCH_WRITE_DIR: also write the runs as rig-log CSV files (input for rigbench-cli diagnose).
+    if (const char* dir = std::getenv("BENCH_WRITE_DIR")) {
+      db::writeRigLogFile(log, std::string(dir) + "/" + kind + std::to_string(i) + ".csv");
+    }
     RecordedRun run = recordedRunFromRigLog(log, kind + std::to_string(i) + ".csv", nominal);
     (i < 6 ? diagnosisRuns : heldOutRuns).push_back(std::move(run));
   }

@@ -26,13 +26,15 @@ json numbers(const std::map<std::string, double>& m) {
 }
 
 diagnosis::LocalisationInput inputFor(const diagnosis::RecordedRun& run, const ChannelMap& sim,
-                                      const std::vector<std::string>& channels) {
+                                      const std::vector<std::string>& channels,
+                                      const ChannelMap& again) {
   diagnosis::LocalisationInput in;
   in.t = run.t;
   for (const auto& ch : channels) {
     if (run.channel(ch) == nullptr || sim.count(ch) == 0) continue;
     in.measured[ch] = *run.channel(ch);
     in.simulated[ch] = sim.at(ch);
+    if (again.count(ch) != 0) in.simulatedAgain[ch] = again.at(ch);
   }
   in.gammaDes = run.gammaDes;
   if (run.channel("i1") != nullptr && run.channel("i2") != nullptr) {
@@ -100,10 +102,14 @@ std::vector<RunLocalisation> localiseRuns(const diagnosis::DiagnosisResult& resu
   for (std::size_t i = 0; i < result.replays.size(); ++i) {
     const diagnosis::RunReplays& r = result.replays[i];
     try {
-      out[i].before = localise(inputFor(*r.run, r.nominal, result.channels), options);
-      out[i].after = localise(inputFor(*r.run, r.augmented, result.channels), options);
-      out[i].reinitBefore = localise(inputFor(*r.run, r.nominalReinit, result.channels), options);
-      out[i].reinitAfter = localise(inputFor(*r.run, r.augmentedReinit, result.channels), options);
+      out[i].before =
+          localise(inputFor(*r.run, r.nominal, result.channels, r.nominalTwin), options);
+      out[i].after =
+          localise(inputFor(*r.run, r.augmented, result.channels, r.nominalTwin), options);
+      out[i].reinitBefore =
+          localise(inputFor(*r.run, r.nominalReinit, result.channels, r.nominalTwin), options);
+      out[i].reinitAfter =
+          localise(inputFor(*r.run, r.augmentedReinit, result.channels, r.nominalTwin), options);
       out[i].ok = true;
     } catch (const std::exception& e) {
       out[i].error = e.what();

@@ -112,6 +112,7 @@ struct RunData {
   double effectiveSamples = 1.0;  ///< of the whole run
   double fitEffectiveSamples = 1.0;
   ChannelMap nominal;  ///< nominal replay, whole run
+  ChannelMap twin;     ///< the same with another noise seed (the replay floor)
   double lvdtNoiseMeasured = 0.0;
   double lvdtNoiseSimulated = 0.0;
 };
@@ -484,7 +485,8 @@ DiagnosisResult Engine::run() {
     d.nominal = simulate(d.base, *d.run, 0);
     sim::JointSimulatorConfig other = d.base;
     other.sensors.seed = o_.floorSeed + i;
-    const ChannelMap twin = simulate(other, *d.run, 0);
+    d.twin = simulate(other, *d.run, 0);
+    const ChannelMap& twin = d.twin;
     std::vector<double> taus;
     for (const auto& [name, weight] : comparedChannels()) {
       const std::vector<double>* m = d.run->channel(name);
@@ -868,6 +870,7 @@ DiagnosisResult Engine::run() {
     r.run = d.run;
     r.heldOut = d.heldOut;
     r.nominal = d.nominal;
+    r.nominalTwin = d.twin;
     std::vector<double> u = augmentedUnit;
     if (winner != nullptr && !given_ && !d.heldOut && winner->foldUnits.size() == runs_.size()) {
       u = winner->foldUnits[i];  // the held-out prediction of this run

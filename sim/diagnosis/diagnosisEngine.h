@@ -87,6 +87,7 @@ struct RunReplays {
   const RecordedRun* run = nullptr;
   bool heldOut = false;
   ChannelMap nominal;                    ///< free-running replay, nominal model
+  ChannelMap nominalTwin;                ///< the same with another noise seed (the replay floor)
   ChannelMap augmented;                  ///< free-running replay, the verdict's model
   ChannelMap nominalReinit;              ///< re-initialised replay, nominal
   ChannelMap augmentedReinit;            ///< re-initialised replay, verdict's model
