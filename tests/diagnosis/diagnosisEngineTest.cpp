@@ -83,6 +83,26 @@ TEST(DiagnosisEngine, RecoversAKnownBacklashWidthWithinFifteenPercent) {
   EXPECT_DOUBLE_EQ(augmented.inertia, 0.71);
 }
 
+TEST(DiagnosisEngine, WithoutHeldOutRunsItHoldsOutByRunAndSaysSo) {
+  sim::JointSimulatorConfig truth = nominalConfig();
+  truth.effects.backlash.enabled = true;
+  truth.effects.backlash.width = 0.005;
+  Scenario s = scenario(truth);
+  s.held.clear();
+  const EffectsCatalogue catalogue =
+      loadEffectsCatalogue(defaultEffectsCataloguePath(), nominalConfig());
+  DiagnosisOptions o;
+  o.effects = {"backlash"};
+  o.fitSecondsPerRun = 1.2;
+  const DiagnosisResult r = diagnose(s.on, {}, nominalConfig(), catalogue, o);
+  EXPECT_EQ(r.heldOutMode, "leave-one-run-out");
+  ASSERT_EQ(r.verdict.effects, std::vector<std::string>{"backlash"});
+  EXPECT_NEAR(r.verdict.parameters.at("backlash.width"), 0.005, 0.15 * 0.005);
+  // The uncertainty is the spread of the fold fits (each run predicted by a fit without it).
+  EXPECT_EQ(r.candidates.front().uncertaintyMethod, "leave-one-run-out spread (jackknife)");
+  EXPECT_GT(r.heldOutShrink, 0.5);
+}
+
 TEST(DiagnosisEngine, AHigherLvdtNoiseIsNamedWithItsLevelMatched) {
   // 3e-5 m against the model's 2e-6 m: the noise cannot be fitted by output error (one random
   // realisation against another); its level is matched, within 15 %.
