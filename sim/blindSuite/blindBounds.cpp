@@ -26,12 +26,14 @@ BlindBounds BlindBounds::builtIn() {
   BlindBounds b;
   b.source_ = "built-in table";
   b.bounds_ = {
-      {"backlash", "width", 5e-4, 1e-2},                     // rad
-      {"backlash", "hubInertia", 0.005, 0.1},                // kg m^2
-      {"backlash", "stiffness", 5e3, 1e5},                   // N m/rad
-      {"backlash", "damping", 2.0, 100.0},                   // N m s/rad
-      {"supply_pressure_drop", "resistance", 5e9, 3e11},     // Pa s/m^3
-      {"supply_pressure_drop", "minimumRatio", 0.2, 0.8},    //
+      {"backlash", "width", 5e-4, 1e-2},                  // rad
+      {"backlash", "hubInertia", 0.005, 0.1},             // kg m^2
+      {"backlash", "stiffness", 5e3, 1e5},                // N m/rad
+      {"backlash", "damping", 2.0, 100.0},                // N m s/rad
+      {"supply_pressure_drop", "resistance", 5e9, 3e11},  // Pa s/m^3
+      // Below about 0.6 the simulator's actuators diverge (non-finite) on PRBS, chirp and the
+      // standard trajectory once the pressure drop saturates (rig.toml's 0.3 included).
+      {"supply_pressure_drop", "minimumRatio", 0.7, 0.9},
       {"mount_compliance", "pushStiffness", 2e5, 2e7},       // N/m
       {"mount_compliance", "pullStiffness", 2e5, 2e7},       // N/m
       {"mount_compliance", "hardeningForce", 50.0, 1000.0},  // N

@@ -93,7 +93,7 @@ void drawCatalogueEffect(BlindScenario& s, BlindRandom& r, Drawer& d, bool alter
     auto& c = e.supplyPressureDrop;
     c.enabled = true;
     c.resistance = d.magnitude("resistance", true, true);
-    c.minimumRatio = d.free("minimumRatio", 0.2, 0.6, false, c.minimumRatio);
+    c.minimumRatio = d.free("minimumRatio", 0.7, 0.9, false, c.minimumRatio);
     d.record("resistance", c.resistance, true);
     d.record("minimumRatio", c.minimumRatio, false);
   } else if (s.effect == "mount_compliance") {
@@ -341,7 +341,32 @@ BlindRun drawExcitation(const std::string& type, BlindRandom& r) {
   return run;
 }
 
+/// An excitation of `type` that passes checkFeasibility() with the scenario's limits.
+BlindRun feasibleExcitation(const std::string& type, BlindRandom& r, const BlindScenario& s) {
+  std::string reason;
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    BlindRun run = drawExcitation(type, r);
+    const auto trajectory = hw::makeTrajectory(run.trajectory);
+    const FeasibilityReport f = checkFeasibility(*trajectory, s.nominal.geometry, s.limits,
+                                                 s.nominal.inertia, s.nominal.controlPeriod);
+    if (f.feasible) return run;
+    reason = f.reason;
+  }
+  throw std::invalid_argument("blind scenario " + s.id + ": no feasible " + type +
+                              " excitation: " + reason);
+}
+
 }  // namespace
+
+BlindRun redrawBlindRun(const BlindScenario& scenario, const BlindRun& run, std::uint64_t seed) {
+  BlindRandom r(seed);
+  BlindRun again = feasibleExcitation(run.excitation, r, scenario);
+  again.name = run.name;
+  again.heldOut = run.heldOut;
+  again.noiseSeed = run.noiseSeed;
+  again.redrawn = run.redrawn + 1;
+  return again;
+}
 
 const char* toString(BlindTruthKind kind) {
   switch (kind) {
@@ -473,24 +498,13 @@ BlindScenario drawBlindScenario(const BlindScenarioRequest& request, std::uint64
   }
   for (std::size_t i = held.size() - 1; i > 0; --i) std::swap(held[i], held[r.below(i + 1)]);
 
+  s.limits = limits;
   auto addRun = [&](const std::string& type, const std::string& name, bool heldOut) {
-    for (int attempt = 0;; ++attempt) {
-      BlindRun run = drawExcitation(type, r);
-      const auto trajectory = hw::makeTrajectory(run.trajectory);
-      const FeasibilityReport f = checkFeasibility(*trajectory, nominal.geometry, limits,
-                                                   nominal.inertia, nominal.controlPeriod);
-      if (f.feasible || attempt == 20) {
-        if (!f.feasible) {
-          throw std::invalid_argument("blind scenario " + id + ": no feasible " + type +
-                                      " excitation: " + f.reason);
-        }
-        run.name = name;
-        run.heldOut = heldOut;
-        run.noiseSeed = blindSeed(seed, s.runs.size(), 7);
-        s.runs.push_back(std::move(run));
-        return;
-      }
-    }
+    BlindRun run = feasibleExcitation(type, r, s);
+    run.name = name;
+    run.heldOut = heldOut;
+    run.noiseSeed = blindSeed(seed, s.runs.size(), 7);
+    s.runs.push_back(std::move(run));
   };
   for (std::size_t i = 0; i < diagnosis.size(); ++i) {
     addRun(diagnosis[i], "d" + std::to_string(i + 1), false);

@@ -59,6 +59,7 @@ struct BlindRun {
   hw::TrajectorySpec trajectory;
   double duration = 0.0;  ///< s, 3 to 5
   std::uint64_t noiseSeed = 1;
+  int redrawn = 0;  ///< times the excitation was drawn again because the simulation diverged
 };
 
 struct BlindScenario {
@@ -82,6 +83,7 @@ struct BlindScenario {
   JointControlLawConfig law;   ///< from the nominal model
   std::vector<BlindRun> runs;  ///< 6 diagnosis, then 4 held out
   std::string heldOutOnlyExcitation;  ///< the held-out type no diagnosis run has
+  ActuatorLimits limits;              ///< the rig file's, every excitation is checked against
 };
 
 /// Draws a scenario.
@@ -91,6 +93,10 @@ struct BlindScenario {
 BlindScenario drawBlindScenario(const BlindScenarioRequest& request, std::uint64_t seed,
                                 const std::string& id, const sim::JointSimulatorConfig& nominal,
                                 const ActuatorLimits& limits, const BlindBounds& bounds);
+
+/// `run` again with another excitation of the same type, drawn from `seed` (feasible; name,
+/// role and noise seed kept). @throws std::invalid_argument when no feasible one is found.
+BlindRun redrawBlindRun(const BlindScenario& scenario, const BlindRun& run, std::uint64_t seed);
 
 /// The scenarios of a suite of `count`: every fifth has no effect, one in five an effect outside
 /// the catalogue (medium or large), the rest a catalogue effect, cycling through the catalogue and

@@ -196,7 +196,8 @@ json blindTruthJson(const BlindScenario& s, const json& detectability) {
                     {"role", r.heldOut ? "heldOut" : "diagnosis"},
                     {"excitation", r.excitation},
                     {"duration", r.duration},
-                    {"noiseSeed", r.noiseSeed}});
+                    {"noiseSeed", r.noiseSeed},
+                    {"redrawn", r.redrawn}});
   }
   json j{{"schema", kBlindTruthSchema},
          {"scenario", s.id},
@@ -218,8 +219,47 @@ json blindTruthJson(const BlindScenario& s, const json& detectability) {
   return j;
 }
 
-BlindScenarioFiles writeBlindScenario(const BlindScenario& s, const std::string& dir,
+namespace {
+/// The first sample at which a logged channel is not finite or the arm left the LVDTs' range,
+/// or samples.size() when none.
+std::size_t firstDiverged(const sim::RigLogSamples& x) {
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    for (const std::vector<double>* c :
+         {&x.lvdt1, &x.lvdt2, &x.fs1, &x.fs2, &x.f1Cmd, &x.f2Cmd, &x.gamma, &x.gammaTrue}) {
+      if (!std::isfinite((*c)[k])) return k;
+    }
+    if (std::abs(x.lvdt1[k]) > 0.05 || std::abs(x.lvdt2[k]) > 0.05) return k;
+  }
+  return x.size();
+}
+}  // namespace
+
+BlindScenarioFiles writeBlindScenario(const BlindScenario& drawn, const std::string& dir,
                                       bool detectability) {
+  // A run the simulator cannot finish (non-finite values) is drawn again with another
+  // excitation of its type; truth.json counts how often (runs[].redrawn).
+  BlindScenario s = drawn;
+  std::vector<sim::RigLogSamples> simulated;
+  for (std::size_t i = 0; i < s.runs.size(); ++i) {
+    BlindRun& run = s.runs[i];
+    for (;;) {
+      sim::RigLogSamples x = simulateBlindRun(s, run);
+      const std::size_t bad = firstDiverged(x);
+      if (bad == x.size()) {
+        simulated.push_back(std::move(x));
+        break;
+      }
+      if (run.redrawn >= 10) {
+        throw std::runtime_error(
+            "blind scenario " + s.id + " run " + run.name + " (" + run.excitation + ", " +
+            (s.effect.empty() ? "no effect" : s.effect) + "): the simulation diverges at t = " +
+            std::to_string(static_cast<double>(bad) * s.nominal.controlPeriod) +
+            " s in 11 excitations of this type");
+      }
+      run = redrawBlindRun(s, run,
+                           blindSeed(s.seed, 1000 + i, static_cast<std::uint64_t>(run.redrawn)));
+    }
+  }
   const fs::path runDir = fs::path(dir) / "runs" / s.id;
   const fs::path truthDir = fs::path(dir) / "truth" / s.id;
   fs::create_directories(runDir);
@@ -227,8 +267,9 @@ BlindScenarioFiles writeBlindScenario(const BlindScenario& s, const std::string&
   BlindScenarioFiles files;
   files.id = s.id;
   json perRun = json::array();
-  for (const BlindRun& run : s.runs) {
-    const sim::RigLogSamples x = simulateBlindRun(s, run);
+  for (std::size_t i = 0; i < s.runs.size(); ++i) {
+    const BlindRun& run = s.runs[i];
+    const sim::RigLogSamples& x = simulated[i];
     const std::string path = (runDir / (run.name + ".csv")).string();
     db::writeRigLogFile(blindRigLog(s, run, x), path);
     (run.heldOut ? files.heldOut : files.diagnosis).push_back(path);
