@@ -43,6 +43,17 @@ foreach(layer sim hw db widgets app)
     rigbench_test_suite(${layer}_tests ${layer} rigbench_${layer})
   endif()
 endforeach()
+# diagnosis: the blind suite of the sim-to-real diagnosis (and the diagnosis engine's tests, with
+# its library, when present).
+set(_diagnosis_libs "")
+foreach(lib rigbench_blind_suite rigbench_diagnosis rigbench_core_diagnosis)
+  if(TARGET ${lib})
+    list(APPEND _diagnosis_libs ${lib})
+  endif()
+endforeach()
+if(_diagnosis_libs)
+  rigbench_test_suite(diagnosis_tests diagnosis ${_diagnosis_libs})
+endif()
 # The rig-emulator's card logic (app/emulator), in-process against hw::NetworkedRig.
 if(TARGET rigbench_emulator)
   rigbench_test_suite(emulator_tests emulator rigbench_emulator)

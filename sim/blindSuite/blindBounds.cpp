@@ -54,12 +54,13 @@ BlindBounds BlindBounds::builtIn() {
       {"lvdt_noise", "noise", 5e-6, 1e-4},                   // m
       // Outside the catalogue (the blind suite's own mechanisms, blindRig.h).
       {"valve_dead_band", "width", 5.0, 30.0},         // N, dead band of the force commands
-      {"force_sensor_drift", "rate", 2.0, 10.0},       // N/s, drift of each load cell's offset
+      {"force_sensor_drift", "rate", -10.0, 10.0},     // N/s, drift of each load cell's offset
       {"force_sensor_drift", "walk", 0.0, 3.0},        // N/sqrt(s), random-walk part
       {"force_gain_ripple", "amplitude", 0.1, 0.3},    // relative force-loop gain ripple
       {"force_gain_ripple", "frequencyHz", 0.3, 2.0},  // Hz
-      {"gravity_torque", "amplitude", 2.0, 8.0},       // N m, unbalanced arm
-      {"gravity_torque", "phase", -3.141592653589793, 3.141592653589793},  // rad
+      {"force_gain_ripple", "phase", -3.141592653589793, 3.141592653589793},  // rad
+      {"gravity_torque", "amplitude", 2.0, 8.0},                              // N m, unbalanced arm
+      {"gravity_torque", "phase", -3.141592653589793, 3.141592653589793},     // rad
   };
   return b;
 }

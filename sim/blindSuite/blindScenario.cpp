@@ -204,8 +204,9 @@ void drawOutOfCatalogueEffect(BlindScenario& s, BlindRandom& r, Drawer& d) {
     c.deadBand = d.magnitude("width", true, true);
     d.record("width", c.deadBand, true);
   } else if (s.effect == "force_sensor_drift") {
-    c.forceDriftRate = {r.sign() * d.magnitude("rate", true, true),
-                        r.sign() * d.magnitude("rate", true, true)};
+    // |rate| by class from 2 N/s up, of random sign.
+    c.forceDriftRate = {r.sign() * d.magnitude("rate", true, true, 2.0),
+                        r.sign() * d.magnitude("rate", true, true, 2.0)};
     c.forceDriftWalk = d.free("walk", 0.0, 3.0, false, 0.0);
     d.record("rate", c.forceDriftRate, true);
     d.record("walk", c.forceDriftWalk, false);
