@@ -18,3 +18,11 @@ endif()
 if(TARGET rigbench_app AND TARGET guiJitterBench)
   target_link_libraries(guiJitterBench PRIVATE rigbench_app)
 endif()
+# The blind suite of the diagnosis: its generator and scorer, and where the CLI it drives is.
+if(TARGET rigbench_blind_suite AND TARGET diagnosisBlindSuiteBench)
+  target_link_libraries(diagnosisBlindSuiteBench PRIVATE rigbench_blind_suite CLI11::CLI11)
+  if(TARGET rigbench-cli)
+    target_compile_definitions(diagnosisBlindSuiteBench PRIVATE
+      RIGBENCH_CLI_PATH="$<TARGET_FILE:rigbench-cli>")
+  endif()
+endif()
