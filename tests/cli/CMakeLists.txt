@@ -39,3 +39,15 @@ if(TARGET rigbench-cli AND TARGET rigbench_session AND TARGET rig-emulator)
     set_tests_properties(Cli.${script} PROPERTIES TIMEOUT 120)
   endforeach()
 endif()
+# The blind suite's seeded subset through `rigbench-cli diagnose` (issue 11), once the diagnose
+# command exists.
+if(TARGET rigbench-cli AND TARGET rigbench-blind-generate
+   AND EXISTS "${PROJECT_SOURCE_DIR}/app/cli/diagnoseCommand.cpp")
+  add_test(NAME Cli.BlindSuiteSubsetVerdictsMatchTheHiddenTruth
+           COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli>
+                   -DGENERATE=$<TARGET_FILE:rigbench-blind-generate>
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+                   -P "${CMAKE_CURRENT_SOURCE_DIR}/blindSuiteDiagnose.cmake")
+  set_tests_properties(Cli.BlindSuiteSubsetVerdictsMatchTheHiddenTruth PROPERTIES
+                       TIMEOUT 900 LABELS "long")
+endif()
