@@ -1,5 +1,6 @@
 #include "sim/blindSuite/blindBounds.h"
 
+#include <algorithm>
 #include <fstream>
 #include <stdexcept>
 
@@ -80,7 +81,8 @@ bool rangeOf(const toml::node& node, double* lower, double* upper) {
   if (const toml::array* a = node.as_array()) return pair(*a);
   const toml::table* t = node.as_table();
   if (t == nullptr) return false;
-  for (const auto& [lo, hi] : {std::pair{"lower", "upper"}, std::pair{"min", "max"}}) {
+  for (const auto& [lo, hi] :
+       {std::pair{"low", "high"}, std::pair{"lower", "upper"}, std::pair{"min", "max"}}) {
     const auto l = (*t)[lo].value<double>();
     const auto h = (*t)[hi].value<double>();
     if (l && h) {
@@ -109,18 +111,45 @@ BlindBounds BlindBounds::fromCatalogueFile(const std::string& path) {
     const toml::table* table = root["effects"][effect].as_table();
     if (table == nullptr) table = root[effect].as_table();
     if (table == nullptr) continue;
-    if (const toml::table* p = (*table)["parameters"].as_table()) table = p;
+    if (const toml::table* held = (*table)["held"].as_table()) {
+      for (const auto& [key, node] : *held) {
+        if (const auto v = node.value<double>()) {
+          std::string k(key.str());
+          if (const auto bracket = k.find('['); bracket != std::string::npos) {
+            if (k.compare(bracket, 3, "[0]") != 0) continue;
+            k = k.substr(0, bracket);
+          }
+          b.held_.emplace_back(effect + "." + k, *v);
+        }
+      }
+    }
+    const toml::table* ranges = table;
+    if (const toml::table* f = (*table)["fitted"].as_table()) {
+      ranges = f;
+    } else if (const toml::table* p = (*table)["parameters"].as_table()) {
+      ranges = p;
+    }
     std::vector<BlindParameterBounds> found;
-    for (const auto& [key, node] : *table) {
+    for (const auto& [key, node] : *ranges) {
       double lo = 0.0;
       double hi = 0.0;
       if (!rangeOf(node, &lo, &hi)) continue;
+      std::string k(key.str());
       if (!(lo <= hi)) {
-        throw std::invalid_argument(path + ": " + effect + "." + std::string(key.str()) +
-                                    ": lower bound " + std::to_string(lo) +
-                                    " is above the upper bound " + std::to_string(hi));
+        throw std::invalid_argument(path + ": " + effect + "." + k + ": lower bound " +
+                                    std::to_string(lo) + " is above the upper bound " +
+                                    std::to_string(hi));
       }
-      found.push_back({effect, std::string(key.str()), lo, hi});
+      // "key[i]": one range for the whole array, the union of its elements'.
+      if (const auto bracket = k.find('['); bracket != std::string::npos) k = k.substr(0, bracket);
+      auto same = std::find_if(found.begin(), found.end(),
+                               [&](const BlindParameterBounds& x) { return x.key == k; });
+      if (same == found.end()) {
+        found.push_back({effect, k, lo, hi});
+      } else {
+        same->lower = std::min(same->lower, lo);
+        same->upper = std::max(same->upper, hi);
+      }
     }
     if (found.empty()) continue;
     std::vector<BlindParameterBounds> kept;
@@ -154,6 +183,14 @@ const BlindParameterBounds& BlindBounds::at(const std::string& effect,
                                 source_ + ")");
   }
   return *b;
+}
+
+const double* BlindBounds::held(const std::string& effect, const std::string& key) const {
+  const std::string name = effect + "." + key;
+  for (const auto& [k, v] : held_) {
+    if (k == name) return &v;
+  }
+  return nullptr;
 }
 
 bool BlindBounds::contains(const std::string& effect, const std::string& key, double value) const {

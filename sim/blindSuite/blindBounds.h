@@ -31,9 +31,11 @@ class BlindBounds {
   static BlindBounds builtIn();
   /// The built-in table with every catalogue bound the file gives replacing the built-in one;
   /// a catalogue effect the file lists loses the built-in parameters the file does not list
-  /// (the engine cannot fit them, so the suite holds them at rig.toml's values). Accepted forms
-  /// per parameter, under [effects.<name>] or [<name>] (optionally in a `parameters` sub-table):
-  /// `key = [lower, upper]`, or a table with lower/upper, min/max or bounds = [lower, upper].
+  /// (the engine cannot fit them, so the suite holds them: at the file's `held` value, else at
+  /// rig.toml's). Accepted forms, under [effects.<name>] or [<name>], in a `fitted` or
+  /// `parameters` sub-table or directly: `key = [lower, upper]` or a table with low/high,
+  /// lower/upper, min/max or bounds = [lower, upper]; array elements "key[i]" give the key the
+  /// union of their ranges. `held.<key> = value` (the engine's resources/effects-catalogue.toml).
   /// @throws std::invalid_argument naming the file for a parse error or an inverted range.
   static BlindBounds fromCatalogueFile(const std::string& path);
   /// fromCatalogueFile(path) when the file exists, else builtIn().
@@ -41,6 +43,8 @@ class BlindBounds {
 
   /// nullptr when the parameter has no bounds (not drawn; held at the rig.toml value).
   const BlindParameterBounds* find(const std::string& effect, const std::string& key) const;
+  /// The value the catalogue holds a parameter at (not fitted), if it says; element 0 of an array.
+  const double* held(const std::string& effect, const std::string& key) const;
   /// @throws std::invalid_argument "blind bounds: no bounds for <effect>.<key> (<source>)".
   const BlindParameterBounds& at(const std::string& effect, const std::string& key) const;
   bool contains(const std::string& effect, const std::string& key, double value) const;
@@ -50,6 +54,7 @@ class BlindBounds {
 
  private:
   std::vector<BlindParameterBounds> bounds_;
+  std::vector<std::pair<std::string, double>> held_;  // "<effect>.<key>" -> value
   std::string source_;
 };
 

@@ -46,7 +46,7 @@ class Drawer {
   /// bounds; `fallback` (rig.toml's value) when the parameter has no bounds.
   double free(const std::string& key, double lo, double hi, bool logScale, double fallback) {
     const BlindParameterBounds* b = bounds_.find(s_.effect, key);
-    if (b == nullptr) return fallback;
+    if (b == nullptr) return heldOr(key, fallback);
     const double l = std::max(lo, b->lower);
     const double h = std::max(l, std::min(hi, b->upper));
     return logScale ? random_.logUniform(l, h) : random_.uniform(l, h);
@@ -54,8 +54,13 @@ class Drawer {
   /// Clamped into the bounds (rig.toml's value `fallback` when there are none).
   double clamp(const std::string& key, double value, double fallback) {
     const BlindParameterBounds* b = bounds_.find(s_.effect, key);
-    if (b == nullptr) return fallback;
+    if (b == nullptr) return heldOr(key, fallback);
     return std::clamp(value, b->lower, b->upper);
+  }
+  /// The catalogue's held value of a parameter it does not fit, else `fallback`.
+  double heldOr(const std::string& key, double fallback) const {
+    const double* h = bounds_.held(s_.effect, key);
+    return h != nullptr ? *h : fallback;
   }
   const BlindParameterBounds* bounds(const std::string& key) const {
     return bounds_.find(s_.effect, key);
@@ -127,13 +132,19 @@ void drawCatalogueEffect(BlindScenario& s, BlindRandom& r, Drawer& d, bool alter
     // range by class, of random sign, about the ideal value (offset 0, gain 1).
     const char* keys[] = {"lvdtOffset", "lvdtGain", "forceOffset", "forceGain"};
     const double ideal[] = {0.0, 1.0, 0.0, 1.0};
+    // Only the groups the bounds let a diagnosis fit (the catalogue may hold the gains at 1).
     bool on[4];
+    std::vector<int> fittable;
     int count = 0;
-    for (bool& x : on) {
-      x = r.uniform() < 0.5;
-      count += x ? 1 : 0;
+    for (int g = 0; g < 4; ++g) {
+      on[g] = d.bounds(keys[g]) != nullptr && r.uniform() < 0.5;
+      count += on[g] ? 1 : 0;
+      if (d.bounds(keys[g]) != nullptr) fittable.push_back(g);
     }
-    if (count == 0) on[r.below(4)] = true;
+    if (fittable.empty()) {
+      throw std::invalid_argument("blind scenario: sensor_errors has no parameter with bounds");
+    }
+    if (count == 0) on[fittable[r.below(fittable.size())]] = true;
     const int cls = static_cast<int>(s.magnitude);
     const double lo[] = {0.1, 0.3, 0.6};
     const double hi[] = {0.3, 0.6, 1.0};
