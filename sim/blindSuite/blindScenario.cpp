@@ -552,7 +552,8 @@ std::vector<BlindScenarioRequest> planBlindSuite(int count, std::uint64_t seed) 
       // Magnitudes cycle large, medium, small, shifted per round of the catalogue so that every
       // effect meets every class.
       const int round = effectIndex / static_cast<int>(effects.size());
-      q.magnitude = static_cast<BlindMagnitude>(2 - (effectIndex + round) % 3);
+      q.magnitude = static_cast<BlindMagnitude>(
+          2 - (effectIndex % static_cast<int>(effects.size()) + round) % 3);
       ++effectIndex;
     }
     plan.push_back(q);

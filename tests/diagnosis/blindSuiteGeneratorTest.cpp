@@ -183,18 +183,26 @@ TEST(BlindSuiteGenerator, ASuiteOfThirtyHasSixNoEffectSixOutsideAndEveryCatalogu
   int none = 0;
   int outside = 0;
   std::map<std::string, int> effects;
+  std::map<std::string, std::set<BlindMagnitude>> magnitudes;
   for (const BlindScenarioRequest& q : plan) {
     if (q.kind == BlindTruthKind::None) ++none;
     if (q.kind == BlindTruthKind::OutOfCatalogue) {
       ++outside;
       EXPECT_NE(q.magnitude, BlindMagnitude::Small);
     }
-    if (q.kind == BlindTruthKind::Effect) ++effects[q.effect];
+    if (q.kind == BlindTruthKind::Effect) {
+      ++effects[q.effect];
+      magnitudes[q.effect].insert(q.magnitude);
+    }
   }
   EXPECT_EQ(none, 6);
   EXPECT_EQ(outside, 6);
   EXPECT_EQ(effects.size(), catalogueEffectNames().size());
-  for (const auto& [name, count] : effects) EXPECT_GE(count, 2) << name;
+  // Every effect meets more than one magnitude class (not one class per effect).
+  for (const auto& [name, count] : effects) {
+    EXPECT_GE(count, 2) << name;
+    EXPECT_EQ(magnitudes[name].size(), static_cast<std::size_t>(std::min(count, 3))) << name;
+  }
 }
 
 /// A scenario written to files: the CSV files say nothing of the truth, read back as rig logs
