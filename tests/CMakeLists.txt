@@ -46,7 +46,7 @@ endforeach()
 # diagnosis: the blind suite of the sim-to-real diagnosis (and the diagnosis engine's tests, with
 # its library, when present).
 set(_diagnosis_libs "")
-foreach(lib rigbench_blind_suite rigbench_diagnosis rigbench_core_diagnosis)
+foreach(lib rigbench_blind_suite rigbench_sim_diagnosis rigbench_core_diagnosis)
   if(TARGET ${lib})
     list(APPEND _diagnosis_libs ${lib})
   endif()
