@@ -6,7 +6,7 @@
 // (out of catalogue), median held-out NRMSE shrink >= 50 %, and the time per scenario.
 //
 //   diagnosisBlindSuiteBench [--scenarios 30] [--seed 1] [--cli PATH] [--jobs N] [--work DIR]
-//                            [--timeout S] [--require-targets]
+//                            [--timeout S] [--diagnose-arg ARG]... [--require-targets]
 // The CLI is --cli, else $RIGBENCH_CLI, else the build tree's rigbench-cli. Without a CLI that
 // has the diagnose command, it says so and exits with 2 before generating anything.
 #include <chrono>
@@ -97,6 +97,7 @@ int main(int argc, char** argv) {
   std::string work;
   double timeout = 600.0;
   bool requireTargets = false;
+  std::vector<std::string> extra;
   app.add_option("-n,--scenarios", scenarios, "scenarios in the suite")->check(CLI::Range(1, 1000));
   app.add_option("--seed", seed, "suite seed");
   app.add_option("--cli", cli,
@@ -105,6 +106,9 @@ int main(int argc, char** argv) {
   app.add_option("--work", work,
                  "directory for the suite and the diagnoses (default a fresh /tmp one)");
   app.add_option("--timeout", timeout, "seconds one diagnosis may take (0: no limit)");
+  app.add_option("--diagnose-arg", extra,
+                 "an extra argument for every diagnose call (repeatable), e.g. "
+                 "--diagnose-arg=--no-figures");
   app.add_flag("--require-targets", requireTargets, "exit 1 when a target is not met");
   CLI11_PARSE(app, argc, argv);
 
@@ -164,6 +168,7 @@ int main(int argc, char** argv) {
     argvDiagnose.insert(argvDiagnose.end(), {"--params", (fs::path(work) / "rig.toml").string(),
                                              "--out", out.string()});
     if (jobs > 0) argvDiagnose.insert(argvDiagnose.end(), {"--jobs", std::to_string(jobs)});
+    argvDiagnose.insert(argvDiagnose.end(), extra.begin(), extra.end());
     const Outcome o = run(argvDiagnose, (out / "stderr.log").string(), timeout);
     BlindScenarioScore s =
         scoreBlindScenarioFiles(f.truth, (out / "diagnosis.json").string(), o.seconds);
