@@ -18,3 +18,5 @@ if(_sim_diagnosis_sources)
                         rigbench_core nlohmann_json::nlohmann_json Threads::Threads
                         PRIVATE tomlplusplus::tomlplusplus)
 endif()
+# The blind suite of the sim-to-real diagnosis: its own library (sim, db, hw), not rigbench_sim.
+add_subdirectory(blindSuite)

@@ -49,4 +49,15 @@ if(TARGET rigbench-cli AND TARGET rigbench_sim_diagnosis)
                    -P "${CMAKE_CURRENT_SOURCE_DIR}/diagnoseWritesVerdictReportAndModel.cmake")
   set_tests_properties(Cli.DiagnoseWritesVerdictReportAndAugmentedModel PROPERTIES
                        ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 300)
+# The blind suite's seeded subset through `rigbench-cli diagnose` (issue 11), once the diagnose
+# command exists.
+if(TARGET rigbench-cli AND TARGET rigbench-blind-generate
+   AND EXISTS "${PROJECT_SOURCE_DIR}/app/cli/diagnoseCommand.cpp")
+  add_test(NAME Cli.BlindSuiteSubsetVerdictsMatchTheHiddenTruth
+           COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli>
+                   -DGENERATE=$<TARGET_FILE:rigbench-blind-generate>
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+                   -P "${CMAKE_CURRENT_SOURCE_DIR}/blindSuiteDiagnose.cmake")
+  set_tests_properties(Cli.BlindSuiteSubsetVerdictsMatchTheHiddenTruth PROPERTIES
+                       TIMEOUT 900 LABELS "long")
 endif()
