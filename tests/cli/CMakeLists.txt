@@ -49,6 +49,7 @@ if(TARGET rigbench-cli AND TARGET rigbench_sim_diagnosis)
                    -P "${CMAKE_CURRENT_SOURCE_DIR}/diagnoseWritesVerdictReportAndModel.cmake")
   set_tests_properties(Cli.DiagnoseWritesVerdictReportAndAugmentedModel PROPERTIES
                        ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 300)
+endif()
 # The blind suite's seeded subset through `rigbench-cli diagnose` (issue 11), once the diagnose
 # command exists.
 if(TARGET rigbench-cli AND TARGET rigbench-blind-generate
