@@ -173,17 +173,20 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
   saveTimer_->setSingleShot(true);
   saveTimer_->setInterval(300);
   connect(saveTimer_, &QTimer::timeout, this, &MainWindow::saveSettings);
-  const auto changed = [this] { saveTimer_->start(); };
-  connect(controller_, &widgets::ControllerPanel::designChanged, this, changed);
-  connect(trajectory_, &widgets::TrajectoryDesigner::trajectoryChanged, this, changed);
-  connect(duration_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, changed);
-  connect(fast_, &QCheckBox::toggled, this, changed);
-  connect(backend_, qOverload<int>(&QComboBox::currentIndexChanged), this, changed);
-  connect(backendTarget_, &QLineEdit::textEdited, this, changed);
+  // To the timer itself, not through this window: docks hide (visibilityChanged) while the window
+  // is being destroyed, when it is no longer a MainWindow.
+  QTimer* save = saveTimer_;
+  const auto restart = qOverload<>(&QTimer::start);
+  connect(controller_, &widgets::ControllerPanel::designChanged, save, restart);
+  connect(trajectory_, &widgets::TrajectoryDesigner::trajectoryChanged, save, restart);
+  connect(duration_, qOverload<double>(&QDoubleSpinBox::valueChanged), save, restart);
+  connect(fast_, &QCheckBox::toggled, save, restart);
+  connect(backend_, qOverload<int>(&QComboBox::currentIndexChanged), save, restart);
+  connect(backendTarget_, &QLineEdit::textEdited, save, restart);
   for (QDockWidget* d : findChildren<QDockWidget*>()) {
-    connect(d, &QDockWidget::dockLocationChanged, this, changed);
-    connect(d, &QDockWidget::topLevelChanged, this, changed);
-    connect(d, &QDockWidget::visibilityChanged, this, changed);
+    connect(d, &QDockWidget::dockLocationChanged, save, restart);
+    connect(d, &QDockWidget::topLevelChanged, save, restart);
+    connect(d, &QDockWidget::visibilityChanged, save, restart);
   }
   connect(trajectory_, &widgets::TrajectoryDesigner::trajectoryChanged, this,
           &MainWindow::configurationChanged);
