@@ -112,6 +112,9 @@ db::RigLog blindRigLog(const BlindScenario& s, const BlindRun& run, const sim::R
   e.loop.rateHz = 1.0 / s.nominal.controlPeriod;
   e.loop.duration = run.duration;
   e.loop.asFastAsPossible = true;
+  // A sinusoid, chirp or PRBS run lasts as long as its excitation and ends in motion: a recorded
+  // run, not one the workbench would start (its settle-margin rule is a pre-run check).
+  e.checks.settleMargin = 0.0;
   std::string error;
   if (!e.isValid(&error)) {
     throw std::invalid_argument("blind scenario " + s.id + " run " + run.name + ": " + error);

@@ -8,7 +8,7 @@ file(REMOVE_RECURSE "${work}")
 file(MAKE_DIRECTORY "${work}")
 set(db "${work}/runs.db")
 
-execute_process(COMMAND "${CLI}" run --db "${db}" --controller pd --duration 1.2
+execute_process(COMMAND "${CLI}" run --db "${db}" --controller pd --duration 2.5
                         --write-config "${work}/experiment.json"
                 OUTPUT_QUIET ERROR_VARIABLE err RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
@@ -64,7 +64,7 @@ endif()
 
 # The augmented model is a parameter file the simulated rig runs with.
 execute_process(COMMAND "${CLI}" run --db "${work}/check.db" --params "${work}/out/augmented.toml"
-                        --controller pd --duration 0.2
+                        --controller pd --duration 2.5
                 OUTPUT_QUIET ERROR_VARIABLE err RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "augmented.toml is not a usable parameter file (exit ${rc})\n${err}")

@@ -136,6 +136,10 @@ TEST(BlindSuiteGenerator, DrawnParametersLieInsideTheCatalogueBounds) {
         ASSERT_FALSE(s.parameters.empty()) << effect;
         for (const auto& [name, value] : s.parameters.items()) {
           const std::string key = name.substr(effect.size() + 1);
+          // What the catalogue holds (backlash stiffness, friction shape, ...), the generator
+          // draws from its own ranges on purpose: the rig's effect need not have the form the
+          // diagnosis assumes. Only the fitted parameters are bounded by the catalogue.
+          if (rig().bounds.held(effect, key) != nullptr) continue;
           const std::vector<double> values = value.is_array()
                                                  ? value.get<std::vector<double>>()
                                                  : std::vector<double>{value.get<double>()};
