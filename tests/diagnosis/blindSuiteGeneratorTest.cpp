@@ -237,7 +237,7 @@ class WrittenScenario : public ::testing::Test {
     const db::RigLog log = db::readRigLogFile(csv);
     json experiment = json::object();
     for (const char* key : {"schema", "name", "backend", "forceLoop", "duration", "law",
-                            "trajectory", "loop", "limits"}) {
+                            "trajectory", "loop", "limits", "checks"}) {
       experiment[key] = log.metadata.at(key);
     }
     const hw::Experiment e = hw::experimentFromJson(experiment.dump());
