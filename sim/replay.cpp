@@ -66,6 +66,17 @@ void RigLogSamples::reserve(std::size_t n) {
   }
 }
 
+void appendControlSample(const JointControlOutput& out, Status status, RigLogSamples* log) {
+  log->gammaDes.push_back(out.desired.position);
+  log->gammaDesDot.push_back(out.desired.velocity);
+  log->gammaDesDdot.push_back(out.desired.acceleration);
+  log->gamma.push_back(status == Status::Ok || status == Status::Saturated ? out.angle : kNaN);
+  log->tauCmd.push_back(out.torque);
+  log->contact.push_back(out.contact ? 1.0 : 0.0);
+  log->f1Cmd.push_back(out.command.force[0]);
+  log->f2Cmd.push_back(out.command.force[1]);
+}
+
 RigLogSamples replayOpenLoop(const JointSimulatorConfig& config, const std::vector<double>& time,
                              const std::vector<double>& f1Cmd, const std::vector<double>& f2Cmd,
                              double initialAngle) {
@@ -152,14 +163,7 @@ RigLogSamples runClosedLoop(const JointSimulatorConfig& config, const JointContr
     const SensorFrame& frame = sim.sensors();
     const Status s = control.step(frame, &out);
     recordSensors(sim, frame.time, &log);
-    log.gammaDes.push_back(out.desired.position);
-    log.gammaDesDot.push_back(out.desired.velocity);
-    log.gammaDesDdot.push_back(out.desired.acceleration);
-    log.gamma.push_back(s == Status::Ok || s == Status::Saturated ? out.angle : kNaN);
-    log.tauCmd.push_back(out.torque);
-    log.contact.push_back(out.contact ? 1.0 : 0.0);
-    log.f1Cmd.push_back(out.command.force[0]);
-    log.f2Cmd.push_back(out.command.force[1]);
+    appendControlSample(out, s, &log);
     sim.stepControlPeriod(out.command);
   }
   return log;

@@ -37,6 +37,11 @@ struct RigLogSamples {
   void reserve(std::size_t n);
 };
 
+/// Appends the control law's side of one closed-loop sample to `log` (reference, angle, torque,
+/// contact, force commands): the angle is NaN when `status` is neither Ok nor Saturated.
+/// Setup code (allocates).
+void appendControlSample(const JointControlOutput& out, Status status, RigLogSamples* log);
+
 /// Open-loop replay: each recorded command pair is held over one control period.
 /// @param time sample times (s): at least 1 sample, strictly increasing with a constant spacing
 ///   equal to config.controlPeriod (to 1e-6 s); the first may be non-zero (the output keeps it).

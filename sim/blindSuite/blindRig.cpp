@@ -14,7 +14,6 @@
 namespace rigbench::diagnosis {
 
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kTwoPi = 6.283185307179586;
 
 double quantise(double value, double step) {
@@ -117,14 +116,7 @@ sim::RigLogSamples runBlindRig(const sim::JointSimulatorConfig& plant, const Bli
     log.gammaTrue.push_back(sim.signals().angle);
     log.beamForce.push_back(sim.signals().beamForce);
     log.touching.push_back(sim.signals().touching ? 1.0 : 0.0);
-    log.gammaDes.push_back(out.desired.position);
-    log.gammaDesDot.push_back(out.desired.velocity);
-    log.gammaDesDdot.push_back(out.desired.acceleration);
-    log.gamma.push_back(s == Status::Ok || s == Status::Saturated ? out.angle : kNaN);
-    log.tauCmd.push_back(out.torque);
-    log.contact.push_back(out.contact ? 1.0 : 0.0);
-    log.f1Cmd.push_back(out.command.force[0]);
-    log.f2Cmd.push_back(out.command.force[1]);
+    sim::appendControlSample(out, s, &log);
     issued.push_back(out.command.force);
 
     // What reaches the plant's force loops over this control period.
