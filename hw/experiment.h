@@ -27,7 +27,8 @@ inline constexpr const char* kExperimentSchema = "rigbench-experiment/1";
 struct Experiment {
   std::string name = "experiment";         ///< free text, non-empty
   std::string backend = "sim";             ///< the backend's name() the experiment must run on
-  std::string forceLoop = "proportional";  ///< one of kForceLoopNames
+  /// One of kForceLoopNames; default the thesis's standard condition (lead-lag, as rig.toml).
+  std::string forceLoop = "lead_lag";
   /// Controller kind and parameters (pd / pid / hinf, each with its feedforward flag),
   /// allocation, pre-load F_pl, F_a, contact regulation, force clipping, geometry, velocity
   /// estimator.

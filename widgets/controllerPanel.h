@@ -47,7 +47,7 @@ struct ControllerDesignParameters {
   double variableBandwidthFaN = 0.0;  ///< F_a [N], 0 = off
   bool contactRegulation = false;
   double contactTorque = -4.91;            ///< [N m] after contact
-  std::string forceLoop = "proportional";  ///< one of hw::kForceLoopNames
+  std::string forceLoop = "lead_lag";  ///< one of hw::kForceLoopNames (standard: lead-lag)
 };
 
 class ControllerPanel : public QWidget {

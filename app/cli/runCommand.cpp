@@ -16,6 +16,7 @@
 #include "db/runDatabase.h"
 #include "hw/experiment.h"
 #include "hw/networkedRig.h"
+#include "hw/trajectorySpec.h"
 
 namespace rigbench::cli {
 
@@ -36,6 +37,7 @@ struct RunOptions {
   double faN = -1.0;
   double inertiaEstimate = 0.0;
   double initialAngle = 0.0;
+  bool initialAngleGiven = false;  // else the trajectory's start
   bool noFeedforward = false;
   bool realtime = false;
   bool noRecord = false;
@@ -173,7 +175,10 @@ int runRun(const RunOptions& o) {
         o.parameterFile.empty() ? defaultParameterFilePath() : o.parameterFile;
     app::BackendOptions backendOptions;
     backendOptions.parameterFile = params;
-    backendOptions.initialAngle = o.initialAngle;
+    backendOptions.initialAngle =
+        o.initialAngleGiven ? o.initialAngle
+                            : hw::makeTrajectory(experiment.trajectory)->sample(0.0).position;
+    backendOptions.forceLoop = experiment.forceLoop;
     backendOptions.rigAddress = o.rigAddress;
     backendOptions.daqMapFile = o.daqMap;
     std::unique_ptr<RigInterface> rig = app::makeBackend(o.backend, backendOptions);
@@ -254,7 +259,13 @@ void addRunCommand(CLI::App& app) {
   cmd->add_option("--fa", o->faN, "Variable-bandwidth lower force bound F_a [N] (0: off)");
   cmd->add_option("--inertia-estimate", o->inertiaEstimate, "I^ of the controllers [kg m^2]")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--initial-angle", o->initialAngle, "Arm angle at rest at the start [rad]");
+  cmd->add_option_function<double>(
+      "--initial-angle",
+      [o](const double& angle) {
+        o->initialAngle = angle;
+        o->initialAngleGiven = true;
+      },
+      "Simulated arm's angle at rest at the start [rad] (default: the trajectory's start)");
   cmd->add_flag("--no-feedforward", o->noFeedforward, "Do not feed gamma_des'' forward");
   cmd->add_flag("--realtime", o->realtime,
                 "Run on the wall clock (else lockstep, as fast as possible)");

@@ -591,6 +591,7 @@ bool MainWindow::arm() {
     run->trajectory = hw::makeTrajectory(run->experiment.trajectory);
     BackendOptions where;
     where.initialAngle = run->trajectory->sample(0.0).position;
+    where.forceLoop = run->experiment.forceLoop;
     if (!rigAddress_.isEmpty()) where.rigAddress = rigAddress_.toStdString();
     where.daqMapFile = daqMapFile_.toStdString();
     run->rig = makeBackend(run->experiment.backend, where);

@@ -20,8 +20,17 @@ std::unique_ptr<RigInterface> makeBackend(const std::string& name, const Backend
   if (name == "sim") {
     const std::string file =
         options.parameterFile.empty() ? sim::defaultRigFile() : options.parameterFile;
-    return std::make_unique<sim::SimulatedRig>(sim::loadJointSimulatorConfig(file),
-                                               options.initialAngle);
+    sim::JointSimulatorConfig config = sim::loadJointSimulatorConfig(file);
+    if (options.forceLoop == "lead_lag") {
+      config.forceLoop = sim::ForceLoop::LeadLag;
+    } else if (options.forceLoop == "proportional") {
+      config.forceLoop = sim::ForceLoop::Proportional;
+    } else if (!options.forceLoop.empty()) {
+      throw std::invalid_argument("force loop '" + options.forceLoop +
+                                  "' cannot drive the simulated joint (it commands forces): "
+                                  "use lead_lag or proportional");
+    }
+    return std::make_unique<sim::SimulatedRig>(config, options.initialAngle);
   }
   if (name == "emulator") {
     hw::NetworkedRigConfig config;

@@ -20,6 +20,10 @@ struct BackendChoice {
 /// Where and how to reach a backend. Fields a backend does not use are ignored.
 struct BackendOptions {
   std::string parameterFile;  ///< rig model (TOML) for "sim"; empty: resources/rig.toml
+  /// The actuators' force loop for "sim" (one of hw::kForceLoopNames but "open_loop", which
+  /// cannot drive the joint); empty: the parameter file's `joint_model.forceLoop`. A real rig's
+  /// force loops are analog: there the experiment's value is a record, not a setting.
+  std::string forceLoop;
   double initialAngle = 0.0;  ///< [rad] the simulated arm at rest at the start
   /// "HOST:PORT" of a running rig-emulator for "emulator" (hw::NetworkedRig).
   std::string rigAddress = "127.0.0.1:47800";

@@ -1,0 +1,58 @@
+# rigbench-cli run on the simulated rig uses the thesis's standard conditions unless told
+# otherwise: lead-lag force loops, and the arm at rest at the trajectory's first angle (a step
+# from 0.2 rad would be refused at the start if the arm rested at 0 rad, 0.2 rad > 0.01 rad).
+set(work "${WORK}/cli-run-start")
+file(REMOVE_RECURSE "${work}")
+file(MAKE_DIRECTORY "${work}")
+set(db "${work}/runs.db")
+
+execute_process(COMMAND "${CLI}" run --no-record --duration 2.5 --write-config "${work}/default.json"
+                OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "default run exited with ${rc}\n${out}\n${err}")
+endif()
+file(READ "${work}/default.json" text)
+string(JSON loop GET "${text}" forceLoop)
+if(NOT loop STREQUAL "lead_lag")
+  message(FATAL_ERROR "the default force loop is '${loop}', the standard condition is lead_lag")
+endif()
+
+string(JSON text SET "${text}" trajectory
+       "{\"kind\": \"step\", \"stepTime\": 0.5, \"from\": 0.2, \"to\": 0.25, \"duration\": 1.0}")
+string(JSON text SET "${text}" duration 1.5)
+file(WRITE "${work}/step.json" "${text}")
+execute_process(COMMAND "${CLI}" run --db "${db}" --config "${work}/step.json"
+                OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "a step from 0.2 rad exited with ${rc} (expected a completed run)\n${out}\n${err}")
+endif()
+execute_process(COMMAND "${CLI}" export --db "${db}" 1 --format csv --out "${work}/run.csv"
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "export exited with ${rc}: ${err}")
+endif()
+file(STRINGS "${work}/run.csv" lines)
+# The first data line after the header: its angle column must be at the step's start.
+set(header "")
+set(first "")
+foreach(line IN LISTS lines)
+  if(line MATCHES "^#" OR line STREQUAL "")
+    continue()
+  endif()
+  if(header STREQUAL "")
+    set(header "${line}")
+  else()
+    set(first "${line}")
+    break()
+  endif()
+endforeach()
+string(REPLACE "," ";" names "${header}")
+string(REPLACE "," ";" values "${first}")
+list(FIND names "gamma" column)
+if(column EQUAL -1)
+  message(FATAL_ERROR "no gamma column in: ${header}")
+endif()
+list(GET values ${column} angle)
+if(angle LESS 0.19 OR angle GREATER 0.21)
+  message(FATAL_ERROR "the run started at ${angle} rad, the trajectory at 0.2 rad")
+endif()
