@@ -866,6 +866,22 @@ std::int64_t RunDatabase::annotate(RunId run, double timeS, const std::string& t
 
 void RunDatabase::deleteRun(RunId run) {
   impl_->requireRun(run);
+  // A run being recorded is refused: deleting it would lose every sample the recorder still
+  // writes. Its recorder holds the run's byte of the recording lock (here or in another process).
+  bool recording = false;
+  {
+    Query q(impl_->cached("SELECT status = 'recording' FROM runs WHERE id = ?"));
+    q.bind(1, run);
+    recording = q.step() && q.int64(0) != 0;
+  }
+  if (recording) {
+    const bool ours = impl_->lockedRuns.count(run) > 0;
+    if (ours || !impl_->setLock(run, F_WRLCK)) {
+      throw std::runtime_error("run " + std::to_string(run) +
+                               " is being recorded; stop the run before deleting it");
+    }
+    impl_->setLock(run, F_UNLCK);  // its recorder is gone: a stale 'recording' run may go
+  }
   inTransaction(*this, impl_->db, [&] {
     Query q(impl_->cached("DELETE FROM runs WHERE id = ?"));
     q.bind(1, run).run();

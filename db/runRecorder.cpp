@@ -55,6 +55,7 @@ RunId RunRecorder::begin(const RunSpec& spec, const std::vector<ChannelSpec>& ch
   nextIndex_ = 0;
   committed_.store(0, std::memory_order_release);
   writerError_.clear();
+  failed_.store(false, std::memory_order_release);
   events_.clear();
   ring_ = std::make_unique<SpscRing<double>>(
       SpscRing<double>::roundUpCapacity(options_.ringFrames * channelCount_));
@@ -124,6 +125,7 @@ void RunRecorder::writerLoop() {
     }
   } catch (const std::exception& e) {
     writerError_ = e.what();
+    failed_.store(true, std::memory_order_release);
   }
 }
 
@@ -134,11 +136,31 @@ RunId RunRecorder::finish(RunOutcome outcome) {
   recording_.store(false, std::memory_order_release);
   outcome.statistics.drops += ring_->drops();
   if (!writerError_.empty()) {
-    outcome.status = RunStatus::Aborted;
-    outcome.tripReason = "recorder failed: " + writerError_;
+    // A run whose caller tripped it on the failure (recording_failed) stays tripped.
+    if (outcome.status != RunStatus::Tripped) outcome.status = RunStatus::Aborted;
+    outcome.tripReason = (outcome.tripReason.empty() ? "" : outcome.tripReason + "; ") +
+                         "recorder failed: " + writerError_;
   }
-  db_->finishRun(run_, outcome);
-  if (!writerError_.empty()) throw std::runtime_error("RunRecorder: " + writerError_);
+  if (writerError_.empty()) {
+    db_->finishRun(run_, outcome);
+  } else {
+    // The file refused the samples; try for a while to store at least the outcome and why (a
+    // lock held by another program or a disk that an operator frees may come back).
+    const auto giveUp = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+    for (;;) {
+      try {
+        db_->finishRun(run_, outcome);
+        break;
+      } catch (const std::exception& e) {
+        if (std::chrono::steady_clock::now() > giveUp) {
+          throw std::runtime_error("RunRecorder: " + writerError_ +
+                                   "; the outcome could not be stored either: " + e.what());
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
+    }
+    throw std::runtime_error("RunRecorder: " + writerError_);
+  }
   return run_;
 }
 

@@ -72,10 +72,18 @@ class RunRecorder {
   /// Stops the writer after it stored every queued frame, then records the outcome (drops of the
   /// recorder's ring are added to outcome.statistics.drops). Not real-time safe.
   /// @throws std::logic_error when no run is being recorded; std::runtime_error when the writer
-  ///   failed (its message; the run is then marked `aborted` if the file still accepts it).
+  ///   failed (its message; the run is then marked `aborted`, or stays `tripped`, with
+  ///   "recorder failed: <message>" in its reason, if the file accepts it within 2 s).
   RunId finish(RunOutcome outcome);
 
   bool isRecording() const { return recording_.load(std::memory_order_acquire); }
+  /// True once the writer could not store frames (disk full, file locked or damaged) in the
+  /// current run: nothing after the failure reaches the file. The caller must stop the run.
+  /// @note real-time safe: one atomic load; any thread.
+  bool failed() const noexcept { return failed_.load(std::memory_order_acquire); }
+  /// The writer's error ("database or disk is full", ...), once failed() is true; else empty.
+  /// Any thread (written once, before failed() turns true).
+  std::string failure() const { return failed() ? writerError_ : std::string(); }
   /// Frames refused because the ring was full, in the current (or last) run.
   std::uint64_t framesDropped() const { return ring_ ? ring_->drops() : 0; }
   /// Frames committed to the file so far in the current (or last) run.
@@ -95,10 +103,11 @@ class RunRecorder {
   std::thread writer_;
   std::atomic<bool> recording_{false};
   std::atomic<bool> stop_{false};
+  std::atomic<bool> failed_{false};
   std::atomic<std::uint64_t> committed_{0};
   std::mutex eventsMutex_;
   std::vector<Event> events_;
-  std::string writerError_;  // set by the writer thread before it exits; read after join
+  std::string writerError_;  // set by the writer thread before failed_, then not again in the run
 };
 
 }  // namespace rigbench::db

@@ -82,6 +82,8 @@ const char* toString(TripReason reason) noexcept {
       return "oscillation";
     case TripReason::TrackingError:
       return "tracking_error";
+    case TripReason::RecordingFailed:
+      return "recording_failed";
   }
   return "unknown";
 }
@@ -134,6 +136,7 @@ Status SafetySupervisor::disarm() noexcept { return rig_.disarm(); }
 
 void SafetySupervisor::acknowledge() noexcept {
   emergencyStop_.store(false, std::memory_order_release);
+  recordingFailed_.store(false, std::memory_order_release);
   latched_.store(false, std::memory_order_release);
 }
 
@@ -176,6 +179,9 @@ Trip SafetySupervisor::noFreshFrame(double now, std::uint64_t tick) noexcept {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (emergencyStopRequested()) {
     return raise(make(TripReason::EmergencyStop, "operator", 0, nan, nan, now, tick));
+  }
+  if (recordingFailed_.load(std::memory_order_acquire)) {
+    return raise(make(TripReason::RecordingFailed, "recorder", 0, nan, nan, now, tick));
   }
   const double silence = now - lastFreshTime_;
   // The start-up grace: a longer silence is allowed while the link's stream settles.
@@ -379,9 +385,12 @@ Trip SafetySupervisor::dynamicChecks(const JointControlOutput& out, double now,
 Trip SafetySupervisor::check(const SensorFrame& frame, const JointControlOutput& output,
                              Status lawStatus, double now, std::uint64_t tick) noexcept {
   if (tripped()) return last_;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
   if (emergencyStopRequested()) {
-    const double nan = std::numeric_limits<double>::quiet_NaN();
     return raise(make(TripReason::EmergencyStop, "operator", 0, nan, nan, now, tick));
+  }
+  if (recordingFailed_.load(std::memory_order_acquire)) {
+    return raise(make(TripReason::RecordingFailed, "recorder", 0, nan, nan, now, tick));
   }
   Trip t = sensorSanity(frame, output, now, tick);
   if (!t.tripped()) t = limitChecks(frame, output, lawStatus, now, tick);

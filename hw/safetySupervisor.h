@@ -102,6 +102,7 @@ enum class TripReason : std::uint8_t {
   ForceSaturation,    ///< a force command at its clip limit for longer than maxSaturationTime
   Oscillation,        ///< the high-passed tracking error swung too often, too far, too fast
   TrackingError,      ///< |gamma_des - gamma| above maxTrackingError for trackingErrorTime
+  RecordingFailed,    ///< the run's recorder could not store it (a run that is not recorded stops)
 };
 
 /// snake_case name ("sensor_frozen", ...), never allocates.
@@ -185,6 +186,9 @@ class SafetySupervisor {
   /// Requests an emergency stop: the control thread trips on its next tick, and arm() is refused
   /// until acknowledge(). Callable from any thread (one atomic store).
   void emergencyStop() noexcept { emergencyStop_.store(true, std::memory_order_release); }
+  /// The run's recording failed: trip (`recording_failed`, signal "recorder") at the next tick,
+  /// like an emergency stop. @note real-time safe; any thread.
+  void recordingFailed() noexcept { recordingFailed_.store(true, std::memory_order_release); }
   bool emergencyStopRequested() const noexcept {
     return emergencyStop_.load(std::memory_order_acquire);
   }
@@ -212,6 +216,7 @@ class SafetySupervisor {
   SupervisorLimits limits_;
   RigInterface& rig_;
   std::atomic<bool> emergencyStop_{false};
+  std::atomic<bool> recordingFailed_{false};
   std::atomic<bool> latched_{false};
   Trip last_;
   std::uint64_t tripCount_ = 0;

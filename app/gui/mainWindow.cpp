@@ -813,6 +813,8 @@ void MainWindow::poll() {
     setFitted(rateLabel_,
               q("rate " + formatNumber(static_cast<double>(r.loop->ticks()) / elapsed, 5) + " Hz"));
   }
+  // A run that cannot be recorded stops at once (disk full, file locked or damaged).
+  if (r.recorder->failed()) r.supervisor->recordingFailed();
   const std::uint64_t drops = r.telemetry.drops(0) + r.recorder->framesDropped();
   setFitted(dropLabel_, QStringLiteral("drops %1").arg(drops));
   if (r.supervisor->tripped() || r.supervisor->emergencyStopRequested()) {

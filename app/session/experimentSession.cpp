@@ -108,7 +108,7 @@ SessionResult ExperimentSession::run() {
   SessionResult out;
   std::unique_ptr<db::RunRecorder> recorder;
   if (!options_.databasePath.empty()) {
-    recorder = std::make_unique<db::RunRecorder>(options_.databasePath);
+    recorder = std::make_unique<db::RunRecorder>(options_.databasePath, options_.recorder);
     db::RunSpec spec;
     spec.controller = toString(experiment_.law.controller);
     spec.configJson = hw::toJson(experiment_);
@@ -130,6 +130,7 @@ SessionResult ExperimentSession::run() {
     hw::TelemetrySample sample;
     auto last = std::chrono::steady_clock::now();
     bool pausedForwarded = false, abortForwarded = false, stopForwarded = false;
+    bool recordingFailureForwarded = false;
     for (;;) {
       const bool done = finished.load(std::memory_order_acquire);
       while (ring.tryPop(&sample, 1)) {
@@ -142,6 +143,11 @@ SessionResult ExperimentSession::run() {
         }
       }
       if (done) break;
+      // A run that cannot be recorded stops at once (disk full, file locked or damaged).
+      if (recorder && recorder->failed() && !recordingFailureForwarded) {
+        supervisor.recordingFailed();
+        recordingFailureForwarded = true;
+      }
       if (abortRequested_.load() && !abortForwarded) {
         loop.abort();
         abortForwarded = true;
@@ -198,7 +204,13 @@ SessionResult ExperimentSession::run() {
     }
     out.recorderDrops = recorder->framesDropped();
     outcome.statistics.drops += out.recorderDrops;
-    recorder->finish(outcome);
+    try {
+      recorder->finish(outcome);
+    } catch (const std::runtime_error& e) {
+      // The run stopped on it (recording_failed); the reason goes where the operator reads it.
+      out.result.warning = "recording failed: " + std::string(e.what()) +
+                           (out.result.warning.empty() ? "" : "; " + out.result.warning);
+    }
   }
   return out;
 }

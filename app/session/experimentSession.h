@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/control/rigInterface.h"
+#include "db/runRecorder.h"
 #include "db/runTypes.h"
 #include "hw/experiment.h"
 #include "hw/telemetry.h"
@@ -31,6 +32,8 @@ struct SessionOptions {
   std::function<void(double, std::uint64_t)> progress;
   /// Extra telemetry consumers (e.g. a live plot) registered before the run: name -> capacity.
   std::function<void(hw::Telemetry&)> addConsumers;
+  /// How the recorder writes (commit interval, the file's busy timeout, ...).
+  db::RecorderOptions recorder;
 };
 
 struct SessionResult {

@@ -186,6 +186,71 @@ TEST(RunRecorder, ASecondConnectionReadsCommittedSamplesWhileTheRunIsRecorded) {
   EXPECT_LT(seenMidway, 1500u);
 }
 
+// A recorder that cannot write (here: another connection holds the file's write lock, as a full
+// disk or a damaged file would make every commit fail) says so at once, so the caller can stop
+// the run; before this, the failure was only known at finish(), after the whole run.
+TEST(RunRecorder, AWriterThatCannotCommitReportsTheFailureWhileTheRunGoesOn) {
+  test::TempDir dir;
+  const std::string path = dir.file("runs.db");
+  RecorderOptions options;
+  options.commitIntervalS = 0.05;
+  options.database.busyTimeoutMs = 20;
+  RunRecorder recorder(path, options);
+  const RunId run = recorder.begin(spec1kHz(), channels32());
+  EXPECT_FALSE(recorder.failed());
+  EXPECT_EQ(recorder.failure(), "");
+  test::RawDb blocker(path);
+  blocker.exec("BEGIN IMMEDIATE");  // holds the write lock until ROLLBACK
+  double frame[kChannelCount];
+  const auto deadline = Clock::now() + std::chrono::seconds(5);
+  std::uint64_t i = 0;
+  while (!recorder.failed() && Clock::now() < deadline) {
+    makeFrame(i++, frame);
+    recorder.appendFrame(frame, kChannelCount);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ASSERT_TRUE(recorder.failed()) << "no failure reported within 5 s";
+  EXPECT_NE(recorder.failure().find("locked"), std::string::npos) << recorder.failure();
+  std::thread release([&] {  // the lock goes away while finish() tries to store the outcome
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    blocker.exec("ROLLBACK");
+  });
+  RunOutcome outcome;
+  outcome.status = RunStatus::Tripped;
+  outcome.tripReason = "recording_failed: recorder";
+  EXPECT_THROW(recorder.finish(outcome), std::runtime_error);
+  release.join();
+  RunDatabase db(path);
+  const RunInfo info = db.run(run);
+  EXPECT_EQ(info.status, RunStatus::Tripped);  // the caller's verdict stays
+  EXPECT_NE(info.tripReason.find("recorder failed: "), std::string::npos) << info.tripReason;
+}
+
+// Deleting a run while it is recorded would lose everything the recorder still writes.
+TEST(RunRecorder, DeletingARunThatIsBeingRecordedIsRefusedAndAllowedOnceItFinished) {
+  test::TempDir dir;
+  const std::string path = dir.file("runs.db");
+  RunRecorder recorder(path);
+  const RunId run = recorder.begin(spec1kHz(), channels32());
+  double frame[kChannelCount];
+  makeFrame(0, frame);
+  recorder.appendFrame(frame, kChannelCount);
+  {
+    RunDatabase browser(path);  // the workbench's or the CLI's connection
+    try {
+      browser.deleteRun(run);
+      ADD_FAILURE() << "a run being recorded was deleted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("is being recorded"), std::string::npos) << e.what();
+    }
+  }
+  recorder.finish(RunOutcome{});
+  RunDatabase browser(path);
+  EXPECT_EQ(browser.run(run).sampleCount, 1u);
+  browser.deleteRun(run);
+  EXPECT_TRUE(browser.findRuns().empty());
+}
+
 // The crash test: a child process records at 1 kHz and is killed with SIGKILL mid-run.
 TEST(RunRecorder, AKilledRecordingProcessLeavesAnIntactFileAnInterruptedRunAndAtMostOneSecondLost) {
   test::TempDir dir;

@@ -94,6 +94,33 @@ TEST(SafetySupervisor, TheFirstTripIsLatchedAndKeptAfterAcknowledge) {
   EXPECT_TRUE(rig.armed());
 }
 
+TEST(SafetySupervisor, AFailedRecordingTripsTheNextTickWithItsOwnReasonUntilAcknowledged) {
+  IdealJointRig rig;
+  SafetySupervisor s(SupervisorLimits{}, rig);
+  s.beginRun(0.0);
+  EXPECT_FALSE(s.check(frame(0), output(), Status::Ok, 0.0, 0).tripped());
+  s.recordingFailed();  // from the thread that watches the recorder
+  const Trip t = s.check(frame(1), output(), Status::Ok, 1e-3, 1);
+  EXPECT_EQ(t.what, TripReason::RecordingFailed);
+  EXPECT_STREQ(t.name(), "recording_failed");
+  EXPECT_STREQ(t.signal, "recorder");
+  EXPECT_EQ(t.tick, 1u);
+  EXPECT_EQ(rig.safeStateCalls(), 1);
+  EXPECT_EQ(s.arm(), Status::Error);
+  s.acknowledge();
+  EXPECT_EQ(s.arm(), Status::Ok);
+  s.beginRun(0.0);
+  EXPECT_FALSE(s.check(frame(2), output(), Status::Ok, 2e-3, 2).tripped());
+}
+
+TEST(SafetySupervisor, AFailedRecordingTripsEvenWhenNoFrameArrives) {
+  IdealJointRig rig;
+  SafetySupervisor s(SupervisorLimits{}, rig);
+  s.beginRun(0.0);
+  s.recordingFailed();
+  EXPECT_EQ(s.noFreshFrame(0.001, 1).what, TripReason::RecordingFailed);
+}
+
 TEST(SafetySupervisor, EmergencyStopFromAnotherThreadTripsTheNextCheck) {
   IdealJointRig rig;
   SafetySupervisor s(SupervisorLimits{}, rig);
