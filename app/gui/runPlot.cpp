@@ -1,5 +1,8 @@
 #include "app/gui/runPlot.h"
 
+#include <algorithm>
+#include <limits>
+
 #include <QVBoxLayout>
 #include <qwt_plot.h>
 #include <qwt_plot_curve.h>
@@ -20,7 +23,7 @@ QwtPlotCurve* addCurve(QwtPlot* plot, const char* name, std::size_t colour, Qt::
 
 }  // namespace
 
-RunPlot::RunPlot(QWidget* parent) : QWidget(parent), values_(6) {
+RunPlot::RunPlot(QWidget* parent) : QWidget(parent), envelopes_(6) {
   auto* layout = new QVBoxLayout(this);
   anglePlot_ = new QwtPlot;
   forcePlot_ = new QwtPlot;
@@ -35,41 +38,134 @@ RunPlot::RunPlot(QWidget* parent) : QWidget(parent), values_(6) {
   layout->addWidget(anglePlot_, 1);
   layout->addWidget(forcePlot_, 1);
   widgets::detail::alignLeftAxes({anglePlot_, forcePlot_});
+  for (Envelope& e : envelopes_) {
+    e.time.reserve(2 * kMaxBuckets + 2);
+    e.value.reserve(2 * kMaxBuckets + 2);
+  }
 }
 
 RunPlot::~RunPlot() {
-  // The curves reference the vectors through setRawSamples: detach them first.
   for (QwtPlotCurve* c : curves_) delete c;
 }
 
 void RunPlot::append(const hw::TelemetrySample& s) {
-  if (time_.size() >= kCapacity) {
-    const auto half = static_cast<std::ptrdiff_t>(kCapacity / 2);
-    time_.erase(time_.begin(), time_.begin() + half);
-    for (auto& v : values_) v.erase(v.begin(), v.begin() + half);
+  const double v[6] = {s.desiredAngle,   s.angle,           s.forceCommand[0],
+                       s.sensedForce[0], s.forceCommand[1], s.sensedForce[1]};
+  for (std::size_t i = 0; i < envelopes_.size(); ++i) {
+    Envelope& e = envelopes_[i];
+    if (open_ == 0) {
+      e.firstTime = e.lowTime = e.highTime = s.time;
+      e.low = e.high = v[i];
+    } else if (v[i] < e.low) {
+      e.low = v[i];
+      e.lowTime = s.time;
+    } else if (v[i] > e.high) {
+      e.high = v[i];
+      e.highTime = s.time;
+    }
   }
-  time_.push_back(s.time);
-  values_[0].push_back(s.desiredAngle);
-  values_[1].push_back(s.angle);
-  values_[2].push_back(s.forceCommand[0]);
-  values_[3].push_back(s.sensedForce[0]);
-  values_[4].push_back(s.forceCommand[1]);
-  values_[5].push_back(s.sensedForce[1]);
+  ++samples_;
+  ++open_;
+  dirty_ = true;
+  if (open_ == bucketSamples_) closeBuckets();
+}
+
+void RunPlot::closeBuckets() {
+  for (Envelope& e : envelopes_) {
+    // The extremes in the order they occurred, so a rising edge is not drawn as falling.
+    const bool lowFirst = e.lowTime <= e.highTime;
+    e.time.push_back(lowFirst ? e.lowTime : e.highTime);
+    e.value.push_back(lowFirst ? e.low : e.high);
+    e.time.push_back(lowFirst ? e.highTime : e.lowTime);
+    e.value.push_back(lowFirst ? e.high : e.low);
+  }
+  open_ = 0;
+  if (envelopes_[0].time.size() >= 2 * kMaxBuckets) mergeBuckets();
+}
+
+void RunPlot::mergeBuckets() {
+  // Two neighbouring buckets (four points) become one (its two extremes, in time order).
+  for (Envelope& e : envelopes_) {
+    const std::size_t buckets = e.time.size() / 2;
+    std::size_t out = 0;
+    for (std::size_t b = 0; b + 1 < buckets; b += 2) {
+      std::size_t lo = 2 * b, hi = 2 * b;
+      for (std::size_t k = 2 * b; k < 2 * b + 4; ++k) {
+        if (e.value[k] < e.value[lo]) lo = k;
+        if (e.value[k] > e.value[hi]) hi = k;
+      }
+      const std::size_t first = std::min(lo, hi), second = std::max(lo, hi);
+      const double t0 = e.time[first], v0 = e.value[first];
+      const double t1 = e.time[second == first ? first + 1 : second];
+      const double v1 = e.value[second == first ? first + 1 : second];
+      e.time[out] = t0;
+      e.value[out] = v0;
+      e.time[out + 1] = t1;
+      e.value[out + 1] = v1;
+      out += 2;
+    }
+    if (buckets % 2 == 1) {  // an odd last bucket stays as it is
+      e.time[out] = e.time[2 * buckets - 2];
+      e.value[out] = e.value[2 * buckets - 2];
+      e.time[out + 1] = e.time[2 * buckets - 1];
+      e.value[out + 1] = e.value[2 * buckets - 1];
+      out += 2;
+    }
+    e.time.resize(out);
+    e.value.resize(out);
+  }
+  bucketSamples_ *= 2;
 }
 
 void RunPlot::refresh() {
-  const int n = static_cast<int>(time_.size());
+  if (!dirty_) return;
+  dirty_ = false;
   for (std::size_t i = 0; i < curves_.size(); ++i) {
-    curves_[i]->setRawSamples(time_.data(), values_[i].data(), n);
+    const Envelope& e = envelopes_[i];
+    // The completed buckets plus the open one's extremes (copied: at most 2 kMaxBuckets + 2).
+    QVector<double> t(static_cast<int>(e.time.size())), y(static_cast<int>(e.value.size()));
+    std::copy(e.time.begin(), e.time.end(), t.begin());
+    std::copy(e.value.begin(), e.value.end(), y.begin());
+    if (open_ > 0) {
+      const bool lowFirst = e.lowTime <= e.highTime;
+      t.push_back(lowFirst ? e.lowTime : e.highTime);
+      y.push_back(lowFirst ? e.low : e.high);
+      t.push_back(lowFirst ? e.highTime : e.lowTime);
+      y.push_back(lowFirst ? e.high : e.low);
+    }
+    curves_[i]->setSamples(t, y);
   }
   anglePlot_->replot();
   forcePlot_->replot();
+  ++replots_;
 }
 
 void RunPlot::clear() {
-  time_.clear();
-  for (auto& v : values_) v.clear();
+  for (Envelope& e : envelopes_) {
+    e.time.clear();
+    e.value.clear();
+  }
+  samples_ = 0;
+  bucketSamples_ = 1;
+  open_ = 0;
+  dirty_ = true;
   refresh();
+}
+
+std::size_t RunPlot::drawnPoints(std::size_t curve) const { return curves_.at(curve)->dataSize(); }
+
+double RunPlot::drawnMinimum(std::size_t curve) const {
+  const QwtSeriesData<QPointF>* d = curves_.at(curve)->data();
+  double m = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < d->size(); ++k) m = std::min(m, d->sample(k).y());
+  return m;
+}
+
+double RunPlot::drawnMaximum(std::size_t curve) const {
+  const QwtSeriesData<QPointF>* d = curves_.at(curve)->data();
+  double m = -std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < d->size(); ++k) m = std::max(m, d->sample(k).y());
+  return m;
 }
 
 }  // namespace rigbench::app

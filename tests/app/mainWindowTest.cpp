@@ -39,7 +39,10 @@ QApplication& application() {
   static int argc = 1;
   static char name[] = "app_tests";
   static char* argv[] = {name, nullptr};
-  static QApplication* app = new QApplication(argc, argv);  // never destroyed (see widgets tests)
+  // One per process (another test file of app_tests may have made it); never destroyed.
+  static QApplication* app = qobject_cast<QApplication*>(QCoreApplication::instance())
+                                 ? qobject_cast<QApplication*>(QCoreApplication::instance())
+                                 : new QApplication(argc, argv);
   return *app;
 }
 
