@@ -9,6 +9,7 @@
 #include <ostream>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 namespace rigbench::db {
 
@@ -124,8 +125,20 @@ std::vector<std::string> splitFields(const std::string& line) {
   return fields;
 }
 
+/// splitFields without copies: views into `line`, into a vector the caller reuses.
+void splitFieldViews(std::string_view line, std::vector<std::string_view>* fields) {
+  fields->clear();
+  std::size_t start = 0;
+  while (true) {
+    const auto comma = line.find(',', start);
+    fields->push_back(line.substr(start, comma == std::string_view::npos ? comma : comma - start));
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+}
+
 /// Parses a finite decimal number (optional sign, exponent allowed); false for anything else.
-bool parseNumber(const std::string& text, double* value) {
+bool parseNumber(std::string_view text, double* value) {
   const char* begin = text.data();
   const char* end = text.data() + text.size();
   if (begin != end && *begin == '+') {
@@ -206,7 +219,7 @@ bool isIso8601(const std::string& s) {
 
 /// Length of the valid UTF-8 prefix of `text` (text.size() when all of it is valid): no
 /// overlong forms, no surrogates, nothing above U+10FFFF.
-std::size_t validUtf8Prefix(const std::string& text) {
+std::size_t validUtf8Prefix(std::string_view text) {
   const auto* b = reinterpret_cast<const unsigned char*>(text.data());
   const std::size_t n = text.size();
   std::size_t i = 0;
@@ -262,7 +275,7 @@ bool parseMetadataValue(const std::string& text, nlohmann::json* value, std::str
 
 struct Line {
   std::size_t number;
-  std::string text;
+  std::string_view text;  // into the parser's copy of the input
 };
 }  // namespace
 
@@ -277,6 +290,16 @@ RigLogError::RigLogError(const std::string& source, std::size_t line, std::size_
 RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
   std::string content;
   {
+    // A file's size is known: one allocation and one read (a pipe is read in blocks).
+    const std::istream::pos_type here = in.tellg();
+    if (here != std::istream::pos_type(-1) && in.seekg(0, std::ios::end)) {
+      const std::istream::pos_type size = in.tellg();
+      in.seekg(here);
+      if (size != std::istream::pos_type(-1) && size >= here) {
+        content.reserve(static_cast<std::size_t>(size - here));
+      }
+    }
+    in.clear();
     char buffer[65536];
     while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
       content.append(buffer, static_cast<std::size_t>(in.gcount()));
@@ -291,9 +314,9 @@ RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
       auto end = content.find('\n', start);
       if (end == std::string::npos) end = content.size();
       ++number;
-      std::string text = content.substr(start, end - start);
-      if (!text.empty() && text.back() == '\r') text.pop_back();
-      if (number == 1 && text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);  // UTF-8 BOM
+      std::string_view text(content.data() + start, end - start);
+      if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
+      if (number == 1 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // UTF-8 BOM
       if (const std::size_t valid = validUtf8Prefix(text); valid != text.size()) {
         std::ostringstream d;
         d << "byte " << valid + 1 << " of the line (0x" << std::hex << std::uppercase
@@ -301,7 +324,7 @@ RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
           << ") does not begin or continue a UTF-8 character";
         throw RigLogError(sourceName, number, 0, "", RigLogRule::InvalidUtf8, d.str());
       }
-      if (!trim(text).empty()) lines.push_back({number, std::move(text)});
+      if (text.find_first_not_of(" \t") != std::string_view::npos) lines.push_back({number, text});
       start = end + 1;
     }
   }
@@ -316,7 +339,7 @@ RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
   std::size_t sampleRateLine = 0;
   for (; next < lines.size() && lines[next].text[0] == '#'; ++next) {
     const Line& l = lines[next];
-    const std::string body = l.text.substr(1);
+    const std::string body(l.text.substr(1));
     const auto colon = body.find(':');
     const std::string key =
         colon == std::string::npos ? std::string() : trim(body.substr(0, colon));
@@ -324,7 +347,8 @@ RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
       if (next == 0)
         fail(l.number, 0, "", RigLogRule::MissingFormatLine,
              "the first line must be '# format: rig-log-csv/1'");
-      fail(l.number, 0, "", RigLogRule::BadMetadata, "'" + l.text + "' is not '# key: value'");
+      fail(l.number, 0, "", RigLogRule::BadMetadata,
+           "'" + std::string(l.text) + "' is not '# key: value'");
     }
     if (next == 0 && key != "format") {
       fail(l.number, 0, "", RigLogRule::MissingFormatLine,
@@ -383,7 +407,7 @@ RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
 
   // Header.
   const Line& header = lines[next++];
-  log.columnNames = splitFields(header.text);
+  log.columnNames = splitFields(std::string(header.text));
   for (std::string& name : log.columnNames) name = trim(name);  // "t, f1_cmd" names t and f1_cmd
   std::set<std::string> seen;
   for (std::size_t c = 0; c < log.columnNames.size(); ++c) {
@@ -408,12 +432,14 @@ RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
   for (auto& column : log.columns) column.reserve(lines.size() - next);
   const double nominal = 1.0 / rate;
   double previousT = 0.0;
+  std::vector<std::string_view> fields;
+  fields.reserve(width + 1);
   for (std::size_t r = next; r < lines.size(); ++r) {
     const Line& l = lines[r];
     if (l.text[0] == '#') {
       fail(l.number, 0, "", RigLogRule::BadMetadata, "metadata line after the header");
     }
-    const std::vector<std::string> fields = splitFields(l.text);
+    splitFieldViews(l.text, &fields);
     if (fields.size() != width) {
       const bool last = r + 1 == lines.size();
       const bool truncated = last && !endsWithNewline && fields.size() < width;
@@ -426,7 +452,7 @@ RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
       if (!fields[c].empty() && !parseNumber(fields[c], &value)) {
         const bool spaced = fields[c].find_first_of(" \t") != std::string::npos;
         fail(l.number, c + 1, log.columnNames[c], RigLogRule::NonNumericField,
-             "'" + fields[c] + "' is not a finite decimal number" +
+             "'" + std::string(fields[c]) + "' is not a finite decimal number" +
                  (spaced ? std::string(" (a number is written without spaces or tabs)")
                          : std::string(" (leave the field empty for 'not recorded')")));
       }
@@ -456,10 +482,11 @@ RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
   if (!endsWithNewline && next < lines.size()) {
     const Line& last = lines.back();
     const auto comma = last.text.rfind(',');
-    log.warnings.push_back("line " + std::to_string(last.number) +
-                           ": the file ends without a line end, so its last field ('" +
-                           last.text.substr(comma == std::string::npos ? 0 : comma + 1) +
-                           "') may have been cut short");
+    log.warnings.push_back(
+        "line " + std::to_string(last.number) +
+        ": the file ends without a line end, so its last field ('" +
+        std::string(last.text.substr(comma == std::string::npos ? 0 : comma + 1)) +
+        "') may have been cut short");
   }
   return log;
 }

@@ -874,9 +874,9 @@ void RunDatabase::deleteRun(RunId run) {
     q.bind(1, run);
     recording = q.step() && q.int64(0) != 0;
   }
-  if (recording) {
-    const bool ours = impl_->lockedRuns.count(run) > 0;
-    if (ours || !impl_->setLock(run, F_WRLCK)) {
+  // The connection that records it (it holds the lock) may drop its own run.
+  if (recording && impl_->lockedRuns.count(run) == 0) {
+    if (!impl_->setLock(run, F_WRLCK)) {
       throw std::runtime_error("run " + std::to_string(run) +
                                " is being recorded; stop the run before deleting it");
     }
