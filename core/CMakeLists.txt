@@ -12,7 +12,8 @@ set(RIGBENCH_CORE_PARTS
   "control:kinematics,allocation,trajectory,filters,design"
   "params:kinematics,trajectory"
   "calibration:kinematics"
-  "diagnosis:")
+  "diagnosis:"
+  "identification:lti,diagnosis")
 
 add_library(rigbench_core_common INTERFACE)
 target_include_directories(rigbench_core_common INTERFACE "${PROJECT_SOURCE_DIR}")

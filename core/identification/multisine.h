@@ -1,0 +1,38 @@
+#pragma once
+/// @file multisine.h
+/// Periodic multisine excitation: equal-amplitude sines on every DFT bin of one period inside a
+/// frequency band, Schroeder phases (low crest factor), scaled to a peak amplitude. A whole number
+/// of periods analysed with a segment of one period puts all the power on the excited bins.
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace rigbench::identification {
+
+struct MultisineOptions {
+  double sampleRateHz = 1000.0;      ///< fs [Hz], > 0
+  std::size_t periodSamples = 1024;  ///< P samples per period, >= 8
+  double minHz = 1.0;                ///< lowest excited frequency [Hz], > 0
+  double maxHz = 100.0;              ///< highest [Hz], in [minHz, fs / 2)
+  double peakAmplitude = 1.0;        ///< largest |u| over a period (signal unit), > 0
+
+  /// At least one bin k fs / P must lie in [minHz, maxHz]. Never throws.
+  bool isValid(std::string* error) const;
+};
+
+struct Multisine {
+  std::vector<double> period;         ///< one period, P samples, max |u| = peakAmplitude
+  std::vector<std::size_t> bins;      ///< excited DFT bins k (frequency k fs / P)
+  std::vector<double> frequenciesHz;  ///< k fs / P for each excited bin
+};
+
+/// u[n] = c sum_k cos(2 pi k n / P + phi_k), phi_k = -pi k (k - 1) / K over the K excited bins
+/// (Schroeder), c chosen so that max |u| = peakAmplitude.
+/// @throws std::invalid_argument if !options.isValid().
+Multisine makeMultisine(const MultisineOptions& options);
+
+/// `periods` whole periods of `m` one after the other.
+std::vector<double> repeatPeriods(const Multisine& m, std::size_t periods);
+
+}  // namespace rigbench::identification
