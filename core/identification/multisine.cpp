@@ -50,6 +50,7 @@ Multisine makeMultisine(const MultisineOptions& options) {
   for (std::size_t i = 0; i < m.bins.size(); ++i) {
     const double kk = static_cast<double>(i + 1);
     const double phase = -kPi * kk * (kk - 1.0) / count;
+    m.phases.push_back(phase);
     const double w =
         2.0 * kPi * static_cast<double>(m.bins[i]) / static_cast<double>(options.periodSamples);
     for (std::size_t n = 0; n < options.periodSamples; ++n) {
@@ -58,8 +59,21 @@ Multisine makeMultisine(const MultisineOptions& options) {
   }
   double peak = 0.0;
   for (double v : m.period) peak = std::max(peak, std::abs(v));
-  for (double& v : m.period) v *= options.peakAmplitude / peak;
+  m.scale = options.peakAmplitude / peak;
+  for (double& v : m.period) v *= m.scale;
   return m;
+}
+
+MultisineSample multisineAt(const Multisine& m, double t) {
+  MultisineSample s;
+  for (std::size_t i = 0; i < m.frequenciesHz.size(); ++i) {
+    const double w = 2.0 * kPi * m.frequenciesHz[i];
+    const double phase = w * t + m.phases[i];
+    s.value += m.scale * std::cos(phase);
+    s.rate -= m.scale * w * std::sin(phase);
+    s.acceleration -= m.scale * w * w * std::cos(phase);
+  }
+  return s;
 }
 
 std::vector<double> repeatPeriods(const Multisine& m, std::size_t periods) {

@@ -25,7 +25,18 @@ struct Multisine {
   std::vector<double> period;         ///< one period, P samples, max |u| = peakAmplitude
   std::vector<std::size_t> bins;      ///< excited DFT bins k (frequency k fs / P)
   std::vector<double> frequenciesHz;  ///< k fs / P for each excited bin
+  std::vector<double> phases;         ///< phi of each excited bin [rad]
+  double scale = 0.0;                 ///< c: the amplitude of each sine
 };
+
+/// The multisine as a function of continuous time t [s] (period P / fs) and its first two
+/// derivatives, u(t) = c sum cos(2 pi f_k t + phi_k): equal to period[n] at t = n / fs.
+struct MultisineSample {
+  double value = 0.0;
+  double rate = 0.0;          ///< du/dt [unit/s]
+  double acceleration = 0.0;  ///< d2u/dt2 [unit/s^2]
+};
+MultisineSample multisineAt(const Multisine& m, double t);
 
 /// u[n] = c sum_k cos(2 pi k n / P + phi_k), phi_k = -pi k (k - 1) / K over the K excited bins
 /// (Schroeder), c chosen so that max |u| = peakAmplitude.

@@ -61,5 +61,20 @@ TEST(Multisine, RepeatsWholePeriods) {
   for (std::size_t n = 0; n < 16; ++n) EXPECT_EQ(u[n + 32], m.period[n]);
 }
 
+TEST(Multisine, ContinuousTimeValueAndDerivativesAgreeWithThePeriodAndFiniteDifferences) {
+  const double fs = 200.0;
+  const Multisine m = makeMultisine({fs, 64, 5.0, 40.0, 0.3});
+  for (std::size_t n = 0; n < 64; n += 7) {
+    EXPECT_NEAR(multisineAt(m, static_cast<double>(n) / fs).value, m.period[n], 1e-12);
+  }
+  const double t = 0.0123;
+  const double h = 1e-5;
+  const MultisineSample s = multisineAt(m, t);
+  const double rate = (multisineAt(m, t + h).value - multisineAt(m, t - h).value) / (2.0 * h);
+  const double acc = (multisineAt(m, t + h).rate - multisineAt(m, t - h).rate) / (2.0 * h);
+  EXPECT_NEAR(s.rate, rate, 1e-5 * std::abs(rate) + 1e-9);
+  EXPECT_NEAR(s.acceleration, acc, 1e-5 * std::abs(acc) + 1e-6);
+}
+
 }  // namespace
 }  // namespace rigbench::identification
