@@ -62,8 +62,9 @@ class RealFft {
   fftw_plan plan_ = nullptr;
 };
 
-std::vector<double> hannWindow(std::size_t m) {
-  std::vector<double> w(m);
+std::vector<double> makeWindow(std::size_t m, SpectralWindow shape) {
+  std::vector<double> w(m, 1.0);
+  if (shape == SpectralWindow::Rectangular) return w;
   for (std::size_t n = 0; n < m; ++n) {
     w[n] = 0.5 - 0.5 * std::cos(2.0 * kPi * static_cast<double>(n) / static_cast<double>(m));
   }
@@ -108,7 +109,7 @@ CrossSpectrum crossPeriodogram(const std::vector<double>& x, const std::vector<d
   const std::size_t m = options.segmentLength;
   const auto step = std::max<std::size_t>(
       1, static_cast<std::size_t>(std::lround(static_cast<double>(m) * (1.0 - options.overlap))));
-  const std::vector<double> window = hannWindow(m);
+  const std::vector<double> window = makeWindow(m, options.window);
   double windowPower = 0.0;
   for (double w : window) windowPower += w * w;
 

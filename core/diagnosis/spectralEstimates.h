@@ -4,8 +4,8 @@
 /// cross spectrum of two, and the H1 frequency-response estimate with its magnitude-squared
 /// coherence.
 ///
-/// Conventions: segments of `segmentLength` samples, Hann window (periodic, w[n] = 0.5 - 0.5
-/// cos(2 pi n / M)), `overlap` between segments (0.5 by default), each segment's mean removed;
+/// Conventions: segments of `segmentLength` samples, Hann window by default (periodic, w[n] = 0.5 -
+/// 0.5 cos(2 pi n / M)), `overlap` between segments (0.5 by default), each segment's mean removed;
 /// one-sided densities on the M/2 + 1 frequencies k fs / M (k = 0 .. M/2), in unit^2/Hz, bins 1 ..
 /// M/2 - 1 doubled so that sum_k S[k] df = the windowed power (Parseval). A segment that contains a
 /// non-finite sample is left out. Thread-safe (FFTW's planner is serialised internally).
@@ -17,11 +17,21 @@
 
 namespace rigbench::diagnosis {
 
+/// Window applied to each segment.
+enum class SpectralWindow {
+  Hann,  ///< the default: for random or non-periodic signals
+  /// No window: for a periodic excitation (a multisine) whose period is the segment length, where
+  /// each segment holds whole periods and there is no leakage to window away (with 0 overlap,
+  /// each segment is exactly one period's DFT).
+  Rectangular,
+};
+
 /// How a Welch estimate cuts and windows the signal.
 struct WelchOptions {
   double sampleRateHz = 1000.0;      ///< fs [Hz], > 0
   std::size_t segmentLength = 1024;  ///< M samples per segment, even, >= 8
   double overlap = 0.5;              ///< share of a segment shared with the next, in [0, 0.95]
+  SpectralWindow window = SpectralWindow::Hann;
 
   bool isValid(std::string* error) const;
 };

@@ -164,6 +164,39 @@ TEST(EstimateFrequencyResponse, RecoversAFirstOrderFilterWhereCoherenceIsHigh) {
   EXPECT_GT(checked, 200);
 }
 
+TEST(EstimateFrequencyResponse, IsExactForAPeriodicInputWithTheRectangularWindowOverWholePeriods) {
+  // u: cosines on the neighbouring bins 3, 4 and 5 of a 64-sample period; y = 0.2 / (1 - 0.8 q^-1) u in steady
+  // state. One period per segment, no window: each segment's DFT is exact, so is H1.
+  const std::size_t period = 64;
+  std::vector<double> u(40 * period);
+  for (std::size_t n = 0; n < u.size(); ++n) {
+    const double t = static_cast<double>(n % period) / static_cast<double>(period);
+    u[n] = std::cos(2.0 * kPi * 3.0 * t) + 0.5 * std::cos(2.0 * kPi * 4.0 * t + 1.0) +
+           0.3 * std::cos(2.0 * kPi * 5.0 * t + 2.0);
+  }
+  std::vector<double> y(u.size(), 0.0);
+  for (std::size_t n = 1; n < u.size(); ++n) y[n] = 0.8 * y[n - 1] + 0.2 * u[n];
+  // Drop 20 periods of transient (0.8^1280 is nothing).
+  const std::vector<double> us(u.begin() + 20 * period, u.end());
+  const std::vector<double> ys(y.begin() + 20 * period, y.end());
+  WelchOptions rect{1.0, period, 0.0};
+  rect.window = SpectralWindow::Rectangular;
+  const FrequencyResponseEstimate exact = estimateFrequencyResponse(us, ys, rect);
+  const FrequencyResponseEstimate hann =
+      estimateFrequencyResponse(us, ys, WelchOptions{1.0, period, 0.5});
+  double hannWorst = 0.0;
+  for (std::size_t k : {3u, 4u, 5u}) {
+    const std::complex<double> zi =
+        std::polar(1.0, -2.0 * kPi * static_cast<double>(k) / static_cast<double>(period));
+    const std::complex<double> h = 0.2 / (1.0 - 0.8 * zi);
+    EXPECT_NEAR(std::abs(exact.response[k] - h), 0.0, 1e-12) << k;
+    EXPECT_NEAR(exact.coherence[k], 1.0, 1e-12) << k;
+    hannWorst = std::max(hannWorst, std::abs(hann.response[k] - h));
+  }
+  // The Hann window mixes neighbouring bins into each estimate; the rectangular one does not.
+  EXPECT_GT(hannWorst, 1e-6);
+}
+
 TEST(EstimateFrequencyResponse, CoherenceIsLowForAnUnrelatedOutput) {
   const std::vector<double> u = whiteNoise(1 << 15, 9, 1.0);
   const std::vector<double> y = whiteNoise(u.size(), 10, 1.0);
