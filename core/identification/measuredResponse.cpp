@@ -1,5 +1,6 @@
 #include "core/identification/measuredResponse.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -22,9 +23,16 @@ double crossing(double fa, double va, double fb, double vb, double level) {
 
 std::vector<std::size_t> coherentBins(const diagnosis::FrequencyResponseEstimate& estimate,
                                       double minCoherence) {
+  double largest = 0.0;
+  for (double s : estimate.inputDensity) largest = std::max(largest, s);
   std::vector<std::size_t> bins;
   for (std::size_t k = 0; k < estimate.frequencyHz.size(); ++k) {
-    if (estimate.frequencyHz[k] > 0.0 && estimate.coherence[k] >= minCoherence) bins.push_back(k);
+    const bool excited = k < estimate.inputDensity.size() &&
+                         estimate.inputDensity[k] >= kExcitedInputShare * largest &&
+                         estimate.inputDensity[k] > 0.0;
+    if (estimate.frequencyHz[k] > 0.0 && excited && estimate.coherence[k] >= minCoherence) {
+      bins.push_back(k);
+    }
   }
   return bins;
 }
@@ -59,29 +67,37 @@ MeasuredMargins loopMargins(const std::vector<double>& frequencyHz,
                                 std::to_string(frequencyHz.size()) + " frequencies, " +
                                 std::to_string(loop.size()) + " responses)");
   }
+  // Principal phase in (-360, 0]: a measured loop's phase is noisy where |L| is large (T near 1),
+  // so unwrapping point to point can slip by 360 deg; the loops here lag (integrators, delays).
   std::vector<double> phaseDeg(loop.size());
   std::vector<double> magDb(loop.size());
   for (std::size_t k = 0; k < loop.size(); ++k) {
     magDb[k] = 20.0 * std::log10(std::abs(loop[k]));
     double p = std::arg(loop[k]) * 180.0 / kPi;
-    if (k > 0) {
-      while (p - phaseDeg[k - 1] > 180.0) p -= 360.0;
-      while (p - phaseDeg[k - 1] < -180.0) p += 360.0;
-    }
+    if (p > 0.0) p -= 360.0;
     phaseDeg[k] = p;
   }
   MeasuredMargins m{kNaN, kInf, kNaN, kInf};
+  std::size_t from = 1;
   for (std::size_t k = 1; k < loop.size(); ++k) {
-    if (std::isnan(m.gainCrossoverHz) && magDb[k - 1] >= 0.0 && magDb[k] < 0.0) {
+    if (magDb[k - 1] >= 0.0 && magDb[k] < 0.0) {
       m.gainCrossoverHz = crossing(frequencyHz[k - 1], magDb[k - 1], frequencyHz[k], magDb[k], 0.0);
       const double s = (0.0 - magDb[k - 1]) / (magDb[k] - magDb[k - 1]);
       m.phaseMarginDeg = 180.0 + phaseDeg[k - 1] + s * (phaseDeg[k] - phaseDeg[k - 1]);
+      from = k;
+      break;
     }
-    if (std::isnan(m.phaseCrossoverHz) && phaseDeg[k - 1] > -180.0 && phaseDeg[k] <= -180.0) {
+  }
+  // The phase crossover that bounds a gain increase: the first at or above the gain crossover
+  // (below it, where |L| >> 1, the phase of a measured L hovers about -180 deg in the noise).
+  for (std::size_t k = from; k < loop.size(); ++k) {
+    if (phaseDeg[k - 1] > -180.0 && phaseDeg[k] <= -180.0 &&
+        phaseDeg[k - 1] - phaseDeg[k] < 180.0) {
       m.phaseCrossoverHz =
           crossing(frequencyHz[k - 1], phaseDeg[k - 1], frequencyHz[k], phaseDeg[k], -180.0);
       const double s = (-180.0 - phaseDeg[k - 1]) / (phaseDeg[k] - phaseDeg[k - 1]);
       m.gainMarginDb = -(magDb[k - 1] + s * (magDb[k] - magDb[k - 1]));
+      break;
     }
   }
   return m;

@@ -13,7 +13,13 @@
 
 namespace rigbench::identification {
 
-/// Bins of `estimate` with coherence >= minCoherence and frequency > 0, ascending.
+/// Input density below this share of the largest marks a bin as not excited: with a periodic
+/// excitation (a multisine over whole periods) the coherence of a noise-free record is 1 on every
+/// bin, excited or not, so coherence alone cannot tell.
+inline constexpr double kExcitedInputShare = 1e-6;
+
+/// Bins of `estimate` with frequency > 0, input density >= kExcitedInputShare times the largest,
+/// and coherence >= minCoherence, ascending.
 std::vector<std::size_t> coherentBins(const diagnosis::FrequencyResponseEstimate& estimate,
                                       double minCoherence);
 
@@ -25,14 +31,15 @@ double measuredBandwidthHz(const diagnosis::FrequencyResponseEstimate& estimate,
 
 /// Margins of a loop L read off its sampled response.
 struct MeasuredMargins {
-  double gainCrossoverHz;   ///< first |L| = 1 crossing downwards [Hz]; NaN if none
-  double phaseMarginDeg;    ///< 180 + arg L there [deg]; +inf if no crossing
-  double phaseCrossoverHz;  ///< first crossing of the unwrapped phase through -180 deg; NaN if none
-  double gainMarginDb;      ///< -20 log10 |L| there [dB]; +inf if no crossing
+  double gainCrossoverHz;  ///< first |L| = 1 crossing downwards [Hz]; NaN if none
+  double phaseMarginDeg;   ///< 180 + arg L there [deg]; +inf if no crossing
+  /// first crossing of the phase through -180 deg at or above the gain crossover; NaN if none
+  double phaseCrossoverHz;
+  double gainMarginDb;  ///< -20 log10 |L| there [dB]; +inf if no crossing
 };
 
-/// Margins of the sampled loop response `loop` at ascending frequencies `frequencyHz` (phase
-/// unwrapped from the first point, which should lie where arg L is in (-180, 180]).
+/// Margins of the sampled loop response `loop` at ascending frequencies `frequencyHz`, its phase
+/// taken in (-360, 0] (a lagging loop: integrators, lags and delays, up to -360 deg).
 /// @throws std::invalid_argument for different lengths or fewer than two points.
 MeasuredMargins loopMargins(const std::vector<double>& frequencyHz,
                             const std::vector<std::complex<double>>& loop);

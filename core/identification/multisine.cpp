@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <stdexcept>
 
 #include "core/common/validation.h"
@@ -47,9 +48,12 @@ Multisine makeMultisine(const MultisineOptions& options) {
   }
   const auto count = static_cast<double>(m.bins.size());
   m.period.assign(options.periodSamples, 0.0);
+  std::mt19937_64 rng(options.randomPhaseSeed);
+  std::uniform_real_distribution<double> uniform(0.0, 2.0 * kPi);
   for (std::size_t i = 0; i < m.bins.size(); ++i) {
     const double kk = static_cast<double>(i + 1);
-    const double phase = -kPi * kk * (kk - 1.0) / count;
+    const double phase =
+        options.randomPhaseSeed == 0 ? -kPi * kk * (kk - 1.0) / count : uniform(rng);
     m.phases.push_back(phase);
     const double w =
         2.0 * kPi * static_cast<double>(m.bins[i]) / static_cast<double>(options.periodSamples);

@@ -5,6 +5,7 @@
 /// of periods analysed with a segment of one period puts all the power on the excited bins.
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,11 @@ struct MultisineOptions {
   double minHz = 1.0;                ///< lowest excited frequency [Hz], > 0
   double maxHz = 100.0;              ///< highest [Hz], in [minHz, fs / 2)
   double peakAmplitude = 1.0;        ///< largest |u| over a period (signal unit), > 0
+  /// 0: Schroeder phases. Otherwise the seed of phases drawn uniformly in [0, 2 pi): a random-phase
+  /// multisine, one realisation of many whose average response is the best linear approximation
+  /// of a nonlinear plant (its distortions then show as lost coherence instead of as a biased,
+  /// ragged response).
+  std::uint64_t randomPhaseSeed = 0;
 
   /// At least one bin k fs / P must lie in [minHz, maxHz]. Never throws.
   bool isValid(std::string* error) const;
@@ -39,7 +45,7 @@ struct MultisineSample {
 MultisineSample multisineAt(const Multisine& m, double t);
 
 /// u[n] = c sum_k cos(2 pi k n / P + phi_k), phi_k = -pi k (k - 1) / K over the K excited bins
-/// (Schroeder), c chosen so that max |u| = peakAmplitude.
+/// (Schroeder) or random (randomPhaseSeed != 0), c chosen so that max |u| = peakAmplitude.
 /// @throws std::invalid_argument if !options.isValid().
 Multisine makeMultisine(const MultisineOptions& options);
 

@@ -96,8 +96,25 @@ TEST(MeasuredResponse, RefusesALoopWithoutCoherentBins) {
   empty.frequencyHz = {0.0, 1.0, 2.0};
   empty.response = {0.0, 0.0, 0.0};
   empty.coherence = {0.0, 0.2, 0.3};
+  empty.inputDensity = {1.0, 1.0, 1.0};
   EXPECT_THROW(loopFromClosedLoop(empty, 0.9), std::invalid_argument);
   EXPECT_TRUE(std::isnan(measuredBandwidthHz(empty, 3.0, 1.0)));
+}
+
+TEST(MeasuredResponse, BinsWithoutExcitationDoNotCountEvenAtCoherenceOne) {
+  // A multisine over whole periods, no window, no noise: every bin is coherent, few are excited.
+  const Multisine m = makeMultisine({kFs, 256, 50.0, 100.0, 1.0});
+  const std::vector<double> u = repeatPeriods(m, 6);
+  std::vector<double> y(u.size(), 0.0);
+  for (std::size_t t = 1; t < u.size(); ++t) y[t] = 0.5 * y[t - 1] + u[t];
+  diagnosis::WelchOptions o{kFs, 256, 0.0};
+  o.window = diagnosis::SpectralWindow::Rectangular;
+  const auto est =
+      diagnosis::estimateFrequencyResponse(std::vector<double>(u.begin() + 256, u.end()),
+                                           std::vector<double>(y.begin() + 256, y.end()), o);
+  const std::vector<std::size_t> bins = coherentBins(est, 0.9);
+  ASSERT_EQ(bins.size(), m.bins.size());
+  for (std::size_t i = 0; i < bins.size(); ++i) EXPECT_EQ(bins[i], m.bins[i]);
 }
 
 }  // namespace

@@ -44,6 +44,28 @@ TEST(Multisine, PutsEqualPowerOnTheBandsBinsAndNoneElsewhere) {
   EXPECT_LT(peak / std::sqrt(power), 2.5);
 }
 
+TEST(Multisine, RandomPhaseRealisationsDifferButKeepTheAmplitudeSpectrumShape) {
+  MultisineOptions o{1000.0, 128, 10.0, 200.0, 1.0};
+  o.randomPhaseSeed = 1;
+  const Multisine a = makeMultisine(o);
+  o.randomPhaseSeed = 2;
+  const Multisine b = makeMultisine(o);
+  o.randomPhaseSeed = 1;
+  const Multisine again = makeMultisine(o);
+  ASSERT_EQ(a.bins, b.bins);
+  EXPECT_NE(a.phases, b.phases);
+  EXPECT_EQ(a.phases, again.phases);
+  for (std::size_t k : a.bins) {
+    std::complex<double> sa = 0.0, sb = 0.0;
+    for (std::size_t n = 0; n < 128; ++n) {
+      const auto e = std::polar(1.0, -kTwoPi * static_cast<double>(k * n) / 128.0);
+      sa += a.period[n] * e;
+      sb += b.period[n] * e;
+    }
+    EXPECT_NEAR(std::abs(sa) / a.scale, std::abs(sb) / b.scale, 1e-9) << k;
+  }
+}
+
 TEST(Multisine, RefusesABandWithoutABin) {
   try {
     makeMultisine({1000.0, 64, 20.0, 25.0, 1.0});  // df = 15.6 Hz: no bin in [20, 25]
