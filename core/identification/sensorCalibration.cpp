@@ -126,7 +126,11 @@ StiffnessEstimate stiffnessFromLockedPiston(const std::vector<double>& forceN,
 }
 
 ValveTrim valveTrimFromForces(const std::vector<double>& currentA,
-                              const std::vector<double>& forceN) {
+                              const std::vector<double>& forceN, double currentResolutionA) {
+  if (!(currentResolutionA >= 0.0)) {
+    throw std::invalid_argument("valve trim: current resolution = " +
+                                std::to_string(currentResolutionA) + " A: must be >= 0");
+  }
   ValveTrim t;
   t.line = fitLine(currentA, forceN, "valve trim (force against current)");
   if (t.line.slope == 0.0) {
@@ -138,7 +142,8 @@ ValveTrim valveTrimFromForces(const std::vector<double>& currentA,
   const double var = t.line.interceptUncertainty * t.line.interceptUncertainty +
                      x0 * x0 * t.line.slopeUncertainty * t.line.slopeUncertainty +
                      2.0 * x0 * t.line.covariance;
-  t.currentOffset.uncertainty = std::sqrt(std::max(var, 0.0)) / std::abs(m);
+  t.currentOffset.uncertainty =
+      std::sqrt(std::max(var, 0.0) / (m * m) + currentResolutionA * currentResolutionA / 12.0);
   return t;
 }
 

@@ -75,13 +75,14 @@ StiffnessEstimate stiffnessFromLockedPiston(const std::vector<double>& forceN,
 
 /// Valve current trim: the current at which the force at rest is zero, from the forces measured
 /// at a few currents around it: the root of the fitted line, -intercept / slope, with
-/// u^2 = (u_c^2 + x0^2 u_m^2 + 2 x0 cov) / m^2 (m the slope, c the intercept).
+/// u^2 = (u_c^2 + x0^2 u_m^2 + 2 x0 cov) / m^2 + q^2 / 12 (m the slope, c the intercept, q the
+/// valve driver's current resolution: the set currents are only good to a step).
 struct ValveTrim {
   Estimate currentOffset;  ///< A
   LineFit line;            ///< force [N] against current [A]
 };
-/// @throws as fitLine, or if the slope is 0.
+/// @throws as fitLine, or if the slope is 0 or the resolution negative.
 ValveTrim valveTrimFromForces(const std::vector<double>& currentA,
-                              const std::vector<double>& forceN);
+                              const std::vector<double>& forceN, double currentResolutionA = 0.0);
 
 }  // namespace rigbench::identification

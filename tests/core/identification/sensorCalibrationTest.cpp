@@ -86,6 +86,9 @@ TEST(SensorCalibration, ValveTrimIsTheRootOfTheForceLineWithPropagatedUncertaint
                           {-300.0 - 45.0, -150.0 - 45.0, -45.0, 150.0 - 45.0, 300.0 - 45.0});
   EXPECT_NEAR(exact.currentOffset.value, 0.0015, 1e-12);
   EXPECT_NEAR(exact.currentOffset.uncertainty, 0.0, 1e-12);
+  // With a driver resolution q only q / sqrt(12) is left.
+  const ValveTrim stepped = valveTrimFromForces({-0.01, 0.0, 0.01}, {-345.0, -45.0, 255.0}, 0.0012);
+  EXPECT_NEAR(stepped.currentOffset.uncertainty, 0.0012 / std::sqrt(12.0), 1e-12);
   // Coverage: the root scatters as the propagated uncertainty says.
   std::mt19937 rng(5);
   std::normal_distribution<double> g(0.0, 4.0);
