@@ -30,13 +30,16 @@ Readings hold(Actuator* actuator, const ActuatorInput& input, std::size_t steps,
   return r;
 }
 
-// At rest with the supply pressure off, piston locked at `length`.
+// At rest with the supply pressure off, piston locked at `length`. The actuator starts with the
+// pressure off (1 Pa: the configuration wants > 0; forces scale with it, so they are ~1e-4 N):
+// switching it off at rest instead would leave the load cell holding part of the rest force
+// through the Dahl friction (up to F_c = 7 N), which is not a zero load.
 Readings pressureOff(const ActuatorConfig& config, double length, std::size_t samples,
                      const SensorErrors& errors) {
-  Actuator actuator(config, ForceLoop::OpenLoop);
+  ActuatorConfig off = config;
+  off.supplyPressure = 1.0;
+  Actuator actuator(off, ForceLoop::OpenLoop);
   actuator.reset(length);
-  actuator.setSupplyPressure(0.0);
-  // Let the load cell relax from the rest force (its mode rings at ~412 Hz, zeta 0.14).
   const auto settle = static_cast<std::size_t>(std::llround(0.05 / config.samplePeriod));
   return hold(&actuator, {}, settle + samples, samples, errors);
 }

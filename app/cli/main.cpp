@@ -4,6 +4,7 @@
 #include "app/cli/databaseCommands.h"
 #include "app/cli/designCommand.h"
 #include "app/cli/diagnoseCommand.h"
+#include "app/cli/identifyCommand.h"
 #include "app/cli/reproduceCommand.h"
 #include "app/cli/runCommand.h"
 
@@ -13,6 +14,7 @@ int main(int argc, char** argv) {
   rigbench::cli::addDesignCommand(app);
   rigbench::cli::addDatabaseCommands(app);
   rigbench::cli::addDiagnoseCommand(app);
+  rigbench::cli::addIdentifyCommand(app);
   rigbench::cli::addReproduceCommand(app);
   rigbench::cli::addRunCommand(app);
   try {

@@ -20,6 +20,13 @@ if(TARGET rigbench-cli AND TARGET rigbench_sim AND TARGET rigbench_widgets)
   set_tests_properties(Cli.ReproduceWritesReportResultsAndFigures PROPERTIES
                        ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 600 LABELS "long")
 endif()
+if(TARGET rigbench-cli AND TARGET rigbench_sim)
+  add_test(NAME Cli.IdentifyWritesResponsesArxCoefficientsAndSensorCalibration
+           COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+                   -P "${CMAKE_CURRENT_SOURCE_DIR}/identifyWritesResultFiles.cmake")
+  set_tests_properties(Cli.IdentifyWritesResponsesArxCoefficientsAndSensorCalibration PROPERTIES
+                       TIMEOUT 120)
+endif()
 if(TARGET rigbench-cli AND TARGET rigbench_session)
   add_test(NAME Cli.RunRecordsASimulatedExperimentAndRefusesABrokenConfig
            COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
