@@ -78,8 +78,9 @@ ActuatorIdentification identifyLockedActuator(const ActuatorConfig& config,
 
 struct ForceLoopIdentificationOptions {
   ForceLoop loop = ForceLoop::Proportional;
-  double peakAmplitudeN = 120.0;  ///< multisine peak on F_des [N], > 0
-  double minHz = 2.0;             ///< excited band [Hz]
+  double peakAmplitudeN =
+      120.0;           ///< multisine peak on F_des [N] (OpenLoop: on the current [A]), > 0
+  double minHz = 2.0;  ///< excited band [Hz]
   double maxHz = 400.0;
   std::size_t periodSamples = 2048;  ///< one multisine period at the plant rate (also the segment)
   std::size_t periods = 2;           ///< analysed periods per realisation (one more settles), >= 1

@@ -165,8 +165,8 @@ TEST(EstimateFrequencyResponse, RecoversAFirstOrderFilterWhereCoherenceIsHigh) {
 }
 
 TEST(EstimateFrequencyResponse, IsExactForAPeriodicInputWithTheRectangularWindowOverWholePeriods) {
-  // u: cosines on the neighbouring bins 3, 4 and 5 of a 64-sample period; y = 0.2 / (1 - 0.8 q^-1) u in steady
-  // state. One period per segment, no window: each segment's DFT is exact, so is H1.
+  // u: cosines on the neighbouring bins 3, 4 and 5 of a 64-sample period; y = 0.2 / (1 - 0.8 q^-1)
+  // u in steady state. One period per segment, no window: each segment's DFT is exact, so is H1.
   const std::size_t period = 64;
   std::vector<double> u(40 * period);
   for (std::size_t n = 0; n < u.size(); ++n) {
