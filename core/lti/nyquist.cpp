@@ -43,12 +43,17 @@ std::vector<Cluster> clusterRoots(const std::vector<Complex>& roots) {
   return out;
 }
 
-// Accumulates the change of arg F along a path, refining where F turns quickly.
+// Accumulates the change of arg c along a path, refining where c turns quickly; c = den + num is
+// the numerator of 1 + L = (den + num) / den, the characteristic polynomial of the closed loop.
+// The winding of 1 + L is that of c less that of den, and den's is known from the open-loop
+// poles (the contour avoids them), so den is never evaluated on the contour: near a multiple
+// pole on the boundary (the sampled PID's triple pole at z = 1) den is below its own rounding
+// error on the indentation, and its argument there is noise.
 class WindingCounter {
  public:
   WindingCounter(const Polynomial& num, const Polynomial& den) : num_(num), den_(den) {}
 
-  /// Adds the change of arg F(path(t)) over the sorted parameters ts.
+  /// Adds the change of arg c(path(t)) over the sorted parameters ts.
   void along(const std::function<Complex(double)>& path, const std::vector<double>& ts) {
     Complex prev = evaluate(path(ts[0]));
     for (std::size_t i = 1; i < ts.size(); ++i) {
@@ -62,12 +67,12 @@ class WindingCounter {
   bool touchedZero() const { return touchedZero_; }
 
  private:
-  // 1 + L = (den + num)/den; it vanishes when den + num is tiny relative to its two terms.
+  // 1 + L vanishes when den + num is tiny relative to its two terms.
   Complex evaluate(Complex s) {
     const Complex d = den_.evaluate(s);
     const Complex n = num_.evaluate(s);
     if (!(std::abs(d + n) > 1e-10 * (std::abs(d) + std::abs(n)))) touchedZero_ = true;
-    return (d + n) / d;
+    return d + n;
   }
 
   double refine(const std::function<Complex(double)>& path, double ta, Complex fa, double tb,
@@ -231,7 +236,13 @@ NyquistVerdict nyquistStability(const TransferFunction& loop) {
     arc(from, start + 2.0 * kPi);
   }
 
-  const double turns = counter.turns();
+  // Turns of 1 + L = turns of c - turns of den. The clockwise D contour encloses den's
+  // right-half-plane roots (axis poles are indented around, outside it): -P turns. The
+  // counter-clockwise unit circle, indented outwards, encloses every root of den but those
+  // outside the circle: (number of poles - P) turns.
+  const int poleCount = static_cast<int>(loop.poles().size());
+  const int denTurns = discrete ? poleCount - v.openLoopUnstablePoles : -v.openLoopUnstablePoles;
+  const double turns = counter.turns() - denTurns;
   const int winding = static_cast<int>(std::lround(turns));
   if (counter.touchedZero() || std::abs(turns - winding) > 0.05) {
     v.closedLoopStable = false;

@@ -29,9 +29,12 @@ struct NyquistVerdict {
   std::string explanation;
 };
 
-/// The Nyquist criterion: the net winding of 1 + L around 0 is counted numerically along the
-/// Nyquist contour (jw axis closed by a large right semicircle; for discrete loops the unit
-/// circle), indented by small semicircles into the unstable side around open-loop poles on it.
+/// The Nyquist criterion: the net winding of 1 + L around 0 along the Nyquist contour (jw axis
+/// closed by a large right semicircle; for discrete loops the unit circle), indented by small
+/// semicircles into the unstable side around open-loop poles on it. 1 + L = (den + num) / den:
+/// the winding of den + num is counted numerically along the contour, that of den follows from
+/// the open-loop poles (so a multiple pole on the boundary, e.g. the sampled PID's triple pole at
+/// z = 1, is counted right: den is never evaluated where it is below its rounding error).
 /// The closed-loop poles are never computed. If 1 + L vanishes on the contour the verdict is
 /// "not stable" with closedLoopUnstablePoles = -1 and the reason in the explanation.
 NyquistVerdict nyquistStability(const TransferFunction& loop);

@@ -154,6 +154,35 @@ TEST(NyquistStability, DiscreteLoopWithAPoleAtMinusOne) {
   }
 }
 
+TEST(NyquistStability, ATriplePoleOnTheUnitCircleIsIndentedAroundAndCounted) {
+  // L = k / (z - 1)^3: closed loop (z - 1)^3 + k, roots z = 1 + k^(1/3) w with w^3 = -1, i.e.
+  // 1 - k^(1/3) and 1 + k^(1/3) exp(+-j pi / 3); the last two have |z|^2 = 1 + k^(1/3) +
+  // k^(2/3) > 1 for every k > 0: Z = 2 whatever the gain. (Before the fix the contour's den was
+  // evaluated below its rounding error on the indentation and N came out -1 or worse.)
+  for (double k : {1e-6, 1e-3, 0.1}) {
+    const TransferFunction loop = TransferFunction::discrete({k}, {-1.0, 3.0, -3.0, 1.0}, 1e-3);
+    const NyquistVerdict v = nyquistStability(loop);
+    EXPECT_EQ(v.imaginaryAxisPoles, 3) << v.explanation;
+    EXPECT_EQ(v.openLoopUnstablePoles, 0);
+    EXPECT_EQ(v.closedLoopUnstablePoles, 2) << "k = " << k << ": " << v.explanation;
+    EXPECT_EQ(v.encirclements, 2) << v.explanation;
+    EXPECT_FALSE(v.closedLoopStable);
+  }
+}
+
+TEST(NyquistStability, ATriplePoleAtTheOriginIsIndentedAroundAndCounted) {
+  // L = k (s + 1)^2 / s^3 (a PID on a double integrator): closed loop s^3 + k s^2 + 2 k s + k,
+  // Hurwitz (Routh: k * 2k > k) exactly when k > 1/2.
+  for (double k : {0.25, 2.0, 50.0}) {
+    const TransferFunction loop({k, 2.0 * k, k}, {0.0, 0.0, 0.0, 1.0});
+    const NyquistVerdict v = nyquistStability(loop);
+    EXPECT_EQ(v.imaginaryAxisPoles, 3) << v.explanation;
+    EXPECT_EQ(v.closedLoopUnstablePoles, closedLoopPolesInRhp(loop))
+        << "k = " << k << ": " << v.explanation;
+    EXPECT_EQ(v.closedLoopStable, k > 0.5) << "k = " << k << ": " << v.explanation;
+  }
+}
+
 TEST(NyquistCurve, SamplesTheFrequencyResponseOnALogGrid) {
   const auto curve = nyquistCurve(hInfLoop(), 1.0, 100.0, 3);
   ASSERT_EQ(curve.size(), 3u);
