@@ -66,6 +66,29 @@ RigLogImportResult importRigLog(RunDatabase& db, const RigLog& log,
     spec.startedAt = textOf(it->second);
   }
 
+  // A run that did not complete says so (`status`, `trip_reason`, as export writes them);
+  // without the key the log is a completed run. Checked before the database is touched.
+  RunOutcome outcome;
+  outcome.status = RunStatus::Completed;
+  if (auto it = log.metadata.find("status"); it != log.metadata.end()) {
+    const std::string text = textOf(it->second);
+    try {
+      outcome.status = runStatusFromString(text);
+    } catch (const std::invalid_argument&) {
+      throw std::invalid_argument("rig log metadata status = '" + text +
+                                  "': must be one of completed, aborted, tripped, interrupted, "
+                                  "refused");
+    }
+    if (outcome.status == RunStatus::Recording) {
+      throw std::invalid_argument(
+          "rig log metadata status = 'recording': an imported run has ended; use completed, "
+          "aborted, tripped, interrupted or refused");
+    }
+  }
+  if (auto it = log.metadata.find("trip_reason"); it != log.metadata.end()) {
+    outcome.tripReason = textOf(it->second);
+  }
+
   RigLogImportResult result;
   result.rows = log.rowCount();
   result.timing = log.timing;
@@ -76,8 +99,6 @@ RigLogImportResult importRigLog(RunDatabase& db, const RigLog& log,
   }
   result.run = db.createRun(spec, channels);
   db.appendSamples(result.run, 0, log.rowCount(), columns);
-  RunOutcome outcome;
-  outcome.status = RunStatus::Completed;
   db.finishRun(result.run, outcome);
   tx.commit();
   return result;
@@ -114,6 +135,11 @@ RigLog exportRigLog(const RunDatabase& db, RunId runId, const Progress& progress
   put("controller", run.spec.controller);
   put("started_at", run.spec.startedAt);
   put("notes", run.spec.notes);
+  // How the run ended, unless it completed (a log without `status` is a completed run).
+  if (run.status != RunStatus::Completed) {
+    put("status", toString(run.status));
+    put("trip_reason", run.tripReason);
+  }
   if (config.is_object() && config.contains("sample_rate_hz") &&
       config["sample_rate_hz"].is_number() &&
       config["sample_rate_hz"].get<double>() == run.spec.sampleRateHz) {

@@ -333,6 +333,57 @@ void migrateToV3(const std::function<void(const std::string&)>& exec) {
       "CREATE INDEX events_run ON events(run_id, t);");
 }
 
+/// Version 4: a run may be 'refused' (a start refused before anything moved: the design check,
+/// the start position, the link handshake) and an event may be a 'refusal' (the reason the
+/// operator was given). Both CHECK constraints change, so runs and events are rebuilt with their
+/// rows and indexes. Runs is the parent of every other run table: the caller turns foreign keys
+/// off around the migration (dropping the old table would otherwise cascade to its children) and
+/// checks them before the commit.
+void migrateToV4(const std::function<void(const std::string&)>& exec) {
+  exec(
+      "CREATE TABLE runs_v4("
+      "id INTEGER PRIMARY KEY, "
+      "rig_id INTEGER REFERENCES rigs(id), "
+      "model_parameters_id INTEGER REFERENCES parameter_sets(id), "
+      "calibration_id INTEGER REFERENCES parameter_sets(id), "
+      "controller TEXT NOT NULL DEFAULT '', "
+      "config_json TEXT NOT NULL DEFAULT '{}', "
+      "backend TEXT NOT NULL DEFAULT '', "
+      "software_version TEXT NOT NULL DEFAULT '', "
+      "started_at TEXT NOT NULL, "
+      "ended_at TEXT, "
+      "sample_rate_hz REAL NOT NULL, "
+      "status TEXT NOT NULL CHECK(status IN "
+      "('recording', 'completed', 'aborted', 'tripped', 'interrupted', 'refused')), "
+      "trip_reason TEXT NOT NULL DEFAULT '', "
+      "statistics_json TEXT NOT NULL DEFAULT '{}', "
+      "notes TEXT NOT NULL DEFAULT '');"
+      "INSERT INTO runs_v4(id, rig_id, model_parameters_id, calibration_id, controller, "
+      "config_json, backend, software_version, started_at, ended_at, sample_rate_hz, status, "
+      "trip_reason, statistics_json, notes) "
+      "SELECT id, rig_id, model_parameters_id, calibration_id, controller, config_json, backend, "
+      "software_version, started_at, ended_at, sample_rate_hz, status, trip_reason, "
+      "statistics_json, notes FROM runs;"
+      "DROP TABLE runs;"
+      "ALTER TABLE runs_v4 RENAME TO runs;"
+      "CREATE INDEX runs_started ON runs(started_at);"
+      "CREATE INDEX runs_rig ON runs(rig_id);"
+      "CREATE INDEX runs_controller ON runs(controller);"
+      "CREATE TABLE events_v4("
+      "id INTEGER PRIMARY KEY, "
+      "run_id INTEGER NOT NULL REFERENCES runs(id) ON DELETE CASCADE, "
+      "t REAL NOT NULL, "
+      "kind TEXT NOT NULL CHECK(kind IN "
+      "('contact', 'trip', 'mode_switch', 'annotation', 'parameter_change', 'refusal')), "
+      "text TEXT NOT NULL DEFAULT '', "
+      "payload_json TEXT NOT NULL DEFAULT '');"
+      "INSERT INTO events_v4(id, run_id, t, kind, text, payload_json) "
+      "SELECT id, run_id, t, kind, text, payload_json FROM events;"
+      "DROP TABLE events;"
+      "ALTER TABLE events_v4 RENAME TO events;"
+      "CREATE INDEX events_run ON events(run_id, t);");
+}
+
 }  // namespace
 
 void RunDatabase::Impl::migrateAndRecover() {
@@ -359,7 +410,11 @@ void RunDatabase::Impl::migrateAndRecover() {
                                std::to_string(fileVersion) + " needs an upgrade to " +
                                std::to_string(kSchemaVersion) + "; open it read-write once");
     }
-    // Ordered migrations, all in one transaction: a failure leaves the file as it was.
+    // Ordered migrations, all in one transaction: a failure leaves the file as it was. Foreign
+    // keys are off while tables are rebuilt (the pragma cannot change inside a transaction) and
+    // checked before the commit.
+    statements.clear();
+    exec("PRAGMA foreign_keys = OFF");
     exec("BEGIN IMMEDIATE");
     try {
       fileVersion = static_cast<int>(scalarInt("PRAGMA user_version"));  // re-read under lock
@@ -367,14 +422,28 @@ void RunDatabase::Impl::migrateAndRecover() {
       if (fileVersion < 1) exec(kSchemaV1);
       if (fileVersion < 2) migrateToV2(db, path, run);
       if (fileVersion < 3) migrateToV3(run);
+      if (fileVersion < 4) migrateToV4(run);
+      {
+        Statement check(db, path, "PRAGMA foreign_key_check", false);
+        Query q(check);
+        if (q.step()) {
+          throw std::runtime_error("run database " + path + ": upgrade to schema version " +
+                                   std::to_string(kSchemaVersion) +
+                                   " left a broken reference in table " + q.text(0) +
+                                   " (the file was not changed)");
+        }
+      }
       exec("PRAGMA application_id = " + std::to_string(kApplicationId));
       exec("PRAGMA user_version = " + std::to_string(kSchemaVersion));
       exec("COMMIT");
     } catch (...) {
       sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+      statements.clear();
+      sqlite3_exec(db, "PRAGMA foreign_keys = ON", nullptr, nullptr, nullptr);
       throw;
     }
     statements.clear();  // the schema changed
+    exec("PRAGMA foreign_keys = ON");
   }
   version = kSchemaVersion;
   if (!options.readOnly && !isPrivate()) markInterruptedRuns();

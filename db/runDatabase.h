@@ -51,7 +51,7 @@ struct DatabaseOptions {
 class RunDatabase {
  public:
   /// Schema version written by this program (PRAGMA user_version).
-  static constexpr int kSchemaVersion = 3;
+  static constexpr int kSchemaVersion = 4;
 
   /// Opens (creating if needed) the database file at `path` (":memory:" for a private in-memory
   /// database).

@@ -34,9 +34,10 @@ E fromString(const char* what, const std::string& text, const char* const (&name
 }
 
 const char* const kKindNames[] = {"model", "calibration"};
-const char* const kStatusNames[] = {"recording", "completed", "aborted", "tripped", "interrupted"};
-const char* const kEventNames[] = {"contact", "trip", "mode_switch", "annotation",
-                                   "parameter_change"};
+const char* const kStatusNames[] = {"recording", "completed",   "aborted",
+                                    "tripped",   "interrupted", "refused"};
+const char* const kEventNames[] = {"contact",          "trip",   "mode_switch", "annotation",
+                                   "parameter_change", "refusal"};
 }  // namespace
 
 const char* toString(ParameterSetKind kind) { return kKindNames[static_cast<int>(kind)]; }
@@ -55,7 +56,8 @@ EventKind eventKindFromString(const std::string& text) {
 std::string RunStatistics::toJson() const {
   nlohmann::json j = {{"jitter_p50_s", jitterP50S},   {"jitter_p99_s", jitterP99S},
                       {"jitter_p999_s", jitterP999S}, {"jitter_max_s", jitterMaxS},
-                      {"overruns", overruns},         {"drops", drops}};
+                      {"overruns", overruns},         {"drops", drops},
+                      {"stale_ticks", staleTicks}};
   return j.dump();
 }
 
@@ -72,6 +74,7 @@ RunStatistics RunStatistics::fromJson(const std::string& json) {
   s.jitterMaxS = j.value("jitter_max_s", s.jitterMaxS);
   s.overruns = j.value("overruns", s.overruns);
   s.drops = j.value("drops", s.drops);
+  s.staleTicks = j.value("stale_ticks", s.staleTicks);
   return s;
 }
 
@@ -98,7 +101,8 @@ std::string runInfoToJson(const RunInfo& run) {
 
 bool RunStatistics::operator==(const RunStatistics& o) const {
   return jitterP50S == o.jitterP50S && jitterP99S == o.jitterP99S && jitterP999S == o.jitterP999S &&
-         jitterMaxS == o.jitterMaxS && overruns == o.overruns && drops == o.drops;
+         jitterMaxS == o.jitterMaxS && overruns == o.overruns && drops == o.drops &&
+         staleTicks == o.staleTicks;
 }
 
 }  // namespace rigbench::db

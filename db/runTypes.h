@@ -46,8 +46,11 @@ struct ParameterSet {
 };
 
 /// How a run ended.
-enum class RunStatus { Recording, Completed, Aborted, Tripped, Interrupted };
-/// "recording", "completed", "aborted", "tripped", "interrupted".
+/// Refused: the start was refused before anything moved (the design check, the start position,
+/// a latched trip, the rig's link handshake); the run holds no samples and a Refusal event with
+/// the reason the operator was given.
+enum class RunStatus { Recording, Completed, Aborted, Tripped, Interrupted, Refused };
+/// "recording", "completed", "aborted", "tripped", "interrupted", "refused".
 const char* toString(RunStatus status);
 /// Inverse of toString(RunStatus). @throws std::invalid_argument for any other text.
 RunStatus runStatusFromString(const std::string& text);
@@ -60,9 +63,11 @@ struct RunStatistics {
   double jitterMaxS = 0.0;     ///< largest period jitter, s
   std::uint64_t overruns = 0;  ///< control periods that missed their deadline
   std::uint64_t drops = 0;     ///< frames lost (telemetry ring full, or recorder ring full)
+  /// Ticks without a fresh sensor frame: recorded with their time and NaN in every other channel.
+  std::uint64_t staleTicks = 0;
 
   /// As a JSON object text with keys jitter_p50_s, jitter_p99_s, jitter_p999_s, jitter_max_s,
-  /// overruns, drops.
+  /// overruns, drops, stale_ticks.
   std::string toJson() const;
   /// Inverse of toJson(); missing keys keep their defaults; empty text gives the defaults.
   /// @throws std::invalid_argument when the text is not a JSON object.
@@ -116,8 +121,9 @@ struct ChannelSpec {
 };
 
 /// Kinds of events in a run.
-enum class EventKind { Contact, Trip, ModeSwitch, Annotation, ParameterChange };
-/// "contact", "trip", "mode_switch", "annotation", "parameter_change".
+/// Refusal: why a start was refused, in the words the operator saw (run status Refused).
+enum class EventKind { Contact, Trip, ModeSwitch, Annotation, ParameterChange, Refusal };
+/// "contact", "trip", "mode_switch", "annotation", "parameter_change", "refusal".
 const char* toString(EventKind kind);
 /// Inverse of toString(EventKind). @throws std::invalid_argument for any other text.
 EventKind eventKindFromString(const std::string& text);

@@ -159,7 +159,8 @@ int runShow(const ShowOptions& o) {
               << formatNumber(s.jitterP99S * 1e6, 4) << " us, p99.9 "
               << formatNumber(s.jitterP999S * 1e6, 4) << " us, max "
               << formatNumber(s.jitterMaxS * 1e6, 4) << " us\n"
-              << "  overruns   " << s.overruns << ", drops " << s.drops << "\n"
+              << "  overruns   " << s.overruns << ", drops " << s.drops << ", stale ticks "
+              << s.staleTicks << "\n"
               << "  software   " << r.spec.softwareVersion << "\n"
               << "  tags       " << joined(r.spec.tags) << "\n"
               << "  notes      " << r.spec.notes << "\n"
@@ -313,7 +314,8 @@ void addDatabaseCommands(CLI::App& app) {
     cmd->add_option("--to", o->to, "Started before (ISO 8601)");
     cmd->add_option("--rig", o->rig, "Rig name");
     cmd->add_option("--controller", o->controller, "Controller: pd, pid, hinf, ...");
-    cmd->add_option("--outcome", o->outcome, "recording, completed, aborted, tripped, interrupted");
+    cmd->add_option("--outcome", o->outcome,
+                    "recording, completed, aborted, tripped, interrupted, refused");
     cmd->add_option("--tag", o->tags, "Carries this tag (repeatable: all must match)");
     cmd->add_option("--notes-contain", o->notes, "Text in the notes (literal)");
     cmd->add_option("--limit", o->limit, "At most this many runs");

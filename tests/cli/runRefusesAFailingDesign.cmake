@@ -1,6 +1,6 @@
 # rigbench-cli run refuses a design whose sampled loop fails the design check (PD with
-# Kp = 1e8: unstable at 1 kHz, crossover 3.2 x pi/T) with exit 7 and the reason, recording
-# nothing; --override-design-check runs it, the supervisor trips the limit cycle
+# Kp = 1e8: unstable at 1 kHz, crossover 3.2 x pi/T) with exit 7 and the reason, recording a
+# refused run (no samples, the reason as its event); --override-design-check runs it, the supervisor trips the limit cycle
 # (force_saturation, exit 6), and the stored run carries the override in its configuration and
 # as an event.
 set(work "${WORK}/cli-design-check")
@@ -22,12 +22,29 @@ foreach(expected "outcome      refused" "the design check failed: PD (Kp = 1e+08
     message(FATAL_ERROR "the refusal lacks '${expected}':\n${out}")
   endif()
 endforeach()
-if(EXISTS "${db}")
-  execute_process(COMMAND "${CLI}" list --db "${db}" --json OUTPUT_VARIABLE list)
-  string(JSON count LENGTH "${list}")
-  if(NOT count EQUAL 0)
-    message(FATAL_ERROR "a refused design recorded ${count} run(s)")
-  endif()
+# The refusal is recorded: one run, status refused, no samples, the reason as its event.
+execute_process(COMMAND "${CLI}" list --db "${db}" --json OUTPUT_VARIABLE list)
+string(JSON count LENGTH "${list}")
+if(NOT count EQUAL 1)
+  message(FATAL_ERROR "a refused design recorded ${count} run(s), expected 1 (refused)\n${list}")
+endif()
+string(JSON status GET "${list}" 0 status)
+string(JSON samples GET "${list}" 0 sample_count)
+if(NOT status STREQUAL "refused" OR NOT samples EQUAL 0)
+  message(FATAL_ERROR "the refused run is '${status}' with ${samples} samples, expected refused, 0")
+endif()
+execute_process(COMMAND "${CLI}" list --db "${db}" --outcome refused OUTPUT_VARIABLE table)
+string(FIND "${table}" "refused" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "list --outcome refused does not show it:\n${table}")
+endif()
+execute_process(COMMAND "${CLI}" show --db "${db}" 1 --json OUTPUT_VARIABLE show)
+string(JSON kind GET "${show}" events 0 kind)
+string(JSON event GET "${show}" events 0 text)
+string(JSON reason GET "${show}" trip_reason)
+string(FIND "${event}" "arm refused: the design check failed: PD (Kp = 1e+08" at)
+if(NOT kind STREQUAL "refusal" OR at EQUAL -1 OR NOT reason STREQUAL event)
+  message(FATAL_ERROR "the refused run's event is '${kind}': '${event}' (reason '${reason}')")
 endif()
 
 execute_process(COMMAND "${CLI}" run --db "${db}" --config "${work}/kp1e8.json" --override-design-check
@@ -41,7 +58,7 @@ foreach(expected "outcome      tripped: force_saturation" "design check overridd
     message(FATAL_ERROR "the overridden run lacks '${expected}':\n${out}")
   endif()
 endforeach()
-execute_process(COMMAND "${CLI}" show --db "${db}" 1 --json OUTPUT_VARIABLE show RESULT_VARIABLE rc)
+execute_process(COMMAND "${CLI}" show --db "${db}" 2 --json OUTPUT_VARIABLE show RESULT_VARIABLE rc)
 string(JSON override GET "${show}" config overrideDesignCheck)
 string(JSON event GET "${show}" events 0 text)
 if(NOT override STREQUAL "ON" AND NOT override STREQUAL "true")

@@ -182,5 +182,52 @@ TEST(RigLogTransfer, AnImportThatFailsHalfwayInTheDatabaseIsRolledBackCompletely
   EXPECT_EQ(db.findRuns().size(), 1u);
 }
 
+TEST(RigLogTransfer, ARefusedRunExportsItsStatusAndReasonAndImportsBackAsRefused) {
+  test::TempDir dir;
+  RunDatabase db(dir.file("runs.db"));
+  RunSpec spec;
+  spec.controller = "pid";
+  spec.sampleRateHz = 1000;
+  spec.configJson = R"({"overrideDesignCheck": false})";
+  const RunId run = db.createRun(spec, {{"t", "s", 0}, {"gamma", "rad", 0}});
+  RunOutcome outcome;
+  outcome.status = RunStatus::Refused;
+  outcome.tripReason = "Refused: the design check failed: robust PID is unstable";
+  db.finishRun(run, outcome);
+  const std::string csv = dir.file("refused.csv");
+  exportRigLogFile(db, run, csv);
+  const RigLog log = readRigLogFile(csv);
+  EXPECT_EQ(log.rowCount(), 0u);
+  EXPECT_EQ(log.metadata.at("status"), "refused");
+  EXPECT_EQ(log.metadata.at("trip_reason"), outcome.tripReason);
+  const RigLogImportResult imported = importRigLogFile(db, csv);
+  const RunInfo back = db.run(imported.run);
+  EXPECT_EQ(back.status, RunStatus::Refused);
+  EXPECT_EQ(back.tripReason, outcome.tripReason);
+  EXPECT_EQ(exportRigLog(db, imported.run).metadata, log.metadata);
+  // A completed run writes no status (a log without one is a completed run, as before).
+  EXPECT_EQ(exportRigLog(db, makeRun(db)).metadata.count("status"), 0u);
+}
+
+TEST(RigLogTransfer, AnUnknownOrRecordingStatusIsRefusedNamingTheKeyAndChangesNothing) {
+  test::TempDir dir;
+  RunDatabase db(dir.file("runs.db"));
+  for (const char* status : {"exploded", "recording"}) {
+    std::istringstream text(std::string("# format: rig-log-csv/1\n# sample_rate_hz: 1000\n") +
+                            "# status: " + status +
+                            "\nt,f1_cmd,f2_cmd,lvdt1,lvdt2,fs1,fs2\n0,0,0,0,0,0,0\n");
+    const RigLog log = parseRigLog(text, "status.csv");
+    try {
+      importRigLog(db, log);
+      FAIL() << status << " was imported";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("metadata status = '") + status + "'"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_TRUE(db.findRuns().empty());
+}
+
 }  // namespace
 }  // namespace rigbench::db

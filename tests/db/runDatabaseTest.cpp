@@ -416,5 +416,28 @@ TEST(RunDatabase, AShownRunAsJsonCarriesItsOutcomeStatisticsAndConfiguration) {
   EXPECT_EQ(j.at("config").at("gains").at("kp"), 632);
 }
 
+TEST(RunDatabase, ARefusedStartIsStoredAsRefusedWithItsReasonAndStaleTicksInItsStatistics) {
+  RunDatabase db(":memory:");
+  const RunId run = db.createRun(specAt("2026-01-01T00:00:00.000Z"), kChannels);
+  db.addEvent(run, Event{0, 0.0, EventKind::Refusal, "Refused: the arm is at 0.4 rad", ""});
+  RunOutcome o;
+  o.status = RunStatus::Refused;
+  o.tripReason = "Refused: the arm is at 0.4 rad";
+  o.statistics.staleTicks = 171;
+  db.finishRun(run, o);
+  const RunInfo info = db.run(run);
+  EXPECT_EQ(info.status, RunStatus::Refused);
+  EXPECT_EQ(info.sampleCount, 0u);
+  EXPECT_EQ(info.statistics.staleTicks, 171u);
+  EXPECT_EQ(db.events(run).at(0).kind, EventKind::Refusal);
+  const nlohmann::json j = nlohmann::json::parse(runInfoToJson(info));
+  EXPECT_EQ(j.at("status"), "refused");
+  EXPECT_EQ(j.at("statistics").at("stale_ticks"), 171);
+  EXPECT_EQ(runStatusFromString("refused"), RunStatus::Refused);
+  EXPECT_EQ(eventKindFromString("refusal"), EventKind::Refusal);
+  // Statistics written before stale ticks were counted read as 0.
+  EXPECT_EQ(RunStatistics::fromJson(R"({"drops": 3})").staleTicks, 0u);
+}
+
 }  // namespace
 }  // namespace rigbench::db

@@ -51,10 +51,65 @@ TEST(SchemaMigration, AStoredVersion1FileIsUpgradedInPlaceAndKeepsItsRunsSamples
     EXPECT_EQ(events[1].kind, EventKind::ParameterChange);
   }
   test::RawDb raw(path);
-  EXPECT_EQ(raw.scalar("PRAGMA user_version"), "3");
+  EXPECT_EQ(raw.scalar("PRAGMA user_version"), std::to_string(RunDatabase::kSchemaVersion));
   EXPECT_EQ(raw.scalar("PRAGMA integrity_check"), "ok");
   EXPECT_EQ(raw.scalar("SELECT count(*) FROM pragma_table_info('runs') WHERE name = 'tags'"), "0");
   EXPECT_EQ(raw.scalar("PRAGMA foreign_key_check"), "");
+}
+
+TEST(SchemaMigration, AStoredVersion3FileIsUpgradedToTakeRefusedRunsAndKeepsEveryRow) {
+  test::TempDir dir;
+  const std::string path = dir.file("v3.db");
+  {
+    test::RawDb raw(path);
+    raw.exec(readText(RIGBENCH_TEST_DATA_DIR "/db/schemaV3.sql"));
+    ASSERT_EQ(raw.scalar("PRAGMA user_version"), "3");
+    // Version 3 cannot hold a refused run: its CHECK constraint says so.
+    EXPECT_ANY_THROW(raw.exec("UPDATE runs SET status = 'refused' WHERE id = 2"));
+  }
+  {
+    RunDatabase db(path);
+    EXPECT_EQ(db.schemaVersion(), 4);
+    // Every row kept: runs (with their rig), tags, samples, both events.
+    const RunInfo first = db.run(1);
+    EXPECT_EQ(first.rigName, "joint prototype");
+    EXPECT_EQ(first.status, RunStatus::Completed);
+    EXPECT_EQ(first.spec.configJson, R"({"gains":{"kp":632,"kd":35.7}})");
+    EXPECT_EQ(first.spec.tags, (std::vector<std::string>{"baseline", "pd", "step"}));
+    EXPECT_EQ(db.readChannel(1, "lvdt1"), (std::vector<double>{0.5, -0.25, 2.0}));
+    const std::vector<Event> events = db.events(1);
+    ASSERT_EQ(events.size(), 2u);
+    EXPECT_EQ(events[1].kind, EventKind::ParameterChange);
+    EXPECT_EQ(events[1].payloadJson, R"({"tick": 1})");
+    EXPECT_EQ(db.run(2).status, RunStatus::Tripped);
+    EXPECT_EQ(db.run(2).spec.notes, "overpressure");
+    // Version 4 takes a refused run with its refusal event.
+    RunSpec spec;
+    spec.controller = "pid";
+    spec.sampleRateHz = 1000;
+    const RunId refused = db.createRun(spec, {{"t", "s", 0}});
+    db.addEvent(refused, Event{0, 0.0, EventKind::Refusal, "Refused: the design check failed", ""});
+    RunOutcome outcome;
+    outcome.status = RunStatus::Refused;
+    outcome.tripReason = "Refused: the design check failed";
+    db.finishRun(refused, outcome);
+    RunFilter f;
+    f.status = RunStatus::Refused;
+    ASSERT_EQ(db.findRuns(f).size(), 1u);
+    EXPECT_EQ(db.events(refused).at(0).kind, EventKind::Refusal);
+    // Foreign keys still act on the rebuilt runs table: deleting a run deletes what it owned.
+    db.deleteRun(1);
+  }
+  test::RawDb raw(path);
+  EXPECT_EQ(raw.scalar("PRAGMA user_version"), "4");
+  EXPECT_EQ(raw.scalar("PRAGMA integrity_check"), "ok");
+  EXPECT_EQ(raw.scalar("PRAGMA foreign_key_check"), "");
+  EXPECT_EQ(raw.scalar("SELECT count(*) FROM channels WHERE run_id = 1"), "0");
+  EXPECT_EQ(raw.scalar("SELECT count(*) FROM run_tags WHERE run_id = 1"), "0");
+  EXPECT_EQ(raw.scalar("SELECT count(*) FROM events WHERE run_id = 1"), "0");
+  EXPECT_EQ(raw.scalar("SELECT count(*) FROM sqlite_schema WHERE type = 'index' AND name IN "
+                       "('runs_started', 'runs_rig', 'runs_controller', 'events_run')"),
+            "4");
 }
 
 TEST(SchemaMigration, AVersion1FileOpenedReadOnlyIsRefusedAndNotChanged) {
