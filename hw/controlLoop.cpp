@@ -103,6 +103,7 @@ std::string ControlLoop::start() {
   pause_.store(false);
   abort_.store(false);
   ticks_.store(0);
+  overruns_.store(0);
   runPeriods_.store(0);
   jitter_.reset();
   overrunCount_ = 0;
@@ -224,6 +225,7 @@ void ControlLoop::loop() noexcept {
         // Whole periods missed: skip them, keep the phase of the absolute deadlines.
         const auto missed = static_cast<std::uint64_t>(late / period);
         ++overruns;
+        overruns_.store(overruns, std::memory_order_release);
         if (overrunCount_ < overrunLog_.size()) {
           overrunLog_[overrunCount_++] =
               OverrunRecord{now, tick, missed, std::chrono::duration<double>(late).count()};
@@ -244,6 +246,7 @@ void ControlLoop::loop() noexcept {
       // Only wake-ups that run a tick are measured (jitter.samples = ticks): one that skipped
       // past the end of the run above ran none.
       jitter_.record(std::chrono::duration<double>(late).count());
+      tick_.setWakeLatency(std::chrono::duration<double>(late).count());
     }
     if (retune_ != nullptr)
       retune_->applyPending(law_, tick, static_cast<double>(runPeriods) * period_);

@@ -112,6 +112,8 @@ class ControlLoop {
   bool running() const noexcept { return running_.load(std::memory_order_acquire); }
   /// Ticks executed so far in this run (any thread).
   std::uint64_t ticks() const noexcept { return ticks_.load(std::memory_order_acquire); }
+  /// Overruns of the current (or last) run so far (any thread).
+  std::uint64_t overruns() const noexcept { return overruns_.load(std::memory_order_acquire); }
   /// Run time reached so far [s] (any thread).
   double runTime() const noexcept {
     return static_cast<double>(runPeriods_.load(std::memory_order_acquire)) * period_;
@@ -145,6 +147,7 @@ class ControlLoop {
   std::atomic<bool> abort_{false};
   std::atomic<bool> running_{false};
   std::atomic<std::uint64_t> ticks_{0};
+  std::atomic<std::uint64_t> overruns_{0};
   std::atomic<std::uint64_t> runPeriods_{0};
 };
 

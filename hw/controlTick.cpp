@@ -1,6 +1,7 @@
 #include "hw/controlTick.h"
 
 #include <cmath>
+#include <limits>
 
 namespace rigbench::hw {
 
@@ -10,6 +11,7 @@ void ControlTick::begin(double now, double startTolerance, StartRamp* ramp) noex
   supervisor_.beginRun(now);
   first_ = true;
   stale_ = 0;
+  wakeLatency_ = std::numeric_limits<double>::quiet_NaN();
   startTolerance_ = startTolerance;
   startRefused_ = false;
   startAngle_ = startTarget_ = std::numeric_limits<double>::quiet_NaN();
@@ -19,7 +21,22 @@ Trip ControlTick::step(double runTime, double now, std::uint64_t tick, bool paus
   const Status readStatus = rig_.read(&frame_);
   if (readStatus != Status::Ok || !supervisor_.isFresh(frame_)) {
     ++stale_;
-    return supervisor_.noFreshFrame(now, tick);
+    const Trip trip = supervisor_.noFreshFrame(now, tick);
+    // Published all the same, so that a consumer sees the gap as a gap, not as missing ticks.
+    constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+    TelemetrySample s;
+    s.time = runTime;
+    s.tick = tick;
+    s.desiredAngle = s.desiredVelocity = s.desiredAcceleration = kNaN;
+    s.angle = s.velocity = s.torque = kNaN;
+    s.forceCommand = s.sensedForce = s.lvdt = s.valveCurrent = {kNaN, kNaN};
+    s.paused = paused;
+    s.status = readStatus;
+    s.fresh = false;
+    s.staleTicks = stale_;
+    s.wakeLatency = wakeLatency_;
+    telemetry_.push(s);
+    return trip;
   }
   const bool first = first_;
   if (first_) {
@@ -78,6 +95,8 @@ Trip ControlTick::step(double runTime, double now, std::uint64_t tick, bool paus
   s.saturated = output_.saturated;
   s.paused = paused;
   s.status = lawStatus;
+  s.staleTicks = stale_;
+  s.wakeLatency = wakeLatency_;
   telemetry_.push(s);
   return trip;
 }

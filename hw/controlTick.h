@@ -44,6 +44,10 @@ class ControlTick {
   /// @note real-time safe: no allocation, no locks, no I/O; never throws.
   Trip step(double runTime, double now, std::uint64_t tick, bool paused) noexcept;
 
+  /// [s] The wake-up latency of the coming tick, published with its sample (NaN: not measured).
+  /// @note real-time safe.
+  void setWakeLatency(double seconds) noexcept { wakeLatency_ = seconds; }
+
   /// Ticks of this run without a fresh frame.
   std::uint64_t staleFrames() const noexcept { return stale_; }
   /// True once the first fresh frame found the arm away from the trajectory's start.
@@ -61,6 +65,7 @@ class ControlTick {
   JointControlOutput output_;
   bool first_ = true;
   std::uint64_t stale_ = 0;
+  double wakeLatency_ = std::numeric_limits<double>::quiet_NaN();
   double startTolerance_ = std::numeric_limits<double>::infinity();
   bool startRefused_ = false;
   StartRamp* ramp_ = nullptr;

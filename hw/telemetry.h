@@ -20,6 +20,11 @@
 namespace rigbench::hw {
 
 /// What the control thread publishes every tick. SI units; index 0 is actuator 1.
+///
+/// A tick without a fresh sensor frame (the read failed or brought the previous frame again)
+/// commands nothing and is still published, with fresh = false: its time and tick are set, every
+/// measured, desired and commanded value is NaN (not known at this tick; never 0), contact and
+/// saturated are false, and staleTicks counts it.
 struct TelemetrySample {
   double time = 0.0;                 ///< [s] run time (the trajectory's clock; stops while paused)
   std::uint64_t tick = 0;            ///< control tick index
@@ -39,6 +44,11 @@ struct TelemetrySample {
   bool saturated = false;      ///< a force command was clipped
   bool paused = false;         ///< the run was paused at this tick
   Status status = Status::Ok;  ///< the control law's status
+  /// [s] the tick's wake-up past its deadline (NaN when run as fast as possible): consumers can
+  /// show the jitter while the run goes (the loop's own histogram is read at its end).
+  double wakeLatency = std::numeric_limits<double>::quiet_NaN();
+  bool fresh = true;             ///< this tick had a fresh sensor frame (false: values are NaN)
+  std::uint64_t staleTicks = 0;  ///< ticks of the run so far without a fresh frame (this one too)
 };
 
 /// The fan-out: consumers register before a run; during the run push() offers every sample to

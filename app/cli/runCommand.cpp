@@ -131,8 +131,15 @@ void printResult(const app::SessionResult& r, std::ostream& out) {
   out << "drops       ";
   for (const auto& d : x.drops) out << " " << d.name << " " << d.drops << ";";
   out << " recorder ring " << r.recorderDrops << "\n";
+  out << "stale ticks  " << x.staleFrames
+      << " (no fresh sensor frame: nothing commanded, recorded as gaps)\n";
   if (!x.warning.empty()) out << "warning      " << x.warning << "\n";
-  if (r.run != 0) out << "recorded     run " << r.run << " (" << r.framesRecorded << " frames)\n";
+  if (r.run != 0) {
+    out << "recorded     run " << r.run << " ("
+        << (x.outcome == hw::RunOutcome::Refused ? "refused, with the reason"
+                                                 : std::to_string(r.framesRecorded) + " frames")
+        << ")\n";
+  }
 }
 
 /// The link's counters after a run on a networked rig (nothing for other backends).

@@ -1,10 +1,12 @@
 #include "app/session/experimentSession.h"
 
 #include <chrono>
+#include <limits>
 #include <stdexcept>
 #include <thread>
 
 #include "core/control/jointControlLaw.h"
+#include "db/runDatabase.h"
 #include "db/runRecorder.h"
 #include "hw/controlLoop.h"
 #include "hw/safetySupervisor.h"
@@ -38,6 +40,13 @@ void recordedFrame(const hw::TelemetrySample& s, double* frame) noexcept {
                                                 s.saturated ? 1.0 : 0.0,
                                                 static_cast<double>(static_cast<int>(s.status))};
   for (std::size_t i = 0; i < kRecordedChannelCount; ++i) frame[i] = values[i];
+  if (!s.fresh) {
+    // No fresh frame at this tick: only its time is known; the rest is "not recorded" (NaN,
+    // empty in a rig-log export), never 0.
+    for (std::size_t i = 1; i < kRecordedChannelCount; ++i) {
+      frame[i] = std::numeric_limits<double>::quiet_NaN();
+    }
+  }
 }
 
 db::RunStatus storedStatus(hw::RunOutcome outcome) noexcept {
@@ -46,11 +55,36 @@ db::RunStatus storedStatus(hw::RunOutcome outcome) noexcept {
       return db::RunStatus::Completed;
     case hw::RunOutcome::Tripped:
       return db::RunStatus::Tripped;
-    case hw::RunOutcome::Aborted:
     case hw::RunOutcome::Refused:
+      return db::RunStatus::Refused;
+    case hw::RunOutcome::Aborted:
       break;
   }
   return db::RunStatus::Aborted;
+}
+
+db::RunSpec runSpecFor(const hw::Experiment& experiment, const std::string& softwareVersion) {
+  db::RunSpec spec;
+  spec.controller = toString(experiment.law.controller);
+  spec.configJson = hw::toJson(experiment);
+  spec.backend = experiment.backend;
+  spec.softwareVersion = softwareVersion;
+  spec.sampleRateHz = experiment.loop.rateHz;
+  return spec;
+}
+
+db::RunId recordRefusedStart(const std::string& databasePath, const db::RunSpec& spec,
+                             const std::string& reason) {
+  db::RunDatabase database(databasePath);
+  db::RunDatabase::Transaction tx(database);
+  const db::RunId run = database.createRun(spec, recordedChannels(spec.sampleRateHz));
+  database.addEvent(run, {0, 0.0, db::EventKind::Refusal, reason, ""});
+  db::RunOutcome outcome;
+  outcome.status = db::RunStatus::Refused;
+  outcome.tripReason = reason;
+  database.finishRun(run, outcome);
+  tx.commit();
+  return run;
 }
 
 std::vector<db::ChannelSpec> recordedChannels(double rateHz) {
@@ -85,7 +119,8 @@ SessionResult ExperimentSession::run() {
     throw std::invalid_argument("Experiment.backend = '" + experiment_.backend +
                                 "': the rig given is '" + rig_.name() + "'");
   }
-  // The design is checked before anything is armed or recorded: a refusal records no run.
+  // The design is checked before anything is armed: a refusal records a refused run (no
+  // samples) with the reason the operator is shown.
   const hw::PreRunVerdict verdict = hw::preRunCheck(experiment_);
   if (verdict.refused) {
     SessionResult refused;
@@ -93,6 +128,13 @@ SessionResult ExperimentSession::run() {
     refused.result.rateHz = experiment_.loop.rateHz;
     refused.result.asFastAsPossible = experiment_.loop.asFastAsPossible;
     refused.result.warning = "arm refused: " + verdict.reason;
+    if (!options_.databasePath.empty()) {
+      db::RunSpec spec = runSpecFor(experiment_, options_.softwareVersion);
+      spec.backend = rig_.name();
+      spec.notes = options_.notes;
+      spec.tags = options_.tags;
+      refused.run = recordRefusedStart(options_.databasePath, spec, refused.result.warning);
+    }
     return refused;
   }
   const std::unique_ptr<Trajectory> trajectory = hw::makeTrajectory(experiment_.trajectory);
@@ -109,12 +151,8 @@ SessionResult ExperimentSession::run() {
   std::unique_ptr<db::RunRecorder> recorder;
   if (!options_.databasePath.empty()) {
     recorder = std::make_unique<db::RunRecorder>(options_.databasePath);
-    db::RunSpec spec;
-    spec.controller = toString(experiment_.law.controller);
-    spec.configJson = hw::toJson(experiment_);
+    db::RunSpec spec = runSpecFor(experiment_, options_.softwareVersion);
     spec.backend = rig_.name();
-    spec.softwareVersion = options_.softwareVersion;
-    spec.sampleRateHz = experiment_.loop.rateHz;
     spec.notes = options_.notes;
     spec.tags = options_.tags;
     out.run = recorder->begin(spec, recordedChannels(experiment_.loop.rateHz));
@@ -190,11 +228,15 @@ SessionResult ExperimentSession::run() {
           out.result.warning.empty() ? "refused: the rig could not be armed" : out.result.warning;
     }
     const hw::JitterStats& j = out.result.jitter;
-    outcome.statistics = {j.p50, j.p99, j.p999, j.max, out.result.overruns, 0};
+    outcome.statistics = {
+        j.p50, j.p99, j.p999, j.max, out.result.overruns, 0, out.result.staleFrames};
     for (const auto& d : out.result.drops) outcome.statistics.drops += d.drops;
     if (out.result.trip.tripped()) {
       recorder->addEvent(
           {0, out.result.trip.time, db::EventKind::Trip, hw::describe(out.result.trip), ""});
+    }
+    if (out.result.outcome == hw::RunOutcome::Refused) {
+      recorder->addEvent({0, 0.0, db::EventKind::Refusal, outcome.tripReason, ""});
     }
     out.recorderDrops = recorder->framesDropped();
     outcome.statistics.drops += out.recorderDrops;

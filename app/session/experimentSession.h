@@ -47,12 +47,24 @@ std::vector<db::ChannelSpec> recordedChannels(double rateHz);
 /// Number of recorded channels (the size of a frame).
 inline constexpr std::size_t kRecordedChannelCount = 18;
 
-/// Fills `frame` (kRecordedChannelCount values, in recordedChannels() order) from one sample.
+/// Fills `frame` (kRecordedChannelCount values, in recordedChannels() order) from one sample; a
+/// sample without a fresh frame gives its time and NaN in every other channel.
 /// @note real-time safe: no allocation.
 void recordedFrame(const hw::TelemetrySample& sample, double* frame) noexcept;
 
-/// How a run's outcome is stored (refused runs are stored as aborted, with the reason).
+/// How a run's outcome is stored: completed, aborted, tripped, refused.
 db::RunStatus storedStatus(hw::RunOutcome outcome) noexcept;
+
+/// What the database stores about a run of `experiment` when it starts: controller, the
+/// experiment as JSON, backend, software version and rate.
+db::RunSpec runSpecFor(const hw::Experiment& experiment, const std::string& softwareVersion);
+
+/// Records a start refused before anything moved (the design check, the rig's handshake, the
+/// start position): a run with status refused, the recorded channels and no samples, the reason
+/// as its trip reason and as a Refusal event at t = 0, in the words the operator was shown.
+/// Setup code. @return the run. @throws std::runtime_error from the database.
+db::RunId recordRefusedStart(const std::string& databasePath, const db::RunSpec& spec,
+                             const std::string& reason);
 
 /// An experiment in progress; abort(), pause() and emergencyStop() may be called from any thread
 /// while run() blocks in another.

@@ -1,5 +1,6 @@
 // The control loop with the ideal test rig: tracking, every supervisor limit and sensor fault,
 // emergency stop, abort and pause from other threads, telemetry drops, real-time statistics.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -229,6 +230,38 @@ TEST(ControlLoopLimits, VanishedRigTripsTheWatchdog) {
   EXPECT_LE(r.trip.value, 0.02 + 1.5e-3);
   EXPECT_EQ(r.staleFrames, r.ticks - 300);
   EXPECT_EQ(b.rig.writes(), 300u);
+}
+
+TEST(ControlLoopTelemetry, ATickWithoutAFreshFrameIsPublishedAsAGapNotAsZerosAndCounted) {
+  SupervisorLimits limits;
+  limits.watchdogTimeout = 0.02;
+  Bench b(limits);
+  b.rig.inject(Fault::Vanished, Channel::Lvdt1, 300);
+  const ExperimentResult r = b.loop->run();
+  ASSERT_EQ(r.outcome, RunOutcome::Tripped);
+  const std::vector<TelemetrySample> samples = b.drain();
+  // Every tick is published (the stale ones used to be left out: the record fell short of the
+  // ticks, and a consumer could not tell a gap from a lost sample).
+  ASSERT_EQ(samples.size(), r.ticks);
+  ASSERT_GT(r.staleFrames, 0u);
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    const TelemetrySample& s = samples[k];
+    EXPECT_EQ(s.tick, k);
+    EXPECT_TRUE(std::isnan(s.wakeLatency));  // as fast as possible: no wall clock
+    if (k < 300) {
+      EXPECT_TRUE(s.fresh) << k;
+      EXPECT_EQ(s.staleTicks, 0u) << k;
+      continue;
+    }
+    EXPECT_FALSE(s.fresh) << k;
+    EXPECT_EQ(s.staleTicks, k - 299) << k;
+    EXPECT_DOUBLE_EQ(s.time, static_cast<double>(k) * 1e-3);
+    for (double v : {s.angle, s.velocity, s.desiredAngle, s.torque, s.forceCommand[0],
+                     s.forceCommand[1], s.sensedForce[0], s.lvdt[1]}) {
+      EXPECT_TRUE(std::isnan(v)) << "tick " << k << ": " << v;
+    }
+  }
+  EXPECT_EQ(samples.back().staleTicks, r.staleFrames);
 }
 
 // --- one test per sensor fault ----------------------------------------------------------------
@@ -510,6 +543,14 @@ TEST(ControlLoopRealTime, HalfASecondAt1kHzReportsJitterStatistics) {
     EXPECT_GE(o.missedPeriods, 1u);
     EXPECT_GE(o.lateness, 1e-3 * static_cast<double>(o.missedPeriods));
   }
+  // Every sample carries its tick's wake-up latency, so a consumer can show the jitter live:
+  // the largest of them is the loop's own maximum.
+  double largest = 0.0;
+  for (const TelemetrySample& s : b.drain()) {
+    ASSERT_TRUE(std::isfinite(s.wakeLatency) && s.wakeLatency >= 0.0) << "tick " << s.tick;
+    largest = std::max(largest, s.wakeLatency);
+  }
+  EXPECT_NEAR(largest, r.jitter.max, 1e-9);
   RecordProperty("p50_us", std::to_string(r.jitter.p50 * 1e6));
   RecordProperty("p999_us", std::to_string(r.jitter.p999 * 1e6));
   std::printf("jitter p50 %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us, overruns %llu, %s\n",
