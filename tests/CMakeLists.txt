@@ -102,6 +102,12 @@ if(TARGET app_tests)
   target_compile_definitions(app_tests PRIVATE
     RIGBENCH_SCREENSHOT_DIR="${CMAKE_BINARY_DIR}/screenshots")
 endif()
+# The workbench's move to start is tried end to end on a rig-emulator run in-process, its arm at
+# rest away from the trajectory's start.
+if(TARGET app_tests AND TARGET rigbench_emulator)
+  target_link_libraries(app_tests PRIVATE rigbench_emulator)
+  target_compile_definitions(app_tests PRIVATE RIGBENCH_TEST_EMULATOR=1)
+endif()
 
 # hw_tests compare the runtime on the simulated backend with the offline simulator
 # (tests/hw/lockstepMatchesOfflineTest.cpp), so they link the sim layer too.

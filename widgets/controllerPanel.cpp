@@ -15,10 +15,12 @@
 #include <QFormLayout>
 #include <QGroupBox>
 #include <QLabel>
+#include <QMessageBox>
 #include <QStackedWidget>
 #include <QVBoxLayout>
 
 #include "core/lti/transferFunction.h"
+#include "widgets/nonModalDialogs.h"
 #include "widgets/plotStyle.h"
 #include "widgets/readableSpinBox.h"
 
@@ -163,6 +165,43 @@ ControllerPanel::ControllerPanel(QWidget* parent) : QWidget(parent) {
   summary_->setFrameShape(QFrame::StyledPanel);
   summary_->setMinimumWidth(260);
   top->addWidget(summary_);
+  designCheck_ = new QLabel(QStringLiteral("Design check: \u2014"));
+  designCheck_->setObjectName(QStringLiteral("designCheck"));
+  designCheck_->setWordWrap(true);
+  designCheck_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  designCheck_->setFrameShape(QFrame::StyledPanel);
+  designCheck_->setMinimumWidth(260);
+  top->addWidget(designCheck_);
+  override_ = new QCheckBox(QStringLiteral("Override the design check (recorded with the run)"));
+  override_->setObjectName(QStringLiteral("overrideDesignCheck"));
+  override_->setToolTip(
+      QStringLiteral("Arm a design whose sampled loop is unstable or whose crossover is beyond "
+                     "what the loop rate supports. Asks first; the run records the override."));
+  top->addWidget(override_);
+  // Ticking asks first; the box stays clear until the operator says yes. Clearing never asks.
+  connect(override_, &QCheckBox::clicked, this, [this](bool checked) {
+    if (!checked) {
+      setOverrideDesignCheck(false);
+      return;
+    }
+    override_->setChecked(false);
+    const QString question =
+        QStringLiteral(
+            "Override the design check? A design that fails it can be unstable at the loop rate "
+            "or drive the actuators into saturation. The override is recorded with every "
+            "run.\n\n") +
+        designCheck_->text();
+    if (overrideQuestion_) {
+      setOverrideDesignCheck(overrideQuestion_(question));
+      return;
+    }
+    QMessageBox* box = showMessage(this, QMessageBox::Warning,
+                                   QStringLiteral("Override the design check"), question);
+    box->setStandardButtons(QMessageBox::Yes | QMessageBox::No);
+    box->setDefaultButton(QMessageBox::No);
+    connect(box, &QMessageBox::finished, this,
+            [this](int answer) { setOverrideDesignCheck(answer == QMessageBox::Yes); });
+  });
 
   auto* common = new QGroupBox(QStringLiteral("Plant, allocation and force loops"));
   auto* cf = new QFormLayout(common);
@@ -291,6 +330,32 @@ DesignCurve ControllerPanel::designCurve() const {
 void ControllerPanel::applyTo(hw::Experiment* experiment) const {
   if (!valid_) throw std::invalid_argument(error_);
   fillLaw(parameters(), pd_, pid_.gains, experiment);
+  experiment->overrideDesignCheck = overrideSet_;
+}
+
+void ControllerPanel::setDesignCheck(const QString& text, bool ok) {
+  designCheckOk_ = ok;
+  designCheck_->setText(text);
+  designCheck_->setStyleSheet(ok ? QString() : QStringLiteral("QLabel { color: #b00000; }"));
+}
+
+QString ControllerPanel::designCheckText() const { return designCheck_->text(); }
+
+bool ControllerPanel::overrideDesignCheck() const { return overrideSet_; }
+
+void ControllerPanel::setOverrideDesignCheck(bool on) {
+  const bool changed = on != overrideSet_;
+  overrideSet_ = on;
+  override_->setChecked(on);
+  // Red while set: a deliberate decision the operator must not forget.
+  override_->setStyleSheet(on ? QStringLiteral("QCheckBox { color: white; background: #d00000; "
+                                               "font-weight: bold; }")
+                              : QString());
+  if (changed) emit designChanged();
+}
+
+void ControllerPanel::setOverrideQuestion(std::function<bool(const QString&)> ask) {
+  overrideQuestion_ = std::move(ask);
 }
 
 std::string ControllerPanel::summaryText() const {

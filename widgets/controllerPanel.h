@@ -7,6 +7,7 @@
 /// functions (designPd, designRobustPid, designHInfLead) and shown with the margins of the loop
 /// (lti::margins); invalid input shows the core's validation message instead.
 
+#include <functional>
 #include <string>
 
 #include <QStringList>
@@ -81,9 +82,28 @@ class ControllerPanel : public QWidget {
   /// The text beside the design: gains and margins, or the validation message.
   std::string summaryText() const;
 
+  /// Shows the verdict of the design check at the loop rate (hw::preRunCheck, run by the window
+  /// on every change, and the reason a change during a run was refused) beside the gains; red
+  /// when `ok` is false.
+  void setDesignCheck(const QString& text, bool ok);
+  QString designCheckText() const;
+  bool designCheckOk() const { return designCheckOk_; }
+
+  /// The operator's override of the design check (Experiment::overrideDesignCheck). Ticking the
+  /// box asks first (the question below, or a non-modal Yes/No box); while set the box is red.
+  /// Never saved in the settings: each session overrides deliberately.
+  bool overrideDesignCheck() const;
+  /// Sets the override without asking (scripts, tests, the window clearing it).
+  void setOverrideDesignCheck(bool on);
+  /// Replaces the confirmation asked when the box is ticked: `ask(question)` returns true to
+  /// override. Without one a non-modal Yes/No box asks (the emergency stop stays clickable).
+  void setOverrideQuestion(std::function<bool(const QString&)> ask);
+  /// The override check box (for the window's layout checks and screenshots).
+  QCheckBox* overrideCheckBox() const { return override_; }
+
   /// Writes the controller part of `experiment`: law (controller, gains, inertia estimate,
-  /// feedforward, sample times = 1 / loop.rateHz, allocation, F_pl, F_a, contact regulation) and
-  /// forceLoop. Leaves every other field alone.
+  /// feedforward, sample times = 1 / loop.rateHz, allocation, F_pl, F_a, contact regulation),
+  /// forceLoop and overrideDesignCheck. Leaves every other field alone.
   /// @throws std::invalid_argument with the core's message when the design is invalid.
   void applyTo(hw::Experiment* experiment) const;
 
@@ -122,6 +142,11 @@ class ControllerPanel : public QWidget {
   QDoubleSpinBox* contactTorque_ = nullptr;
   QComboBox* forceLoop_ = nullptr;
   QLabel* summary_ = nullptr;
+  QLabel* designCheck_ = nullptr;
+  QCheckBox* override_ = nullptr;
+  std::function<bool(const QString&)> overrideQuestion_;
+  bool designCheckOk_ = true;
+  bool overrideSet_ = false;  // the confirmed state (the box is clear while the question is open)
 
   bool valid_ = false;
   std::string error_;      // for the operator: the panel's labels, each violation once

@@ -365,6 +365,7 @@ struct LivePlot::Impl {
   /// Appends in time order; a sample older than the newest one starts a new run (the run clock
   /// restarts at 0), so the buffer is cleared first.
   void append(const hw::TelemetrySample& s) {
+    if (!s.fresh) return;  // a tick without a fresh frame measured nothing (its values are NaN)
     if (!buffer->empty() && s.time < buffer->time(buffer->size() - 1)) {
       buffer->clear();
       clearEvents();

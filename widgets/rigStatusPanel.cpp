@@ -60,6 +60,13 @@ RigStatusPanel::RigStatusPanel(QWidget* parent) : QWidget(parent) {
   }
   top->addLayout(grid);
   auto* form = new QFormLayout;
+  stale_ = new QLabel(QStringLiteral("\u2014 (no run)"));
+  stale_->setWordWrap(true);
+  stale_->setToolTip(
+      QStringLiteral("Ticks whose sensor frame was not fresh (none arrived, or the previous one "
+                     "again): nothing was commanded, and the run records them as gaps (empty "
+                     "values), not as zeros."));
+  form->addRow(QStringLiteral("No fresh frame"), stale_);
   realtime_ = new QLabel(QStringLiteral("\u2014 (no run)"));
   realtime_->setWordWrap(true);
   link_ = new QLabel(QStringLiteral("\u2014 (no run)"));
@@ -95,6 +102,8 @@ void RigStatusPanel::setLimits(const hw::SupervisorLimits& l) {
   band(Stroke2, l.minLvdt, l.maxLvdt);
   band(Current1, -l.maxValveCurrent, l.maxValveCurrent);
   band(Current2, -l.maxValveCurrent, l.maxValveCurrent);
+  stale_->setText(QStringLiteral("0 ticks"));
+  colour(stale_, true);
 }
 
 void RigStatusPanel::setValue(Channel c, double si) {
@@ -118,6 +127,15 @@ void RigStatusPanel::setValue(Channel c, double si) {
 }
 
 void RigStatusPanel::showSample(const hw::TelemetrySample& s) {
+  const std::uint64_t ticks = s.tick + 1;
+  QString stale = QStringLiteral("%1 of %2 ticks").arg(s.staleTicks).arg(ticks);
+  if (s.staleTicks > 0) {
+    stale += QStringLiteral(" (%1 %)").arg(
+        shown(100.0 * static_cast<double>(s.staleTicks) / static_cast<double>(ticks)));
+  }
+  stale_->setText(stale);
+  colour(stale_, s.staleTicks == 0);
+  if (!s.fresh) return;  // nothing measured at this tick: keep the last readouts
   setValue(Angle, s.angle);
   setValue(Velocity, s.velocity);
   setValue(TrackingError, s.desiredAngle - s.angle);
@@ -146,6 +164,7 @@ QString RigStatusPanel::limitText(Channel c) const { return rows_[c].limit->text
 double RigStatusPanel::usedFraction(Channel c) const {
   return rows_[c].hasFraction ? rows_[c].fraction : std::numeric_limits<double>::quiet_NaN();
 }
+QString RigStatusPanel::staleText() const { return stale_->text(); }
 QString RigStatusPanel::realtimeText() const { return realtime_->text(); }
 QString RigStatusPanel::linkText() const { return link_->text(); }
 

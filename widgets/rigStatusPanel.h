@@ -2,8 +2,9 @@
 /// @file rigStatusPanel.h
 /// The rig at a glance while it runs: numeric readouts of the main channels (angle, velocity,
 /// tracking error, forces, force commands, strokes, valve currents), each beside the
-/// supervisor's limit and how much of it is used (red from 90 %); the real-time priority the
-/// control thread got; the link's figures on a networked rig.
+/// supervisor's limit and how much of it is used (red from 90 %); the ticks that had no fresh
+/// sensor frame; the real-time priority the control thread got; the link's figures on a
+/// networked rig.
 
 #include <QString>
 #include <QWidget>
@@ -37,9 +38,11 @@ class RigStatusPanel : public QWidget {
 
   explicit RigStatusPanel(QWidget* parent = nullptr);
 
-  /// The supervisor's limits the readouts are held against.
   void setLimits(const hw::SupervisorLimits& limits);
-  /// The newest sample of the running experiment.
+  /// The supervisor's limits the readouts are held against; clears the stale-tick count (a new
+  /// run starts).
+  /// The newest sample of the running experiment. One without a fresh frame (sample.fresh false)
+  /// updates only the count of stale ticks: the readouts keep the last measured values.
   void showSample(const hw::TelemetrySample& sample);
   /// "granted" or the thread set-up's warning; `ok` false shows it in red.
   void setRealtime(const QString& text, bool ok);
@@ -52,6 +55,9 @@ class RigStatusPanel : public QWidget {
   QString limitText(Channel channel) const;
   /// The fraction of the limit used [0, 1+] (NaN: no limit or no value).
   double usedFraction(Channel channel) const;
+  /// Ticks without a fresh sensor frame, e.g. "0 of 2500 ticks" or "171 of 2500 ticks (6.8 %)"
+  /// (red when any).
+  QString staleText() const;
   QString realtimeText() const;
   QString linkText() const;
 
@@ -68,6 +74,7 @@ class RigStatusPanel : public QWidget {
   };
   void setValue(Channel channel, double siValue);
   Row rows_[kChannels];
+  QLabel* stale_ = nullptr;
   QLabel* realtime_ = nullptr;
   QLabel* link_ = nullptr;
 };

@@ -46,6 +46,7 @@
 #include "hw/networkedRig.h"
 #include "hw/retuneChannel.h"
 #include "hw/safetySupervisor.h"
+#include "hw/startRamp.h"
 #include "hw/telemetry.h"
 #include "widgets/bodeView.h"
 #include "widgets/controllerPanel.h"
@@ -87,6 +88,10 @@ std::string formatNumber(double v, int precision) {
 
 }  // namespace
 
+namespace {
+const char* const kSoftwareVersion = "rigbench workbench 0.1.0";
+}  // namespace
+
 /// One armed or running experiment. Members are destroyed in reverse order: the loop (which joins
 /// its thread) before everything it references.
 struct MainWindow::Run {
@@ -95,6 +100,7 @@ struct MainWindow::Run {
   hw::Telemetry telemetry;
   hw::Telemetry::Ring* ring = nullptr;
   std::unique_ptr<Trajectory> trajectory;
+  std::unique_ptr<hw::StartRamp> ramp;  // the law's trajectory: the move to start, then the run
   std::unique_ptr<JointControlLaw> law;
   std::unique_ptr<hw::SafetySupervisor> supervisor;
   std::unique_ptr<hw::ControlLoop> loop;
@@ -109,6 +115,10 @@ struct MainWindow::Run {
   widgets::ControllerDesignParameters runningPanel;
   widgets::ControllerDesignParameters pendingPanel;
   std::vector<double> frame = std::vector<double>(kRecordedChannelCount);
+  // The wake-up latencies of the drained samples (GUI thread only): the jitter shown while the
+  // run goes; the loop's own statistics replace it at the end.
+  hw::JitterHistogram liveJitter;
+  std::string overrideNote;  // "design check overridden by the operator: ..." (empty: passed)
   bool started = false;
   QElapsedTimer wall;
 };
@@ -325,6 +335,17 @@ void MainWindow::buildActions() {
   fast_ = new QCheckBox(QStringLiteral("as fast as possible"));
   fast_->setToolTip(QStringLiteral("Lockstep backends only: run without the wall clock"));
   bar->addWidget(fast_);
+  // Offered only when the arm was found away from the trajectory's start (at Arm or at the first
+  // frame of a run): a deliberate tick, then Arm again.
+  moveToStart_ = new QCheckBox(QStringLiteral("move to start"));
+  moveToStart_->setObjectName(QStringLiteral("moveToStart"));
+  moveToStart_->setEnabled(false);
+  moveToStart_->setToolTip(
+      QStringLiteral("Offered when the arm is beyond loop.startTolerance of the trajectory's "
+                     "start: the run first moves it there slowly (loop.moveToStartVelocity) and "
+                     "is extended by that move"));
+  bar->addWidget(moveToStart_);
+  connect(moveToStart_, &QCheckBox::toggled, this, [this] { configurationChanged(); });
   backendSelected();
   bar->addSeparator();
 
@@ -465,13 +486,30 @@ void MainWindow::updateDesignViews() {
   if (controller_->isValid(&error)) {
     bode_->setDesigns({controller_->designCurve()});
     nyquist_->setDesigns({controller_->designCurve()});
+    showDesignCheck();
   } else {
+    controller_->setDesignCheck(QStringLiteral("Design check: \u2014 (the design is invalid)"),
+                                false);
     // Never the last valid design beside an invalid panel: what is shown is what would run.
     const std::string reason = "Invalid design, nothing drawn: " + error;
     bode_->showNoDesign(reason);
     nyquist_->showNoDesign(reason);
   }
   configurationChanged();
+}
+
+void MainWindow::showDesignCheck() {
+  // The same check Arm runs (hw::preRunCheck), at the loop rate of the next run.
+  try {
+    const hw::Experiment e = currentExperiment();
+    const hw::PreRunVerdict v = hw::preRunCheck(e);
+    const bool passed = !v.refused && !v.overridden;
+    controller_->setDesignCheck(q("Design check at " + formatNumber(e.loop.rateHz, 6) +
+                                  " Hz: " + (passed ? "passed: " + v.design.reason : v.reason)),
+                                passed);
+  } catch (const std::exception& e) {
+    controller_->setDesignCheck(q(std::string("Design check: not possible: ") + e.what()), false);
+  }
 }
 
 void MainWindow::configurationChanged() {
@@ -513,6 +551,27 @@ void MainWindow::offerPendingRetune() {
     return;
   }
   r.pendingRetune.reset();
+  // The new gains must pass the design check the run was armed with (an override of the run
+  // covers them too): an unstable or too fast retune is refused, the reason beside the gains.
+  std::string refusal;
+  try {
+    hw::Experiment candidate = r.experiment;
+    candidate.law = next;
+    const hw::PreRunVerdict verdict = hw::preRunCheck(candidate);
+    if (verdict.refused) refusal = verdict.reason;
+  } catch (const std::exception& e) {
+    refusal = e.what();
+  }
+  if (!refusal.empty()) {
+    setStatus(QStringLiteral("Not applied while running: ") + q(refusal) +
+                  QStringLiteral(" (the panel shows the running design again)"),
+              true);
+    controller_->setParameters(r.runningPanel);
+    controller_->setDesignCheck(
+        q("Gain change refused while running, the run goes on with the gains shown: " + refusal),
+        false);
+    return;
+  }
   const std::uint64_t id = r.retune->offer(next, &error);
   if (id == 0) {
     setStatus(QStringLiteral("Not applied while running: ") + q(error) +
@@ -557,6 +616,7 @@ hw::Experiment MainWindow::currentExperiment() const {
   e.backend = backend_->currentData().toString().toStdString();
   e.loop.duration = duration_->value();
   e.loop.asFastAsPossible = fast_->isChecked();
+  e.loop.moveToStart = moveToStart_->isEnabled() && moveToStart_->isChecked();
   // The control thread asks for SCHED_FIFO so that the GUI thread cannot delay it (refused
   // without the privilege: the run goes on at normal priority and the status bar says so). No
   // mlockall: it would lock the whole GUI process's memory, not just the loop's.
@@ -576,18 +636,29 @@ bool MainWindow::arm() {
     return false;
   }
   if (!trajectory_->feasible()) {
-    setStatus(QStringLiteral("Refused: the trajectory is infeasible: ") + trajectory_->statusText(),
-              true);
+    const QString text =
+        QStringLiteral("Refused: the trajectory is infeasible: ") + trajectory_->statusText();
+    try {
+      recordRefusal(currentExperiment(), text);
+    } catch (const std::exception&) {
+      // an invalid panel as well: nothing valid to record, the refusal is shown
+    }
+    setStatus(text, true);
     return false;
   }
+  // A valid experiment whose start is refused is recorded as a refused run (an invalid one is
+  // bad input, shown in its panel, and not a run).
+  std::optional<hw::Experiment> checked;
   try {
     auto run = std::make_unique<Run>();
     run->experiment = currentExperiment();
     std::string error;
     if (!run->experiment.isValid(&error)) throw std::invalid_argument(error);
+    checked = run->experiment;
     // The sampled loop must be stable with a crossover the loop rate supports (hw/designCheck.h).
     const hw::PreRunVerdict verdict = hw::preRunCheck(run->experiment);
     if (verdict.refused) throw std::invalid_argument(verdict.reason);
+    if (verdict.overridden) run->overrideNote = verdict.reason;
     run->trajectory = hw::makeTrajectory(run->experiment.trajectory);
     BackendOptions where;
     where.initialAngle = run->trajectory->sample(0.0).position;
@@ -596,29 +667,60 @@ bool MainWindow::arm() {
     run->rig = makeBackend(run->experiment.backend, where);
     // Armed only when the rig answered and its state is known (a networked rig's handshake).
     std::string linkError;
-    if (hw::linkHandshake(*run->rig, &linkError) != Status::Ok) {
+    SensorFrame state;
+    if (hw::linkHandshake(*run->rig, &linkError, &state) != Status::Ok) {
       throw std::runtime_error(linkError);
     }
+    run->ramp =
+        std::make_unique<hw::StartRamp>(*run->trajectory, run->experiment.loop.moveToStartVelocity);
     run->ring = &run->telemetry.addConsumer("gui", 1 << 16);
-    run->law = std::make_unique<JointControlLaw>(run->experiment.law, *run->trajectory);
+    run->law = std::make_unique<JointControlLaw>(run->experiment.law, *run->ramp);
+    if (state.sequence > 0) {
+      // The rig's state is known before anything is energised: where is the arm? (The law
+      // starts afresh at the run's first frame.)
+      run->law->reset(state);
+      JointControlOutput at;
+      run->law->step(state, &at);
+      const double start = run->trajectory->sample(0.0).position;
+      const double tolerance = run->experiment.loop.startTolerance;
+      if (std::isfinite(at.angle) && !(std::fabs(at.angle - start) <= tolerance)) {
+        moveToStart_->setEnabled(true);  // offered
+        if (!run->experiment.loop.moveToStart) {
+          throw std::runtime_error(
+              "the arm is at " + formatNumber(at.angle, 4) + " rad, " +
+              formatNumber(std::fabs(at.angle - start), 4) + " rad from the trajectory's start " +
+              formatNumber(start, 4) +
+              " rad (tolerance loop.startTolerance = " + formatNumber(tolerance, 4) +
+              " rad): tick \"move to start\" to move it there "
+              "first at up to " +
+              formatNumber(run->experiment.loop.moveToStartVelocity, 4) + " rad/s, then arm again");
+        }
+      }
+    }
     run->supervisor = std::make_unique<hw::SafetySupervisor>(run->experiment.limits, *run->rig);
     run->loop = std::make_unique<hw::ControlLoop>(run->experiment.loop, *run->law, *run->supervisor,
                                                   *run->rig, run->telemetry);
     run->retune = std::make_unique<hw::RetuneChannel>(run->experiment.law);
     run->loop->attachRetuneChannel(run->retune.get());
+    run->loop->attachStartRamp(run->ramp.get());  // used when loop.moveToStart is set
     hw::Telemetry::Ring* live = &run->telemetry.addConsumer("live plot", 1 << 15);
     run_ = std::move(run);
     livePlot_->setSampleRateHz(run_->experiment.loop.rateHz);
     livePlot_->attachRing(live);
   } catch (const std::exception& e) {
     releaseRun();
-    setStatus(QStringLiteral("Refused: ") + q(e.what()), true);
+    const QString text = QStringLiteral("Refused: ") + q(e.what());
+    if (checked) recordRefusal(*checked, text);
+    setStatus(text, true);
     updateButtons();
     return false;
   }
+  const bool overridden = !run_->overrideNote.empty();
   setStatus(QStringLiteral("Armed: ") + q(toString(run_->experiment.law.controller)) +
-                QStringLiteral(" on ") + q(run_->experiment.backend),
-            false);
+                QStringLiteral(" on ") + q(run_->experiment.backend) +
+                (overridden ? QStringLiteral(" (") + q(run_->overrideNote) + QLatin1Char(')')
+                            : QString()),
+            overridden);
   updateButtons();
   return true;
 }
@@ -638,15 +740,15 @@ bool MainWindow::start() {
   }
   Run& r = *run_;
   try {
-    db::RunSpec spec;
-    spec.controller = toString(r.experiment.law.controller);
-    spec.configJson = hw::toJson(r.experiment);
-    spec.backend = r.experiment.backend;
-    spec.softwareVersion = "rigbench workbench 0.1.0";
-    spec.sampleRateHz = r.experiment.loop.rateHz;
+    db::RunSpec spec = runSpecFor(r.experiment, kSoftwareVersion);
     spec.tags = {"workbench"};
     r.recorder = std::make_unique<db::RunRecorder>(databasePath_);
     r.recorder->begin(spec, recordedChannels(r.experiment.loop.rateHz));
+    // The override is in the stored experiment; the event puts the reason on the run (as the
+    // command line does).
+    if (!r.overrideNote.empty()) {
+      r.recorder->addEvent({0, 0.0, db::EventKind::Annotation, r.overrideNote, ""});
+    }
     plot_->clear();
     appliedRetunes_ = 0;
     rigStatus_->setLimits(r.experiment.limits);
@@ -669,7 +771,7 @@ bool MainWindow::start() {
     r.started = true;
     r.runningPanel = controller_->parameters();
     // The figures of the last run must not pass for this one's: they are measured at its end.
-    setFitted(jitterLabel_, QStringLiteral("jitter p99 \u2014 (at the end of the run)"));
+    setFitted(jitterLabel_, QStringLiteral("jitter p99 \u2014 (measuring)"));
     jitterLabel_->setToolTip(QString());
     setFitted(overrunLabel_, QStringLiteral("overruns \u2014"));
     r.wall.start();
@@ -783,7 +885,8 @@ void MainWindow::drainTelemetry() {
   bool any = false;
   while (r.ring->tryPop(&s, 1)) {
     any = true;
-    plot_->append(s);
+    if (s.fresh) plot_->append(s);  // a tick without a fresh frame is recorded as a gap
+    if (std::isfinite(s.wakeLatency)) r.liveJitter.record(s.wakeLatency);
     recordedFrame(s, r.frame.data());
     r.recorder->appendFrame(r.frame.data(), r.frame.size());
   }
@@ -814,6 +917,15 @@ void MainWindow::poll() {
   }
   const std::uint64_t drops = r.telemetry.drops(0) + r.recorder->framesDropped();
   setFitted(dropLabel_, QStringLiteral("drops %1").arg(drops));
+  const hw::JitterStats live = r.liveJitter.stats();
+  if (live.samples > 0) {
+    setFitted(jitterLabel_, q("jitter p99 " + formatNumber(live.p99 * 1e6, 4) + " \u00b5s (live)"));
+    jitterLabel_->setToolTip(q("wake-up latency so far (" + std::to_string(live.samples) +
+                               " wake-ups): median " + formatNumber(live.p50 * 1e6, 4) +
+                               " \u00b5s, p99.9 " + formatNumber(live.p999 * 1e6, 4) +
+                               " \u00b5s, max " + formatNumber(live.max * 1e6, 4) + " \u00b5s"));
+  }
+  setFitted(overrunLabel_, QStringLiteral("overruns %1").arg(r.loop->overruns()));
   if (r.supervisor->tripped() || r.supervisor->emergencyStopRequested()) {
     setFitted(supervisorLabel_, QStringLiteral("supervisor: TRIPPING"));
   }
@@ -834,12 +946,18 @@ void MainWindow::finishRun() {
   outcome.status = storedStatus(result.outcome);
   if (result.trip.tripped()) outcome.tripReason = tripText(result.trip);
   if (result.outcome == hw::RunOutcome::Aborted) outcome.tripReason = abortReason_;
+  if (result.outcome == hw::RunOutcome::Refused) {
+    // e.g. the arm away from the trajectory's start: the reason shown is the one recorded
+    outcome.tripReason = "Refused: " + result.warning;
+    r.recorder->addEvent({0, 0.0, db::EventKind::Refusal, outcome.tripReason, ""});
+  }
   abortReason_ = "aborted by the operator";
   outcome.statistics.jitterP50S = result.jitter.p50;
   outcome.statistics.jitterP99S = result.jitter.p99;
   outcome.statistics.jitterP999S = result.jitter.p999;
   outcome.statistics.jitterMaxS = result.jitter.max;
   outcome.statistics.overruns = result.overruns;
+  outcome.statistics.staleTicks = result.staleFrames;
   for (const hw::ConsumerDrops& d : result.drops) outcome.statistics.drops += d.drops;
   try {
     lastRunId_ = r.recorder->finish(outcome);
@@ -876,18 +994,38 @@ void MainWindow::finishRun() {
     supervisorLabel_->setStyleSheet(
         QStringLiteral("QLabel { background: #d00000; color: white; font-weight: bold; }"));
     setStatus(q("Run " + std::to_string(lastRunId_) + " tripped: " + tripText_), true);
+  } else if (result.outcome == hw::RunOutcome::Refused) {
+    // The arm was away from the start at the first frame: offer the move there.
+    if (result.warning.find("refused at the start") != std::string::npos) {
+      moveToStart_->setEnabled(true);
+    }
+    setStatus(q("Run " + std::to_string(lastRunId_) + " refused: " + result.warning), true);
   } else {
     setFitted(supervisorLabel_, QStringLiteral("supervisor: ok"));
     supervisorLabel_->setStyleSheet(QString());
     setStatus(q("Run " + std::to_string(lastRunId_) + " " + hw::toString(result.outcome) + ": " +
-                formatNumber(result.runTime, 4) + " s, " + std::to_string(result.ticks) +
-                " ticks, recorded"),
+                formatNumber(result.runTime, 4) + " s, " + std::to_string(result.ticks) + " ticks" +
+                (result.staleFrames > 0 ? " (" + std::to_string(result.staleFrames) +
+                                              " without a fresh frame, recorded as gaps)"
+                                        : std::string()) +
+                ", recorded"),
               false);
     messageLabel_->setToolTip(q("Database: " + databasePath_));
   }
   releaseRun();
   updateButtons();
   emit runFinished();
+}
+
+void MainWindow::recordRefusal(const hw::Experiment& experiment, const QString& text) {
+  try {
+    db::RunSpec spec = runSpecFor(experiment, kSoftwareVersion);
+    spec.tags = {"workbench"};
+    lastRunId_ = recordRefusedStart(databasePath_, spec, text.toStdString());
+    if (database_) browser_->refresh();
+  } catch (const std::exception& e) {
+    setStatus(QStringLiteral("Recording the refusal failed: ") + q(e.what()), true);
+  }
 }
 
 void MainWindow::setStatus(const QString& text, bool error) {

@@ -156,6 +156,9 @@ class MainWindow : public QMainWindow {
   /// Duration of the next run [s] and whether a lockstep backend runs without the wall clock.
   void setRunDuration(double seconds);
   void setAsFastAsPossible(bool on);
+  /// The "move to start" box: enabled (offered) once the arm was found beyond loop.startTolerance
+  /// of the trajectory's start; ticked, the next run moves it there first (loop.moveToStart).
+  QCheckBox* moveToStartBox() const { return moveToStart_; }
 
  signals:
   /// A run ended (completed, aborted, tripped) and was recorded.
@@ -170,6 +173,7 @@ class MainWindow : public QMainWindow {
   void buildMenus();
   void rememberDatabase() const;  // puts databasePath_ first in the recent list
   void updateDesignViews();
+  void showDesignCheck();       // hw::preRunCheck of the panel's design, beside its gains
   void configurationChanged();  // retunes a running run; re-arms an armed one that has not started
   void offerPendingRetune();    // hands the newest panel gains to the control thread
   void collectRetunes();        // changes the control thread applied -> events, marks, status
@@ -179,6 +183,8 @@ class MainWindow : public QMainWindow {
   void releaseRun();  // detaches the live plot from the run's telemetry, then drops the run  //
                       // telemetry ring -> plot and recorder
   void setStatus(const QString& text, bool error);
+  // Records a refused start (status refused, `text` as its event) and shows it in the browser.
+  void recordRefusal(const hw::Experiment& experiment, const QString& text);
   void updateButtons();
   void saveSettings() const;
   void restoreSettings();
@@ -206,6 +212,7 @@ class MainWindow : public QMainWindow {
   QString daqMapFile_;                  // empty: resources/comedi.toml
   QDoubleSpinBox* duration_ = nullptr;
   QCheckBox* fast_ = nullptr;
+  QCheckBox* moveToStart_ = nullptr;  // offered when the arm is away from the trajectory's start
   QAction* armAction_ = nullptr;
   QAction* startAction_ = nullptr;
   QAction* pauseAction_ = nullptr;

@@ -1,3 +1,15 @@
+// The emulator's headers come before Qt's: Qt defines `signals` as a macro, and the joint
+// simulator has a member of that name.
+#ifdef RIGBENCH_TEST_EMULATOR
+#include <atomic>
+#include <chrono>
+#include <thread>
+
+#include "app/emulator/rigEmulator.h"
+#include "sim/actuatorConfig.h"
+#include "sim/jointConfig.h"
+#endif
+
 #include <algorithm>
 #include <cstdio>
 #include <memory>
@@ -6,6 +18,7 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QCheckBox>
 #include <QDir>
 #include <QDockWidget>
 #include <QElapsedTimer>
@@ -132,10 +145,21 @@ TEST(MainWindow, ASimulatedRunFromTheUiFillsThePlotAndIsRecordedAsCompleted) {
   EXPECT_TRUE(w.jitterText().contains(QStringLiteral("\u00b5s"))) << w.jitterText().toStdString();
   ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
   ASSERT_TRUE(w.start());
-  EXPECT_TRUE(w.jitterText().contains(QStringLiteral("at the end of the run")))
+  EXPECT_TRUE(w.jitterText().contains(QStringLiteral("measuring"))) << w.jitterText().toStdString();
+  // While it runs the field is live: this run's wake-ups so far (it used to wait for the end).
+  {
+    QElapsedTimer t;
+    t.start();
+    while (w.running() && !w.jitterText().contains(QStringLiteral("live")) && t.elapsed() < 20000)
+      QApplication::processEvents(QEventLoop::AllEvents, 20);
+  }
+  EXPECT_TRUE(w.jitterText().contains(QStringLiteral("\u00b5s (live)")))
       << w.jitterText().toStdString();
   ASSERT_TRUE(waitForEnd(w, 30000));
   EXPECT_TRUE(w.jitterText().contains(QStringLiteral("\u00b5s"))) << w.jitterText().toStdString();
+  EXPECT_FALSE(w.jitterText().contains(QStringLiteral("live"))) << w.jitterText().toStdString();
+  // Every tick of the simulator had a fresh frame: the rig status says none was missing.
+  EXPECT_EQ(w.rigStatus()->staleText(), QStringLiteral("0 of %1 ticks").arg(w.lastResult()->ticks));
   // The rig status shows the last sample: the standard move ends at rest at 0 rad, inside the
   // supervisor's angle band, with the priority the control thread got.
   using Rs = widgets::RigStatusPanel;
@@ -716,9 +740,171 @@ TEST(MainWindow, AnUnstableSampledDesignIsRefusedAtArmWithTheReason) {
       << w.statusMessage().toStdString();
   EXPECT_TRUE(w.statusMessage().contains(QStringLiteral("unstable")))
       << w.statusMessage().toStdString();
+  // Beside the gains, before anyone arms: the same check, in red.
+  EXPECT_FALSE(w.controllerPanel()->designCheckOk());
+  EXPECT_TRUE(w.controllerPanel()->designCheckText().contains(QStringLiteral("unstable")))
+      << w.controllerPanel()->designCheckText().toStdString();
+  // The refused start is a refused run (it was stored as nothing, and by the loop as aborted),
+  // with the reason the operator saw as its event.
+  {
+    db::RunDatabase database(f.options().databasePath);
+    const std::vector<db::RunInfo> runs = database.findRuns();
+    ASSERT_EQ(runs.size(), 1u);
+    EXPECT_EQ(runs[0].status, db::RunStatus::Refused);
+    EXPECT_EQ(runs[0].sampleCount, 0u);
+    EXPECT_EQ(runs[0].tripReason, w.statusMessage().toStdString());
+    const std::vector<db::Event> events = database.events(runs[0].id);
+    ASSERT_EQ(events.size(), 1u);
+    EXPECT_EQ(events[0].kind, db::EventKind::Refusal);
+    EXPECT_EQ(events[0].text, w.statusMessage().toStdString());
+    EXPECT_EQ(w.runBrowser()->visibleRunCount(), 1);
+  }
   p.inertiaEstimate = 0.71;
   w.controllerPanel()->setParameters(p);
+  EXPECT_TRUE(w.controllerPanel()->designCheckOk());
+  EXPECT_TRUE(w.controllerPanel()->designCheckText().startsWith(
+      QStringLiteral("Design check at 1000 Hz: passed")))
+      << w.controllerPanel()->designCheckText().toStdString();
   EXPECT_TRUE(w.arm()) << w.statusMessage().toStdString();
+}
+
+#ifdef RIGBENCH_TEST_EMULATOR
+TEST(MainWindow, AnArmAwayFromTheStartIsRefusedThenMovedThereWhenTheOperatorTicksMoveToStart) {
+  application();
+  emulator::EmulatorConfig config;
+  config.rig = sim::loadJointSimulatorConfig(sim::defaultRigFile());
+  config.port = 0;
+  config.initialAngle = 0.1;  // at rest 0.1 rad from the standard trajectory's start (0 rad)
+  emulator::RigEmulator card(config);
+  std::atomic<bool> stop{false};
+  std::thread cardThread([&] { card.run(stop); });
+  struct Join {
+    std::atomic<bool>& stop;
+    std::thread& thread;
+    ~Join() {
+      stop.store(true);
+      thread.join();
+    }
+  } join{stop, cardThread};
+
+  Fixture f;
+  MainWindow w(f.options());
+  w.show();
+  w.setRunDuration(2.5);
+  ASSERT_TRUE(w.selectBackend("emulator", card.address()));
+  EXPECT_FALSE(w.moveToStartBox()->isEnabled());  // nothing to offer yet
+  // Arm reads the rig's state in the handshake: refused, the move offered.
+  EXPECT_FALSE(w.arm());
+  EXPECT_TRUE(w.statusMessage().contains(QStringLiteral("from the trajectory's start")))
+      << w.statusMessage().toStdString();
+  EXPECT_TRUE(w.statusMessage().contains(QStringLiteral("move to start")))
+      << w.statusMessage().toStdString();
+  EXPECT_TRUE(w.moveToStartBox()->isEnabled());
+  EXPECT_FALSE(w.currentExperiment().loop.moveToStart);  // offered, not chosen
+  w.moveToStartBox()->setChecked(true);
+  EXPECT_TRUE(w.currentExperiment().loop.moveToStart);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the handshake's session ends
+  ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
+  ASSERT_TRUE(w.start()) << w.statusMessage().toStdString();
+  ASSERT_TRUE(waitForEnd(w, 30000));
+  ASSERT_TRUE(w.lastResult().has_value());
+  EXPECT_EQ(w.lastResult()->outcome, hw::RunOutcome::Completed)
+      << w.statusMessage().toStdString() << " " << w.lastResult()->warning;
+  // 0.1 rad at up to 0.1 rad/s: the run was extended by the move (about 1 s and more).
+  EXPECT_NE(w.lastResult()->warning.find("moved to the start first"), std::string::npos)
+      << w.lastResult()->warning;
+  EXPECT_GT(w.lastResult()->runTime, 2.5 + 0.9);
+  db::RunDatabase database(f.options().databasePath);
+  const std::vector<db::RunInfo> runs = database.findRuns();
+  ASSERT_EQ(runs.size(), 2u);  // newest first: the run, then the refused start
+  EXPECT_EQ(runs[1].status, db::RunStatus::Refused);
+  EXPECT_EQ(runs[0].status, db::RunStatus::Completed);
+  EXPECT_NE(runs[0].spec.configJson.find("\"moveToStart\": true"), std::string::npos);
+}
+#endif
+
+TEST(MainWindow, TheDesignCheckOverrideAsksFirstIsRedWhileSetAndIsRecordedWithTheRun) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  w.show();
+  w.setRunDuration(2.5);
+  w.setAsFastAsPossible(true);
+  widgets::ControllerDesignParameters p = w.controllerPanel()->parameters();
+  p.controller = ControllerKind::RobustPid;
+  p.inertiaEstimate = 0.07;  // unstable at 1 kHz (|z| = 1.00009)
+  w.controllerPanel()->setParameters(p);
+  QCheckBox* box = w.controllerPanel()->overrideCheckBox();
+  QStringList asked;
+  bool answer = false;
+  w.controllerPanel()->setOverrideQuestion([&](const QString& question) {
+    asked << question;
+    return answer;
+  });
+  box->click();  // "no": nothing overridden
+  ASSERT_EQ(asked.size(), 1);
+  EXPECT_TRUE(asked[0].contains(QStringLiteral("unstable"))) << asked[0].toStdString();
+  EXPECT_FALSE(box->isChecked());
+  EXPECT_FALSE(w.controllerPanel()->overrideDesignCheck());
+  EXPECT_FALSE(w.arm());
+  answer = true;
+  box->click();
+  EXPECT_TRUE(box->isChecked());
+  EXPECT_TRUE(box->styleSheet().contains(QStringLiteral("#d00000")));
+  EXPECT_TRUE(w.controllerPanel()->designCheckText().contains(
+      QStringLiteral("design check overridden by the operator")))
+      << w.controllerPanel()->designCheckText().toStdString();
+  w.grab().save(screenshotPath("mainWindow_overrideDesignCheck.png"));
+  ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
+  ASSERT_TRUE(w.start()) << w.statusMessage().toStdString();
+  ASSERT_TRUE(waitForEnd(w, 30000));
+  db::RunDatabase database(f.options().databasePath);
+  const db::RunInfo run = database.run(w.lastRunId());
+  EXPECT_NE(run.spec.configJson.find("\"overrideDesignCheck\": true"), std::string::npos)
+      << run.spec.configJson;
+  const std::vector<db::Event> events = database.events(run.id);
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events[0].kind, db::EventKind::Annotation);
+  EXPECT_NE(events[0].text.find("design check overridden by the operator"), std::string::npos)
+      << events[0].text;
+  // Clearing never asks, and the box is plain again.
+  box->click();
+  EXPECT_EQ(asked.size(), 2);
+  EXPECT_FALSE(w.controllerPanel()->overrideDesignCheck());
+  EXPECT_TRUE(box->styleSheet().isEmpty());
+}
+
+TEST(MainWindow, AnUnstableOrTooFastRetuneWhileRunningIsRefusedWithTheReasonBesideTheGains) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  w.setRunDuration(30.0);
+  ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
+  ASSERT_TRUE(w.start()) << w.statusMessage().toStdString();
+  const widgets::ControllerDesignParameters running = w.controllerPanel()->parameters();
+  widgets::ControllerDesignParameters p = running;
+  p.pdOmegaN = 1e4;  // Kp = 1e8: crossover far beyond pi/T, unstable at 1 kHz
+  w.controllerPanel()->setParameters(p);
+  EXPECT_TRUE(w.statusMessage().contains(QStringLiteral("the design check failed")))
+      << w.statusMessage().toStdString();
+  // Beside the gains: the reason, in red; the panel shows the gains that run.
+  EXPECT_FALSE(w.controllerPanel()->designCheckOk());
+  EXPECT_TRUE(w.controllerPanel()->designCheckText().contains(QStringLiteral("refused")))
+      << w.controllerPanel()->designCheckText().toStdString();
+  EXPECT_TRUE(w.controllerPanel()->designCheckText().contains(QStringLiteral("pi/T")))
+      << w.controllerPanel()->designCheckText().toStdString();
+  EXPECT_EQ(w.controllerPanel()->parameters().pdOmegaN, running.pdOmegaN);
+  // A change that passes is still applied.
+  p.pdOmegaN = 20.0;
+  w.controllerPanel()->setParameters(p);
+  QElapsedTimer t;
+  t.start();
+  while (w.running() && w.appliedRetunes() == 0 && t.elapsed() < 20000)
+    QApplication::processEvents(QEventLoop::AllEvents, 20);
+  EXPECT_EQ(w.appliedRetunes(), 1);
+  EXPECT_TRUE(w.controllerPanel()->designCheckOk());
+  w.abort();
+  ASSERT_TRUE(waitForEnd(w, 30000));
 }
 
 }  // namespace rigbench::app

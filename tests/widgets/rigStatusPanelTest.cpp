@@ -1,4 +1,5 @@
 #include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -45,6 +46,30 @@ TEST(RigStatusPanel, ReadoutsStandAgainstTheSupervisorsLimits) {
   panel.show();
   QApplication::processEvents();
   EXPECT_TRUE(panel.grab().save(QString::fromStdString(test::screenshotPath("rigStatus.png"))));
+}
+
+TEST(RigStatusPanel, TicksWithoutAFreshFrameAreCountedAndLeaveTheLastReadouts) {
+  test::application();
+  RigStatusPanel panel;
+  panel.setLimits(hw::SupervisorLimits{});
+  EXPECT_EQ(panel.staleText(), QStringLiteral("0 ticks"));
+  hw::TelemetrySample s;
+  s.tick = 999;
+  s.angle = 0.5;
+  panel.showSample(s);
+  EXPECT_EQ(panel.staleText(), QStringLiteral("0 of 1000 ticks"));
+  // 68 of 1000 ticks had no fresh frame (about the 7 % seen on the emulator): the count, in red,
+  // and the readouts keep the last measured angle instead of a NaN or 0.
+  hw::TelemetrySample stale;
+  stale.tick = 999;
+  stale.fresh = false;
+  stale.staleTicks = 68;
+  stale.angle = std::numeric_limits<double>::quiet_NaN();
+  panel.showSample(stale);
+  EXPECT_EQ(panel.staleText(), QStringLiteral("68 of 1000 ticks (6.8 %)"));
+  EXPECT_EQ(panel.valueText(Rs::Angle), QStringLiteral("0.5 rad"));
+  panel.setLimits(hw::SupervisorLimits{});  // the next run starts from 0
+  EXPECT_EQ(panel.staleText(), QStringLiteral("0 ticks"));
 }
 
 }  // namespace

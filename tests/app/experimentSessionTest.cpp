@@ -1,0 +1,100 @@
+// app::ExperimentSession and its recording rules: refused starts are stored as refused runs with
+// the reason as their event, ticks without a fresh frame are stored as gaps (NaN), not zeros.
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include <gtest/gtest.h>
+
+#include <QTemporaryDir>
+
+#include "app/session/experimentSession.h"
+#include "app/session/rigBackends.h"
+#include "db/runDatabase.h"
+
+namespace rigbench::app {
+namespace {
+
+TEST(ExperimentSession, ATickWithoutAFreshFrameIsRecordedAsItsTimeAndNaNElsewhere) {
+  hw::TelemetrySample s;
+  s.time = 1.234;
+  s.tick = 1234;
+  s.angle = 0.5;  // whatever a stale sample carries, it is not recorded as a measurement
+  s.fresh = false;
+  double frame[kRecordedChannelCount];
+  recordedFrame(s, frame);
+  EXPECT_EQ(frame[0], 1.234);
+  for (std::size_t i = 1; i < kRecordedChannelCount; ++i) {
+    EXPECT_TRUE(std::isnan(frame[i])) << recordedChannels(1000.0)[i].name << " = " << frame[i];
+  }
+  s.fresh = true;
+  recordedFrame(s, frame);
+  EXPECT_EQ(frame[4], 0.5);  // gamma
+  EXPECT_EQ(frame[7], 0.0);  // f1_cmd of a fresh sample is what was sent
+}
+
+TEST(ExperimentSession, EachOutcomeIsStoredUnderItsOwnStatus) {
+  EXPECT_EQ(storedStatus(hw::RunOutcome::Completed), db::RunStatus::Completed);
+  EXPECT_EQ(storedStatus(hw::RunOutcome::Aborted), db::RunStatus::Aborted);
+  EXPECT_EQ(storedStatus(hw::RunOutcome::Tripped), db::RunStatus::Tripped);
+  EXPECT_EQ(storedStatus(hw::RunOutcome::Refused), db::RunStatus::Refused);  // was aborted
+}
+
+TEST(ExperimentSession, ADesignRefusedAtArmIsRecordedAsARefusedRunWithTheReasonShown) {
+  QTemporaryDir dir;
+  const std::string path = dir.filePath(QStringLiteral("runs.db")).toStdString();
+  hw::Experiment e;
+  e.law.controller = ControllerKind::Pd;
+  e.law.pd.gains.kp = 1e8;  // crossover about 1e4 rad/s, beyond pi/T at 1 kHz: unstable
+  e.loop.asFastAsPossible = true;
+  e.loop.realtimePriority = false;
+  e.loop.lockMemory = false;
+  const std::unique_ptr<RigInterface> rig = makeBackend("sim", {});
+  SessionOptions options;
+  options.databasePath = path;
+  options.tags = {"cli"};
+  ExperimentSession session(e, *rig, options);
+  const SessionResult result = session.run();
+  ASSERT_EQ(result.result.outcome, hw::RunOutcome::Refused);
+  ASSERT_NE(result.run, 0);
+  db::RunDatabase database(path);
+  const db::RunInfo run = database.run(result.run);
+  EXPECT_EQ(run.status, db::RunStatus::Refused);
+  EXPECT_EQ(run.sampleCount, 0u);
+  EXPECT_EQ(run.tripReason, result.result.warning);
+  EXPECT_EQ(run.spec.tags, std::vector<std::string>{"cli"});
+  EXPECT_EQ(run.spec.backend, "sim");
+  const std::vector<db::Event> events = database.events(result.run);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].kind, db::EventKind::Refusal);
+  EXPECT_EQ(events[0].text, result.result.warning);
+  EXPECT_NE(events[0].text.find("the design check failed"), std::string::npos) << events[0].text;
+}
+
+TEST(ExperimentSession, AnArmAwayFromTheStartIsRecordedAsRefusedNotAborted) {
+  QTemporaryDir dir;
+  const std::string path = dir.filePath(QStringLiteral("runs.db")).toStdString();
+  hw::Experiment e;
+  e.loop.asFastAsPossible = true;
+  e.loop.realtimePriority = false;
+  e.loop.lockMemory = false;
+  BackendOptions where;
+  where.initialAngle = 0.3;  // the standard trajectory starts at 0 rad (measured: 0.2999)
+  const std::unique_ptr<RigInterface> rig = makeBackend("sim", where);
+  SessionOptions options;
+  options.databasePath = path;
+  const SessionResult result = ExperimentSession(e, *rig, options).run();
+  ASSERT_EQ(result.result.outcome, hw::RunOutcome::Refused);
+  db::RunDatabase database(path);
+  const db::RunInfo run = database.run(result.run);
+  EXPECT_EQ(run.status, db::RunStatus::Refused);
+  EXPECT_NE(run.tripReason.find("refused at the start: the arm is at 0.29"), std::string::npos)
+      << run.tripReason;
+  const std::vector<db::Event> events = database.events(result.run);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].kind, db::EventKind::Refusal);
+  EXPECT_EQ(events[0].text, run.tripReason);
+}
+
+}  // namespace
+}  // namespace rigbench::app
