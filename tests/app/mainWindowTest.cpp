@@ -854,7 +854,10 @@ TEST(MainWindow, TheDesignCheckOverrideAsksFirstIsRedWhileSetAndIsRecordedWithTh
   EXPECT_TRUE(w.controllerPanel()->designCheckText().contains(
       QStringLiteral("design check overridden by the operator")))
       << w.controllerPanel()->designCheckText().toStdString();
+  w.resize(1366, 768);
+  QApplication::processEvents();
   w.grab().save(screenshotPath("mainWindow_overrideDesignCheck.png"));
+  w.controllerPanel()->grab().save(screenshotPath("controllerPanel_override.png"));
   ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
   ASSERT_TRUE(w.start()) << w.statusMessage().toStdString();
   ASSERT_TRUE(waitForEnd(w, 30000));
