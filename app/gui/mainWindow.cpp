@@ -529,7 +529,12 @@ void MainWindow::configurationChanged() {
     // An armed run was built from the previous configuration: never start that one. Arm again
     // with the new one (refused, with the reason, if it is invalid or infeasible).
     releaseRun();
-    if (arm()) {
+    // Not the operator's Arm: a refusal here disarms and says why, and is not recorded as a
+    // refused run (every keystroke of an edit would be one).
+    rearming_ = true;
+    const bool armed = arm();
+    rearming_ = false;
+    if (armed) {
       setStatus(QStringLiteral("Re-armed with the changed configuration"), false);
     } else {
       setStatus(
@@ -1018,6 +1023,7 @@ void MainWindow::finishRun() {
 }
 
 void MainWindow::recordRefusal(const hw::Experiment& experiment, const QString& text) {
+  if (rearming_) return;
   try {
     db::RunSpec spec = runSpecFor(experiment, kSoftwareVersion);
     spec.tags = {"workbench"};

@@ -234,6 +234,7 @@ class MainWindow : public QMainWindow {
 
   int appliedRetunes_ = 0;
   bool tripLatched_ = false;
+  bool rearming_ = false;  // arm() called by a configuration change, not by the operator
   std::function<bool(const QString&)> quitQuestion_;
   bool quitConfirmed_ = false;
   std::string abortReason_ = "aborted by the operator";  // of the next aborted run, recorded

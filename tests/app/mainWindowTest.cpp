@@ -823,6 +823,21 @@ TEST(MainWindow, AnArmAwayFromTheStartIsRefusedThenMovedThereWhenTheOperatorTick
 }
 #endif
 
+TEST(MainWindow, AnArmedRunThatAnEditMakesUnarmableIsDisarmedWithoutRecordingARefusal) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
+  widgets::ControllerDesignParameters p = w.controllerPanel()->parameters();
+  p.pdOmegaN = 1e4;  // Kp = 1e8: the design check refuses it
+  w.controllerPanel()->setParameters(p);
+  EXPECT_TRUE(w.statusMessage().startsWith(QStringLiteral("Disarmed")))
+      << w.statusMessage().toStdString();
+  EXPECT_TRUE(db::RunDatabase(f.options().databasePath).findRuns().empty());
+  EXPECT_FALSE(w.arm());  // the operator's Arm is recorded
+  EXPECT_EQ(db::RunDatabase(f.options().databasePath).findRuns().size(), 1u);
+}
+
 TEST(MainWindow, TheDesignCheckOverrideAsksFirstIsRedWhileSetAndIsRecordedWithTheRun) {
   application();
   Fixture f;
