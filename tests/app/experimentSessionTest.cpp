@@ -18,9 +18,6 @@
 #include "app/session/rigBackends.h"
 #include "db/dbTestSupport.h"
 #include "db/runDatabase.h"
-#include "sim/actuatorConfig.h"
-#include "sim/jointConfig.h"
-#include "sim/simulatedRig.h"
 
 namespace rigbench::app {
 namespace {
@@ -34,7 +31,7 @@ TEST(ExperimentSession, ARunWhoseRecordingFailsTripsWithRecordingFailedAndSaysWh
   hw::Experiment experiment;
   experiment.loop.duration = 3.0;
   experiment.loop.asFastAsPossible = false;  // on the wall clock, as at the rig
-  sim::SimulatedRig rig(sim::loadJointSimulatorConfig(sim::defaultRigFile()), 0.0);
+  const std::unique_ptr<RigInterface> rig = makeBackend("sim", BackendOptions{});
 
   db::test::RawDb blocker(path);  // creates the file empty; RunDatabase gives it its schema
   std::atomic<bool> locked{false};
@@ -51,7 +48,7 @@ TEST(ExperimentSession, ARunWhoseRecordingFailsTripsWithRecordingFailedAndSaysWh
       blocker.exec("ROLLBACK");
     });
   };
-  ExperimentSession session(experiment, rig, options);
+  ExperimentSession session(experiment, *rig, options);
   const SessionResult r = session.run();
   ASSERT_TRUE(locked.load());
   release.join();
