@@ -56,3 +56,9 @@ if(TARGET rigbench_core_diagnosis)
   find_package(Boost 1.74 REQUIRED)
   target_link_libraries(rigbench_core_diagnosis PRIVATE PkgConfig::FFTW3 Boost::headers)
 endif()
+
+# calibration: Levenberg-Marquardt by Ceres.
+if(TARGET rigbench_core_calibration)
+  find_package(Ceres REQUIRED)
+  target_link_libraries(rigbench_core_calibration PRIVATE Ceres::ceres)
+endif()

@@ -108,3 +108,8 @@ endif()
 if(TARGET hw_tests AND TARGET rigbench_sim)
   target_link_libraries(hw_tests PRIVATE rigbench_sim)
 endif()
+# The calibration's derivative test checks against Ceres' automatic differentiation.
+if(TARGET core_calibration_tests)
+  find_package(Ceres REQUIRED)
+  target_link_libraries(core_calibration_tests PRIVATE Ceres::ceres)
+endif()
