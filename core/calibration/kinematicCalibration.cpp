@@ -21,22 +21,23 @@ namespace {
 // F_B at one pose with the analytic derivatives of loopClosure.cpp.
 class LoopClosureCost final : public ceres::SizedCostFunction<1, kKinematicParameterCount> {
  public:
-  explicit LoopClosureCost(MeasuredPose pose) : pose_(pose) {}
+  LoopClosureCost(MeasuredPose pose, double weight) : pose_(pose), weight_(weight) {}
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
     const Eigen::Map<const KinematicParameterVector> p(parameters[0]);
     LoopClosureEvaluation e;
     // An unreachable rho1 makes Ceres reject the step rather than follow a complex root.
     if (!evaluateLoopClosure(p, pose_, &e)) return false;
-    residuals[0] = e.residual;
+    residuals[0] = weight_ * e.residual;
     if (jacobians != nullptr && jacobians[0] != nullptr) {
-      for (int i = 0; i < kKinematicParameterCount; ++i) jacobians[0][i] = e.partials(i);
+      for (int i = 0; i < kKinematicParameterCount; ++i) jacobians[0][i] = weight_ * e.partials(i);
     }
     return true;
   }
 
  private:
   MeasuredPose pose_;
+  double weight_;
 };
 
 bool isLength(KinematicParameter p) { return p != KinematicParameter::Psi; }
@@ -159,35 +160,49 @@ KinematicCalibrationResult calibrateKinematics(const std::vector<MeasuredPose>& 
     }
   }
 
-  // Levenberg-Marquardt (Ceres) with the fixed parameters held by a subset manifold.
-  ceres::Problem problem;
-  for (const MeasuredPose& q : poses) {
-    problem.AddResidualBlock(new LoopClosureCost(q), nullptr, p.data());
-  }
+  // Levenberg-Marquardt (Ceres) with the fixed parameters held by a subset manifold. With
+  // LengthNoise weighting each F_B is divided by |dF_B/drho_m| (its sensitivity to the length
+  // noise), so every pose counts as one length measurement: the maximum-likelihood weighting for
+  // equal noise on both lengths, which halves the spread of k1 and rho10 against the thesis'
+  // unweighted F_B. The weights depend on the parameters; they are held during a solve and
+  // recomputed at its end (a few passes).
   std::vector<int> held;
   for (int i = 0; i < kKinematicParameterCount; ++i) {
     if (result.fixed[static_cast<std::size_t>(i)]) held.push_back(i);
-  }
-  if (!held.empty()) {
-    problem.SetManifold(p.data(), new ceres::SubsetManifold(kKinematicParameterCount, held));
   }
   ceres::Solver::Options options;
   options.minimizer_type = ceres::TRUST_REGION;
   options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
   options.linear_solver_type = ceres::DENSE_QR;
   options.max_num_iterations = settings.maxIterations;
-  // F_B is m^2 and vanishes to rounding for exact data: stop on the relative cost change and step.
+  // Exact data make F_B vanish to rounding: stop on the relative cost change and the step only.
   options.function_tolerance = 1e-15;
   options.gradient_tolerance = 1e-30;
   options.parameter_tolerance = 1e-14;
   options.logging_type = ceres::SILENT;
   options.minimizer_progress_to_stdout = false;
   options.num_threads = 1;
-  ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
-  result.converged = summary.termination_type == ceres::CONVERGENCE;
-  result.iterations = static_cast<int>(summary.iterations.size()) - 1;
-  result.solverReport = summary.BriefReport();
+  const bool weighted = settings.weighting == LoopClosureWeighting::LengthNoise;
+  const int passes = weighted ? 3 : 1;
+  result.iterations = 0;
+  for (int pass = 0; pass < passes; ++pass) {
+    ceres::Problem problem;
+    for (const MeasuredPose& q : poses) {
+      LoopClosureEvaluation e;
+      const double weight =
+          weighted && evaluateLoopClosure(p, q, &e) ? 1.0 / e.lengthPartials.norm() : 1.0;
+      problem.AddResidualBlock(new LoopClosureCost(q, weight), nullptr, p.data());
+    }
+    if (!held.empty()) {
+      problem.SetManifold(p.data(), new ceres::SubsetManifold(kKinematicParameterCount, held));
+    }
+    ceres::Solver::Summary summary;
+    ceres::Solve(options, &problem, &summary);
+    result.converged = summary.termination_type == ceres::CONVERGENCE;
+    result.iterations += static_cast<int>(summary.iterations.size()) - 1;
+    result.solverReport = summary.BriefReport();
+    if (!result.converged) break;
+  }
   result.fitted = toJointGeometry(p);
 
   // Residuals, Jacobian of the free parameters, equivalent-length residuals.
@@ -202,7 +217,7 @@ KinematicCalibrationResult calibrateKinematics(const std::vector<MeasuredPose>& 
     if (!evaluateLoopClosure(p, poses[static_cast<std::size_t>(i)], &e)) {
       allReachable = false;
       jacobian.row(i).setZero();
-      gradientNorm(i) = 0.0;
+      gradientNorm(i) = 1.0;  // row is zero; keeps the weighting finite
       continue;
     }
     int column = 0;
@@ -220,13 +235,19 @@ KinematicCalibrationResult calibrateKinematics(const std::vector<MeasuredPose>& 
   result.expectedResidualRms =
       settings.lengthNoiseStd * std::sqrt(static_cast<double>(m - freeCount) / m);
 
-  // Covariance: the sandwich (J^T J)^-1 J^T W J (J^T J)^-1 with W = diag(sigma^2 |dF/drho_m|^2),
-  // the F_B noise of isotropic length noise, on the column-scaled Jacobian (units mix m and rad).
-  Eigen::VectorXd scale = jacobian.colwise().norm().transpose();
+  // Covariance: the sandwich (Jw^T Jw)^-1 Jw^T S Jw (Jw^T Jw)^-1 with Jw = diag(w) J the weighted
+  // Jacobian and S = diag(sigma^2 w^2 |dF/drho_m|^2) the weighted residuals' variance under
+  // isotropic length noise (S = sigma^2 I for LengthNoise weighting). Computed on the
+  // column-scaled Jacobian (the units mix m and rad).
+  Eigen::VectorXd weights = Eigen::VectorXd::Ones(m);
+  if (weighted) weights = gradientNorm.cwiseInverse();
+  const Eigen::MatrixXd weightedJacobian = weights.asDiagonal() * jacobian;
+  const Eigen::VectorXd residualScale = weights.cwiseProduct(gradientNorm);
+  Eigen::VectorXd scale = weightedJacobian.colwise().norm().transpose();
   for (int j = 0; j < freeCount; ++j) {
     if (!(scale(j) > 0.0)) scale(j) = 1.0;
   }
-  const Eigen::MatrixXd scaled = jacobian * scale.cwiseInverse().asDiagonal();
+  const Eigen::MatrixXd scaled = weightedJacobian * scale.cwiseInverse().asDiagonal();
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(scaled, Eigen::ComputeThinU | Eigen::ComputeThinV);
   const Eigen::VectorXd sv = svd.singularValues();
   const double smallest = sv(freeCount - 1);
@@ -237,9 +258,9 @@ KinematicCalibrationResult calibrateKinematics(const std::vector<MeasuredPose>& 
   if (smallest > sv(0) * 1e-15) {
     const Eigen::MatrixXd pinv =
         svd.matrixV() * sv.cwiseInverse().asDiagonal() * svd.matrixU().transpose();
-    const Eigen::MatrixXd weighted = pinv * gradientNorm.asDiagonal();
-    // Per unit length variance; unscale back to parameter units.
-    unitCovariance = scale.cwiseInverse().asDiagonal() * (weighted * weighted.transpose()) *
+    const Eigen::MatrixXd spread = pinv * residualScale.asDiagonal();
+    // Per unit length variance; unscaled back to parameter units.
+    unitCovariance = scale.cwiseInverse().asDiagonal() * (spread * spread.transpose()) *
                      scale.cwiseInverse().asDiagonal();
   }
   const double posteriorVariance = sumSquares / (m - freeCount);

@@ -20,8 +20,17 @@
 
 namespace rigbench {
 
+/// How each pose's F_B is weighted in the least squares.
+enum class LoopClosureWeighting {
+  None,        ///< plain F_B, m^2: the thesis' appendix B
+  LengthNoise  ///< F_B / |dF_B/drho_m|, m: every pose counts as one length measurement
+};
+
 /// Settings of one kinematic calibration fit.
 struct KinematicCalibrationSettings {
+  /// LengthNoise is the maximum-likelihood weighting for equal noise on both lengths; it roughly
+  /// halves the spread of k1 and rho10 against the thesis' plain F_B (docs/calibration.md).
+  LoopClosureWeighting weighting = LoopClosureWeighting::LengthNoise;
   /// Parameters held at their initial value. Must hold at least one length (F_B is nearly
   /// unchanged when the mechanism is scaled, eq. 3.15). The thesis fixes r, then r and k2.
   std::vector<KinematicParameter> fixed = {KinematicParameter::R, KinematicParameter::K2};
@@ -52,8 +61,10 @@ struct KinematicCalibrationResult {
   JointGeometry initial;  ///< the first estimate as given
   JointGeometry start;    ///< the first estimate after making every pose reachable (k1 lowered)
   JointGeometry fitted;   ///< the estimate at the end of the fit
-  std::array<bool, kKinematicParameterCount> fixed{};  ///< held parameters
-  /// A-posteriori standard deviations (from the residual), 0 for fixed ones; m or rad.
+  std::array<bool, kKinematicParameterCount>
+      fixed{};  ///< held parameters
+                /// A-posteriori standard deviations (from the residual), 0 for fixed ones; m or
+                /// rad.
   KinematicParameterVector standardDeviation = KinematicParameterVector::Zero();
   /// Standard deviations predicted from the stated sensor noise, 0 for fixed ones; m or rad.
   KinematicParameterVector predictedStandardDeviation = KinematicParameterVector::Zero();
