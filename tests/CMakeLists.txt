@@ -113,3 +113,7 @@ if(TARGET core_calibration_tests)
   find_package(Ceres REQUIRED)
   target_link_libraries(core_calibration_tests PRIVATE Ceres::ceres)
 endif()
+# session: experiments and procedures run on a backend and recorded (app/session).
+if(TARGET rigbench_session)
+  rigbench_test_suite(session_tests session rigbench_session)
+endif()

@@ -117,6 +117,8 @@ SessionResult ExperimentSession::run() {
     spec.sampleRateHz = experiment_.loop.rateHz;
     spec.notes = options_.notes;
     spec.tags = options_.tags;
+    spec.rigId = options_.rigId;
+    spec.calibrationId = options_.calibrationId;
     out.run = recorder->begin(spec, recordedChannels(experiment_.loop.rateHz));
     // The override is in the stored experiment JSON; the event puts the reason on the run.
     if (verdict.overridden) {

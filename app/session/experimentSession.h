@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,10 @@ struct SessionOptions {
   std::function<void(double, std::uint64_t)> progress;
   /// Extra telemetry consumers (e.g. a live plot) registered before the run: name -> capacity.
   std::function<void(hw::Telemetry&)> addConsumers;
+  /// The rig and the calibration (a parameter set of kind calibration) the run is made with, stored
+  /// with the run (db::RunSpec) so that every run says which calibration it ran with.
+  std::optional<db::RigId> rigId;
+  std::optional<db::ParameterSetId> calibrationId;
 };
 
 struct SessionResult {

@@ -41,8 +41,10 @@ struct KinematicCalibrationSettings {
   /// stated noise explains (>= 1).
   double residualRatioLimit = 3.0;
   /// A length parameter whose standard deviation predicted from the stated noise exceeds this is
-  /// poorly determined, m (> 0). Default: the thesis' 1 mm on the real rig.
-  double lengthStdLimit = 1e-3;
+  /// poorly determined, m (> 0). Default 2.5 mm: a 12-bit rig's quantisation gives about 1.4 mm
+  /// on k1 and rho10 with 50 poses (their difference, which sets the angle, far better), the
+  /// thesis' real rig "within about 1 mm"; with r alone fixed they spread several mm.
+  double lengthStdLimit = 2.5e-3;
   /// The same for psi, rad (> 0). Default: the thesis' 0.001 rad on the real rig.
   double angleStdLimit = 1e-3;
   /// Refuse a fit that leaves a parameter poorly determined (the thesis' case of r alone fixed).

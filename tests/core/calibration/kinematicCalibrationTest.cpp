@@ -275,6 +275,9 @@ TEST(KinematicCalibration, ROnlyFixedNamesThePoorlyDeterminedParametersAndTheCon
   KinematicCalibrationSettings onlyR;
   onlyR.fixed = {KinematicParameter::R};
   onlyR.lengthNoiseStd = 1e-6 / std::sqrt(3.0);
+  // Half a millimetre: with r and k2 fixed these poses determine k1 to about 0.2 mm, with r
+  // alone to about 1.3 mm.
+  onlyR.lengthStdLimit = 0.5e-3;
   KinematicCalibrationSettings both = onlyR;
   both.fixed = {KinematicParameter::R, KinematicParameter::K2};
   const auto poses = noisyPoses(t, 1e-6, &rng);
