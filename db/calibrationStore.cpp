@@ -1,0 +1,264 @@
+#include "db/calibrationStore.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+#include <sqlite3.h>
+
+namespace rigbench::db {
+
+namespace {
+
+constexpr const char* kSchema = "rigbench-calibration/1";
+
+void check(sqlite3* db, int rc, const std::string& what) {
+  if (rc != SQLITE_OK && rc != SQLITE_DONE && rc != SQLITE_ROW) {
+    throw std::runtime_error("calibration store: " + what + ": " + sqlite3_errmsg(db));
+  }
+}
+
+// One prepared statement, finalised on scope exit.
+class Statement {
+ public:
+  Statement(sqlite3* db, const char* sql) : db_(db) {
+    check(db, sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr), sql);
+  }
+  ~Statement() { sqlite3_finalize(stmt_); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+  Statement& bind(int i, std::int64_t v) {
+    check(db_, sqlite3_bind_int64(stmt_, i, v), "bind");
+    return *this;
+  }
+  Statement& bind(int i, const std::string& v) {
+    check(db_, sqlite3_bind_text(stmt_, i, v.c_str(), -1, SQLITE_TRANSIENT), "bind");
+    return *this;
+  }
+  bool step() {
+    const int rc = sqlite3_step(stmt_);
+    check(db_, rc, "step");
+    return rc == SQLITE_ROW;
+  }
+  std::int64_t integer(int column) const { return sqlite3_column_int64(stmt_, column); }
+  std::string text(int column) const {
+    const unsigned char* t = sqlite3_column_text(stmt_, column);
+    return t != nullptr ? reinterpret_cast<const char*>(t) : "";
+  }
+
+ private:
+  sqlite3* db_;
+  sqlite3_stmt* stmt_ = nullptr;
+};
+
+nlohmann::json toJsonValue(const Calibration& c) {
+  nlohmann::json parameters = nlohmann::json::array();
+  for (const CalibratedParameter& p : c.parameters) {
+    parameters.push_back({{"name", p.name},
+                          {"unit", p.unit},
+                          {"value", p.value},
+                          {"std", p.standardDeviation},
+                          {"fixed", p.fixed}});
+  }
+  return {{"schema", kSchema},           {"rig", c.rig},
+          {"procedure", c.procedure},    {"parameters", parameters},
+          {"source_runs", c.sourceRuns}, {"settings", nlohmann::json::parse(c.settingsJson)},
+          {"verdict", c.verdict}};
+}
+
+Calibration fromParameterSet(const ParameterSet& set, const std::string& rigName) {
+  Calibration c;
+  c.id = set.id;
+  c.name = set.name;
+  c.createdAt = set.createdAt;
+  c.rig = rigName;
+  const nlohmann::json j = nlohmann::json::parse(set.content);
+  c.procedure = j.at("procedure").get<std::string>();
+  for (const auto& p : j.at("parameters")) {
+    c.parameters.push_back({p.at("name").get<std::string>(), p.at("unit").get<std::string>(),
+                            p.at("value").get<double>(), p.at("std").get<double>(),
+                            p.at("fixed").get<bool>()});
+  }
+  c.sourceRuns = j.at("source_runs").get<std::vector<RunId>>();
+  c.settingsJson = j.at("settings").dump();
+  if (j.contains("verdict")) c.verdict = j.at("verdict").get<std::string>();
+  return c;
+}
+
+}  // namespace
+
+const CalibratedParameter* Calibration::find(const std::string& parameterName) const {
+  for (const CalibratedParameter& p : parameters) {
+    if (p.name == parameterName) return &p;
+  }
+  return nullptr;
+}
+
+struct CalibrationStore::Impl {
+  sqlite3* db = nullptr;
+};
+
+CalibrationStore::CalibrationStore(RunDatabase& database) : database_(database), impl_(new Impl) {
+  if (database.path() == ":memory:" || database.path().empty()) {
+    delete impl_;
+    throw std::invalid_argument(
+        "calibration store: the run database must be a file (an in-memory database cannot be "
+        "shared with the store's connection)");
+  }
+  const int rc =
+      sqlite3_open_v2(database.path().c_str(), &impl_->db, SQLITE_OPEN_READWRITE, nullptr);
+  if (rc != SQLITE_OK) {
+    const std::string message = impl_->db != nullptr ? sqlite3_errmsg(impl_->db) : "out of memory";
+    sqlite3_close(impl_->db);
+    delete impl_;
+    throw std::runtime_error("calibration store: cannot open " + database.path() + ": " + message);
+  }
+  sqlite3_busy_timeout(impl_->db, database.options().busyTimeoutMs);
+  char* error = nullptr;
+  const int made =
+      sqlite3_exec(impl_->db,
+                   "CREATE TABLE IF NOT EXISTS calibration_use("
+                   "  id INTEGER PRIMARY KEY,"
+                   "  rig_id INTEGER NOT NULL REFERENCES rigs(id),"
+                   "  parameter_set_id INTEGER NOT NULL REFERENCES parameter_sets(id),"
+                   "  since TEXT NOT NULL);"
+                   "CREATE INDEX IF NOT EXISTS calibration_use_rig ON calibration_use(rig_id);",
+                   nullptr, nullptr, &error);
+  if (made != SQLITE_OK) {
+    const std::string message = error != nullptr ? error : "unknown error";
+    sqlite3_free(error);
+    sqlite3_close(impl_->db);
+    delete impl_;
+    throw std::runtime_error("calibration store: cannot create its table in " + database.path() +
+                             ": " + message);
+  }
+}
+
+CalibrationStore::~CalibrationStore() {
+  sqlite3_close(impl_->db);
+  delete impl_;
+}
+
+ParameterSetId CalibrationStore::add(const Calibration& calibration) {
+  if (calibration.rig.empty()) throw std::invalid_argument("calibration.rig: must not be empty");
+  if (calibration.name.empty()) throw std::invalid_argument("calibration.name: must not be empty");
+  if (calibration.procedure.empty()) {
+    throw std::invalid_argument("calibration.procedure: must not be empty");
+  }
+  if (calibration.parameters.empty()) {
+    throw std::invalid_argument("calibration.parameters: must hold at least one parameter");
+  }
+  for (const CalibratedParameter& p : calibration.parameters) {
+    if (p.name.empty()) throw std::invalid_argument("calibration parameter: empty name");
+    if (!std::isfinite(p.value)) {
+      throw std::invalid_argument("calibration parameter " + p.name + " = " +
+                                  std::to_string(p.value) + ": must be finite");
+    }
+    if (!(p.standardDeviation >= 0.0) || !std::isfinite(p.standardDeviation)) {
+      throw std::invalid_argument("calibration parameter " + p.name + ": standard deviation " +
+                                  std::to_string(p.standardDeviation) + " must be finite and >= 0");
+    }
+  }
+  nlohmann::json settings;
+  try {
+    settings = nlohmann::json::parse(calibration.settingsJson);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(std::string("calibration.settings: not JSON: ") + e.what());
+  }
+  if (!settings.is_object()) {
+    throw std::invalid_argument("calibration.settings: must be a JSON object");
+  }
+  for (RunId run : calibration.sourceRuns) {
+    try {
+      database_.run(run);
+    } catch (const std::out_of_range&) {
+      throw std::invalid_argument("calibration.source_runs: run " + std::to_string(run) +
+                                  " does not exist");
+    }
+  }
+  ParameterSet set;
+  set.rigId = database_.findOrAddRig(calibration.rig);
+  set.kind = ParameterSetKind::Calibration;
+  set.name = calibration.name;
+  set.content = toJsonValue(calibration).dump(2);
+  std::string provenance = calibration.procedure + " calibration from run";
+  if (calibration.sourceRuns.size() != 1) provenance += "s";
+  for (std::size_t i = 0; i < calibration.sourceRuns.size(); ++i) {
+    provenance += (i == 0 ? " " : ", ") + std::to_string(calibration.sourceRuns[i]);
+  }
+  set.provenance = provenance;
+  set.createdAt = calibration.createdAt;
+  return database_.addParameterSet(set);
+}
+
+Calibration CalibrationStore::get(ParameterSetId id) const {
+  ParameterSet set;
+  try {
+    set = database_.parameterSet(id);
+  } catch (const std::out_of_range&) {
+    throw std::out_of_range("calibration " + std::to_string(id) + " does not exist");
+  }
+  if (set.kind != ParameterSetKind::Calibration) {
+    throw std::out_of_range("calibration " + std::to_string(id) +
+                            " does not exist (parameter set " + std::to_string(id) +
+                            " is a model parameter set)");
+  }
+  std::string rigName;
+  for (const Rig& r : database_.rigs()) {
+    if (r.id == set.rigId) rigName = r.name;
+  }
+  return fromParameterSet(set, rigName);
+}
+
+std::vector<Calibration> CalibrationStore::list(const std::optional<std::string>& rig) const {
+  std::vector<Calibration> out;
+  for (const Rig& r : database_.rigs()) {
+    if (rig && r.name != *rig) continue;
+    for (const ParameterSet& set : database_.parameterSets(r.id, ParameterSetKind::Calibration)) {
+      out.push_back(fromParameterSet(set, r.name));
+    }
+  }
+  std::sort(out.begin(), out.end(),
+            [](const Calibration& a, const Calibration& b) { return a.id < b.id; });
+  return out;
+}
+
+void CalibrationStore::use(ParameterSetId id) {
+  const Calibration c = get(id);
+  const std::optional<Rig> rig = database_.findRig(c.rig);
+  Statement insert(impl_->db,
+                   "INSERT INTO calibration_use(rig_id, parameter_set_id, since) VALUES (?, ?, ?)");
+  insert.bind(1, rig->id).bind(2, id).bind(3, nowIso8601());
+  insert.step();
+}
+
+std::optional<ParameterSetId> CalibrationStore::inUse(const std::string& rig) const {
+  const std::vector<CalibrationUse> h = history(rig);
+  if (h.empty()) return std::nullopt;
+  return h.back().calibration;
+}
+
+std::vector<CalibrationUse> CalibrationStore::history(const std::string& rig) const {
+  std::vector<CalibrationUse> out;
+  const std::optional<Rig> r = database_.findRig(rig);
+  if (!r) return out;
+  Statement q(impl_->db,
+              "SELECT parameter_set_id, since FROM calibration_use WHERE rig_id = ? ORDER BY id");
+  q.bind(1, r->id);
+  while (q.step()) out.push_back({rig, q.integer(0), q.text(1)});
+  return out;
+}
+
+std::string CalibrationStore::exportJson(ParameterSetId id) const {
+  const Calibration c = get(id);
+  nlohmann::json j = toJsonValue(c);
+  j["id"] = c.id;
+  j["name"] = c.name;
+  j["created_at"] = c.createdAt;
+  const std::optional<ParameterSetId> current = inUse(c.rig);
+  j["in_use"] = current && *current == id;
+  return j.dump(2);
+}
+
+}  // namespace rigbench::db

@@ -1,0 +1,89 @@
+#pragma once
+/// @file calibrationStore.h
+/// Calibrations in the run database: a calibration is a parameter set of kind `calibration`
+/// (db::ParameterSet) whose content is JSON holding the fitted values with their uncertainties,
+/// the runs it was computed from, the procedure and its settings, its verdict and when and on
+/// which rig it was made; the table `calibration_use` (created on first use, beside the run
+/// database's own schema) says which calibration each rig uses, with the history of changes.
+/// docs/calibration.md.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "db/runDatabase.h"
+#include "db/runTypes.h"
+
+namespace rigbench::db {
+
+/// One calibrated parameter.
+struct CalibratedParameter {
+  std::string name;                ///< e.g. "k1"
+  std::string unit;                ///< e.g. "m", "rad"
+  double value = 0.0;              ///< in unit
+  double standardDeviation = 0.0;  ///< in unit; 0 for a fixed parameter
+  bool fixed = false;              ///< held at its measured value during the fit
+};
+
+/// A stored calibration.
+struct Calibration {
+  ParameterSetId id = 0;  ///< 0 until stored
+  std::string rig;        ///< the rig's name (added to the database when new)
+  std::string name;       ///< e.g. "kinematic 2026-12-17T03:40:00Z"
+  std::string procedure;  ///< e.g. "kinematic" (section 3.3)
+  std::vector<CalibratedParameter> parameters;
+  std::vector<RunId> sourceRuns;    ///< the recorded runs it was computed from
+  std::string settingsJson = "{}";  ///< the procedure's and the fit's settings, a JSON object
+  std::string verdict;              ///< the fit's report (residual, condition, verdict)
+  std::string createdAt;            ///< ISO 8601 (UTC); now when left empty on add()
+
+  /// The parameter of this name, or nullptr.
+  const CalibratedParameter* find(const std::string& parameterName) const;
+};
+
+/// A change of the calibration in use.
+struct CalibrationUse {
+  std::string rig;
+  ParameterSetId calibration = 0;
+  std::string since;  ///< ISO 8601 (UTC)
+};
+
+/// Reads and writes calibrations of one run database. Not thread-safe (as RunDatabase).
+class CalibrationStore {
+ public:
+  /// @param database an open, writable run database on a file (not ":memory:": the store keeps
+  ///   its own connection to the same file).
+  /// @throws std::invalid_argument for an in-memory database; std::runtime_error from SQLite.
+  explicit CalibrationStore(RunDatabase& database);
+  ~CalibrationStore();
+  CalibrationStore(const CalibrationStore&) = delete;
+  CalibrationStore& operator=(const CalibrationStore&) = delete;
+
+  /// Stores a calibration; returns its id. Nothing is marked in use.
+  /// @throws std::invalid_argument for an empty rig, name or procedure, no parameters, a
+  ///   non-finite value or a negative or non-finite standard deviation (naming the parameter),
+  ///   settings that are not a JSON object, or an unknown source run.
+  ParameterSetId add(const Calibration& calibration);
+  /// @throws std::out_of_range ("calibration 7 does not exist") for an unknown id or a parameter
+  ///   set that is not a calibration.
+  Calibration get(ParameterSetId id) const;
+  /// Every calibration, oldest first; of one rig when `rig` is given.
+  std::vector<Calibration> list(const std::optional<std::string>& rig = {}) const;
+  /// Makes `id` the calibration in use on its rig (also to go back to an earlier one).
+  /// @throws std::out_of_range for an unknown id.
+  void use(ParameterSetId id);
+  /// The calibration in use on `rig`, if any.
+  std::optional<ParameterSetId> inUse(const std::string& rig) const;
+  /// The changes of the calibration in use on `rig`, oldest first.
+  std::vector<CalibrationUse> history(const std::string& rig) const;
+  /// The calibration as the JSON its parameter set stores (schema rigbench-calibration/1) with
+  /// its id and whether it is in use.
+  std::string exportJson(ParameterSetId id) const;
+
+ private:
+  struct Impl;
+  RunDatabase& database_;
+  Impl* impl_;
+};
+
+}  // namespace rigbench::db

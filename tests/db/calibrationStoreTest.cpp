@@ -1,0 +1,157 @@
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include "db/calibrationStore.h"
+
+namespace rigbench::db {
+namespace {
+
+class CalibrationStoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    path_ = (std::filesystem::temp_directory_path() /
+             ("rigbench-calibration-store-" + std::to_string(::getpid()) + ".db"))
+                .string();
+    std::filesystem::remove(path_);
+  }
+  void TearDown() override {
+    std::filesystem::remove(path_);
+    std::filesystem::remove(path_ + "-wal");
+    std::filesystem::remove(path_ + "-shm");
+    std::filesystem::remove(path_ + "-recording.lock");
+  }
+  RunId recordRun(RunDatabase& db, std::optional<ParameterSetId> calibration = {}) {
+    RunSpec spec;
+    spec.rigId = db.findOrAddRig("joint prototype");
+    spec.calibrationId = calibration;
+    spec.controller = "pd";
+    spec.sampleRateHz = 1000;
+    const RunId run = db.createRun(spec, {{"t", "s", 0}});
+    std::vector<double> t = {0.0, 0.001};
+    db.appendSamples(run, 0, t.size(), {t.data()});
+    db.finishRun(run, RunOutcome{});
+    return run;
+  }
+  static Calibration kinematic(RunId source, double k1) {
+    Calibration c;
+    c.rig = "joint prototype";
+    c.name = "kinematic";
+    c.procedure = "kinematic";
+    c.parameters = {{"k1", "m", k1, 8.8e-4, false},
+                    {"k2", "m", 0.2229, 0.0, true},
+                    {"psi", "rad", 0.627072, 2.3e-4, false}};
+    c.sourceRuns = {source};
+    c.settingsJson = R"({"poses":50,"fixed":["r","k2"]})";
+    c.verdict = "verdict: accepted";
+    return c;
+  }
+  std::string path_;
+};
+
+TEST_F(CalibrationStoreTest, ACalibrationRoundTripsWithValuesUncertaintiesSourcesAndSettings) {
+  RunDatabase db(path_);
+  CalibrationStore store(db);
+  const RunId run = recordRun(db);
+  const ParameterSetId id = store.add(kinematic(run, 0.225325819));
+  const Calibration back = store.get(id);
+  EXPECT_EQ(back.id, id);
+  EXPECT_EQ(back.rig, "joint prototype");
+  EXPECT_EQ(back.procedure, "kinematic");
+  ASSERT_EQ(back.parameters.size(), 3u);
+  EXPECT_EQ(back.find("k1")->value, 0.225325819);  // exact: JSON keeps round-trip precision
+  EXPECT_EQ(back.find("k1")->standardDeviation, 8.8e-4);
+  EXPECT_TRUE(back.find("k2")->fixed);
+  EXPECT_EQ(back.find("psi")->unit, "rad");
+  EXPECT_EQ(back.sourceRuns, std::vector<RunId>{run});
+  EXPECT_EQ(nlohmann::json::parse(back.settingsJson)["poses"], 50);
+  EXPECT_FALSE(back.createdAt.empty());
+  // It is a parameter set of kind calibration, with its provenance.
+  const ParameterSet set = db.parameterSet(id);
+  EXPECT_EQ(set.kind, ParameterSetKind::Calibration);
+  EXPECT_EQ(set.provenance, "kinematic calibration from run " + std::to_string(run));
+}
+
+TEST_F(CalibrationStoreTest, UseMarksOneInUsePerRigAndCanGoBackToAnEarlierOne) {
+  RunDatabase db(path_);
+  CalibrationStore store(db);
+  const RunId run = recordRun(db);
+  const ParameterSetId first = store.add(kinematic(run, 0.2250));
+  const ParameterSetId second = store.add(kinematic(run, 0.2253));
+  EXPECT_FALSE(store.inUse("joint prototype").has_value());
+  store.use(first);
+  EXPECT_EQ(store.inUse("joint prototype"), first);
+  store.use(second);
+  EXPECT_EQ(store.inUse("joint prototype"), second);
+  store.use(first);  // back to the earlier one
+  EXPECT_EQ(store.inUse("joint prototype"), first);
+  const auto h = store.history("joint prototype");
+  ASSERT_EQ(h.size(), 3u);
+  EXPECT_EQ(h[1].calibration, second);
+  EXPECT_EQ(store.list().size(), 2u);
+  EXPECT_TRUE(store.list(std::string("another rig")).empty());
+  EXPECT_TRUE(nlohmann::json::parse(store.exportJson(first))["in_use"].get<bool>());
+  EXPECT_FALSE(nlohmann::json::parse(store.exportJson(second))["in_use"].get<bool>());
+  // A second store on the same file sees the same (the table persists).
+  CalibrationStore again(db);
+  EXPECT_EQ(again.inUse("joint prototype"), first);
+}
+
+TEST_F(CalibrationStoreTest, ARunRecordsTheCalibrationItRanWith) {
+  RunDatabase db(path_);
+  CalibrationStore store(db);
+  const ParameterSetId id = store.add(kinematic(recordRun(db), 0.2253));
+  const RunId run = recordRun(db, id);
+  EXPECT_EQ(db.run(run).spec.calibrationId, id);
+}
+
+TEST_F(CalibrationStoreTest, BadCalibrationsAreRefusedNamingTheFault) {
+  RunDatabase db(path_);
+  CalibrationStore store(db);
+  const RunId run = recordRun(db);
+  Calibration c = kinematic(run, 0.2253);
+  c.parameters[2].standardDeviation = -1.0;
+  try {
+    store.add(c);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("psi"), std::string::npos) << e.what();
+  }
+  c = kinematic(run + 100, 0.2253);
+  try {
+    store.add(c);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("run " + std::to_string(run + 100) + " does not exist"),
+              std::string::npos)
+        << e.what();
+  }
+  c = kinematic(run, std::numeric_limits<double>::quiet_NaN());
+  EXPECT_THROW(store.add(c), std::invalid_argument);
+  c = kinematic(run, 0.2253);
+  c.settingsJson = "[1,2]";
+  EXPECT_THROW(store.add(c), std::invalid_argument);
+  EXPECT_TRUE(store.list().empty());  // nothing half-saved
+  EXPECT_THROW(store.get(99), std::out_of_range);
+  EXPECT_THROW(store.use(99), std::out_of_range);
+  // A model parameter set is no calibration.
+  ParameterSet model;
+  model.rigId = db.findOrAddRig("joint prototype");
+  model.name = "thesis table 3.1";
+  model.content = "{}";
+  const ParameterSetId modelId = db.addParameterSet(model);
+  EXPECT_THROW(store.get(modelId), std::out_of_range);
+}
+
+TEST_F(CalibrationStoreTest, AnInMemoryDatabaseIsRefused) {
+  RunDatabase db(":memory:");
+  EXPECT_THROW(CalibrationStore store(db), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rigbench::db
