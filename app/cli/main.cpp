@@ -1,6 +1,7 @@
 // rigbench-cli: the headless face of the workbench.
 #include <CLI/CLI.hpp>
 
+#include "app/cli/calibrationCommands.h"
 #include "app/cli/databaseCommands.h"
 #include "app/cli/designCommand.h"
 #include "app/cli/diagnoseCommand.h"
@@ -10,6 +11,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"RigBench: workbench for the hydraulic redundant parallel joint (headless)"};
   app.require_subcommand(1);
+  rigbench::cli::addCalibrationCommands(app);
   rigbench::cli::addDesignCommand(app);
   rigbench::cli::addDatabaseCommands(app);
   rigbench::cli::addDiagnoseCommand(app);

@@ -27,6 +27,9 @@ if(TARGET rigbench-cli AND TARGET rigbench_session)
   add_test(NAME Cli.RunRefusesAFailingDesignUnlessOverriddenAndRecordsTheOverride
            COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                    -P "${CMAKE_CURRENT_SOURCE_DIR}/runRefusesAFailingDesign.cmake")
+  add_test(NAME Cli.CalibrateKinematicsStoresUsesComparesAndExportsCalibrations
+           COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+                   -P "${CMAKE_CURRENT_SOURCE_DIR}/calibrationCommands.cmake")
 endif()
 # End to end over loopback with the real rig-emulator (started by withEmulator.sh on a port the
 # kernel picks, so these run in parallel; the helper never leaves an emulator running).

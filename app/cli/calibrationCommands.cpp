@@ -1,0 +1,373 @@
+#include "app/cli/calibrationCommands.h"
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "app/cli/textFormat.h"
+#include "app/session/kinematicCalibrationRun.h"
+#include "app/session/rigBackends.h"
+#include "core/calibration/kinematicCalibration.h"
+#include "core/params/parameterFile.h"
+#include "db/calibrationStore.h"
+#include "db/runDatabase.h"
+#include "sim/jointConfig.h"
+#include "sim/jointExperiments.h"
+
+namespace rigbench::cli {
+
+namespace {
+
+using nlohmann::json;
+
+constexpr int kOk = 0;
+constexpr int kBadInput = 2;
+constexpr int kDatabaseError = 3;
+constexpr int kRunFailed = 5;
+constexpr int kFitRefused = 8;
+
+// A calibration run that could not be fitted (as opposed to a database or rig fault).
+struct RunFailed : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+template <typename Body>
+int guarded(const char* command, Body body) {
+  try {
+    return body();
+  } catch (const RunFailed& e) {
+    std::cerr << "rigbench-cli " << command << ": " << e.what() << "\n";
+    return kRunFailed;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "rigbench-cli " << command << ": " << e.what() << "\n";
+    return kBadInput;
+  } catch (const std::out_of_range& e) {
+    std::cerr << "rigbench-cli " << command << ": " << e.what() << "\n";
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "rigbench-cli " << command << ": " << e.what() << "\n";
+    return kDatabaseError;
+  }
+}
+
+std::string databasePath(const std::string& requested) {
+  const std::string path = requested.empty() ? db::defaultDatabasePath() : requested;
+  const auto parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent);
+  return path;
+}
+
+std::vector<KinematicParameter> parseFixed(const std::string& text) {
+  std::vector<KinematicParameter> fixed;
+  std::stringstream in(text);
+  std::string name;
+  while (std::getline(in, name, ',')) {
+    KinematicParameter p = KinematicParameter::R;
+    if (!parseKinematicParameter(name, &p)) {
+      throw std::invalid_argument("--fixed: '" + name +
+                                  "' is no kinematic parameter: use k1, k2, r, rho10, rho20, psi");
+    }
+    fixed.push_back(p);
+  }
+  return fixed;
+}
+
+// The geometry of a stored kinematic calibration (its parameters over a base geometry).
+JointGeometry geometryOf(const db::Calibration& c, JointGeometry g) {
+  KinematicParameterVector p = toParameterVector(g);
+  for (int j = 0; j < kKinematicParameterCount; ++j) {
+    const db::CalibratedParameter* q =
+        c.find(kinematicParameterName(static_cast<KinematicParameter>(j)));
+    if (q != nullptr) p(j) = q->value;
+  }
+  return toJointGeometry(p);
+}
+
+// -- calibrate kinematics ------------------------------------------------------------------------
+struct CalibrateOptions {
+  std::string db;
+  std::string backend = "sim";
+  std::string parameterFile;
+  std::string rigAddress = "127.0.0.1:47800";
+  std::string rig;  // rig name in the database; default: the backend's name
+  int poses = 50;
+  std::string fixed = "r,k2";
+  double noise = 0.0;  // m; 0: from the LVDT resolution and noise of the parameter file
+  double lowAngle = 0.05;
+  double highAngle = 0.80;
+  bool use = false;
+  std::string name;
+};
+
+json settingsJson(const PoseProcedureSettings& p, const KinematicCalibrationSettings& f,
+                  const std::string& backend) {
+  json fixed = json::array();
+  for (KinematicParameter q : f.fixed) fixed.push_back(kinematicParameterName(q));
+  return {
+      {"backend", backend},
+      {"procedure",
+       {{"poses", p.poses},
+        {"low_angle_rad", p.lowAngle},
+        {"high_angle_rad", p.highAngle},
+        {"move_time_s", p.moveTime},
+        {"dwell_time_s", p.dwellTime},
+        {"samples_per_pose", p.samplesPerPose}}},
+      {"fit",
+       {{"fixed", fixed},
+        {"weighting", f.weighting == LoopClosureWeighting::LengthNoise ? "length_noise" : "none"},
+        {"length_noise_std_m", f.lengthNoiseStd},
+        {"residual_ratio_limit", f.residualRatioLimit},
+        {"length_std_limit_m", f.lengthStdLimit},
+        {"angle_std_limit_rad", f.angleStdLimit}}}};
+}
+
+int runCalibrateKinematics(const CalibrateOptions& o) {
+  return guarded("calibrate kinematics", [&] {
+    const std::string params =
+        o.parameterFile.empty() ? defaultParameterFilePath() : o.parameterFile;
+    const sim::JointSimulatorConfig model = sim::loadJointSimulatorConfig(params);
+    const std::string rigName = o.rig.empty() ? o.backend : o.rig;
+    const std::string path = databasePath(o.db);
+
+    hw::Experiment base;
+    base.backend = o.backend;
+    base.law = sim::standardControlLaw(model, ControllerKind::Pd);
+    base.loop.rateHz = 1.0 / model.controlPeriod;
+    base.loop.asFastAsPossible = o.backend == "sim";
+    std::optional<db::ParameterSetId> inUse;
+    {
+      db::RunDatabase database(path);
+      db::CalibrationStore store(database);
+      inUse = store.inUse(rigName);
+      if (inUse) base.law.geometry = geometryOf(store.get(*inUse), base.law.geometry);
+    }
+
+    app::KinematicCalibrationRunOptions options;
+    options.procedure.poses = o.poses;
+    options.procedure.lowAngle = o.lowAngle;
+    options.procedure.highAngle = o.highAngle;
+    options.fit.fixed = parseFixed(o.fixed);
+    options.fit.lengthNoiseStd =
+        o.noise > 0.0
+            ? o.noise
+            : app::averagedLengthNoise(model.actuator.sensors.lvdtResolution,
+                                       model.sensors.lvdtNoise, options.procedure.samplesPerPose);
+    options.session.databasePath = path;
+    options.session.calibrationId = inUse;
+    options.session.notes = "kinematic calibration, " + std::to_string(o.poses) + " poses";
+    std::string error;
+    if (!options.procedure.isValid(&error)) throw std::invalid_argument(error);
+    if (!options.fit.isValid(&error)) throw std::invalid_argument(error);
+
+    app::BackendOptions backendOptions;
+    backendOptions.parameterFile = params;
+    backendOptions.rigAddress = o.rigAddress;
+    std::unique_ptr<RigInterface> rig = app::makeBackend(o.backend, backendOptions);
+    {
+      db::RunDatabase database(path);
+      options.session.rigId = database.findOrAddRig(rigName);
+    }
+    std::cerr << "calibrate kinematics: " << o.poses << " poses over ["
+              << formatNumber(o.lowAngle, 4) << ", " << formatNumber(o.highAngle, 4) << "] rad on "
+              << rig->name() << ", fixed " << o.fixed << "\n";
+    app::KinematicCalibrationRun run;
+    try {
+      run = app::runKinematicCalibration(base, *rig, options);
+    } catch (const std::runtime_error& e) {
+      throw RunFailed(e.what());
+    }
+    std::cout << "run          " << run.session.run << " (" << run.session.framesRecorded
+              << " frames)\n";
+    std::cout << run.fit.summary();
+    std::cout << "residual per pose (m, as a length):";
+    for (double r : run.fit.lengthResiduals) std::cout << " " << formatNumber(r, 3);
+    std::cout << "\n";
+    if (!run.fit.accepted) {
+      std::cout << "not saved: the fit was refused\n";
+      return kFitRefused;
+    }
+    db::RunDatabase database(path);
+    db::CalibrationStore store(database);
+    db::Calibration c;
+    c.rig = rigName;
+    c.procedure = "kinematic";
+    c.name = o.name.empty() ? "kinematic " + db::nowIso8601().substr(0, 19) : o.name;
+    const KinematicParameterVector values = toParameterVector(run.fit.fitted);
+    for (int j = 0; j < kKinematicParameterCount; ++j) {
+      const auto q = static_cast<KinematicParameter>(j);
+      c.parameters.push_back({kinematicParameterName(q), kinematicParameterUnit(q), values(j),
+                              run.fit.standardDeviation(j),
+                              run.fit.fixed[static_cast<std::size_t>(j)]});
+    }
+    c.sourceRuns = {run.session.run};
+    c.settingsJson = settingsJson(options.procedure, options.fit, o.backend).dump();
+    c.verdict = run.fit.summary();
+    const db::ParameterSetId id = store.add(c);
+    std::cout << "saved        calibration " << id << " for rig '" << rigName << "'";
+    if (o.use) {
+      store.use(id);
+      std::cout << ", now in use";
+    }
+    std::cout << "\n";
+    return kOk;
+  });
+}
+
+// -- calibrations ------------------------------------------------------------------------------
+struct CalibrationsOptions {
+  std::string db;
+  std::string rig;
+  db::ParameterSetId id = 0;
+  db::ParameterSetId against = 0;
+  std::string output;
+  bool json = false;
+};
+
+int runList(const CalibrationsOptions& o) {
+  return guarded("calibrations list", [&] {
+    db::RunDatabase database(databasePath(o.db));
+    db::CalibrationStore store(database);
+    const auto all = store.list(o.rig.empty() ? std::nullopt : std::optional<std::string>(o.rig));
+    std::printf("%6s  %-20s  %-16s  %-10s  %-8s  %-6s  %s\n", "id", "created", "rig", "procedure",
+                "runs", "in use", "name");
+    for (const db::Calibration& c : all) {
+      std::string runs;
+      for (db::RunId r : c.sourceRuns) runs += (runs.empty() ? "" : ",") + std::to_string(r);
+      const auto current = store.inUse(c.rig);
+      std::printf("%6lld  %-20s  %-16s  %-10s  %-8s  %-6s  %s\n", static_cast<long long>(c.id),
+                  c.createdAt.substr(0, 19).c_str(), c.rig.c_str(), c.procedure.c_str(),
+                  runs.c_str(), current && *current == c.id ? "yes" : "", c.name.c_str());
+    }
+    std::printf("%zu calibration(s)\n", all.size());
+    return kOk;
+  });
+}
+
+int runShow(const CalibrationsOptions& o) {
+  return guarded("calibrations show", [&] {
+    db::RunDatabase database(databasePath(o.db));
+    db::CalibrationStore store(database);
+    if (o.json) {
+      std::cout << store.exportJson(o.id) << "\n";
+      return kOk;
+    }
+    const db::Calibration c = store.get(o.id);
+    // The change against the calibration in use (or the one asked for with --against).
+    std::optional<db::Calibration> reference;
+    if (o.against != 0) {
+      reference = store.get(o.against);
+    } else if (const auto current = store.inUse(c.rig); current && *current != c.id) {
+      reference = store.get(*current);
+    }
+    const auto current = store.inUse(c.rig);
+    std::cout << "calibration  " << c.id << " '" << c.name << "' (" << c.procedure << ")"
+              << (current && *current == c.id ? ", in use" : "") << "\nrig          " << c.rig
+              << "\ncreated      " << c.createdAt << "\nfrom runs   ";
+    for (db::RunId r : c.sourceRuns) std::cout << " " << r;
+    std::cout << "\n\nparameter        value          std dev";
+    if (reference) std::cout << "      change vs " << reference->id;
+    std::cout << "\n";
+    for (const db::CalibratedParameter& p : c.parameters) {
+      std::printf("%-8s %14.9g %-3s", p.name.c_str(), p.value, p.unit.c_str());
+      if (p.fixed) {
+        std::printf("  (fixed)    ");
+      } else {
+        std::printf("  %11.3g", p.standardDeviation);
+      }
+      if (reference) {
+        const db::CalibratedParameter* q = reference->find(p.name);
+        if (q != nullptr) std::printf("  %12.3g", p.value - q->value);
+      }
+      std::printf("\n");
+    }
+    std::cout << "\nsettings     " << c.settingsJson << "\n\n" << c.verdict;
+    return kOk;
+  });
+}
+
+int runUse(const CalibrationsOptions& o) {
+  return guarded("calibrations use", [&] {
+    db::RunDatabase database(databasePath(o.db));
+    db::CalibrationStore store(database);
+    store.use(o.id);
+    const db::Calibration c = store.get(o.id);
+    std::cout << "calibration " << c.id << " is now in use on rig '" << c.rig << "'\n";
+    return kOk;
+  });
+}
+
+int runExport(const CalibrationsOptions& o) {
+  return guarded("calibrations export", [&] {
+    db::RunDatabase database(databasePath(o.db));
+    db::CalibrationStore store(database);
+    const std::string text = store.exportJson(o.id);
+    if (o.output.empty() || o.output == "-") {
+      std::cout << text << "\n";
+      return kOk;
+    }
+    std::ofstream file(o.output);
+    file << text << "\n";
+    if (!file) throw std::runtime_error("cannot write " + o.output);
+    std::cout << "wrote " << o.output << "\n";
+    return kOk;
+  });
+}
+
+}  // namespace
+
+void addCalibrationCommands(CLI::App& app) {
+  CLI::App* calibrate =
+      app.add_subcommand("calibrate", "Run a calibration procedure on a rig, fit and store it");
+  calibrate->require_subcommand(1);
+  auto k = std::make_shared<CalibrateOptions>();
+  CLI::App* kin = calibrate->add_subcommand(
+      "kinematics", "Autonomous kinematic calibration (thesis 3.3): poses, dwells, LM fit");
+  kin->add_option("--db", k->db, "Run database (default: " + db::defaultDatabasePath(false) + ")");
+  kin->add_option("--backend", k->backend, "Rig backend: sim, emulator, comedi");
+  kin->add_option("--params", k->parameterFile, "Rig parameter file (TOML)");
+  kin->add_option("--rig-address", k->rigAddress, "HOST:PORT of the rig emulator");
+  kin->add_option("--rig", k->rig, "Rig name in the database (default: the backend's name)");
+  kin->add_option("--poses", k->poses, "Number of poses M (default 50)");
+  kin->add_option("--fixed", k->fixed, "Parameters held at their measured value (default r,k2)");
+  kin->add_option("--noise", k->noise,
+                  "Std of a dwell-averaged length, m (default: from the LVDT resolution/noise)");
+  kin->add_option("--low-angle", k->lowAngle, "First pose, rad (> 0)");
+  kin->add_option("--high-angle", k->highAngle, "Last pose, rad");
+  kin->add_option("--name", k->name, "Name of the stored calibration");
+  kin->add_flag("--use", k->use, "Put the calibration in use once saved");
+  kin->callback([k]() { throw CLI::RuntimeError(runCalibrateKinematics(*k)); });
+
+  CLI::App* cals = app.add_subcommand("calibrations", "The stored calibrations and the one in use");
+  cals->require_subcommand(1);
+  auto o = std::make_shared<CalibrationsOptions>();
+  const std::string dbHelp = "Run database (default: " + db::defaultDatabasePath(false) + ")";
+  CLI::App* list = cals->add_subcommand("list", "List the calibrations");
+  list->add_option("--db", o->db, dbHelp);
+  list->add_option("--rig", o->rig, "Only this rig's");
+  list->callback([o]() { throw CLI::RuntimeError(runList(*o)); });
+  CLI::App* show = cals->add_subcommand("show", "Show a calibration and its change");
+  show->add_option("--db", o->db, dbHelp);
+  show->add_option("id", o->id, "Calibration id")->required();
+  show->add_option("--against", o->against,
+                   "Compare with this calibration (default: the one in use)");
+  show->add_flag("--json", o->json, "As JSON");
+  show->callback([o]() { throw CLI::RuntimeError(runShow(*o)); });
+  CLI::App* use = cals->add_subcommand("use", "Put a calibration in use on its rig");
+  use->add_option("--db", o->db, dbHelp);
+  use->add_option("id", o->id, "Calibration id")->required();
+  use->callback([o]() { throw CLI::RuntimeError(runUse(*o)); });
+  CLI::App* exp = cals->add_subcommand("export", "Write a calibration as JSON");
+  exp->add_option("--db", o->db, dbHelp);
+  exp->add_option("id", o->id, "Calibration id")->required();
+  exp->add_option("-o,--output", o->output, "File (default: standard output)");
+  exp->callback([o]() { throw CLI::RuntimeError(runExport(*o)); });
+}
+
+}  // namespace rigbench::cli

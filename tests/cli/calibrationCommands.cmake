@@ -1,0 +1,72 @@
+# rigbench-cli calibrate kinematics / calibrations list|show|use|export on a scratch database: the
+# simulated rig is calibrated (a recorded run), the fit is stored with its source run, put in use,
+# compared, exported; bad options are refused naming them, and a refused fit saves nothing.
+set(work "${WORK}/cli-calibration")
+file(REMOVE_RECURSE "${work}")
+file(MAKE_DIRECTORY "${work}")
+set(db "${work}/runs.db")
+
+function(run_cli expected_rc)
+  execute_process(COMMAND "${CLI}" ${ARGN} OUTPUT_VARIABLE out ERROR_VARIABLE err
+                  RESULT_VARIABLE rc INPUT_FILE /dev/null)
+  if(NOT rc EQUAL expected_rc)
+    message(FATAL_ERROR "rigbench-cli ${ARGN}: exit ${rc}, expected ${expected_rc}\n${out}\n${err}")
+  endif()
+  set(out "${out}" PARENT_SCOPE)
+  set(err "${err}" PARENT_SCOPE)
+endfunction()
+
+function(expect_in text part)
+  string(FIND "${text}" "${part}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "expected '${part}' in:\n${text}")
+  endif()
+endfunction()
+
+run_cli(2 calibrate kinematics --db "${db}" --fixed r,lambda2)
+expect_in("${err}" "--fixed: 'lambda2' is no kinematic parameter")
+run_cli(2 calibrate kinematics --db "${db}" --poses 3)
+expect_in("${err}" "PoseProcedureSettings.poses = 3: must be >= 6")
+
+# A stated noise far below the rig's 12-bit quantisation: the fit is refused, nothing saved.
+run_cli(8 calibrate kinematics --db "${db}" --poses 20 --noise 1e-8)
+expect_in("${out}" "verdict: REFUSED")
+expect_in("${out}" "times the")
+expect_in("${out}" "not saved")
+run_cli(0 calibrations list --db "${db}")
+expect_in("${out}" "0 calibration(s)")
+
+run_cli(0 calibrate kinematics --db "${db}" --poses 20 --use)
+expect_in("${out}" "verdict: accepted")
+expect_in("${out}" "saved        calibration 1 for rig 'sim', now in use")
+run_cli(0 calibrate kinematics --db "${db}" --poses 20 --name second)
+expect_in("${out}" "saved        calibration 2")
+
+run_cli(0 calibrations list --db "${db}")
+expect_in("${out}" "2 calibration(s)")
+run_cli(0 calibrations show --db "${db}" 2)
+expect_in("${out}" "change vs 1")
+expect_in("${out}" "(fixed)")
+run_cli(0 calibrations use --db "${db}" 2)
+expect_in("${out}" "calibration 2 is now in use on rig 'sim'")
+run_cli(0 calibrations export --db "${db}" 2 -o "${work}/cal.json")
+file(READ "${work}/cal.json" exported)
+string(JSON inUse GET "${exported}" in_use)
+string(JSON procedure GET "${exported}" procedure)
+string(JSON source GET "${exported}" source_runs 0)
+string(JSON k2 GET "${exported}" parameters 1 value)
+if(NOT inUse OR NOT procedure STREQUAL "kinematic" OR source LESS 1)
+  message(FATAL_ERROR "export: in_use ${inUse}, procedure ${procedure}, source ${source}")
+endif()
+# k2 is fixed at the parameter file's 0.2229 m.
+if(NOT k2 EQUAL 0.2229)
+  message(FATAL_ERROR "exported k2 = ${k2}, expected the fixed 0.2229")
+endif()
+# The calibration run is a recorded run tagged calibration; the second ran with calibration 1.
+run_cli(0 list --db "${db}" --tag calibration --json)
+string(JSON runs LENGTH "${out}")
+if(NOT runs EQUAL 3)
+  message(FATAL_ERROR "expected 3 recorded calibration runs, found ${runs}")
+endif()
+run_cli(2 calibrations show --db "${db}" 99)
+expect_in("${err}" "calibration 99 does not exist")
