@@ -49,7 +49,12 @@ PosePlan planPoses(const PoseProcedureSettings& settings) {
     const double gamma =
         settings.lowAngle + (settings.highAngle - settings.lowAngle) * k / (settings.poses - 1);
     plan.angles.push_back(gamma);
-    t += settings.moveTime;
+    // A move of d rad needs at least 2 sqrt(d / a) with blends of a (LSPB); 2.5 leaves a line.
+    // The first move, from wherever the arm rests, is also kept below 0.1 rad/s.
+    const double d = std::abs(gamma - plan.viaAngles.back());
+    double move = std::max(settings.moveTime, 2.5 * std::sqrt(d / settings.blendAcceleration));
+    if (k == 0) move = std::max(move, d / 0.1);
+    t += move;
     plan.viaTimes.push_back(t);
     plan.viaAngles.push_back(gamma);
     t += settings.dwellTime;

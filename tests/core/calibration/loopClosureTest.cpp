@@ -1,4 +1,5 @@
 #include <cmath>
+#include <sstream>
 #include <vector>
 
 #include <ceres/jet.h>
@@ -83,7 +84,9 @@ TEST(LoopClosure, AnalyticPartialsAgreeWithAutomaticDifferentiationTargetC5) {
       }
     }
   }
-  RecordProperty("worstRelativeError", std::to_string(worst));
+  std::ostringstream text;
+  text << worst;
+  RecordProperty("worstRelativeError", text.str());
 }
 
 TEST(LoopClosure, AnalyticPartialsAgreeWithCentralDifferences) {

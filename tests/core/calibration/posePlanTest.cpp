@@ -18,7 +18,8 @@ TEST(PosePlan, PosesSpanTheRangeWithADwellEachAndAWindowAtItsEnd) {
   EXPECT_DOUBLE_EQ(plan.angles.back(), 0.80);
   ASSERT_EQ(plan.viaTimes.size(), 101u);  // start + arrive and leave per pose
   EXPECT_DOUBLE_EQ(plan.viaAngles.front(), 0.0);
-  EXPECT_NEAR(plan.duration, 50 * (0.4 + 0.6), 1e-12);
+  // The first move, 0.05 rad from rest at 0, at 0.1 rad/s: 0.5 s; then 49 moves of 0.4 s.
+  EXPECT_NEAR(plan.duration, 0.5 + 49 * 0.4 + 50 * 0.6, 1e-12);
   for (std::size_t k = 0; k < 50; ++k) {
     EXPECT_DOUBLE_EQ(plan.viaAngles[1 + 2 * k], plan.angles[k]);       // held from arrive ...
     EXPECT_DOUBLE_EQ(plan.viaAngles[2 + 2 * k], plan.angles[k]);       // ... to leave
@@ -26,6 +27,16 @@ TEST(PosePlan, PosesSpanTheRangeWithADwellEachAndAWindowAtItsEnd) {
     EXPECT_GT(plan.windowStart[k], plan.viaTimes[1 + 2 * k]);
     EXPECT_LT(plan.windowEnd[k], plan.viaTimes[2 + 2 * k]);
   }
+}
+
+TEST(PosePlan, AFarStartAndFewPosesGetMovesLongEnoughForTheBlends) {
+  PoseProcedureSettings s;
+  s.poses = 6;
+  s.startAngle = 0.6;  // the arm rests far from the first pose
+  const PosePlan plan = planPoses(s);
+  // 0.55 rad at most 0.1 rad/s: 5.5 s; then 0.15 rad moves need 2.5 sqrt(0.15 / 4) = 0.48 s.
+  EXPECT_NEAR(plan.viaTimes[1], 5.5, 1e-12);
+  EXPECT_NEAR(plan.viaTimes[3] - plan.viaTimes[2], 2.5 * std::sqrt(0.15 / 4.0), 1e-12);
 }
 
 TEST(PosePlan, ADwellTooShortForTheAveragingIsRefusedWithTheNumbers) {
