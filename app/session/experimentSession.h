@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,10 @@ struct SessionOptions {
   std::function<void(hw::Telemetry&)> addConsumers;
   /// How the recorder writes (commit interval, the file's busy timeout, ...).
   db::RecorderOptions recorder;
+  /// The rig and the calibration (a parameter set of kind calibration) the run is made with, stored
+  /// with the run (db::RunSpec) so that every run says which calibration it ran with.
+  std::optional<db::RigId> rigId;
+  std::optional<db::ParameterSetId> calibrationId;
 };
 
 struct SessionResult {
