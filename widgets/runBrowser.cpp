@@ -94,6 +94,10 @@ RunBrowser::RunBrowser(QWidget* parent) : QWidget(parent), impl_(std::make_uniqu
   auto* exportPlotButton = new QPushButton(tr("Export plot…"), top);
   auto* exportDataButton = new QPushButton(tr("Export data…"), top);
   buttons->addWidget(annotateButton);
+  auto* diagnoseButton = new QPushButton(tr("Diagnose selected runs"), top);
+  diagnoseButton->setToolTip(
+      tr("Put the selected runs into the Diagnosis panel (sim-to-real gap diagnosis)"));
+  buttons->addWidget(diagnoseButton);
   buttons->addStretch(1);
   buttons->addWidget(exportPlotButton);
   buttons->addWidget(exportDataButton);
@@ -138,6 +142,10 @@ RunBrowser::RunBrowser(QWidget* parent) : QWidget(parent), impl_(std::make_uniqu
     });
   };
   connect(open, &QPushButton::clicked, this, openSelected);
+  connect(diagnoseButton, &QPushButton::clicked, this, [this] {
+    const std::vector<db::RunId> ids = selectedRuns();
+    if (!ids.empty()) emit diagnoseRequested(ids);
+  });
   connect(impl_->table, &QTableView::doubleClicked, this, openSelected);
   connect(impl_->tolerance, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
           [this, guarded](double v) { guarded([this, v] { impl_->plot->setTolerance(v); }); });
@@ -264,6 +272,15 @@ void RunBrowser::openRuns(const std::vector<db::RunId>& runs) {
   }
   impl_->table->selectionModel()->select(
       selection, QItemSelectionModel::ClearAndSelect | QItemSelectionModel::Rows);
+}
+
+std::vector<db::RunId> RunBrowser::selectedRuns() const {
+  std::vector<db::RunId> ids;
+  for (const QModelIndex& index : impl_->table->selectionModel()->selectedRows()) {
+    ids.push_back(index.data(Qt::UserRole).toLongLong());
+  }
+  std::sort(ids.begin(), ids.end());
+  return ids;
 }
 
 const std::vector<db::RunId>& RunBrowser::openedRuns() const { return impl_->opened; }

@@ -50,6 +50,8 @@ class RunBrowser : public QWidget {
   /// Reviews `runs` (the first is the reference) and selects them in the table.
   /// @throws as ChannelPlot::showRuns.
   void openRuns(const std::vector<db::RunId>& runs);
+  /// The runs selected in the table, in increasing id.
+  std::vector<db::RunId> selectedRuns() const;
   /// The runs in the review pane.
   const std::vector<db::RunId>& openedRuns() const;
 
@@ -69,6 +71,10 @@ class RunBrowser : public QWidget {
   ChannelPlot& channelPlot();
   RunTableModel& model();
   QTableView& table();
+
+ signals:
+  /// "Diagnose selected runs": the selected runs, in increasing id, for the diagnosis panel.
+  void diagnoseRequested(const std::vector<rigbench::db::RunId>& runs);
 
  private:
   struct Impl;

@@ -1,0 +1,1055 @@
+#include "widgets/diagnosisPanel.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QElapsedTimer>
+#include <QFileDialog>
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLineEdit>
+#include <QMessageBox>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QRegularExpression>
+#include <QSpinBox>
+#include <QSplitter>
+#include <QTabWidget>
+#include <QTableWidget>
+#include <QTimer>
+#include <QVBoxLayout>
+#include <qwt_legend.h>
+#include <qwt_plot.h>
+#include <qwt_plot_curve.h>
+#include <qwt_plot_marker.h>
+#include <qwt_plot_zoneitem.h>
+
+#ifdef __linux__
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
+
+#include "widgets/diagnosisFigures.h"
+#include "widgets/nonModalDialogs.h"
+#include "widgets/plotStyle.h"
+
+namespace rigbench::widgets {
+
+using detail::toQString;
+using nlohmann::json;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double num(const json& j, const char* key) {
+  if (!j.is_object() || !j.contains(key) || !j.at(key).is_number()) return kNaN;
+  return j.at(key).get<double>();
+}
+
+/// A number for a table cell: "-" for NaN, else `digits` significant digits.
+QString fmt(double x, int digits = 3) {
+  if (!std::isfinite(x)) return QStringLiteral("-");
+  return QString::number(x, 'g', digits);
+}
+
+QString percent(double fraction) {
+  if (!std::isfinite(fraction)) return QStringLiteral("-");
+  return QString::number(100.0 * fraction, 'f', 1) + QStringLiteral(" %");
+}
+
+QString yesNo(const json& j, const char* key) {
+  if (!j.contains(key) || !j.at(key).is_boolean()) return QStringLiteral("-");
+  return j.at(key).get<bool>() ? QStringLiteral("yes") : QStringLiteral("no");
+}
+
+QTableWidget* makeTable(const QStringList& headers, QWidget* parent) {
+  auto* t = new QTableWidget(0, headers.size(), parent);
+  t->setHorizontalHeaderLabels(headers);
+  t->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  t->setSelectionBehavior(QAbstractItemView::SelectRows);
+  t->verticalHeader()->setVisible(false);
+  t->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  t->horizontalHeader()->setStretchLastSection(true);
+  t->setWordWrap(false);
+  return t;
+}
+
+void setRow(QTableWidget& t, int row, const QStringList& cells) {
+  for (int c = 0; c < cells.size() && c < t.columnCount(); ++c) {
+    auto* item = new QTableWidgetItem(cells[c]);
+    if (c > 0) item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+    t.setItem(row, c, item);
+  }
+}
+
+void appendRow(QTableWidget& t, const QStringList& cells) {
+  const int row = t.rowCount();
+  t.insertRow(row);
+  setRow(t, row, cells);
+}
+
+QString boundsText(const std::map<std::string, ParameterBounds>& bounds, const std::string& key) {
+  const auto b = bounds.find(key);
+  if (b == bounds.end()) return QStringLiteral("-");
+  const QString range =
+      QStringLiteral("[%1, %2]").arg(fmt(b->second.low, 3), fmt(b->second.high, 3));
+  return b->second.factorOfNominal ? range + QStringLiteral(" x nominal") : range;
+}
+
+/// "value +- sigma" of every parameter of a candidate, one line.
+QString parameterSummary(const json& c) {
+  QStringList parts;
+  if (!c.contains("parameters") || !c.at("parameters").is_object()) return {};
+  for (const auto& [k, v] : c.at("parameters").items()) {
+    QString text =
+        toQString(k) + QStringLiteral(" = ") + fmt(v.is_number() ? v.get<double>() : kNaN, 4);
+    const double u = c.contains("uncertainty") ? num(c.at("uncertainty"), k.c_str()) : kNaN;
+    if (std::isfinite(u)) text += QStringLiteral(" \u00b1 ") + fmt(u, 2);
+    parts << text;
+  }
+  return parts.join(QStringLiteral("; "));
+}
+
+QColor verdictColor(const std::string& kind) {
+  if (kind == "none") return QColor(0x1b, 0x7a, 0x2e);
+  if (kind == "unexplained") return QColor(0xb3, 0x5c, 0x00);
+  return QColor(0x1f, 0x4e, 0x9c);
+}
+
+/// One of the localisation plots: curves, floor lines and marked spans (Qwt zone items).
+struct LocalisationPlot {
+  QwtPlot* plot = nullptr;
+  std::vector<QwtPlotItem*> items;
+
+  void clear() {
+    for (QwtPlotItem* i : items) {
+      i->detach();
+      delete i;
+    }
+    items.clear();
+  }
+  void addCurve(const QString& name, const std::vector<double>& x, const std::vector<double>& y,
+                const QColor& color, Qt::PenStyle style) {
+    QVector<QPointF> points;
+    points.reserve(static_cast<int>(std::min(x.size(), y.size())));
+    for (std::size_t k = 0; k < x.size() && k < y.size(); ++k) {
+      if (std::isfinite(x[k]) && std::isfinite(y[k])) points.append(QPointF(x[k], y[k]));
+    }
+    auto* c = new QwtPlotCurve(name);
+    c->setPen(detail::stylePen(color, 1.5, style));
+    c->setRenderHint(QwtPlotItem::RenderAntialiased, true);
+    c->setSamples(points);
+    c->setItemAttribute(QwtPlotItem::Legend, !name.isEmpty());
+    detail::showStyleInLegend(*c);
+    c->attach(plot);
+    items.push_back(c);
+  }
+  void addSpan(double low, double high, const QString& name) {
+    auto* z = new QwtPlotZoneItem;
+    z->setOrientation(Qt::Vertical);
+    z->setInterval(low, high);
+    z->setBrush(QColor(0xe6, 0x9f, 0x00, 60));
+    z->setPen(QPen(QColor(0xe6, 0x9f, 0x00), 1.0));
+    z->setTitle(name);
+    z->setItemAttribute(QwtPlotItem::Legend, !name.isEmpty());
+    z->setZ(-1.0);
+    z->attach(plot);
+    items.push_back(z);
+  }
+};
+
+}  // namespace
+
+struct DiagnosisPanel::Impl {
+  DiagnosisPanel* self = nullptr;
+  db::RunDatabase* database = nullptr;
+  DiagnosisRunner runner;
+  State state = State::Idle;
+  QString status = QStringLiteral("Choose runs in the run browser, then start.");
+  QStringList lines;
+  std::shared_ptr<std::atomic<bool>> cancelFlag;
+  std::thread worker;
+  QElapsedTimer elapsed;
+  QTimer* tick = nullptr;
+  bool hasOutcome = false;
+  DiagnosisOutcome outcome;
+
+  // Inputs.
+  QTableWidget* runs = nullptr;  // run id, name, role (combo)
+  QCheckBox* leaveOneOut = nullptr;
+  QLineEdit* effects = nullptr;
+  QSpinBox* jobs = nullptr;
+  QDoubleSpinBox* fitSeconds = nullptr;
+  QPushButton* start = nullptr;
+  QPushButton* cancel = nullptr;
+  QPushButton* remove = nullptr;
+  QProgressBar* progress = nullptr;
+  QLabel* statusLabel = nullptr;
+  // Results.
+  QLabel* verdict = nullptr;
+  QLabel* summary = nullptr;
+  QTabWidget* tabs = nullptr;
+  QTableWidget* parameters = nullptr;
+  QTableWidget* candidates = nullptr;
+  QComboBox* runChoice = nullptr;
+  QComboBox* channelChoice = nullptr;
+  QTableWidget* channels = nullptr;
+  QTableWidget* findings = nullptr;  // windows and bands
+  QTableWidget* regions = nullptr;
+  QTableWidget* heldOut = nullptr;
+  LocalisationPlot residualPlot, spectrumPlot;
+  QPushButton* exportButton = nullptr;
+  QPushButton* saveFile = nullptr;
+  QPushButton* saveSet = nullptr;
+
+  int rowOf(db::RunId id) const {
+    for (int r = 0; r < runs->rowCount(); ++r) {
+      if (runs->item(r, 0)->data(Qt::UserRole).toLongLong() == id) return r;
+    }
+    return -1;
+  }
+  void setStatus(const QString& text) {
+    status = text;
+    statusLabel->setText(text);
+  }
+  void updateButtons() {
+    const bool running = state == State::Running || state == State::Cancelling;
+    start->setEnabled(!running && runs->rowCount() > 0);
+    cancel->setEnabled(state == State::Running);
+    remove->setEnabled(!running);
+    runs->setEnabled(!running);
+    exportButton->setEnabled(hasOutcome && !running);
+    saveFile->setEnabled(hasOutcome && !running);
+    saveSet->setEnabled(hasOutcome && !running && database != nullptr);
+    progress->setVisible(running);
+  }
+  void joinWorker() {
+    if (worker.joinable()) worker.join();
+  }
+
+  void showRunChoice();
+  void showLocalisation();
+  void showPlots();
+};
+
+DiagnosisPanel::DiagnosisPanel(QWidget* parent) : QWidget(parent), impl_(std::make_unique<Impl>()) {
+  Impl& d = *impl_;
+  d.self = this;
+  auto* layout = new QHBoxLayout(this);
+  auto* splitter = new QSplitter(Qt::Horizontal, this);
+  layout->addWidget(splitter);
+
+  // Left: the runs and the controls.
+  auto* left = new QWidget(splitter);
+  auto* leftLayout = new QVBoxLayout(left);
+  leftLayout->setContentsMargins(0, 0, 0, 0);
+  auto* runsBox = new QGroupBox(QStringLiteral("Runs"), left);
+  auto* runsLayout = new QVBoxLayout(runsBox);
+  d.runs =
+      makeTable({QStringLiteral("Run"), QStringLiteral("Name"), QStringLiteral("Role")}, runsBox);
+  d.runs->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  d.runs->setToolTip(
+      QStringLiteral("Add runs with \"Diagnose selected runs\" in the run browser; "
+                     "choose whether each is diagnosed on or held out."));
+  runsLayout->addWidget(d.runs);
+  auto* runButtons = new QHBoxLayout;
+  d.remove = new QPushButton(QStringLiteral("Remove selected"), runsBox);
+  auto* clear = new QPushButton(QStringLiteral("Clear"), runsBox);
+  runButtons->addWidget(d.remove);
+  runButtons->addWidget(clear);
+  runButtons->addStretch();
+  runsLayout->addLayout(runButtons);
+  d.leaveOneOut = new QCheckBox(QStringLiteral("Leave-one-run-out (no held-out runs)"), runsBox);
+  d.leaveOneOut->setToolTip(
+      QStringLiteral("Every run is diagnosed on; each run is predicted by a fit made without it."));
+  runsLayout->addWidget(d.leaveOneOut);
+  leftLayout->addWidget(runsBox);
+
+  auto* optionsBox = new QGroupBox(QStringLiteral("Options"), left);
+  auto* form = new QFormLayout(optionsBox);
+  d.effects = new QLineEdit(optionsBox);
+  d.effects->setPlaceholderText(QStringLiteral("all of the catalogue"));
+  d.effects->setToolTip(
+      QStringLiteral("Catalogue effects to consider, comma-separated "
+                     "(backlash, resonance, ...); empty: all."));
+  form->addRow(QStringLiteral("Effects:"), d.effects);
+  d.jobs = new QSpinBox(optionsBox);
+  d.jobs->setRange(1, 64);
+  d.jobs->setValue(static_cast<int>(std::max(
+      1U, std::thread::hardware_concurrency() > 1 ? std::thread::hardware_concurrency() - 1 : 1U)));
+  d.jobs->setToolTip(QStringLiteral(
+      "Candidates fitted in parallel. One core is left to the control loop and the GUI."));
+  form->addRow(QStringLiteral("Worker threads:"), d.jobs);
+  d.fitSeconds = new QDoubleSpinBox(optionsBox);
+  d.fitSeconds->setRange(0.0, 1e4);
+  d.fitSeconds->setDecimals(1);
+  d.fitSeconds->setValue(3.0);
+  d.fitSeconds->setSuffix(QStringLiteral(" s"));
+  d.fitSeconds->setToolTip(
+      QStringLiteral("Each diagnosis run is fitted on its first seconds "
+                     "(0: whole runs)."));
+  form->addRow(QStringLiteral("Fit on the first:"), d.fitSeconds);
+  leftLayout->addWidget(optionsBox);
+
+  auto* controls = new QHBoxLayout;
+  d.start = new QPushButton(QStringLiteral("Start diagnosis"), left);
+  d.cancel = new QPushButton(QStringLiteral("Cancel"), left);
+  controls->addWidget(d.start);
+  controls->addWidget(d.cancel);
+  leftLayout->addLayout(controls);
+  d.progress = new QProgressBar(left);
+  d.progress->setRange(0, 0);
+  d.progress->setTextVisible(false);
+  leftLayout->addWidget(d.progress);
+  d.statusLabel = new QLabel(d.status, left);
+  d.statusLabel->setWordWrap(true);
+  d.statusLabel->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  leftLayout->addWidget(d.statusLabel);
+  auto* saveBox = new QGroupBox(QStringLiteral("Save"), left);
+  auto* saveLayout = new QVBoxLayout(saveBox);
+  d.exportButton = new QPushButton(QStringLiteral("Export report (JSON, figures)..."), saveBox);
+  d.saveFile = new QPushButton(QStringLiteral("Save augmented model as file..."), saveBox);
+  d.saveSet = new QPushButton(QStringLiteral("Save augmented model as parameter set..."), saveBox);
+  for (QPushButton* b : {d.exportButton, d.saveFile, d.saveSet}) saveLayout->addWidget(b);
+  leftLayout->addWidget(saveBox);
+  leftLayout->addStretch();
+
+  // Right: the verdict and the results.
+  auto* right = new QWidget(splitter);
+  auto* rightLayout = new QVBoxLayout(right);
+  rightLayout->setContentsMargins(0, 0, 0, 0);
+  d.verdict = new QLabel(QStringLiteral("No diagnosis yet."), right);
+  QFont big = d.verdict->font();
+  big.setPointSizeF(big.pointSizeF() * 1.3);
+  big.setBold(true);
+  d.verdict->setFont(big);
+  d.verdict->setWordWrap(true);
+  d.verdict->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  rightLayout->addWidget(d.verdict);
+  d.summary = new QLabel(right);
+  d.summary->setWordWrap(true);
+  d.summary->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  rightLayout->addWidget(d.summary);
+  d.tabs = new QTabWidget(right);
+  rightLayout->addWidget(d.tabs, 1);
+
+  auto* verdictTab = new QWidget(d.tabs);
+  auto* verdictLayout = new QVBoxLayout(verdictTab);
+  d.parameters = makeTable({QStringLiteral("Parameter"), QStringLiteral("Fitted value"),
+                            QStringLiteral("\u00b1 1 sigma"), QStringLiteral("Search bounds")},
+                           verdictTab);
+  verdictLayout->addWidget(new QLabel(QStringLiteral("Parameters of the verdict:"), verdictTab));
+  verdictLayout->addWidget(d.parameters);
+  d.candidates = makeTable(
+      {QStringLiteral("Rank"), QStringLiteral("Candidate"), QStringLiteral("k"),
+       QStringLiteral("Fit energy"), QStringLiteral("Held-out energy"),
+       QStringLiteral("Held-out NRMSE"), QStringLiteral("Gap explained"),
+       QStringLiteral("Criterion"), QStringLiteral("Parameters (\u00b1 1 sigma) [bounds]")},
+      verdictTab);
+  d.candidates->setToolTip(QStringLiteral(
+      "Energies are mean square residuals over the floor (1 = at the floor). Criterion: "
+      "N_eff ln(held-out energy) + k ln(N_eff), lower is better."));
+  verdictLayout->addWidget(
+      new QLabel(QStringLiteral("Ranked candidates (energy: mean square residual over the floor, "
+                                "1 = at the floor):"),
+                 verdictTab));
+  verdictLayout->addWidget(d.candidates, 1);
+  d.tabs->addTab(verdictTab, QStringLiteral("Verdict and candidates"));
+
+  auto* locTab = new QWidget(d.tabs);
+  auto* locLayout = new QVBoxLayout(locTab);
+  auto* choice = new QHBoxLayout;
+  d.runChoice = new QComboBox(locTab);
+  d.channelChoice = new QComboBox(locTab);
+  choice->addWidget(new QLabel(QStringLiteral("Run:"), locTab));
+  choice->addWidget(d.runChoice, 1);
+  choice->addWidget(new QLabel(QStringLiteral("Plotted channel:"), locTab));
+  choice->addWidget(d.channelChoice);
+  locLayout->addLayout(choice);
+  auto* locSplit = new QSplitter(Qt::Vertical, locTab);
+  auto* tablesTabs = new QTabWidget(locSplit);
+  d.channels = makeTable(
+      {QStringLiteral("Channel"), QStringLiteral("Floor"), QStringLiteral("RMS/floor before"),
+       QStringLiteral("RMS/floor after"), QStringLiteral("Significant before"),
+       QStringLiteral("Significant after"), QStringLiteral("NRMSE before"),
+       QStringLiteral("NRMSE after"), QStringLiteral("White after")},
+      tablesTabs);
+  tablesTabs->addTab(d.channels, QStringLiteral("Channels vs floor"));
+  d.findings =
+      makeTable({QStringLiteral("Where"), QStringLiteral("Channel"), QStringLiteral("From"),
+                 QStringLiteral("To"), QStringLiteral("Peak/floor"), QStringLiteral("Score"),
+                 QStringLiteral("Shrink after")},
+                tablesTabs);
+  tablesTabs->addTab(d.findings, QStringLiteral("Time windows and frequency bands"));
+  d.regions =
+      makeTable({QStringLiteral("Channel"), QStringLiteral("Region"), QStringLiteral("Range"),
+                 QStringLiteral("Samples"), QStringLiteral("RMS/floor before"),
+                 QStringLiteral("RMS/floor after"), QStringLiteral("Score")},
+                tablesTabs);
+  tablesTabs->addTab(d.regions, QStringLiteral("Operating regions"));
+  auto* plots = new QWidget(locSplit);
+  auto* plotsLayout = new QHBoxLayout(plots);
+  plotsLayout->setContentsMargins(0, 0, 0, 0);
+  d.residualPlot.plot = new QwtPlot(plots);
+  d.spectrumPlot.plot = new QwtPlot(plots);
+  detail::applyThesisStyle(*d.residualPlot.plot, "time [s]", "residual", true);
+  detail::applyThesisStyle(*d.spectrumPlot.plot, "frequency [Hz]", "residual PSD [dB]", true);
+  detail::setLogX(*d.spectrumPlot.plot);
+  for (QwtPlot* p : {d.residualPlot.plot, d.spectrumPlot.plot}) {
+    p->setMinimumSize(300, 220);
+    plotsLayout->addWidget(p);
+  }
+  locLayout->addWidget(locSplit, 1);
+  d.tabs->addTab(locTab, QStringLiteral("Localisation"));
+
+  d.heldOut = makeTable(
+      {QStringLiteral("Run"), QStringLiteral("Channel"), QStringLiteral("NRMSE before"),
+       QStringLiteral("NRMSE after"), QStringLiteral("Fit % before"), QStringLiteral("Fit % after"),
+       QStringLiteral("Energy before"), QStringLiteral("Energy after")},
+      d.tabs);
+  d.tabs->addTab(d.heldOut, QStringLiteral("Held-out runs before/after"));
+  splitter->setStretchFactor(0, 0);
+  splitter->setStretchFactor(1, 1);
+  splitter->setSizes({360, 1000});
+
+  d.tick = new QTimer(this);
+  d.tick->setInterval(500);
+  connect(d.tick, &QTimer::timeout, this, [this] {
+    Impl& i = *impl_;
+    const QString last = i.lines.isEmpty() ? QStringLiteral("starting") : i.lines.back();
+    i.setStatus(QStringLiteral("%1 (%2 s): %3")
+                    .arg(i.state == State::Cancelling ? QStringLiteral("Cancelling")
+                                                      : QStringLiteral("Running"))
+                    .arg(i.elapsed.elapsed() / 1000)
+                    .arg(last));
+  });
+
+  connect(d.start, &QPushButton::clicked, this, [this] { start(); });
+  connect(d.cancel, &QPushButton::clicked, this, [this] { cancel(); });
+  connect(d.remove, &QPushButton::clicked, this, [this] {
+    Impl& i = *impl_;
+    QList<int> rows;
+    for (const QModelIndex& index : i.runs->selectionModel()->selectedRows()) {
+      rows << index.row();
+    }
+    std::sort(rows.begin(), rows.end(), std::greater<>());
+    for (int r : rows) i.runs->removeRow(r);
+    i.updateButtons();
+  });
+  connect(clear, &QPushButton::clicked, this, [this] { clearRuns(); });
+  connect(d.runChoice, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
+          [this](int) { impl_->showLocalisation(); });
+  connect(d.channelChoice, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
+          [this](int) { impl_->showPlots(); });
+  connect(d.exportButton, &QPushButton::clicked, this, [this] {
+    // Non-modal like every dialog of the workbench: the emergency stop stays clickable.
+    auto* dialog = new QFileDialog(this, QStringLiteral("Export the diagnosis report"));
+    dialog->setAttribute(Qt::WA_DeleteOnClose);
+    dialog->setFileMode(QFileDialog::Directory);
+    dialog->setOption(QFileDialog::ShowDirsOnly);
+    dialog->setOption(QFileDialog::DontUseNativeDialog);
+    dialog->setWindowModality(Qt::NonModal);
+    connect(dialog, &QFileDialog::fileSelected, this, [this](const QString& dir) {
+      try {
+        exportReport(dir.toStdString());
+        impl_->setStatus(QStringLiteral("Report written to ") + dir);
+      } catch (const std::exception& e) {
+        showMessage(this, QMessageBox::Warning, QStringLiteral("Export failed"),
+                    toQString(e.what()));
+      }
+    });
+    dialog->show();
+  });
+  connect(d.saveFile, &QPushButton::clicked, this, [this] {
+    askFile(this, true, QStringLiteral("Save the augmented model"),
+            QStringLiteral("augmented.toml"), QStringLiteral("Parameter files (*.toml)"),
+            [this](const QString& path) {
+              try {
+                saveAugmentedFile(path.toStdString());
+                impl_->setStatus(QStringLiteral("Augmented model written to ") + path);
+              } catch (const std::exception& e) {
+                showMessage(this, QMessageBox::Warning, QStringLiteral("Save failed"),
+                            toQString(e.what()));
+              }
+            });
+  });
+  connect(d.saveSet, &QPushButton::clicked, this, [this] {
+    askText(this, QStringLiteral("Save as parameter set"),
+            QStringLiteral("Name of the parameter set (the augmented model):"),
+            [this](const QString& name) {
+              try {
+                const db::ParameterSetId id = saveAugmentedParameterSet(name.toStdString());
+                impl_->setStatus(QStringLiteral("Saved as parameter set %1").arg(id));
+              } catch (const std::exception& e) {
+                showMessage(this, QMessageBox::Warning, QStringLiteral("Save failed"),
+                            toQString(e.what()));
+              }
+            });
+  });
+  d.updateButtons();
+}
+
+DiagnosisPanel::~DiagnosisPanel() {
+  if (impl_->cancelFlag) *impl_->cancelFlag = true;
+  impl_->joinWorker();
+}
+
+void DiagnosisPanel::setDatabase(db::RunDatabase* database) {
+  // The listed ids belong to the previous database.
+  if (database != impl_->database && !busy()) impl_->runs->setRowCount(0);
+  impl_->database = database;
+  impl_->updateButtons();
+}
+
+void DiagnosisPanel::setRunner(DiagnosisRunner runner) { impl_->runner = std::move(runner); }
+
+void DiagnosisPanel::addRuns(const std::vector<db::RunId>& runs, bool diagnoseOn) {
+  Impl& d = *impl_;
+  for (db::RunId id : runs) {
+    int row = d.rowOf(id);
+    if (row < 0) {
+      row = d.runs->rowCount();
+      d.runs->insertRow(row);
+      auto* idItem = new QTableWidgetItem(QString::number(id));
+      idItem->setData(Qt::UserRole, static_cast<qlonglong>(id));
+      d.runs->setItem(row, 0, idItem);
+      QString name;
+      if (d.database != nullptr) {
+        try {
+          const db::RunSpec spec = d.database->run(id).spec;
+          name = toQString(spec.controller + ", " + spec.startedAt);
+        } catch (const std::exception& e) {
+          name = QStringLiteral("(not in the database)");
+        }
+      }
+      d.runs->setItem(row, 1, new QTableWidgetItem(name));
+      auto* role = new QComboBox(d.runs);
+      role->addItems({QStringLiteral("diagnose on"), QStringLiteral("hold out")});
+      d.runs->setCellWidget(row, 2, role);
+    }
+    auto* role = qobject_cast<QComboBox*>(d.runs->cellWidget(row, 2));
+    role->setCurrentIndex(diagnoseOn ? 0 : 1);
+  }
+  d.updateButtons();
+}
+
+void DiagnosisPanel::clearRuns() {
+  if (busy()) return;
+  impl_->runs->setRowCount(0);
+  impl_->updateButtons();
+}
+
+DiagnosisRequest DiagnosisPanel::request() const {
+  const Impl& d = *impl_;
+  DiagnosisRequest r;
+  const bool loro = d.leaveOneOut->isChecked();
+  for (int row = 0; row < d.runs->rowCount(); ++row) {
+    const db::RunId id = d.runs->item(row, 0)->data(Qt::UserRole).toLongLong();
+    const auto* role = qobject_cast<QComboBox*>(d.runs->cellWidget(row, 2));
+    if (loro || role->currentIndex() == 0) {
+      r.diagnosis.push_back(id);
+    } else {
+      r.heldOut.push_back(id);
+    }
+  }
+  for (const QString& e : d.effects->text().split(QLatin1Char(','), Qt::SkipEmptyParts)) {
+    if (!e.trimmed().isEmpty()) r.effects.push_back(e.trimmed().toStdString());
+  }
+  r.jobs = d.jobs->value();
+  r.fitSeconds = d.fitSeconds->value();
+  return r;
+}
+
+void DiagnosisPanel::setLeaveOneRunOut(bool on) { impl_->leaveOneOut->setChecked(on); }
+
+void DiagnosisPanel::setEffects(const std::vector<std::string>& effects) {
+  QStringList list;
+  for (const auto& e : effects) list << toQString(e);
+  impl_->effects->setText(list.join(QStringLiteral(", ")));
+}
+
+void DiagnosisPanel::setJobs(int jobs) { impl_->jobs->setValue(jobs); }
+void DiagnosisPanel::setFitSeconds(double seconds) { impl_->fitSeconds->setValue(seconds); }
+
+bool DiagnosisPanel::start() {
+  Impl& d = *impl_;
+  if (busy()) {
+    d.setStatus(QStringLiteral("A diagnosis is running: cancel it first."));
+    return false;
+  }
+  if (!d.runner) {
+    d.setStatus(QStringLiteral("The diagnosis is not available here (no runner)."));
+    return false;
+  }
+  const DiagnosisRequest req = request();
+  if (req.diagnosis.empty()) {
+    d.setStatus(
+        QStringLiteral("No run to diagnose on: add runs from the run browser and mark at "
+                       "least one \"diagnose on\"."));
+    return false;
+  }
+  if (req.diagnosis.size() == 1 && req.heldOut.empty()) {
+    d.setStatus(
+        QStringLiteral("One run and nothing held out: hold out a second run, or diagnose "
+                       "on two or more runs with leave-one-run-out."));
+    return false;
+  }
+  d.joinWorker();
+  d.lines.clear();
+  d.cancelFlag = std::make_shared<std::atomic<bool>>(false);
+  d.state = State::Running;
+  d.elapsed.start();
+  d.tick->start();
+  d.setStatus(QStringLiteral("Running: starting"));
+  d.updateButtons();
+  std::shared_ptr<std::atomic<bool>> flag = d.cancelFlag;
+  DiagnosisRunner runner = d.runner;
+  d.worker = std::thread([this, flag, runner, req] {
+#ifdef __linux__
+    // Below the GUI and far below the control thread; the engine's job threads inherit it.
+    setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 10);
+#endif
+    const DiagnosisProgress progress = [this](const std::string& line) {
+      QMetaObject::invokeMethod(
+          this,
+          [this, text = QString::fromStdString(line)] {
+            impl_->lines << text;
+            emit progressed(text);
+          },
+          Qt::QueuedConnection);
+    };
+    auto outcome = std::make_shared<DiagnosisOutcome>();
+    QString error;
+    try {
+      *outcome = runner(req, *flag, progress);
+    } catch (const std::exception& e) {
+      error = QString::fromStdString(e.what());
+      if (error.isEmpty()) error = QStringLiteral("unknown error");
+    } catch (...) {
+      error = QStringLiteral("unknown error");
+    }
+    const bool cancelled = flag->load();
+    QMetaObject::invokeMethod(
+        this,
+        [this, outcome, error, cancelled] {
+          Impl& i = *impl_;
+          i.joinWorker();
+          i.tick->stop();
+          const double seconds = static_cast<double>(i.elapsed.elapsed()) / 1000.0;
+          if (cancelled) {
+            i.state = State::Cancelled;
+            i.setStatus(
+                QStringLiteral("Cancelled after %1 s; nothing was saved.").arg(seconds, 0, 'f', 1));
+          } else if (!error.isEmpty()) {
+            i.state = State::Failed;
+            i.setStatus(QStringLiteral("Diagnosis failed: ") + error);
+          } else {
+            try {
+              showOutcome(*outcome);
+              i.state = State::Finished;
+              i.setStatus(QStringLiteral("Finished in %1 s.").arg(seconds, 0, 'f', 1));
+            } catch (const std::exception& e) {
+              i.state = State::Failed;
+              i.setStatus(QStringLiteral("Diagnosis failed: ") + toQString(e.what()));
+            }
+          }
+          i.updateButtons();
+          emit diagnosisEnded();
+        },
+        Qt::QueuedConnection);
+  });
+  return true;
+}
+
+void DiagnosisPanel::cancel() {
+  Impl& d = *impl_;
+  if (d.state != State::Running || !d.cancelFlag) return;
+  *d.cancelFlag = true;
+  d.state = State::Cancelling;
+  d.setStatus(QStringLiteral("Cancelling: the diagnosis stops at its next simulation."));
+  d.updateButtons();
+}
+
+DiagnosisPanel::State DiagnosisPanel::state() const { return impl_->state; }
+bool DiagnosisPanel::busy() const {
+  return impl_->state == State::Running || impl_->state == State::Cancelling;
+}
+QString DiagnosisPanel::statusText() const { return impl_->status; }
+QStringList DiagnosisPanel::progressLines() const { return impl_->lines; }
+bool DiagnosisPanel::hasOutcome() const { return impl_->hasOutcome; }
+const DiagnosisOutcome& DiagnosisPanel::outcome() const { return impl_->outcome; }
+
+void DiagnosisPanel::showOutcome(const DiagnosisOutcome& outcome) {
+  const json& r = outcome.report;
+  if (!r.is_object() || reportText(r, "schema") != "rigbench-diagnosis/1") {
+    throw std::invalid_argument(
+        "DiagnosisPanel: the report is not a rigbench-diagnosis/1 document");
+  }
+  if (!r.contains("verdict") || !r.at("verdict").is_object() || !r.at("verdict").contains("kind")) {
+    throw std::invalid_argument("DiagnosisPanel: the report has no verdict.kind");
+  }
+  Impl& d = *impl_;
+  d.outcome = outcome;
+  d.hasOutcome = true;
+  const json& v = d.outcome.report.at("verdict");
+  const std::string kind = reportText(v, "kind");
+  QStringList effects;
+  if (v.contains("effects")) {
+    for (const json& e : v.at("effects")) effects << toQString(e.get<std::string>());
+  }
+  QString headline = QStringLiteral("Verdict: ") + toQString(kind);
+  if (!effects.isEmpty())
+    headline += QStringLiteral(" \u2014 ") + effects.join(QStringLiteral(" + "));
+  headline += QStringLiteral("  (confidence %1)").arg(fmt(num(v, "confidence"), 2));
+  d.verdict->setText(headline);
+  QPalette pal = d.verdict->palette();
+  pal.setColor(QPalette::WindowText, verdictColor(kind));
+  d.verdict->setPalette(pal);
+
+  const json held = reportObject(r, "heldOut");
+  const json energy = reportObject(r, "residualEnergy");
+  QStringList heldRuns;
+  if (held.contains("runs")) {
+    for (const json& n : held.at("runs")) heldRuns << toQString(n.get<std::string>());
+  }
+  const std::string mode = reportText(held, "mode");
+  d.summary->setText(
+      toQString(reportText(v, "reason")) + QStringLiteral(".<br>") +
+      QStringLiteral("Held out: <b>%1</b>%2 (%3). Mean held-out NRMSE %4 (nominal) \u2192 %5 "
+                     "(augmented): shrink <b>%6</b>. Residual energy of the nominal model "
+                     "(1 = at the floor): %7 on the diagnosis runs, %8 held out. LVDT noise "
+                     "%9 \u00d7 the model's.")
+          .arg(toQString(mode),
+               mode == "leave-one-run-out"
+                   ? QStringLiteral(", no held-out runs given: each run predicted by a fit "
+                                    "made without it")
+                   : QString(),
+               heldRuns.join(QStringLiteral(", ")), fmt(num(held, "nrmseBefore"), 3),
+               fmt(num(held, "nrmseAfter"), 3), percent(num(held, "shrink")),
+               fmt(num(energy, "nominalDiagnosis"), 3), fmt(num(energy, "nominalHeldOut"), 3),
+               fmt(num(r, "lvdtNoiseRatio"), 3)));
+  d.summary->setTextFormat(Qt::RichText);
+
+  d.parameters->setRowCount(0);
+  if (v.contains("parameters") && v.at("parameters").is_object()) {
+    for (const auto& [k, val] : v.at("parameters").items()) {
+      appendRow(*d.parameters,
+                {toQString(k), fmt(val.is_number() ? val.get<double>() : kNaN, 4),
+                 fmt(v.contains("uncertainty") ? num(v.at("uncertainty"), k.c_str()) : kNaN, 2),
+                 boundsText(d.outcome.bounds, k)});
+    }
+  }
+  d.candidates->setRowCount(0);
+  if (r.contains("candidates")) {
+    for (const json& c : r.at("candidates")) {
+      QString params = parameterSummary(c);
+      QStringList b;
+      if (c.contains("parameters")) {
+        for (const auto& [k, val] : c.at("parameters").items()) {
+          (void)val;
+          const QString t = boundsText(d.outcome.bounds, k);
+          if (t != QStringLiteral("-")) b << t;
+        }
+      }
+      if (!b.isEmpty()) params += QStringLiteral("  ") + b.join(QStringLiteral(" "));
+      appendRow(*d.candidates,
+                {fmt(reportNumber(c, "rank"), 6), toQString(reportText(c, "name")),
+                 fmt(reportNumber(c, "parameterCount"), 6), fmt(num(c, "fitEnergy"), 4),
+                 fmt(num(c, "heldOutEnergy"), 4), fmt(num(c, "heldOutNrmse"), 3),
+                 percent(num(c, "explained")), fmt(num(c, "criterion"), 6), params});
+    }
+  }
+  d.heldOut->setRowCount(0);
+  if (r.contains("runs")) {
+    for (const json& run : r.at("runs")) {
+      const bool isHeld = reportFlag(run, "heldOut") || mode == "leave-one-run-out";
+      if (!isHeld || !run.contains("channels")) continue;
+      for (const json& c : run.at("channels")) {
+        appendRow(*d.heldOut,
+                  {toQString(reportText(run, "name")), toQString(reportText(c, "channel")),
+                   fmt(num(c, "nrmseBefore"), 3), fmt(num(c, "nrmseAfter"), 3),
+                   fmt(num(c, "fitPercentBefore"), 3), fmt(num(c, "fitPercentAfter"), 3),
+                   fmt(num(c, "energyBefore"), 3), fmt(num(c, "energyAfter"), 3)});
+      }
+    }
+  }
+  d.showRunChoice();
+  d.updateButtons();
+}
+
+void DiagnosisPanel::Impl::showRunChoice() {
+  const QSignalBlocker block(runChoice);
+  runChoice->clear();
+  const json& r = outcome.report;
+  if (r.contains("runs")) {
+    for (const json& run : r.at("runs")) {
+      const std::string name = reportText(run, "name");
+      runChoice->addItem(
+          toQString(name) + (reportFlag(run, "heldOut") ? QStringLiteral(" (held out)")
+                                                        : QStringLiteral(" (diagnosis)")),
+          toQString(name));
+    }
+  }
+  runChoice->setCurrentIndex(runChoice->count() > 0 ? 0 : -1);
+  showLocalisation();
+}
+
+void DiagnosisPanel::Impl::showLocalisation() {
+  channels->setRowCount(0);
+  findings->setRowCount(0);
+  regions->setRowCount(0);
+  const std::string name = runChoice->currentData().toString().toStdString();
+  const json* run = nullptr;
+  if (outcome.report.contains("runs")) {
+    for (const json& r : outcome.report.at("runs")) {
+      if (reportText(r, "name") == name) run = &r;
+    }
+  }
+  const QString previous = channelChoice->currentText();
+  {
+    const QSignalBlocker block(channelChoice);
+    channelChoice->clear();
+    for (const DiagnosisChannelCurves& c : outcome.curves) {
+      if (c.run == name) channelChoice->addItem(toQString(c.channel));
+    }
+    int index = channelChoice->findText(previous.isEmpty() ? QStringLiteral("gamma") : previous);
+    if (index < 0) index = channelChoice->findText(QStringLiteral("gamma"));
+    channelChoice->setCurrentIndex(index >= 0 ? index : (channelChoice->count() > 0 ? 0 : -1));
+  }
+  if (run != nullptr) {
+    if (run->contains("channels")) {
+      for (const json& c : (*run).at("channels")) {
+        const std::string ch = reportText(c, "channel");
+        const std::string unit = diagnosisChannelUnit(ch);
+        appendRow(*channels,
+                  {toQString(ch),
+                   fmt(num(c, "floor"), 3) + (unit.empty() || unit == "-"
+                                                  ? QString()
+                                                  : QString(QStringLiteral(" ") + toQString(unit))),
+                   fmt(num(c, "ratioToFloorBefore"), 3), fmt(num(c, "ratioToFloorAfter"), 3),
+                   yesNo(c, "significantBefore"), yesNo(c, "significantAfter"),
+                   fmt(num(c, "nrmseBefore"), 3), fmt(num(c, "nrmseAfter"), 3),
+                   c.contains("whitenessAfter") ? yesNo(c.at("whitenessAfter"), "white")
+                                                : QStringLiteral("-")});
+      }
+    }
+    const json loc = reportObject(*run, "localisation");
+    if (loc.contains("windows")) {
+      for (const json& w : loc.at("windows")) {
+        appendRow(*findings,
+                  {QStringLiteral("time window"), toQString(reportText(w, "channel")),
+                   fmt(num(w, "start"), 4) + QStringLiteral(" s"),
+                   fmt(num(w, "end"), 4) + QStringLiteral(" s"), fmt(num(w, "peakRatio"), 3),
+                   fmt(num(w, "score"), 3), percent(num(w, "shrink"))});
+      }
+    }
+    if (loc.contains("bands")) {
+      for (const json& b : loc.at("bands")) {
+        appendRow(*findings,
+                  {QStringLiteral("frequency band"), toQString(reportText(b, "channel")),
+                   fmt(num(b, "fLowHz"), 4) + QStringLiteral(" Hz"),
+                   fmt(num(b, "fHighHz"), 4) + QStringLiteral(" Hz"), fmt(num(b, "peakRatio"), 3),
+                   fmt(num(b, "score"), 3), percent(num(b, "powerShrink"))});
+      }
+    }
+    if (loc.contains("regions")) {
+      for (const json& g : loc.at("regions")) {
+        const std::string var = reportText(g, "variable");
+        QString range;
+        if (var == "high_flow" || var == "contact") {
+          range = num(g, "low") > 0.5 ? QStringLiteral("yes") : QStringLiteral("no");
+        } else {
+          const char* unit = var == "angle" ? "rad" : var == "velocity" ? "rad/s" : "N";
+          range = QStringLiteral("%1 to %2 %3")
+                      .arg(fmt(num(g, "low"), 3), fmt(num(g, "high"), 3), toQString(unit));
+        }
+        appendRow(*regions, {toQString(reportText(g, "channel")), toQString(var), range,
+                             fmt(num(g, "samples"), 6), fmt(num(g, "ratioToFloorBefore"), 3),
+                             fmt(num(g, "ratioToFloorAfter"), 3), fmt(num(g, "score"), 3)});
+      }
+    }
+    if (loc.contains("error")) {
+      appendRow(*findings, {QStringLiteral("not localised"), QString(),
+                            toQString(loc.at("error").get<std::string>())});
+    }
+  }
+  showPlots();
+}
+
+void DiagnosisPanel::Impl::showPlots() {
+  residualPlot.clear();
+  spectrumPlot.clear();
+  const std::string run = runChoice->currentData().toString().toStdString();
+  const std::string channel = channelChoice->currentText().toStdString();
+  const DiagnosisChannelCurves* curves = nullptr;
+  for (const DiagnosisChannelCurves& c : outcome.curves) {
+    if (c.run == run && c.channel == channel) curves = &c;
+  }
+  const std::string unit = diagnosisChannelUnit(channel);
+  const std::string unitText = unit.empty() ? std::string() : " [" + unit + "]";
+  residualPlot.plot->setAxisTitle(QwtPlot::yLeft, toQString("residual " + channel + unitText));
+  residualPlot.plot->setTitle(QString());
+  const std::string psdUnit = unit.empty() || unit == "-" ? std::string("1") : unit;
+  spectrumPlot.plot->setAxisTitle(QwtPlot::yLeft,
+                                  toQString("residual PSD [dB re 1 " + psdUnit + "^2/Hz]"));
+  if (curves != nullptr) {
+    residualPlot.addCurve(QStringLiteral("nominal"), curves->t, curves->residualBefore,
+                          detail::seriesColor(0), Qt::SolidLine);
+    residualPlot.addCurve(QStringLiteral("augmented"), curves->t, curves->residualAfter,
+                          detail::seriesColor(1), Qt::SolidLine);
+    if (curves->floorSigma > 0.0 && !curves->t.empty()) {
+      const std::vector<double> x{curves->t.front(), curves->t.back()};
+      residualPlot.addCurve(QStringLiteral("floor (\u00b11 sigma)"), x,
+                            {curves->floorSigma, curves->floorSigma}, QColor(Qt::darkGray),
+                            Qt::DashLine);
+      residualPlot.addCurve(QString(), x, {-curves->floorSigma, -curves->floorSigma},
+                            QColor(Qt::darkGray), Qt::DashLine);
+    }
+    bool named = false;
+    for (const auto& [a, b] : reportWindows(outcome.report, run, channel)) {
+      residualPlot.addSpan(a, b, named ? QString() : QStringLiteral("windows above the floor"));
+      named = true;
+    }
+    const auto db = [&](const std::vector<double>& s) {
+      std::vector<double> out(s.size(), kNaN);
+      for (std::size_t k = 0; k < s.size(); ++k) {
+        if (s[k] > 0.0 && k < curves->frequencyHz.size() && curves->frequencyHz[k] > 0.0) {
+          out[k] = 10.0 * std::log10(s[k]);
+        }
+      }
+      return out;
+    };
+    spectrumPlot.addCurve(QStringLiteral("nominal"), curves->frequencyHz,
+                          db(curves->spectrumBefore), detail::seriesColor(0), Qt::SolidLine);
+    spectrumPlot.addCurve(QStringLiteral("augmented"), curves->frequencyHz,
+                          db(curves->spectrumAfter), detail::seriesColor(1), Qt::SolidLine);
+    spectrumPlot.addCurve(QStringLiteral("floor"), curves->frequencyHz, db(curves->floorSpectrum),
+                          QColor(Qt::darkGray), Qt::DashLine);
+    named = false;
+    for (const auto& [a, b] : reportBands(outcome.report, run, channel)) {
+      spectrumPlot.addSpan(std::max(a, 1e-3), b,
+                           named ? QString() : QStringLiteral("bands above the floor"));
+      named = true;
+    }
+  }
+  for (QwtPlot* p : {residualPlot.plot, spectrumPlot.plot}) {
+    p->setAxisAutoScale(QwtPlot::xBottom);
+    p->setAxisAutoScale(QwtPlot::yLeft);
+    p->replot();
+  }
+}
+
+bool DiagnosisPanel::selectCurves(const std::string& run, const std::string& channel) {
+  Impl& d = *impl_;
+  const int r = d.runChoice->findData(toQString(run));
+  if (r < 0) return false;
+  d.runChoice->setCurrentIndex(r);
+  const int c = d.channelChoice->findText(toQString(channel));
+  if (c < 0) return false;
+  d.channelChoice->setCurrentIndex(c);
+  return true;
+}
+
+namespace {
+
+void writeText(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+  out << text;
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+}
+
+std::string fileStem(const std::string& name) {
+  std::string s;
+  for (char c : name) s += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return s;
+}
+
+}  // namespace
+
+void DiagnosisPanel::exportReport(const std::string& dir) const {
+  const Impl& d = *impl_;
+  if (!d.hasOutcome) throw std::logic_error("DiagnosisPanel.exportReport: no diagnosis to export");
+  const std::filesystem::path out(dir);
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) throw std::runtime_error("cannot create " + out.string() + ": " + ec.message());
+  writeText(out / "diagnosis.json", d.outcome.report.dump(2) + "\n");
+  writeText(out / "augmented.toml", d.outcome.augmentedToml);
+  const std::string channel = d.channelChoice->currentText().isEmpty()
+                                  ? std::string("gamma")
+                                  : d.channelChoice->currentText().toStdString();
+  for (const char* ext : {".png", ".svg"}) {
+    try {
+      renderFigure(candidatesFigure(d.outcome.report),
+                   (out / (std::string("candidates") + ext)).string(), 900, 450);
+    } catch (const std::invalid_argument&) {
+      // A report without candidates (a verdict read back from an older file): no figure.
+    }
+    for (const DiagnosisChannelCurves& c : d.outcome.curves) {
+      if (c.channel != channel) continue;
+      const std::string stem = fileStem(c.run) + "_" + fileStem(c.channel);
+      try {
+        renderFigure(residualFigure(c, reportWindows(d.outcome.report, c.run, c.channel)),
+                     (out / ("residual_" + stem + ext)).string(), 900, 500);
+        renderFigure(spectrumFigure(c, reportBands(d.outcome.report, c.run, c.channel)),
+                     (out / ("spectrum_" + stem + ext)).string(), 900, 500);
+      } catch (const std::invalid_argument&) {
+        // A channel without finite samples has nothing to draw.
+      }
+    }
+  }
+}
+
+void DiagnosisPanel::saveAugmentedFile(const std::string& path) const {
+  if (!impl_->hasOutcome) {
+    throw std::logic_error("DiagnosisPanel.saveAugmentedFile: no diagnosis to save");
+  }
+  writeText(path, impl_->outcome.augmentedToml);
+}
+
+db::ParameterSetId DiagnosisPanel::saveAugmentedParameterSet(const std::string& name) {
+  const Impl& d = *impl_;
+  if (!d.hasOutcome) {
+    throw std::logic_error("DiagnosisPanel.saveAugmentedParameterSet: no diagnosis to save");
+  }
+  if (d.database == nullptr) {
+    throw std::logic_error("DiagnosisPanel.saveAugmentedParameterSet: no run database");
+  }
+  db::ParameterSet set;
+  // Runs recorded without a rig name: the set goes to the workbench's default rig.
+  set.rigId = d.outcome.rigId != 0 ? d.outcome.rigId : d.database->findOrAddRig("rigbench");
+  set.kind = db::ParameterSetKind::Model;
+  set.name = name;
+  set.content = d.outcome.augmentedToml;
+  set.provenance = d.outcome.provenance;
+  return d.database->addParameterSet(set);
+}
+
+QLabel& DiagnosisPanel::verdictLabel() { return *impl_->verdict; }
+QTableWidget& DiagnosisPanel::runTable() { return *impl_->runs; }
+QTableWidget& DiagnosisPanel::parameterTable() { return *impl_->parameters; }
+QTableWidget& DiagnosisPanel::candidateTable() { return *impl_->candidates; }
+QTableWidget& DiagnosisPanel::channelTable() { return *impl_->channels; }
+QTableWidget& DiagnosisPanel::regionTable() { return *impl_->regions; }
+QTableWidget& DiagnosisPanel::heldOutTable() { return *impl_->heldOut; }
+QTabWidget& DiagnosisPanel::resultTabs() { return *impl_->tabs; }
+QPushButton& DiagnosisPanel::startButton() { return *impl_->start; }
+QPushButton& DiagnosisPanel::cancelButton() { return *impl_->cancel; }
+
+}  // namespace rigbench::widgets
