@@ -6,12 +6,22 @@ add_library(rigbench_session STATIC ${RIGBENCH_SESSION_SOURCES})
 rigbench_target(rigbench_session)
 target_link_libraries(rigbench_session PUBLIC rigbench_hw rigbench_sim rigbench_db)
 
+# The diagnosis report (diagnosis.json, report.md and figures) of `rigbench-cli diagnose`, a
+# library so that the workbench's diagnosis panel writes the same JSON.
+add_library(rigbench_diagnose_report STATIC "${CMAKE_CURRENT_SOURCE_DIR}/cli/diagnoseReport.cpp"
+            "${CMAKE_CURRENT_SOURCE_DIR}/cli/textFormat.cpp")
+rigbench_target(rigbench_diagnose_report)
+target_link_libraries(rigbench_diagnose_report PUBLIC rigbench_sim_diagnosis rigbench_widgets
+                      rigbench_core nlohmann_json::nlohmann_json)
+
 # rigbench-cli: the headless face of the workbench.
 file(GLOB RIGBENCH_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp")
+list(FILTER RIGBENCH_CLI_SOURCES EXCLUDE REGEX "/cli/(diagnoseReport|textFormat)\\.cpp$")
 add_executable(rigbench-cli ${RIGBENCH_CLI_SOURCES})
 rigbench_target(rigbench-cli)
 target_link_libraries(rigbench-cli PRIVATE rigbench_core rigbench_session rigbench_widgets
-                      rigbench_sim_diagnosis CLI11::CLI11 nlohmann_json::nlohmann_json)
+                      rigbench_sim_diagnosis rigbench_diagnose_report CLI11::CLI11
+                      nlohmann_json::nlohmann_json)
 
 # app/gui: the workbench. Its main window is the library rigbench_app (so that tests/app can
 # drive it); `rigbench` is main.cpp on top.
@@ -25,7 +35,8 @@ if(RIGBENCH_GUI_SOURCES AND TARGET rigbench_widgets AND TARGET rigbench_sim AND 
   set_target_properties(rigbench_app PROPERTIES AUTOMOC ON)
   rigbench_target(rigbench_app)
   target_link_libraries(rigbench_app PUBLIC rigbench_session rigbench_widgets rigbench_hw
-                        rigbench_sim rigbench_db Qt5::Widgets)
+                        rigbench_sim rigbench_db rigbench_sim_diagnosis rigbench_diagnose_report
+                        Qt5::Widgets)
   add_executable(rigbench gui/main.cpp)
   rigbench_target(rigbench)
   target_link_libraries(rigbench PRIVATE rigbench_app)

@@ -34,6 +34,7 @@
 #include <QToolBar>
 #include <QUndoStack>
 
+#include "app/gui/diagnosisTab.h"
 #include "app/gui/emergencyStopKeys.h"
 #include "app/gui/runPlot.h"
 #include "app/gui/tripText.h"
@@ -128,9 +129,11 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
   buildDocks();
   buildActions();
   buildMenus();
+  diagnosis_ = installDiagnosisPanel(*this, *browser_);
   try {
     database_ = std::make_unique<db::RunDatabase>(databasePath_);
     browser_->setDatabase(database_.get());
+    connectDiagnosisDatabase(*diagnosis_, database_.get(), databasePath_);
   } catch (const std::exception& e) {
     // The runs can still be recorded once the problem is fixed; the browser stays empty.
     browser_->setToolTip(q(std::string("Run database unavailable: ") + e.what()));
@@ -224,6 +227,7 @@ MainWindow::~MainWindow() {
   }
   releaseRun();
   browser_->setDatabase(nullptr);  // the browser (a child widget) outlives database_
+  connectDiagnosisDatabase(*diagnosis_, nullptr, {});
 }
 
 void MainWindow::buildDocks() {
@@ -435,6 +439,7 @@ bool MainWindow::openDatabase(const std::string& path) {
   try {
     auto opened = std::make_unique<db::RunDatabase>(path);
     browser_->setDatabase(opened.get());
+    connectDiagnosisDatabase(*diagnosis_, opened.get(), path);
     database_ = std::move(opened);
     databasePath_ = path;
     browser_->setToolTip(QString());

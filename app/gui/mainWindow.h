@@ -38,6 +38,7 @@ class QToolBar;
 namespace rigbench::widgets {
 class BodeView;
 class ControllerPanel;
+class DiagnosisPanel;
 class LivePlot;
 class NyquistView;
 class RigStatusPanel;
@@ -80,6 +81,8 @@ class MainWindow : public QMainWindow {
   widgets::RigStatusPanel* rigStatus() const { return rigStatus_; }
   widgets::LivePlot* livePlot() const { return livePlot_; }
   widgets::RunBrowser* runBrowser() const { return browser_; }
+  /// The Diagnosis tab (sim-to-real gap diagnosis of stored runs, app/gui/diagnosisTab.h).
+  widgets::DiagnosisPanel* diagnosisPanel() const { return diagnosis_; }
 
   /// The experiment the panels describe now (controller, trajectory, duration, rate, backend).
   /// @throws std::invalid_argument with the panel's message for an invalid controller design.
@@ -197,6 +200,7 @@ class MainWindow : public QMainWindow {
   RunPlot* plot_ = nullptr;
   widgets::LivePlot* livePlot_ = nullptr;
   widgets::RunBrowser* browser_ = nullptr;
+  widgets::DiagnosisPanel* diagnosis_ = nullptr;
   std::unique_ptr<db::RunDatabase> database_;  // the browser's connection
 
   QMenu* recentMenu_ = nullptr;

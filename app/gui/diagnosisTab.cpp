@@ -1,0 +1,92 @@
+#include "app/gui/diagnosisTab.h"
+
+#include <QAction>
+#include <QDockWidget>
+#include <QMainWindow>
+#include <QMenu>
+#include <QMenuBar>
+#include <QScrollArea>
+#include <QTabWidget>
+
+#include "app/gui/diagnosisRunner.h"
+#include "widgets/diagnosisPanel.h"
+#include "widgets/runBrowser.h"
+
+namespace rigbench::app {
+
+namespace {
+
+/// Brings the panel to the front, whether it is a central tab or a dock.
+void showPanel(QMainWindow& window, widgets::DiagnosisPanel& panel, QWidget& container) {
+  if (auto* tabs = qobject_cast<QTabWidget*>(window.centralWidget())) {
+    const int index = tabs->indexOf(&container);
+    if (index >= 0) tabs->setCurrentIndex(index);
+  } else if (auto* dock = qobject_cast<QDockWidget*>(&container)) {
+    dock->show();
+    dock->raise();
+  }
+  panel.setFocus();
+}
+
+}  // namespace
+
+widgets::DiagnosisPanel* installDiagnosisPanel(QMainWindow& window, widgets::RunBrowser& browser) {
+  auto* panel = new widgets::DiagnosisPanel;
+  panel->setObjectName(QStringLiteral("diagnosisPanel"));
+  auto* area = new QScrollArea;
+  area->setWidget(panel);
+  area->setWidgetResizable(true);
+  area->setFrameShape(QFrame::NoFrame);
+  QWidget* container = area;
+  if (auto* tabs = qobject_cast<QTabWidget*>(window.centralWidget())) {
+    tabs->addTab(area, QStringLiteral("Diagnosis"));
+  } else {
+    auto* dock = new QDockWidget(QStringLiteral("Diagnosis"), &window);
+    dock->setObjectName(QStringLiteral("diagnosisDock"));
+    dock->setWidget(area);
+    window.addDockWidget(Qt::BottomDockWidgetArea, dock);
+    container = dock;
+  }
+  QObject::connect(&browser, &widgets::RunBrowser::diagnoseRequested, panel,
+                   [&window, panel, container](const std::vector<db::RunId>& runs) {
+                     panel->addRuns(runs, true);
+                     showPanel(window, *panel, *container);
+                   });
+
+  auto* menu = new QMenu(QStringLiteral("&Diagnosis"), &window);
+  menu->setObjectName(QStringLiteral("diagnosisMenu"));
+  menu->addAction(QStringLiteral("Show the &diagnosis panel"), panel,
+                  [&window, panel, container] { showPanel(window, *panel, *container); });
+  menu->addAction(QStringLiteral("Diagnose &selected runs"), panel,
+                  [&window, &browser, panel, container] {
+                    panel->addRuns(browser.selectedRuns(), true);
+                    showPanel(window, *panel, *container);
+                  });
+  menu->addAction(QStringLiteral("Hold out selected runs"), panel,
+                  [&window, &browser, panel, container] {
+                    panel->addRuns(browser.selectedRuns(), false);
+                    showPanel(window, *panel, *container);
+                  });
+  // Before Help, the last menu.
+  QList<QAction*> menus = window.menuBar()->actions();
+  if (!menus.isEmpty()) {
+    window.menuBar()->insertMenu(menus.back(), menu);
+  } else {
+    window.menuBar()->addMenu(menu);
+  }
+  return panel;
+}
+
+void connectDiagnosisDatabase(widgets::DiagnosisPanel& panel, db::RunDatabase* database,
+                              const std::string& databasePath) {
+  panel.setDatabase(database);
+  if (database == nullptr || databasePath.empty()) {
+    panel.setRunner({});
+    return;
+  }
+  DiagnosisRunnerOptions options;
+  options.databasePath = databasePath;
+  panel.setRunner(makeDiagnosisRunner(options));
+}
+
+}  // namespace rigbench::app
