@@ -22,15 +22,18 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QMessageBox>
+#include <QPainter>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QRegularExpression>
+#include <QScrollArea>
 #include <QSpinBox>
 #include <QSplitter>
 #include <QTabWidget>
 #include <QTableWidget>
 #include <QTimer>
 #include <QVBoxLayout>
+#include <qwt_graphic.h>
 #include <qwt_legend.h>
 #include <qwt_plot.h>
 #include <qwt_plot_curve.h>
@@ -92,7 +95,18 @@ QTableWidget* makeTable(const QStringList& headers, QWidget* parent) {
 void setRow(QTableWidget& t, int row, const QStringList& cells) {
   for (int c = 0; c < cells.size() && c < t.columnCount(); ++c) {
     auto* item = new QTableWidgetItem(cells[c]);
-    if (c > 0) item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+    item->setToolTip(cells[c]);  // the whole text where a narrow column elides it
+    // Numbers (and their "-" and "%" forms) right-aligned, words and lists left.
+    bool number = false;
+    QString text = cells[c];
+    text.remove(QStringLiteral(" %"));
+    text.toDouble(&number);
+    if (number || cells[c] == QStringLiteral("-") || cells[c] == QStringLiteral("yes") ||
+        cells[c] == QStringLiteral("no")) {
+      item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+    } else {
+      item->setTextAlignment(Qt::AlignLeft | Qt::AlignVCenter);
+    }
     t.setItem(row, c, item);
   }
 }
@@ -111,8 +125,8 @@ QString boundsText(const std::map<std::string, ParameterBounds>& bounds, const s
   return b->second.factorOfNominal ? range + QStringLiteral(" x nominal") : range;
 }
 
-/// "value +- sigma" of every parameter of a candidate, one line.
-QString parameterSummary(const json& c) {
+/// "key = value +- sigma [bounds]" of every parameter of a candidate, one line each.
+QString parameterSummary(const json& c, const std::map<std::string, ParameterBounds>& bounds) {
   QStringList parts;
   if (!c.contains("parameters") || !c.at("parameters").is_object()) return {};
   for (const auto& [k, v] : c.at("parameters").items()) {
@@ -120,9 +134,11 @@ QString parameterSummary(const json& c) {
         toQString(k) + QStringLiteral(" = ") + fmt(v.is_number() ? v.get<double>() : kNaN, 4);
     const double u = c.contains("uncertainty") ? num(c.at("uncertainty"), k.c_str()) : kNaN;
     if (std::isfinite(u)) text += QStringLiteral(" \u00b1 ") + fmt(u, 2);
+    const QString b = boundsText(bounds, k);
+    if (b != QStringLiteral("-")) text += QStringLiteral("  ") + b;
     parts << text;
   }
-  return parts.join(QStringLiteral("; "));
+  return parts.join(QLatin1Char('\n'));
 }
 
 QColor verdictColor(const std::string& kind) {
@@ -130,6 +146,22 @@ QColor verdictColor(const std::string& kind) {
   if (kind == "unexplained") return QColor(0xb3, 0x5c, 0x00);
   return QColor(0x1f, 0x4e, 0x9c);
 }
+
+/// A marked span (time window, frequency band) whose legend shows its fill.
+class SpanItem : public QwtPlotZoneItem {
+ public:
+  SpanItem() { setLegendIconSize(QSize(16, 10)); }
+  QwtGraphic legendIcon(int /*index*/, const QSizeF& size) const override {
+    QwtGraphic icon;
+    icon.setDefaultSize(size);
+    QPainter painter(&icon);
+    const QRectF box(0.0, 0.0, size.width() - 1.0, size.height() - 1.0);
+    painter.fillRect(box, brush());
+    painter.setPen(pen());
+    painter.drawRect(box);
+    return icon;
+  }
+};
 
 /// One of the localisation plots: curves, floor lines and marked spans (Qwt zone items).
 struct LocalisationPlot {
@@ -160,7 +192,7 @@ struct LocalisationPlot {
     items.push_back(c);
   }
   void addSpan(double low, double high, const QString& name) {
-    auto* z = new QwtPlotZoneItem;
+    auto* z = new SpanItem;
     z->setOrientation(Qt::Vertical);
     z->setInterval(low, high);
     z->setBrush(QColor(0xe6, 0x9f, 0x00, 60));
@@ -254,8 +286,13 @@ DiagnosisPanel::DiagnosisPanel(QWidget* parent) : QWidget(parent), impl_(std::ma
   auto* splitter = new QSplitter(Qt::Horizontal, this);
   layout->addWidget(splitter);
 
-  // Left: the runs and the controls.
-  auto* left = new QWidget(splitter);
+  // Left: the runs and the controls, scrolling on their own (a short window keeps the results).
+  auto* leftScroll = new QScrollArea(splitter);
+  leftScroll->setWidgetResizable(true);
+  leftScroll->setFrameShape(QFrame::NoFrame);
+  leftScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  auto* left = new QWidget(leftScroll);
+  leftScroll->setWidget(left);
   auto* leftLayout = new QVBoxLayout(left);
   leftLayout->setContentsMargins(0, 0, 0, 0);
   auto* runsBox = new QGroupBox(QStringLiteral("Runs"), left);
@@ -341,35 +378,46 @@ DiagnosisPanel::DiagnosisPanel(QWidget* parent) : QWidget(parent), impl_(std::ma
   d.verdict->setWordWrap(true);
   d.verdict->setTextInteractionFlags(Qt::TextSelectableByMouse);
   rightLayout->addWidget(d.verdict);
-  d.summary = new QLabel(right);
-  d.summary->setWordWrap(true);
-  d.summary->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  rightLayout->addWidget(d.summary);
   d.tabs = new QTabWidget(right);
   rightLayout->addWidget(d.tabs, 1);
 
-  auto* verdictTab = new QWidget(d.tabs);
-  auto* verdictLayout = new QVBoxLayout(verdictTab);
+  auto* verdictSplit = new QSplitter(Qt::Vertical, d.tabs);
+  auto* verdictTop = new QWidget(verdictSplit);
+  auto* verdictLayout = new QVBoxLayout(verdictTop);
+  d.summary = new QLabel(verdictTop);
+  d.summary->setWordWrap(true);
+  d.summary->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  verdictLayout->addWidget(d.summary);
   d.parameters = makeTable({QStringLiteral("Parameter"), QStringLiteral("Fitted value"),
                             QStringLiteral("\u00b1 1 sigma"), QStringLiteral("Search bounds")},
-                           verdictTab);
-  verdictLayout->addWidget(new QLabel(QStringLiteral("Parameters of the verdict:"), verdictTab));
-  verdictLayout->addWidget(d.parameters);
-  d.candidates = makeTable(
-      {QStringLiteral("Rank"), QStringLiteral("Candidate"), QStringLiteral("k"),
-       QStringLiteral("Fit energy"), QStringLiteral("Held-out energy"),
-       QStringLiteral("Held-out NRMSE"), QStringLiteral("Gap explained"),
-       QStringLiteral("Criterion"), QStringLiteral("Parameters (\u00b1 1 sigma) [bounds]")},
-      verdictTab);
+                           verdictTop);
+  d.parameters->setMinimumHeight(60);
+  verdictLayout->addWidget(new QLabel(QStringLiteral("Parameters of the verdict:"), verdictTop));
+  verdictLayout->addWidget(d.parameters, 1);
+  auto* verdictBottom = new QWidget(verdictSplit);
+  auto* candidatesLayout = new QVBoxLayout(verdictBottom);
+  d.candidates =
+      makeTable({QStringLiteral("Rank"), QStringLiteral("Candidate"),
+                 QStringLiteral("Parameters\n\u00b1 1 sigma [bounds]"), QStringLiteral("k"),
+                 QStringLiteral("Fit\nenergy"), QStringLiteral("Held-out\nenergy"),
+                 QStringLiteral("Held-out\nNRMSE"), QStringLiteral("NRMSE\nshrink"),
+                 QStringLiteral("Gap\nexplained"), QStringLiteral("Criterion")},
+                verdictBottom);
+  d.candidates->setWordWrap(true);
+  // The parameters take the width left over (wrapped), so that every score column stays visible.
+  d.candidates->horizontalHeader()->setStretchLastSection(false);
+  d.candidates->horizontalHeader()->setSectionResizeMode(2, QHeaderView::Stretch);
   d.candidates->setToolTip(QStringLiteral(
       "Energies are mean square residuals over the floor (1 = at the floor). Criterion: "
       "N_eff ln(held-out energy) + k ln(N_eff), lower is better."));
-  verdictLayout->addWidget(
+  candidatesLayout->addWidget(
       new QLabel(QStringLiteral("Ranked candidates (energy: mean square residual over the floor, "
                                 "1 = at the floor):"),
-                 verdictTab));
-  verdictLayout->addWidget(d.candidates, 1);
-  d.tabs->addTab(verdictTab, QStringLiteral("Verdict and candidates"));
+                 verdictBottom));
+  candidatesLayout->addWidget(d.candidates, 1);
+  verdictSplit->setStretchFactor(0, 1);
+  verdictSplit->setStretchFactor(1, 2);
+  d.tabs->addTab(verdictSplit, QStringLiteral("Verdict and candidates"));
 
   auto* locTab = new QWidget(d.tabs);
   auto* locLayout = new QVBoxLayout(locTab);
@@ -384,10 +432,10 @@ DiagnosisPanel::DiagnosisPanel(QWidget* parent) : QWidget(parent), impl_(std::ma
   auto* locSplit = new QSplitter(Qt::Vertical, locTab);
   auto* tablesTabs = new QTabWidget(locSplit);
   d.channels = makeTable(
-      {QStringLiteral("Channel"), QStringLiteral("Floor"), QStringLiteral("RMS/floor before"),
-       QStringLiteral("RMS/floor after"), QStringLiteral("Significant before"),
-       QStringLiteral("Significant after"), QStringLiteral("NRMSE before"),
-       QStringLiteral("NRMSE after"), QStringLiteral("White after")},
+      {QStringLiteral("Channel"), QStringLiteral("Floor"), QStringLiteral("RMS/floor\nbefore"),
+       QStringLiteral("RMS/floor\nafter"), QStringLiteral("Significant\nbefore"),
+       QStringLiteral("Significant\nafter"), QStringLiteral("NRMSE\nbefore"),
+       QStringLiteral("NRMSE\nafter"), QStringLiteral("White\nafter")},
       tablesTabs);
   tablesTabs->addTab(d.channels, QStringLiteral("Channels vs floor"));
   d.findings =
@@ -425,7 +473,8 @@ DiagnosisPanel::DiagnosisPanel(QWidget* parent) : QWidget(parent), impl_(std::ma
   d.tabs->addTab(d.heldOut, QStringLiteral("Held-out runs before/after"));
   splitter->setStretchFactor(0, 0);
   splitter->setStretchFactor(1, 1);
-  splitter->setSizes({360, 1000});
+  splitter->setSizes({330, 1000});
+  leftScroll->setMinimumWidth(left->sizeHint().width() + 16);
 
   d.tick = new QTimer(this);
   d.tick->setInterval(500);
@@ -757,23 +806,18 @@ void DiagnosisPanel::showOutcome(const DiagnosisOutcome& outcome) {
   d.candidates->setRowCount(0);
   if (r.contains("candidates")) {
     for (const json& c : r.at("candidates")) {
-      QString params = parameterSummary(c);
-      QStringList b;
-      if (c.contains("parameters")) {
-        for (const auto& [k, val] : c.at("parameters").items()) {
-          (void)val;
-          const QString t = boundsText(d.outcome.bounds, k);
-          if (t != QStringLiteral("-")) b << t;
-        }
-      }
-      if (!b.isEmpty()) params += QStringLiteral("  ") + b.join(QStringLiteral(" "));
+      // Shrink of the mean held-out NRMSE against the nominal model's (heldOut.nrmseBefore).
+      const double before = num(held, "nrmseBefore");
+      const double shrink = before > 0.0 ? 1.0 - num(c, "heldOutNrmse") / before : kNaN;
       appendRow(*d.candidates,
                 {fmt(reportNumber(c, "rank"), 6), toQString(reportText(c, "name")),
-                 fmt(reportNumber(c, "parameterCount"), 6), fmt(num(c, "fitEnergy"), 4),
-                 fmt(num(c, "heldOutEnergy"), 4), fmt(num(c, "heldOutNrmse"), 3),
-                 percent(num(c, "explained")), fmt(num(c, "criterion"), 6), params});
+                 parameterSummary(c, d.outcome.bounds), fmt(reportNumber(c, "parameterCount"), 6),
+                 fmt(num(c, "fitEnergy"), 4), fmt(num(c, "heldOutEnergy"), 4),
+                 fmt(num(c, "heldOutNrmse"), 3), percent(shrink), percent(num(c, "explained")),
+                 fmt(num(c, "criterion"), 6)});
     }
   }
+  d.candidates->resizeRowsToContents();
   d.heldOut->setRowCount(0);
   if (r.contains("runs")) {
     for (const json& run : r.at("runs")) {

@@ -33,10 +33,13 @@ void showPanel(QMainWindow& window, widgets::DiagnosisPanel& panel, QWidget& con
 widgets::DiagnosisPanel* installDiagnosisPanel(QMainWindow& window, widgets::RunBrowser& browser) {
   auto* panel = new widgets::DiagnosisPanel;
   panel->setObjectName(QStringLiteral("diagnosisPanel"));
+  // The panel scrolls its own controls; a vertical scroll keeps it usable on a short window.
   auto* area = new QScrollArea;
   area->setWidget(panel);
   area->setWidgetResizable(true);
   area->setFrameShape(QFrame::NoFrame);
+  area->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  panel->setMinimumHeight(420);
   QWidget* container = area;
   if (auto* tabs = qobject_cast<QTabWidget*>(window.centralWidget())) {
     tabs->addTab(area, QStringLiteral("Diagnosis"));

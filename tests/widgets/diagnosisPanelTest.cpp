@@ -237,10 +237,14 @@ TEST(DiagnosisPanel, AKnownReportShowsItsVerdictParametersBoundsAndRanking) {
   EXPECT_EQ(cell(c, 0, 1), QStringLiteral("backlash"));
   EXPECT_EQ(cell(c, 1, 1), QStringLiteral("nominal"));
   EXPECT_EQ(cell(c, 2, 1), QStringLiteral("none"));
-  EXPECT_DOUBLE_EQ(cell(c, 0, 4).toDouble(), 2.1);                   // held-out energy
-  EXPECT_EQ(cell(c, 0, 6), QStringLiteral("97.0 %"));                // gap explained
-  EXPECT_EQ(cell(c, 2, 7), QStringLiteral("-"));                     // null criterion
-  EXPECT_THAT(cell(c, 1, 8).toStdString(), HasSubstr("x nominal"));  // factor bounds
+  EXPECT_EQ(cell(c, 0, 2),
+            QStringLiteral("backlash.width = 0.00497 \u00b1 2.3e-05  [0.001, 0.01]"));
+  EXPECT_THAT(cell(c, 1, 2).toStdString(), HasSubstr("[0.8, 1.2] x nominal"));  // factor bounds
+  EXPECT_DOUBLE_EQ(cell(c, 0, 5).toDouble(), 2.1);                              // held-out energy
+  EXPECT_EQ(cell(c, 0, 7), QStringLiteral("70.6 %"));  // NRMSE shrink 1 - 0.058 / 0.197
+  EXPECT_EQ(cell(c, 2, 7), QStringLiteral("0.0 %"));   // none is the nominal model
+  EXPECT_EQ(cell(c, 0, 8), QStringLiteral("97.0 %"));  // gap explained
+  EXPECT_EQ(cell(c, 2, 9), QStringLiteral("-"));       // null criterion
 }
 
 TEST(DiagnosisPanel, TheHeldOutTableListsOnlyTheHeldOutRunBeforeAndAfter) {
