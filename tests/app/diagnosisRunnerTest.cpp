@@ -170,9 +170,12 @@ TEST_F(DiagnosisRunnerTest, CancellingMidwayLeavesNoResultNoParameterSetAndNoFil
       },
       600000));
   ASSERT_TRUE(panel.busy()) << "the diagnosis ended before it could be cancelled";
+  QElapsedTimer sinceCancel;
+  sinceCancel.start();
   panel.cancel();
   EXPECT_EQ(panel.state(), DiagnosisPanel::State::Cancelling);
   ASSERT_TRUE(waitUntil([&] { return !panel.busy(); }, 60000));
+  RecordProperty("cancelToEndMs", static_cast<int>(sinceCancel.elapsed()));
   EXPECT_EQ(panel.state(), DiagnosisPanel::State::Cancelled) << panel.statusText().toStdString();
   EXPECT_FALSE(panel.hasOutcome());
   EXPECT_THROW(panel.saveAugmentedParameterSet("half"), std::logic_error);
