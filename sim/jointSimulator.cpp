@@ -151,9 +151,17 @@ Status JointSimulator::stepPlant(const std::array<double, 2>& forceCommand) noex
   const double rho0[2] = {g.rho10, g.rho20};
   Actuator* actuators[2] = {&actuator1_, &actuator2_};
 
-  // Supply pressure from the flow both actuators drew over the last step; it enters each
-  // actuator's static force characteristic and damping (sim::Actuator::setSupplyPressure).
-  const double flow = outputs_[0].supplyFlow + outputs_[1].supplyFlow;
+  // Supply pressure from the flow both pistons drew at the end of the last step; it enters each
+  // actuator's static force characteristic and damping (sim::Actuator::setSupplyPressure). The
+  // flow is the pistons' kinematic one, A J_i theta_h' (A1 extending, A2 retracting), not
+  // ActuatorOutput::supplyFlow: that one also has the load cell's deflection rate, a stiff
+  // zero-mean vibration of ~1e-5 m that, fed back through this one-step pressure update, made
+  // the force loops diverge (NaN within 0.1 s of the standard move at R_s = 2e10 Pa s/m^3).
+  double flow = 0.0;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const double v = jac(static_cast<Eigen::Index>(i)) * hubRate;
+    flow += v > 0.0 ? config_.actuator.force.pushArea * v : -config_.actuator.force.pullArea * v;
+  }
   const double pressureRatio =
       supplyPressureRatio(e.supplyPressureDrop, config_.actuator.supplyPressure, flow);
 
