@@ -300,6 +300,8 @@ DiagnosisPanel::DiagnosisPanel(QWidget* parent) : QWidget(parent), impl_(std::ma
   d.runs =
       makeTable({QStringLiteral("Run"), QStringLiteral("Name"), QStringLiteral("Role")}, runsBox);
   d.runs->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  d.runs->horizontalHeader()->setStretchLastSection(false);
+  d.runs->horizontalHeader()->setSectionResizeMode(1, QHeaderView::Stretch);
   d.runs->setToolTip(
       QStringLiteral("Add runs with \"Diagnose selected runs\" in the run browser; "
                      "choose whether each is diagnosed on or held out."));

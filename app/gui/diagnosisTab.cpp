@@ -16,9 +16,13 @@ namespace rigbench::app {
 
 namespace {
 
-/// Brings the panel to the front, whether it is a central tab or a dock.
+/// Brings the panel to the front, whether it is a central tab, a window of its own or a dock.
 void showPanel(QMainWindow& window, widgets::DiagnosisPanel& panel, QWidget& container) {
-  if (auto* tabs = qobject_cast<QTabWidget*>(window.centralWidget())) {
+  if (container.isWindow()) {
+    container.show();
+    container.raise();
+    container.activateWindow();
+  } else if (auto* tabs = qobject_cast<QTabWidget*>(window.centralWidget())) {
     const int index = tabs->indexOf(&container);
     if (index >= 0) tabs->setCurrentIndex(index);
   } else if (auto* dock = qobject_cast<QDockWidget*>(&container)) {
@@ -70,6 +74,28 @@ widgets::DiagnosisPanel* installDiagnosisPanel(QMainWindow& window, widgets::Run
                     panel->addRuns(browser.selectedRuns(), false);
                     showPanel(window, *panel, *container);
                   });
+  // On a laptop screen the central area is small beside the docks: the panel can have a window
+  // of its own (still a child of the main window, so it closes with it and its worker is
+  // cancelled and joined; Esc and F12 stop the rig from it as from every window).
+  if (auto* tabs = qobject_cast<QTabWidget*>(window.centralWidget())) {
+    QAction* own = menu->addAction(QStringLiteral("Diagnosis in its own &window"));
+    own->setObjectName(QStringLiteral("diagnosisOwnWindow"));
+    own->setCheckable(true);
+    QObject::connect(own, &QAction::toggled, area, [&window, tabs, area](bool on) {
+      if (on) {
+        tabs->removeTab(tabs->indexOf(area));
+        area->setParent(&window, Qt::Window);
+        area->setWindowTitle(QStringLiteral("RigBench diagnosis"));
+        area->resize(1280, 760);
+        area->show();
+      } else {
+        area->hide();
+        area->setParent(nullptr);
+        tabs->addTab(area, QStringLiteral("Diagnosis"));
+        tabs->setCurrentWidget(area);
+      }
+    });
+  }
   // Before Help, the last menu.
   QList<QAction*> menus = window.menuBar()->actions();
   if (!menus.isEmpty()) {

@@ -128,6 +128,21 @@ TEST(DiagnosisTab, DiagnoseSelectedRunsInTheBrowserPutsThemIntoTheDiagnosisTab) 
   w.resize(1366, 768);
   QApplication::processEvents();
   w.grab().save(screenshotPath("mainWindow_diagnosisTab_1366x768.png"));
+
+  // In a window of its own and back into the tabs.
+  auto* own = w.findChild<QAction*>(QStringLiteral("diagnosisOwnWindow"));
+  ASSERT_NE(own, nullptr);
+  const int tabCount = tabs->count();
+  own->setChecked(true);
+  QApplication::processEvents();
+  EXPECT_EQ(tabs->count(), tabCount - 1);
+  EXPECT_TRUE(w.diagnosisPanel()->window() != &w);
+  EXPECT_TRUE(w.diagnosisPanel()->isVisible());
+  EXPECT_EQ(w.diagnosisPanel()->runTable().rowCount(), 3);  // the same panel
+  own->setChecked(false);
+  QApplication::processEvents();
+  EXPECT_EQ(tabs->count(), tabCount);
+  EXPECT_EQ(w.diagnosisPanel()->window(), &w);
 }
 
 TEST(DiagnosisTab, TheEmergencyStopTripsARunWhileADiagnosisIsRunning) {
@@ -142,7 +157,7 @@ TEST(DiagnosisTab, TheEmergencyStopTripsARunWhileADiagnosisIsRunning) {
   panel.addRuns(w.runBrowser()->selectedRuns(), true);
   panel.setLeaveOneRunOut(true);
   panel.setFitSeconds(1.2);
-  panel.setJobs(2);
+  panel.setJobs(1);  // the default: the cores less one
   ASSERT_TRUE(panel.start()) << panel.statusText().toStdString();
 
   w.setRunDuration(30.0);
