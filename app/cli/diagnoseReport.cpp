@@ -104,12 +104,14 @@ std::vector<RunLocalisation> localiseRuns(const diagnosis::DiagnosisResult& resu
     try {
       out[i].before =
           localise(inputFor(*r.run, r.nominal, result.channels, r.nominalTwin), options);
+      // Each model against its own floor replay (the nominal twin would count the effect the
+      // augmented model adds as floor, and the after ratios would fall far below 1).
       out[i].after =
-          localise(inputFor(*r.run, r.augmented, result.channels, r.nominalTwin), options);
+          localise(inputFor(*r.run, r.augmented, result.channels, r.augmentedTwin), options);
       out[i].reinitBefore =
           localise(inputFor(*r.run, r.nominalReinit, result.channels, r.nominalTwin), options);
       out[i].reinitAfter =
-          localise(inputFor(*r.run, r.augmentedReinit, result.channels, r.nominalTwin), options);
+          localise(inputFor(*r.run, r.augmentedReinit, result.channels, r.augmentedTwin), options);
       out[i].ok = true;
     } catch (const std::exception& e) {
       out[i].error = e.what();

@@ -878,6 +878,9 @@ DiagnosisResult Engine::run() {
     }
     const sim::JointSimulatorConfig cfg = configFor(augmentedComposite, u, d.base);
     r.augmented = winner != nullptr ? simulate(cfg, *d.run, 0) : d.nominal;
+    sim::JointSimulatorConfig twin = cfg;
+    twin.sensors.seed = o_.floorSeed + i;  // as the nominal floor replay's
+    r.augmentedTwin = winner != nullptr ? simulate(twin, *d.run, 0) : d.twin;
     const double start = threadCpuSeconds();
     r.nominalReinit = reinitialisedReplay(d.base, *d.run, o_.windowSeconds, o_.leadInSeconds);
     r.augmentedReinit = winner != nullptr

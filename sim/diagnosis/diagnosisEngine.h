@@ -86,9 +86,12 @@ struct ChannelScore {
 struct RunReplays {
   const RecordedRun* run = nullptr;
   bool heldOut = false;
-  ChannelMap nominal;                    ///< free-running replay, nominal model
-  ChannelMap nominalTwin;                ///< the same with another noise seed (the replay floor)
-  ChannelMap augmented;                  ///< free-running replay, the verdict's model
+  ChannelMap nominal;      ///< free-running replay, nominal model
+  ChannelMap nominalTwin;  ///< the same with another noise seed (the replay floor)
+  ChannelMap augmented;    ///< free-running replay, the verdict's model
+  /// The same with the floor replay's noise seed: with `augmented`, the floor of the verdict's
+  /// model (nominalTwin's difference to `augmented` would hold the whole effect).
+  ChannelMap augmentedTwin;
   ChannelMap nominalReinit;              ///< re-initialised replay, nominal
   ChannelMap augmentedReinit;            ///< re-initialised replay, verdict's model
   std::map<std::string, double> floors;  ///< per channel

@@ -11,9 +11,11 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
+#include <QDir>
 #include <QElapsedTimer>
 #include <QLabel>
 #include <QPushButton>
+#include <QTabWidget>
 #include <QTableWidget>
 #include <QTemporaryDir>
 
@@ -109,6 +111,7 @@ TEST_F(DiagnosisRunnerTest, ThePanelDiagnosesStoredRunsAndFindsTheBacklashTheyWe
   DiagnosisPanel panel;
   panel.setDatabase(&database);
   prepare(panel);
+  QDir().mkpath(QStringLiteral(RIGBENCH_SCREENSHOT_DIR));
   ASSERT_TRUE(panel.start()) << panel.statusText().toStdString();
   ASSERT_TRUE(waitUntil([&] { return !panel.busy(); }, 600000));
   ASSERT_EQ(panel.state(), DiagnosisPanel::State::Finished) << panel.statusText().toStdString();
@@ -121,6 +124,18 @@ TEST_F(DiagnosisRunnerTest, ThePanelDiagnosesStoredRunsAndFindsTheBacklashTheyWe
   EXPECT_EQ(report.at("heldOut").at("mode"), "given");
   EXPECT_GT(report.at("heldOut").at("shrink").get<double>(), 0.5);
   EXPECT_THAT(panel.verdictLabel().text().toStdString(), HasSubstr("backlash"));
+  // The augmented model is the truth up to the fitted width: on the held-out run its angle
+  // residual is at its floor (ratio about 1), far above the floor of the nominal model it was
+  // first measured against (0.05 then: the whole backlash counted as floor).
+  for (const nlohmann::json& run : report.at("runs")) {
+    if (!run.at("heldOut").get<bool>()) continue;
+    for (const nlohmann::json& c : run.at("channels")) {
+      if (c.at("channel") != "gamma") continue;
+      EXPECT_GT(c.at("ratioToFloorBefore").get<double>(), 3.0);
+      EXPECT_GT(c.at("ratioToFloorAfter").get<double>(), 0.5);
+      EXPECT_LT(c.at("ratioToFloorAfter").get<double>(), 2.0);
+    }
+  }
 
   // Curves for every run's angle, on the run's time base (1.2 s at 1 kHz).
   int gammaCurves = 0;
@@ -143,6 +158,25 @@ TEST_F(DiagnosisRunnerTest, ThePanelDiagnosesStoredRunsAndFindsTheBacklashTheyWe
   const sim::JointSimulatorConfig augmented = sim::loadJointSimulatorConfig(toml);
   EXPECT_TRUE(augmented.effects.backlash.enabled);
   EXPECT_DOUBLE_EQ(augmented.effects.backlash.width, width);
+
+  // Screenshots of the real case: the verdict, and the held-out run's localisation.
+  for (const auto& [px, py] : {std::pair{1366, 768}}) {
+    panel.resize(px, py);
+    panel.show();
+    panel.resultTabs().setCurrentIndex(0);
+    QApplication::processEvents();
+    panel.grab().save(
+        QStringLiteral(RIGBENCH_SCREENSHOT_DIR "/diagnosisPanel_backlash_verdict_%1x%2.png")
+            .arg(px)
+            .arg(py));
+    panel.resultTabs().setCurrentIndex(1);
+    EXPECT_TRUE(panel.selectCurves("run " + std::to_string(ids_[3]), "gamma"));
+    QApplication::processEvents();
+    panel.grab().save(
+        QStringLiteral(RIGBENCH_SCREENSHOT_DIR "/diagnosisPanel_backlash_localisation_%1x%2.png")
+            .arg(px)
+            .arg(py));
+  }
 
   // Saved as a parameter set, with the runs in its provenance.
   const db::ParameterSetId id = panel.saveAugmentedParameterSet("backlash 5 mrad");
