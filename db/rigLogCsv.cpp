@@ -10,6 +10,8 @@
 #include <set>
 #include <sstream>
 
+#include "db/runTypes.h"
+
 namespace rigbench::db {
 
 const std::vector<std::string>& rigLogRequiredColumns() {
@@ -163,45 +165,6 @@ int jsonNestingDepth(const std::string& text, int limit) {
     }
   }
   return deepest;
-}
-
-/// ISO 8601 date or date and time: YYYY-MM-DD, optionally followed by THH:MM[:SS[.fraction]]
-/// and Z or +-HH:MM (a space may stand for the T). Checks ranges, not the calendar's month
-/// lengths.
-bool isIso8601(const std::string& s) {
-  auto digits = [&](std::size_t at, std::size_t n, int lo, int hi) {
-    if (at + n > s.size()) return false;
-    int v = 0;
-    for (std::size_t i = at; i < at + n; ++i) {
-      if (!std::isdigit(static_cast<unsigned char>(s[i]))) return false;
-      v = 10 * v + (s[i] - '0');
-    }
-    return v >= lo && v <= hi;
-  };
-  if (!(digits(0, 4, 0, 9999) && s.size() >= 10 && s[4] == '-' && digits(5, 2, 1, 12) &&
-        s[7] == '-' && digits(8, 2, 1, 31)))
-    return false;
-  if (s.size() == 10) return true;
-  if (!(s[10] == 'T' || s[10] == ' ') || !digits(11, 2, 0, 23) || s.size() < 16 || s[13] != ':' ||
-      !digits(14, 2, 0, 59))
-    return false;
-  std::size_t at = 16;
-  if (at < s.size() && s[at] == ':') {
-    if (!digits(at + 1, 2, 0, 60)) return false;
-    at += 3;
-    if (at < s.size() && s[at] == '.') {
-      const std::size_t start = ++at;
-      while (at < s.size() && std::isdigit(static_cast<unsigned char>(s[at]))) ++at;
-      if (at == start) return false;
-    }
-  }
-  if (at == s.size()) return true;
-  if (s[at] == 'Z') return at + 1 == s.size();
-  if (s[at] == '+' || s[at] == '-') {
-    return s.size() == at + 6 && digits(at + 1, 2, 0, 23) && s[at + 3] == ':' &&
-           digits(at + 4, 2, 0, 59);
-  }
-  return false;
 }
 
 /// Length of the valid UTF-8 prefix of `text` (text.size() when all of it is valid): no

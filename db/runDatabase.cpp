@@ -272,6 +272,8 @@ struct RunDatabase::Impl {
     return ::fcntl(lockFd, F_OFD_SETLK, &fl) == 0;
   }
 
+  void checkIdentity();  // throws for a file that is not a run database; writes nothing
+  void checkIntact();    // throws for a damaged file (quick_check); writes nothing
   void migrateAndRecover();
   void markInterruptedRuns();
   std::vector<std::int64_t> channelIds(RunId run);
@@ -335,8 +337,9 @@ void migrateToV3(const std::function<void(const std::string&)>& exec) {
 
 }  // namespace
 
-void RunDatabase::Impl::migrateAndRecover() {
-  int fileVersion = static_cast<int>(scalarInt("PRAGMA user_version"));
+void RunDatabase::Impl::checkIdentity() {
+  // Reads only: a file that is not a run database is refused before anything writes to it.
+  const int fileVersion = static_cast<int>(scalarInt("PRAGMA user_version"));
   const auto applicationId = scalarInt("PRAGMA application_id");
   if (fileVersion > kSchemaVersion) {
     throw std::runtime_error("run database " + path + ": schema version " +
@@ -347,12 +350,33 @@ void RunDatabase::Impl::migrateAndRecover() {
   if (fileVersion > 0 && applicationId != kApplicationId) {
     throw std::runtime_error("run database " + path +
                              ": not a RigBench run database (application_id " +
-                             std::to_string(applicationId) + ")");
+                             std::to_string(applicationId) + "; the file was not changed)");
   }
   if (fileVersion == 0 && scalarInt("SELECT count(*) FROM sqlite_schema") > 0) {
     throw std::runtime_error("run database " + path +
-                             ": not a RigBench run database (tables present, user_version 0)");
+                             ": not a RigBench run database (tables present, user_version 0; "
+                             "the file was not changed)");
   }
+}
+
+void RunDatabase::Impl::checkIntact() {
+  std::string verdict;
+  try {
+    Query q(cached("PRAGMA quick_check(1)"));
+    verdict = q.step() ? q.text(0) : "no answer";
+  } catch (const std::runtime_error&) {
+    verdict = sqlite3_errmsg(db);  // e.g. "database disk image is malformed"
+  }
+  if (verdict != "ok") {
+    throw std::runtime_error("run database " + path +
+                             ": the file is damaged (SQLite quick_check: " + verdict +
+                             "); nothing was written. Restore it from a backup, or salvage it "
+                             "with the sqlite3 shell's .recover");
+  }
+}
+
+void RunDatabase::Impl::migrateAndRecover() {
+  int fileVersion = static_cast<int>(scalarInt("PRAGMA user_version"));
   if (fileVersion < kSchemaVersion) {
     if (options.readOnly) {
       throw std::runtime_error("run database " + path + ": schema version " +
@@ -526,6 +550,8 @@ RunDatabase::RunDatabase(const std::string& path, const DatabaseOptions& options
   sqlite3_extended_result_codes(impl_->db, 1);
   sqlite3_busy_timeout(impl_->db, options.busyTimeoutMs);
   impl_->exec("PRAGMA foreign_keys = ON");
+  impl_->checkIdentity();  // before the WAL switch, which writes the file's header
+  if (options.checkIntegrity) impl_->checkIntact();
   if (!options.readOnly && !impl_->isPrivate()) {
     Query q(impl_->cached("PRAGMA journal_mode = WAL"));
     if (!q.step() || q.text(0) != "wal") {

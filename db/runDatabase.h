@@ -26,13 +26,20 @@ struct DatabaseOptions {
   int busyTimeoutMs = 5000;         ///< how long a statement waits for another connection's lock
   std::size_t chunkSamples = 1000;  ///< samples per stored chunk (>= 1), see docs/database.md
   bool synchronousFull = true;      ///< fsync the WAL at every commit (survives power loss)
+  /// Before anything is written, run SQLite's `PRAGMA quick_check` (reads the whole file, about
+  /// 0.1 s per 30 MB) and refuse a damaged file: SQLite itself notices damaged pages only when a
+  /// statement reads them, so writes into a damaged file otherwise succeed. For the command
+  /// line's writing commands (annotate, delete, import).
+  bool checkIntegrity = false;
 
   bool isValid(std::string* error) const;
 };
 
 /// Owner of one connection to a run database file.
 ///
-/// Opening a file: sets WAL mode, foreign keys and the busy timeout; creates the schema in an
+/// Opening a file: refuses, without writing to it, a file that is not a run database (another
+/// program's SQLite file, or not SQLite) and, with DatabaseOptions::checkIntegrity, a damaged
+/// one; then sets WAL mode, foreign keys and the busy timeout; creates the schema in an
 /// empty file, upgrades an older schema in place (PRAGMA user_version, ordered migrations, one
 /// transaction) and refuses a file written by a newer program. Then every run still marked
 /// `recording` whose recorder is gone (its process died or its RunDatabase was destroyed before

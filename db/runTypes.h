@@ -19,6 +19,10 @@ using RunId = std::int64_t;
 /// The current UTC time as ISO 8601 with milliseconds, e.g. "2026-12-13T21:40:00.123Z". Strings
 /// in this form sort in time order, which the date filters of RunFilter rely on.
 std::string nowIso8601();
+/// Whether `s` is an ISO 8601 date or date and time: YYYY-MM-DD, optionally followed by
+/// THH:MM[:SS[.fraction]] and Z or +-HH:MM (a space may stand for the T). Checks ranges, not
+/// the calendar's month lengths.
+bool isIso8601(const std::string& s);
 
 /// A physical rig.
 struct Rig {

@@ -35,13 +35,16 @@ bool ControlLoopConfig::isValid(std::string* error) const {
   Validator v("ControlLoopConfig");
   v.require(rateHz > 0.0 && rateHz <= kMaxControlRateHz, "rateHz", rateHz,
             "must lie in (0, 5000] Hz")
-      .positive("duration", duration)
+      .require(duration > 0.0 && duration <= kMaxRunDuration, "duration", duration,
+               "must lie in (0, 86400] s (one day at most)")
       .require(priority >= 1 && priority <= 99, "priority", priority, "must lie in [1, 99]")
       .require(cpu >= -1, "cpu", cpu, "must be -1 (no pinning) or a CPU index >= 0")
-      .require(overrunLogCapacity >= 1, "overrunLogCapacity",
-               static_cast<double>(overrunLogCapacity), "must be >= 1")
+      .require(overrunLogCapacity >= 1 && overrunLogCapacity <= kMaxOverrunLogCapacity,
+               "overrunLogCapacity", static_cast<double>(overrunLogCapacity),
+               "must lie in [1, 100000]")
       .positive("jitterBinWidth", jitterBinWidth)
-      .require(jitterBins >= 1, "jitterBins", static_cast<double>(jitterBins), "must be >= 1")
+      .require(jitterBins >= 1 && jitterBins <= kMaxJitterBins, "jitterBins",
+               static_cast<double>(jitterBins), "must lie in [1, 1000000]")
       .require(startTolerance > 0.0, "startTolerance", startTolerance, "must be > 0 (inf: off)")
       .positive("moveToStartVelocity", moveToStartVelocity);
   return v.report(error);

@@ -24,10 +24,16 @@ namespace rigbench::hw {
 
 /// Largest control rate the loop accepts [Hz].
 inline constexpr double kMaxControlRateHz = 5000.0;
+/// Longest run the loop accepts [s] (one day; 4.3e8 ticks at 5 kHz, far from any overflow).
+inline constexpr double kMaxRunDuration = 86400.0;
+/// Largest overrun log (records of 32 bytes: 3.2 MB).
+inline constexpr std::size_t kMaxOverrunLogCapacity = 100000;
+/// Most jitter histogram bins (8 bytes each: 8 MB; 1 s of range at the default 1 us width).
+inline constexpr std::size_t kMaxJitterBins = 1000000;
 
 struct ControlLoopConfig {
   double rateHz = 1000.0;  ///< [Hz] in (0, 5000]; the control law's sample time must match
-  double duration = 2.5;   ///< [s] > 0: run time to complete (pauses excluded)
+  double duration = 2.5;   ///< [s] in (0, kMaxRunDuration]: run time (pauses excluded)
   /// Run without the wall clock, one tick right after the other; only for lockstep backends.
   /// No real-time priority is requested in this mode (a busy loop at SCHED_FIFO would starve the
   /// machine) and no jitter is measured.
@@ -37,9 +43,10 @@ struct ControlLoopConfig {
   bool lockMemory = true;  ///< mlockall(MCL_CURRENT | MCL_FUTURE) for the run (warns when refused)
   int cpu = -1;            ///< CPU to pin the control thread to; -1: no pinning
   std::size_t overrunLogCapacity =
-      1024;                        ///< overruns recorded with time stamps (>= 1); all are counted
-  double jitterBinWidth = 1e-6;    ///< [s] > 0, histogram resolution
-  std::size_t jitterBins = 20000;  ///< >= 1; range = bins * width (20 ms by default)
+      1024;  ///< overruns recorded with time stamps, [1, kMaxOverrunLogCapacity]; all are counted
+  double jitterBinWidth = 1e-6;  ///< [s] > 0, histogram resolution
+  /// [1, kMaxJitterBins]; range = bins * width (20 ms by default)
+  std::size_t jitterBins = 20000;
   /// [rad] > 0, inf: off. At the run's first fresh frame the measured joint angle must lie within
   /// this of the trajectory's start; otherwise nothing is commanded, the rig goes to its safe
   /// state and the run ends with outcome Refused, the warning naming both angles (no move to the

@@ -312,8 +312,9 @@ class Reader {
       const std::string s = v.get<std::string>();
       if (s == "inf") return std::numeric_limits<double>::infinity();
       if (s == "-inf") return -std::numeric_limits<double>::infinity();
-      if (s == "nan") return std::numeric_limits<double>::quiet_NaN();
-      fail(path, "expected a number (or \"inf\", \"-inf\", \"nan\"), got \"" + s + "\"");
+      // No field of an experiment has a meaning for NaN; a NaN would pass comparisons unseen.
+      if (s == "nan") fail(path, "\"nan\" is not a number an experiment accepts");
+      fail(path, "expected a number (or \"inf\", \"-inf\"), got \"" + s + "\"");
     }
     fail(path, std::string("expected a number, got ") + typeName(v));
   }
@@ -339,6 +340,11 @@ class Reader {
     if (const json* v = find(key)) {
       if (!v->is_number_integer()) {
         fail(at(key), std::string("expected an integer, got ") + typeName(*v));
+      }
+      if (v->is_number_unsigned() &&
+          v->get<unsigned long long>() >
+              static_cast<unsigned long long>(std::numeric_limits<long long>::max())) {
+        fail(at(key), "integer " + v->dump() + " out of range");
       }
       const auto x = v->get<long long>();
       if (x < static_cast<long long>(std::numeric_limits<Int>::min()) ||
@@ -550,6 +556,29 @@ void readLimits(Reader& r, SupervisorLimits* l) {
   r.number("trackingErrorTime", &l->trackingErrorTime);
 }
 
+/// Offset of the first '{' or '[' (outside strings) nested deeper than `limit`, or npos.
+std::size_t deeperThan(const std::string& text, int limit) {
+  int depth = 0;
+  bool inString = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (inString) {
+      if (c == '\\') {
+        ++i;
+      } else if (c == '"') {
+        inString = false;
+      }
+    } else if (c == '"') {
+      inString = true;
+    } else if (c == '{' || c == '[') {
+      if (++depth > limit) return i;
+    } else if (c == '}' || c == ']') {
+      --depth;
+    }
+  }
+  return std::string::npos;
+}
+
 void readChecks(Reader& r, RunChecks* c) {
   r.number("plantInertia", &c->plantInertia);
   r.number("maxCrossoverFraction", &c->maxCrossoverFraction);
@@ -559,6 +588,16 @@ void readChecks(Reader& r, RunChecks* c) {
 }  // namespace
 
 Experiment experimentFromJson(const std::string& text) {
+  if (text.size() > kMaxExperimentJsonBytes) {
+    throw std::invalid_argument(
+        "experiment: " + std::to_string(text.size()) + " bytes, larger than the " +
+        std::to_string(kMaxExperimentJsonBytes) + " bytes an experiment file may have");
+  }
+  if (const std::size_t at = deeperThan(text, kMaxExperimentJsonDepth); at != std::string::npos) {
+    throw std::invalid_argument("experiment: JSON nested deeper than " +
+                                std::to_string(kMaxExperimentJsonDepth) + " levels at byte " +
+                                std::to_string(at + 1));
+  }
   json j;
   try {
     j = json::parse(text);

@@ -49,13 +49,22 @@ struct Experiment {
 };
 
 /// Pretty-printed JSON (schema kExperimentSchema). Lossless: doubles are written with
-/// round-trip precision; infinities and NaN as the strings "inf", "-inf", "nan".
+/// round-trip precision; infinities and NaN as the strings "inf", "-inf", "nan" (a NaN, which
+/// no valid experiment has, is written so that the reader refuses it by name).
 std::string toJson(const Experiment& experiment);
 
-/// Parses experiment JSON. Keys left out keep their defaults; unknown keys are errors.
+/// Largest experiment JSON accepted (bytes); a full experiment is about 4 kB.
+inline constexpr std::size_t kMaxExperimentJsonBytes = 1u << 20;
+/// Deepest nesting of objects and arrays accepted in experiment JSON (the format needs 4).
+inline constexpr int kMaxExperimentJsonDepth = 16;
+
+/// Parses experiment JSON. Keys left out keep their defaults; unknown keys are errors. Text
+/// larger than kMaxExperimentJsonBytes or nested deeper than kMaxExperimentJsonDepth is refused
+/// before it is parsed.
 /// @throws std::invalid_argument naming the JSON path and the problem, e.g.
 ///   "experiment.controller.pd.kp: expected a number, got string", for malformed JSON, a wrong
-///   schema, wrong types, unknown names or keys. The result is not validated: call isValid().
+///   schema, wrong types, unknown names or keys, "nan" for a number. The result is not
+///   validated: call isValid().
 Experiment experimentFromJson(const std::string& text);
 
 /// JSON of a result (outcome, trip, jitter, counts, drops, warnings); for reports.

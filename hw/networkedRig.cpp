@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <random>
 #include <stdexcept>
 
@@ -34,8 +35,11 @@ std::int64_t toNs(double seconds) { return std::llround(seconds * 1e9); }
 
 // Relaxed is enough: each counter has one writer (the control thread) and readers want a value,
 // not an ordering.
+// Saturating: a counter stops at its maximum rather than wrapping to a small number.
 void bump(std::atomic<std::uint64_t>& c, std::uint64_t by = 1) noexcept {
-  c.store(c.load(std::memory_order_relaxed) + by, std::memory_order_relaxed);
+  const std::uint64_t now = c.load(std::memory_order_relaxed);
+  const std::uint64_t room = std::numeric_limits<std::uint64_t>::max() - now;
+  c.store(now + std::min(by, room), std::memory_order_relaxed);
 }
 
 }  // namespace
@@ -204,6 +208,10 @@ int NetworkedRig::receive(udp::Packet* packet, std::int64_t* arrivalNs) noexcept
 
 void NetworkedRig::acceptSensorFrame(const udp::Packet& packet, std::int64_t arrivalNs) noexcept {
   const std::uint64_t seq = packet.sequence;
+  if (haveFrame_ && seq > newest_.sequence && seq - newest_.sequence > kMaxSensorSequenceJump) {
+    bump(counters_.malformed);  // forged or corrupt: not believed
+    return;
+  }
   bool firstCopy = true;
   if (!haveFrame_ || seq > newest_.sequence) {
     if (haveFrame_) {

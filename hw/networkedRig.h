@@ -43,6 +43,12 @@ Status linkHandshake(RigInterface& rig, std::string* error, SensorFrame* state =
 ///   in [1, 65535]).
 void parseRigAddress(const std::string& address, NetworkedRigConfig* config);
 
+/// Largest forward jump of the sensor-frame sequence that is believed: 2^20 frames, 17 minutes
+/// of silence at 1 kHz (the link timeout ends a run long before). A frame further ahead of the
+/// newest one is forged or corrupt: it is counted `malformed` and dropped, so that it can neither
+/// become the newest frame nor add 2^63 to `lost`.
+inline constexpr std::uint64_t kMaxSensorSequenceJump = std::uint64_t{1} << 20;
+
 /// What the link did since the last arm(). Counts of sensor frames unless stated.
 struct LinkStatistics {
   std::uint64_t framesReceived = 0;  ///< sensor frames of this session, first copies (any order)
@@ -50,14 +56,16 @@ struct LinkStatistics {
   std::uint64_t late = 0;            ///< first copies whose transit exceeded lateThreshold
   std::uint64_t duplicate = 0;       ///< frames whose sequence had been received already
   std::uint64_t outOfOrder = 0;      ///< frames older than the newest received (first copy)
-  std::uint64_t malformed = 0;       ///< datagrams decode() refused (size, magic, version, CRC)
-  std::uint64_t foreign = 0;         ///< valid packets of another session or unexpected type
-  std::uint64_t commandsSent = 0;    ///< command frames handed to the socket
-  std::uint64_t sendFailures = 0;    ///< packets the socket refused (buffer full, unreachable)
-  std::uint64_t linkTimeouts = 0;    ///< read() calls that returned Error for the link timeout
-  double maxTransit = 0.0;           ///< [s] largest offset-corrected transit of a newest frame
-  double clockOffset = 0.0;          ///< [s] rig clock minus workbench clock (handshake)
-  double handshakeRoundTrip = 0.0;   ///< [s] round trip of the handshake exchange used
+  /// datagrams decode() refused (size, magic, version, CRC), and sensor frames whose sequence
+  /// jumps more than kMaxSensorSequenceJump ahead
+  std::uint64_t malformed = 0;
+  std::uint64_t foreign = 0;        ///< valid packets of another session or unexpected type
+  std::uint64_t commandsSent = 0;   ///< command frames handed to the socket
+  std::uint64_t sendFailures = 0;   ///< packets the socket refused (buffer full, unreachable)
+  std::uint64_t linkTimeouts = 0;   ///< read() calls that returned Error for the link timeout
+  double maxTransit = 0.0;          ///< [s] largest offset-corrected transit of a newest frame
+  double clockOffset = 0.0;         ///< [s] rig clock minus workbench clock (handshake)
+  double handshakeRoundTrip = 0.0;  ///< [s] round trip of the handshake exchange used
   /// [s] Unix time (CLOCK_REALTIME) of the newest fresh frame's arrival; 0 before one.
   double lastFrameUnixTime = 0.0;
   /// [s] Unix time of the first safeState() since arm(); 0 if none (a trip or an abort).

@@ -1,6 +1,7 @@
 #include "hw/trajectorySpec.h"
 
 #include <stdexcept>
+#include <string>
 
 #include "core/trajectory/chirp.h"
 #include "core/trajectory/linearParabolicBlend.h"
@@ -74,6 +75,15 @@ std::unique_ptr<Trajectory> makeTrajectory(const TrajectorySpec& s) {
 }
 
 bool TrajectorySpec::isValid(std::string* error) const {
+  if (kind == TrajectoryKind::ViaPoints &&
+      (times.size() > kMaxViaPoints || positions.size() > kMaxViaPoints)) {
+    if (error != nullptr) {
+      *error = "TrajectorySpec(via_points): " + std::to_string(times.size()) + " times and " +
+               std::to_string(positions.size()) + " positions, at most " +
+               std::to_string(kMaxViaPoints) + " via points";
+    }
+    return false;
+  }
   try {
     makeTrajectory(*this);
   } catch (const std::invalid_argument& e) {

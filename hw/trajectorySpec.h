@@ -26,10 +26,13 @@ const char* toString(TrajectoryKind kind) noexcept;
 /// @return false (out untouched) for an unknown name.
 bool trajectoryKindFromString(const std::string& name, TrajectoryKind* out);
 
+/// Most via points a via_points trajectory may have.
+inline constexpr std::size_t kMaxViaPoints = 1000;
+
 /// Only the fields of `kind` are used (see TrajectoryKind). Angles in rad, times in s.
 struct TrajectorySpec {
   TrajectoryKind kind = TrajectoryKind::Standard;
-  std::vector<double> times;      ///< via_points [s]
+  std::vector<double> times;      ///< via_points [s], at most kMaxViaPoints
   std::vector<double> positions;  ///< via_points [rad]
   double acceleration = 10.0;     ///< via_points: blend acceleration [rad/s^2]
   double stepTime = 0.0;          ///< step [s]

@@ -1,12 +1,16 @@
 #include "sim/actuatorConfig.h"
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
 #include <toml++/toml.h>
 
 #include "core/common/validation.h"
+#include "core/params/parameterFile.h"
+#include "sim/rigFileToml.h"
 
 namespace rigbench::sim {
 
@@ -133,48 +137,58 @@ bool ActuatorConfig::isValid(std::string* error) const {
 
 namespace {
 
-/// Reads required values from one table, naming the full key in every error.
+/// Reads required values from one table, naming the file and the full key in every error.
 class TableReader {
  public:
-  TableReader(const toml::table& root, std::string path) : path_(std::move(path)) {
+  TableReader(const toml::table& root, std::string path, std::string file)
+      : path_(std::move(path)), file_(std::move(file)) {
     const toml::node* node = root.at_path(path_).node();
     if (node == nullptr || !node->is_table()) {
-      throw std::invalid_argument("rig file: missing table [" + path_ + "]");
+      throw std::invalid_argument("rig file " + file_ + ": missing table [" + path_ + "]");
     }
     table_ = node->as_table();
   }
 
   double number(const char* key) const {
-    const toml::node* node = table_->get(key);
-    if (node == nullptr) throw std::invalid_argument("rig file: missing key " + name(key));
-    if (auto value = node->value<double>()) return *value;
-    throw std::invalid_argument("rig file: " + name(key) + " must be a number");
+    const toml::node& node = require(key);
+    if (node.is_number()) return *node.value<double>();
+    fail(key, node, "must be a number");
   }
 
   double number(const char* key, double fallback) const {
     return table_->get(key) == nullptr ? fallback : number(key);
   }
 
+  /// A TOML integer within [low, high] (a float such as 2.5 or 2.0 is refused, not truncated).
+  std::int64_t integer(const char* key, std::int64_t low, std::int64_t high) const {
+    const toml::node& node = require(key);
+    if (!node.is_integer()) fail(key, node, "must be an integer");
+    const std::int64_t value = *node.value_exact<std::int64_t>();
+    if (value < low || value > high) {
+      fail(key, node, "must lie in [" + std::to_string(low) + ", " + std::to_string(high) + "]");
+    }
+    return value;
+  }
+
   template <std::size_t N>
   std::size_t numbers(const char* key, std::array<double, N>* out) const {
-    const toml::node* node = table_->get(key);
-    if (node == nullptr) throw std::invalid_argument("rig file: missing key " + name(key));
-    const toml::array* array = node->as_array();
-    if (array == nullptr)
-      throw std::invalid_argument("rig file: " + name(key) + " must be an array");
+    const toml::node& node = require(key);
+    const toml::array* array = node.as_array();
+    if (array == nullptr) fail(key, node, "must be an array of numbers");
     if (array->size() > N) {
       std::ostringstream message;
-      message << "rig file: " << name(key) << " has " << array->size() << " entries, at most " << N;
+      message << "rig file " << file_ << ": " << name(key) << " has " << array->size()
+              << " entries, at most " << N;
       throw std::invalid_argument(message.str());
     }
     out->fill(0.0);
     for (std::size_t i = 0; i < array->size(); ++i) {
-      auto value = (*array)[i].value<double>();
-      if (!value) {
-        throw std::invalid_argument("rig file: " + name(key) + "[" + std::to_string(i) +
-                                    "] must be a number");
+      const toml::node& element = (*array)[i];
+      if (!element.is_number()) {
+        fail((std::string(key) + "[" + std::to_string(i) + "]").c_str(), element,
+             "must be a number");
       }
-      (*out)[i] = *value;
+      (*out)[i] = *element.value<double>();
     }
     return array->size();
   }
@@ -182,7 +196,7 @@ class TableReader {
   template <std::size_t N>
   void exactly(const char* key, std::array<double, N>* out) const {
     if (numbers(key, out) != N) {
-      throw std::invalid_argument("rig file: " + name(key) + " must have exactly " +
+      throw std::invalid_argument("rig file " + file_ + ": " + name(key) + " must have exactly " +
                                   std::to_string(N) + " entries");
     }
   }
@@ -190,32 +204,74 @@ class TableReader {
   bool has(const char* key) const { return table_->get(key) != nullptr; }
 
  private:
-  std::string name(const char* key) const { return path_ + "." + key; }
+  std::string name(const char* key) const { return "key '" + path_ + "." + key + "'"; }
+  const toml::node& require(const char* key) const {
+    const toml::node* node = table_->get(key);
+    if (node == nullptr)
+      throw std::invalid_argument("rig file " + file_ + ": missing " + name(key));
+    return *node;
+  }
+  [[noreturn]] void fail(const char* key, const toml::node& node, const std::string& rule) const {
+    throw std::invalid_argument("rig file " + file_ + ": " + name(key) + " = " +
+                                describeTomlValue(node) + ": " + rule);
+  }
 
   std::string path_;
+  std::string file_;
   const toml::table* table_ = nullptr;
 };
 
 }  // namespace
 
-ActuatorConfig loadActuatorConfig(const std::string& path) {
+std::string describeTomlValue(const toml::node& node) {
+  std::ostringstream out;
+  node.visit([&out](const auto& v) { out << v; });
+  std::string text = out.str();
+  if (text.size() > 40) text = text.substr(0, 37) + "...";
+  return text + " (" + [&] {
+    std::ostringstream type;
+    type << node.type();
+    return type.str();
+  }() + ")";
+}
+
+toml::table parseRigToml(const std::string& text, const std::string& sourceName) {
   toml::table root;
   try {
-    root = toml::parse_file(path);
+    root = toml::parse(text, sourceName);
   } catch (const toml::parse_error& e) {
     std::ostringstream message;
-    message << "rig file " << path << ": " << e.description() << " at line "
+    message << "rig file " << sourceName << ": " << e.description() << " at line "
             << e.source().begin.line;
     throw std::invalid_argument(message.str());
   }
+  const toml::node* schema = root.get("schema");
+  if (schema == nullptr) {
+    throw std::invalid_argument("rig file " + sourceName +
+                                ": key 'schema' is missing (a rig parameter file declares "
+                                "schema = \"" +
+                                std::string(kRigFileSchema) + "\")");
+  }
+  if (schema->value_exact<std::string>() != std::string(kRigFileSchema)) {
+    throw std::invalid_argument("rig file " + sourceName + ": key 'schema' = " +
+                                describeTomlValue(*schema) + ": must be \"" + kRigFileSchema +
+                                "\" (the version of the rig parameter file this program reads)");
+  }
+  return root;
+}
 
+ActuatorConfig loadActuatorConfig(const std::string& path) {
+  return parseActuatorConfig(parseRigToml(readParameterFileText(path), path), path);
+}
+
+ActuatorConfig parseActuatorConfig(const toml::table& root, const std::string& path) {
   ActuatorConfig c;
-  const TableReader top(root, "actuator");
+  const TableReader top(root, "actuator", path);
   c.samplePeriod = top.number("samplePeriod");
-  c.substeps = static_cast<int>(top.number("substeps"));
+  c.substeps = static_cast<int>(top.integer("substeps", 1, 64));
   c.supplyPressure = top.number("supplyPressure");
 
-  const TableReader ctl(root, "actuator.controller");
+  const TableReader ctl(root, "actuator.controller", path);
   c.controller.ka = ctl.number("ka");
   c.controller.kf = ctl.number("kf");
   c.controller.leadLagGain = ctl.number("leadLagGain");
@@ -225,25 +281,26 @@ ActuatorConfig loadActuatorConfig(const std::string& path) {
   c.controller.currentLimit = ctl.number("currentLimit");
   c.controller.currentResolution = ctl.number("currentResolution");
 
-  const TableReader hys(root, "actuator.hysteresis");
+  const TableReader hys(root, "actuator.hysteresis", path);
   c.hysteresis.pointCount = hys.numbers("currents", &c.hysteresis.currents);
   if (hys.numbers("positions", &c.hysteresis.positions) != c.hysteresis.pointCount) {
     throw std::invalid_argument(
-        "rig file: actuator.hysteresis.positions must have as many entries as currents");
+        "rig file " + path +
+        ": actuator.hysteresis.positions must have as many entries as currents");
   }
 
-  const TableReader valve(root, "actuator.valve");
+  const TableReader valve(root, "actuator.valve", path);
   c.valve.gain = valve.number("gain");
   valve.exactly("poles", &c.valve.poles);
 
-  const TableReader force(root, "actuator.force");
+  const TableReader force(root, "actuator.force", path);
   c.force.pushArea = force.number("pushArea");
   c.force.pullArea = force.number("pullArea");
   c.force.stallPressureRatio = force.number("stallPressureRatio");
   c.force.underlap = force.number("underlap");
   c.force.centre = force.number("centre");
 
-  const TableReader fluid(root, "actuator.fluid");
+  const TableReader fluid(root, "actuator.fluid", path);
   c.fluid.gain = fluid.number("gain");
   c.fluid.realZero = fluid.number("realZero");
   std::array<double, 6> coefficients{};
@@ -255,36 +312,38 @@ ActuatorConfig loadActuatorConfig(const std::string& path) {
   for (std::size_t i = 0; i < 3; ++i) {
     c.fluid.denominatorQuadratics[i] = {coefficients[2 * i], coefficients[2 * i + 1]};
   }
-  c.fluid.delayPoles = static_cast<int>(fluid.number("delayPoles"));
+  c.fluid.delayPoles = static_cast<int>(fluid.integer("delayPoles", 0, 4));
 
-  const TableReader damp(root, "actuator.damping");
+  const TableReader damp(root, "actuator.damping", path);
   c.damping.knotCount = damp.numbers("openings", &c.damping.openings);
   if (damp.numbers("amplitudes", &c.damping.amplitudes) != c.damping.knotCount ||
       damp.numbers("sharpness", &c.damping.sharpness) != c.damping.knotCount ||
       damp.numbers("offsets", &c.damping.offsets) != c.damping.knotCount) {
     throw std::invalid_argument(
-        "rig file: actuator.damping amplitudes, sharpness and offsets must have as many entries "
+        "rig file " + path +
+        ": actuator.damping amplitudes, sharpness and offsets must have as many entries "
         "as openings");
   }
   c.damping.linear = damp.number("linear");
   c.damping.velocityFilterHz = damp.number("velocityFilterHz");
   c.damping.referencePressure = damp.number("referencePressure");
 
-  const TableReader fr(root, "actuator.friction");
+  const TableReader fr(root, "actuator.friction", path);
   c.friction.sigma = fr.number("sigma");
   c.friction.coulomb = fr.number("coulomb");
 
-  const TableReader mech(root, "actuator.mechanics");
+  const TableReader mech(root, "actuator.mechanics", path);
   c.mechanics.mass = mech.number("mass");
   c.mechanics.sensorStiffness = mech.number("sensorStiffness");
   c.mechanics.sensorDamping = mech.number("sensorDamping");
 
-  const TableReader sens(root, "actuator.sensors");
+  const TableReader sens(root, "actuator.sensors", path);
   c.sensors.lvdtResolution = sens.number("lvdtResolution");
   c.sensors.forceResolution = sens.number("forceResolution");
   c.sensors.lvdtNoise = sens.number("lvdtNoise");
   c.sensors.forceNoise = sens.number("forceNoise");
-  c.sensors.seed = static_cast<std::uint64_t>(sens.number("seed"));
+  c.sensors.seed =
+      static_cast<std::uint64_t>(sens.integer("seed", 0, std::numeric_limits<std::int64_t>::max()));
 
   std::string error;
   if (!c.isValid(&error)) throw std::invalid_argument("rig file " + path + ": " + error);

@@ -132,8 +132,10 @@ struct ActuatorConfig {
 };
 
 /// Loads the `[actuator]` section (and its sub-tables) of a rig parameter file.
-/// @throws std::invalid_argument if the file cannot be parsed, a key is missing or has the wrong
-///   type (message names the key), or the result fails ActuatorConfig::isValid.
+/// @throws std::invalid_argument if the file is not a regular file (checkParameterFilePath()),
+///   cannot be parsed, does not declare schema = "rigbench-rig/1", a key is missing or has the
+///   wrong type (an integer key such as substeps given 2.5; message names file, key, value and
+///   rule), or the result fails ActuatorConfig::isValid.
 ActuatorConfig loadActuatorConfig(const std::string& path);
 
 /// Path of the project's parameter file, resources/rig.toml.

@@ -1,6 +1,8 @@
 #include "sim/jointConfig.h"
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -8,6 +10,7 @@
 
 #include "core/common/validation.h"
 #include "core/params/parameterFile.h"
+#include "sim/rigFileToml.h"
 
 namespace rigbench::sim {
 
@@ -80,48 +83,70 @@ bool JointSimulatorConfig::isValid(std::string* error) const {
 
 namespace {
 
-/// Reads optional keys of one table; a present key of the wrong type throws naming it.
+/// Reads optional keys of one table; a present key of the wrong type or out of range throws
+/// naming the file, the key, the value and the rule.
 class OptionalTable {
  public:
   OptionalTable(const toml::table& root, std::string name, std::string path)
-      : table_(root.at_path(name).as_table()), name_(std::move(name)), path_(std::move(path)) {}
+      : name_(std::move(name)), path_(std::move(path)) {
+    const toml::node* node = root.at_path(name_).node();
+    if (node != nullptr && !node->is_table()) fail(nullptr, *node, "must be a table");
+    table_ = node == nullptr ? nullptr : node->as_table();
+  }
 
   void number(const char* key, double* value) const {
-    if (table_ == nullptr || !table_->contains(key)) return;
-    const auto n = (*table_)[key].value<double>();
-    if (!n) fail(key, "must be a number");
-    *value = *n;
+    const toml::node* node = find(key);
+    if (node == nullptr) return;
+    if (!node->is_number()) fail(key, *node, "must be a number");
+    *value = *node->value<double>();
   }
+  /// A TOML integer (2.0 and 2.5 are refused, not truncated) within the range of int.
   void integer(const char* key, int* value) const {
-    double d = *value;
-    number(key, &d);
-    if (d != std::floor(d)) fail(key, "must be a whole number");
-    *value = static_cast<int>(d);
+    const toml::node* node = find(key);
+    if (node == nullptr) return;
+    if (!node->is_integer()) fail(key, *node, "must be an integer");
+    const std::int64_t x = *node->value_exact<std::int64_t>();
+    if (x < std::numeric_limits<int>::min() || x > std::numeric_limits<int>::max()) {
+      fail(key, *node, "is out of range");
+    }
+    *value = static_cast<int>(x);
   }
   void flag(const char* key, bool* value) const {
-    if (table_ == nullptr || !table_->contains(key)) return;
-    const auto b = (*table_)[key].value<bool>();
-    if (!b) fail(key, "must be true or false");
-    *value = *b;
+    const toml::node* node = find(key);
+    if (node == nullptr) return;
+    if (!node->is_boolean()) fail(key, *node, "must be true or false");
+    *value = *node->value_exact<bool>();
+  }
+  void text(const char* key, std::string* value) const {
+    const toml::node* node = find(key);
+    if (node == nullptr) return;
+    if (!node->is_string()) fail(key, *node, "must be a string");
+    *value = *node->value_exact<std::string>();
   }
   void pair(const char* key, std::array<double, 2>* value) const {
-    if (table_ == nullptr || !table_->contains(key)) return;
-    const toml::array* a = (*table_)[key].as_array();
-    if (a == nullptr || a->size() != 2) fail(key, "must be an array of two numbers");
+    const toml::node* node = find(key);
+    if (node == nullptr) return;
+    const toml::array* a = node->as_array();
+    if (a == nullptr || a->size() != 2) fail(key, *node, "must be an array of two numbers");
     for (std::size_t i = 0; i < 2; ++i) {
-      const auto n = (*a)[i].value<double>();
-      if (!n) fail(key, "must be an array of two numbers");
-      (*value)[i] = *n;
+      const toml::node& element = (*a)[i];
+      if (!element.is_number()) fail(key, *node, "must be an array of two numbers");
+      (*value)[i] = *element.value<double>();
     }
   }
 
  private:
-  [[noreturn]] void fail(const char* key, const char* rule) const {
-    throw std::invalid_argument("rig file " + path_ + ": key '" + name_ + "." + key + "' " + rule);
+  const toml::node* find(const char* key) const {
+    return table_ == nullptr ? nullptr : table_->get(key);
   }
-  const toml::table* table_;
+  [[noreturn]] void fail(const char* key, const toml::node& node, const char* rule) const {
+    const std::string full = key == nullptr ? name_ : name_ + "." + key;
+    throw std::invalid_argument("rig file " + path_ + ": key '" + full +
+                                "' = " + describeTomlValue(node) + ": " + rule);
+  }
   std::string name_;
   std::string path_;
+  const toml::table* table_ = nullptr;
 };
 
 ForceLoop parseForceLoop(const std::string& name, const std::string& path) {
@@ -135,26 +160,25 @@ ForceLoop parseForceLoop(const std::string& name, const std::string& path) {
 }  // namespace
 
 JointSimulatorConfig loadJointSimulatorConfig(const std::string& path) {
+  return parseJointSimulatorConfig(readParameterFileText(path), path);
+}
+
+JointSimulatorConfig parseJointSimulatorConfig(const std::string& text, const std::string& path) {
   JointSimulatorConfig c;
-  const ParameterFile file = ParameterFile::load(path);
+  // The schema first, so that any other TOML file is refused as such, not for a missing key.
+  const toml::table root = parseRigToml(text, path);
+  const ParameterFile file = ParameterFile::parse(text, path);
   c.geometry = loadGeometry(file);
   c.inertia = file.number("joint.inertia");
-  c.actuator = loadActuatorConfig(path);
+  c.actuator = parseActuatorConfig(root, path);
 
-  toml::table root;
-  try {
-    root = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream message;
-    message << "rig file " << path << ": " << e.description() << " at line "
-            << e.source().begin.line;
-    throw std::invalid_argument(message.str());
-  }
   const OptionalTable model(root, "joint_model", path);
   model.number("controlPeriod", &c.controlPeriod);
   model.integer("jointSubsteps", &c.jointSubsteps);
-  if (const auto loop = root.at_path("joint_model.forceLoop").value<std::string>()) {
-    c.forceLoop = parseForceLoop(*loop, path);
+  if (root.at_path("joint_model.forceLoop")) {
+    std::string name;
+    model.text("forceLoop", &name);  // a number or a flag is refused by name
+    c.forceLoop = parseForceLoop(name, path);
   }
   model.number("frictionViscous", &c.friction.viscous);
   model.number("frictionCoulomb", &c.friction.coulomb);
@@ -173,7 +197,8 @@ JointSimulatorConfig loadJointSimulatorConfig(const std::string& path) {
   int seed = static_cast<int>(c.sensors.seed);
   sensors.integer("seed", &seed);
   if (seed < 0) {
-    throw std::invalid_argument("rig file " + path + ": key 'sensors.seed' must be >= 0");
+    throw std::invalid_argument(
+        "rig file " + path + ": key 'sensors.seed' = " + std::to_string(seed) + ": must be >= 0");
   }
   c.sensors.seed = static_cast<std::uint64_t>(seed);
 

@@ -158,6 +158,12 @@ struct JointSimulatorConfig {
 /// [effects.<name>] (absent keys keep the defaults above).
 /// @throws std::invalid_argument naming the file and key (parse error, wrong type) or the rule
 ///   (JointSimulatorConfig::isValid).
+/// The file must be a regular file (checkParameterFilePath(): a directory or a device is refused
+/// as such) that declares schema = "rigbench-rig/1"; integers (substeps, seeds, delayPoles,
+/// jointSubsteps, contact.side) must be TOML integers in range, flags true or false.
 JointSimulatorConfig loadJointSimulatorConfig(const std::string& path);
+/// loadJointSimulatorConfig() of rig-file text; `path` names it in messages. Parsed once (no
+/// file access), e.g. for the parameter-file fuzz target.
+JointSimulatorConfig parseJointSimulatorConfig(const std::string& text, const std::string& path);
 
 }  // namespace rigbench::sim

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include "app/cli/optionChecks.h"
 #include "app/cli/textFormat.h"
 #include "db/matExport.h"
 #include "db/rigLogCsv.h"
@@ -32,12 +33,15 @@ struct DbOption {
   std::string path;
 };
 
-// Opens the database, creating its folder on first use.
-std::unique_ptr<db::RunDatabase> openDatabase(const std::string& requested) {
+// Opens the database, creating its folder on first use. A command that writes checks the file
+// first (a damaged file takes writes without a word from SQLite).
+std::unique_ptr<db::RunDatabase> openDatabase(const std::string& requested, bool writing = false) {
   const std::string path = requested.empty() ? db::defaultDatabasePath() : requested;
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
   if (!parent.empty()) std::filesystem::create_directories(parent);
-  auto database = std::make_unique<db::RunDatabase>(path);
+  db::DatabaseOptions options;
+  options.checkIntegrity = writing;
+  auto database = std::make_unique<db::RunDatabase>(path, options);
   for (db::RunId id : database->recoveredRuns()) {
     std::cerr << "note: run " << id << " was left recording by a program that died; marked "
               << "interrupted\n";
@@ -76,7 +80,8 @@ std::string joined(const std::vector<std::string>& items) {
 
 void addDbOption(CLI::App* cmd, DbOption& option) {
   cmd->add_option("--db", option.path,
-                  "Run database (default: " + db::defaultDatabasePath(false) + ")");
+                  "Run database (default: " + db::defaultDatabasePath(false) + ")")
+      ->check(nonEmptyPath());
 }
 
 // -- list --------------------------------------------------------------------------------------
@@ -90,6 +95,14 @@ struct ListOptions {
 
 int runList(const ListOptions& o) {
   return guarded("list", [&] {
+    // A time that is not ISO 8601 would compare as text and silently match nothing (or all).
+    for (const auto& [option, value] : {std::pair{"--from", &o.from}, std::pair{"--to", &o.to}}) {
+      if (!value->empty() && !db::isIso8601(*value)) {
+        throw std::invalid_argument(std::string(option) + " '" + *value +
+                                    "': not an ISO 8601 date or time (e.g. 2026-12-01 or "
+                                    "2026-12-01T14:30:00Z)");
+      }
+    }
     auto database = openDatabase(o.db.path);
     db::RunFilter filter;
     if (!o.from.empty()) filter.startedFrom = o.from;
@@ -209,7 +222,7 @@ struct ImportOptions {
 
 int runImport(const ImportOptions& o) {
   return guarded("import", [&] {
-    auto database = openDatabase(o.db.path);
+    auto database = openDatabase(o.db.path, true);
     db::RigLogImportOptions options;
     options.tags = o.tags;
     options.softwareVersion = "rigbench-cli import";
@@ -228,10 +241,17 @@ int runImport(const ImportOptions& o) {
         for (const std::string& w : r.warnings) {
           std::cerr << "rigbench-cli import: warning: " << file << ": " << w << "\n";
         }
-      } catch (const std::exception& e) {
+      } catch (const db::RigLogError& e) {
         // One file's refusal leaves the database as it was and does not stop the others.
         std::cerr << "rigbench-cli import: refused " << file << ": " << e.what() << "\n";
-        status = kBadInput;
+        if (status == kOk) status = kBadInput;
+      } catch (const std::invalid_argument& e) {
+        std::cerr << "rigbench-cli import: refused " << file << ": " << e.what() << "\n";
+        if (status == kOk) status = kBadInput;
+      } catch (const std::exception& e) {
+        // The database failed (a write error, a damaged file): exit 3, which outranks a refusal.
+        std::cerr << "rigbench-cli import: " << file << " not imported: " << e.what() << "\n";
+        status = kDatabaseError;
       }
     }
     return status;
@@ -253,7 +273,7 @@ int runAnnotate(const AnnotateOptions& o) {
     if (o.text.empty() && !o.notes && o.addTags.empty() && o.removeTags.empty()) {
       throw std::invalid_argument("nothing to do: give --text, --notes, --tag or --untag");
     }
-    auto database = openDatabase(o.db.path);
+    auto database = openDatabase(o.db.path, true);
     database->run(o.run);
     if (!o.text.empty()) database->annotate(o.run, o.time, o.text);
     if (o.notes) database->setNotes(o.run, *o.notes);
@@ -273,7 +293,7 @@ struct DeleteOptions {
 
 int runDelete(const DeleteOptions& o) {
   return guarded("delete", [&] {
-    auto database = openDatabase(o.db.path);
+    auto database = openDatabase(o.db.path, true);
     const db::RunInfo r = database->run(o.run);
     if (!o.yes) {
       if (!isatty(STDIN_FILENO)) {

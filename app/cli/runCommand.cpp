@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/cli/optionChecks.h"
 #include "app/cli/textFormat.h"
 #include "app/session/experimentSession.h"
 #include "app/session/rigBackends.h"
@@ -24,6 +25,7 @@ namespace {
 struct RunOptions {
   std::string config;
   std::string backend = "sim";
+  bool backendGiven = false;  ///< --backend on the command line (else the file's backend, or sim)
   std::string rigAddress = "127.0.0.1:47800";
   std::string daqMap;
   std::string parameterFile;
@@ -55,6 +57,16 @@ extern "C" void onInterrupt(int) {
 }
 
 std::string readFile(const std::string& path) {
+  // A device (/dev/zero) or a huge file is refused before it is read.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw std::invalid_argument("--config " + path + ": not a regular file");
+  }
+  if (std::filesystem::file_size(path, ec) > hw::kMaxExperimentJsonBytes) {
+    throw std::invalid_argument("--config " + path + ": larger than the " +
+                                std::to_string(hw::kMaxExperimentJsonBytes) +
+                                " bytes an experiment file may have");
+  }
   std::ifstream in(path);
   if (!in) throw std::invalid_argument("cannot read the experiment file " + path);
   std::ostringstream text;
@@ -65,7 +77,8 @@ std::string readFile(const std::string& path) {
 hw::Experiment buildExperiment(const RunOptions& o) {
   hw::Experiment e;
   if (!o.config.empty()) e = hw::experimentFromJson(readFile(o.config));
-  e.backend = o.backend;
+  // The file's backend is honoured; --backend, like every flag, overrides the file.
+  if (o.config.empty() || o.backendGiven) e.backend = o.backend;
   if (!o.controller.empty()) {
     if (o.controller == "pd") {
       e.law.controller = ControllerKind::Pd;
@@ -108,7 +121,7 @@ hw::Experiment buildExperiment(const RunOptions& o) {
   if (o.moveToStart) e.loop.moveToStart = true;
   // The sim backend runs in lockstep: as fast as possible unless the wall clock is asked for.
   // Every other backend (a rig on its own clock) runs on the wall clock.
-  e.loop.asFastAsPossible = !o.realtime && o.backend == "sim";
+  e.loop.asFastAsPossible = !o.realtime && e.backend == "sim";
   return e;
 }
 
@@ -176,7 +189,7 @@ int runRun(const RunOptions& o) {
     backendOptions.initialAngle = o.initialAngle;
     backendOptions.rigAddress = o.rigAddress;
     backendOptions.daqMapFile = o.daqMap;
-    std::unique_ptr<RigInterface> rig = app::makeBackend(o.backend, backendOptions);
+    std::unique_ptr<RigInterface> rig = app::makeBackend(experiment.backend, backendOptions);
 
     app::SessionOptions options;
     if (!o.noRecord) options.databasePath = o.db.empty() ? db::defaultDatabasePath() : o.db;
@@ -248,13 +261,18 @@ void addRunCommand(CLI::App& app) {
   cmd->add_option("--allocation", o->allocation, "min_2norm or min_infnorm");
   cmd->add_option("--trajectory", o->trajectory,
                   "standard, via_points, step, sinusoid, chirp, prbs");
-  cmd->add_option("--duration", o->duration, "Run time [s]")->check(CLI::PositiveNumber);
-  cmd->add_option("--rate", o->rateHz, "Control rate [Hz], up to 5000")->check(CLI::PositiveNumber);
-  cmd->add_option("--preload", o->preloadN, "Pre-load along the null space [N]");
-  cmd->add_option("--fa", o->faN, "Variable-bandwidth lower force bound F_a [N] (0: off)");
+  cmd->add_option("--duration", o->duration, "Run time [s]")
+      ->check(finiteNumber(NumberRule::Positive));
+  cmd->add_option("--rate", o->rateHz, "Control rate [Hz], up to 5000")
+      ->check(finiteNumber(NumberRule::Positive));
+  cmd->add_option("--preload", o->preloadN, "Pre-load along the null space [N]")
+      ->check(finiteNumber(NumberRule::NonNegative));
+  cmd->add_option("--fa", o->faN, "Variable-bandwidth lower force bound F_a [N] (0: off)")
+      ->check(finiteNumber(NumberRule::NonNegative));
   cmd->add_option("--inertia-estimate", o->inertiaEstimate, "I^ of the controllers [kg m^2]")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--initial-angle", o->initialAngle, "Arm angle at rest at the start [rad]");
+      ->check(finiteNumber(NumberRule::Positive));
+  cmd->add_option("--initial-angle", o->initialAngle, "Arm angle at rest at the start [rad]")
+      ->check(finiteNumber(NumberRule::Any));
   cmd->add_flag("--no-feedforward", o->noFeedforward, "Do not feed gamma_des'' forward");
   cmd->add_flag("--realtime", o->realtime,
                 "Run on the wall clock (else lockstep, as fast as possible)");
@@ -265,12 +283,16 @@ void addRunCommand(CLI::App& app) {
                 "An arm away from the trajectory's start (beyond loop.startTolerance, 0.01 rad) is "
                 "moved there first at up to loop.moveToStartVelocity (0.1 rad/s), extending the "
                 "run, instead of being refused");
-  cmd->add_option("--db", o->db, "Run database (default: " + db::defaultDatabasePath(false) + ")");
+  cmd->add_option("--db", o->db, "Run database (default: " + db::defaultDatabasePath(false) + ")")
+      ->check(nonEmptyPath());
   cmd->add_flag("--no-record", o->noRecord, "Do not record the run");
   cmd->add_option("--notes", o->notes, "Notes stored with the run");
   cmd->add_option("--tag", o->tags, "Tag stored with the run (repeatable)");
   cmd->add_option("--write-config", o->writeConfig, "Write the effective configuration (JSON)");
-  cmd->callback([o]() { throw CLI::RuntimeError(runRun(*o)); });
+  cmd->callback([o, cmd]() {
+    o->backendGiven = cmd->count("--backend") > 0;
+    throw CLI::RuntimeError(runRun(*o));
+  });
 }
 
 }  // namespace rigbench::cli

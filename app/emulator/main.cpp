@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/emulator/rigEmulator.h"
+#include "core/params/parameterFile.h"
 
 namespace {
 
@@ -77,6 +78,10 @@ int main(int argc, char** argv) {
 
   try {
     config.rig = rigbench::sim::loadJointSimulatorConfig(params);
+    const rigbench::ActuatorLimits limits =
+        rigbench::loadActuatorLimits(rigbench::ParameterFile::load(params));
+    config.maxPushForce = limits.maxPushForce;
+    config.maxPullForce = limits.maxPullForce;
     rigbench::emulator::enableEffects(effects, &config.rig.effects);
     if (seed >= 0) config.rig.sensors.seed = static_cast<std::uint64_t>(seed);
     if (lvdtNoise >= 0.0) config.rig.sensors.lvdtNoise = lvdtNoise;
@@ -101,7 +106,8 @@ int main(int argc, char** argv) {
               << " overruns); " << s.sessions << " sessions, " << s.framesSent << " frames sent, "
               << s.framesDropped << " dropped, " << s.framesDelayed << " delayed, "
               << s.framesDuplicated << " duplicated, " << s.framesReordered << " reordered; "
-              << s.commandsApplied << " commands applied, " << s.commandsStale << " stale, "
+              << s.commandsApplied << " commands applied (" << s.commandsClamped
+              << " clamped to the force limits), " << s.commandsStale << " stale, "
               << s.commandTimeouts << " periods at zero force for a command timeout; "
               << s.malformed << " malformed, " << s.refused << " refused\n";
     return 0;

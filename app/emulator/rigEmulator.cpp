@@ -59,6 +59,9 @@ bool EmulatorConfig::isValid(std::string* error) const {
             "'" + bindAddress + "' must be a numeric IPv4 address")
       .require(port >= 0 && port <= 65535, "port", port, "must lie in [0, 65535]")
       .finite("initialAngle", initialAngle)
+      .positive("maxPushForce", maxPushForce)
+      .require(maxPullForce < 0.0 && std::isfinite(maxPullForce), "maxPullForce", maxPullForce,
+               "must be finite and < 0 (a pulling force)")
       .positive("commandTimeout", commandTimeout)
       .positive("sessionTimeout", sessionTimeout)
       .require(priority >= 0 && priority <= 99, "priority", priority, "must lie in [0, 99]")
@@ -150,6 +153,7 @@ EmulatorStatistics RigEmulator::statistics() const {
   s.framesReordered = get(counters_.framesReordered);
   s.commandsApplied = get(counters_.commandsApplied);
   s.commandsStale = get(counters_.commandsStale);
+  s.commandsClamped = get(counters_.commandsClamped);
   s.commandTimeouts = get(counters_.commandTimeouts);
   s.malformed = get(counters_.malformed);
   s.refused = get(counters_.refused);
@@ -195,7 +199,13 @@ void RigEmulator::handle(const udp::Packet& p, const sockaddr_in& from, std::int
       reply(answer, from);
       return;
     }
-    if (!ours) bump(counters_.sessions);
+    if (!ours) {
+      bump(counters_.sessions);
+      // Each session starts from the safe state: the arm at rest at the initial angle with zero
+      // force, whatever the last session left (an arm driven past its stroke would otherwise
+      // trip every later run at its first tick).
+      simulator_.reset(config_.initialAngle);
+    }
     connected_ = true;
     armed_ = false;
     session_ = p.session;
@@ -238,9 +248,17 @@ void RigEmulator::handle(const udp::Packet& p, const sockaddr_in& from, std::int
       }
       haveCommand_ = true;
       commandSequence_ = p.sequence;
-      commandForce_ = p.force;
       commandZeroForce_ = (p.flags & udp::kCommandZeroForce) != 0 || !std::isfinite(p.force[0]) ||
                           !std::isfinite(p.force[1]);
+      // The card's own limits: a command beyond what the actuators can do is clamped to it.
+      for (std::size_t i = 0; i < 2; ++i) {
+        commandForce_[i] = commandZeroForce_
+                               ? 0.0
+                               : std::clamp(p.force[i], config_.maxPullForce, config_.maxPushForce);
+      }
+      if (commandForce_[0] != p.force[0] || commandForce_[1] != p.force[1]) {
+        if (!commandZeroForce_) bump(counters_.commandsClamped);
+      }
       lastCommandNs_ = nowNs;
       bump(counters_.commandsApplied);
       break;

@@ -35,7 +35,12 @@ struct FaultInjection {
 /// Everything the emulator runs with; the workbench sees none of it.
 struct EmulatorConfig {
   sim::JointSimulatorConfig rig;  ///< the rig model; its controlPeriod is the emulator's period
-  double initialAngle = 0.0;      ///< [rad] the arm at rest at start-up
+  double initialAngle = 0.0;      ///< [rad] the arm at rest at start-up and at each session
+  /// [N] > 0 and < 0: the actuators' force limits ([actuator_limits] of the rig file). Every
+  /// commanded force is clamped to [maxPullForce, maxPushForce] at the card, whatever the
+  /// workbench sends (its own clip is not trusted).
+  double maxPushForce = 900.0;
+  double maxPullForce = -700.0;
   std::string bindAddress = "127.0.0.1";  ///< numeric IPv4 address to bind
   int port = hw::udp::kDefaultPort;       ///< UDP port in [0, 65535]; 0: the kernel picks one
   /// [s] > 0: zero force when no command frame arrived for this long while armed.
@@ -66,6 +71,7 @@ struct EmulatorStatistics {
   std::uint64_t framesReordered = 0;
   std::uint64_t commandsApplied = 0;  ///< command frames accepted (newer than the previous)
   std::uint64_t commandsStale = 0;    ///< command frames older than one already applied
+  std::uint64_t commandsClamped = 0;  ///< applied command frames clamped to the force limits
   std::uint64_t commandTimeouts = 0;  ///< periods at zero force because commands stopped
   std::uint64_t malformed = 0;        ///< datagrams decode() refused
   std::uint64_t refused = 0;          ///< requests refused (busy, not connected, version)
@@ -148,7 +154,8 @@ class RigEmulator {
   struct Counters {
     std::atomic<std::uint64_t> periods{0}, overruns{0}, framesSent{0}, framesDropped{0},
         framesDelayed{0}, framesDuplicated{0}, framesReordered{0}, commandsApplied{0},
-        commandsStale{0}, commandTimeouts{0}, malformed{0}, refused{0}, sessions{0};
+        commandsStale{0}, commandsClamped{0}, commandTimeouts{0}, malformed{0}, refused{0},
+        sessions{0};
   };
   Counters counters_;
 };

@@ -1,9 +1,11 @@
 #include "core/params/parameterFile.h"
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
 #include <utility>
 
 #include <toml++/toml.h>
@@ -50,12 +52,49 @@ double asNumber(const std::string& path, const toml::node& node, const std::stri
 ParameterFile::ParameterFile(std::string path, std::shared_ptr<const Document> document)
     : path_(std::move(path)), document_(std::move(document)) {}
 
-ParameterFile ParameterFile::load(const std::string& path) {
-  std::ifstream in(path);
+void checkParameterFilePath(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (status.type() == fs::file_type::not_found) fail(path + ": cannot open the parameter file");
+  if (ec) fail(path + ": cannot open the parameter file (" + ec.message() + ")");
+  if (status.type() == fs::file_type::directory) {
+    fail(path + ": is a directory, not a parameter file");
+  }
+  if (status.type() != fs::file_type::regular) {
+    fail(path + ": is not a regular file (a device, pipe or socket), not a parameter file");
+  }
+  const std::uintmax_t bytes = fs::file_size(path, ec);
+  if (ec) fail(path + ": cannot open the parameter file (" + ec.message() + ")");
+  if (bytes > kMaxParameterFileBytes) {
+    fail(path + ": is " + std::to_string(bytes) + " bytes, larger than the " +
+         std::to_string(kMaxParameterFileBytes) + " bytes a parameter file may have");
+  }
+}
+
+std::string readParameterFileText(const std::string& path) {
+  checkParameterFilePath(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) fail(path + ": cannot open the parameter file");
   std::ostringstream text;
   text << in.rdbuf();
-  return parse(text.str(), path);
+  return text.str();
+}
+
+void checkRigFileSchema(const ParameterFile& file) {
+  if (!file.has("schema")) {
+    fail(file.path() + ": key 'schema' is missing (a rig parameter file starts with schema = \"" +
+         kRigFileSchema + "\")");
+  }
+  const std::string schema = file.text("schema");
+  if (schema != kRigFileSchema) {
+    fail(file.path() + ": key 'schema' = \"" + schema + "\": must be \"" + kRigFileSchema +
+         "\" (this program reads that version of the rig parameter file)");
+  }
+}
+
+ParameterFile ParameterFile::load(const std::string& path) {
+  return parse(readParameterFileText(path), path);
 }
 
 ParameterFile ParameterFile::parse(const std::string& text, const std::string& sourceName) {

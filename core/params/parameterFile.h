@@ -3,6 +3,7 @@
 /// Reading the rig's parameter file (resources/rig.toml, TOML). Setup code only: everything here
 /// allocates and may throw; nothing is real-time safe.
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -16,9 +17,9 @@ namespace rigbench {
 /// Cheap to copy (the parsed document is shared, immutable).
 class ParameterFile {
  public:
-  /// Parses a TOML file.
-  /// @throws std::invalid_argument "<path>: cannot open the parameter file", or for a syntax
-  ///   error "<path>:<line>:<column>: <what is wrong>".
+  /// Parses a TOML file (checkParameterFilePath() first).
+  /// @throws std::invalid_argument "<path>: cannot open the parameter file", as
+  ///   checkParameterFilePath(), or for a syntax error "<path>:<line>:<column>: <what is wrong>".
   static ParameterFile load(const std::string& path);
   /// Parses TOML text; `sourceName` stands for the path in messages.
   /// @throws std::invalid_argument as load().
@@ -50,6 +51,29 @@ class ParameterFile {
   std::string path_;
   std::shared_ptr<const Document> document_;
 };
+
+/// The `schema` a rig parameter file must declare.
+inline constexpr const char* kRigFileSchema = "rigbench-rig/1";
+/// Largest parameter file read (bytes): the shipped rig.toml is about 12 kB.
+inline constexpr std::uintmax_t kMaxParameterFileBytes = 1u << 20;
+
+/// Checks that `path` names a readable regular file of at most kMaxParameterFileBytes, before
+/// anything reads it (a directory, a device such as /dev/zero or a pipe is refused by name).
+/// @throws std::invalid_argument "<path>: is a directory, not a parameter file",
+///   "<path>: is not a regular file (a device, pipe or socket), not a parameter file",
+///   "<path>: cannot open the parameter file" (absent) or "<path>: is N bytes, larger than the
+///   1048576 bytes a parameter file may have".
+void checkParameterFilePath(const std::string& path);
+
+/// Reads the whole parameter file at `path` (checkParameterFilePath() first).
+/// @throws std::invalid_argument as checkParameterFilePath(), or "<path>: cannot open the
+///   parameter file".
+std::string readParameterFileText(const std::string& path);
+
+/// Checks that the file declares `schema = "rigbench-rig/1"` (kRigFileSchema).
+/// @throws std::invalid_argument "<path>: key 'schema' is missing (a rig parameter file starts
+///   with schema = "rigbench-rig/1")", or names the value found and the one expected.
+void checkRigFileSchema(const ParameterFile& file);
 
 /// The joint geometry from [geometry] (k1, k2, r, rho10, rho20, psi; m and rad).
 /// @throws std::invalid_argument naming the file and key when missing, ill-typed or invalid

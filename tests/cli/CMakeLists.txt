@@ -12,6 +12,10 @@ if(TARGET rigbench-cli AND TARGET rigbench_db)
            COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli>
                    -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/../data/db -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                    -P "${CMAKE_CURRENT_SOURCE_DIR}/databaseCommandsRoundTrip.cmake")
+  add_test(NAME Cli.WritesIntoADamagedDatabaseExit3AndLeaveItAsItWas
+           COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli>
+                   -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/../data/db -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+                   -P "${CMAKE_CURRENT_SOURCE_DIR}/damagedDatabaseRefusesWrites.cmake")
 endif()
 if(TARGET rigbench-cli AND TARGET rigbench_sim AND TARGET rigbench_widgets)
   add_test(NAME Cli.ReproduceWritesReportResultsAndFigures
@@ -24,6 +28,10 @@ if(TARGET rigbench-cli AND TARGET rigbench_session)
   add_test(NAME Cli.RunRecordsASimulatedExperimentAndRefusesABrokenConfig
            COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                    -P "${CMAKE_CURRENT_SOURCE_DIR}/runRecordsAnExperiment.cmake")
+  add_test(NAME Cli.OptionsRefuseNanNegativeEmptyAndUnparsableValuesNamingTheOption
+           COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+                   -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/../data/experiment
+                   -P "${CMAKE_CURRENT_SOURCE_DIR}/optionsRefuseBadValues.cmake")
   add_test(NAME Cli.RunRefusesAFailingDesignUnlessOverriddenAndRecordsTheOverride
            COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                    -P "${CMAKE_CURRENT_SOURCE_DIR}/runRefusesAFailingDesign.cmake")

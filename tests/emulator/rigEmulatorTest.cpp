@@ -171,6 +171,43 @@ TEST(RigEmulator, AWallClockRunStartsWithinTheLinkGraceAndCompletes) {
   EXPECT_EQ(e.limits.linkStartupGrace, 0.25);
 }
 
+/// The first fresh sensor frame of an armed rig (waits up to 1 s).
+SensorFrame firstFrame(hw::NetworkedRig& rig) {
+  SensorFrame frame;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+  while (std::chrono::steady_clock::now() < end) {
+    if (rig.read(&frame) == Status::Ok && frame.sequence != 0) return frame;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  throw std::runtime_error("no sensor frame within 1 s");
+}
+
+// Issue 12: one CommandFrame of 1e6 N left the emulator unusable (the arm coasted past the
+// stroke and every later run tripped at tick 0). The card clamps every command to the
+// actuators' limits, and each session starts with the arm at rest at the initial angle.
+TEST(RigEmulator, AHugeCommandIsClampedAndTheNextSessionStartsAtRestWhereTheFirstDid) {
+  RunningEmulator card(defaultConfig());
+  SensorFrame before;
+  {
+    hw::NetworkedRig rig(card.rigConfig());
+    ASSERT_EQ(rig.arm(), Status::Ok) << rig.armError();
+    before = firstFrame(rig);
+    drive(rig, 0.3, 1e6);
+    rig.disarm();
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_GT(card.emulator().statistics().commandsClamped, 10u);
+  hw::NetworkedRig next(card.rigConfig());
+  ASSERT_EQ(next.arm(), Status::Ok) << next.armError();
+  const SensorFrame after = firstFrame(next);
+  // At rest at the same angle: the same LVDT readings within a few quantisation steps (the
+  // stroke is +-36.5 mm; 0.3 s at full push drives the arm to its end).
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(after.lvdt[i], before.lvdt[i], 2e-4) << "actuator " << i + 1;
+    EXPECT_NEAR(after.force[i], before.force[i], 5.0) << "actuator " << i + 1;
+  }
+}
+
 TEST(RigEmulator, BadConfigurationAndUnknownEffectsAreRefusedNamingThem) {
   EmulatorConfig c = defaultConfig();
   c.bindAddress = "localhost";

@@ -173,6 +173,32 @@ TEST_F(ArmedRig, ASequenceGapIsCountedAsLost) {
   EXPECT_EQ(rig.statistics().lost, 2u + 94u);
 }
 
+// Issue 12: forged sequence numbers made `lost` read 9223372036854774724. A frame further ahead
+// than kMaxSensorSequenceJump is not believed (counted malformed, dropped); lost counts only
+// believable gaps and never wraps.
+TEST_F(ArmedRig, AForgedSequenceFarAheadIsDroppedAsMalformedAndLostStaysTheRealGap) {
+  fake.frame(1000);
+  fake.frame(std::uint64_t{1} << 63);             // forged
+  fake.frame(~std::uint64_t{0});                  // forged, the largest sequence
+  fake.frame(1000 + kMaxSensorSequenceJump + 1);  // one beyond the believable jump
+  fake.frame(1003);                               // the real stream goes on: 2 lost
+  settle();
+  SensorFrame f;
+  ASSERT_EQ(rig.read(&f), Status::Ok);
+  EXPECT_EQ(f.sequence, 1003u);
+  const LinkStatistics s = rig.statistics();
+  EXPECT_EQ(s.malformed, 3u);
+  EXPECT_EQ(s.lost, 2u);
+  EXPECT_EQ(s.framesReceived, 2u);
+  EXPECT_EQ(s.outOfOrder, 0u);
+  // The largest believable jump is still a gap.
+  fake.frame(1003 + kMaxSensorSequenceJump);
+  settle();
+  ASSERT_EQ(rig.read(&f), Status::Ok);
+  EXPECT_EQ(f.sequence, 1003u + kMaxSensorSequenceJump);
+  EXPECT_EQ(rig.statistics().lost, 2u + kMaxSensorSequenceJump - 1u);
+}
+
 TEST_F(ArmedRig, AFrameOlderThanTheLateThresholdIsCountedLateButStillUsed) {
   fake.frame(1, 0.0);
   fake.frame(2, 10.0);  // stamped 10 ms ago: transit 10 ms > 2 ms
