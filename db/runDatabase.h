@@ -26,10 +26,10 @@ struct DatabaseOptions {
   int busyTimeoutMs = 5000;         ///< how long a statement waits for another connection's lock
   std::size_t chunkSamples = 1000;  ///< samples per stored chunk (>= 1), see docs/database.md
   bool synchronousFull = true;      ///< fsync the WAL at every commit (survives power loss)
-  /// Before anything is written, run SQLite's `PRAGMA quick_check` (reads the whole file, about
-  /// 0.1 s per 30 MB) and refuse a damaged file: SQLite itself notices damaged pages only when a
-  /// statement reads them, so writes into a damaged file otherwise succeed. For the command
-  /// line's writing commands (annotate, delete, import).
+  /// Before anything is written, run SQLite's `PRAGMA quick_check` (reads the whole file: 0.28 s
+  /// for 64 MB, a 10-minute run of 13 channels at 1 kHz, warm cache) and refuse a damaged file:
+  /// SQLite notices damaged pages only when a statement reads them, so writes into a damaged
+  /// file otherwise succeed. For the command line's writing commands (annotate, delete, import).
   bool checkIntegrity = false;
 
   bool isValid(std::string* error) const;

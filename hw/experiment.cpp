@@ -601,7 +601,8 @@ Experiment experimentFromJson(const std::string& text) {
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // parse_error, and out_of_range for a number beyond a double (1e3080)
     throw std::invalid_argument(std::string("experiment: malformed JSON: ") + e.what());
   }
   Experiment e;

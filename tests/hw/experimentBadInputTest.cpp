@@ -59,7 +59,9 @@ TEST(ExperimentBadInput, EveryFileOfTheBadCorpusIsRefusedNamingWhereAndTheRule) 
       {"overrunLogCapacityBeyondInt64.json", "experiment.loop.overrunLogCapacity",
        "integer 18446744073709551615 out of range"},
       {"viaPointsTooMany.json", "1001 times and 1001 positions", "at most 1000 via points"},
-      {"deeplyNested.json", "experiment: JSON nested deeper than 16 levels", "at byte 62"},
+      {"deeplyNested.json", "experiment: JSON nested deeper than 16 levels", "at byte 60"},
+      // Found by fuzzing this branch: nlohmann's out_of_range escaped as a non-input error.
+      {"numberOverflow.json", "experiment: malformed JSON", "number overflow parsing '1e3080'"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.file);

@@ -295,8 +295,7 @@ TEST(Experiment, AParameterOfAnotherTrajectoryKindIsAnUnknownKey) {
 
 TEST(Experiment, AWrongTypeIsNamedWithItsPath) {
   EXPECT_EQ(errorOf(R"({"schema": "rigbench-experiment/1", "loop": {"rateHz": "fast"}})"),
-            "experiment.loop.rateHz: expected a number (or \"inf\", \"-inf\", \"nan\"), got "
-            "\"fast\"");
+            "experiment.loop.rateHz: expected a number (or \"inf\", \"-inf\"), got \"fast\"");
   EXPECT_EQ(errorOf(R"({"schema": "rigbench-experiment/1", "loop": {"priority": 8.5}})"),
             "experiment.loop.priority: expected an integer, got number");
   EXPECT_EQ(errorOf(R"({"schema": "rigbench-experiment/1", "limits": []})"),

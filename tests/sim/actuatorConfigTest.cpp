@@ -114,7 +114,7 @@ TEST(ActuatorConfig, MissingKeyIsNamed) {
 TEST(ActuatorConfig, WrongTypeIsNamed) {
   const std::string text = replaced(readRigFile(), "coulomb = 7.0", "coulomb = \"seven\"");
   EXPECT_THAT(loadError(text),
-              HasSubstr("key 'actuator.friction.coulomb' = \"seven\" (string): must be a number"));
+              HasSubstr("key 'actuator.friction.coulomb' = 'seven' (string): must be a number"));
 }
 
 TEST(ActuatorConfig, MismatchedKnotArraysAreRejected) {

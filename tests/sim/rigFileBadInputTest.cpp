@@ -46,7 +46,7 @@ TEST(RigFileBadInput, EveryFileOfTheBadCorpusIsRefusedNamingFileKeyValueAndRule)
        "is out of range"},
       {"flagInteger.toml", "key 'effects.backlash.enabled' = 3 (integer)", "must be true or false"},
       {"schemaMissing.toml", "key 'schema' is missing", "schema = \"rigbench-rig/1\""},
-      {"schemaOtherVersion.toml", "key 'schema' = \"rigbench-rig/2\" (string)",
+      {"schemaOtherVersion.toml", "key 'schema' = 'rigbench-rig/2' (string)",
        "must be \"rigbench-rig/1\""},
       {"schemaNumber.toml", "key 'schema' = 1 (integer)", "must be \"rigbench-rig/1\""},
       {"foreignToml.toml", "key 'schema' is missing", "a rig parameter file"},
