@@ -27,11 +27,19 @@ Actuator::Actuator(const ActuatorConfig& config, ForceLoop loop)
       hysteresis_(config.hysteresis),
       valve_(makeValveFilter(config.valve)),
       fluid_(makeFluidFilter(config.fluid)),
+      arx_(makeArxValveFilter(config.valve)),
+      useArx_(config.asBuilt.arxLinearPart),
+      delaySteps_(static_cast<int>(std::lround(config.asBuilt.loopDelay / config.samplePeriod))),
+      driverAlpha_(
+          config.asBuilt.driverBandwidthHz > 0.0
+              ? 1.0 - std::exp(-kTwoPi * config.asBuilt.driverBandwidthHz * config.samplePeriod)
+              : 0.0),
       force_(config.force, config.supplyPressure),
       damping_(config.damping, config.supplyPressure),
       leadLag_(makeLeadLag(config.controller)),
       velocityPole_(kTwoPi * config.damping.velocityFilterHz) {
   nullPosition_ = force_.nullPosition();
+  fluidDcGain_ = fluid_.dcGain();
   reset();
 }
 
@@ -40,8 +48,12 @@ void Actuator::reset(double pistonPosition) {
   const double current =
       std::clamp(quantise(c.currentOffset, c.currentResolution), -c.currentLimit, c.currentLimit);
   hysteresis_.resetTo(current);
+  delayLine_.fill(current);
+  delayIndex_ = 0;
+  driverCurrent_ = current;
   const double xTilde = hysteresis_.output();
   valve_.reset(xTilde);
+  arx_.reset(xTilde);
   const double xv = valve_.dcGain() * xTilde;
   const double fTilde = force_.force(xv);
   fluid_.reset(fTilde);
@@ -110,10 +122,29 @@ Status Actuator::beginStep(const ActuatorInput& input) {
       quantise(std::clamp(current, -c.currentLimit, c.currentLimit), c.currentResolution),
       -c.currentLimit, c.currentLimit);
 
+  if (delaySteps_ > 0) {
+    // Ring buffer of delaySteps_ + 1 entries: write now, read what was written delaySteps_ ago.
+    delayLine_[static_cast<std::size_t>(delayIndex_)] = current;
+    delayIndex_ = (delayIndex_ + 1) % (delaySteps_ + 1);
+    current = delayLine_[static_cast<std::size_t>(delayIndex_)];
+  }
+  if (driverAlpha_ > 0.0) {
+    driverCurrent_ += driverAlpha_ * (current - driverCurrent_);
+    current = driverCurrent_;
+  }
+
   const double xTilde = hysteresis_.update(current);
-  const double xv = valve_.step(xTilde);
-  const double fTilde = force_.force(xv, supplyPressure_);
-  heldForce_ = fluid_.step(fTilde);
+  double xv = 0.0;
+  double fTilde = 0.0;
+  if (useArx_) {
+    xv = arx_.step(xTilde);
+    fTilde = force_.force(xv, supplyPressure_);
+    heldForce_ = fluidDcGain_ * fTilde;
+  } else {
+    xv = valve_.step(xTilde);
+    fTilde = force_.force(xv, supplyPressure_);
+    heldForce_ = fluid_.step(fTilde);
+  }
   heldCurve_ = damping_.curve(xv - nullPosition_, supplyPressure_);
   heldCommand_ = input.forceCommand;
   heldPistonVelocity_ = input.pistonVelocity;

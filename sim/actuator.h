@@ -136,6 +136,15 @@ class Actuator {
   ValveHysteresis hysteresis_;
   ValveFilter valve_;
   FluidFilter fluid_;
+  // As-built force-loop effects (AsBuiltEffectsConfig), inert when off.
+  ArxFilter arx_;
+  bool useArx_ = false;
+  double fluidDcGain_ = 1.0;  // D(1), the fluid block's static gain with the ARX linear part
+  int delaySteps_ = 0;
+  double driverAlpha_ = 0.0;  // 1 - exp(-2 pi f T); 0 = ideal driver
+  std::array<double, kMaxLoopDelaySteps + 1> delayLine_{};
+  int delayIndex_ = 0;
+  double driverCurrent_ = 0.0;  // A, coil current behind the driver's lag
   ForceCharacteristic force_;
   HydraulicDamping damping_;
   LeadLagRealisation leadLag_;

@@ -105,6 +105,14 @@ bool ActuatorConfig::isValid(std::string* error) const {
       .positive("force.underlap", force.underlap)
       .finite("force.centre", force.centre);
 
+  v.require(asBuilt.driverBandwidthHz == 0.0 ||
+                (asBuilt.driverBandwidthHz >= 20.0 && asBuilt.driverBandwidthHz <= 5000.0),
+            "asBuilt.driverBandwidthHz", asBuilt.driverBandwidthHz,
+            "must be 0 (off) or lie in [20, 5000] Hz")
+      .require(asBuilt.loopDelay >= 0.0 &&
+                   asBuilt.loopDelay <= kMaxLoopDelaySteps * samplePeriod + 1e-12,
+               "asBuilt.loopDelay", asBuilt.loopDelay, "must lie in [0, 32 plant periods] s");
+
   v.finite("fluid.gain", fluid.gain)
       .finite("fluid.realZero", fluid.realZero)
       .require(fluid.delayPoles >= 0 && fluid.delayPoles <= 4, "fluid.delayPoles", fluid.delayPoles,
@@ -285,6 +293,20 @@ ActuatorConfig loadActuatorConfig(const std::string& path) {
   c.sensors.lvdtNoise = sens.number("lvdtNoise");
   c.sensors.forceNoise = sens.number("forceNoise");
   c.sensors.seed = static_cast<std::uint64_t>(sens.number("seed"));
+
+  if (root.at_path("actuator.asBuilt").node() != nullptr) {
+    const TableReader as(root, "actuator.asBuilt");
+    if (as.has("linearPart")) {
+      const auto part = root.at_path("actuator.asBuilt.linearPart").value<std::string>();
+      if (!part || (*part != "published" && *part != "arx")) {
+        throw std::invalid_argument(
+            "rig file: actuator.asBuilt.linearPart must be \"published\" or \"arx\"");
+      }
+      c.asBuilt.arxLinearPart = *part == "arx";
+    }
+    c.asBuilt.driverBandwidthHz = as.number("driverBandwidthHz", 0.0);
+    c.asBuilt.loopDelay = as.number("loopDelay", 0.0);
+  }
 
   std::string error;
   if (!c.isValid(&error)) throw std::invalid_argument("rig file " + path + ": " + error);

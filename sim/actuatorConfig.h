@@ -110,6 +110,24 @@ struct SensorConfig {
   std::uint64_t seed = 1;           ///< noise generator seed
 };
 
+/// Force-loop effects of the rig as built that the published blocks leave out (docs/model.md,
+/// section 7). All off by default and in resources/rig.toml (the published model); the optional
+/// table `[actuator.asBuilt]` of a rig file switches them on.
+struct AsBuiltEffectsConfig {
+  /// Replace G(z) and D(z) by the tenth-order ARX model of eq. 2.14 (sign reading of the model
+  /// sheet), normalised to G(1): x_v = G(1) B(z)/(A(z) B(1)/A(1)) x~_v and F = D(1) F~(x_v).
+  bool arxLinearPart = false;
+  /// Hz, bandwidth of the valve driver (a first-order lag on the valve current after the
+  /// saturation); 0 = ideal driver (off), else in [20, 5000].
+  double driverBandwidthHz = 0.0;
+  /// s, extra transport delay between the controller's current and the valve, a whole number of
+  /// plant periods (rounded), 0 = off, at most kMaxLoopDelaySteps periods.
+  double loopDelay = 0.0;
+};
+
+/// Largest extra force-loop delay, in plant periods.
+inline constexpr int kMaxLoopDelaySteps = 32;
+
 /// Complete configuration of one actuator. Defaults are the published values; the chosen values
 /// (hysteresis loop, damping knots, trim) come from rig.toml.
 struct ActuatorConfig {
@@ -125,6 +143,7 @@ struct ActuatorConfig {
   FrictionConfig friction;
   MechanicsConfig mechanics;
   SensorConfig sensors;
+  AsBuiltEffectsConfig asBuilt;  ///< off unless the rig file has [actuator.asBuilt]
 
   /// Checks every field; on failure fills `error` (if given) with messages naming field, value,
   /// rule. Never throws.

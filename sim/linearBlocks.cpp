@@ -46,6 +46,20 @@ FluidFilter makeFluidFilter(const FluidDynamicsConfig& config) {
   return FluidFilter(b, a);
 }
 
+ArxFilter makeArxModel() {
+  return ArxFilter(
+      {0.0, 0.0, 0.0, -0.0997, 0.1360, 0.0258, -0.1094, 0.4047, 0.1323, 0.4253, 0.7851},
+      {1.0, -0.4223, -0.3765, -0.2802, -0.1959, 0.1930, 0.2234, -0.0532, -0.0051, -0.0903, 0.0394});
+}
+
+ArxFilter makeArxValveFilter(const ValveDynamicsConfig& valve) {
+  const ArxFilter arx = makeArxModel();
+  const double scale = makeValveFilter(valve).dcGain() / arx.dcGain();
+  ArxFilter::Coefficients b = arx.numerator();
+  for (double& v : b) v *= scale;
+  return ArxFilter(b, arx.denominator());
+}
+
 std::complex<double> LeadLagRealisation::response(double frequencyHz) const {
   const std::complex<double> s(0.0, kTwoPi * frequencyHz);
   // C (sI - A)^-1 B for the controllable canonical form: (c1 s + c0) / (s^2 + a1 s + a0).

@@ -13,6 +13,7 @@ namespace rigbench::sim {
 
 using ValveFilter = DiscreteTransferFunction<2>;
 using FluidFilter = DiscreteTransferFunction<8>;
+using ArxFilter = DiscreteTransferFunction<10>;
 
 /// G(z) = g z / ((z - p1)(z - p2)) = g z^-1 / (1 - (p1 + p2) z^-1 + p1 p2 z^-2).
 ValveFilter makeValveFilter(const ValveDynamicsConfig& config);
@@ -21,6 +22,14 @@ ValveFilter makeValveFilter(const ValveDynamicsConfig& config);
 /// lower total orders are padded with zeros).
 /// @throws std::invalid_argument if the configured order exceeds 8.
 FluidFilter makeFluidFilter(const FluidDynamicsConfig& config);
+
+/// The tenth-order ARX model of eq. 2.14 (valve current to force, piston at mid-stroke, 5 kHz) in
+/// the sign reading of the model sheet, B(z)/A(z) with b1 = b2 = 0, as printed (unnormalised).
+ArxFilter makeArxModel();
+
+/// The ARX model scaled to the DC gain of G(z): the alternative linear part that replaces
+/// G(z) (and, with F = D(1) F~, D(z)) when AsBuiltEffectsConfig::arxLinearPart is on.
+ArxFilter makeArxValveFilter(const ValveDynamicsConfig& valve);
 
 /// Controllable-canonical state-space realisation of the lead-lag C(s):
 /// x' = A x + B e, y = Cx x + D e, with x = (x1, x2), A = [0 1; -a0 -a1], B = (0, 1).
