@@ -40,6 +40,7 @@ Actuator::Actuator(const ActuatorConfig& config, ForceLoop loop)
       velocityPole_(kTwoPi * config.damping.velocityFilterHz) {
   nullPosition_ = force_.nullPosition();
   fluidDcGain_ = fluid_.dcGain();
+  forceStepLimit_ = config.asBuilt.forceRateLimit * config.samplePeriod;
   reset();
 }
 
@@ -56,6 +57,7 @@ void Actuator::reset(double pistonPosition) {
   arx_.reset(xTilde);
   const double xv = valve_.dcGain() * xTilde;
   const double fTilde = force_.force(xv);
+  limitedForce_ = fTilde;
   fluid_.reset(fTilde);
   const double f = fluid_.dcGain() * fTilde;
   x_ = {f / config_.mechanics.sensorStiffness, 0.0, 0.0, 0.0, 0.0, 0.0};
@@ -134,17 +136,13 @@ Status Actuator::beginStep(const ActuatorInput& input) {
   }
 
   const double xTilde = hysteresis_.update(current);
-  double xv = 0.0;
-  double fTilde = 0.0;
-  if (useArx_) {
-    xv = arx_.step(xTilde);
-    fTilde = force_.force(xv, supplyPressure_);
-    heldForce_ = fluidDcGain_ * fTilde;
-  } else {
-    xv = valve_.step(xTilde);
-    fTilde = force_.force(xv, supplyPressure_);
-    heldForce_ = fluid_.step(fTilde);
+  const double xv = useArx_ ? arx_.step(xTilde) : valve_.step(xTilde);
+  double fTilde = force_.force(xv, supplyPressure_);
+  if (forceStepLimit_ > 0.0) {
+    limitedForce_ += std::clamp(fTilde - limitedForce_, -forceStepLimit_, forceStepLimit_);
+    fTilde = limitedForce_;
   }
+  heldForce_ = useArx_ ? fluidDcGain_ * fTilde : fluid_.step(fTilde);
   heldCurve_ = damping_.curve(xv - nullPosition_, supplyPressure_);
   heldCommand_ = input.forceCommand;
   heldPistonVelocity_ = input.pistonVelocity;

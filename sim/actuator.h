@@ -144,7 +144,9 @@ class Actuator {
   double driverAlpha_ = 0.0;  // 1 - exp(-2 pi f T); 0 = ideal driver
   std::array<double, kMaxLoopDelaySteps + 1> delayLine_{};
   int delayIndex_ = 0;
-  double driverCurrent_ = 0.0;  // A, coil current behind the driver's lag
+  double driverCurrent_ = 0.0;   // A, coil current behind the driver's lag
+  double forceStepLimit_ = 0.0;  // N per plant period, 0 = no flow limit
+  double limitedForce_ = 0.0;    // N, F~ behind the flow limit
   ForceCharacteristic force_;
   HydraulicDamping damping_;
   LeadLagRealisation leadLag_;

@@ -111,7 +111,10 @@ bool ActuatorConfig::isValid(std::string* error) const {
             "must be 0 (off) or lie in [20, 5000] Hz")
       .require(asBuilt.loopDelay >= 0.0 &&
                    asBuilt.loopDelay <= kMaxLoopDelaySteps * samplePeriod + 1e-12,
-               "asBuilt.loopDelay", asBuilt.loopDelay, "must lie in [0, 32 plant periods] s");
+               "asBuilt.loopDelay", asBuilt.loopDelay, "must lie in [0, 32 plant periods] s")
+      .require(asBuilt.forceRateLimit == 0.0 || asBuilt.forceRateLimit >= 1e3,
+               "asBuilt.forceRateLimit", asBuilt.forceRateLimit,
+               "must be 0 (off) or at least 1e3 N/s");
 
   v.finite("fluid.gain", fluid.gain)
       .finite("fluid.realZero", fluid.realZero)
@@ -306,6 +309,7 @@ ActuatorConfig loadActuatorConfig(const std::string& path) {
     }
     c.asBuilt.driverBandwidthHz = as.number("driverBandwidthHz", 0.0);
     c.asBuilt.loopDelay = as.number("loopDelay", 0.0);
+    c.asBuilt.forceRateLimit = as.number("forceRateLimit", 0.0);
   }
 
   std::string error;

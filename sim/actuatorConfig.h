@@ -123,6 +123,9 @@ struct AsBuiltEffectsConfig {
   /// s, extra transport delay between the controller's current and the valve, a whole number of
   /// plant periods (rounded), 0 = off, at most kMaxLoopDelaySteps periods.
   double loopDelay = 0.0;
+  /// N/s, largest rate of change of the pressure force F~ (the valve's flow limit charging the
+  /// oil volume: dF/dt <= A beta Q_max / V); 0 = off (F~ follows x_v at once), else >= 1e3.
+  double forceRateLimit = 0.0;
 };
 
 /// Largest extra force-loop delay, in plant periods.

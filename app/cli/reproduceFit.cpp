@@ -42,6 +42,7 @@ bool isActuatorTarget(const std::string& id) {
 // Width used to normalise distances: a band whose upper edge is a large sentinel (J3, J6, J7,
 // J8: "> 0", "> 30 %", ">= 2") is one-sided, measured in units of its lower edge (or 1).
 double bandWidth(const sim::TargetResult& r) {
+  if (r.high <= r.low) return std::max(std::abs(r.low), 1.0);  // a point band (A6, A9: 0)
   const double lowScale = std::max(std::abs(r.low), 1.0);
   if (r.high - r.low > 10.0 * lowScale) return lowScale;
   return std::max(r.high - r.low, 1e-12);

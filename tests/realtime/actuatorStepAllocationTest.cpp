@@ -45,5 +45,21 @@ TEST(ActuatorStepAllocation, PairStepOfTwoNoisyActuatorsAllocatesNothing) {
   EXPECT_EQ(guard.allocations(), 0u);
 }
 
+TEST(ActuatorStepAllocation, StepWithEveryAsBuiltEffectOnAllocatesNothing) {
+  ActuatorConfig c = loadActuatorConfig(defaultRigFile());
+  c.asBuilt.arxLinearPart = true;
+  c.asBuilt.driverBandwidthHz = 150.0;
+  c.asBuilt.loopDelay = 6 * c.samplePeriod;
+  c.asBuilt.forceRateLimit = 5.0e4;
+  Actuator actuator(c, ForceLoop::LeadLag);
+  ActuatorOutput out;
+  ActuatorInput in;
+  in.forceCommand = 200.0;
+  in.pistonVelocity = 0.01;
+  test::AllocationCounter guard;
+  for (int k = 0; k < 1000; ++k) actuator.step(in, &out);
+  EXPECT_EQ(guard.allocations(), 0u);
+}
+
 }  // namespace
 }  // namespace rigbench::sim

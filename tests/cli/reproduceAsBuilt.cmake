@@ -1,0 +1,48 @@
+# rigbench-cli reproduce --params resources/rig-as-built.toml: the as-built set (docs/model.md
+# section 7) beside the published model. Asserts the as-built results as the nominal reproduction
+# test asserts the nominal ones: every target outside the documented as-built misses is in band,
+# every documented miss is reported as one, every target in band with the published model stays in
+# band, and the report shows both columns.
+cmake_policy(SET CMP0057 NEW)  # if(IN_LIST) in script mode
+set(out "${WORK}/reproduceAsBuilt")
+file(REMOVE_RECURSE "${out}")
+execute_process(COMMAND "${CLI}" reproduce --out "${out}" --no-figures
+                        --params "${RESOURCES}/rig-as-built.toml"
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "reproduce exited with ${rc}: ${err}")
+endif()
+file(READ "${out}/results.json" json)
+string(JSON n LENGTH "${json}")
+math(EXPR last "${n} - 1")
+set(as_built_misses ${AS_BUILT_MISSES})
+set(passed 0)
+foreach(i RANGE ${last})
+  string(JSON id GET "${json}" ${i} id)
+  string(JSON pass GET "${json}" ${i} pass)
+  string(JSON value GET "${json}" ${i} value)
+  string(JSON nominal_pass GET "${json}" ${i} nominal pass)
+  if(pass)
+    math(EXPR passed "${passed} + 1")
+  endif()
+  if(nominal_pass AND NOT pass)
+    message(FATAL_ERROR "target ${id} is in band with rig.toml but not as built (${value})")
+  endif()
+  if(id IN_LIST as_built_misses)
+    if(pass)
+      message(FATAL_ERROR "as built, target ${id} (${value}) now passes: update the misses and docs/model.md")
+    endif()
+  elseif(NOT pass)
+    message(FATAL_ERROR "as built, target ${id} is out of band: value ${value}")
+  endif()
+endforeach()
+if(NOT passed EQUAL ${AS_BUILT_PASSED})
+  message(FATAL_ERROR "as built: ${passed} targets in band, expected ${AS_BUILT_PASSED}")
+endif()
+file(READ "${out}/report.md" report)
+foreach(required "| ID | what | thesis | nominal | as built | band |" "| A4 |" "| J11 |")
+  string(FIND "${report}" "${required}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "report.md lacks '${required}'")
+  endif()
+endforeach()
