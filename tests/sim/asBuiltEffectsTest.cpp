@@ -86,12 +86,18 @@ TEST(AsBuiltEffects, AreOffInThePublishedModel) {
   EXPECT_EQ(c.asBuilt.forceRateLimit, 0.0);
 }
 
-TEST(AsBuiltEffects, AsBuiltFileSwitchesTheFittedEffectsOnAndKeepsItsTrim) {
+TEST(AsBuiltEffects, AsBuiltFileSwitchesTheFittedEffectsOnAndKeepsThePublishedTrim) {
   const ActuatorConfig c = loadActuatorConfig(asBuiltFile());
+  const ActuatorConfig published = loadActuatorConfig(defaultRigFile());
   EXPECT_TRUE(c.asBuilt.arxLinearPart);
-  EXPECT_GT(c.asBuilt.loopDelay, 0.0);
-  EXPECT_GT(c.asBuilt.forceRateLimit, 0.0);
-  EXPECT_NEAR(c.controller.currentOffset, restCurrentOffset(c), c.controller.currentResolution);
+  EXPECT_EQ(c.asBuilt.driverBandwidthHz, 0.0);
+  EXPECT_NEAR(c.asBuilt.loopDelay, 3 * kT, 1e-12);
+  EXPECT_GE(c.asBuilt.forceRateLimit, 2e4);  // docs/model.md 7.1: plausible 2e4-1e6 N/s
+  EXPECT_LE(c.asBuilt.forceRateLimit, 1e6);
+  // docs/model.md 7.4: the fit kept the published trim; with the wider underlap the computed rest
+  // current lies 14 driver steps away (-0.1740 A), which the force loop absorbs (A14).
+  EXPECT_EQ(c.controller.currentOffset, published.controller.currentOffset);
+  EXPECT_NEAR(restCurrentOffset(c), -0.1740, 1e-3);
 }
 
 // Open loop, no driver resolution: the valve current the actuator reports after a current step.
