@@ -155,6 +155,11 @@ TargetFitResult fitToTargets(const std::string& baseFile,
   if (parameters.empty()) throw std::invalid_argument("--fit-targets needs at least one --fit");
   if (targets.empty()) throw std::invalid_argument("--fit-targets: no target given");
   if (budget < 2) throw std::invalid_argument("--fit-budget must be >= 2");
+  for (const auto& id : targets) {
+    if (!isActuatorTarget(id) && jointTargets().count(id) == 0) {
+      throw std::invalid_argument("--fit-targets: unknown target " + id + " (A1-A18, J1-J11)");
+    }
+  }
   toml::table root = parseFile(baseFile);
   std::vector<double> start;
   for (const auto& p : parameters) {

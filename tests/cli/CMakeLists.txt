@@ -27,6 +27,12 @@ if(TARGET rigbench-cli AND TARGET rigbench_sim AND TARGET rigbench_widgets)
                    -P "${CMAKE_CURRENT_SOURCE_DIR}/reproduceAsBuilt.cmake")
   set_tests_properties(Cli.ReproduceAsBuiltKeepsEveryNominalPassAndReportsBothSideBySide PROPERTIES
                        ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 600 LABELS "long")
+  add_test(NAME Cli.ReproduceFitTargetsWritesTheFittedFileAndRefusesBadInput
+           COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+                   -DRESOURCES=${CMAKE_SOURCE_DIR}/resources
+                   -P "${CMAKE_CURRENT_SOURCE_DIR}/reproduceFit.cmake")
+  set_tests_properties(Cli.ReproduceFitTargetsWritesTheFittedFileAndRefusesBadInput PROPERTIES
+                       ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 600 LABELS "long")
 endif()
 if(TARGET rigbench-cli AND TARGET rigbench_session)
   add_test(NAME Cli.RunRecordsASimulatedExperimentAndRefusesABrokenConfig
