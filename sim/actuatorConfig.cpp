@@ -109,6 +109,17 @@ bool ActuatorConfig::isValid(std::string* error) const {
       .positive("force.underlap", force.underlap)
       .finite("force.centre", force.centre);
 
+  v.require(asBuilt.driverBandwidthHz == 0.0 ||
+                (asBuilt.driverBandwidthHz >= 20.0 && asBuilt.driverBandwidthHz <= 5000.0),
+            "asBuilt.driverBandwidthHz", asBuilt.driverBandwidthHz,
+            "must be 0 (off) or lie in [20, 5000] Hz")
+      .require(asBuilt.loopDelay >= 0.0 &&
+                   asBuilt.loopDelay <= kMaxLoopDelaySteps * samplePeriod + 1e-12,
+               "asBuilt.loopDelay", asBuilt.loopDelay, "must lie in [0, 32 plant periods] s")
+      .require(asBuilt.forceRateLimit == 0.0 || asBuilt.forceRateLimit >= 1e3,
+               "asBuilt.forceRateLimit", asBuilt.forceRateLimit,
+               "must be 0 (off) or at least 1e3 N/s");
+
   v.finite("fluid.gain", fluid.gain)
       .finite("fluid.realZero", fluid.realZero)
       .require(fluid.delayPoles >= 0 && fluid.delayPoles <= 4, "fluid.delayPoles", fluid.delayPoles,
@@ -344,6 +355,21 @@ ActuatorConfig parseActuatorConfig(const toml::table& root, const std::string& p
   c.sensors.forceNoise = sens.number("forceNoise");
   c.sensors.seed =
       static_cast<std::uint64_t>(sens.integer("seed", 0, std::numeric_limits<std::int64_t>::max()));
+
+  if (root.at_path("actuator.asBuilt").node() != nullptr) {
+    const TableReader as(root, "actuator.asBuilt");
+    if (as.has("linearPart")) {
+      const auto part = root.at_path("actuator.asBuilt.linearPart").value<std::string>();
+      if (!part || (*part != "published" && *part != "arx")) {
+        throw std::invalid_argument(
+            "rig file: actuator.asBuilt.linearPart must be \"published\" or \"arx\"");
+      }
+      c.asBuilt.arxLinearPart = *part == "arx";
+    }
+    c.asBuilt.driverBandwidthHz = as.number("driverBandwidthHz", 0.0);
+    c.asBuilt.loopDelay = as.number("loopDelay", 0.0);
+    c.asBuilt.forceRateLimit = as.number("forceRateLimit", 0.0);
+  }
 
   std::string error;
   if (!c.isValid(&error)) throw std::invalid_argument("rig file " + path + ": " + error);
