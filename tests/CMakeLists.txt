@@ -37,6 +37,13 @@ foreach(layer sim hw db)
   endif()
 endforeach()
 rigbench_test_suite(realtime_tests realtime ${_realtime_libs} EXTRA support/allocationCounter.cpp)
+# Eigen's run-time heap check in the tests' own translation units (the Eigen code they
+# instantiate): AllocationCounter forbids Eigen heap use while it counts, and with assertions on
+# (the sanitizer build) such an allocation stops at its line. The libraries are not rebuilt with
+# it (that would make every build tree cold); their Eigen heap use is caught by the malloc hook.
+if(TARGET realtime_tests)
+  target_compile_definitions(realtime_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+endif()
 
 foreach(layer sim hw db widgets app)
   if(TARGET rigbench_${layer})

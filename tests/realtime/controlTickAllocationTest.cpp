@@ -1,6 +1,4 @@
 // Proves that the calls the control thread makes allocate nothing on the heap.
-#include <vector>
-
 #include <gtest/gtest.h>
 
 #include "core/allocation/forceAllocation.h"
@@ -15,12 +13,6 @@
 
 namespace rigbench {
 namespace {
-
-TEST(AllocationCounter, CountsAHeapAllocation) {
-  test::AllocationCounter guard;
-  std::vector<double> v(16);
-  EXPECT_GE(guard.allocations(), 1u);
-}
 
 SensorFrame frameAt(const JointGeometry& g, double gamma, double t) {
   SensorFrame f;

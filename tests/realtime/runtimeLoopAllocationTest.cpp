@@ -58,7 +58,8 @@ class CountingRig final : public RigInterface {
  public:
   explicit CountingRig(RigInterface& inner) : inner_(inner) {}
   Status read(SensorFrame* out) noexcept override {
-    if (!guard_) guard_.emplace();
+    if (!guard_)
+      guard_.emplace(rigbench::test::EigenHeap::Allowed);  // the main thread may use Eigen
     return inner_.read(out);
   }
   Status write(const CommandFrame& command) noexcept override {
