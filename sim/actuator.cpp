@@ -50,8 +50,7 @@ void Actuator::reset(double pistonPosition) {
   steps_ = 0;
   pistonPosition_ = pistonPosition;
   supplyPressure_ = config_.supplyPressure;
-  rng_.seed(config_.sensors.seed);
-  normal_.reset();
+  noise_.seed(config_.sensors.seed);
   heldForce_ = f;
   heldCommand_ = 0.0;
   heldPistonVelocity_ = 0.0;
@@ -137,8 +136,8 @@ void Actuator::endStep(const ActuatorInput& input, ActuatorOutput* out) {
   out->sensedForce = ks * x_[0];
   double forceNoise = 0.0;
   double lengthNoise = 0.0;
-  if (s.forceNoise > 0.0) forceNoise = s.forceNoise * normal_(rng_);
-  if (s.lvdtNoise > 0.0) lengthNoise = s.lvdtNoise * normal_(rng_);
+  if (s.forceNoise > 0.0) forceNoise = s.forceNoise * noise_();
+  if (s.lvdtNoise > 0.0) lengthNoise = s.lvdtNoise * noise_();
   out->measuredForce = quantise(out->sensedForce + forceNoise, s.forceResolution);
   out->measuredLength = quantise(pistonPosition_ + x_[0] + lengthNoise, s.lvdtResolution);
   out->relativeVelocity = input.pistonVelocity + x_[1];

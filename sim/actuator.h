@@ -14,10 +14,10 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <random>
 
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
 
+#include "core/common/standardNormal.h"
 #include "core/common/status.h"
 #include "sim/actuatorConfig.h"
 #include "sim/forceCharacteristic.h"
@@ -147,8 +147,7 @@ class Actuator {
   std::int64_t steps_ = 0;
   double pistonPosition_ = 0.0;
   double supplyPressure_ = 0.0;  // Pa
-  std::mt19937_64 rng_;
-  std::normal_distribution<double> normal_{0.0, 1.0};
+  StandardNormal noise_;  // defined sequence: a seed is the same run with every library
   boost::numeric::odeint::runge_kutta4<ActuatorContinuousState> stepper_;
 
   // Inputs held over the current period (read by derivatives()).
