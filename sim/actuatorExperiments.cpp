@@ -6,6 +6,8 @@
 #include <numeric>
 #include <sstream>
 
+#include "sim/targetTable.h"
+
 namespace rigbench::sim {
 
 namespace {
@@ -377,23 +379,26 @@ HysteresisCheck checkHysteresis(const ActuatorConfig& config) {
 
 std::vector<TargetResult> runActuatorTargets(const ActuatorConfig& config) {
   std::vector<TargetResult> results;
-  auto add = [&](const std::string& id, const std::string& what, double value, double low,
-                 double high, const std::string& note) {
-    results.push_back({id, what, value, low, high, value >= low && value <= high, note});
+  // What each value is, its band and the pass rule are the target table's (targetTable.h).
+  const TargetTable& table = TargetTable::standard();
+  auto add = [&](const std::string& id, double value, const std::string& note,
+                 std::vector<TargetMeasure> measures = {}) {
+    TargetResult r;
+    r.id = id;
+    r.value = value;
+    r.note = note;
+    r.measures = std::move(measures);
+    table.judge(&r);
+    results.push_back(std::move(r));
   };
   const double limit = config.controller.currentLimit;
-  add("A1", "largest push force, full valve opening, locked (N)", staticForce(config, 2.0 * limit),
-      810.0, 990.0, "open loop, current saturated at +limit");
-  add("A2", "largest pull force, locked (N)", staticForce(config, -2.0 * limit), -800.0, -600.0,
-      "open loop, current saturated at -limit");
-  add("A3", "open-loop force bandwidth, locked (Hz)",
-      bandwidth(config, ForceLoop::OpenLoop, 0.02, 3.0), 15.0, 25.0,
+  add("A1", staticForce(config, 2.0 * limit), "open loop, current saturated at +limit");
+  add("A2", staticForce(config, -2.0 * limit), "open loop, current saturated at -limit");
+  add("A3", bandwidth(config, ForceLoop::OpenLoop, 0.02, 3.0),
       "-3 dB against 2 Hz, small signal: 0.02 A current sinusoid about the trim");
   const double bw120 = bandwidth(config, ForceLoop::Proportional, 120.0, 3.0);
-  add("A4", "closed-loop -3 dB bandwidth at 120 N (Hz)", bw120, 80.0, 130.0,
-      "K_f = 2.44, against the 2 Hz gain");
-  add("A5", "closed-loop -6 dB bandwidth at 20 N (Hz)",
-      bandwidth(config, ForceLoop::Proportional, 20.0, 6.0), 150.0, 240.0,
+  add("A4", bw120, "K_f = 2.44, against the 2 Hz gain");
+  add("A5", bandwidth(config, ForceLoop::Proportional, 20.0, 6.0),
       "K_f = 2.44, against the 2 Hz gain");
   {
     const double amplitudes[] = {20.0, 30.0, 120.0, 220.0, 510.0};
@@ -409,56 +414,48 @@ std::vector<TargetResult> runActuatorTargets(const ActuatorConfig& config) {
       previous = bw;
     }
     note << "; a rise above 1 % counts as an increase";
-    add("A6", "closed-loop bandwidth non-increasing with amplitude (count of increases)", increases,
-        0.0, 0.0, note.str());
+    add("A6", increases, note.str());
   }
   const LimitCycleOnset onset = limitCycleOnset(config);
-  add("A7", "smallest K_f with a sustained limit cycle", onset.kf, 3.0, 4.4,
+  add("A7", onset.kf,
       "free response after a 20 N, 5 ms pulse; sustained = RMS > 1 N and not decaying");
-  add("A8", "limit-cycle frequency at onset (Hz)", onset.frequencyHz, 75.0, 115.0,
-      "zero crossings over the last 0.2 s at the onset gain");
+  add("A8", onset.frequencyHz, "zero crossings over the last 0.2 s at the onset gain");
   {
     const Oscillation nominal = freeOscillation(config, config.controller.kf);
-    add("A9", "limit cycle at K_f = 2.44 (1 = yes)", nominal.sustained ? 1.0 : 0.0, 0.0, 0.0,
+    add("A9", nominal.sustained ? 1.0 : 0.0,
         "RMS over the last 0.2 s: " + format(nominal.rms) + " N");
   }
   const StepMetrics step = forceStep(config, ForceLoop::LeadLag, 200.0);
-  add("A10", "lead-lag 200 N step: steady-state error (N)", step.steadyStateError, 2.0, 8.0,
-      "mean over 0.45-0.55 s after the step");
-  add("A11", "lead-lag 200 N step: 10-90 % rise time (s)", step.riseTime, 0.006, 0.015, "");
-  add("A12", "lead-lag 200 N step: overshoot (%)", 100.0 * step.overshoot, 10.0, 22.0,
-      "of the final value");
-  add("A13", "lead-lag 200 N step: 5 % settling time (s)", step.settlingTime, 0.05, 0.15, "");
-  add("A14", "lead-lag 0 N command: residual error (N)", zeroCommandResidual(config), 0.0, 1.0,
+  add("A10", step.steadyStateError, "mean over 0.45-0.55 s after the step");
+  add("A11", step.riseTime, "");
+  add("A12", 100.0 * step.overshoot, "of the final value");
+  add("A13", step.settlingTime, "");
+  add("A14", zeroCommandResidual(config),
       "after a 200 N command, 0.4-0.5 s after returning to 0 N");
-  add("A15", "proportional loop, 100 N at 0.5 Hz: peak force error (N)",
-      lowFrequencyError(config, 100.0, 0.5), 5.0, 25.0, "second cycle");
+  add("A15", lowFrequencyError(config, 100.0, 0.5), "second cycle");
   {
     const double thd20 = sineDistortion(config, 500.0, 20.0);
     const double thd63 = sineDistortion(config, 200.0, 63.0);
-    add("A16", "THD of 500 N at 20 Hz and 200 N at 63 Hz, worse of the two (%)",
-        100.0 * std::max(thd20, thd63), 0.0, 10.0,
+    add("A16", 100.0 * std::max(thd20, thd63),
         "20 Hz: " + format(100.0 * thd20) + " %, 63 Hz: " + format(100.0 * thd63) + " %");
   }
   {
     const DampingCheck d = checkDampingCurves(config);
-    TargetResult r{
-        "A17", "damping: top curve at 3.5 cm/s (N)", d.topCurveAt35, 900.0, 1300.0, false, ""};
-    r.pass = d.topCurveAt35 >= 900.0 && d.topCurveAt35 <= 1300.0 && d.monotoneInVelocity &&
-             d.decreasingInOpening && d.odd;
-    r.note = std::string("monotone in v_p: ") + (d.monotoneInVelocity ? "yes" : "no") +
-             ", decreasing in x_v: " + (d.decreasingInOpening ? "yes" : "no") +
-             ", odd: " + (d.odd ? "yes" : "no");
-    results.push_back(r);
+    add("A17", d.topCurveAt35,
+        std::string("monotone in v_p: ") + (d.monotoneInVelocity ? "yes" : "no") +
+            ", decreasing in x_v: " + (d.decreasingInOpening ? "yes" : "no") +
+            ", odd: " + (d.odd ? "yes" : "no"),
+        {{"monotoneInVelocity", d.monotoneInVelocity ? 1.0 : 0.0},
+         {"decreasingInOpening", d.decreasingInOpening ? 1.0 : 0.0},
+         {"odd", d.odd ? 1.0 : 0.0}});
   }
   {
     const HysteresisCheck h = checkHysteresis(config);
-    TargetResult r{"A18", "hysteresis: major-loop width at 0 A (m)", h.loopWidth, 0.0, 1.0, false,
-                   ""};
-    r.pass = h.loopWidth > 0.0 && h.minorLoopsInside && h.minorLoopsClose;
-    r.note = std::string("minor loops inside: ") + (h.minorLoopsInside ? "yes" : "no") +
-             ", close: " + (h.minorLoopsClose ? "yes" : "no");
-    results.push_back(r);
+    add("A18", h.loopWidth,
+        std::string("minor loops inside: ") + (h.minorLoopsInside ? "yes" : "no") +
+            ", close: " + (h.minorLoopsClose ? "yes" : "no"),
+        {{"minorLoopsInside", h.minorLoopsInside ? 1.0 : 0.0},
+         {"minorLoopsClose", h.minorLoopsClose ? 1.0 : 0.0}});
   }
   explainMisses(&results);
   return results;

@@ -14,15 +14,23 @@
 
 namespace rigbench::sim {
 
-/// One reproduction target: measured value against its band.
+/// A named number an experiment measured besides its value, checked by the target table.
+struct TargetMeasure {
+  std::string name;  ///< as in resources/targets.toml, e.g. "overshoot"
+  double value = 0.0;
+};
+
+/// One reproduction target: measured value against its band. The experiments fill id, value,
+/// measures and note; what, low, high and pass come from the target table (targetTable.h).
 struct TargetResult {
   std::string id;    ///< e.g. "A4"
-  std::string what;  ///< short description
+  std::string what;  ///< short description (from the table)
   double value = 0.0;
-  double low = 0.0;
-  double high = 0.0;
-  bool pass = false;
-  std::string note;  ///< how it was measured, extra numbers, or why it misses
+  double low = 0.0;   ///< band of value (from the table; -inf/+inf where open-ended)
+  double high = 0.0;  ///< band of value (from the table)
+  bool pass = false;  ///< every check of the table holds (or one, for rule "any")
+  std::string note;   ///< how it was measured, extra numbers, or why it misses
+  std::vector<TargetMeasure> measures;  ///< further measured numbers the table's checks bound
 };
 
 /// A recorded response: time (s), command (N or A) and sensed force F_s (N).

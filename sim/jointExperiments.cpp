@@ -12,6 +12,7 @@
 #include "core/trajectory/sinusoid.h"
 #include "core/trajectory/standardTrajectory.h"
 #include "core/trajectory/step.h"
+#include "sim/targetTable.h"
 
 namespace rigbench::sim {
 
@@ -29,16 +30,15 @@ std::string format(double value, int digits = 4) {
   return out.str();
 }
 
-TargetResult makeTarget(const char* id, const char* what, double value, double low, double high,
-                        bool pass, std::string note) {
+// A measured target, judged by the target table (its what, band and pass are the table's).
+TargetResult makeTarget(const char* id, double value, std::string note,
+                        std::vector<TargetMeasure> measures = {}) {
   TargetResult t;
   t.id = id;
-  t.what = what;
   t.value = value;
-  t.low = low;
-  t.high = high;
-  t.pass = pass;
   t.note = std::move(note);
+  t.measures = std::move(measures);
+  TargetTable::standard().judge(&t);
   return t;
 }
 
@@ -168,8 +168,7 @@ JointExperiment targetJ1(const JointSimulatorConfig& config) {
   const double hinf = rmsTrackingError(e.runs[1].samples);
   const double pid = rmsTrackingError(e.runs[2].samples);
   const double ratio = pd / std::min(hinf, pid);
-  e.target = makeTarget("J1", "tracking ranking on the standard trajectory (RMS PD / best other)",
-                        ratio, 0.0, 1.0, ratio < 1.0,
+  e.target = makeTarget("J1", ratio,
                         "RMS error PD " + format(pd) + " rad, H-inf " + format(hinf) +
                             " rad, PID " + format(pid) + " rad");
   return e;
@@ -190,10 +189,10 @@ JointExperiment targetJ2(const JointSimulatorConfig& config) {
   }
   const double ratio = rmsTrackingError(r) / rmsTrackingError(e.runs[0].samples);
   const bool equal = worst < 1e-9;
-  e.target = makeTarget("J2", "infinity-norm allocation: RMS error against the 2-norm run", ratio,
-                        0.75, 1.25, equal && ratio >= 0.75 && ratio <= 1.25,
+  e.target = makeTarget("J2", ratio,
                         "largest relative | |f1| - |f2| | of the commands " + format(worst) +
-                            (equal ? " (equal magnitudes)" : " (NOT equal)"));
+                            (equal ? " (equal magnitudes)" : " (NOT equal)"),
+                        {{"magnitudeDifference", worst}});
   return e;
 }
 
@@ -219,8 +218,7 @@ JointExperiment targetJ3(const JointSimulatorConfig& config) {
   }
   if (built < 0.0) smallest = largest = 0.0;
   e.target =
-      makeTarget("J3", "50 N pre-load: smallest force component along the arm (N)", smallest, 0.0,
-                 1e4, smallest > 0.0,
+      makeTarget("J3", smallest,
                  "component of the sensed forces along the null space n of J^T, from " +
                      format(built) + " s (half the pre-load built up) on: " + format(smallest) +
                      " .. " + format(largest) + " N; it never changes sign if > 0");
@@ -237,9 +235,7 @@ JointExperiment targetJ4(const JointSimulatorConfig& config) {
   const double a = rmsTrackingError(e.runs[0].samples);
   const double b = rmsTrackingError(e.runs[1].samples);
   const double ratio = b / a;
-  e.target = makeTarget("J4", "PD with I^ = 0.36: RMS error against I^ = 0.71", ratio, 0.7, 1.3,
-                        ratio >= 0.7 && ratio <= 1.3,
-                        "RMS " + format(b) + " rad against " + format(a) + " rad");
+  e.target = makeTarget("J4", ratio, "RMS " + format(b) + " rad against " + format(a) + " rad");
   explainMiss(&e.target,
               "the nominal PD error is small (exact feedforward and inertia, only force-loop "
               "errors), so halving I^ multiplies it; the rig's larger baseline error (friction, "
@@ -258,8 +254,8 @@ JointExperiment targetJ5(const JointSimulatorConfig& config) {
   const double hinf = rmsTrackingError(e.runs[0].samples);
   const double pid = rmsTrackingError(e.runs[1].samples);
   const double ratio = hinf / pid;
-  e.target = makeTarget("J5", "I^ = 0.36: RMS error H-inf / PID", ratio, 0.0, 1.0, ratio < 1.0,
-                        "RMS H-inf " + format(hinf) + " rad, PID " + format(pid) + " rad");
+  e.target =
+      makeTarget("J5", ratio, "RMS H-inf " + format(hinf) + " rad, PID " + format(pid) + " rad");
   explainMiss(&e.target,
               "the dominant disturbance is the actuators' hydraulic damping that the lead-lag "
               "force loops cancel only in part; it acts like viscous friction, which the PID "
@@ -277,10 +273,10 @@ JointExperiment targetJ6(const JointSimulatorConfig& config) {
   e.runs.push_back({"pid, I^ = 0.2, no feedforward, step 0.2 -> 0.4 rad",
                     runClosedLoop(config, law, step, samplesFor(config, duration), 0.2)});
   const AngleStep m = angleStep(e.runs[0].samples, samplesFor(config, stepTime), 0.2, 0.4);
-  e.target = makeTarget("J6", "PID, I^ = 0.2, no feedforward: step overshoot (fraction)",
-                        m.overshoot, 0.3, 1e3, m.overshoot > 0.3 || m.damping < 0.35,
+  e.target = makeTarget("J6", m.overshoot,
                         "overshoot " + format(100.0 * m.overshoot) + " %, dominant damping " +
-                            format(m.damping) + " (pass: overshoot > 30 % or damping < 0.35)");
+                            format(m.damping) + " (pass: overshoot > 30 % or damping < 0.35)",
+                        {{"damping", m.damping}});
   return e;
 }
 
@@ -303,8 +299,7 @@ JointExperiment targetJ7(const JointSimulatorConfig& config) {
             format(ratios[i], 3) + "); ";
   }
   const double worst = std::min(ratios[0], ratios[1]);
-  e.target = makeTarget("J7", "feedforward off: smallest RMS error ratio (PID, H-inf)", worst, 2.0,
-                        1e3, worst >= 2.0, note);
+  e.target = makeTarget("J7", worst, note);
   explainMiss(
       &e.target,
       "the lead's nominal error is already large (finite static stiffness I^ wa^2 / 3 against the "
@@ -333,10 +328,10 @@ JointExperiment targetJ8(const JointSimulatorConfig& config) {
   const AngleStep plain = angleStep(e.runs[0].samples, start, 0.2, 0.4);
   const AngleStep fast = angleStep(r, start, 0.2, 0.4);
   const bool faster = fast.riseTime < plain.riseTime;
-  e.target = makeTarget("J8", "variable bandwidth Fa = 200 N: smallest commanded |f_i| (N)",
-                        smallest, 200.0 - 1e-9, 1e4, smallest >= 200.0 - 1e-9 && faster,
+  e.target = makeTarget("J8", smallest,
                         "10-90 % rise " + format(fast.riseTime) + " s against PID alone " +
-                            format(plain.riseTime) + " s" + (faster ? "" : " (NOT faster)"));
+                            format(plain.riseTime) + " s" + (faster ? "" : " (NOT faster)"),
+                        {{"riseRatio", fast.riseTime / plain.riseTime}});
   explainMiss(&e.target,
               "the opened valves shift the model's damping curves little at the piston speeds of a "
               "0.2 rad step, and the force loops already cancel much of the damping");
@@ -368,12 +363,11 @@ JointExperiment targetJ9(const JointSimulatorConfig& config) {
     }
   }
   const double ratio = peaks[0] / peaks[1];
-  const bool kept = losses[0] == 0 && losses[1] == 0;
-  e.target = makeTarget("J9", "contact with the beam: peak beam-force ratio PD / H-inf", ratio, 3.0,
-                        8.0, kept && ratio >= 3.0 && ratio <= 8.0,
+  e.target = makeTarget("J9", ratio,
                         "peak beam force PD " + format(peaks[0]) + " N, H-inf " + format(peaks[1]) +
                             " N; samples without contact after first touch: PD " +
-                            std::to_string(losses[0]) + ", H-inf " + std::to_string(losses[1]));
+                            std::to_string(losses[0]) + ", H-inf " + std::to_string(losses[1]),
+                        {{"contactLosses", static_cast<double>(losses[0] + losses[1])}});
   return e;
 }
 
@@ -395,8 +389,7 @@ JointExperiment targetJ10(const JointSimulatorConfig& config) {
     }
   }
   if (detected == r.size()) {
-    e.target = makeTarget("J10", "force regulation: beam force 0.5 s after detection (N)", 0.0, 9.0,
-                          11.0, false, "contact was never detected (no 10 N force step)");
+    e.target = makeTarget("J10", 0.0, "contact was never detected (no 10 N force step)");
     return e;
   }
   const std::size_t later = std::min(r.size() - 1, detected + samplesFor(c, 0.5));
@@ -408,11 +401,12 @@ JointExperiment targetJ10(const JointSimulatorConfig& config) {
   }
   const double value = r.beamForce[later];
   const double overshoot = std::max(0.0, (peak - 10.0) / 10.0);
-  e.target = makeTarget("J10", "force regulation: beam force 0.5 s after detection (N)", value, 9.0,
-                        11.0, worst <= 1.0 && overshoot < 0.5,
-                        "detected at " + format(r.t[detected]) + " s; largest |F_b - 10| from " +
-                            "0.5 s after detection on " + format(worst) + " N; overshoot " +
-                            format(100.0 * overshoot) + " % (peak " + format(peak) + " N)");
+  e.target = makeTarget(
+      "J10", value,
+      "detected at " + format(r.t[detected]) + " s; largest |F_b - 10| from " +
+          "0.5 s after detection on " + format(worst) + " N; overshoot " +
+          format(100.0 * overshoot) + " % (peak " + format(peak) + " N)",
+      {{"worstDeviation", worst}, {"overshoot", overshoot}, {"detectedAt", r.t[detected]}});
   if (!e.target.pass && worst <= 1.0) {
     e.target.note += "; MISS on the overshoot (" + format(100.0 * overshoot) +
                      " % against 50 %): the detector fires on the impact itself, so the impact "
@@ -454,8 +448,7 @@ JointExperiment targetJ11(const JointSimulatorConfig& config) {
     note += format(f, 2) + " Hz: " + format(deviationDb, 3) + " dB; ";
     if (f == 1.0 || f == 4.0) e.runs.push_back({"pd, no feedforward, " + format(f, 2) + " Hz", r});
   }
-  e.target = makeTarget("J11", "PD angle loop: largest |measured - ideal| gain up to 4 Hz (dB)",
-                        worst, 0.0, 2.0, worst <= 2.0, note);
+  e.target = makeTarget("J11", worst, note);
   return e;
 }
 

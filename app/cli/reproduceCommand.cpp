@@ -15,6 +15,7 @@
 #include "sim/actuatorExperiments.h"
 #include "sim/jointConfig.h"
 #include "sim/jointExperiments.h"
+#include "sim/targetTable.h"
 #include "widgets/figureRenderer.h"
 
 namespace rigbench::cli {
@@ -27,44 +28,20 @@ struct ReproduceOptions {
   bool noFigures = false;
 };
 
-// What the thesis reports for each target (targets.md, "thesis" column).
-const std::map<std::string, std::string>& thesisValues() {
-  static const std::map<std::string, std::string> values = {
-      {"A1", "about 900 N"},
-      {"A2", "about -700 N"},
-      {"A3", "about 20 Hz"},
-      {"A4", "about 100 Hz"},
-      {"A5", "up to 196 Hz"},
-      {"A6", "decreases with amplitude"},
-      {"A7", "K_f = 3.66"},
-      {"A8", "about 95 Hz"},
-      {"A9", "no limit cycle"},
-      {"A10", "about 4 N"},
-      {"A11", "0.01 s"},
-      {"A12", "16 %"},
-      {"A13", "about 0.1 s"},
-      {"A14", "below 1 N"},
-      {"A15", "10-20 N common"},
-      {"A16", "little distortion"},
-      {"A17", "0 to about 1200 N over 0-3.5 cm/s"},
-      {"A18", "major loop of Fig. 2.8(b), minor loops"},
-      {"J1", "PD best, then H-inf and PID close"},
-      {"J2", "equal magnitudes, tracking close to 2-norm"},
-      {"J3", "pre-load keeps its sign"},
-      {"J4", "only a slight difference"},
-      {"J5", "H-inf clearly more robust"},
-      {"J6", "close to instability"},
-      {"J7", "tracking much worse"},
-      {"J8", "forces beyond 200 N, slightly faster rise"},
-      {"J9", "no bouncing, H-inf forces about 5x smaller"},
-      {"J10", "settles fast to 10 N"},
-      {"J11", "close to the ideal design"},
-  };
-  return values;
+// The target's checks as the table states them (resources/targets.toml), e.g. "value in [3, 8],
+// contactLosses <= 0".
+std::string bandText(const sim::TargetResult& r) {
+  std::string text;
+  for (const sim::TargetCheck& c : sim::TargetTable::standard().at(r.id).checks) {
+    text += (text.empty() ? "" : (sim::TargetTable::standard().at(r.id).anyOf ? " or " : ", ")) +
+            c.describe();
+  }
+  return text;
 }
 
-std::string bandText(const sim::TargetResult& r) {
-  return "[" + formatNumber(r.low, 6) + ", " + formatNumber(r.high, 6) + "]";
+// What the thesis reports for the target (targets.md, "thesis" column, as in the table).
+const std::string& thesisValue(const sim::TargetResult& r) {
+  return sim::TargetTable::standard().at(r.id).thesis;
 }
 
 void writeReport(const std::vector<sim::TargetResult>& results,
@@ -81,9 +58,7 @@ void writeReport(const std::vector<sim::TargetResult>& results,
      << formatNumber(seconds, 3) << " s.\n\n"
      << "| ID | what | thesis | model | band | result |\n|---|---|---|---|---|---|\n";
   for (const auto& r : results) {
-    const auto thesis = thesisValues().find(r.id);
-    md << "| " << r.id << " | " << r.what << " | "
-       << (thesis != thesisValues().end() ? thesis->second : std::string("-")) << " | "
+    md << "| " << r.id << " | " << r.what << " | " << thesisValue(r) << " | "
        << formatNumber(r.value, 5) << " | " << bandText(r) << " | "
        << (r.pass ? "pass" : "**miss**") << " |\n";
   }
@@ -105,13 +80,13 @@ void writeReport(const std::vector<sim::TargetResult>& results,
 void writeJson(const std::vector<sim::TargetResult>& results, const std::filesystem::path& dir) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& r : results) {
-    const auto thesis = thesisValues().find(r.id);
     out.push_back({{"id", r.id},
                    {"what", r.what},
-                   {"thesis", thesis != thesisValues().end() ? thesis->second : ""},
+                   {"thesis", thesisValue(r)},
                    {"value", std::isfinite(r.value) ? nlohmann::json(r.value) : nlohmann::json()},
-                   {"low", r.low},
-                   {"high", r.high},
+                   {"low", std::isfinite(r.low) ? nlohmann::json(r.low) : nlohmann::json()},
+                   {"high", std::isfinite(r.high) ? nlohmann::json(r.high) : nlohmann::json()},
+                   {"band", bandText(r)},
                    {"pass", r.pass},
                    {"note", r.note}});
   }

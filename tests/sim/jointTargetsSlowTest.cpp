@@ -1,17 +1,29 @@
 // The whole joint target set J1-J11 (the reproduction report's joint half). Targets that pass
-// are asserted to pass; the known misses (see docs/model.md section 5, "Targets") are asserted to
-// say why, with the measured numbers, so a change that fixes or breaks one is noticed.
+// are asserted to pass; the known misses are asserted by value against the numbers docs/model.md
+// publishes for them (section 5, "Results with the shipped rig.toml"), so a change that fixes a
+// miss, or breaks it differently (J10 "contact never detected", J8 losing its 200 N floor), fails
+// here until the document and this test are updated together.
+#include <limits>
 #include <set>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "sim/jointExperiments.h"
+#include "sim/targetTable.h"
 
 namespace rigbench::sim {
 namespace {
 
-TEST(JointTargetsSlow, EveryJointTargetRunsAndEachMissExplainsItself) {
+// A measure of a result by name (NaN when the experiment did not report it).
+double measure(const TargetResult& t, const std::string& name) {
+  for (const TargetMeasure& m : t.measures) {
+    if (m.name == name) return m.value;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+TEST(JointTargetsSlow, EveryJointTargetRunsAndTheKnownMissesMissByTheirDocumentedValues) {
   const std::vector<JointExperiment> all =
       runJointTargets(loadJointSimulatorConfig(defaultRigFile()));
   ASSERT_EQ(all.size(), 11u);
@@ -19,14 +31,27 @@ TEST(JointTargetsSlow, EveryJointTargetRunsAndEachMissExplainsItself) {
   for (std::size_t i = 0; i < all.size(); ++i) {
     const TargetResult& t = all[i].target;
     EXPECT_EQ(t.id, "J" + std::to_string(i + 1));
-    EXPECT_LE(t.low, t.high) << t.id;
+    EXPECT_EQ(t.what, TargetTable::standard().at(t.id).what);
     EXPECT_FALSE(t.note.empty()) << t.id;
     EXPECT_FALSE(all[i].runs.empty()) << t.id;
-    if (knownMisses.count(t.id) == 0) {
-      EXPECT_TRUE(t.pass) << t.id << ": " << t.value << " [" << t.low << ", " << t.high << "] "
-                          << t.note;
-    }
+    EXPECT_EQ(t.pass, knownMisses.count(t.id) == 0)
+        << t.id << ": " << t.value << " [" << t.low << ", " << t.high << "] " << t.note;
   }
+  // docs/model.md: J4 RMS ratio 2.57; J5 ratio 1.68; J7 H-inf x1.80 (the smaller ratio);
+  // J8 smallest |f_i| 200 N, rise 0.188 s against 0.185 s; J10 detected at 1.556 s, 9.53 N
+  // 0.5 s later, within 0.50 N from then on, overshoot 80 %. Tolerances: 10 % of each value
+  // (the sensor noise is on; the published numbers are rounded).
+  EXPECT_NEAR(all[3].target.value, 2.57, 0.26);
+  EXPECT_NEAR(all[4].target.value, 1.68, 0.17);
+  EXPECT_NEAR(all[6].target.value, 1.80, 0.18);
+  const TargetResult& j8 = all[7].target;
+  EXPECT_NEAR(j8.value, 200.0, 1e-6);
+  EXPECT_NEAR(measure(j8, "riseRatio"), 0.188 / 0.185, 0.01);
+  const TargetResult& j10 = all[9].target;
+  EXPECT_NEAR(measure(j10, "detectedAt"), 1.556, 0.05) << "contact must be detected: " << j10.note;
+  EXPECT_NEAR(j10.value, 9.53, 0.5);
+  EXPECT_NEAR(measure(j10, "worstDeviation"), 0.50, 0.1);
+  EXPECT_NEAR(measure(j10, "overshoot"), 0.80, 0.08);
 }
 
 }  // namespace
