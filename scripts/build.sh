@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Configures and builds one RigBench build tree. Usage: scripts/build.sh <release|sanitize> [targets...]
+# Configures and builds one RigBench build tree. Usage: scripts/build.sh <release|sanitize|tsan> [targets...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 kind=${1:-release}; shift || true
@@ -15,7 +15,13 @@ case "$kind" in
     # tests fast enough while keeping stack traces readable.
     cmake -S . -B build/sanitize -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" \
       -DRIGBENCH_WERROR=ON -DRIGBENCH_SANITIZERS="address;undefined" -DRIGBENCH_BUILD_BENCH=OFF "${launcher[@]}" >/dev/null ;;
-  *) echo "build.sh: unknown build kind '$kind' (release|sanitize)" >&2; exit 2 ;;
+  tsan)
+    # ThreadSanitizer over the threaded suites (scripts/test.sh builds only their targets). -O1
+    # as in the sanitize build; tests only, no benches, no GUI (Qt itself is not instrumented,
+    # so TSan cannot see its synchronisation and would report its own atomics).
+    cmake -S . -B build/tsan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" \
+      -DRIGBENCH_WERROR=ON -DRIGBENCH_SANITIZERS=thread -DRIGBENCH_BUILD_BENCH=OFF "${launcher[@]}" >/dev/null ;;
+  *) echo "build.sh: unknown build kind '$kind' (release|sanitize|tsan)" >&2; exit 2 ;;
 esac
 if [ $# -gt 0 ]; then
   cmake --build "build/$kind" -j "$jobs" --target "$@"
