@@ -11,6 +11,7 @@ packages=(
   libboost-dev libceres-dev libmatio-dev libcomedi-dev libfftw3-dev
   libcli11-dev nlohmann-json3-dev libtomlplusplus-dev
   xvfb xauth imagemagick
+  clang-tidy
 )
 
 missing=()

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Sets up, builds and runs every RigBench test: the Release build (warnings as errors), then the
-# same suites under AddressSanitizer + UndefinedBehaviorSanitizer.
+# Sets up, builds and runs every RigBench test: the Release build (warnings as errors) and
+# clang-tidy over its compile commands, the same suites under AddressSanitizer +
+# UndefinedBehaviorSanitizer, then the threaded suites under ThreadSanitizer.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -11,9 +12,24 @@ echo "== Release build and tests"
 bash scripts/build.sh release
 ctest --test-dir build/release --output-on-failure -j "$jobs"
 
-echo "== AddressSanitizer + UndefinedBehaviorSanitizer build and tests"
+echo "== clang-tidy over the project's sources ($SECONDS s so far)"
+bash scripts/tidy.sh
+
+echo "== AddressSanitizer + UndefinedBehaviorSanitizer build and tests ($SECONDS s so far)"
 bash scripts/build.sh sanitize
 # Leaks in third-party libraries (fontconfig under Qt) are suppressed by tests/sanitizers/lsan.supp.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp" \
   ctest --test-dir build/sanitize --output-on-failure -j "$jobs"
+
+echo "== ThreadSanitizer over the threaded suites ($SECONDS s so far)"
+# The suites with threads of their own: the control loop and its telemetry, the retune channel,
+# the run recorder and its ring, and whole runs of the workbench's run path (hw::runExperiment, the
+# networked rig, and a run against the in-process rig emulator). Only these executables are built
+# (build/tsan); the GUI is left out because Qt itself is not instrumented.
+bash scripts/build.sh tsan hw_tests db_tests emulator_tests
+export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/tests/sanitizers/tsan.supp"
+build/tsan/tests/hw_tests --gtest_brief=1 --gtest_filter='ArmedRig*:ControlLoop*:Telemetry*:RetuneChannel*:Experiment*:NetworkedRig*:PauseHold*:MoveToStart*:LinkStartupGrace*:Lockstep*'
+build/tsan/tests/db_tests --gtest_brief=1 --gtest_filter='RunRecorder*:SpscRing*'
+build/tsan/tests/emulator_tests --gtest_brief=1
+echo "== all done in $SECONDS s"

@@ -98,7 +98,7 @@ std::vector<std::complex<double>> Polynomial::roots() const {
     companion(i, n - 1) = -c_[first + static_cast<std::size_t>(i)] / lead;
   }
   Eigen::EigenSolver<Eigen::MatrixXd> solver(companion, false);
-  const Eigen::VectorXcd values = solver.eigenvalues();
+  const Eigen::VectorXcd& values = solver.eigenvalues();
   for (int i = 0; i < n; ++i) r.push_back(values(i));
   return r;
 }
