@@ -11,3 +11,14 @@ function(rigbench_target target)
   target_link_libraries(${target} PRIVATE rigbench_warnings)
   target_include_directories(${target} PUBLIC "${PROJECT_SOURCE_DIR}")
 endfunction()
+
+# -Wconversion (implicit narrowing: double to int or float, wider to narrower integers, signed
+# and unsigned) for the folders that are clean under it: core/ and hw/ (checked with GCC 12 over
+# every .cpp of both, no finding). sim/, db/, widgets/ and app/ have not been checked yet. Off
+# with -DRIGBENCH_WCONVERSION=OFF.
+option(RIGBENCH_WCONVERSION "-Wconversion for core/ and hw/" ON)
+function(rigbench_conversion_warnings target)
+  if(RIGBENCH_WCONVERSION)
+    target_compile_options(${target} PRIVATE -Wconversion)
+  endif()
+endfunction()

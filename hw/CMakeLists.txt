@@ -14,6 +14,7 @@ if(NOT COMEDILIB_FOUND)
 endif()
 add_library(rigbench_hw STATIC ${_hw_sources})
 rigbench_target(rigbench_hw)
+rigbench_conversion_warnings(rigbench_hw)
 target_link_libraries(rigbench_hw PUBLIC rigbench_core Threads::Threads
                       PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
 if(COMEDILIB_FOUND)
