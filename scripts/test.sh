@@ -28,13 +28,12 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
   ctest --test-dir build/sanitize --output-on-failure -j "$jobs"
 
 echo "== ThreadSanitizer over the threaded suites ($SECONDS s so far)"
-# The suites with threads of their own: the control loop and its telemetry, the retune channel,
-# the run recorder and its ring, and whole runs of the workbench's run path (hw::runExperiment, the
-# networked rig, and a run against the in-process rig emulator). Only these executables are built
-# (build/tsan); the GUI is left out because Qt itself is not instrumented.
-bash scripts/build.sh tsan hw_tests db_tests emulator_tests
+# The suites with threads of their own, whole: hw_tests (control loop and its telemetry, retune
+# channel, pause, whole runs of hw::runExperiment, the networked rig over UDP) and db_tests (run
+# recorder, its ring, a killed recording). Only these two executables are built (build/tsan); the
+# GUI is left out because Qt itself is not instrumented. Measured: 26 s for both suites.
+bash scripts/build.sh tsan hw_tests db_tests
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/tests/sanitizers/tsan.supp"
-build/tsan/tests/hw_tests --gtest_brief=1 --gtest_filter='ArmedRig*:ControlLoop*:Telemetry*:RetuneChannel*:Experiment*:NetworkedRig*:PauseHold*:MoveToStart*:LinkStartupGrace*:Lockstep*'
-build/tsan/tests/db_tests --gtest_brief=1 --gtest_filter='RunRecorder*:SpscRing*'
-build/tsan/tests/emulator_tests --gtest_brief=1
+build/tsan/tests/hw_tests --gtest_brief=1
+build/tsan/tests/db_tests --gtest_brief=1
 echo "== all done in $SECONDS s"
