@@ -10,7 +10,9 @@
 /// C allocation functions are replaced ([replacement.functions] for operator new; glibc's
 /// documented malloc interposition for the C functions) and forward to glibc's own allocator;
 /// under AddressSanitizer or ThreadSanitizer, whose runtimes own malloc, the sanitizer's
-/// allocation hook counts instead.
+/// allocation hook counts instead. Checked: the probes of tests/realtime/allocationCounterTest.cpp
+/// pass in the plain build and under ASan + UBSan; under ThreadSanitizer (GCC 12) the hook misses
+/// posix_memalign and aligned_alloc, so the real-time tests are not part of the TSan run.
 ///
 /// While a guard is alive Eigen's own heap check is armed as well
 /// (Eigen::internal::set_is_malloc_allowed(false); realtime_tests is built with
