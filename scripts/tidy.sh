@@ -8,6 +8,7 @@ jobs=$(nproc 2>/dev/null || echo 2)
 # compile_commands.json (and Qt's generated headers) come from the Release tree.
 [ -f build/release/compile_commands.json ] || bash scripts/build.sh release
 files=${1:-"$PWD/(core|sim|hw|db|widgets|app)/.*\\.cpp$"}
-# GCC-only warning flags in the compile commands are unknown to clang: not a finding.
+# GCC-only warning flags in the compile commands are unknown to clang: not a finding. Clang's
+# -Wconversion also implies -Wsign-conversion, which GCC's (the project's compiler) does not.
 run-clang-tidy -quiet -p build/release -j "$jobs" -extra-arg=-Wno-unknown-warning-option \
-  "$files"
+  -extra-arg=-Wno-sign-conversion "$files"
