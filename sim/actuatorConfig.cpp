@@ -357,12 +357,13 @@ ActuatorConfig parseActuatorConfig(const toml::table& root, const std::string& p
       static_cast<std::uint64_t>(sens.integer("seed", 0, std::numeric_limits<std::int64_t>::max()));
 
   if (root.at_path("actuator.asBuilt").node() != nullptr) {
-    const TableReader as(root, "actuator.asBuilt");
+    const TableReader as(root, "actuator.asBuilt", path);
     if (as.has("linearPart")) {
       const auto part = root.at_path("actuator.asBuilt.linearPart").value<std::string>();
       if (!part || (*part != "published" && *part != "arx")) {
         throw std::invalid_argument(
-            "rig file: actuator.asBuilt.linearPart must be \"published\" or \"arx\"");
+            "rig file " + path + ": key 'actuator.asBuilt.linearPart' must be \"published\" or "
+            "\"arx\"");
       }
       c.asBuilt.arxLinearPart = *part == "arx";
     }
