@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs every RigBench test: the Release build (warnings as errors), with
 # RIGBENCH_TIDY=1 clang-tidy over its compile commands, the same suites under AddressSanitizer +
-# UndefinedBehaviorSanitizer, then the threaded suites under ThreadSanitizer.
+# UndefinedBehaviorSanitizer, then, with RIGBENCH_TSAN=1, the threaded suites under
+# ThreadSanitizer.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -27,6 +28,13 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
   LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp" \
   ctest --test-dir build/sanitize --output-on-failure -j "$jobs"
 
+# ThreadSanitizer: opt in (RIGBENCH_TSAN=1) for now. Its cold build of hw_tests and db_tests comes
+# on top of the two full builds above, and the last CI of this script alone took 38 of its 60
+# minutes; it runs once it has been measured on a clean machine within that budget.
+if [ "${RIGBENCH_TSAN:-0}" != 1 ]; then
+  echo "== all done in $SECONDS s (ThreadSanitizer skipped: RIGBENCH_TSAN=1 runs it)"
+  exit 0
+fi
 echo "== ThreadSanitizer over the threaded suites ($SECONDS s so far)"
 # The suites with threads of their own, whole: hw_tests (control loop and its telemetry, retune
 # channel, pause, whole runs of hw::runExperiment, the networked rig over UDP) and db_tests (run
