@@ -70,9 +70,10 @@ int main(int argc, char** argv) {
               machine.machine, load[0]);
 
   // Phase 1: window closed.
-  const std::unique_ptr<RigInterface> rig = app::makeBackend(
-      experiment.backend,
-      app::BackendOptions{"", hw::makeTrajectory(experiment.trajectory)->sample(0.0).position});
+  app::BackendOptions where;
+  where.initialAngle = hw::makeTrajectory(experiment.trajectory)->sample(0.0).position;
+  where.forceLoop = experiment.forceLoop;
+  const std::unique_ptr<RigInterface> rig = app::makeBackend(experiment.backend, where);
   app::SessionOptions session;
   session.databasePath = options.databasePath;
   const app::SessionResult closed = app::ExperimentSession(experiment, *rig, session).run();
