@@ -79,7 +79,7 @@ TEST(ForeignFile, ANewFileStillBecomesARunDatabaseInWalMode) {
   const std::string path = dir.file("runs.db");
   {
     RunDatabase database(path);
-    EXPECT_EQ(database.schemaVersion(), 3);
+    EXPECT_EQ(database.schemaVersion(), RunDatabase::kSchemaVersion);
   }
   EXPECT_EQ(test::RawDb(path).scalar("PRAGMA journal_mode"), "wal");
 }
