@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string_view>
 
+#include "core/common/jsonNesting.h"
 #include "db/runTypes.h"
 
 namespace rigbench::db {
@@ -153,31 +154,6 @@ bool parseNumber(std::string_view text, double* value) {
   if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '.')) return false;
   const auto result = std::from_chars(begin, end, *value);
   return result.ec == std::errc() && result.ptr == end && std::isfinite(*value);
-}
-
-/// Deepest nesting of '{' and '[' outside JSON strings; stops counting past `limit`.
-int jsonNestingDepth(const std::string& text, int limit) {
-  int depth = 0;
-  int deepest = 0;
-  bool inString = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (inString) {
-      if (c == '\\') {
-        ++i;
-      } else if (c == '"') {
-        inString = false;
-      }
-    } else if (c == '"') {
-      inString = true;
-    } else if (c == '{' || c == '[') {
-      deepest = std::max(deepest, ++depth);
-      if (deepest > limit) return deepest;
-    } else if (c == '}' || c == ']') {
-      --depth;
-    }
-  }
-  return deepest;
 }
 
 /// Length of the valid UTF-8 prefix of `text` (text.size() when all of it is valid): no
@@ -323,8 +299,7 @@ RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
            "key '" + key + "': the value has " + std::to_string(valueText.size()) +
                " bytes, at most " + std::to_string(kRigLogMaxMetadataBytes) + " are read");
     }
-    if (const int depth = jsonNestingDepth(valueText, kRigLogMaxJsonDepth);
-        depth > kRigLogMaxJsonDepth) {
+    if (firstDeeperThan(valueText, kRigLogMaxJsonDepth) != std::string_view::npos) {
       fail(l.number, 0, "", RigLogRule::TooLarge,
            "key '" + key + "': JSON nested deeper than " + std::to_string(kRigLogMaxJsonDepth) +
                " levels");

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/common/jsonNesting.h"
 #include "core/common/validation.h"
 
 namespace rigbench::hw {
@@ -556,29 +557,6 @@ void readLimits(Reader& r, SupervisorLimits* l) {
   r.number("trackingErrorTime", &l->trackingErrorTime);
 }
 
-/// Offset of the first '{' or '[' (outside strings) nested deeper than `limit`, or npos.
-std::size_t deeperThan(const std::string& text, int limit) {
-  int depth = 0;
-  bool inString = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (inString) {
-      if (c == '\\') {
-        ++i;
-      } else if (c == '"') {
-        inString = false;
-      }
-    } else if (c == '"') {
-      inString = true;
-    } else if (c == '{' || c == '[') {
-      if (++depth > limit) return i;
-    } else if (c == '}' || c == ']') {
-      --depth;
-    }
-  }
-  return std::string::npos;
-}
-
 void readChecks(Reader& r, RunChecks* c) {
   r.number("plantInertia", &c->plantInertia);
   r.number("maxCrossoverFraction", &c->maxCrossoverFraction);
@@ -593,7 +571,8 @@ Experiment experimentFromJson(const std::string& text) {
         "experiment: " + std::to_string(text.size()) + " bytes, larger than the " +
         std::to_string(kMaxExperimentJsonBytes) + " bytes an experiment file may have");
   }
-  if (const std::size_t at = deeperThan(text, kMaxExperimentJsonDepth); at != std::string::npos) {
+  if (const std::size_t at = firstDeeperThan(text, kMaxExperimentJsonDepth);
+      at != std::string::npos) {
     throw std::invalid_argument("experiment: JSON nested deeper than " +
                                 std::to_string(kMaxExperimentJsonDepth) + " levels at byte " +
                                 std::to_string(at + 1));
