@@ -6,6 +6,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "sim/actuatorConfig.h"
 
@@ -22,7 +23,10 @@ std::string readRigFile() {
 }
 
 std::string writeTemporary(const std::string& text) {
-  const std::string path = ::testing::TempDir() + "rigbench_actuator_test.toml";
+  // One file per test and process: ctest runs these tests in parallel processes.
+  const std::string path = ::testing::TempDir() + "rigbench_actuator_test_" +
+                           ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
+                           std::to_string(::getpid()) + ".toml";
   std::ofstream(path) << text;
   return path;
 }
