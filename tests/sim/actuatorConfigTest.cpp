@@ -130,7 +130,8 @@ TEST(ActuatorConfig, OutOfRangeValueInTheFileIsReportedWithTheFile) {
   const std::string text = replaced(readRigFile(), "mass = 0.560", "mass = 0.0");
   const std::string error = loadError(text);
   EXPECT_THAT(error, HasSubstr("mechanics.mass = 0"));
-  EXPECT_THAT(error, HasSubstr("rigbench_actuator_test.toml"));
+  EXPECT_THAT(error,
+              HasSubstr("rigbench_actuator_test_OutOfRangeValueInTheFileIsReportedWithTheFile_"));
 }
 
 TEST(ActuatorConfig, UnparsableFileGivesTheLine) {
