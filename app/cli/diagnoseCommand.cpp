@@ -98,21 +98,8 @@ int runDiagnose(const DiagnoseOptions& o) {
       if (!json) throw std::runtime_error("cannot write " + (dir / "diagnosis.json").string());
       json << diagnosisJson(result, localisation, context).dump(2) << "\n";
     }
-    std::vector<std::string> header = {
-        "RigBench augmented model, written by rigbench-cli diagnose (docs/diagnosis.md).",
-        "Nominal parameter file: " + params,
-        "Verdict: " + result.verdict.kind + " (" + result.verdict.reason + ")"};
-    std::vector<std::string> effects = result.verdict.effects;
-    std::map<std::string, double> parameters = result.verdict.parameters;
-    if (result.verdict.kind == "none" || result.verdict.kind == "unexplained") {
-      header.push_back("No effect was switched on: the verdict names none.");
-      effects.clear();
-      parameters.clear();
-    }
-    for (const auto& run : on) header.push_back("Diagnosis run: " + run.source);
-    for (const auto& run : held) header.push_back("Held-out run: " + run.source);
-    diagnosis::writeAugmentedParameterFile(params, effects, parameters, on.front().forceLoop.type,
-                                           header, (dir / "augmented.toml").string());
+    writeAugmentedModel(params, result, on, held, "rigbench-cli diagnose",
+                        (dir / "augmented.toml").string());
     // The file must load as the simulator's configuration (what reproduce and the emulator do).
     (void)sim::loadJointSimulatorConfig((dir / "augmented.toml").string());
     writeDiagnosisReport(result, localisation, context, dir, o.noFigures);

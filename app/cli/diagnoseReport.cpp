@@ -5,8 +5,10 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <map>
 
 #include "app/cli/textFormat.h"
+#include "sim/diagnosis/augmentedParameters.h"
 #include "widgets/figureRenderer.h"
 
 namespace rigbench::cli {
@@ -536,6 +538,27 @@ void writeDiagnosisReport(const diagnosis::DiagnosisResult& result,
      << formatNumber(result.simulationSeconds, 3) << " CPU s ("
      << formatNumber(100.0 * result.simulationSeconds / std::max(1e-9, result.cpuSeconds), 3)
      << " % of the CPU time).\n";
+}
+
+void writeAugmentedModel(const std::string& params, const diagnosis::DiagnosisResult& result,
+                         const std::vector<diagnosis::RecordedRun>& on,
+                         const std::vector<diagnosis::RecordedRun>& held,
+                         const std::string& writtenBy, const std::string& path) {
+  std::vector<std::string> header = {
+      "RigBench augmented model, written by " + writtenBy + " (docs/diagnosis.md).",
+      "Nominal parameter file: " + params,
+      "Verdict: " + result.verdict.kind + " (" + result.verdict.reason + ")"};
+  std::vector<std::string> effects = result.verdict.effects;
+  std::map<std::string, double> parameters = result.verdict.parameters;
+  if (result.verdict.kind == "none" || result.verdict.kind == "unexplained") {
+    header.push_back("No effect was switched on: the verdict names none.");
+    effects.clear();
+    parameters.clear();
+  }
+  for (const auto& run : on) header.push_back("Diagnosis run: " + run.source);
+  for (const auto& run : held) header.push_back("Held-out run: " + run.source);
+  diagnosis::writeAugmentedParameterFile(params, effects, parameters, on.front().forceLoop.type,
+                                         header, path);
 }
 
 }  // namespace rigbench::cli

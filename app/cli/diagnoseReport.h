@@ -41,6 +41,15 @@ nlohmann::json diagnosisJson(const diagnosis::DiagnosisResult& result,
                              const std::vector<RunLocalisation>& localisation,
                              const DiagnoseContext& context);
 
+/// Writes the augmented parameter file of the verdict to `path`: the nominal file `params` with
+/// the verdict's effects switched on at their fitted values (none for a `none` or `unexplained`
+/// verdict), headed by where it came from (`writtenBy`, the runs). The CLI and the workbench
+/// write the same file. @throws as diagnosis::writeAugmentedParameterFile.
+void writeAugmentedModel(const std::string& params, const diagnosis::DiagnosisResult& result,
+                         const std::vector<diagnosis::RecordedRun>& on,
+                         const std::vector<diagnosis::RecordedRun>& held,
+                         const std::string& writtenBy, const std::string& path);
+
 /// Writes DIR/report.md and its figures (PNG, unless noFigures).
 /// @throws std::runtime_error naming a file that cannot be written.
 void writeDiagnosisReport(const diagnosis::DiagnosisResult& result,

@@ -29,19 +29,6 @@ void checkCancel(const std::atomic<bool>& cancel) {
 std::string augmentedText(const std::string& params, const diagnosis::DiagnosisResult& result,
                           const std::vector<diagnosis::RecordedRun>& on,
                           const std::vector<diagnosis::RecordedRun>& held) {
-  std::vector<std::string> header = {
-      "RigBench augmented model, written by the workbench's diagnosis (docs/diagnosis.md).",
-      "Nominal parameter file: " + params,
-      "Verdict: " + result.verdict.kind + " (" + result.verdict.reason + ")"};
-  std::vector<std::string> effects = result.verdict.effects;
-  std::map<std::string, double> parameters = result.verdict.parameters;
-  if (result.verdict.kind == "none" || result.verdict.kind == "unexplained") {
-    header.push_back("No effect was switched on: the verdict names none.");
-    effects.clear();
-    parameters.clear();
-  }
-  for (const auto& run : on) header.push_back("Diagnosis run: " + run.source);
-  for (const auto& run : held) header.push_back("Held-out run: " + run.source);
   std::random_device seed;
   const std::filesystem::path tmp =
       std::filesystem::temp_directory_path() /
@@ -53,8 +40,7 @@ std::string augmentedText(const std::string& params, const diagnosis::DiagnosisR
       std::filesystem::remove(path, ec);
     }
   } remove{tmp};
-  diagnosis::writeAugmentedParameterFile(params, effects, parameters, on.front().forceLoop.type,
-                                         header, tmp.string());
+  cli::writeAugmentedModel(params, result, on, held, "the workbench's diagnosis", tmp.string());
   (void)sim::loadJointSimulatorConfig(tmp.string());
   std::ifstream in(tmp, std::ios::binary);
   std::stringstream text;
