@@ -41,6 +41,7 @@ Actuator::Actuator(const ActuatorConfig& config, ForceLoop loop)
   nullPosition_ = force_.nullPosition();
   fluidDcGain_ = fluid_.dcGain();
   forceStepLimit_ = config.asBuilt.forceRateLimit * config.samplePeriod;
+  fixtureCompliant_ = config.asBuilt.fixtureStiffnessPush > 0.0;
   reset();
 }
 
@@ -61,6 +62,8 @@ void Actuator::reset(double pistonPosition) {
   fluid_.reset(fTilde);
   const double f = fluid_.dcGain() * fTilde;
   x_ = {f / config_.mechanics.sensorStiffness, 0.0, 0.0, 0.0, 0.0, 0.0};
+  heldVelocityFactor_ = 1.0;
+  fixtureDeflection_ = fixtureDeflection(config_.asBuilt, f);
   steps_ = 0;
   pistonPosition_ = pistonPosition;
   supplyPressure_ = config_.supplyPressure;
@@ -76,7 +79,7 @@ void Actuator::derivatives(const State& x, std::size_t offset, State& dxdt) cons
   const MechanicsConfig& m = config_.mechanics;
   const double* xi = x.data() + offset;
   double* di = dxdt.data() + offset;
-  const double relativeVelocity = heldPistonVelocity_ + xi[1];
+  const double relativeVelocity = heldPistonVelocity_ + heldVelocityFactor_ * xi[1];
   const double damping = heldCurve_.force(xi[2]);
   di[0] = xi[1];
   di[1] =
@@ -145,6 +148,10 @@ Status Actuator::beginStep(const ActuatorInput& input) {
   heldCurve_ = damping_.curve(xv - nullPosition_, supplyPressure_);
   heldCommand_ = input.forceCommand;
   heldPistonVelocity_ = input.pistonVelocity;
+  if (fixtureCompliant_) {
+    // Quasi-static fixture: it carries the load-cell force, so x_f' = x_f'(F_s) k_s x_s'.
+    heldVelocityFactor_ = 1.0 + ks * fixtureCompliance(config_.asBuilt, sensed);
+  }
   stepCurrent_ = current;
   stepStaticPosition_ = xTilde;
   stepValvePosition_ = xv;
@@ -162,14 +169,17 @@ void Actuator::endStep(const ActuatorInput& input, ActuatorOutput* out) {
   const double ks = config_.mechanics.sensorStiffness;
   out->time = time();
   out->deflection = x_[0];
+  if (fixtureCompliant_) fixtureDeflection_ = fixtureDeflection(config_.asBuilt, ks * x_[0]);
+  out->fixtureDeflection = fixtureDeflection_;
   out->sensedForce = ks * x_[0];
   double forceNoise = 0.0;
   double lengthNoise = 0.0;
   if (s.forceNoise > 0.0) forceNoise = s.forceNoise * noise_();
   if (s.lvdtNoise > 0.0) lengthNoise = s.lvdtNoise * noise_();
   out->measuredForce = quantise(out->sensedForce + forceNoise, s.forceResolution);
-  out->measuredLength = quantise(pistonPosition_ + x_[0] + lengthNoise, s.lvdtResolution);
-  out->relativeVelocity = input.pistonVelocity + x_[1];
+  out->measuredLength =
+      quantise(pistonPosition_ + x_[0] + fixtureDeflection_ + lengthNoise, s.lvdtResolution);
+  out->relativeVelocity = input.pistonVelocity + heldVelocityFactor_ * x_[1];
   out->dampingForce = heldCurve_.force(x_[2]);
   out->frictionForce = x_[3];
   out->hydraulicForce = heldForce_;

@@ -9,7 +9,9 @@
 ///
 /// Sign conventions (docs/model.md): positive force pushes (extends the actuator); the load-cell
 /// deflection x_s > 0 under push; piston velocity v_p > 0 extends; the velocity of the piston
-/// relative to the cylinder is v_rel = v_p + x_s'.
+/// relative to the cylinder is v_rel = v_p + x_s' (+ x_f' with a compliant fixture: the as-built
+/// effect of AsBuiltEffectsConfig, a massless spring x_f(F_s) between the actuator body and ground,
+/// so x_f' = k_s x_f'(F_s) x_s' with the compliance held over each period).
 
 #include <array>
 #include <cstddef>
@@ -43,10 +45,11 @@ struct ActuatorInput {
 
 /// Signals after one sample period (values at the end of the period unless stated).
 struct ActuatorOutput {
-  double time = 0.0;                 ///< s, end of the period
-  double sensedForce = 0.0;          ///< N, F_s = k_s x_s (analog, exact)
-  double measuredForce = 0.0;        ///< N, F_s quantised (and noisy if configured)
-  double measuredLength = 0.0;       ///< m, LVDT: piston extension x_p + x_s, quantised (+ noise)
+  double time = 0.0;           ///< s, end of the period
+  double sensedForce = 0.0;    ///< N, F_s = k_s x_s (analog, exact)
+  double measuredForce = 0.0;  ///< N, F_s quantised (and noisy if configured)
+  /// m, LVDT: piston extension relative to the cylinder x_p + x_s + x_f, quantised (+ noise)
+  double measuredLength = 0.0;
   double forceOnLoad = 0.0;          ///< N, F - F_d - F_f, the force the piston applies to the load
   double hydraulicForce = 0.0;       ///< N, F (output of D(z), held over the period)
   double staticForce = 0.0;          ///< N, F~(x_v)
@@ -56,9 +59,11 @@ struct ActuatorOutput {
   double dampingForce = 0.0;         ///< N, F_d
   double frictionForce = 0.0;        ///< N, F_f
   double deflection = 0.0;           ///< m, load-cell deflection x_s
-  double relativeVelocity = 0.0;     ///< m/s, v_rel = v_p + x_s'
-  double pistonPosition = 0.0;       ///< m, x_p, integral of the imposed piston velocity
-  double supplyPressure = 0.0;       ///< Pa, P_s in force over the period
+  /// m, fixture deflection x_f = x_f(F_s) (> 0 compressed under push; 0 with a rigid fixture)
+  double fixtureDeflection = 0.0;
+  double relativeVelocity = 0.0;  ///< m/s, v_rel = v_p + x_s' + x_f'
+  double pistonPosition = 0.0;    ///< m, x_p, integral of the imposed piston velocity
+  double supplyPressure = 0.0;    ///< Pa, P_s in force over the period
   /// m^3/s, flow drawn from the supply by the piston over the period: the filling chamber's area
   /// times |v_rel| (A1 v_rel when extending, A2 |v_rel| when retracting)
   double supplyFlow = 0.0;
@@ -147,6 +152,11 @@ class Actuator {
   double driverCurrent_ = 0.0;   // A, coil current behind the driver's lag
   double forceStepLimit_ = 0.0;  // N per plant period, 0 = no flow limit
   double limitedForce_ = 0.0;    // N, F~ behind the flow limit
+  bool fixtureCompliant_ = false;
+  // 1 + k_s dx_f/dF at the period's start: v_rel = v_p + factor x_s' (exactly 1 when rigid, so
+  // the published model's arithmetic is unchanged).
+  double heldVelocityFactor_ = 1.0;
+  double fixtureDeflection_ = 0.0;  // m, x_f(F_s) at the end of the period
   ForceCharacteristic force_;
   HydraulicDamping damping_;
   LeadLagRealisation leadLag_;
@@ -158,7 +168,7 @@ class Actuator {
   std::int64_t steps_ = 0;
   double pistonPosition_ = 0.0;
   double supplyPressure_ = 0.0;  // Pa
-  StandardNormal noise_;  // defined sequence: a seed is the same run with every library
+  StandardNormal noise_;         // defined sequence: a seed is the same run with every library
   boost::numeric::odeint::runge_kutta4<ActuatorContinuousState> stepper_;
 
   // Inputs held over the current period (read by derivatives()).

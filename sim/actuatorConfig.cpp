@@ -119,6 +119,18 @@ bool ActuatorConfig::isValid(std::string* error) const {
       .require(asBuilt.forceRateLimit == 0.0 || asBuilt.forceRateLimit >= 1e3,
                "asBuilt.forceRateLimit", asBuilt.forceRateLimit,
                "must be 0 (off) or at least 1e3 N/s");
+  const bool fixtureOff =
+      asBuilt.fixtureStiffnessPush == 0.0 && asBuilt.fixtureStiffnessPull == 0.0;
+  const auto stiffnessOk = [fixtureOff](double k) { return fixtureOff || (k >= 1e4 && k <= 1e9); };
+  v.require(stiffnessOk(asBuilt.fixtureStiffnessPush), "asBuilt.fixtureStiffnessPush",
+            asBuilt.fixtureStiffnessPush,
+            "must be 0 (rigid, together with fixtureStiffnessPull) or lie in [1e4, 1e9] N/m")
+      .require(stiffnessOk(asBuilt.fixtureStiffnessPull), "asBuilt.fixtureStiffnessPull",
+               asBuilt.fixtureStiffnessPull,
+               "must be 0 (rigid, together with fixtureStiffnessPush) or lie in [1e4, 1e9] N/m")
+      .require(asBuilt.fixtureNonlinearity >= -0.45 && asBuilt.fixtureNonlinearity <= 10.0,
+               "asBuilt.fixtureNonlinearity", asBuilt.fixtureNonlinearity,
+               "must lie in [-0.45, 10]");
 
   v.finite("fluid.gain", fluid.gain)
       .finite("fluid.realZero", fluid.realZero)
@@ -361,20 +373,35 @@ ActuatorConfig parseActuatorConfig(const toml::table& root, const std::string& p
     if (as.has("linearPart")) {
       const auto part = root.at_path("actuator.asBuilt.linearPart").value<std::string>();
       if (!part || (*part != "published" && *part != "arx")) {
-        throw std::invalid_argument(
-            "rig file " + path + ": key 'actuator.asBuilt.linearPart' must be \"published\" or "
-            "\"arx\"");
+        throw std::invalid_argument("rig file " + path +
+                                    ": key 'actuator.asBuilt.linearPart' must be \"published\" or "
+                                    "\"arx\"");
       }
       c.asBuilt.arxLinearPart = *part == "arx";
     }
     c.asBuilt.driverBandwidthHz = as.number("driverBandwidthHz", 0.0);
     c.asBuilt.loopDelay = as.number("loopDelay", 0.0);
     c.asBuilt.forceRateLimit = as.number("forceRateLimit", 0.0);
+    c.asBuilt.fixtureStiffnessPush = as.number("fixtureStiffnessPush", 0.0);
+    c.asBuilt.fixtureStiffnessPull = as.number("fixtureStiffnessPull", 0.0);
+    c.asBuilt.fixtureNonlinearity = as.number("fixtureNonlinearity", 0.0);
   }
 
   std::string error;
   if (!c.isValid(&error)) throw std::invalid_argument("rig file " + path + ": " + error);
   return c;
+}
+
+double fixtureDeflection(const AsBuiltEffectsConfig& effects, double force) {
+  const double k = force >= 0.0 ? effects.fixtureStiffnessPush : effects.fixtureStiffnessPull;
+  if (k <= 0.0) return 0.0;
+  return force / k * (1.0 + effects.fixtureNonlinearity * std::abs(force) / kFixtureReferenceForce);
+}
+
+double fixtureCompliance(const AsBuiltEffectsConfig& effects, double force) {
+  const double k = force >= 0.0 ? effects.fixtureStiffnessPush : effects.fixtureStiffnessPull;
+  if (k <= 0.0) return 0.0;
+  return (1.0 + 2.0 * effects.fixtureNonlinearity * std::abs(force) / kFixtureReferenceForce) / k;
 }
 
 std::string defaultRigFile() { return std::string(RIGBENCH_RESOURCE_DIR) + "/rig.toml"; }

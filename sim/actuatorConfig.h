@@ -126,7 +126,31 @@ struct AsBuiltEffectsConfig {
   /// N/s, largest rate of change of the pressure force F~ (the valve's flow limit charging the
   /// oil volume: dF/dt <= A beta Q_max / V); 0 = off (F~ follows x_v at once), else >= 1e3.
   double forceRateLimit = 0.0;
+  /// N/m, stiffness of the actuator's fixture (the mount between the actuator body and ground)
+  /// under push, when the fixture is compressed; 0 = rigid fixture (off, the published model's
+  /// assumption). On: fixtureStiffnessPush and fixtureStiffnessPull both in [1e4, 1e9].
+  double fixtureStiffnessPush = 0.0;
+  /// N/m, the fixture's stiffness under pull (tension); 0 only together with the push side.
+  double fixtureStiffnessPull = 0.0;
+  /// Shape of the fixture's stiffness characteristic, dimensionless, in [-0.45, 10]: the fixture
+  /// deflection is x_f(F) = F / k(F) (1 + n |F| / kFixtureReferenceForce) with k the push or pull
+  /// stiffness by the sign of F; n > 0 softens (bends more at high force), n < 0 hardens, 0 is
+  /// linear. The lower bound keeps the compliance dx_f/dF > 0 up to 1000 N.
+  double fixtureNonlinearity = 0.0;
 };
+
+/// N, the force at which the fixture's nonlinear term changes its compliance by n (see
+/// AsBuiltEffectsConfig::fixtureNonlinearity).
+inline constexpr double kFixtureReferenceForce = 1000.0;
+
+/// Fixture deflection (m, > 0 compressed under push) carrying the force `force` (N, > 0 push):
+/// F / k (1 + n |F| / F_ref) with the push or pull stiffness of `effects`; 0 with a rigid fixture.
+/// @note real-time safe.
+double fixtureDeflection(const AsBuiltEffectsConfig& effects, double force);
+
+/// Fixture compliance dx_f/dF (m/N) at `force` (N): (1 + 2 n |F| / F_ref) / k; 0 with a rigid
+/// fixture. @note real-time safe.
+double fixtureCompliance(const AsBuiltEffectsConfig& effects, double force);
 
 /// Largest extra force-loop delay, in plant periods.
 inline constexpr int kMaxLoopDelaySteps = 32;

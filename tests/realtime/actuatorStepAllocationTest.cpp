@@ -51,6 +51,9 @@ TEST(ActuatorStepAllocation, StepWithEveryAsBuiltEffectOnAllocatesNothing) {
   c.asBuilt.driverBandwidthHz = 150.0;
   c.asBuilt.loopDelay = 6 * c.samplePeriod;
   c.asBuilt.forceRateLimit = 5.0e4;
+  c.asBuilt.fixtureStiffnessPush = 1.0e6;
+  c.asBuilt.fixtureStiffnessPull = 5.0e5;
+  c.asBuilt.fixtureNonlinearity = 0.5;
   Actuator actuator(c, ForceLoop::LeadLag);
   ActuatorOutput out;
   ActuatorInput in;
