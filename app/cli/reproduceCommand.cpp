@@ -34,6 +34,7 @@ struct ReproduceOptions {
   std::vector<std::string> fitTargets;
   std::vector<std::string> fitParameters;
   int fitBudget = 24;
+  bool fitTrim = false;
 };
 
 // What a target fit did, for the report.
@@ -189,7 +190,8 @@ int runReproduce(const ReproduceOptions& o) {
       const std::string fitted = (dir / "fitted.toml").string();
       std::cerr << "reproduce: fitting " << fit->parameters.size() << " parameters to "
                 << fitTargets.size() << " targets ..." << std::endl;
-      fit->result = fitToTargets(params, fit->parameters, fitTargets, o.fitBudget, fitted);
+      fit->result =
+          fitToTargets(params, fit->parameters, fitTargets, o.fitBudget, fitted, o.fitTrim);
       params = fitted;
     }
     const sim::ActuatorConfig actuator = sim::loadActuatorConfig(params);
@@ -273,6 +275,9 @@ void addReproduceCommand(CLI::App& app) {
                   "actuator.asBuilt.driverBandwidthHz=50:400");
   cmd->add_option("--fit-budget", o->fitBudget, "Largest number of fit runs")
       ->check(CLI::Range(2, 1000));
+  cmd->add_flag("--fit-trim", o->fitTrim,
+                "Target fit: give every evaluated file the rest trim of its own parameters "
+                "(actuator.controller.currentOffset with F~ = 0 at rest)");
   cmd->callback([o]() { throw CLI::RuntimeError(runReproduce(*o)); });
 }
 

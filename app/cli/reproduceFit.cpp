@@ -151,7 +151,7 @@ std::vector<sim::TargetResult> runTargets(const std::string& file,
 TargetFitResult fitToTargets(const std::string& baseFile,
                              const std::vector<FitParameter>& parameters,
                              const std::vector<std::string>& targets, int budget,
-                             const std::string& fittedFile) {
+                             const std::string& fittedFile, bool retrim) {
   if (parameters.empty()) throw std::invalid_argument("--fit-targets needs at least one --fit");
   if (targets.empty()) throw std::invalid_argument("--fit-targets: no target given");
   if (budget < 2) throw std::invalid_argument("--fit-budget must be >= 2");
@@ -174,15 +174,25 @@ TargetFitResult fitToTargets(const std::string& baseFile,
     return v;
   };
   const std::string scratch = fittedFile + ".evaluating.toml";
+  // The rest trim of the file as it stands (written to `file` first: the loader validates it).
+  const auto applyTrim = [&root, retrim](const std::string& file) {
+    if (!retrim) return;
+    writeFile(root, file);
+    const double trim = sim::restCurrentOffset(sim::loadActuatorConfig(file));
+    setNumber(root, "actuator.controller.currentOffset", std::round(trim * 1e5) / 1e5);
+  };
   int evaluation = 0;
   const auto cost = [&](const std::vector<double>& u) {
     const std::vector<double> values = toValues(u);
     for (std::size_t i = 0; i < parameters.size(); ++i)
       setNumber(root, parameters[i].key, values[i]);
-    writeFile(root, scratch);
     double sum = 0.0;
     std::string line;
     try {
+      applyTrim(scratch);
+      writeFile(root, scratch);
+      if (retrim)
+        line += " trim=" + formatNumber(getNumber(root, "actuator.controller.currentOffset"), 5);
       for (const auto& r : runTargets(scratch, targets)) {
         const double d = bandDistance(r);
         double centre = 0.0;
@@ -215,6 +225,7 @@ TargetFitResult fitToTargets(const std::string& baseFile,
   for (std::size_t i = 0; i < parameters.size(); ++i) {
     setNumber(root, parameters[i].key, result.values[i]);
   }
+  applyTrim(fittedFile);
   writeFile(root, fittedFile);
   std::remove(scratch.c_str());
   return result;

@@ -45,10 +45,12 @@ struct TargetFitResult {
 /// (plus 1e-3 of the squared distances from the band centres, so that the fit prefers the middle
 /// of a band) with at most `budget` runs of the fit targets, from the file's own values (clamped to
 /// the ranges). Writes the fitted file to `fittedFile` (the base file with the fitted numbers).
-/// Progress lines go to stderr.
+/// Progress lines go to stderr. With `retrim`, every evaluated file (and the fitted one) gets the
+/// trim of its own parameters: actuator.controller.currentOffset = sim::restCurrentOffset() (F~ = 0
+/// at rest), so that a fitted orifice geometry does not leave the actuator off zero at rest.
 TargetFitResult fitToTargets(const std::string& baseFile,
                              const std::vector<FitParameter>& parameters,
                              const std::vector<std::string>& targets, int budget,
-                             const std::string& fittedFile);
+                             const std::string& fittedFile, bool retrim = false);
 
 }  // namespace rigbench::cli
