@@ -84,9 +84,12 @@ TEST(AsBuiltEffects, AreOffInThePublishedModel) {
   EXPECT_EQ(c.asBuilt.driverBandwidthHz, 0.0);
   EXPECT_EQ(c.asBuilt.loopDelay, 0.0);
   EXPECT_EQ(c.asBuilt.forceRateLimit, 0.0);
+  EXPECT_EQ(c.asBuilt.fixtureStiffnessPush, 0.0);
+  EXPECT_EQ(c.asBuilt.fixtureStiffnessPull, 0.0);
+  EXPECT_EQ(c.asBuilt.fixtureNonlinearity, 0.0);
 }
 
-TEST(AsBuiltEffects, AsBuiltFileSwitchesTheFittedEffectsOnAndKeepsThePublishedTrim) {
+TEST(AsBuiltEffects, AsBuiltFileSwitchesTheFittedEffectsOnWithTheRestTrimOfItsUnderlap) {
   const ActuatorConfig c = loadActuatorConfig(asBuiltFile());
   const ActuatorConfig published = loadActuatorConfig(defaultRigFile());
   EXPECT_TRUE(c.asBuilt.arxLinearPart);
@@ -94,9 +97,14 @@ TEST(AsBuiltEffects, AsBuiltFileSwitchesTheFittedEffectsOnAndKeepsThePublishedTr
   EXPECT_NEAR(c.asBuilt.loopDelay, 3 * kT, 1e-12);
   EXPECT_GE(c.asBuilt.forceRateLimit, 2e4);  // docs/model.md 7.1: plausible 2e4-1e6 N/s
   EXPECT_LE(c.asBuilt.forceRateLimit, 1e6);
-  // docs/model.md 7.4: the fit kept the published trim; with the wider underlap the computed rest
-  // current lies 14 driver steps away (-0.1740 A), which the force loop absorbs (A14).
-  EXPECT_EQ(c.controller.currentOffset, published.controller.currentOffset);
+  // The fixture: compliant, stiffer in tension than in compression, within the plausible range
+  // of docs/model.md 7.1 (an aluminium mounting piece: 1e6-5e7 N/m).
+  EXPECT_GE(c.asBuilt.fixtureStiffnessPush, 1e6);
+  EXPECT_LE(c.asBuilt.fixtureStiffnessPull, 5e7);
+  EXPECT_GT(c.asBuilt.fixtureStiffnessPull, c.asBuilt.fixtureStiffnessPush);
+  // The trim is recomputed for the refitted underlap: F~ = 0 at rest (to the file's 1e-4 A).
+  EXPECT_NE(c.controller.currentOffset, published.controller.currentOffset);
+  EXPECT_NEAR(c.controller.currentOffset, restCurrentOffset(c), 1e-4);
   EXPECT_NEAR(restCurrentOffset(c), -0.1740, 1e-3);
 }
 
