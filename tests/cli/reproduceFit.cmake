@@ -25,8 +25,8 @@ foreach(required "## Target fit" "actuator.asBuilt.loopDelay" "Fitted to 1 targe
   endif()
 endforeach()
 # --fit-trim: the fitted file carries the rest trim of its own parameters. A copy of the as-built
-# set with a published-model trim (-0.1673 A) comes back with the trim of its 2.88e-5 m underlap
-# (restCurrentOffset, -0.17402 A; tests/sim/asBuiltEffectsTest).
+# set with a published-model trim (-0.1673 A) comes back with the trim of its 2.55e-5 m underlap
+# (restCurrentOffset, -0.16820 A; tests/sim/asBuiltEffectsTest).
 file(READ "${RESOURCES}/rig-as-built.toml" asbuilt)
 string(REGEX REPLACE "currentOffset = [-0-9.]+" "currentOffset = -0.1673" untrimmed "${asbuilt}")
 file(WRITE "${out}/untrimmed.toml" "${untrimmed}")
@@ -38,8 +38,8 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "reproduce --fit-trim exited with ${rc}: ${err}")
 endif()
 file(READ "${out}/trim/fitted.toml" fitted)
-if(NOT fitted MATCHES "currentOffset = -0.1740[0-9]*\n")
-  message(FATAL_ERROR "--fit-trim did not write the rest trim -0.1740x A: ${fitted}")
+if(NOT fitted MATCHES "currentOffset = -0.16(82|819)[0-9]*\n")
+  message(FATAL_ERROR "--fit-trim did not write the rest trim -0.1682x A: ${fitted}")
 endif()
 execute_process(COMMAND "${CLI}" reproduce --out "${out}/bad" --no-figures --fit-targets A3
                         --fit actuator.asBuilt.loopDelay=0.001:0

@@ -105,7 +105,7 @@ TEST(AsBuiltEffects, AsBuiltFileSwitchesTheFittedEffectsOnWithTheRestTrimOfItsUn
   // The trim is recomputed for the refitted underlap: F~ = 0 at rest (to the file's 1e-4 A).
   EXPECT_NE(c.controller.currentOffset, published.controller.currentOffset);
   EXPECT_NEAR(c.controller.currentOffset, restCurrentOffset(c), 1e-4);
-  EXPECT_NEAR(restCurrentOffset(c), -0.1740, 1e-3);
+  EXPECT_NEAR(restCurrentOffset(c), -0.1682, 1e-3);
 }
 
 // Open loop, no driver resolution: the valve current the actuator reports after a current step.
