@@ -34,6 +34,7 @@
 #include <QToolBar>
 #include <QUndoStack>
 
+#include "app/gui/calibrationMenu.h"
 #include "app/gui/diagnosisTab.h"
 #include "app/gui/emergencyStopKeys.h"
 #include "app/gui/runPlot.h"
@@ -432,6 +433,20 @@ void MainWindow::buildMenus() {
       toggles->setParent(view);  // keeps the actions alive while the menu shows them
     }
   });
+
+  // Calibration: the wizards (app/gui/calibrationMenu.h) on this window's backend and database.
+  addCalibrationMenu(*this, {[this] {
+                               WizardRig rig;
+                               rig.backend = backend_->currentData().toString().toStdString();
+                               if (!rigAddress_.isEmpty()) {
+                                 rig.backendOptions.rigAddress = rigAddress_.toStdString();
+                               }
+                               rig.backendOptions.daqMapFile = daqMapFile_.toStdString();
+                               rig.databasePath = databasePath_;
+                               return rig;
+                             },
+                             [this] { return run_ ? QStringLiteral("a run is armed") : QString(); },
+                             emergencyStopAction_});
 
   QMenu* help = menuBar()->addMenu(QStringLiteral("&Help"));
   help->addAction(QStringLiteral("&About RigBench"), this, [this] { showAbout(); });

@@ -70,7 +70,18 @@ KinematicCalibrationRun runKinematicCalibration(const hw::Experiment& base, RigI
     session.tags.push_back("calibration");
   }
   ExperimentSession runner(experiment, rig, session);
-  out.session = runner.run();
+  if (options.sessionControl) {
+    options.sessionControl(&runner);
+    try {
+      out.session = runner.run();
+    } catch (...) {
+      options.sessionControl(nullptr);
+      throw;
+    }
+    options.sessionControl(nullptr);
+  } else {
+    out.session = runner.run();
+  }
   if (out.session.result.outcome != hw::RunOutcome::Completed) {
     throw std::runtime_error("the calibration run (run " + std::to_string(out.session.run) +
                              ") ended " + hw::toString(out.session.result.outcome) + ": " +

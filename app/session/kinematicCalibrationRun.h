@@ -6,6 +6,7 @@
 /// LVDT_i - F_s,i / k_s,i are read back from the recorded run, and the kinematic parameters are
 /// fitted (core/calibration/kinematicCalibration.h). docs/calibration.md.
 
+#include <functional>
 #include <string>
 
 #include "app/session/experimentSession.h"
@@ -23,6 +24,10 @@ struct KinematicCalibrationRunOptions {
   PoseProcedureSettings procedure;
   KinematicCalibrationSettings fit;
   SessionOptions session;  ///< databasePath must be set: the fit reads the recorded run
+  /// Called, from the thread running the procedure, with the session just before its run starts
+  /// and with nullptr once it ended (before it is destroyed): another thread may abort() or
+  /// emergencyStop() it in between (a wizard's Cancel, the emergency stop). Optional.
+  std::function<void(ExperimentSession*)> sessionControl;
 };
 
 /// One calibration run and its fit.

@@ -1,0 +1,60 @@
+#include "app/gui/calibrationMenu.h"
+
+#include <QAction>
+#include <QMainWindow>
+#include <QMenu>
+#include <QMenuBar>
+#include <QPointer>
+
+#include "app/gui/kinematicCalibrationWizard.h"
+#include "widgets/nonModalDialogs.h"
+
+namespace rigbench::app {
+
+namespace {
+
+template <typename Wizard>
+QWidget* openOne(QMainWindow& window, const CalibrationMenuHooks& hooks) {
+  if (auto* open = window.findChild<Wizard*>()) {
+    open->show();
+    open->raise();
+    open->activateWindow();
+    return open;
+  }
+  auto* wizard = new Wizard(hooks.rig(), &window);
+  wizard->setAttribute(Qt::WA_DeleteOnClose);
+  // A wizard is a window of its own: F12 / Esc reach the application-wide stop keys, and the
+  // window's stop button and tool bar stay clickable (non-modal).
+  wizard->setWindowFlag(Qt::Window, true);
+  if (hooks.emergencyStop != nullptr) {
+    QObject::connect(hooks.emergencyStop, &QAction::triggered, wizard, &Wizard::emergencyStop);
+  }
+  wizard->show();
+  return wizard;
+}
+
+}  // namespace
+
+QWidget* openCalibrationWizard(QMainWindow& window, const CalibrationMenuHooks& hooks,
+                               const QString& which) {
+  const QString busy = hooks.busy ? hooks.busy() : QString();
+  if (!busy.isEmpty()) {
+    widgets::showMessage(&window, QMessageBox::Warning, QStringLiteral("Calibration"),
+                         QStringLiteral("No calibration now: ") + busy);
+    return nullptr;
+  }
+  if (which == QStringLiteral("kinematic")) {
+    return openOne<KinematicCalibrationWizard>(window, hooks);
+  }
+  return nullptr;
+}
+
+QMenu* addCalibrationMenu(QMainWindow& window, CalibrationMenuHooks hooks) {
+  QMenu* menu = window.menuBar()->addMenu(QStringLiteral("&Calibration"));
+  QMainWindow* w = &window;
+  menu->addAction(QStringLiteral("&Kinematic calibration..."), w,
+                  [w, hooks] { openCalibrationWizard(*w, hooks, QStringLiteral("kinematic")); });
+  return menu;
+}
+
+}  // namespace rigbench::app

@@ -1,0 +1,385 @@
+#include "app/gui/calibrationWizardProcedures.h"
+
+#include <cmath>
+#include <exception>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "core/params/parameterFile.h"
+#include "db/runDatabase.h"
+#include "sim/actuatorConfig.h"
+#include "sim/jointConfig.h"
+#include "sim/jointExperiments.h"
+#include "sim/sensorCalibrationExperiments.h"
+
+namespace rigbench::app {
+
+namespace {
+
+using nlohmann::json;
+
+std::string parameterFileOf(const WizardRig& rig) {
+  return rig.parameterFile.empty() ? defaultParameterFilePath() : rig.parameterFile;
+}
+
+std::string rigFileOf(const WizardRig& rig) {
+  return rig.backendOptions.parameterFile.empty() ? defaultParameterFilePath()
+                                                  : rig.backendOptions.parameterFile;
+}
+
+// The geometry of a stored kinematic calibration: its parameters over `g`.
+JointGeometry geometryOf(const db::Calibration& c, JointGeometry g) {
+  KinematicParameterVector p = toParameterVector(g);
+  for (int j = 0; j < kKinematicParameterCount; ++j) {
+    const db::CalibratedParameter* q =
+        c.find(kinematicParameterName(static_cast<KinematicParameter>(j)));
+    if (q != nullptr) p(j) = q->value;
+  }
+  return toJointGeometry(p);
+}
+
+hw::Experiment baseExperiment(const WizardRig& rig, const sim::JointSimulatorConfig& model,
+                              const JointGeometry& geometry) {
+  hw::Experiment e;
+  e.backend = rig.backend;
+  e.law = sim::standardControlLaw(model, ControllerKind::Pd);
+  e.law.geometry = geometry;
+  e.loop.rateHz = 1.0 / model.controlPeriod;
+  e.loop.asFastAsPossible = rig.backend == "sim";
+  e.loop.realtimePriority = false;
+  e.loop.lockMemory = false;
+  return e;
+}
+
+std::string databaseOf(const WizardRig& rig) {
+  if (rig.databasePath.empty()) {
+    throw std::invalid_argument("no run database: the calibration is stored in one");
+  }
+  return rig.databasePath;
+}
+
+}  // namespace
+
+// -- SessionSwitch
+// ---------------------------------------------------------------------------------
+
+void SessionSwitch::attach(ExperimentSession* session) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  session_ = session;
+  if (session_ == nullptr) return;
+  if (stop_) session_->emergencyStop();
+  if (abort_) session_->abort();
+}
+
+void SessionSwitch::abort() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  abort_ = true;
+  if (session_ != nullptr) session_->abort();
+}
+
+void SessionSwitch::emergencyStop() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  stop_ = true;
+  if (session_ != nullptr) session_->emergencyStop();
+}
+
+bool SessionSwitch::abortRequested() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return abort_;
+}
+
+bool SessionSwitch::emergencyStopRequested() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return stop_;
+}
+
+// -- kinematic calibration ------------------------------------------------------------------------
+
+PoseProcedureSettings KinematicWizardSettings::procedure() const {
+  PoseProcedureSettings p;
+  p.poses = poses;
+  p.samplesPerPose = samplesPerPose;
+  p.lowAngle = lowAngle;
+  p.highAngle = highAngle;
+  return p;
+}
+
+std::vector<KinematicParameter> KinematicWizardSettings::fixed() const {
+  if (fixK2) return {KinematicParameter::R, KinematicParameter::K2};
+  return {KinematicParameter::R};
+}
+
+bool KinematicWizardSettings::isValid(std::string* error) const {
+  std::string why;
+  if (procedure().isValid(&why)) return true;
+  if (error != nullptr) *error = "settings: " + why;
+  return false;
+}
+
+KinematicWizardStart prepareKinematicWizard(const WizardRig& rig,
+                                            const KinematicWizardSettings& settings) {
+  std::string error;
+  if (!settings.isValid(&error)) throw std::invalid_argument(error);
+  const std::string params = parameterFileOf(rig);
+  const sim::JointSimulatorConfig model = sim::loadJointSimulatorConfig(params);
+  KinematicWizardStart start;
+  start.inUse = model.geometry;
+  start.inUseName = "parameter file " + params;
+  {
+    db::RunDatabase database(databaseOf(rig));
+    db::CalibrationStore store(database);
+    start.inUseId = store.inUse(rig.resolvedRigName());
+    if (start.inUseId) {
+      const db::Calibration c = store.get(*start.inUseId);
+      start.inUse = geometryOf(c, model.geometry);
+      start.inUseName = "calibration " + std::to_string(c.id) + " '" + c.name + "'";
+    }
+  }
+  start.lengthNoiseStd = averagedLengthNoise(model.actuator.sensors.lvdtResolution,
+                                             model.sensors.lvdtNoise, settings.samplesPerPose);
+  PoseProcedureSettings procedure = settings.procedure();
+  procedure.sampleRateHz = 1.0 / model.controlPeriod;
+  start.expectedDurationS = planPoses(procedure).duration;
+  return start;
+}
+
+std::vector<std::string> KinematicWizardOutcome::saveRefusals() const {
+  if (!fitted) return {error.empty() ? std::string("nothing was fitted") : error};
+  std::vector<std::string> why = run.fit.refusals;
+  if (!run.fit.converged && why.empty()) why.push_back("the fit did not converge");
+  if (!run.fit.accepted && why.empty()) why.push_back("the fit was refused");
+  return why;
+}
+
+KinematicWizardOutcome runKinematicWizard(const WizardRig& rig,
+                                          const KinematicWizardSettings& settings,
+                                          const std::function<void(double)>& progress,
+                                          SessionSwitch& control) {
+  KinematicWizardOutcome out;
+  try {
+    out.start = prepareKinematicWizard(rig, settings);
+    const sim::JointSimulatorConfig model = sim::loadJointSimulatorConfig(parameterFileOf(rig));
+    const hw::Experiment base = baseExperiment(rig, model, out.start.inUse);
+
+    KinematicCalibrationRunOptions options;
+    options.procedure = settings.procedure();
+    options.fit.fixed = settings.fixed();
+    options.fit.lengthNoiseStd = out.start.lengthNoiseStd;
+    options.session.databasePath = databaseOf(rig);
+    options.session.calibrationId = out.start.inUseId;
+    options.session.notes =
+        "kinematic calibration (wizard), " + std::to_string(settings.poses) + " poses";
+    if (progress) {
+      options.session.progress = [progress](double t, std::uint64_t) { progress(t); };
+    }
+    options.sessionControl = [&control](ExperimentSession* s) { control.attach(s); };
+    {
+      db::RunDatabase database(options.session.databasePath);
+      options.session.rigId = database.findOrAddRig(rig.resolvedRigName());
+    }
+    if (control.abortRequested()) {
+      throw std::runtime_error("cancelled before the run started; nothing was run or saved");
+    }
+    const std::unique_ptr<RigInterface> backend = makeBackend(rig.backend, rig.backendOptions);
+    out.run = runKinematicCalibration(base, *backend, options);
+    out.fitted = true;
+  } catch (const std::exception& e) {
+    out.fitted = false;
+    out.error = e.what();
+  }
+  return out;
+}
+
+db::ParameterSetId saveKinematicCalibration(const WizardRig& rig,
+                                            const KinematicWizardSettings& settings,
+                                            const KinematicWizardOutcome& outcome,
+                                            const std::string& name, bool use) {
+  const std::vector<std::string> refusals = outcome.saveRefusals();
+  if (!outcome.fitted || !outcome.run.fit.accepted) {
+    std::string text = "not saved:";
+    for (const std::string& r : refusals) text += " " + r + ";";
+    throw std::logic_error(text);
+  }
+  const KinematicCalibrationResult& fit = outcome.run.fit;
+  db::Calibration c;
+  c.rig = rig.resolvedRigName();
+  c.procedure = "kinematic";
+  c.name = name.empty() ? "kinematic " + db::nowIso8601().substr(0, 19) : name;
+  const KinematicParameterVector values = toParameterVector(fit.fitted);
+  for (int j = 0; j < kKinematicParameterCount; ++j) {
+    const auto q = static_cast<KinematicParameter>(j);
+    c.parameters.push_back({kinematicParameterName(q), kinematicParameterUnit(q), values(j),
+                            fit.standardDeviation(j), fit.fixed[static_cast<std::size_t>(j)]});
+  }
+  c.sourceRuns = {outcome.run.session.run};
+  json fixed = json::array();
+  for (KinematicParameter q : settings.fixed()) fixed.push_back(kinematicParameterName(q));
+  c.settingsJson = json{{"backend", rig.backend},
+                        {"via", "workbench wizard"},
+                        {"procedure",
+                         {{"poses", settings.poses},
+                          {"low_angle_rad", settings.lowAngle},
+                          {"high_angle_rad", settings.highAngle},
+                          {"samples_per_pose", settings.samplesPerPose}}},
+                        {"fit",
+                         {{"fixed", fixed},
+                          {"weighting", "length_noise"},
+                          {"length_noise_std_m", outcome.start.lengthNoiseStd}}}}
+                       .dump();
+  c.verdict = fit.summary();
+  db::RunDatabase database(databaseOf(rig));
+  db::CalibrationStore store(database);
+  const db::ParameterSetId id = store.add(c);
+  if (use) store.use(id);
+  return id;
+}
+
+void useCalibration(const WizardRig& rig, db::ParameterSetId id) {
+  db::RunDatabase database(databaseOf(rig));
+  db::CalibrationStore store(database);
+  store.use(id);
+}
+
+std::vector<db::Calibration> storedCalibrations(const WizardRig& rig) {
+  db::RunDatabase database(databaseOf(rig));
+  db::CalibrationStore store(database);
+  return store.list(rig.resolvedRigName());
+}
+
+// -- sensor calibration and valve trim ----------------------------------------------------------
+
+bool SensorWizardSettings::isValid(std::string* error) const {
+  std::ostringstream why;
+  if (actuator != 1 && actuator != 2) {
+    why << "actuator = " << actuator << ": must be 1 or 2";
+  } else if (!(extendedLengthM > retractedLengthM)) {
+    why << "extended stroke end = " << extendedLengthM << " m: must exceed the retracted end ("
+        << retractedLengthM << " m)";
+  } else if (samplesPerPose < 2) {
+    why << "samples per stroke end = " << samplesPerPose << ": must be >= 2";
+  } else if (!(testForceN > 0.0) || !std::isfinite(testForceN)) {
+    why << "test force = " << testForceN << " N: must be > 0";
+  } else {
+    return true;
+  }
+  if (error != nullptr) *error = "settings: " + why.str();
+  return false;
+}
+
+SensorWizardOutcome runSensorWizard(const WizardRig& rig, const SensorWizardSettings& settings,
+                                    const std::function<bool()>& cancelled) {
+  SensorWizardOutcome out;
+  try {
+    std::string error;
+    if (!settings.isValid(&error)) throw std::invalid_argument(error);
+    if (rig.backend != "sim") {
+      throw std::invalid_argument(
+          "the sensor calibration runs on the simulated rig only (backend '" + rig.backend +
+          "'): the rig-backend procedure is not built yet");
+    }
+    const sim::JointSimulatorConfig truth = sim::loadJointSimulatorConfig(rigFileOf(rig));
+    const sim::JointSimulatorConfig believed = sim::loadJointSimulatorConfig(parameterFileOf(rig));
+    const auto i = static_cast<std::size_t>(settings.actuator - 1);
+    sim::SensorErrors errors;
+    if (truth.sensorErrors.enabled) {
+      errors.lvdtGain = truth.sensorErrors.lvdtGain[i];
+      errors.lvdtOffset = truth.sensorErrors.lvdtOffset[i];
+      errors.forceOffset = truth.sensorErrors.forceOffset[i];
+    }
+    sim::SensorCalibrationOptions options;
+    options.retractedLength = settings.retractedLengthM;
+    options.extendedLength = settings.extendedLengthM;
+    options.samplesPerPose = static_cast<std::size_t>(settings.samplesPerPose);
+    const double f = settings.testForceN;
+    options.testForcesN = {-f, -0.5 * f, 0.0, 0.5 * f, f};
+    const sim::SensorCalibrationResult r = sim::calibrateSensors(truth.actuator, errors, options);
+    if (cancelled && cancelled()) {
+      throw std::runtime_error("cancelled by the operator; nothing was saved");
+    }
+    // The values in use: the last sensor calibration of this actuator, else the parameter file's.
+    const std::string n = std::to_string(settings.actuator);
+    std::vector<SensorWizardValue> values = {
+        {"lvdt" + n + "_gain", "LVDT gain", "m/m", r.lvdt.gain.value, r.lvdt.gain.uncertainty, 1.0},
+        {"lvdt" + n + "_offset", "LVDT offset", "m", r.lvdt.offset.value, r.lvdt.offset.uncertainty,
+         0.0},
+        {"force" + n + "_offset", "Load-cell offset", "N", r.forceOffset.value,
+         r.forceOffset.uncertainty, 0.0},
+        {"ks" + n, "Load-cell stiffness k_s", "N/m", r.stiffness.stiffness.value,
+         r.stiffness.stiffness.uncertainty, believed.actuator.mechanics.sensorStiffness},
+        {"valve" + n + "_current_offset", "Valve current trim", "A",
+         r.valveTrim.currentOffset.value, r.valveTrim.currentOffset.uncertainty,
+         believed.actuator.controller.currentOffset}};
+    out.inUseName = "parameter file " + parameterFileOf(rig);
+    db::Calibration last;
+    bool haveLast = false;
+    for (const db::Calibration& c : storedCalibrations(rig)) {
+      if (c.procedure == "sensors" && c.find(values.front().name) != nullptr) {
+        last = c;
+        haveLast = true;
+      }
+    }
+    if (haveLast) {
+      out.inUseName = "calibration " + std::to_string(last.id) + " '" + last.name + "'";
+      for (SensorWizardValue& v : values) {
+        if (const db::CalibratedParameter* p = last.find(v.name)) v.inUse = p->value;
+      }
+    }
+    out.values = values;
+    out.residualBeforeN = r.residualBeforeN;
+    out.residualAfterN = r.residualAfterN;
+    std::ostringstream m;
+    m.precision(6);
+    m << "Actuator " << settings.actuator << ", supply pressure off: LVDT reading "
+      << r.lvdt.retractedReading.value * 1e3 << " mm at the retracted stop ("
+      << settings.retractedLengthM * 1e3 << " mm), " << r.lvdt.extendedReading.value * 1e3
+      << " mm at the extended stop (" << settings.extendedLengthM * 1e3 << " mm), "
+      << settings.samplesPerPose << " readings each; load cell " << r.forceOffset.value
+      << " N at zero load.\nLocked piston: " << options.testForcesN.size()
+      << " force levels up to +-" << f << " N, length against force slope "
+      << r.stiffness.line.slope << " m/N (residual " << r.stiffness.line.residualSigma
+      << " m).\nValve trim: force at rest against current, slope " << r.valveTrim.line.slope
+      << " N/A; force at rest with zero command " << r.residualBeforeN
+      << " N with the trim in use, " << r.residualAfterN << " N with the fitted trim (A14).";
+    out.measured = m.str();
+    out.fitted = true;
+  } catch (const std::exception& e) {
+    out.fitted = false;
+    out.error = e.what();
+  }
+  return out;
+}
+
+db::ParameterSetId saveSensorCalibration(const WizardRig& rig, const SensorWizardSettings& settings,
+                                         const SensorWizardOutcome& outcome,
+                                         const std::string& name) {
+  if (!outcome.fitted) {
+    throw std::logic_error("not saved: " +
+                           (outcome.error.empty() ? "nothing was fitted" : outcome.error));
+  }
+  db::Calibration c;
+  c.rig = rig.resolvedRigName();
+  c.procedure = "sensors";
+  c.name = name.empty() ? "sensors " + std::to_string(settings.actuator) + " " +
+                              db::nowIso8601().substr(0, 19)
+                        : name;
+  for (const SensorWizardValue& v : outcome.values) {
+    c.parameters.push_back({v.name, v.unit, v.value, v.uncertainty, false});
+  }
+  c.settingsJson = json{{"backend", rig.backend},
+                        {"via", "workbench wizard"},
+                        {"actuator", settings.actuator},
+                        {"retracted_length_m", settings.retractedLengthM},
+                        {"extended_length_m", settings.extendedLengthM},
+                        {"samples_per_pose", settings.samplesPerPose},
+                        {"test_force_n", settings.testForceN}}
+                       .dump();
+  c.verdict = outcome.measured;
+  db::RunDatabase database(databaseOf(rig));
+  db::CalibrationStore store(database);
+  return store.add(c);
+}
+
+}  // namespace rigbench::app

@@ -1,0 +1,166 @@
+#pragma once
+/// @file calibrationWizardProcedures.h
+/// What the workbench's calibration wizards run, without Qt: the kinematic calibration as a
+/// recorded run on a rig backend (app/session/kinematicCalibrationRun.h), the sensor calibration
+/// and valve trim (today sim/sensorCalibrationExperiments.h on the simulator directly: the one
+/// place to switch to the rig-backend procedure), and how their results are stored
+/// (db/calibrationStore.h). Sim headers stay in the .cpp (Qt's `signals` macro clashes with them).
+/// docs/calibration.md, "Workbench wizards".
+
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/session/kinematicCalibrationRun.h"
+#include "app/session/rigBackends.h"
+#include "core/identification/sensorCalibration.h"
+#include "core/kinematics/jointGeometry.h"
+#include "db/calibrationStore.h"
+#include "db/runTypes.h"
+
+namespace rigbench::app {
+
+/// Where a wizard's procedure runs and what the controller believes.
+struct WizardRig {
+  std::string backend = "sim";  ///< a name of availableBackends()
+  /// How to reach the backend; for "sim" its parameterFile is the simulated rig as built (the
+  /// truth the calibration must find), empty: resources/rig.toml.
+  BackendOptions backendOptions;
+  /// The model the controller believes (geometry, sensors, gains); empty: resources/rig.toml.
+  std::string parameterFile;
+  std::string databasePath;  ///< run database (must be a file)
+  std::string rigName;       ///< the rig's name in the database; empty: the backend's name
+  /// The rig's name as stored.
+  std::string resolvedRigName() const { return rigName.empty() ? backend : rigName; }
+};
+
+/// Forwards Cancel and the emergency stop from the GUI thread to the session a worker thread runs,
+/// also when asked before the session started (it is then stopped as soon as it exists).
+class SessionSwitch {
+ public:
+  /// Worker thread: the running session, or nullptr once it ended.
+  void attach(ExperimentSession* session);
+  /// Any thread: ends the run (outcome aborted).
+  void abort();
+  /// Any thread: trips the supervisor (outcome tripped).
+  void emergencyStop();
+  bool abortRequested() const;
+  bool emergencyStopRequested() const;
+
+ private:
+  mutable std::mutex mutex_;
+  ExperimentSession* session_ = nullptr;
+  bool abort_ = false;
+  bool stop_ = false;
+};
+
+// -- kinematic calibration ------------------------------------------------------------------------
+
+/// The settings page of the kinematic calibration wizard.
+struct KinematicWizardSettings {
+  int poses = 50;            ///< M (>= 6)
+  int samplesPerPose = 100;  ///< averaged at each dwell (section 3.3.2)
+  bool fixK2 = true;         ///< fixed: r and k2 (true, the thesis' final choice) or r alone
+  double lowAngle = 0.05;    ///< rad, first pose
+  double highAngle = 0.80;   ///< rad, last pose
+  /// The pose procedure's settings from these (the rest at their defaults).
+  PoseProcedureSettings procedure() const;
+  /// The fixed parameters.
+  std::vector<KinematicParameter> fixed() const;
+  /// As PoseProcedureSettings::isValid, naming the settings page's fields.
+  bool isValid(std::string* error) const;
+};
+
+/// What the wizard starts from: the geometry in use (the calibration in use on the rig, else the
+/// parameter file's) and the noise a dwell average has.
+struct KinematicWizardStart {
+  JointGeometry inUse;
+  std::optional<db::ParameterSetId> inUseId;  ///< the calibration in use, if any
+  std::string inUseName;                      ///< its name, or "parameter file <path>"
+  double lengthNoiseStd = 0.0;                ///< m, of a dwell-averaged length
+  double expectedDurationS = 0.0;             ///< s, of the run (for the progress bar)
+};
+
+/// @throws std::invalid_argument for a bad parameter file or settings; std::runtime_error from
+///   the database.
+KinematicWizardStart prepareKinematicWizard(const WizardRig& rig,
+                                            const KinematicWizardSettings& settings);
+
+/// The run and its fit, or why there is none.
+struct KinematicWizardOutcome {
+  bool fitted = false;  ///< false: `error` says why (run aborted, tripped, arm not following...)
+  std::string error;
+  KinematicWizardStart start;
+  KinematicCalibrationRun run;  ///< run.fit valid when fitted
+  /// Why Save is refused (the fit's refusals), empty when it may be saved.
+  std::vector<std::string> saveRefusals() const;
+};
+
+/// Builds the backend and runs the procedure; `progress(run time s)` is called from the
+/// session's pump thread. Never throws: every failure is in the outcome. Blocks (a worker thread).
+KinematicWizardOutcome runKinematicWizard(const WizardRig& rig,
+                                          const KinematicWizardSettings& settings,
+                                          const std::function<void(double)>& progress,
+                                          SessionSwitch& control);
+
+/// Stores an accepted fit as a calibration (procedure "kinematic", the run as its source) and, if
+/// `use`, puts it in use. @return its id.
+/// @throws std::logic_error when the outcome may not be saved (the reasons); std::runtime_error
+///   or std::invalid_argument from the store.
+db::ParameterSetId saveKinematicCalibration(const WizardRig& rig,
+                                            const KinematicWizardSettings& settings,
+                                            const KinematicWizardOutcome& outcome,
+                                            const std::string& name, bool use);
+
+/// The calibration in use on the rig (store.use). @throws as CalibrationStore::use.
+void useCalibration(const WizardRig& rig, db::ParameterSetId id);
+
+/// The calibrations stored for the rig (oldest first). @throws std::runtime_error from SQLite.
+std::vector<db::Calibration> storedCalibrations(const WizardRig& rig);
+
+// -- sensor calibration and valve trim ----------------------------------------------------------
+
+/// The sensor wizard's settings (one actuator at a time).
+struct SensorWizardSettings {
+  int actuator = 1;               ///< 1 or 2
+  double retractedLengthM = 0.0;  ///< piston extension at the retracted stop
+  double extendedLengthM = 0.05;  ///< at the extended stop
+  int samplesPerPose = 100;       ///< readings averaged per stroke end (>= 2)
+  double testForceN = 500.0;      ///< locked-piston test forces 0, +-F/2, +-F (> 0)
+  bool isValid(std::string* error) const;
+};
+
+/// One calibrated value beside the one in use.
+struct SensorWizardValue {
+  std::string name;  ///< as stored, e.g. "lvdt1_gain"
+  std::string label;
+  std::string unit;
+  double value = 0.0;
+  double uncertainty = 0.0;
+  double inUse = 0.0;  ///< the value before (parameter file or the last sensor calibration)
+};
+
+struct SensorWizardOutcome {
+  bool fitted = false;
+  std::string error;
+  std::string measured;  ///< what was measured, in words and numbers
+  std::vector<SensorWizardValue> values;
+  double residualBeforeN = 0.0;  ///< A14: force at rest, zero command, trim in use
+  double residualAfterN = 0.0;   ///< with the fitted trim
+  std::string inUseName;         ///< where the "in use" values come from
+};
+
+/// Runs the stroke-end, locked-piston and trim tests. "sim" only for now (the simulated rig's
+/// sensor errors, [effects.sensor_errors] of its parameter file, are the truth). Never throws.
+SensorWizardOutcome runSensorWizard(const WizardRig& rig, const SensorWizardSettings& settings,
+                                    const std::function<bool()>& cancelled);
+
+/// Stores the sensor calibration (procedure "sensors"). @throws std::logic_error when not fitted;
+/// as the store otherwise. @return its id.
+db::ParameterSetId saveSensorCalibration(const WizardRig& rig, const SensorWizardSettings& settings,
+                                         const SensorWizardOutcome& outcome,
+                                         const std::string& name);
+
+}  // namespace rigbench::app

@@ -1,0 +1,73 @@
+#include "widgets/calibrationResidualPlot.h"
+
+#include <stdexcept>
+
+#include <QVBoxLayout>
+#include <qwt_plot.h>
+#include <qwt_plot_curve.h>
+#include <qwt_plot_marker.h>
+#include <qwt_symbol.h>
+
+#include "widgets/plotStyle.h"
+
+namespace rigbench::widgets {
+
+struct CalibrationResidualPlot::Impl {
+  QwtPlot* plot = nullptr;
+  QwtPlotCurve* residuals = nullptr;
+  QwtPlotMarker* upper = nullptr;
+  QwtPlotMarker* lower = nullptr;
+  int points = 0;
+};
+
+CalibrationResidualPlot::CalibrationResidualPlot(QWidget* parent)
+    : QWidget(parent), impl_(std::make_unique<Impl>()) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  impl_->plot = new QwtPlot(this);
+  detail::applyThesisStyle(*impl_->plot, "pose angle [rad]", "residual as a length [um]", true);
+  layout->addWidget(impl_->plot);
+
+  impl_->residuals = new QwtPlotCurve(QStringLiteral("residual per pose"));
+  impl_->residuals->setStyle(QwtPlotCurve::Sticks);
+  impl_->residuals->setBaseline(0.0);
+  impl_->residuals->setPen(detail::stylePen(detail::seriesColor(0), 1.0, Qt::SolidLine));
+  impl_->residuals->setSymbol(new QwtSymbol(QwtSymbol::Ellipse, QBrush(detail::seriesColor(0)),
+                                            QPen(detail::seriesColor(0)), QSize(6, 6)));
+  detail::showStyleInLegend(*impl_->residuals);
+  impl_->residuals->attach(impl_->plot);
+
+  for (QwtPlotMarker** m : {&impl_->upper, &impl_->lower}) {
+    *m = new QwtPlotMarker();
+    (*m)->setLineStyle(QwtPlotMarker::HLine);
+    (*m)->setLinePen(detail::stylePen(detail::seriesColor(1), 1.5, Qt::DashLine));
+    (*m)->attach(impl_->plot);
+  }
+  impl_->upper->setLabelAlignment(Qt::AlignRight | Qt::AlignTop);
+}
+
+CalibrationResidualPlot::~CalibrationResidualPlot() = default;
+
+void CalibrationResidualPlot::setResiduals(const std::vector<double>& angleRad,
+                                           const std::vector<double>& residualM, double noiseRms) {
+  if (angleRad.size() != residualM.size()) {
+    throw std::invalid_argument("CalibrationResidualPlot: " + std::to_string(angleRad.size()) +
+                                " angles but " + std::to_string(residualM.size()) + " residuals");
+  }
+  std::vector<double> um(residualM.size());
+  for (std::size_t i = 0; i < um.size(); ++i) um[i] = residualM[i] * 1e6;
+  impl_->residuals->setSamples(angleRad.data(), um.data(), static_cast<int>(um.size()));
+  impl_->points = static_cast<int>(um.size());
+  const double band = 3.0 * noiseRms * 1e6;
+  impl_->upper->setYValue(band);
+  impl_->lower->setYValue(-band);
+  impl_->upper->setLabel(
+      QwtText(QStringLiteral("+-3 sigma of the sensor noise (%1 um)").arg(band, 0, 'g', 3)));
+  impl_->upper->setVisible(noiseRms > 0.0);
+  impl_->lower->setVisible(noiseRms > 0.0);
+  impl_->plot->replot();
+}
+
+int CalibrationResidualPlot::pointCount() const { return impl_->points; }
+
+}  // namespace rigbench::widgets
