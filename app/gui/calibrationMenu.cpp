@@ -6,7 +6,9 @@
 #include <QMenuBar>
 #include <QPointer>
 
+#include "app/gui/identificationWizard.h"
 #include "app/gui/kinematicCalibrationWizard.h"
+#include "app/gui/sensorCalibrationWizard.h"
 #include "widgets/nonModalDialogs.h"
 
 namespace rigbench::app {
@@ -46,6 +48,10 @@ QWidget* openCalibrationWizard(QMainWindow& window, const CalibrationMenuHooks& 
   if (which == QStringLiteral("kinematic")) {
     return openOne<KinematicCalibrationWizard>(window, hooks);
   }
+  if (which == QStringLiteral("sensors")) return openOne<SensorCalibrationWizard>(window, hooks);
+  if (which == QStringLiteral("identification")) {
+    return openOne<IdentificationWizard>(window, hooks);
+  }
   return nullptr;
 }
 
@@ -54,6 +60,12 @@ QMenu* addCalibrationMenu(QMainWindow& window, CalibrationMenuHooks hooks) {
   QMainWindow* w = &window;
   menu->addAction(QStringLiteral("&Kinematic calibration..."), w,
                   [w, hooks] { openCalibrationWizard(*w, hooks, QStringLiteral("kinematic")); });
+  menu->addAction(QStringLiteral("&Sensor calibration and valve trim..."), w,
+                  [w, hooks] { openCalibrationWizard(*w, hooks, QStringLiteral("sensors")); });
+  menu->addSeparator();
+  menu->addAction(QStringLiteral("&Identification..."), w, [w, hooks] {
+    openCalibrationWizard(*w, hooks, QStringLiteral("identification"));
+  });
   return menu;
 }
 

@@ -284,10 +284,10 @@ SensorWizardOutcome runSensorWizard(const WizardRig& rig, const SensorWizardSett
     const sim::JointSimulatorConfig believed = sim::loadJointSimulatorConfig(parameterFileOf(rig));
     const auto i = static_cast<std::size_t>(settings.actuator - 1);
     sim::SensorErrors errors;
-    if (truth.sensorErrors.enabled) {
-      errors.lvdtGain = truth.sensorErrors.lvdtGain[i];
-      errors.lvdtOffset = truth.sensorErrors.lvdtOffset[i];
-      errors.forceOffset = truth.sensorErrors.forceOffset[i];
+    if (truth.effects.sensorErrors.enabled) {
+      errors.lvdtGain = truth.effects.sensorErrors.lvdtGain[i];
+      errors.lvdtOffset = truth.effects.sensorErrors.lvdtOffset[i];
+      errors.forceOffset = truth.effects.sensorErrors.forceOffset[i];
     }
     sim::SensorCalibrationOptions options;
     options.retractedLength = settings.retractedLengthM;
@@ -310,8 +310,7 @@ SensorWizardOutcome runSensorWizard(const WizardRig& rig, const SensorWizardSett
         {"ks" + n, "Load-cell stiffness k_s", "N/m", r.stiffness.stiffness.value,
          r.stiffness.stiffness.uncertainty, believed.actuator.mechanics.sensorStiffness},
         {"valve" + n + "_current_offset", "Valve current trim", "A",
-         r.valveTrim.currentOffset.value, r.valveTrim.currentOffset.uncertainty,
-         believed.actuator.controller.currentOffset}};
+         r.valveTrim.currentOffset.value, r.valveTrim.currentOffset.uncertainty, r.trimInUseA}};
     out.inUseName = "parameter file " + parameterFileOf(rig);
     db::Calibration last;
     bool haveLast = false;

@@ -209,7 +209,7 @@ TEST(KinematicCalibrationWizard, CancelDuringTheRunAbortsItAndSavesNothing) {
   EXPECT_EQ(storedCalibrationCount(rig), 0u);
   // The run itself is recorded, as aborted.
   db::RunDatabase database(rig.databasePath);
-  const auto runs = database.listRuns();
+  const auto runs = database.findRuns();
   ASSERT_EQ(runs.size(), 1u);
   EXPECT_EQ(runs[0].status, db::RunStatus::Aborted);
   // A second Cancel closes the wizard.
@@ -237,8 +237,8 @@ TEST(KinematicCalibrationWizard, RefusesToSaveAFitWithROnlyFixedAndSaysWhy) {
       << wizard.verdictText().toStdString();
   EXPECT_TRUE(wizard.verdictText().contains(QStringLiteral("poorly determined")));
   EXPECT_FALSE(wizard.conditionText().contains(QStringLiteral("Poorly determined: none")));
-  EXPECT_TRUE(wizard.resultTable()->item(kK2, 5)->text().startsWith(
-      QStringLiteral("poorly determined")));
+  EXPECT_TRUE(
+      wizard.resultTable()->item(kK2, 5)->text().startsWith(QStringLiteral("poorly determined")));
   EXPECT_FALSE(wizard.saveButton()->isEnabled());
   EXPECT_TRUE(wizard.saveText().contains(QStringLiteral("refused")));
   EXPECT_FALSE(wizard.save());
@@ -280,7 +280,7 @@ TEST(KinematicCalibrationWizard, TheWorkbenchsEmergencyStopKeyTripsTheWizardsRun
   db::RunDatabase database(options.databasePath);
   db::CalibrationStore store(database);
   EXPECT_TRUE(store.list().empty());
-  const auto runs = database.listRuns();
+  const auto runs = database.findRuns();
   ASSERT_EQ(runs.size(), 1u);
   EXPECT_EQ(runs[0].status, db::RunStatus::Tripped);
   wizard->close();
