@@ -1,11 +1,12 @@
 #include "widgets/calibrationResidualPlot.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include <QVBoxLayout>
 #include <qwt_plot.h>
 #include <qwt_plot_curve.h>
-#include <qwt_plot_marker.h>
 #include <qwt_symbol.h>
 
 #include "widgets/plotStyle.h"
@@ -15,8 +16,8 @@ namespace rigbench::widgets {
 struct CalibrationResidualPlot::Impl {
   QwtPlot* plot = nullptr;
   QwtPlotCurve* residuals = nullptr;
-  QwtPlotMarker* upper = nullptr;
-  QwtPlotMarker* lower = nullptr;
+  QwtPlotCurve* upper = nullptr;  // +3 sigma, in the legend
+  QwtPlotCurve* lower = nullptr;
   int points = 0;
 };
 
@@ -25,7 +26,7 @@ CalibrationResidualPlot::CalibrationResidualPlot(QWidget* parent)
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   impl_->plot = new QwtPlot(this);
-  detail::applyThesisStyle(*impl_->plot, "pose angle [rad]", "residual as a length [um]", true);
+  detail::applyThesisStyle(*impl_->plot, "pose angle [rad]", "residual [um]", true);
   layout->addWidget(impl_->plot);
 
   impl_->residuals = new QwtPlotCurve(QStringLiteral("residual per pose"));
@@ -37,13 +38,12 @@ CalibrationResidualPlot::CalibrationResidualPlot(QWidget* parent)
   detail::showStyleInLegend(*impl_->residuals);
   impl_->residuals->attach(impl_->plot);
 
-  for (QwtPlotMarker** m : {&impl_->upper, &impl_->lower}) {
-    *m = new QwtPlotMarker();
-    (*m)->setLineStyle(QwtPlotMarker::HLine);
-    (*m)->setLinePen(detail::stylePen(detail::seriesColor(1), 1.5, Qt::DashLine));
-    (*m)->attach(impl_->plot);
+  for (QwtPlotCurve** c : {&impl_->upper, &impl_->lower}) {
+    *c = new QwtPlotCurve(QStringLiteral("+-3 sigma of the sensor noise"));
+    (*c)->setPen(detail::stylePen(detail::seriesColor(1), 1.5, Qt::DashLine));
+    (*c)->attach(impl_->plot);
   }
-  impl_->upper->setLabelAlignment(Qt::AlignRight | Qt::AlignTop);
+  impl_->lower->setItemAttribute(QwtPlotItem::Legend, false);
 }
 
 CalibrationResidualPlot::~CalibrationResidualPlot() = default;
@@ -59,12 +59,28 @@ void CalibrationResidualPlot::setResiduals(const std::vector<double>& angleRad,
   impl_->residuals->setSamples(angleRad.data(), um.data(), static_cast<int>(um.size()));
   impl_->points = static_cast<int>(um.size());
   const double band = 3.0 * noiseRms * 1e6;
-  impl_->upper->setYValue(band);
-  impl_->lower->setYValue(-band);
-  impl_->upper->setLabel(
-      QwtText(QStringLiteral("+-3 sigma of the sensor noise (%1 um)").arg(band, 0, 'g', 3)));
+  double low = 0.0, high = 1.0;
+  if (!angleRad.empty()) {
+    low = *std::min_element(angleRad.begin(), angleRad.end());
+    high = *std::max_element(angleRad.begin(), angleRad.end());
+  }
+  const double x[2] = {low, high};
+  const double up[2] = {band, band};
+  const double down[2] = {-band, -band};
+  impl_->upper->setSamples(x, up, 2);
+  impl_->lower->setSamples(x, down, 2);
+  impl_->upper->setTitle(
+      QStringLiteral("+-3 sigma of the sensor noise (%1 um)").arg(band, 0, 'g', 3));
   impl_->upper->setVisible(noiseRms > 0.0);
   impl_->lower->setVisible(noiseRms > 0.0);
+  // The band is part of the picture: the axis spans it as well as the residuals.
+  double extent = band;
+  for (double v : um) extent = std::max(extent, std::abs(v));
+  if (extent > 0.0 && std::isfinite(extent)) {
+    impl_->plot->setAxisScale(QwtPlot::yLeft, -1.15 * extent, 1.15 * extent);
+  } else {
+    impl_->plot->setAxisAutoScale(QwtPlot::yLeft);
+  }
   impl_->plot->replot();
 }
 

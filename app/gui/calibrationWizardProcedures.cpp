@@ -295,7 +295,35 @@ SensorWizardOutcome runSensorWizard(const WizardRig& rig, const SensorWizardSett
     options.samplesPerPose = static_cast<std::size_t>(settings.samplesPerPose);
     const double f = settings.testForceN;
     options.testForcesN = {-f, -0.5 * f, 0.0, 0.5 * f, f};
-    const sim::SensorCalibrationResult r = sim::calibrateSensors(truth.actuator, errors, options);
+    sim::SensorCalibrationResult r = sim::calibrateSensors(truth.actuator, errors, options);
+    // An LVDT that does not follow the stroke (frozen, disconnected) still gives a line through
+    // two readings: say so rather than store a gain near 0.
+    const double gain = r.lvdt.gain.value;
+    if (!(gain > 0.5 && gain < 2.0)) {
+      std::ostringstream why;
+      why << "the LVDT of actuator " << settings.actuator << " did not follow the stroke: it read "
+          << r.lvdt.retractedReading.value * 1e3 << " mm at the retracted stop and "
+          << r.lvdt.extendedReading.value * 1e3 << " mm at the extended stop, "
+          << (r.lvdt.extendedReading.value - r.lvdt.retractedReading.value) * 1e3 << " mm for a "
+          << (settings.extendedLengthM - settings.retractedLengthM) * 1e3 << " mm stroke (gain "
+          << gain << ", expected near 1): a frozen, disconnected or mis-wired LVDT?";
+      throw std::runtime_error(why.str());
+    }
+    // The locked-piston line's uncertainty is its scatter; an LVDT quieter than one count keeps
+    // up to half a count of quantisation error in each force level's average (it does not
+    // average out, as in averagedLengthNoise), which the scatter does not show: add it.
+    {
+      const double q = believed.actuator.sensors.lvdtResolution / gain;
+      double mean = 0.0;
+      for (double level : options.testForcesN) mean += level;
+      mean /= static_cast<double>(options.testForcesN.size());
+      double spread = 0.0;
+      for (double level : options.testForcesN) spread += (level - mean) * (level - mean);
+      const double slope = r.stiffness.line.slope;
+      const double slopeQ = q / std::sqrt(12.0) / std::sqrt(spread);
+      const double ksQ = slopeQ / (slope * slope);
+      r.stiffness.stiffness.uncertainty = std::hypot(r.stiffness.stiffness.uncertainty, ksQ);
+    }
     if (cancelled && cancelled()) {
       throw std::runtime_error("cancelled by the operator; nothing was saved");
     }

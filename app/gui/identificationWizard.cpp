@@ -30,8 +30,8 @@ namespace {
 
 QString q(const std::string& s) { return QString::fromStdString(s); }
 
-QLabel* wrapped() {
-  auto* label = new QLabel;
+QLabel* wrapped(const QString& text = {}) {
+  auto* label = new QLabel(text);
   label->setWordWrap(true);
   label->setTextInteractionFlags(Qt::TextSelectableByMouse);
   return label;
@@ -70,11 +70,6 @@ class IdentificationSettingsPage : public QWizardPage {
  public:
   explicit IdentificationSettingsPage(IdentificationWizard* w) : wizard_(w) {
     setTitle(QStringLiteral("Identification: what to measure"));
-    setSubTitle(QStringLiteral(
-        "Actuator: piston locked at mid-stroke, a low-amplitude PRBS on the valve current at the "
-        "plant rate and an ARX fit with order selection (the thesis found a tenth-order model "
-        "with two delays, eq. 2.14). Force loop and joint: multisine excitation, the H1 frequency "
-        "response with coherence (Welch averaging)."));
     auto* form = new QFormLayout;
     w->actuator_ = new QCheckBox(QStringLiteral("Actuator ARX model (A3)"));
     w->actuator_->setChecked(true);
@@ -102,6 +97,12 @@ class IdentificationSettingsPage : public QWizardPage {
     w->jointRealisations_->setValue(6);
     form->addRow(QStringLiteral("Joint multisine realisations"), w->jointRealisations_);
     auto* layout = new QVBoxLayout(this);
+    // The page's description, wrapped (a wizard's subtitle is clipped at one line).
+    layout->addWidget(wrapped(QStringLiteral(
+        "Actuator: piston locked at mid-stroke, a low-amplitude PRBS on the valve current at the "
+        "plant rate and an ARX fit with order selection (the thesis found a tenth-order model "
+        "with two delays, eq. 2.14). Force loop and joint: multisine excitation, the H1 frequency "
+        "response with coherence (Welch averaging).")));
     layout->addLayout(form);
     auto* where = wrapped();
     where->setText(QStringLiteral("Backend: %1, rig '%2'.")

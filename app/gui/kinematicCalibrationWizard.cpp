@@ -15,6 +15,7 @@
 #include <QLineEdit>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QSpinBox>
 #include <QTableWidget>
 #include <QThread>
@@ -71,10 +72,6 @@ class KinematicSettingsPage : public QWizardPage {
  public:
   explicit KinematicSettingsPage(KinematicCalibrationWizard* w) : wizard_(w) {
     setTitle(QStringLiteral("Kinematic calibration: settings"));
-    setSubTitle(QStringLiteral(
-        "The arm moves slowly through M poses and dwells at each; both actuator lengths are "
-        "averaged over the last samples of each dwell and the kinematic parameters are fitted to "
-        "the loop-closure equation (thesis 3.3). No angle is measured: clear the workspace."));
     auto* form = new QFormLayout;
     w->poses_ = new QSpinBox;
     w->poses_->setRange(6, 400);
@@ -106,6 +103,11 @@ class KinematicSettingsPage : public QWizardPage {
     w->highAngle_->setSuffix(QStringLiteral(" rad"));
     form->addRow(QStringLiteral("Last pose"), w->highAngle_);
     auto* layout = new QVBoxLayout(this);
+    // The page's description, wrapped (a wizard's subtitle is clipped at one line).
+    layout->addWidget(wrapped(QStringLiteral(
+        "The arm moves slowly through M poses and dwells at each; both actuator lengths are "
+        "averaged over the last samples of each dwell and the kinematic parameters are fitted to "
+        "the loop-closure equation (thesis 3.3). No angle is measured: clear the workspace.")));
     layout->addLayout(form);
     w->settingsInfo_ = wrapped();
     layout->addWidget(w->settingsInfo_);
@@ -165,11 +167,12 @@ class KinematicRunPage : public QWizardPage {
  public:
   explicit KinematicRunPage(KinematicCalibrationWizard* w) : wizard_(w) {
     setTitle(QStringLiteral("Kinematic calibration: run"));
-    setSubTitle(QStringLiteral(
+    auto* layout = new QVBoxLayout(this);
+    // The page's description, wrapped (a wizard's subtitle is clipped at one line).
+    layout->addWidget(wrapped(QStringLiteral(
         "The pose procedure runs as a recorded run under the supervisor. Cancel aborts it (the "
         "run is recorded as aborted, nothing is fitted or saved); the emergency stop (F12, the "
-        "tool bar's stop) trips it from any window."));
-    auto* layout = new QVBoxLayout(this);
+        "tool bar's stop) trips it from any window.")));
     w->progress_ = new QProgressBar;
     w->progress_->setRange(0, 1000);
     w->progress_->setValue(0);
@@ -201,23 +204,38 @@ class KinematicResultPage : public QWizardPage {
     setTitle(QStringLiteral("Kinematic calibration: result"));
     auto* layout = new QVBoxLayout(this);
     w->verdict_ = wrapped();
-    layout->addWidget(w->verdict_);
-    auto* middle = new QHBoxLayout;
+    w->verdict_->setAlignment(Qt::AlignTop | Qt::AlignLeft);
+    // Several refusals can take many lines: they scroll rather than squeeze the table.
+    auto* verdictArea = new QScrollArea;
+    verdictArea->setWidget(w->verdict_);
+    verdictArea->setWidgetResizable(true);
+    verdictArea->setFrameShape(QFrame::NoFrame);
+    verdictArea->setMaximumHeight(96);
+    layout->addWidget(verdictArea);
     w->table_ = new QTableWidget(kKinematicParameterCount, 6);
     w->table_->setHorizontalHeaderLabels({QStringLiteral("Parameter"), QStringLiteral("Fitted"),
-                                          QStringLiteral("Std dev"), QStringLiteral("In use"),
-                                          QStringLiteral("Change"), QStringLiteral("Note")});
+                                          QStringLiteral("Std dev (a posteriori)"),
+                                          QStringLiteral("In use"), QStringLiteral("Change"),
+                                          QStringLiteral("Note")});
     w->table_->verticalHeader()->setVisible(false);
     w->table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
     w->table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
     w->table_->horizontalHeader()->setStretchLastSection(true);
-    middle->addWidget(w->table_, 3);
+    w->table_->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    // Six rows, all visible.
+    w->table_->setFixedHeight(w->table_->horizontalHeader()->sizeHint().height() +
+                              kKinematicParameterCount *
+                                  w->table_->verticalHeader()->defaultSectionSize() +
+                              2 * w->table_->frameWidth() + 2);
+    layout->addWidget(w->table_);
+    auto* lower = new QHBoxLayout;
     w->residualPlot_ = new widgets::CalibrationResidualPlot;
-    w->residualPlot_->setMinimumSize(380, 240);
-    middle->addWidget(w->residualPlot_, 2);
-    layout->addLayout(middle, 1);
+    w->residualPlot_->setMinimumSize(480, 220);
+    lower->addWidget(w->residualPlot_, 3);
     w->condition_ = wrapped();
-    layout->addWidget(w->condition_);
+    w->condition_->setAlignment(Qt::AlignTop | Qt::AlignLeft);
+    lower->addWidget(w->condition_, 2);
+    layout->addLayout(lower, 1);
     auto* saveRow = new QHBoxLayout;
     saveRow->addWidget(new QLabel(QStringLiteral("Name")));
     w->name_ = new QLineEdit;
@@ -388,7 +406,7 @@ void KinematicCalibrationWizard::showResult() {
     for (KinematicParameter b : fit.poorlyDetermined) poor = poor || b == p;
     QString note = isFixed ? QStringLiteral("fixed") : QString();
     if (poor) {
-      note = QStringLiteral("poorly determined (predicted std %1)")
+      note = QStringLiteral("poorly determined: predicted std %1")
                  .arg(deviationText(j, fit.predictedStandardDeviation(j)));
     }
     const QStringList cells = {

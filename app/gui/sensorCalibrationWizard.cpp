@@ -24,8 +24,8 @@ namespace {
 
 QString q(const std::string& s) { return QString::fromStdString(s); }
 
-QLabel* wrapped() {
-  auto* label = new QLabel;
+QLabel* wrapped(const QString& text = {}) {
+  auto* label = new QLabel(text);
   label->setWordWrap(true);
   label->setTextInteractionFlags(Qt::TextSelectableByMouse);
   return label;
@@ -63,11 +63,6 @@ class SensorSettingsPage : public QWizardPage {
  public:
   explicit SensorSettingsPage(SensorCalibrationWizard* w) : wizard_(w) {
     setTitle(QStringLiteral("Sensor calibration and valve trim: settings"));
-    setSubTitle(QStringLiteral(
-        "Supply pressure off, the piston is moved to its two stroke ends (LVDT offset and gain) "
-        "and the load cell read at zero load; then the piston is locked and held at a few force "
-        "levels (load-cell stiffness k_s); then the valve current is stepped about the trim in "
-        "use to find the current at which the force at rest is zero (A14)."));
     auto* form = new QFormLayout;
     w->actuator_ = new QSpinBox;
     w->actuator_->setRange(1, 2);
@@ -96,6 +91,12 @@ class SensorSettingsPage : public QWizardPage {
     w->force_->setSuffix(QStringLiteral(" N"));
     form->addRow(QStringLiteral("Largest locked-piston test force"), w->force_);
     auto* layout = new QVBoxLayout(this);
+    // The page's description, wrapped (a wizard's subtitle is clipped at one line).
+    layout->addWidget(wrapped(QStringLiteral(
+        "Supply pressure off, the piston is moved to its two stroke ends (LVDT offset and gain) "
+        "and the load cell read at zero load; then the piston is locked and held at a few force "
+        "levels (load-cell stiffness k_s); then the valve current is stepped about the trim in "
+        "use to find the current at which the force at rest is zero (A14).")));
     layout->addLayout(form);
     auto* where = wrapped();
     where->setText(QStringLiteral("Backend: %1, rig '%2'. The simulated rig's sensor errors are "

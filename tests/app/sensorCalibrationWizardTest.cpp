@@ -1,0 +1,173 @@
+// The sensor calibration and valve trim wizard end to end on the simulated rig whose sensors
+// read off (LVDT 3 % high with a 1.2 mm offset, load cell 4.2 N at zero load, k_s 3.9e6 N/m
+// against the drawing's 3.7592e6) and whose trim is 0.01 A off the null: the result page shows
+// the truth within its uncertainty and A14 met; a frozen LVDT says why and stores nothing.
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include <QApplication>
+#include <QDir>
+#include <QElapsedTimer>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QTableWidget>
+#include <QTemporaryDir>
+
+#include "app/gui/sensorCalibrationWizard.h"
+#include "core/params/parameterFile.h"
+#include "db/calibrationStore.h"
+#include "db/runDatabase.h"
+
+namespace rigbench::app {
+namespace {
+
+QApplication& application() {
+  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+  static int argc = 1;
+  static char name[] = "app_tests";
+  static char* argv[] = {name, nullptr};
+  static QApplication* app = new QApplication(argc, argv);  // never destroyed (see widgets tests)
+  return *app;
+}
+
+QString screenshotPath(const char* file) {
+  const QString dir = QStringLiteral(RIGBENCH_SCREENSHOT_DIR);
+  QDir().mkpath(dir);
+  return dir + QLatin1Char('/') + QString::fromLatin1(file);
+}
+
+bool waitUntil(const std::function<bool()>& done, int ms) {
+  QElapsedTimer timer;
+  timer.start();
+  while (!done() && timer.elapsed() < ms) {
+    QApplication::processEvents(QEventLoop::AllEvents, 20);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return done();
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// resources/rig.toml's trim is the null of its valve: restCurrentOffset() (its comment, A14).
+constexpr double kNullCurrent = -0.1673;
+constexpr double kTrueStiffness = 3.9e6;
+
+WizardRig miscalibratedRig(const QTemporaryDir& dir, double lvdtGain) {
+  std::ifstream in(defaultParameterFilePath());
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string rig = text.str();
+  rig = replaced(rig, "[effects.sensor_errors]\nenabled = false",
+                 "[effects.sensor_errors]\nenabled = true");
+  rig = replaced(rig, "lvdtOffset = [0.0, 0.0]", "lvdtOffset = [0.0012, 0.0]");
+  std::ostringstream gain;
+  gain << "lvdtGain = [" << lvdtGain << ", 1.0]";
+  rig = replaced(rig, "lvdtGain = [1.0, 1.0]", gain.str());
+  rig = replaced(rig, "forceOffset = [0.0, 0.0]", "forceOffset = [4.2, 0.0]");
+  rig = replaced(rig, "currentOffset = -0.1673", "currentOffset = -0.1573");
+  rig = replaced(rig, "sensorStiffness = 3.7592e6", "sensorStiffness = 3.9e6");
+  WizardRig w;
+  w.backend = "sim";
+  w.backendOptions.parameterFile = dir.filePath(QStringLiteral("rig-as-built.toml")).toStdString();
+  std::ofstream(w.backendOptions.parameterFile) << rig;
+  w.databasePath = dir.filePath(QStringLiteral("runs.db")).toStdString();
+  { db::RunDatabase create(w.databasePath); }
+  return w;
+}
+
+double shown(const QTableWidget& t, int row, int column) {
+  return t.item(row, column)->text().section(QLatin1Char(' '), 0, 0).toDouble();
+}
+
+std::size_t storedCalibrationCount(const WizardRig& rig) {
+  db::RunDatabase database(rig.databasePath);
+  db::CalibrationStore store(database);
+  return store.list().size();
+}
+
+TEST(SensorCalibrationWizard, ShowsTheRigsSensorErrorsAndTrimAndSavesThem) {
+  application();
+  QTemporaryDir dir;
+  const WizardRig rig = miscalibratedRig(dir, 1.03);
+  SensorCalibrationWizard wizard(rig);
+  wizard.show();
+  QApplication::processEvents();
+  wizard.grab().save(screenshotPath("sensorWizard_settings.png"));
+  wizard.next();
+  ASSERT_EQ(wizard.currentId(), SensorCalibrationWizard::RunPageId);
+  ASSERT_TRUE(waitUntil([&] { return !wizard.running(); }, 120000));
+  ASSERT_TRUE(wizard.outcome() && wizard.outcome()->fitted) << wizard.runMessage().toStdString();
+  wizard.next();
+  ASSERT_EQ(wizard.currentId(), SensorCalibrationWizard::ResultPageId);
+  QApplication::processEvents();
+  wizard.grab().save(screenshotPath("sensorWizard_result.png"));
+  const QTableWidget& t = *wizard.resultTable();
+  ASSERT_EQ(t.rowCount(), 5);
+  // Each within three of its own (shown) uncertainties of the truth.
+  EXPECT_NEAR(shown(t, 0, 1), 1.03, 3.0 * shown(t, 0, 2));            // LVDT gain
+  EXPECT_NEAR(shown(t, 1, 1), 1.2, 3.0 * shown(t, 1, 2));             // LVDT offset, mm
+  EXPECT_NEAR(shown(t, 2, 1), 4.2, 3.0 * shown(t, 2, 2));             // load-cell offset, N
+  EXPECT_NEAR(shown(t, 3, 1), kTrueStiffness, 3.0 * shown(t, 3, 2));  // k_s, N/m
+  // Its uncertainty includes the LVDT's quantisation (about 2.4 % here: 7.5 counts of
+  // deflection at 500 N, noise below a count), which the line's scatter alone misses.
+  EXPECT_LT(shown(t, 3, 2), 0.05 * kTrueStiffness);
+  EXPECT_GT(shown(t, 3, 2), 0.01 * kTrueStiffness);
+  // The trim: the valve's null, within its uncertainty and the parameter file's rounding.
+  EXPECT_NEAR(shown(t, 4, 1), kNullCurrent, 3.0 * shown(t, 4, 2) + 5e-5);
+  // In use: the drawing's k_s and the trim the rig ran with; the change is the error found.
+  EXPECT_NEAR(shown(t, 3, 3), 3.7592e6, 1.0);
+  EXPECT_NEAR(shown(t, 4, 3), -0.1573, 1e-9);
+  EXPECT_NEAR(shown(t, 4, 4), -0.01, 3.0 * shown(t, 4, 2) + 5e-5);
+  // A14: below 1 N at rest with zero command once trimmed, and better than before.
+  EXPECT_LT(wizard.outcome()->residualAfterN, 1.0);
+  EXPECT_GT(wizard.outcome()->residualBeforeN, wizard.outcome()->residualAfterN);
+  EXPECT_FALSE(wizard.measuredText().isEmpty());
+
+  ASSERT_TRUE(wizard.saveButton()->isEnabled());
+  wizard.saveButton()->click();
+  ASSERT_NE(wizard.savedId(), 0) << wizard.saveText().toStdString();
+  db::RunDatabase database(rig.databasePath);
+  db::CalibrationStore store(database);
+  const db::Calibration c = store.get(wizard.savedId());
+  EXPECT_EQ(c.procedure, "sensors");
+  ASSERT_NE(c.find("ks1"), nullptr);
+  EXPECT_NEAR(c.find("ks1")->value, kTrueStiffness, 3.0 * c.find("ks1")->standardDeviation);
+  EXPECT_NEAR(c.find("lvdt1_offset")->value, 0.0012,
+              3.0 * c.find("lvdt1_offset")->standardDeviation);
+}
+
+TEST(SensorCalibrationWizard, AFrozenLvdtSaysWhyAndStoresNothing) {
+  application();
+  QTemporaryDir dir;
+  // The LVDT barely moves between the stroke ends (gain 1e-6): it does not follow the piston.
+  const WizardRig rig = miscalibratedRig(dir, 1e-6);
+  SensorCalibrationWizard wizard(rig);
+  wizard.show();
+  wizard.next();
+  ASSERT_TRUE(waitUntil([&] { return !wizard.running(); }, 120000));
+  ASSERT_TRUE(wizard.outcome());
+  EXPECT_FALSE(wizard.outcome()->fitted);
+  EXPECT_TRUE(wizard.runMessage().contains(QStringLiteral("Nothing was fitted or saved")))
+      << wizard.runMessage().toStdString();
+  EXPECT_TRUE(wizard.runMessage().contains(QStringLiteral("did not follow the stroke")))
+      << wizard.runMessage().toStdString();
+  EXPECT_FALSE(wizard.button(QWizard::NextButton)->isEnabled());
+  QApplication::processEvents();
+  wizard.grab().save(screenshotPath("sensorWizard_frozenLvdt.png"));
+  EXPECT_EQ(storedCalibrationCount(rig), 0u);
+}
+
+}  // namespace
+}  // namespace rigbench::app
