@@ -27,6 +27,7 @@ CalibrationResidualPlot::CalibrationResidualPlot(QWidget* parent)
   layout->setContentsMargins(0, 0, 0, 0);
   impl_->plot = new QwtPlot(this);
   detail::applyThesisStyle(*impl_->plot, "pose angle [rad]", "residual [um]", true);
+  impl_->plot->setMinimumSize(200, 120);  // fits a wizard page on a 1366 x 768 screen
   layout->addWidget(impl_->plot);
 
   impl_->residuals = new QwtPlotCurve(QStringLiteral("residual per pose"));

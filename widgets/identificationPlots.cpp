@@ -4,6 +4,9 @@
 #include <stdexcept>
 #include <utility>
 
+#include <QLabel>
+#include <QResizeEvent>
+#include <QTimer>
 #include <QVBoxLayout>
 #include <qwt_plot.h>
 #include <qwt_plot_curve.h>
@@ -68,6 +71,44 @@ QwtPlotCurve* addCurve(QwtPlot& plot, const std::string& name, const std::vector
   return curve;
 }
 
+// Shows at least [low, high] on both axes with equal units per pixel (a circle stays round).
+void equalScales(QwtPlot& plot, double low, double high, double yLow, double yHigh) {
+  const QSize canvas = plot.canvas()->size();
+  double xl = low, xh = high, yl = yLow, yh = yHigh;
+  if (canvas.width() > 10 && canvas.height() > 10) {
+    const double perPixel = std::max((xh - xl) / canvas.width(), (yh - yl) / canvas.height());
+    const double xc = 0.5 * (xl + xh), yc = 0.5 * (yl + yh);
+    xl = xc - 0.5 * perPixel * canvas.width();
+    xh = xc + 0.5 * perPixel * canvas.width();
+    yl = yc - 0.5 * perPixel * canvas.height();
+    yh = yc + 0.5 * perPixel * canvas.height();
+  }
+  plot.setAxisScale(QwtPlot::xBottom, xl, xh);
+  plot.setAxisScale(QwtPlot::yLeft, yl, yh);
+  plot.replot();
+}
+
+// The legend as a line of rich text above the plots: Qwt's legend entries made while a plot
+// is hidden (a tab not shown) stay empty, and the curves here change with every result.
+QString legendEntry(const std::string& name, std::size_t colour, bool points,
+                    const QString& symbol = {}) {
+  const QString mark = !symbol.isEmpty() ? symbol
+                       : points          ? QStringLiteral("&#x25CF;")
+                       : colour % 2 == 0 ? QStringLiteral("&#x2501;&#x2501;")
+                                         : QStringLiteral("&#x2505;&#x2505;");
+  return QStringLiteral("<span style=\"color:%1\">%2</span>&nbsp;%3")
+      .arg(detail::seriesColor(colour).name(), mark, detail::toQString(name).toHtmlEscaped());
+}
+
+QLabel* legendLabel(QWidget* parent) {
+  auto* label = new QLabel(parent);
+  label->setWordWrap(true);
+  label->setTextFormat(Qt::RichText);
+  label->setFont(QFont(QStringLiteral("DejaVu Sans"), 9));
+  label->setStyleSheet(QStringLiteral("background: white; padding: 2px"));
+  return label;
+}
+
 void clearCurves(QwtPlot& plot) {
   plot.detachItems(QwtPlotItem::Rtti_PlotCurve, true);
   plot.detachItems(QwtPlotItem::Rtti_PlotMarker, true);
@@ -78,6 +119,7 @@ void clearCurves(QwtPlot& plot) {
 // -- Bode --------------------------------------------------------------------------------------
 
 struct ResponseBodePlot::Impl {
+  QLabel* legend = nullptr;
   QwtPlot* magnitude = nullptr;
   QwtPlot* phase = nullptr;
   QwtPlot* coherence = nullptr;
@@ -90,13 +132,17 @@ ResponseBodePlot::ResponseBodePlot(QWidget* parent)
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   layout->setSpacing(0);
+  impl_->legend = legendLabel(this);
+  layout->addWidget(impl_->legend);
   impl_->magnitude = new QwtPlot(this);
   impl_->phase = new QwtPlot(this);
   impl_->coherence = new QwtPlot(this);
-  detail::applyThesisStyle(*impl_->magnitude, "", "magnitude [dB]", true);
+  detail::applyThesisStyle(*impl_->magnitude, "", "magnitude [dB]", false);
   detail::applyThesisStyle(*impl_->phase, "", "phase [deg]", false);
   detail::applyThesisStyle(*impl_->coherence, "frequency [Hz]", "coherence", false);
   for (QwtPlot* p : {impl_->magnitude, impl_->phase, impl_->coherence}) {
+    // Small enough for a wizard page on a 1366 x 768 screen (Qwt's own minimum is larger).
+    p->setMinimumSize(200, 80);
     detail::setLogX(*p);
     layout->addWidget(p, p == impl_->coherence ? 2 : 3);
   }
@@ -121,6 +167,27 @@ void ResponseBodePlot::setSeries(std::vector<FrequencyResponseSeries> series) {
       addCurve(*impl_->coherence, s.name, s.frequencyHz, s.coherence, i, s.measured, false);
     }
   }
+  // One frequency axis for the three panels.
+  double low = 0.0, high = 0.0;
+  for (const FrequencyResponseSeries& s : impl_->series) {
+    for (double f : s.frequencyHz) {
+      if (!(f > 0.0)) continue;
+      low = low > 0.0 ? std::min(low, f) : f;
+      high = std::max(high, f);
+    }
+  }
+  for (QwtPlot* p : {impl_->magnitude, impl_->phase, impl_->coherence}) {
+    if (high > low) {
+      p->setAxisScale(QwtPlot::xBottom, low / 1.1, high * 1.1);
+    } else {
+      p->setAxisAutoScale(QwtPlot::xBottom);
+    }
+  }
+  QStringList entries;
+  for (std::size_t i = 0; i < impl_->series.size(); ++i) {
+    entries << legendEntry(impl_->series[i].name, i, impl_->series[i].measured);
+  }
+  impl_->legend->setText(entries.join(QStringLiteral("&nbsp;&nbsp;&nbsp; ")));
   setMarks(impl_->marks);
 }
 
@@ -143,11 +210,20 @@ void ResponseBodePlot::setMarks(const std::vector<std::pair<double, std::string>
   for (QwtPlot* p : {impl_->magnitude, impl_->phase, impl_->coherence}) p->replot();
 }
 
+void ResponseBodePlot::showEvent(QShowEvent* event) {
+  QWidget::showEvent(event);
+  // Qwt lays out legend entries made while the plot was hidden (a tab not shown) as empty: make
+  // them again now that it shows.
+  std::vector<FrequencyResponseSeries> again = impl_->series;
+  setSeries(std::move(again));
+}
+
 int ResponseBodePlot::seriesCount() const { return static_cast<int>(impl_->series.size()); }
 
 // -- Nyquist -----------------------------------------------------------------------------------
 
 struct ResponseNyquistPlot::Impl {
+  QLabel* legend = nullptr;
   QwtPlot* plot = nullptr;
   std::vector<FrequencyResponseSeries> series;
 };
@@ -156,8 +232,11 @@ ResponseNyquistPlot::ResponseNyquistPlot(QWidget* parent)
     : QWidget(parent), impl_(std::make_unique<Impl>()) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
+  impl_->legend = legendLabel(this);
+  layout->addWidget(impl_->legend);
   impl_->plot = new QwtPlot(this);
-  detail::applyThesisStyle(*impl_->plot, "real part", "imaginary part", true);
+  detail::applyThesisStyle(*impl_->plot, "real part", "imaginary part", false);
+  impl_->plot->setMinimumSize(160, 160);
   layout->addWidget(impl_->plot);
 }
 
@@ -195,9 +274,25 @@ void ResponseNyquistPlot::setSeries(std::vector<FrequencyResponseSeries> series)
     }
     addCurve(plot, s.name, re, im, i, s.measured, true);
   }
-  plot.setAxisScale(QwtPlot::xBottom, -3.0, 1.5);
-  plot.setAxisScale(QwtPlot::yLeft, -3.0, 1.5);
-  plot.replot();
+  QStringList entries;
+  for (std::size_t i = 0; i < impl_->series.size(); ++i) {
+    entries << legendEntry(impl_->series[i].name, i, impl_->series[i].measured);
+  }
+  entries << QStringLiteral("(|L| &lt; 20 shown)");
+  impl_->legend->setText(entries.join(QStringLiteral("&nbsp;&nbsp;&nbsp; ")));
+  equalScales(plot, -3.0, 1.5, -3.0, 1.5);
+}
+
+void ResponseNyquistPlot::resizeEvent(QResizeEvent* event) {
+  QWidget::resizeEvent(event);
+  // After the plot has laid out its canvas for the new size.
+  QTimer::singleShot(0, this, [this] { equalScales(*impl_->plot, -3.0, 1.5, -3.0, 1.5); });
+}
+
+void ResponseNyquistPlot::showEvent(QShowEvent* event) {
+  QWidget::showEvent(event);
+  std::vector<FrequencyResponseSeries> again = impl_->series;  // as ResponseBodePlot::showEvent
+  setSeries(std::move(again));
 }
 
 int ResponseNyquistPlot::seriesCount() const { return static_cast<int>(impl_->series.size()); }
@@ -205,15 +300,23 @@ int ResponseNyquistPlot::seriesCount() const { return static_cast<int>(impl_->se
 // -- pole-zero map -----------------------------------------------------------------------------
 
 struct PoleZeroMap::Impl {
+  QLabel* legend = nullptr;
   QwtPlot* plot = nullptr;
   int poles = 0;
+  double extent = 1.2;
+  std::vector<std::string> names;
+  std::vector<std::vector<std::complex<double>>> poles_;
+  std::vector<std::vector<std::complex<double>>> zeros;
 };
 
 PoleZeroMap::PoleZeroMap(QWidget* parent) : QWidget(parent), impl_(std::make_unique<Impl>()) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
+  impl_->legend = legendLabel(this);
+  layout->addWidget(impl_->legend);
   impl_->plot = new QwtPlot(this);
-  detail::applyThesisStyle(*impl_->plot, "Re z", "Im z", true);
+  detail::applyThesisStyle(*impl_->plot, "Re z", "Im z", false);
+  impl_->plot->setMinimumSize(160, 160);
   layout->addWidget(impl_->plot);
 }
 
@@ -222,6 +325,14 @@ PoleZeroMap::~PoleZeroMap() = default;
 void PoleZeroMap::setModels(const std::vector<std::string>& names,
                             const std::vector<std::vector<std::complex<double>>>& poles,
                             const std::vector<std::vector<std::complex<double>>>& zeros) {
+  if (poles.size() < names.size() || zeros.size() < names.size()) {
+    throw std::invalid_argument("PoleZeroMap: " + std::to_string(names.size()) + " models but " +
+                                std::to_string(poles.size()) + " pole and " +
+                                std::to_string(zeros.size()) + " zero lists");
+  }
+  impl_->names = names;
+  impl_->poles_ = poles;
+  impl_->zeros = zeros;
   QwtPlot& plot = *impl_->plot;
   clearCurves(plot);
   std::vector<double> cx, cy;
@@ -260,9 +371,31 @@ void PoleZeroMap::setModels(const std::vector<std::string>& names,
       if (kind == 0) impl_->poles += static_cast<int>(roots.size());
     }
   }
-  plot.setAxisScale(QwtPlot::xBottom, -extent, extent);
-  plot.setAxisScale(QwtPlot::yLeft, -extent, extent);
-  plot.replot();
+  impl_->extent = extent;
+  QStringList entries;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (!poles[i].empty())
+      entries << legendEntry(names[i] + " poles", i, false, QStringLiteral("&#x2715;"));
+    if (!zeros[i].empty())
+      entries << legendEntry(names[i] + " zeros", i, true, QStringLiteral("&#x25CB;"));
+  }
+  impl_->legend->setText(entries.join(QStringLiteral("&nbsp;&nbsp;&nbsp; ")));
+  equalScales(plot, -extent, extent, -extent, extent);
+}
+
+void PoleZeroMap::resizeEvent(QResizeEvent* event) {
+  QWidget::resizeEvent(event);
+  QTimer::singleShot(0, this, [this] {
+    equalScales(*impl_->plot, -impl_->extent, impl_->extent, -impl_->extent, impl_->extent);
+  });
+}
+
+void PoleZeroMap::showEvent(QShowEvent* event) {
+  QWidget::showEvent(event);
+  const auto names = impl_->names;  // as ResponseBodePlot::showEvent
+  const auto poles = impl_->poles_;
+  const auto zeros = impl_->zeros;
+  setModels(names, poles, zeros);
 }
 
 int PoleZeroMap::poleCount() const { return impl_->poles; }

@@ -13,6 +13,9 @@
 
 #include <QWidget>
 
+class QResizeEvent;
+class QShowEvent;
+
 namespace rigbench::widgets {
 
 /// One sampled response.
@@ -38,6 +41,9 @@ class ResponseBodePlot : public QWidget {
   /// Series drawn.
   int seriesCount() const;
 
+ protected:
+  void showEvent(QShowEvent* event) override;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
@@ -53,6 +59,10 @@ class ResponseNyquistPlot : public QWidget {
   void setSeries(std::vector<FrequencyResponseSeries> series);
   int seriesCount() const;
 
+ protected:
+  void resizeEvent(QResizeEvent* event) override;  // keeps equal scales on both axes
+  void showEvent(QShowEvent* event) override;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
@@ -65,11 +75,16 @@ class PoleZeroMap : public QWidget {
   explicit PoleZeroMap(QWidget* parent = nullptr);
   ~PoleZeroMap() override;
   /// Adds nothing for empty vectors; `name` labels the legend.
+  /// @throws std::invalid_argument for fewer pole or zero lists than names.
   void setModels(const std::vector<std::string>& names,
                  const std::vector<std::vector<std::complex<double>>>& poles,
                  const std::vector<std::vector<std::complex<double>>>& zeros);
   /// Poles drawn (all models).
   int poleCount() const;
+
+ protected:
+  void resizeEvent(QResizeEvent* event) override;  // keeps equal scales on both axes
+  void showEvent(QShowEvent* event) override;
 
  private:
   struct Impl;

@@ -200,7 +200,7 @@ IdentificationWizard::IdentificationWizard(WizardRig rig, QWidget* parent)
   setPage(RunPageId, new IdentificationRunPage(this));
   setPage(ResultPageId, new IdentificationResultPage(this));
   setStartId(SettingsPageId);
-  resize(1200, 740);
+  resize(1240, 720);
 
   // The result's tabs, filled by showResult().
   auto tab = [this](const QString& title, QWidget* left, QWidget* right, QLabel** summary) {

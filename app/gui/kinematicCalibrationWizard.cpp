@@ -230,7 +230,7 @@ class KinematicResultPage : public QWizardPage {
     layout->addWidget(w->table_);
     auto* lower = new QHBoxLayout;
     w->residualPlot_ = new widgets::CalibrationResidualPlot;
-    w->residualPlot_->setMinimumSize(480, 220);
+    w->residualPlot_->setMinimumSize(420, 160);
     lower->addWidget(w->residualPlot_, 3);
     w->condition_ = wrapped();
     w->condition_->setAlignment(Qt::AlignTop | Qt::AlignLeft);
@@ -284,7 +284,7 @@ KinematicCalibrationWizard::KinematicCalibrationWizard(WizardRig rig, QWidget* p
   setPage(RunPageId, new KinematicRunPage(this));
   setPage(ResultPageId, new KinematicResultPage(this));
   setStartId(SettingsPageId);
-  resize(1100, 700);
+  resize(1100, 720);
   poll_ = new QTimer(this);
   poll_->setInterval(100);
   connect(poll_, &QTimer::timeout, this, [this] { pollProgress(); });

@@ -135,6 +135,9 @@ TEST(IdentificationWizard, IdentifiesTheSimulatedRigAndShowsMeasuredBesideModelA
   wizard.resultTabs()->setCurrentIndex(2);
   QApplication::processEvents();
   wizard.grab().save(screenshotPath("identificationWizard_joint.png"));
+  // The page fits a 1366 x 768 screen (its layout did not grow the window).
+  EXPECT_LE(wizard.height(), 740);
+  EXPECT_LE(wizard.width(), 1366);
 
   // Save: a parameter set of kind model holding the ARX coefficients.
   ASSERT_TRUE(wizard.saveButton()->isEnabled());

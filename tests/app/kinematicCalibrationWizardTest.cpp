@@ -143,6 +143,9 @@ TEST(KinematicCalibrationWizard, ShowsTheSimulatedRigsTrueGeometryAndSavesIt) {
   ASSERT_EQ(wizard.currentId(), KinematicCalibrationWizard::ResultPageId);
   QApplication::processEvents();
   wizard.grab().save(screenshotPath("kinematicWizard_result.png"));
+  // The page fits a 1366 x 768 screen (its layout did not grow the window).
+  EXPECT_LE(wizard.height(), 740);
+  EXPECT_LE(wizard.width(), 1366);
   const QTableWidget& t = *wizard.resultTable();
   // The truth within target C4's tolerances (the rig's 12-bit LVDTs: quantisation of C4's size),
   // in mm and rad as shown.
@@ -233,6 +236,9 @@ TEST(KinematicCalibrationWizard, RefusesToSaveAFitWithROnlyFixedAndSaysWhy) {
   ASSERT_EQ(wizard.currentId(), KinematicCalibrationWizard::ResultPageId);
   QApplication::processEvents();
   wizard.grab().save(screenshotPath("kinematicWizard_refused.png"));
+  // The page fits a 1366 x 768 screen (its layout did not grow the window).
+  EXPECT_LE(wizard.height(), 740);
+  EXPECT_LE(wizard.width(), 1366);
   EXPECT_TRUE(wizard.verdictText().startsWith(QStringLiteral("Refused")))
       << wizard.verdictText().toStdString();
   EXPECT_TRUE(wizard.verdictText().contains(QStringLiteral("poorly determined")));

@@ -113,6 +113,9 @@ TEST(SensorCalibrationWizard, ShowsTheRigsSensorErrorsAndTrimAndSavesThem) {
   ASSERT_EQ(wizard.currentId(), SensorCalibrationWizard::ResultPageId);
   QApplication::processEvents();
   wizard.grab().save(screenshotPath("sensorWizard_result.png"));
+  // The page fits a 1366 x 768 screen (its layout did not grow the window).
+  EXPECT_LE(wizard.height(), 740);
+  EXPECT_LE(wizard.width(), 1366);
   const QTableWidget& t = *wizard.resultTable();
   ASSERT_EQ(t.rowCount(), 5);
   // Each within three of its own (shown) uncertainties of the truth.
