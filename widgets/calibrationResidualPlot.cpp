@@ -42,6 +42,7 @@ CalibrationResidualPlot::CalibrationResidualPlot(QWidget* parent)
   for (QwtPlotCurve** c : {&impl_->upper, &impl_->lower}) {
     *c = new QwtPlotCurve(QStringLiteral("+-3 sigma of the sensor noise"));
     (*c)->setPen(detail::stylePen(detail::seriesColor(1), 1.5, Qt::DashLine));
+    detail::showStyleInLegend(**c);
     (*c)->attach(impl_->plot);
   }
   impl_->lower->setItemAttribute(QwtPlotItem::Legend, false);
@@ -74,6 +75,7 @@ void CalibrationResidualPlot::setResiduals(const std::vector<double>& angleRad,
       QStringLiteral("+-3 sigma of the sensor noise (%1 um)").arg(band, 0, 'g', 3));
   impl_->upper->setVisible(noiseRms > 0.0);
   impl_->lower->setVisible(noiseRms > 0.0);
+  impl_->plot->updateLegend();
   // The band is part of the picture: the axis spans it as well as the residuals.
   double extent = band;
   for (double v : um) extent = std::max(extent, std::abs(v));

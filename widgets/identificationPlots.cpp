@@ -142,9 +142,9 @@ ResponseBodePlot::ResponseBodePlot(QWidget* parent)
   detail::applyThesisStyle(*impl_->coherence, "frequency [Hz]", "coherence", false);
   for (QwtPlot* p : {impl_->magnitude, impl_->phase, impl_->coherence}) {
     // Small enough for a wizard page on a 1366 x 768 screen (Qwt's own minimum is larger).
-    p->setMinimumSize(200, 80);
+    p->setMinimumSize(200, p == impl_->coherence ? 110 : 80);
     detail::setLogX(*p);
-    layout->addWidget(p, p == impl_->coherence ? 2 : 3);
+    layout->addWidget(p, 1);
   }
   impl_->coherence->setAxisScale(QwtPlot::yLeft, 0.0, 1.05);
   detail::alignLeftAxes({impl_->magnitude, impl_->phase, impl_->coherence});

@@ -204,14 +204,17 @@ IdentificationWizard::IdentificationWizard(WizardRig rig, QWidget* parent)
 
   // The result's tabs, filled by showResult().
   auto tab = [this](const QString& title, QWidget* left, QWidget* right, QLabel** summary) {
+    // The Bode panels take the page's height; the Nyquist or pole-zero map and the numbers share
+    // the right-hand column.
     auto* page = new QWidget;
-    auto* v = new QVBoxLayout(page);
-    auto* h = new QHBoxLayout;
+    auto* h = new QHBoxLayout(page);
     h->addWidget(left, 3);
-    h->addWidget(right, 2);
-    v->addLayout(h, 1);
+    auto* v = new QVBoxLayout;
+    v->addWidget(right, 1);
     *summary = wrapped();
+    (*summary)->setAlignment(Qt::AlignTop | Qt::AlignLeft);
     v->addWidget(*summary);
+    h->addLayout(v, 2);
     tabs_->addTab(page, title);
   };
   actuatorBode_ = new widgets::ResponseBodePlot;

@@ -178,8 +178,9 @@ IdentificationWizardOutcome runIdentificationWizard(
       o.realisations = static_cast<std::size_t>(settings.forceRealisations);
       const sim::ForceLoopIdentification f = sim::identifyForceLoop(config.actuator, o);
       IdentifiedLoop r;
-      r.title = "Force loop F_s / F_des (proportional, " + std::to_string(settings.forcePeakN) +
-                " N multisine)";
+      std::ostringstream title;
+      title << "Force loop F_s / F_des (proportional, " << settings.forcePeakN << " N multisine)";
+      r.title = title.str();
       r.measured = measuredResponse("measured T (H1)", f.measured, o.minCoherence);
       r.measuredLoop.name = "measured L = T / (1 - T)";
       r.measuredLoop.frequencyHz = f.loop.frequencyHz;
