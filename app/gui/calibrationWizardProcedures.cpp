@@ -189,6 +189,17 @@ KinematicWizardOutcome runKinematicWizard(const WizardRig& rig,
   } catch (const std::exception& e) {
     out.fitted = false;
     out.error = e.what();
+    // An abort has no reason of its own ("ended aborted: ; nothing was fitted").
+    for (std::size_t at = out.error.find(": ;"); at != std::string::npos;
+         at = out.error.find(": ;")) {
+      out.error.erase(at, 2);
+    }
+    // Say who ended it: the procedure's message has no reason of its own for an abort.
+    if (control.emergencyStopRequested()) {
+      out.error = "emergency stop by the operator: " + out.error;
+    } else if (control.abortRequested()) {
+      out.error = "cancelled by the operator: " + out.error;
+    }
   }
   return out;
 }
