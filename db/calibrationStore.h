@@ -36,6 +36,10 @@ struct Calibration {
   std::string settingsJson = "{}";  ///< the procedure's and the fit's settings, a JSON object
   std::string verdict;              ///< the fit's report (residual, condition, verdict)
   std::string createdAt;            ///< ISO 8601 (UTC); now when left empty on add()
+  /// The identified model behind the values, a JSON object, for export: e.g. "response" (a list
+  /// of {frequency_hz, gain_db, phase_deg, coherence}) or "arx" ({na, nb, nk, a, b, ...}).
+  /// "{}" for a calibration that has none.
+  std::string modelJson = "{}";
 
   /// The parameter of this name, or nullptr.
   const CalibratedParameter* find(const std::string& parameterName) const;

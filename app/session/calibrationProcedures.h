@@ -1,0 +1,231 @@
+#pragma once
+/// @file calibrationProcedures.h
+/// The session-level calibration and identification procedures (issue 13) that the command line
+/// (`rigbench-cli identify ...`, `rigbench-cli calibrate sensors ...`) and the workbench's wizards
+/// call, in the style of runKinematicCalibration (kinematicCalibrationRun.h): each takes a base
+/// experiment (controller with the calibration in use, loop rate, limits, backend), a rig backend
+/// and options, runs its excitation as one recorded run through ExperimentSession (supervisor,
+/// recording, events: a calibration run is a recorded run in the database), reads the recorded
+/// run back and fits. Progress is reported through ProcedureControl::progress and an atomic the
+/// GUI may poll; a cancel flag aborts the run at the next tick (the supervisor puts the rig in its
+/// safe state) and nothing is fitted or saved. docs/identification.md, docs/calibration.md.
+///
+/// Storing the result is a separate, explicit step (toCalibration + db::CalibrationStore::add):
+/// a procedure never saves a half-done result.
+///
+/// Setup code: allocates and blocks for the run; call from a worker thread in a GUI.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "app/session/experimentSession.h"
+#include "core/control/rigInterface.h"
+#include "core/diagnosis/spectralEstimates.h"
+#include "core/identification/arxModel.h"
+#include "core/identification/measuredResponse.h"
+#include "core/identification/sensorCalibration.h"
+#include "db/calibrationStore.h"
+#include "db/runTypes.h"
+#include "hw/experiment.h"
+
+namespace rigbench::app {
+
+/// Where a procedure is. Reported from the thread that runs the procedure and, during the
+/// recorded run, from the session's recorder pump thread (about every 0.1 s).
+struct ProcedureProgress {
+  std::string step;           ///< "checking", "running", "fitting", "done"
+  double fraction = 0.0;      ///< of the whole procedure, 0..1
+  double runTimeS = 0.0;      ///< s of the recorded run so far
+  double runDurationS = 0.0;  ///< s the recorded run lasts
+};
+
+/// Progress and cancel between a procedure and its caller. Every member may be left empty.
+struct ProcedureControl {
+  /// Called with each progress report (see ProcedureProgress for the threads); must not block.
+  std::function<void(const ProcedureProgress&)> progress;
+  /// Polled: the procedure stores its fraction (0..1) here as it goes, for a GUI timer.
+  std::atomic<double>* fraction = nullptr;
+  /// Set to true from any thread to cancel: the run is aborted at its next tick (outcome aborted,
+  /// recorded as such), nothing is fitted, and the procedure throws ProcedureCancelled.
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+/// Thrown when ProcedureControl::cancel was set. The aborted run stays in the database (status
+/// aborted) so that the log says what happened; no result exists to save.
+class ProcedureCancelled : public std::runtime_error {
+ public:
+  ProcedureCancelled(const std::string& what, db::RunId run)
+      : std::runtime_error(what), run_(run) {}
+  db::RunId run() const noexcept { return run_; }
+
+ private:
+  db::RunId run_;
+};
+
+/// What every procedure shares: how the run is recorded and how it is watched.
+/// session.databasePath must be set: the fit reads the recorded run back.
+struct ProcedureOptions {
+  SessionOptions session;
+  ProcedureControl control;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Joint and force loop: measured frequency responses (H1 with coherence, Welch averaging, FFTW)
+
+/// Joint identification: a logarithmic chirp on the desired angle about an operating angle, under
+/// the base experiment's controller; H1 of gamma / gamma_des over Hann-windowed Welch segments.
+struct JointIdentificationRunOptions {
+  double offsetRad = 0.3;             ///< operating angle; the arm is first moved there
+  double amplitudeRad = 0.05;         ///< chirp amplitude about it, > 0
+  double f0Hz = 0.25;                 ///< chirp start, > 0
+  double f1Hz = 8.0;                  ///< chirp end, > f0Hz, below half the loop rate
+  double chirpDurationS = 40.0;       ///< > 0
+  std::size_t segmentSamples = 4096;  ///< Welch segment at the loop rate (50 % overlap), >= 64
+  double minCoherence = 0.9;          ///< bins below are not used for bandwidth and margins
+  ProcedureOptions run;
+
+  bool isValid(std::string* error) const;
+};
+
+struct JointIdentificationRun {
+  SessionResult session;
+  diagnosis::FrequencyResponseEstimate measured;  ///< gamma / gamma_des
+  std::vector<double> frequencyHz;                ///< coherent bins within [f0Hz, f1Hz]
+  std::vector<double> deviationDb;       ///< 20 log10 |measured / design| at each (design: the PD
+                                         ///< ideal (Kp + Kd s) / (s^2 + Kd s + Kp) of the base law)
+  double worstDeviationUpTo4HzDb = 0.0;  ///< J11: <= 2 dB
+  double bandwidthHz = 0.0;              ///< measured -3 dB against the lowest coherent bin
+  double designBandwidthHz = 0.0;
+  identification::LoopFromClosedLoop loop;  ///< measured L = T / (1 - T) and its margins
+  double designPhaseMarginDeg = 0.0;
+  double designGainCrossoverHz = 0.0;
+};
+
+/// @throws std::invalid_argument for invalid options or experiment, no database path, a
+///   controller other than PD (the design curve is the PD ideal);
+///   ProcedureCancelled when cancelled; std::runtime_error when the run did not complete (the
+///   supervisor's reason; nothing was fitted), when a sensor is frozen ("lvdt1 read the same
+///   value for the whole run: a frozen sensor; nothing was fitted"), when the arm did not follow
+///   the excitation, or when too few bins are coherent.
+JointIdentificationRun runJointIdentification(const hw::Experiment& base, RigInterface& rig,
+                                              const JointIdentificationRunOptions& options);
+
+/// Force-loop identification in situ: a PRBS on the desired angle about an operating angle under
+/// the base controller excites the force set-points over the band; H1 of the sensed force F_s,i
+/// over the commanded F_des,i of each actuator (the analog force loop with the arm's motion
+/// as its load, not the locked piston).
+struct ForceLoopIdentificationRunOptions {
+  double offsetRad = 0.3;
+  double amplitudeRad = 0.01;  ///< PRBS level about the offset, > 0
+  double bitPeriodS = 0.002;   ///< PRBS bit, >= one loop period
+  int registerLength = 12;
+  std::uint32_t seed = 1;
+  double durationS = 20.0;            ///< > 0
+  std::size_t segmentSamples = 1024;  ///< Welch segment at the loop rate, >= 64
+  double maxHz = 300.0;               ///< upper end of the band used, below half the loop rate
+  double attenuationDb = 3.0;         ///< bandwidth definition (A4: 3 dB, A5: 6 dB)
+  double minCoherence = 0.9;
+  ProcedureOptions run;
+
+  bool isValid(std::string* error) const;
+};
+
+struct ForceLoopIdentificationRun {
+  SessionResult session;
+  diagnosis::FrequencyResponseEstimate measured[2];  ///< F_s,i / F_des,i
+  double bandwidthHz[2] = {0.0, 0.0};                ///< at attenuationDb
+  identification::LoopFromClosedLoop loop[2];        ///< L = T / (1 - T) and its margins
+  std::size_t coherentBins[2] = {0, 0};
+};
+
+/// @throws as runJointIdentification (a frozen load cell, too few coherent bins, ...).
+ForceLoopIdentificationRun runForceLoopIdentification(
+    const hw::Experiment& base, RigInterface& rig,
+    const ForceLoopIdentificationRunOptions& options);
+
+// ---------------------------------------------------------------------------------------------
+// Actuator with its piston locked (PRBS on the valve current, ARX) and sensor calibration
+
+/// Needs the valve current commanded directly and the piston locked, which only some backends
+/// offer (see docs/identification.md, "What the rig interface lacks"); the others are refused
+/// with a message that says so.
+struct ActuatorIdentificationRunOptions {
+  int actuator = 0;          ///< 0 or 1
+  double amplitudeA = 0.02;  ///< PRBS +-amplitude about the trim [A], > 0
+  int registerLength = 12;
+  std::uint32_t seed = 1;
+  double settleS = 0.2;
+  double durationS = 2.0;
+  std::vector<identification::ArxOrders> candidates;  ///< empty: the default search
+  ProcedureOptions run;
+
+  bool isValid(std::string* error) const;
+};
+
+struct ActuatorIdentificationRun {
+  db::RunId run = 0;  ///< the recorded run (0 when the backend records none)
+  identification::ArxOrderSelection selection;
+  diagnosis::FrequencyResponseEstimate measured;  ///< H1 of the same record (N/A)
+  double sampleTimeS = 0.0;
+  double openLoopBandwidthHz = 0.0;  ///< -3 dB of the chosen model against 2 Hz (A3)
+};
+
+/// @throws std::invalid_argument for invalid options; std::runtime_error when the backend cannot
+///   command a valve current with a locked piston (the message names the backend and what it
+///   lacks); ProcedureCancelled when cancelled.
+ActuatorIdentificationRun runActuatorIdentification(
+    const hw::Experiment& base, RigInterface& rig, const ActuatorIdentificationRunOptions& options);
+
+struct SensorCalibrationRunOptions {
+  int actuator = 0;                  ///< 0 or 1
+  double retractedLength = 0.0;      ///< m, piston extension at the retracted stop
+  double extendedLength = 0.05;      ///< m, at the extended stop
+  std::size_t samplesPerPose = 100;  ///< readings averaged per pose (the thesis: 100)
+  std::vector<double> testForcesN{-500.0, -250.0, 0.0, 250.0, 500.0};  ///< stiffness test
+  double holdS = 0.3;
+  std::vector<double> trimStepsA{-0.01, -0.005, 0.0, 0.005, 0.01};
+  ProcedureOptions run;
+
+  bool isValid(std::string* error) const;
+};
+
+struct SensorCalibrationRun {
+  db::RunId run = 0;  ///< the recorded run (0 when the backend records none)
+  identification::LvdtCalibration lvdt;
+  identification::Estimate forceOffset;  ///< N
+  identification::StiffnessEstimate stiffness;
+  identification::ValveTrim valveTrim;  ///< absolute trim current (A)
+  double trimInUseA = 0.0;
+  double residualBeforeN = 0.0;  ///< A14 residual with the trim in use
+  double residualAfterN = 0.0;   ///< with the fitted trim
+};
+
+/// @throws std::invalid_argument for invalid options; std::runtime_error when the backend cannot
+///   switch the supply pressure off or lock the piston (the message says so), when a sensor is
+///   frozen, or when a fit fails; ProcedureCancelled when cancelled.
+SensorCalibrationRun runSensorCalibration(const hw::Experiment& base, RigInterface& rig,
+                                          const SensorCalibrationRunOptions& options);
+
+// ---------------------------------------------------------------------------------------------
+// Storage: an identified model or a sensor calibration as a parameter set with provenance
+
+/// The result as a calibration to store (db::CalibrationStore::add): its values with their
+/// uncertainties, the source run, the procedure ("joint_identification",
+/// "force_loop_identification", "actuator_identification", "sensor_calibration"), its settings,
+/// the verdict, and the model (frequency response points, ARX coefficients) for export.
+db::Calibration toCalibration(const JointIdentificationRun& result,
+                              const JointIdentificationRunOptions& options, const std::string& rig);
+db::Calibration toCalibration(const ForceLoopIdentificationRun& result,
+                              const ForceLoopIdentificationRunOptions& options,
+                              const std::string& rig);
+db::Calibration toCalibration(const ActuatorIdentificationRun& result,
+                              const ActuatorIdentificationRunOptions& options,
+                              const std::string& rig);
+db::Calibration toCalibration(const SensorCalibrationRun& result,
+                              const SensorCalibrationRunOptions& options, const std::string& rig);
+
+}  // namespace rigbench::app
