@@ -61,10 +61,15 @@ nlohmann::json toJsonValue(const Calibration& c) {
                           {"std", p.standardDeviation},
                           {"fixed", p.fixed}});
   }
-  return {{"schema", kSchema},           {"rig", c.rig},
-          {"procedure", c.procedure},    {"parameters", parameters},
-          {"source_runs", c.sourceRuns}, {"settings", nlohmann::json::parse(c.settingsJson)},
-          {"verdict", c.verdict}};
+  nlohmann::json j = {
+      {"schema", kSchema},           {"rig", c.rig},
+      {"procedure", c.procedure},    {"parameters", parameters},
+      {"source_runs", c.sourceRuns}, {"settings", nlohmann::json::parse(c.settingsJson)},
+      {"verdict", c.verdict}};
+  // Only calibrations with a model carry the key: the content of the others is as before.
+  const nlohmann::json model = nlohmann::json::parse(c.modelJson);
+  if (!model.empty()) j["model"] = model;
+  return j;
 }
 
 Calibration fromParameterSet(const ParameterSet& set, const std::string& rigName) {
@@ -83,6 +88,7 @@ Calibration fromParameterSet(const ParameterSet& set, const std::string& rigName
   c.sourceRuns = j.at("source_runs").get<std::vector<RunId>>();
   c.settingsJson = j.at("settings").dump();
   if (j.contains("verdict")) c.verdict = j.at("verdict").get<std::string>();
+  if (j.contains("model")) c.modelJson = j.at("model").dump();
   return c;
 }
 
@@ -169,6 +175,13 @@ ParameterSetId CalibrationStore::add(const Calibration& calibration) {
   if (!settings.is_object()) {
     throw std::invalid_argument("calibration.settings: must be a JSON object");
   }
+  nlohmann::json model;
+  try {
+    model = nlohmann::json::parse(calibration.modelJson);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(std::string("calibration.model: not JSON: ") + e.what());
+  }
+  if (!model.is_object()) throw std::invalid_argument("calibration.model: must be a JSON object");
   for (RunId run : calibration.sourceRuns) {
     try {
       database_.run(run);

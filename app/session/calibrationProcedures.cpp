@@ -1,0 +1,673 @@
+#include "app/session/calibrationProcedures.h"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/common/validation.h"
+#include "core/lti/frequencyAnalysis.h"
+#include "core/lti/transferFunction.h"
+#include "db/runDatabase.h"
+#include "sim/identificationExperiments.h"
+#include "sim/jointSimulator.h"
+#include "sim/sensorCalibrationExperiments.h"
+#include "sim/simulatedRig.h"
+
+namespace rigbench::app {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+void report(const ProcedureControl& control, const std::string& step, double fraction,
+            double runTime = 0.0, double runDuration = 0.0) {
+  if (control.fraction != nullptr) control.fraction->store(fraction);
+  if (control.progress) control.progress({step, fraction, runTime, runDuration});
+}
+
+bool cancelled(const ProcedureControl& control) {
+  return control.cancel != nullptr && control.cancel->load();
+}
+
+// The recorded channels of one run, read back from the database.
+struct RecordedRun {
+  std::vector<double> gammaDes, gamma, f1Cmd, f2Cmd, lvdt1, lvdt2, fs1, fs2;
+};
+
+// Runs `experiment` as a recorded run with progress and cancel; throws unless it completed. The
+// fit share of the progress is the last 10 %.
+SessionResult recordedRun(const hw::Experiment& experiment, RigInterface& rig,
+                          const ProcedureOptions& options, const std::string& what) {
+  if (options.session.databasePath.empty()) {
+    throw std::invalid_argument(what + ": no run database given: the fit reads the recorded run");
+  }
+  std::string error;
+  if (!experiment.isValid(&error)) throw std::invalid_argument(error);
+  if (cancelled(options.control)) {
+    throw ProcedureCancelled(what + ": cancelled before the run started; nothing was run", 0);
+  }
+  report(options.control, "checking", 0.0, 0.0, experiment.loop.duration);
+  SessionOptions session = options.session;
+  if (std::find(session.tags.begin(), session.tags.end(), "calibration") == session.tags.end()) {
+    session.tags.push_back("calibration");
+  }
+  ExperimentSession* self = nullptr;
+  const ProcedureControl control = options.control;
+  const double duration = experiment.loop.duration;
+  const auto outer = options.session.progress;
+  session.progress = [&self, control, duration, outer](double t, std::uint64_t ticks) {
+    if (outer) outer(t, ticks);
+    // The pump thread forwards the abort to the loop: the run ends at its next tick.
+    if (cancelled(control) && self != nullptr) self->abort();
+    report(control, "running", 0.9 * std::clamp(t / duration, 0.0, 1.0), t, duration);
+  };
+  ExperimentSession runner(experiment, rig, session);
+  self = &runner;
+  SessionResult result = runner.run();
+  self = nullptr;
+  if (cancelled(options.control)) {
+    throw ProcedureCancelled(what + ": cancelled; the run (run " + std::to_string(result.run) +
+                                 ") was aborted and nothing was fitted",
+                             result.run);
+  }
+  if (result.result.outcome != hw::RunOutcome::Completed) {
+    std::string reason =
+        result.result.trip.tripped() ? hw::describe(result.result.trip) : result.result.warning;
+    if (result.result.trip.tripped() && result.result.trip.what == hw::TripReason::SensorFrozen) {
+      reason += " (a frozen sensor)";
+    }
+    throw std::runtime_error("the " + what + " run (run " + std::to_string(result.run) +
+                             ") ended " + hw::toString(result.result.outcome) + ": " + reason +
+                             "; nothing was fitted");
+  }
+  report(options.control, "fitting", 0.9, duration, duration);
+  return result;
+}
+
+RecordedRun readBack(const std::string& path, db::RunId run) {
+  db::DatabaseOptions readOnly;
+  readOnly.readOnly = true;
+  db::RunDatabase database(path, readOnly);
+  RecordedRun r;
+  r.gammaDes = database.readChannel(run, "gamma_des");
+  r.gamma = database.readChannel(run, "gamma");
+  r.f1Cmd = database.readChannel(run, "f1_cmd");
+  r.f2Cmd = database.readChannel(run, "f2_cmd");
+  r.lvdt1 = database.readChannel(run, "lvdt1");
+  r.lvdt2 = database.readChannel(run, "lvdt2");
+  r.fs1 = database.readChannel(run, "fs1");
+  r.fs2 = database.readChannel(run, "fs2");
+  return r;
+}
+
+// A sensor that read one value over a whole run that moved the joint is frozen (the supervisor
+// catches most while running; this catches one frozen from the first sample).
+void refuseFrozen(const RecordedRun& r, db::RunId run, const std::string& what) {
+  const std::pair<const char*, const std::vector<double>*> channels[] = {
+      {"lvdt1", &r.lvdt1}, {"lvdt2", &r.lvdt2}, {"fs1", &r.fs1}, {"fs2", &r.fs2}};
+  for (const auto& [name, values] : channels) {
+    double low = std::numeric_limits<double>::infinity();
+    double high = -low;
+    for (double v : *values) {
+      if (!std::isfinite(v)) continue;
+      low = std::min(low, v);
+      high = std::max(high, v);
+    }
+    if (!(high > low)) {
+      throw std::runtime_error("the " + what + " run (run " + std::to_string(run) + "): " + name +
+                               " read the same value for the whole run: a frozen sensor; "
+                               "nothing was fitted");
+    }
+  }
+}
+
+// The last `count` samples before the final `skipEnd` of `x`, minus `offset`.
+std::vector<double> window(const std::vector<double>& x, std::size_t count, std::size_t skipEnd,
+                           double offset) {
+  const std::size_t end = x.size() > skipEnd ? x.size() - skipEnd : 0;
+  const std::size_t begin = end > count ? end - count : 0;
+  std::vector<double> out;
+  out.reserve(end - begin);
+  for (std::size_t k = begin; k < end; ++k) out.push_back(x[k] - offset);
+  return out;
+}
+
+hw::Experiment excitationExperiment(const hw::Experiment& base, const std::string& name,
+                                    const hw::TrajectorySpec& trajectory, double duration) {
+  hw::Experiment e = base;
+  e.name = name;
+  e.trajectory = trajectory;
+  e.loop.duration = duration + base.checks.settleMargin;
+  e.loop.moveToStart = true;
+  return e;
+}
+
+nlohmann::json responseJson(const diagnosis::FrequencyResponseEstimate& e, double minHz,
+                            double maxHz) {
+  nlohmann::json list = nlohmann::json::array();
+  for (std::size_t k : identification::coherentBins(e, 0.0)) {
+    const double f = e.frequencyHz[k];
+    if (f < minHz || f > maxHz) continue;
+    list.push_back({{"frequency_hz", f},
+                    {"gain_db", 20.0 * std::log10(std::abs(e.response[k]))},
+                    {"phase_deg", std::arg(e.response[k]) * 180.0 / kPi},
+                    {"coherence", e.coherence[k]}});
+  }
+  return list;
+}
+
+// A figure as a stored parameter; a value that is not finite (no crossing) is left out.
+void addFigure(db::Calibration* c, const std::string& name, const std::string& unit, double value,
+               double deviation = 0.0) {
+  if (!std::isfinite(value)) return;
+  c->parameters.push_back({name, unit, value, std::isfinite(deviation) ? deviation : 0.0, false});
+}
+
+void requirePd(const hw::Experiment& base, const std::string& what) {
+  if (base.law.controller != ControllerKind::Pd) {
+    throw std::invalid_argument(what + ": the base experiment's controller is " +
+                                std::string(toString(base.law.controller)) +
+                                ": the design curve is the PD law's, use pd");
+  }
+}
+
+}  // namespace
+
+// ----------------------------------------------------------------------------------------------
+
+bool JointIdentificationRunOptions::isValid(std::string* error) const {
+  Validator v("JointIdentificationRunOptions");
+  v.finite("offsetRad", offsetRad);
+  v.positive("amplitudeRad", amplitudeRad);
+  v.positive("f0Hz", f0Hz);
+  v.require(f1Hz > f0Hz, "f1Hz", f1Hz, "must exceed f0Hz");
+  v.positive("chirpDurationS", chirpDurationS);
+  v.require(segmentSamples >= 64 && segmentSamples % 2 == 0, "segmentSamples",
+            static_cast<double>(segmentSamples), "must be even and >= 64");
+  v.inRange("minCoherence", minCoherence, 0.0, 1.0);
+  return v.report(error);
+}
+
+JointIdentificationRun runJointIdentification(const hw::Experiment& base, RigInterface& rig,
+                                              const JointIdentificationRunOptions& options) {
+  std::string error;
+  if (!options.isValid(&error)) throw std::invalid_argument(error);
+  requirePd(base, "joint identification");
+  const double rate = base.loop.rateHz;
+  if (!(options.f1Hz < 0.5 * rate)) {
+    throw std::invalid_argument(
+        "JointIdentificationRunOptions: f1Hz = " + std::to_string(options.f1Hz) +
+        ": must lie below half the loop " + "rate (" + std::to_string(0.5 * rate) + " Hz)");
+  }
+  hw::TrajectorySpec chirp;
+  chirp.kind = hw::TrajectoryKind::Chirp;
+  chirp.offset = options.offsetRad;
+  chirp.amplitude = options.amplitudeRad;
+  chirp.f0Hz = options.f0Hz;
+  chirp.f1Hz = options.f1Hz;
+  chirp.duration = options.chirpDurationS;
+  chirp.logarithmic = true;
+  const hw::Experiment experiment =
+      excitationExperiment(base,
+                           "joint identification (chirp " + std::to_string(options.f0Hz) + "-" +
+                               std::to_string(options.f1Hz) + " Hz)",
+                           chirp, options.chirpDurationS);
+
+  JointIdentificationRun out;
+  out.session = recordedRun(experiment, rig, options.run, "joint identification");
+  const RecordedRun r = readBack(options.run.session.databasePath, out.session.run);
+  refuseFrozen(r, out.session.run, "joint identification");
+
+  const auto count = static_cast<std::size_t>(std::llround(options.chirpDurationS * rate));
+  const auto settle = static_cast<std::size_t>(std::llround(base.checks.settleMargin * rate));
+  const std::vector<double> u = window(r.gammaDes, count, settle, options.offsetRad);
+  const std::vector<double> y = window(r.gamma, count, settle, options.offsetRad);
+  if (u.size() < 4 * options.segmentSamples) {
+    throw std::runtime_error("the joint identification run (run " +
+                             std::to_string(out.session.run) + ") holds " +
+                             std::to_string(u.size()) + " samples of the chirp: fewer than 4 " +
+                             "segments of " + std::to_string(options.segmentSamples));
+  }
+  diagnosis::WelchOptions welch;
+  welch.sampleRateHz = rate;
+  welch.segmentLength = options.segmentSamples;
+  out.measured = diagnosis::estimateFrequencyResponse(u, y, welch);
+
+  const double kp = base.law.pd.gains.kp;
+  const double kd = base.law.pd.gains.kd;
+  for (std::size_t k : identification::coherentBins(out.measured, options.minCoherence)) {
+    const double f = out.measured.frequencyHz[k];
+    if (f < options.f0Hz || f > options.f1Hz) continue;
+    const std::complex<double> s(0.0, 2.0 * kPi * f);
+    const std::complex<double> ideal = (kp + kd * s) / (s * s + kd * s + kp);
+    const double deviation = 20.0 * std::log10(std::abs(out.measured.response[k] / ideal));
+    out.frequencyHz.push_back(f);
+    out.deviationDb.push_back(deviation);
+    if (f <= 4.0) {
+      out.worstDeviationUpTo4HzDb = std::max(out.worstDeviationUpTo4HzDb, std::abs(deviation));
+    }
+  }
+  if (out.frequencyHz.size() < 4) {
+    throw std::runtime_error(
+        "the joint identification run (run " + std::to_string(out.session.run) + "): only " +
+        std::to_string(out.frequencyHz.size()) + " bins reach coherence " +
+        std::to_string(options.minCoherence) +
+        " (the arm did not follow the excitation, or the noise is too large); nothing was fitted");
+  }
+  out.bandwidthHz = identification::measuredBandwidthHz(out.measured, 3.0103, out.frequencyHz[0],
+                                                        options.minCoherence);
+  out.loop = identification::loopFromClosedLoop(out.measured, options.minCoherence);
+  const lti::TransferFunction loop({kp, kd}, {0.0, 0.0, 1.0});
+  out.designBandwidthHz = lti::closedLoopBandwidth(loop) / (2.0 * kPi);
+  const lti::Margins designed = lti::margins(loop);
+  out.designPhaseMarginDeg = designed.phaseMarginDeg;
+  out.designGainCrossoverHz = designed.gainCrossoverRadPerS / (2.0 * kPi);
+  report(options.run.control, "done", 1.0, experiment.loop.duration, experiment.loop.duration);
+  return out;
+}
+
+// ----------------------------------------------------------------------------------------------
+
+bool ForceLoopIdentificationRunOptions::isValid(std::string* error) const {
+  Validator v("ForceLoopIdentificationRunOptions");
+  v.finite("offsetRad", offsetRad);
+  v.positive("amplitudeRad", amplitudeRad);
+  v.positive("bitPeriodS", bitPeriodS);
+  v.inRange("registerLength", registerLength, 4, 20);
+  v.positive("durationS", durationS);
+  v.require(segmentSamples >= 64 && segmentSamples % 2 == 0, "segmentSamples",
+            static_cast<double>(segmentSamples), "must be even and >= 64");
+  v.positive("maxHz", maxHz);
+  v.positive("attenuationDb", attenuationDb);
+  v.inRange("minCoherence", minCoherence, 0.0, 1.0);
+  return v.report(error);
+}
+
+ForceLoopIdentificationRun runForceLoopIdentification(
+    const hw::Experiment& base, RigInterface& rig,
+    const ForceLoopIdentificationRunOptions& options) {
+  std::string error;
+  if (!options.isValid(&error)) throw std::invalid_argument(error);
+  const double rate = base.loop.rateHz;
+  if (!(options.maxHz < 0.5 * rate)) {
+    throw std::invalid_argument(
+        "ForceLoopIdentificationRunOptions: maxHz = " + std::to_string(options.maxHz) +
+        ": must lie below half the " + "loop rate (" + std::to_string(0.5 * rate) + " Hz)");
+  }
+  if (!(options.bitPeriodS * rate >= 1.0 - 1e-9)) {
+    throw std::invalid_argument(
+        "ForceLoopIdentificationRunOptions: bitPeriodS = " + std::to_string(options.bitPeriodS) +
+        " s: must be at least one loop period");
+  }
+  hw::TrajectorySpec prbs;
+  prbs.kind = hw::TrajectoryKind::Prbs;
+  prbs.offset = options.offsetRad;
+  prbs.amplitude = options.amplitudeRad;
+  prbs.bitPeriod = options.bitPeriodS;
+  prbs.registerLength = options.registerLength;
+  prbs.seed = options.seed;
+  prbs.duration = options.durationS;
+  const hw::Experiment experiment = excitationExperiment(
+      base, "force-loop identification (PRBS on the angle)", prbs, options.durationS);
+
+  ForceLoopIdentificationRun out;
+  out.session = recordedRun(experiment, rig, options.run, "force-loop identification");
+  const RecordedRun r = readBack(options.run.session.databasePath, out.session.run);
+  refuseFrozen(r, out.session.run, "force-loop identification");
+
+  const auto count = static_cast<std::size_t>(std::llround(options.durationS * rate));
+  const auto settle = static_cast<std::size_t>(std::llround(base.checks.settleMargin * rate));
+  diagnosis::WelchOptions welch;
+  welch.sampleRateHz = rate;
+  welch.segmentLength = options.segmentSamples;
+  const std::vector<double>* commands[2] = {&r.f1Cmd, &r.f2Cmd};
+  const std::vector<double>* forces[2] = {&r.fs1, &r.fs2};
+  for (int i = 0; i < 2; ++i) {
+    const std::vector<double> u = window(*commands[i], count, settle, 0.0);
+    const std::vector<double> y = window(*forces[i], count, settle, 0.0);
+    if (u.size() < 4 * options.segmentSamples) {
+      throw std::runtime_error("the force-loop identification run (run " +
+                               std::to_string(out.session.run) + ") holds too few samples");
+    }
+    diagnosis::FrequencyResponseEstimate e = diagnosis::estimateFrequencyResponse(u, y, welch);
+    // Keep the band up to maxHz: above it the PRBS has little power and the loop rate's
+    // hold shapes the record.
+    diagnosis::FrequencyResponseEstimate band;
+    band.resolutionHz = e.resolutionHz;
+    band.segments = e.segments;
+    for (std::size_t k = 0; k < e.frequencyHz.size(); ++k) {
+      if (e.frequencyHz[k] > options.maxHz) break;
+      band.frequencyHz.push_back(e.frequencyHz[k]);
+      band.response.push_back(e.response[k]);
+      band.coherence.push_back(e.coherence[k]);
+      band.inputDensity.push_back(e.inputDensity[k]);
+    }
+    out.measured[i] = band;
+    const std::vector<std::size_t> coherent =
+        identification::coherentBins(band, options.minCoherence);
+    out.coherentBins[i] = coherent.size();
+    if (coherent.size() < 4) {
+      throw std::runtime_error(
+          "the force-loop identification run (run " + std::to_string(out.session.run) +
+          "): actuator " + std::to_string(i + 1) + " has only " + std::to_string(coherent.size()) +
+          " bins at coherence " + std::to_string(options.minCoherence) + "; nothing was fitted");
+    }
+    out.bandwidthHz[i] = identification::measuredBandwidthHz(
+        band, options.attenuationDb, band.frequencyHz[coherent.front()], options.minCoherence);
+    out.loop[i] = identification::loopFromClosedLoop(band, options.minCoherence);
+  }
+  report(options.run.control, "done", 1.0, experiment.loop.duration, experiment.loop.duration);
+  return out;
+}
+
+// ----------------------------------------------------------------------------------------------
+// Actuator and sensors: these need the valve current commanded directly, the piston locked and
+// the supply pressure switched off, which RigInterface does not offer. The simulated rig runs
+// them on its own actuator model (not as a recorded run); the other backends are refused.
+
+namespace {
+
+sim::SimulatedRig& simulatedRigOrRefuse(RigInterface& rig, const std::string& what,
+                                        const std::string& needs) {
+  auto* simulated = dynamic_cast<sim::SimulatedRig*>(&rig);
+  if (simulated == nullptr) {
+    throw std::runtime_error(what + " needs " + needs + ", which the '" + rig.name() +
+                             "' backend's interface does not offer (docs/identification.md, "
+                             "\"What the rig interface lacks\"); only the simulated rig runs it");
+  }
+  return *simulated;
+}
+
+int checkedActuator(int actuator, const char* where) {
+  if (actuator != 0 && actuator != 1) {
+    throw std::invalid_argument(std::string(where) + ": actuator = " + std::to_string(actuator) +
+                                ": must be 0 or 1");
+  }
+  return actuator;
+}
+
+}  // namespace
+
+bool ActuatorIdentificationRunOptions::isValid(std::string* error) const {
+  Validator v("ActuatorIdentificationRunOptions");
+  v.require(actuator == 0 || actuator == 1, "actuator", actuator, "must be 0 or 1");
+  v.positive("amplitudeA", amplitudeA);
+  v.inRange("registerLength", registerLength, 4, 20);
+  v.nonNegative("settleS", settleS);
+  v.positive("durationS", durationS);
+  return v.report(error);
+}
+
+ActuatorIdentificationRun runActuatorIdentification(
+    const hw::Experiment& base, RigInterface& rig,
+    const ActuatorIdentificationRunOptions& options) {
+  (void)base;
+  std::string error;
+  if (!options.isValid(&error)) throw std::invalid_argument(error);
+  const int index = checkedActuator(options.actuator, "ActuatorIdentificationRunOptions");
+  sim::SimulatedRig& simulated = simulatedRigOrRefuse(
+      rig, "the locked-actuator identification",
+      "the valve current commanded directly (a PRBS about the trim) with the piston locked");
+  if (cancelled(options.run.control)) {
+    throw ProcedureCancelled("actuator identification: cancelled before it started", 0);
+  }
+  report(options.run.control, "running", 0.0);
+  sim::ActuatorIdentificationOptions o;
+  o.amplitudeA = options.amplitudeA;
+  o.registerLength = options.registerLength;
+  o.seed = options.seed;
+  o.settleS = options.settleS;
+  o.durationS = options.durationS;
+  o.candidates = options.candidates;
+  const sim::ActuatorIdentification a = sim::identifyLockedActuator(
+      sim::jointActuatorConfig(simulated.simulator().config(), index), o);
+  if (cancelled(options.run.control)) {
+    throw ProcedureCancelled("actuator identification: cancelled; nothing is kept", 0);
+  }
+  ActuatorIdentificationRun out;
+  out.selection = a.selection;
+  out.measured = a.measured;
+  out.sampleTimeS = a.sampleTime;
+  out.openLoopBandwidthHz = a.openLoopBandwidthHz;
+  report(options.run.control, "done", 1.0);
+  return out;
+}
+
+bool SensorCalibrationRunOptions::isValid(std::string* error) const {
+  Validator v("SensorCalibrationRunOptions");
+  v.require(actuator == 0 || actuator == 1, "actuator", actuator, "must be 0 or 1");
+  std::string inner;
+  sim::SensorCalibrationOptions o;
+  o.retractedLength = retractedLength;
+  o.extendedLength = extendedLength;
+  o.samplesPerPose = samplesPerPose;
+  o.testForcesN = testForcesN;
+  o.holdS = holdS;
+  o.trimStepsA = trimStepsA;
+  const bool ok = v.report(error);
+  if (!o.isValid(&inner)) {
+    if (error != nullptr) *error = (ok ? "" : *error + "; ") + inner;
+    return false;
+  }
+  return ok;
+}
+
+SensorCalibrationRun runSensorCalibration(const hw::Experiment& base, RigInterface& rig,
+                                          const SensorCalibrationRunOptions& options) {
+  (void)base;
+  std::string error;
+  if (!options.isValid(&error)) throw std::invalid_argument(error);
+  const int index = checkedActuator(options.actuator, "SensorCalibrationRunOptions");
+  sim::SimulatedRig& simulated = simulatedRigOrRefuse(
+      rig, "the sensor calibration",
+      "the supply pressure switched off, the piston held at its stroke ends and locked, and the "
+      "valve current commanded directly");
+  if (cancelled(options.run.control)) {
+    throw ProcedureCancelled("sensor calibration: cancelled before it started", 0);
+  }
+  report(options.run.control, "running", 0.0);
+  const sim::JointSimulatorConfig& joint = simulated.simulator().config();
+  // The rig's sensor chain: the simulator's sensor errors of this actuator (when switched on).
+  sim::SensorErrors errors;
+  const sim::SensorErrorConfig& e = joint.effects.sensorErrors;
+  if (e.enabled) {
+    const auto i = static_cast<std::size_t>(index);
+    if (e.forceGain[i] != 1.0) {
+      throw std::runtime_error(
+          "the sensor calibration finds the load cell's offset, not its gain "
+          "(the simulated rig's force gain error is " +
+          std::to_string(e.forceGain[i]) + "): switch that error off");
+    }
+    errors.lvdtGain = e.lvdtGain[i];
+    errors.lvdtOffset = e.lvdtOffset[i];
+    errors.forceOffset = e.forceOffset[i];
+  }
+  sim::SensorCalibrationOptions o;
+  o.retractedLength = options.retractedLength;
+  o.extendedLength = options.extendedLength;
+  o.samplesPerPose = options.samplesPerPose;
+  o.testForcesN = options.testForcesN;
+  o.holdS = options.holdS;
+  o.trimStepsA = options.trimStepsA;
+  const sim::SensorCalibrationResult c =
+      sim::calibrateSensors(sim::jointActuatorConfig(joint, index), errors, o);
+  if (cancelled(options.run.control)) {
+    throw ProcedureCancelled("sensor calibration: cancelled; nothing is kept", 0);
+  }
+  SensorCalibrationRun out;
+  out.lvdt = c.lvdt;
+  out.forceOffset = c.forceOffset;
+  out.stiffness = c.stiffness;
+  out.valveTrim = c.valveTrim;
+  out.trimInUseA = c.trimInUseA;
+  out.residualBeforeN = c.residualBeforeN;
+  out.residualAfterN = c.residualAfterN;
+  report(options.run.control, "done", 1.0);
+  return out;
+}
+
+// ----------------------------------------------------------------------------------------------
+
+db::Calibration toCalibration(const JointIdentificationRun& result,
+                              const JointIdentificationRunOptions& options,
+                              const std::string& rig) {
+  db::Calibration c;
+  c.rig = rig;
+  c.procedure = "joint_identification";
+  c.name = "joint identification";
+  if (result.session.run != 0) c.sourceRuns.push_back(result.session.run);
+  addFigure(&c, "bandwidth", "Hz", result.bandwidthHz);
+  addFigure(&c, "design_bandwidth", "Hz", result.designBandwidthHz);
+  addFigure(&c, "gain_crossover", "Hz", result.loop.margins.gainCrossoverHz);
+  addFigure(&c, "phase_margin", "deg", result.loop.margins.phaseMarginDeg);
+  addFigure(&c, "gain_margin", "dB", result.loop.margins.gainMarginDb);
+  addFigure(&c, "design_phase_margin", "deg", result.designPhaseMarginDeg);
+  addFigure(&c, "worst_deviation_up_to_4hz", "dB", result.worstDeviationUpTo4HzDb);
+  c.settingsJson = nlohmann::json{{"excitation", "log chirp on gamma_des"},
+                                  {"offset_rad", options.offsetRad},
+                                  {"amplitude_rad", options.amplitudeRad},
+                                  {"f0_hz", options.f0Hz},
+                                  {"f1_hz", options.f1Hz},
+                                  {"chirp_duration_s", options.chirpDurationS},
+                                  {"segment_samples", options.segmentSamples},
+                                  {"min_coherence", options.minCoherence},
+                                  {"estimator", "H1, Welch, Hann, 50 % overlap"}}
+                       .dump();
+  std::ostringstream verdict;
+  verdict << result.frequencyHz.size() << " coherent bins; worst gain deviation from the PD ideal "
+          << "up to 4 Hz " << result.worstDeviationUpTo4HzDb << " dB (J11: <= 2 dB)";
+  c.verdict = verdict.str();
+  c.modelJson = nlohmann::json{
+      {"response", responseJson(result.measured, options.f0Hz, options.f1Hz)},
+      {"output", "gamma"},
+      {"input",
+       "gamma_des"}}.dump();
+  return c;
+}
+
+db::Calibration toCalibration(const ForceLoopIdentificationRun& result,
+                              const ForceLoopIdentificationRunOptions& options,
+                              const std::string& rig) {
+  db::Calibration c;
+  c.rig = rig;
+  c.procedure = "force_loop_identification";
+  c.name = "force-loop identification";
+  if (result.session.run != 0) c.sourceRuns.push_back(result.session.run);
+  nlohmann::json responses = nlohmann::json::array();
+  for (int i = 0; i < 2; ++i) {
+    const std::string a = "actuator" + std::to_string(i + 1) + "_";
+    addFigure(&c, a + "bandwidth", "Hz", result.bandwidthHz[i]);
+    addFigure(&c, a + "gain_crossover", "Hz", result.loop[i].margins.gainCrossoverHz);
+    addFigure(&c, a + "phase_margin", "deg", result.loop[i].margins.phaseMarginDeg);
+    addFigure(&c, a + "gain_margin", "dB", result.loop[i].margins.gainMarginDb);
+    responses.push_back(responseJson(result.measured[i], 0.0, options.maxHz));
+  }
+  c.settingsJson = nlohmann::json{{"excitation", "PRBS on gamma_des"},
+                                  {"offset_rad", options.offsetRad},
+                                  {"amplitude_rad", options.amplitudeRad},
+                                  {"bit_period_s", options.bitPeriodS},
+                                  {"register_length", options.registerLength},
+                                  {"seed", options.seed},
+                                  {"duration_s", options.durationS},
+                                  {"segment_samples", options.segmentSamples},
+                                  {"max_hz", options.maxHz},
+                                  {"attenuation_db", options.attenuationDb},
+                                  {"min_coherence", options.minCoherence}}
+                       .dump();
+  c.verdict = "in situ F_s / F_des of each actuator; " + std::to_string(result.coherentBins[0]) +
+              " and " + std::to_string(result.coherentBins[1]) + " coherent bins";
+  c.modelJson = nlohmann::json{
+      {"response", responses[0]},
+      {"response_actuator2", responses[1]},
+      {"output", "fs1"},
+      {"input",
+       "f1_cmd"}}.dump();
+  return c;
+}
+
+db::Calibration toCalibration(const ActuatorIdentificationRun& result,
+                              const ActuatorIdentificationRunOptions& options,
+                              const std::string& rig) {
+  db::Calibration c;
+  c.rig = rig;
+  c.procedure = "actuator_identification";
+  c.name = "locked actuator " + std::to_string(options.actuator + 1) + " ARX";
+  if (result.run != 0) c.sourceRuns.push_back(result.run);
+  const identification::ArxFit& chosen = result.selection.chosen;
+  const identification::ArxModel& m = chosen.model;
+  addFigure(&c, "na", "", m.orders.na);
+  addFigure(&c, "nb", "", m.orders.nb);
+  addFigure(&c, "nk", "", m.orders.nk);
+  addFigure(&c, "fit_estimation", "%", chosen.fitPercent);
+  addFigure(&c, "fit_held_out", "%", result.selection.validationFitPercent);
+  addFigure(&c, "static_gain", "N/A", m.staticGain());
+  addFigure(&c, "open_loop_bandwidth", "Hz", result.openLoopBandwidthHz);
+  c.settingsJson = nlohmann::json{{"excitation", "PRBS on the valve current, piston locked"},
+                                  {"actuator", options.actuator + 1},
+                                  {"amplitude_a", options.amplitudeA},
+                                  {"register_length", options.registerLength},
+                                  {"seed", options.seed},
+                                  {"settle_s", options.settleS},
+                                  {"duration_s", options.durationS},
+                                  {"sample_time_s", result.sampleTimeS}}
+                       .dump();
+  c.verdict = "ARX(" + std::to_string(m.orders.na) + ", " + std::to_string(m.orders.nb) + ", " +
+              std::to_string(m.orders.nk) + "), held-out fit " +
+              std::to_string(result.selection.validationFitPercent) + " %";
+  nlohmann::json poles = nlohmann::json::array();
+  for (const auto& p : m.poles()) poles.push_back({p.real(), p.imag()});
+  nlohmann::json zeros = nlohmann::json::array();
+  for (const auto& z : m.zeros()) zeros.push_back({z.real(), z.imag()});
+  c.modelJson = nlohmann::json{{"arx",
+                                {{"na", m.orders.na},
+                                 {"nb", m.orders.nb},
+                                 {"nk", m.orders.nk},
+                                 {"sample_time_s", result.sampleTimeS},
+                                 {"a", m.a},
+                                 {"b", m.b},
+                                 {"parameter_std", chosen.parameterStdDev},
+                                 {"fpe", chosen.finalPredictionError},
+                                 {"aic", chosen.aic},
+                                 {"poles", poles},
+                                 {"zeros", zeros},
+                                 {"input", "valve current [A]"},
+                                 {"output", "sensed force [N]"}}},
+                               {"response", responseJson(result.measured, 0.0, 500.0)}}
+                    .dump();
+  return c;
+}
+
+db::Calibration toCalibration(const SensorCalibrationRun& result,
+                              const SensorCalibrationRunOptions& options, const std::string& rig) {
+  db::Calibration c;
+  c.rig = rig;
+  c.procedure = "sensor_calibration";
+  c.name = "sensors of actuator " + std::to_string(options.actuator + 1);
+  if (result.run != 0) c.sourceRuns.push_back(result.run);
+  addFigure(&c, "lvdt_gain", "", result.lvdt.gain.value, result.lvdt.gain.uncertainty);
+  addFigure(&c, "lvdt_offset", "m", result.lvdt.offset.value, result.lvdt.offset.uncertainty);
+  addFigure(&c, "force_offset", "N", result.forceOffset.value, result.forceOffset.uncertainty);
+  addFigure(&c, "load_cell_stiffness", "N/m", result.stiffness.stiffness.value,
+            result.stiffness.stiffness.uncertainty);
+  addFigure(&c, "valve_current_offset", "A", result.valveTrim.currentOffset.value,
+            result.valveTrim.currentOffset.uncertainty);
+  c.settingsJson = nlohmann::json{{"actuator", options.actuator + 1},
+                                  {"retracted_length_m", options.retractedLength},
+                                  {"extended_length_m", options.extendedLength},
+                                  {"samples_per_pose", options.samplesPerPose},
+                                  {"test_forces_n", options.testForcesN},
+                                  {"hold_s", options.holdS},
+                                  {"trim_steps_a", options.trimStepsA}}
+                       .dump();
+  std::ostringstream verdict;
+  verdict << "A14 residual " << result.residualBeforeN << " N with the trim in use ("
+          << result.trimInUseA << " A), " << result.residualAfterN << " N with the fitted trim";
+  c.verdict = verdict.str();
+  return c;
+}
+
+}  // namespace rigbench::app

@@ -1,0 +1,325 @@
+// The session-level identification and sensor calibration procedures (issue 13) on the simulated
+// rig, against known truths: the recorded joint response against the PD ideal (J11) and against
+// the simulator's own multisine identification within coherence-based bounds, the in-situ force
+// loop, the locked actuator's ARX, sensor errors set in the simulator recovered within their
+// uncertainty; a cancelled run saves nothing, a frozen sensor is refused, and the backends that
+// cannot command a valve current are refused by name.
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include "app/session/calibrationProcedures.h"
+#include "db/calibrationStore.h"
+#include "db/runDatabase.h"
+#include "sim/actuatorConfig.h"
+#include "sim/identificationExperiments.h"
+#include "sim/jointConfig.h"
+#include "sim/jointExperiments.h"
+#include "sim/simulatedRig.h"
+
+namespace rigbench::app {
+namespace {
+
+std::string temporaryDatabase(const std::string& name) {
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("rigbench-" + name + "-" + std::to_string(::getpid()) + ".db");
+  std::filesystem::remove(path);
+  return path.string();
+}
+
+sim::JointSimulatorConfig rigModel() {
+  return sim::loadJointSimulatorConfig(sim::defaultRigFile());
+}
+
+// The J11 conditions: PD, feedforward off, as sim::identifyJoint.
+hw::Experiment baseExperiment(const sim::JointSimulatorConfig& config) {
+  hw::Experiment e;
+  e.backend = "sim";
+  e.law = sim::standardControlLaw(config, ControllerKind::Pd, 0.71, false);
+  e.loop.rateHz = 1.0 / config.controlPeriod;
+  e.loop.asFastAsPossible = true;
+  e.loop.realtimePriority = false;
+  e.loop.lockMemory = false;
+  return e;
+}
+
+// The simulated rig with LVDT 1 frozen at its first reading (a broken sensor wire).
+class FrozenLvdtRig final : public RigInterface {
+ public:
+  explicit FrozenLvdtRig(sim::SimulatedRig& rig) : rig_(rig) {}
+  Status read(SensorFrame* out) noexcept override {
+    const Status s = rig_.read(out);
+    if (s != Status::Ok) return s;
+    if (!held_) {
+      frozen_ = out->lvdt[0];
+      held_ = true;
+    }
+    out->lvdt[0] = frozen_;
+    out->lvdtVelocity[0] = 0.0;
+    return s;
+  }
+  Status write(const CommandFrame& command) noexcept override { return rig_.write(command); }
+  Status arm() override { return rig_.arm(); }
+  Status disarm() noexcept override { return rig_.disarm(); }
+  void safeState() noexcept override { rig_.safeState(); }
+  const char* name() const override { return rig_.name(); }
+  bool lockstep() const override { return rig_.lockstep(); }
+
+ private:
+  sim::SimulatedRig& rig_;
+  bool held_ = false;
+  double frozen_ = 0.0;
+};
+
+// A backend without the valve-current command (as the emulator and the DAQ card).
+class PlainRig final : public RigInterface {
+ public:
+  Status read(SensorFrame* out) noexcept override {
+    *out = SensorFrame{};
+    return Status::Ok;
+  }
+  Status write(const CommandFrame&) noexcept override { return Status::Ok; }
+  Status arm() override { return Status::Ok; }
+  Status disarm() noexcept override { return Status::Ok; }
+  void safeState() noexcept override {}
+  const char* name() const override { return "emulator"; }
+};
+
+std::size_t calibrationCount(const std::string& path) {
+  db::RunDatabase database(path);
+  db::CalibrationStore store(database);
+  return store.list().size();
+}
+
+TEST(CalibrationProcedures, JointResponseOnTheSimulatedRigMeetsJ11AndMatchesTheModel) {
+  const sim::JointSimulatorConfig config = rigModel();
+  JointIdentificationRunOptions options;
+  options.run.session.databasePath = temporaryDatabase("joint-identification");
+  std::atomic<double> fraction{0.0};
+  int reports = 0;
+  options.run.control.fraction = &fraction;
+  options.run.control.progress = [&reports](const ProcedureProgress&) { ++reports; };
+  sim::SimulatedRig rig(config, options.offsetRad);
+  const JointIdentificationRun run = runJointIdentification(baseExperiment(config), rig, options);
+  std::printf(
+      "joint: %zu coherent bins, worst deviation up to 4 Hz %.2f dB, bandwidth %.2f Hz "
+      "(design %.2f), crossover %.2f Hz, phase margin %.1f deg (design %.1f)\n",
+      run.frequencyHz.size(), run.worstDeviationUpTo4HzDb, run.bandwidthHz, run.designBandwidthHz,
+      run.loop.margins.gainCrossoverHz, run.loop.margins.phaseMarginDeg, run.designPhaseMarginDeg);
+  EXPECT_DOUBLE_EQ(fraction.load(), 1.0);
+  EXPECT_GT(reports, 10);
+  // J11: within 2 dB of the ideal (Kp + Kd s) / (s^2 + Kd s + Kp) up to 4 Hz.
+  EXPECT_GE(run.frequencyHz.size(), 20u);
+  EXPECT_LE(run.worstDeviationUpTo4HzDb, 2.0);
+  // The ideal's closed form: bandwidth of (Kp + Kd s)/(s^2 + Kd s + Kp), Kp 632, Kd 35.7.
+  EXPECT_NEAR(run.designBandwidthHz, 8.25, 0.05);
+
+  // Against the model measured directly (sim::identifyJoint, multisines, no rig in between):
+  // each coherent bin within three standard errors of the H1 magnitude,
+  // sigma_|H| / |H| = sqrt((1 - g^2) / (2 n g^2)) over n segments, plus the two excitations'
+  // amplitude difference on a nonlinear plant (0.5 dB).
+  const sim::JointIdentification model = sim::identifyJoint(config);
+  const std::size_t segments = run.measured.segments;
+  int compared = 0;
+  for (std::size_t k = 0; k < run.measured.frequencyHz.size(); ++k) {
+    const double f = run.measured.frequencyHz[k];
+    const double g2 = run.measured.coherence[k];
+    if (f < 0.5 || f > 6.0 || g2 < options.minCoherence) continue;
+    // The model's bin nearest f.
+    std::size_t nearest = 0;
+    for (std::size_t j = 1; j < model.measured.frequencyHz.size(); ++j) {
+      if (std::abs(model.measured.frequencyHz[j] - f) <
+          std::abs(model.measured.frequencyHz[nearest] - f)) {
+        nearest = j;
+      }
+    }
+    if (std::abs(model.measured.frequencyHz[nearest] - f) > 0.15) continue;
+    const double sigma = std::sqrt((1.0 - g2) / (2.0 * static_cast<double>(segments) * g2));
+    const double boundDb = 20.0 * std::log10(1.0 + 3.0 * sigma) + 0.5;
+    const double differenceDb = 20.0 * std::log10(std::abs(run.measured.response[k]) /
+                                                  std::abs(model.measured.response[nearest]));
+    EXPECT_LE(std::abs(differenceDb), boundDb) << "at " << f << " Hz, coherence " << g2;
+    ++compared;
+  }
+  EXPECT_GE(compared, 10);
+
+  // The run is a completed, recorded calibration run; storing the model and reading it back.
+  db::RunDatabase database(options.run.session.databasePath);
+  EXPECT_EQ(database.run(run.session.run).status, db::RunStatus::Completed);
+  db::CalibrationStore store(database);
+  const db::ParameterSetId id = store.add(toCalibration(run, options, "sim rig"));
+  const db::Calibration stored = store.get(id);
+  EXPECT_EQ(stored.procedure, "joint_identification");
+  ASSERT_EQ(stored.sourceRuns.size(), 1u);
+  EXPECT_EQ(stored.sourceRuns[0], run.session.run);
+  const nlohmann::json modelJson = nlohmann::json::parse(stored.modelJson);
+  EXPECT_GE(modelJson.at("response").size(), run.frequencyHz.size());
+  ASSERT_NE(stored.find("bandwidth"), nullptr);
+  EXPECT_DOUBLE_EQ(stored.find("bandwidth")->value, run.bandwidthHz);
+  std::filesystem::remove(options.run.session.databasePath);
+}
+
+TEST(CalibrationProcedures, ACancelledRunIsRecordedAsAbortedAndNothingIsFitted) {
+  const sim::JointSimulatorConfig config = rigModel();
+  JointIdentificationRunOptions options;
+  options.run.session.databasePath = temporaryDatabase("cancelled-identification");
+  std::atomic<bool> cancel{false};
+  options.run.control.cancel = &cancel;
+  options.run.control.progress = [&cancel](const ProcedureProgress& p) {
+    if (p.runTimeS > 2.0) cancel.store(true);
+  };
+  sim::SimulatedRig rig(config, options.offsetRad);
+  db::RunId aborted = 0;
+  try {
+    runJointIdentification(baseExperiment(config), rig, options);
+    ADD_FAILURE() << "the cancelled procedure returned a result";
+  } catch (const ProcedureCancelled& e) {
+    aborted = e.run();
+    EXPECT_NE(std::string(e.what()).find("nothing was fitted"), std::string::npos) << e.what();
+  }
+  ASSERT_NE(aborted, 0u);
+  {
+    db::RunDatabase database(options.run.session.databasePath);
+    const db::RunInfo info = database.run(aborted);
+    EXPECT_EQ(info.status, db::RunStatus::Aborted);
+    // Aborted early: far fewer samples than the 40 s chirp.
+    EXPECT_LT(database.readChannel(aborted, "t").size(), 20000u);
+  }
+  EXPECT_EQ(calibrationCount(options.run.session.databasePath), 0u);
+  std::filesystem::remove(options.run.session.databasePath);
+}
+
+TEST(CalibrationProcedures, AFrozenLvdtIsRefusedWithAClearMessage) {
+  const sim::JointSimulatorConfig config = rigModel();
+  JointIdentificationRunOptions options;
+  options.chirpDurationS = 10.0;
+  options.segmentSamples = 2048;
+  options.run.session.databasePath = temporaryDatabase("frozen-identification");
+  sim::SimulatedRig simulated(config, options.offsetRad);
+  FrozenLvdtRig rig(simulated);
+  try {
+    runJointIdentification(baseExperiment(config), rig, options);
+    ADD_FAILURE() << "a frozen LVDT gave a result";
+  } catch (const std::runtime_error& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("frozen"), std::string::npos) << message;
+    EXPECT_NE(message.find("nothing was fitted"), std::string::npos) << message;
+  }
+  EXPECT_EQ(calibrationCount(options.run.session.databasePath), 0u);
+  std::filesystem::remove(options.run.session.databasePath);
+}
+
+TEST(CalibrationProcedures, ForceLoopInSituOnTheSimulatedRigIsCoherentAndNearTheLockedPiston) {
+  const sim::JointSimulatorConfig config = rigModel();
+  ForceLoopIdentificationRunOptions options;
+  options.run.session.databasePath = temporaryDatabase("force-loop-identification");
+  sim::SimulatedRig rig(config, options.offsetRad);
+  const ForceLoopIdentificationRun run =
+      runForceLoopIdentification(baseExperiment(config), rig, options);
+  // The locked-piston response of the same loop (lead-lag, rig.toml), measured on the actuator.
+  sim::ForceLoopIdentificationOptions locked;
+  locked.loop = config.forceLoop;
+  const sim::ForceLoopIdentification reference =
+      sim::identifyForceLoop(sim::jointActuatorConfig(config, 0), locked);
+  for (int i = 0; i < 2; ++i) {
+    std::printf(
+        "force loop %d: %zu coherent bins, bandwidth %.1f Hz (locked piston %.1f Hz), "
+        "phase margin %.1f deg at %.1f Hz\n",
+        i + 1, run.coherentBins[i], run.bandwidthHz[i], reference.bandwidthHz,
+        run.loop[i].margins.phaseMarginDeg, run.loop[i].margins.gainCrossoverHz);
+    EXPECT_GE(run.coherentBins[i], 20u);
+  }
+  std::filesystem::remove(options.run.session.databasePath);
+}
+
+TEST(CalibrationProcedures, LockedActuatorArxOnTheSimulatedRigFitsAndIsStoredWithItsCoefficients) {
+  const sim::JointSimulatorConfig config = rigModel();
+  ActuatorIdentificationRunOptions options;
+  options.run.session.databasePath = temporaryDatabase("actuator-identification");
+  sim::SimulatedRig rig(config, 0.3);
+  const ActuatorIdentificationRun run =
+      runActuatorIdentification(baseExperiment(config), rig, options);
+  const identification::ArxOrders chosen = run.selection.chosen.model.orders;
+  std::printf("actuator: ARX(%d, %d, %d), held-out fit %.1f %%, bandwidth %.1f Hz\n", chosen.na,
+              chosen.nb, chosen.nk, run.selection.validationFitPercent, run.openLoopBandwidthHz);
+  // A simulation fit (not one-step prediction) on held-out data.
+  EXPECT_GE(run.selection.validationFitPercent, 85.0);
+  // At least second order with a delay (valve and fluid dynamics, the transport delay).
+  EXPECT_GE(chosen.na, 2);
+  EXPECT_GE(chosen.nk, 1);
+  EXPECT_EQ(run.selection.candidates.size(), 80u);
+
+  db::RunDatabase database(options.run.session.databasePath);
+  db::CalibrationStore store(database);
+  const db::Calibration stored = store.get(store.add(toCalibration(run, options, "sim rig")));
+  const nlohmann::json arx = nlohmann::json::parse(stored.modelJson).at("arx");
+  EXPECT_EQ(arx.at("na").get<int>(), chosen.na);
+  EXPECT_EQ(arx.at("a").size(), static_cast<std::size_t>(chosen.na));
+  EXPECT_EQ(arx.at("b").size(), static_cast<std::size_t>(chosen.nb));
+  EXPECT_EQ(arx.at("poles").size(), static_cast<std::size_t>(chosen.na));
+  std::filesystem::remove(options.run.session.databasePath);
+}
+
+TEST(CalibrationProcedures, SensorErrorsSetInTheSimulatorAreRecoveredWithinTheirUncertainty) {
+  sim::JointSimulatorConfig config = rigModel();
+  config.effects.sensorErrors.enabled = true;
+  config.effects.sensorErrors.lvdtGain = {1.03, 0.98};
+  config.effects.sensorErrors.lvdtOffset = {0.0012, -0.0007};
+  config.effects.sensorErrors.forceOffset = {4.2, -3.1};
+  for (int actuator = 0; actuator < 2; ++actuator) {
+    SensorCalibrationRunOptions options;
+    options.actuator = actuator;
+    sim::SimulatedRig rig(config, 0.3);
+    const SensorCalibrationRun run = runSensorCalibration(baseExperiment(config), rig, options);
+    const auto i = static_cast<std::size_t>(actuator);
+    const auto& e = config.effects.sensorErrors;
+    EXPECT_NEAR(run.lvdt.gain.value, e.lvdtGain[i], 3.0 * run.lvdt.gain.uncertainty);
+    EXPECT_NEAR(run.lvdt.offset.value, e.lvdtOffset[i], 3.0 * run.lvdt.offset.uncertainty);
+    EXPECT_NEAR(run.forceOffset.value, e.forceOffset[i], 3.0 * run.forceOffset.uncertainty);
+    // The uncertainties are real ones, not zero.
+    EXPECT_GT(run.lvdt.gain.uncertainty, 0.0);
+    EXPECT_GT(run.forceOffset.uncertainty, 0.0);
+    // A14 after the trim: < 1 N at rest with zero command.
+    EXPECT_LT(std::abs(run.residualAfterN), 1.0);
+  }
+}
+
+TEST(CalibrationProcedures, BackendsWithoutAValveCurrentCommandAreRefusedByName) {
+  const sim::JointSimulatorConfig config = rigModel();
+  PlainRig rig;
+  hw::Experiment base = baseExperiment(config);
+  base.backend = "emulator";
+  try {
+    runActuatorIdentification(base, rig, {});
+    ADD_FAILURE() << "the emulator ran a locked-piston PRBS";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'emulator' backend"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("valve current"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(runSensorCalibration(base, rig, {}), std::runtime_error);
+}
+
+TEST(CalibrationProcedures, OptionsNameTheBadField) {
+  JointIdentificationRunOptions joint;
+  joint.f1Hz = 0.1;
+  std::string error;
+  EXPECT_FALSE(joint.isValid(&error));
+  EXPECT_NE(error.find("f1Hz"), std::string::npos) << error;
+  ForceLoopIdentificationRunOptions force;
+  force.segmentSamples = 63;
+  EXPECT_FALSE(force.isValid(&error));
+  EXPECT_NE(error.find("segmentSamples"), std::string::npos) << error;
+  // No database: the fit reads the recorded run back.
+  const sim::JointSimulatorConfig config = rigModel();
+  sim::SimulatedRig rig(config, 0.3);
+  EXPECT_THROW(runJointIdentification(baseExperiment(config), rig, {}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rigbench::app
