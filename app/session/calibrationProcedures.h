@@ -79,10 +79,11 @@ struct ProcedureOptions {
 /// Joint identification: a logarithmic chirp on the desired angle about an operating angle, under
 /// the base experiment's controller; H1 of gamma / gamma_des over Hann-windowed Welch segments.
 struct JointIdentificationRunOptions {
-  double offsetRad = 0.3;             ///< operating angle; the arm is first moved there
-  double amplitudeRad = 0.05;         ///< chirp amplitude about it, > 0
-  double f0Hz = 0.25;                 ///< chirp start, > 0
-  double f1Hz = 8.0;                  ///< chirp end, > f0Hz, below half the loop rate
+  double offsetRad = 0.3;  ///< operating angle; the arm is first moved there
+  double amplitudeRad =
+      0.02;            ///< chirp amplitude about it, > 0 (0.05 saturates the forces near 8 Hz)
+  double f0Hz = 0.25;  ///< chirp start, > 0
+  double f1Hz = 8.0;   ///< chirp end, > f0Hz, below half the loop rate
   double chirpDurationS = 40.0;       ///< > 0
   std::size_t segmentSamples = 4096;  ///< Welch segment at the loop rate (50 % overlap), >= 64
   double minCoherence = 0.9;          ///< bins below are not used for bandwidth and margins
