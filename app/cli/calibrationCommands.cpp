@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli/textFormat.h"
+#include "app/session/calibrationProcedures.h"
 #include "app/session/kinematicCalibrationRun.h"
 #include "app/session/rigBackends.h"
 #include "core/calibration/kinematicCalibration.h"
@@ -220,6 +221,67 @@ int runCalibrateKinematics(const CalibrateOptions& o) {
   });
 }
 
+// -- calibrate sensors ---------------------------------------------------------------------------
+struct SensorCalibrateOptions {
+  std::string db;
+  std::string backend = "sim";
+  std::string parameterFile;
+  std::string rigAddress = "127.0.0.1:47800";
+  std::string rig;
+  int actuator = 1;
+  std::string name;
+};
+
+int runCalibrateSensors(const SensorCalibrateOptions& o) {
+  return guarded("calibrate sensors", [&] {
+    if (o.actuator != 1 && o.actuator != 2) {
+      throw std::invalid_argument("--actuator " + std::to_string(o.actuator) + ": must be 1 or 2");
+    }
+    const std::string params =
+        o.parameterFile.empty() ? defaultParameterFilePath() : o.parameterFile;
+    const sim::JointSimulatorConfig model = sim::loadJointSimulatorConfig(params);
+    const std::string rigName = o.rig.empty() ? o.backend : o.rig;
+    const std::string path = databasePath(o.db);
+    hw::Experiment base;
+    base.backend = o.backend;
+    base.law = sim::standardControlLaw(model, ControllerKind::Pd);
+    base.loop.rateHz = 1.0 / model.controlPeriod;
+    app::SensorCalibrationRunOptions options;
+    options.actuator = o.actuator - 1;
+    options.run.session.databasePath = path;
+    app::BackendOptions backendOptions;
+    backendOptions.parameterFile = params;
+    backendOptions.rigAddress = o.rigAddress;
+    std::unique_ptr<RigInterface> rig = app::makeBackend(o.backend, backendOptions);
+    app::SensorCalibrationRun r;
+    try {
+      r = app::runSensorCalibration(base, *rig, options);
+    } catch (const std::runtime_error& e) {
+      throw RunFailed(e.what());
+    }
+    auto line = [](const char* what, const identification::Estimate& e, const char* unit) {
+      std::cout << "  " << what << ": " << formatNumber(e.value, 6) << " +- "
+                << formatNumber(e.uncertainty, 2) << " " << unit << "\n";
+    };
+    std::cout << "calibrate sensors: actuator " << o.actuator << " on " << rig->name() << "\n";
+    line("LVDT gain", r.lvdt.gain, "");
+    line("LVDT offset", r.lvdt.offset, "m");
+    line("load-cell offset", r.forceOffset, "N");
+    line("load-cell stiffness k_s", r.stiffness.stiffness, "N/m");
+    line("valve current trim", r.valveTrim.currentOffset, "A");
+    std::cout << "  A14 residual at 0 N: " << formatNumber(r.residualBeforeN, 3) << " N with trim "
+              << formatNumber(r.trimInUseA, 6) << " A, " << formatNumber(r.residualAfterN, 3)
+              << " N after (target < 1 N)\n";
+    db::RunDatabase database(path);
+    db::CalibrationStore store(database);
+    db::Calibration c = app::toCalibration(r, options, rigName);
+    c.name = o.name.empty() ? c.name + " " + db::nowIso8601().substr(0, 19) : o.name;
+    const db::ParameterSetId id = store.add(c);
+    std::cout << "saved        calibration " << id << " for rig '" << rigName << "'\n";
+    return kOk;
+  });
+}
+
 // -- calibrations ------------------------------------------------------------------------------
 struct CalibrationsOptions {
   std::string db;
@@ -227,8 +289,37 @@ struct CalibrationsOptions {
   db::ParameterSetId id = 0;
   db::ParameterSetId against = 0;
   std::string output;
+  std::string format = "json";
   bool json = false;
 };
+
+// The identified model of a calibration in an export format: "csv" (its frequency response, one
+// row per coherent bin) or "arx" (the ARX coefficients as JSON).
+std::string modelExport(const db::Calibration& c, const std::string& format) {
+  const json model = json::parse(c.modelJson);
+  if (format == "arx") {
+    if (!model.contains("arx")) {
+      throw std::invalid_argument("calibration " + std::to_string(c.id) + " (" + c.procedure +
+                                  ") holds no ARX model: export it as json or csv");
+    }
+    return model.at("arx").dump(2);
+  }
+  if (!model.contains("response")) {
+    throw std::invalid_argument("calibration " + std::to_string(c.id) + " (" + c.procedure +
+                                ") holds no frequency response: export it as json");
+  }
+  std::ostringstream csv;
+  csv.precision(10);
+  csv << "frequency_hz,gain_db,phase_deg,coherence\n";
+  for (const json& point : model.at("response")) {
+    csv << point.at("frequency_hz").get<double>() << "," << point.at("gain_db").get<double>() << ","
+        << point.at("phase_deg").get<double>() << "," << point.at("coherence").get<double>()
+        << "\n";
+  }
+  std::string text = csv.str();
+  text.pop_back();  // the caller ends the text
+  return text;
+}
 
 int runList(const CalibrationsOptions& o) {
   return guarded("calibrations list", [&] {
@@ -287,7 +378,18 @@ int runShow(const CalibrationsOptions& o) {
       }
       std::printf("\n");
     }
-    std::cout << "\nsettings     " << c.settingsJson << "\n\n" << c.verdict;
+    std::cout << "\nsettings     " << c.settingsJson << "\n";
+    const json model = json::parse(c.modelJson);
+    if (model.contains("response")) {
+      std::cout << "model        frequency response, " << model.at("response").size()
+                << " points (export --format csv)\n";
+    }
+    if (model.contains("arx")) {
+      const json& arx = model.at("arx");
+      std::cout << "model        ARX(na " << arx.at("na") << ", nb " << arx.at("nb") << ", nk "
+                << arx.at("nk") << ") (export --format arx)\n";
+    }
+    std::cout << "\n" << c.verdict;
     return kOk;
   });
 }
@@ -307,7 +409,8 @@ int runExport(const CalibrationsOptions& o) {
   return guarded("calibrations export", [&] {
     db::RunDatabase database(databasePath(o.db));
     db::CalibrationStore store(database);
-    const std::string text = store.exportJson(o.id);
+    const std::string text =
+        o.format == "json" ? store.exportJson(o.id) : modelExport(store.get(o.id), o.format);
     if (o.output.empty() || o.output == "-") {
       std::cout << text << "\n";
       return kOk;
@@ -344,6 +447,21 @@ void addCalibrationCommands(CLI::App& app) {
   kin->add_flag("--use", k->use, "Put the calibration in use once saved");
   kin->callback([k]() { throw CLI::RuntimeError(runCalibrateKinematics(*k)); });
 
+  auto sOpt = std::make_shared<SensorCalibrateOptions>();
+  CLI::App* sensors = calibrate->add_subcommand(
+      "sensors",
+      "LVDT offset and gain from the stroke ends, load-cell offset and stiffness, valve trim "
+      "(A14); needs a backend that can lock the piston and command the valve current (sim)");
+  sensors->add_option("--db", sOpt->db,
+                      "Run database (default: " + db::defaultDatabasePath(false) + ")");
+  sensors->add_option("--backend", sOpt->backend, "Rig backend: sim (emulator, comedi: refused)");
+  sensors->add_option("--params", sOpt->parameterFile, "Rig parameter file (TOML)");
+  sensors->add_option("--rig-address", sOpt->rigAddress, "HOST:PORT of the rig emulator");
+  sensors->add_option("--rig", sOpt->rig, "Rig name in the database (default: the backend's name)");
+  sensors->add_option("--actuator", sOpt->actuator, "Actuator 1 or 2 (default 1)");
+  sensors->add_option("--name", sOpt->name, "Name of the stored calibration");
+  sensors->callback([sOpt]() { throw CLI::RuntimeError(runCalibrateSensors(*sOpt)); });
+
   CLI::App* cals = app.add_subcommand("calibrations", "The stored calibrations and the one in use");
   cals->require_subcommand(1);
   auto o = std::make_shared<CalibrationsOptions>();
@@ -363,10 +481,15 @@ void addCalibrationCommands(CLI::App& app) {
   use->add_option("--db", o->db, dbHelp);
   use->add_option("id", o->id, "Calibration id")->required();
   use->callback([o]() { throw CLI::RuntimeError(runUse(*o)); });
-  CLI::App* exp = cals->add_subcommand("export", "Write a calibration as JSON");
+  CLI::App* exp = cals->add_subcommand(
+      "export", "Write a calibration as JSON, or its identified model as CSV or ARX JSON");
   exp->add_option("--db", o->db, dbHelp);
   exp->add_option("id", o->id, "Calibration id")->required();
   exp->add_option("-o,--output", o->output, "File (default: standard output)");
+  exp->add_option("--format", o->format,
+                  "json (the whole calibration), csv (an identified frequency response) or arx "
+                  "(an identified ARX model's coefficients)")
+      ->check(CLI::IsMember({"json", "csv", "arx"}));
   exp->callback([o]() { throw CLI::RuntimeError(runExport(*o)); });
 }
 

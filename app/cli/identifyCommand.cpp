@@ -11,10 +11,15 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli/textFormat.h"
+#include "app/session/calibrationProcedures.h"
+#include "app/session/rigBackends.h"
+#include "db/calibrationStore.h"
+#include "db/runDatabase.h"
 #include "sim/actuator.h"
 #include "sim/actuatorConfig.h"
 #include "sim/identificationExperiments.h"
 #include "sim/jointConfig.h"
+#include "sim/jointExperiments.h"
 #include "sim/sensorCalibrationExperiments.h"
 
 namespace rigbench::cli {
@@ -32,6 +37,14 @@ struct IdentifyOptions {
   double lvdtOffset = 0.0012;
   double forceOffset = 4.2;
   double trimError = 0.01;
+  // Recorded runs on a rig backend (app/session/calibrationProcedures.h): with --db, or always
+  // for force-loop.
+  std::string db;
+  std::string backend = "sim";
+  std::string rigAddress = "127.0.0.1:47800";
+  std::string rig;  // rig name in the database; default: the backend's name
+  bool save = false;
+  double offset = 0.3;  // rad, operating angle of the joint and force-loop runs
 };
 
 double db(std::complex<double> h) { return 20.0 * std::log10(std::abs(h)); }
@@ -253,12 +266,173 @@ int identifySensors(const IdentifyOptions& o, sim::ActuatorConfig config) {
   return 0;
 }
 
+// -- recorded runs on a rig backend -------------------------------------------------------------
+
+std::string databaseFile(const std::string& requested) {
+  const std::string path = requested.empty() ? db::defaultDatabasePath() : requested;
+  const auto parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent);
+  return path;
+}
+
+// The experiment a procedure starts from: PD without feedforward (J11's conditions), at the
+// parameter file's loop rate, on the backend.
+hw::Experiment baseExperiment(const IdentifyOptions& o, const sim::JointSimulatorConfig& model) {
+  hw::Experiment base;
+  base.backend = o.backend;
+  base.law = sim::standardControlLaw(model, ControllerKind::Pd, 0.71, false);
+  base.loop.rateHz = 1.0 / model.controlPeriod;
+  base.loop.asFastAsPossible = o.backend == "sim";
+  return base;
+}
+
+std::unique_ptr<RigInterface> backendFor(const IdentifyOptions& o, const std::string& file) {
+  app::BackendOptions b;
+  b.parameterFile = file;
+  b.rigAddress = o.rigAddress;
+  b.initialAngle = o.offset;
+  return app::makeBackend(o.backend, b);
+}
+
+app::ProcedureOptions procedureOptions(const IdentifyOptions& o, const std::string& path,
+                                       const std::string& notes) {
+  app::ProcedureOptions p;
+  p.session.databasePath = path;
+  p.session.notes = notes;
+  db::RunDatabase database(path);
+  p.session.rigId = database.findOrAddRig(o.rig.empty() ? o.backend : o.rig);
+  return p;
+}
+
+void saveIfAsked(const IdentifyOptions& o, const std::string& path, db::Calibration c) {
+  if (!o.save) {
+    std::cout << "  not saved (--save stores it as a calibration)\n";
+    return;
+  }
+  db::RunDatabase database(path);
+  db::CalibrationStore store(database);
+  c.name += " " + db::nowIso8601().substr(0, 19);
+  const db::ParameterSetId id = store.add(c);
+  std::cout << "  saved as calibration " << id << " for rig '" << c.rig << "'\n";
+}
+
+int identifyJointRecorded(const IdentifyOptions& o, const std::string& file) {
+  const sim::JointSimulatorConfig model = sim::loadJointSimulatorConfig(file);
+  const std::string path = databaseFile(o.db);
+  app::JointIdentificationRunOptions options;
+  options.offsetRad = o.offset;
+  options.run = procedureOptions(o, path, "joint identification (chirp)");
+  std::unique_ptr<RigInterface> rig = backendFor(o, file);
+  const hw::Experiment base = baseExperiment(o, model);
+  const app::JointIdentificationRun j = app::runJointIdentification(base, *rig, options);
+  std::cout << "identify joint: PD Kp " << formatNumber(base.law.pd.gains.kp, 4) << ", Kd "
+            << formatNumber(base.law.pd.gains.kd, 4) << " on " << rig->name() << ", run "
+            << j.session.run << " (chirp " << formatNumber(options.f0Hz, 3) << "-"
+            << formatNumber(options.f1Hz, 3) << " Hz)\n  J11 worst |measured - ideal| up to 4 Hz: "
+            << formatNumber(j.worstDeviationUpTo4HzDb, 3) << " dB (target <= 2)\n"
+            << "  -3 dB bandwidth: measured "
+            << (std::isfinite(j.bandwidthHz)
+                    ? formatNumber(j.bandwidthHz, 4) + " Hz"
+                    : "above " + formatNumber(options.f1Hz, 3) + " Hz (the chirp's end)")
+            << ", design " << formatNumber(j.designBandwidthHz, 4) << " Hz\n"
+            << "  phase margin: measured " << formatNumber(j.loop.margins.phaseMarginDeg, 3)
+            << " deg at " << formatNumber(j.loop.margins.gainCrossoverHz, 4) << " Hz, design "
+            << formatNumber(j.designPhaseMarginDeg, 3) << " deg at "
+            << formatNumber(j.designGainCrossoverHz, 4) << " Hz\n";
+  if (!o.outDir.empty()) {
+    const std::filesystem::path dir(o.outDir);
+    std::filesystem::create_directories(dir);
+    writeResponseCsv(j.measured, dir / "joint_response.csv", 0.0);
+    std::cout << "  written to " << dir.string() << "\n";
+  }
+  saveIfAsked(o, path, app::toCalibration(j, options, o.rig.empty() ? o.backend : o.rig));
+  return 0;
+}
+
+int identifyForceLoopRecorded(const IdentifyOptions& o, const std::string& file) {
+  const sim::JointSimulatorConfig model = sim::loadJointSimulatorConfig(file);
+  const std::string path = databaseFile(o.db);
+  app::ForceLoopIdentificationRunOptions options;
+  options.offsetRad = o.offset;
+  options.run = procedureOptions(o, path, "force-loop identification (PRBS on the angle)");
+  std::unique_ptr<RigInterface> rig = backendFor(o, file);
+  const app::ForceLoopIdentificationRun f =
+      app::runForceLoopIdentification(baseExperiment(o, model), *rig, options);
+  std::cout << "identify force-loop: in situ F_s / F_des on " << rig->name() << ", run "
+            << f.session.run << "\n";
+  for (int i = 0; i < 2; ++i) {
+    std::cout << "  actuator " << i + 1 << ": " << f.coherentBins[i] << " coherent bins up to "
+              << formatNumber(options.maxHz, 3) << " Hz;";
+    // The response at a few frequencies, from the coherent bin nearest each.
+    for (double at : {50.0, 100.0, 150.0, 200.0}) {
+      std::size_t best = f.measured[i].frequencyHz.size();
+      for (std::size_t k : identification::coherentBins(f.measured[i], options.minCoherence)) {
+        if (best == f.measured[i].frequencyHz.size() ||
+            std::abs(f.measured[i].frequencyHz[k] - at) <
+                std::abs(f.measured[i].frequencyHz[best] - at)) {
+          best = k;
+        }
+      }
+      if (best == f.measured[i].frequencyHz.size()) continue;
+      std::cout << " " << formatNumber(f.measured[i].frequencyHz[best], 4) << " Hz "
+                << formatNumber(db(f.measured[i].response[best]), 3) << " dB "
+                << formatNumber(deg(f.measured[i].response[best]), 3) << " deg;";
+    }
+    std::cout << "\n";
+  }
+  std::cout << "  (in situ: the arm moves with the forces, so this is not the locked piston's "
+               "loop and no margins are read off it)\n";
+  if (!o.outDir.empty()) {
+    const std::filesystem::path dir(o.outDir);
+    std::filesystem::create_directories(dir);
+    writeResponseCsv(f.measured[0], dir / "forceloop1_response.csv", 0.0);
+    writeResponseCsv(f.measured[1], dir / "forceloop2_response.csv", 0.0);
+    std::cout << "  written to " << dir.string() << "\n";
+  }
+  saveIfAsked(o, path, app::toCalibration(f, options, o.rig.empty() ? o.backend : o.rig));
+  return 0;
+}
+
+int identifyActuatorRecorded(const IdentifyOptions& o, const std::string& file) {
+  const sim::JointSimulatorConfig model = sim::loadJointSimulatorConfig(file);
+  const std::string path = databaseFile(o.db);
+  app::ActuatorIdentificationRunOptions options;
+  options.run = procedureOptions(o, path, "locked-actuator identification (PRBS)");
+  std::unique_ptr<RigInterface> rig = backendFor(o, file);
+  const app::ActuatorIdentificationRun a =
+      app::runActuatorIdentification(baseExperiment(o, model), *rig, options);
+  const identification::ArxFit& fit = a.selection.chosen;
+  std::cout << "identify actuator: ARX(na " << fit.model.orders.na << ", nb " << fit.model.orders.nb
+            << ", nk " << fit.model.orders.nk << "), simulation fit "
+            << formatNumber(fit.fitPercent, 4) << " % (estimation), "
+            << formatNumber(a.selection.validationFitPercent, 4) << " % (held out) on "
+            << rig->name()
+            << "\n  A3 open-loop -3 dB (ARX): " << formatNumber(a.openLoopBandwidthHz, 4)
+            << " Hz (target 15-25)\n";
+  saveIfAsked(o, path, app::toCalibration(a, options, o.rig.empty() ? o.backend : o.rig));
+  return 0;
+}
+
 int runIdentify(const IdentifyOptions& o) {
   try {
     const std::string file = o.parameterFile.empty() ? sim::defaultRigFile() : o.parameterFile;
+    if (o.what == "force-loop") return identifyForceLoopRecorded(o, file);
+    if (!o.db.empty() && o.what == "joint") return identifyJointRecorded(o, file);
+    if (!o.db.empty() && o.what == "actuator") return identifyActuatorRecorded(o, file);
     if (o.what == "actuator") return identifyActuator(o, sim::loadActuatorConfig(file));
     if (o.what == "joint") return identifyJointCmd(o, sim::loadJointSimulatorConfig(file));
     return identifySensors(o, sim::loadActuatorConfig(file));
+  } catch (const app::ProcedureCancelled& e) {
+    std::cerr << "rigbench-cli identify " << o.what << ": " << e.what() << "\n";
+    return 5;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "rigbench-cli identify " << o.what << ": " << e.what() << "\n";
+    return 2;
+  } catch (const std::runtime_error& e) {
+    // The run did not complete or could not be fitted (its reason), or the backend lacks what the
+    // procedure needs.
+    std::cerr << "rigbench-cli identify " << o.what << ": " << e.what() << "\n";
+    return o.db.empty() && o.what != "force-loop" ? 2 : 5;
   } catch (const std::exception& e) {
     std::cerr << "rigbench-cli identify " << o.what << ": " << e.what() << "\n";
     return 2;
@@ -272,10 +446,11 @@ void addIdentifyCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "identify",
       "Identify the simulated rig: actuator (ARX, force loop), joint (PD response) or sensors "
-      "(calibration and valve trim)");
-  cmd->add_option("what", o->what, "actuator | joint | sensors")
+      "(calibration and valve trim); with --db as recorded runs on a rig backend (joint, "
+      "actuator; force-loop always)");
+  cmd->add_option("what", o->what, "actuator | joint | force-loop | sensors")
       ->required()
-      ->check(CLI::IsMember({"actuator", "joint", "sensors"}));
+      ->check(CLI::IsMember({"actuator", "joint", "force-loop", "sensors"}));
   cmd->add_option("--out", o->outDir, "Output folder (created) for the CSV and JSON files");
   cmd->add_option("--params", o->parameterFile, "Rig parameter file (TOML)");
   cmd->add_option("--lvdt-gain", o->lvdtGain, "sensors: the simulated LVDT's gain error")
@@ -283,6 +458,15 @@ void addIdentifyCommand(CLI::App& app) {
   cmd->add_option("--lvdt-offset", o->lvdtOffset, "sensors: the simulated LVDT's offset [m]");
   cmd->add_option("--force-offset", o->forceOffset, "sensors: the load cell's offset [N]");
   cmd->add_option("--trim-error", o->trimError, "sensors: error of the trim in use [A]");
+  cmd->add_option("--db", o->db,
+                  "Run database: run the procedure as a recorded run on --backend (default for "
+                  "force-loop: " +
+                      db::defaultDatabasePath(false) + ")");
+  cmd->add_option("--backend", o->backend, "Rig backend of a recorded run: sim, emulator, comedi");
+  cmd->add_option("--rig-address", o->rigAddress, "HOST:PORT of the rig emulator");
+  cmd->add_option("--rig", o->rig, "Rig name in the database (default: the backend's name)");
+  cmd->add_option("--offset", o->offset, "Operating angle of the joint and force-loop runs [rad]");
+  cmd->add_flag("--save", o->save, "Store the identified model as a calibration in the database");
   cmd->callback([o]() { throw CLI::RuntimeError(runIdentify(*o)); });
 }
 

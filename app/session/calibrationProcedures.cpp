@@ -568,9 +568,21 @@ db::Calibration toCalibration(const ForceLoopIdentificationRun& result,
   for (int i = 0; i < 2; ++i) {
     const std::string a = "actuator" + std::to_string(i + 1) + "_";
     addFigure(&c, a + "bandwidth", "Hz", result.bandwidthHz[i]);
-    addFigure(&c, a + "gain_crossover", "Hz", result.loop[i].margins.gainCrossoverHz);
-    addFigure(&c, a + "phase_margin", "deg", result.loop[i].margins.phaseMarginDeg);
-    addFigure(&c, a + "gain_margin", "dB", result.loop[i].margins.gainMarginDb);
+    addFigure(&c, a + "coherent_bins", "", static_cast<double>(result.coherentBins[i]));
+    // The response at the coherent bins nearest 100 and 200 Hz. In situ the arm moves with the
+    // forces: L = T / (1 - T) is no loop of the rig's, so no margins are stored.
+    const diagnosis::FrequencyResponseEstimate& e = result.measured[i];
+    const std::vector<std::size_t> bins = identification::coherentBins(e, options.minCoherence);
+    for (double at : {100.0, 200.0}) {
+      if (bins.empty()) break;
+      std::size_t best = bins.front();
+      for (std::size_t k : bins) {
+        if (std::abs(e.frequencyHz[k] - at) < std::abs(e.frequencyHz[best] - at)) best = k;
+      }
+      const std::string where = std::to_string(static_cast<int>(at)) + "hz";
+      addFigure(&c, a + "gain_" + where, "dB", 20.0 * std::log10(std::abs(e.response[best])));
+      addFigure(&c, a + "phase_" + where, "deg", std::arg(e.response[best]) * 180.0 / kPi);
+    }
     responses.push_back(responseJson(result.measured[i], 0.0, options.maxHz));
   }
   c.settingsJson = nlohmann::json{{"excitation", "PRBS on gamma_des"},
