@@ -44,8 +44,18 @@ struct IdentifyOptions {
   std::string rigAddress = "127.0.0.1:47800";
   std::string rig;  // rig name in the database; default: the backend's name
   bool save = false;
-  double offset = 0.3;  // rad, operating angle of the joint and force-loop runs
+  double offset = 0.3;     // rad, operating angle of the joint and force-loop runs
+  double durationS = 0.0;  // s, excitation of a recorded run; 0: the procedure's default
 };
+
+// Welch segments for an excitation of `seconds` at `rateHz`: the procedure's default when it
+// fits at least 4.5 times, else the largest power of two that does (at least 64).
+std::size_t segmentFor(double seconds, double rateHz, std::size_t preferred) {
+  const double samples = seconds * rateHz;
+  std::size_t segment = preferred;
+  while (segment > 64 && static_cast<double>(segment) * 4.5 > samples) segment /= 2;
+  return segment;
+}
 
 double db(std::complex<double> h) { return 20.0 * std::log10(std::abs(h)); }
 double deg(std::complex<double> h) { return std::arg(h) * 180.0 / kPi; }
@@ -321,6 +331,11 @@ int identifyJointRecorded(const IdentifyOptions& o, const std::string& file) {
   const std::string path = databaseFile(o.db);
   app::JointIdentificationRunOptions options;
   options.offsetRad = o.offset;
+  if (o.durationS > 0.0) {
+    options.chirpDurationS = o.durationS;
+    options.segmentSamples =
+        segmentFor(o.durationS, 1.0 / model.controlPeriod, options.segmentSamples);
+  }
   options.run = procedureOptions(o, path, "joint identification (chirp)");
   std::unique_ptr<RigInterface> rig = backendFor(o, file);
   const hw::Experiment base = baseExperiment(o, model);
@@ -354,6 +369,11 @@ int identifyForceLoopRecorded(const IdentifyOptions& o, const std::string& file)
   const std::string path = databaseFile(o.db);
   app::ForceLoopIdentificationRunOptions options;
   options.offsetRad = o.offset;
+  if (o.durationS > 0.0) {
+    options.durationS = o.durationS;
+    options.segmentSamples =
+        segmentFor(o.durationS, 1.0 / model.controlPeriod, options.segmentSamples);
+  }
   options.run = procedureOptions(o, path, "force-loop identification (PRBS on the angle)");
   std::unique_ptr<RigInterface> rig = backendFor(o, file);
   const app::ForceLoopIdentificationRun f =
@@ -466,6 +486,9 @@ void addIdentifyCommand(CLI::App& app) {
   cmd->add_option("--rig-address", o->rigAddress, "HOST:PORT of the rig emulator");
   cmd->add_option("--rig", o->rig, "Rig name in the database (default: the backend's name)");
   cmd->add_option("--offset", o->offset, "Operating angle of the joint and force-loop runs [rad]");
+  cmd->add_option("--duration", o->durationS,
+                  "Excitation of a recorded joint or force-loop run [s] (default 40 / 20)")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--save", o->save, "Store the identified model as a calibration in the database");
   cmd->callback([o]() { throw CLI::RuntimeError(runIdentify(*o)); });
 }

@@ -5,6 +5,7 @@
 #include <complex>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -35,8 +36,60 @@ bool cancelled(const ProcedureControl& control) {
 
 // The recorded channels of one run, read back from the database.
 struct RecordedRun {
-  std::vector<double> gammaDes, gamma, f1Cmd, f2Cmd, lvdt1, lvdt2, fs1, fs2;
+  std::vector<double> t, gammaDes, gamma, f1Cmd, f2Cmd, lvdt1, lvdt2, fs1, fs2;
 };
+
+// Longest run of missing samples bridged by interpolation (a wall-clock backend misses a frame
+// now and then: the tick records NaN or nothing).
+constexpr std::size_t kMaxBridgedSamples = 10;
+
+// Puts every channel of `r` on the loop's tick grid (from the recorded times) and bridges gaps
+// linearly: any gap outside the analysed window (the `count` ticks before the last `skipEnd`), up
+// to kMaxBridgedSamples ticks inside it. @throws std::runtime_error for a longer gap inside.
+void onTickGrid(RecordedRun* r, double rateHz, std::size_t count, std::size_t skipEnd,
+                db::RunId run, const std::string& what) {
+  if (r->t.empty()) return;
+  const double t0 = r->t.front();
+  const auto last = static_cast<std::size_t>(std::llround((r->t.back() - t0) * rateHz));
+  const std::size_t windowEnd = last + 1 > skipEnd ? last + 1 - skipEnd : 0;
+  const std::size_t windowBegin = windowEnd > count ? windowEnd - count : 0;
+  std::vector<double>* channels[] = {&r->gammaDes, &r->gamma, &r->f1Cmd, &r->f2Cmd,
+                                     &r->lvdt1,    &r->lvdt2, &r->fs1,   &r->fs2};
+  for (std::vector<double>* c : channels) {
+    std::vector<double> grid(last + 1, std::numeric_limits<double>::quiet_NaN());
+    for (std::size_t k = 0; k < r->t.size() && k < c->size(); ++k) {
+      const auto index = static_cast<std::size_t>(std::llround((r->t[k] - t0) * rateHz));
+      if (index <= last) grid[index] = (*c)[k];
+    }
+    std::size_t k = 0;
+    while (k < grid.size()) {
+      if (std::isfinite(grid[k])) {
+        ++k;
+        continue;
+      }
+      std::size_t end = k;
+      while (end < grid.size() && !std::isfinite(grid[end])) ++end;
+      if (k == 0 || end == grid.size()) {
+        // Missing at either end: hold the nearest value (the excitation window lies inside).
+        const double hold = k == 0 ? (end < grid.size() ? grid[end] : 0.0) : grid[k - 1];
+        for (std::size_t j = k; j < end; ++j) grid[j] = hold;
+      } else if (end - k > kMaxBridgedSamples && end > windowBegin && k < windowEnd) {
+        throw std::runtime_error("the " + what + " run (run " + std::to_string(run) + ") lost " +
+                                 std::to_string(end - k) + " consecutive samples at t = " +
+                                 std::to_string(t0 + static_cast<double>(k) / rateHz) +
+                                 " s (more than " + std::to_string(kMaxBridgedSamples) +
+                                 " cannot be bridged); nothing was fitted");
+      } else {
+        for (std::size_t j = k; j < end; ++j) {
+          const double a = static_cast<double>(j - k + 1) / static_cast<double>(end - k + 1);
+          grid[j] = (1.0 - a) * grid[k - 1] + a * grid[end];
+        }
+      }
+      k = end;
+    }
+    *c = std::move(grid);
+  }
+}
 
 // Runs `experiment` as a recorded run with progress and cancel; throws unless it completed. The
 // fit share of the progress is the last 10 %.
@@ -93,6 +146,7 @@ RecordedRun readBack(const std::string& path, db::RunId run) {
   readOnly.readOnly = true;
   db::RunDatabase database(path, readOnly);
   RecordedRun r;
+  r.t = database.readChannel(run, "t");
   r.gammaDes = database.readChannel(run, "gamma_des");
   r.gamma = database.readChannel(run, "gamma");
   r.f1Cmd = database.readChannel(run, "f1_cmd");
@@ -226,11 +280,11 @@ JointIdentificationRun runJointIdentification(const hw::Experiment& base, RigInt
 
   JointIdentificationRun out;
   out.session = recordedRun(experiment, rig, options.run, "joint identification");
-  const RecordedRun r = readBack(options.run.session.databasePath, out.session.run);
+  RecordedRun r = readBack(options.run.session.databasePath, out.session.run);
   refuseFrozen(r, out.session.run, "joint identification");
-
   const auto count = static_cast<std::size_t>(std::llround(options.chirpDurationS * rate));
   const auto settle = static_cast<std::size_t>(std::llround(base.checks.settleMargin * rate));
+  onTickGrid(&r, rate, count, settle, out.session.run, "joint identification");
   const std::vector<double> u = window(r.gammaDes, count, settle, options.offsetRad);
   const std::vector<double> y = window(r.gamma, count, settle, options.offsetRad);
   if (u.size() < 4 * options.segmentSamples) {
@@ -323,11 +377,11 @@ ForceLoopIdentificationRun runForceLoopIdentification(
 
   ForceLoopIdentificationRun out;
   out.session = recordedRun(experiment, rig, options.run, "force-loop identification");
-  const RecordedRun r = readBack(options.run.session.databasePath, out.session.run);
+  RecordedRun r = readBack(options.run.session.databasePath, out.session.run);
   refuseFrozen(r, out.session.run, "force-loop identification");
-
   const auto count = static_cast<std::size_t>(std::llround(options.durationS * rate));
   const auto settle = static_cast<std::size_t>(std::llround(base.checks.settleMargin * rate));
+  onTickGrid(&r, rate, count, settle, out.session.run, "force-loop identification");
   diagnosis::WelchOptions welch;
   welch.sampleRateHz = rate;
   welch.segmentLength = options.segmentSamples;
