@@ -8,12 +8,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/session/calibrationProcedures.h"
 #include "core/params/parameterFile.h"
 #include "db/runDatabase.h"
 #include "sim/actuatorConfig.h"
 #include "sim/jointConfig.h"
 #include "sim/jointExperiments.h"
-#include "sim/sensorCalibrationExperiments.h"
 
 namespace rigbench::app {
 
@@ -23,11 +23,6 @@ using nlohmann::json;
 
 std::string parameterFileOf(const WizardRig& rig) {
   return rig.parameterFile.empty() ? defaultParameterFilePath() : rig.parameterFile;
-}
-
-std::string rigFileOf(const WizardRig& rig) {
-  return rig.backendOptions.parameterFile.empty() ? defaultParameterFilePath()
-                                                  : rig.backendOptions.parameterFile;
 }
 
 // The geometry of a stored kinematic calibration: its parameters over `g`.
@@ -286,27 +281,23 @@ SensorWizardOutcome runSensorWizard(const WizardRig& rig, const SensorWizardSett
   try {
     std::string error;
     if (!settings.isValid(&error)) throw std::invalid_argument(error);
-    if (rig.backend != "sim") {
-      throw std::invalid_argument(
-          "the sensor calibration runs on the simulated rig only (backend '" + rig.backend +
-          "'): the rig-backend procedure is not built yet");
-    }
-    const sim::JointSimulatorConfig truth = sim::loadJointSimulatorConfig(rigFileOf(rig));
+    // calib-path's session procedure on the backend (the simulated rig: the others cannot switch
+    // the supply pressure off or lock the piston, and it says so).
     const sim::JointSimulatorConfig believed = sim::loadJointSimulatorConfig(parameterFileOf(rig));
-    const auto i = static_cast<std::size_t>(settings.actuator - 1);
-    sim::SensorErrors errors;
-    if (truth.effects.sensorErrors.enabled) {
-      errors.lvdtGain = truth.effects.sensorErrors.lvdtGain[i];
-      errors.lvdtOffset = truth.effects.sensorErrors.lvdtOffset[i];
-      errors.forceOffset = truth.effects.sensorErrors.forceOffset[i];
-    }
-    sim::SensorCalibrationOptions options;
+    SensorCalibrationRunOptions options;
+    options.actuator = settings.actuator - 1;
     options.retractedLength = settings.retractedLengthM;
     options.extendedLength = settings.extendedLengthM;
     options.samplesPerPose = static_cast<std::size_t>(settings.samplesPerPose);
     const double f = settings.testForceN;
     options.testForcesN = {-f, -0.5 * f, 0.0, 0.5 * f, f};
-    sim::SensorCalibrationResult r = sim::calibrateSensors(truth.actuator, errors, options);
+    options.run.session.databasePath = databaseOf(rig);
+    const std::unique_ptr<RigInterface> backend = makeBackend(rig.backend, rig.backendOptions);
+    SensorCalibrationRun r =
+        runSensorCalibration(baseExperiment(rig, believed, believed.geometry), *backend, options);
+    if (cancelled && cancelled()) {
+      throw std::runtime_error("cancelled by the operator; nothing was saved");
+    }
     // An LVDT that does not follow the stroke (frozen, disconnected) still gives a line through
     // two readings: say so rather than store a gain near 0.
     const double gain = r.lvdt.gain.value;
