@@ -1,5 +1,6 @@
 #include "app/gui/calibrationWizardProcedures.h"
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <memory>
@@ -171,6 +172,11 @@ KinematicWizardOutcome runKinematicWizard(const WizardRig& rig,
       options.session.progress = [progress](double t, std::uint64_t) { progress(t); };
     }
     options.sessionControl = [&control](ExperimentSession* s) { control.attach(s); };
+    // A lockstep simulator runs many times faster than SQLite commits: the recorder's ring holds
+    // the whole run, so that a loaded machine drops no frame (a dropped dwell cannot be fitted).
+    options.session.recorder.ringFrames = std::max<std::size_t>(
+        options.session.recorder.ringFrames,
+        static_cast<std::size_t>(1.2 * (out.start.expectedDurationS + 1.0) * base.loop.rateHz));
     {
       db::RunDatabase database(options.session.databasePath);
       options.session.rigId = database.findOrAddRig(rig.resolvedRigName());

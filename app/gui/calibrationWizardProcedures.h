@@ -2,8 +2,8 @@
 /// @file calibrationWizardProcedures.h
 /// What the workbench's calibration wizards run, without Qt: the kinematic calibration as a
 /// recorded run on a rig backend (app/session/kinematicCalibrationRun.h), the sensor calibration
-/// and valve trim (today sim/sensorCalibrationExperiments.h on the simulator directly: the one
-/// place to switch to the rig-backend procedure), and how their results are stored
+/// and valve trim (calib-path's runSensorCalibration, app/session/calibrationProcedures.h, on the
+/// backend: the simulated rig only so far), and how their results are stored
 /// (db/calibrationStore.h). Sim headers stay in the .cpp (Qt's `signals` macro clashes with them).
 /// docs/calibration.md, "Workbench wizards".
 
@@ -152,8 +152,10 @@ struct SensorWizardOutcome {
   std::string inUseName;         ///< where the "in use" values come from
 };
 
-/// Runs the stroke-end, locked-piston and trim tests. "sim" only for now (the simulated rig's
-/// sensor errors, [effects.sensor_errors] of its parameter file, are the truth). Never throws.
+/// Runs the stroke-end, locked-piston and trim tests through runSensorCalibration on the backend
+/// (the simulated rig only: its [effects.sensor_errors] are the truth; the others are refused).
+/// Refuses an LVDT that does not follow the stroke (gain outside 0.5-2) and adds the LVDT's
+/// quantisation to the k_s uncertainty. Never throws.
 SensorWizardOutcome runSensorWizard(const WizardRig& rig, const SensorWizardSettings& settings,
                                     const std::function<bool()>& cancelled);
 
