@@ -291,9 +291,13 @@ void BM_ImportTenMinuteRigLog(benchmark::State& state) {
     const std::string path = scratch().file("import.db");
     removeDatabase(path);
     const auto start = Clock::now();
+    double parsed = 0.0;
     {
       RunDatabase db(path);
-      importRigLogFile(db, csv);
+      // importRigLogFile's two phases, timed apart: parse the file, then write the run.
+      const RigLog log = readRigLogFile(csv);
+      parsed = std::chrono::duration<double>(Clock::now() - start).count();
+      importRigLog(db, log);
     }
     const double ours = std::chrono::duration<double>(Clock::now() - start).count();
     state.SetIterationTime(ours);
@@ -315,6 +319,8 @@ void BM_ImportTenMinuteRigLog(benchmark::State& state) {
       }
     }
     state.counters["ours_s"] = ours;
+    state.counters["ours_parse_s"] = parsed;
+    state.counters["ours_write_s"] = ours - parsed;
     state.counters["sqlite3_shell_import_s"] = shell;
     state.counters["ratio_ours_over_shell"] = ours / shell;
     state.counters["rows_per_s"] = static_cast<double>(rows) / ours;

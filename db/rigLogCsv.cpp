@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <istream>
 #include <limits>
@@ -10,6 +12,11 @@
 #include <set>
 #include <sstream>
 #include <string_view>
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "core/common/jsonNesting.h"
 #include "db/runTypes.h"
@@ -128,16 +135,61 @@ std::vector<std::string> splitFields(const std::string& line) {
   return fields;
 }
 
-/// splitFields without copies: views into `line`, into a vector the caller reuses.
-void splitFieldViews(std::string_view line, std::vector<std::string_view>* fields) {
-  fields->clear();
-  std::size_t start = 0;
+/// Splits a line at its commas into `fields` (resized once by the caller to the header's width,
+/// views into `line`); returns how many fields the line has, filling only the first
+/// fields->size() of them. Indexing instead of push_back: the parse of a 10-minute file spent a
+/// third of its time in push_back's store of each view.
+std::size_t splitFieldViews(std::string_view line, std::vector<std::string_view>* fields) {
+  const std::size_t capacity = fields->size();
+  std::string_view* out = fields->data();
+  const char* p = line.data();
+  const char* const end = p + line.size();
+  std::size_t n = 0;
   while (true) {
-    const auto comma = line.find(',', start);
-    fields->push_back(line.substr(start, comma == std::string_view::npos ? comma : comma - start));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
+    const void* found = std::memchr(p, ',', static_cast<std::size_t>(end - p));
+    const char* stop = found ? static_cast<const char*>(found) : end;
+    if (n < capacity) out[n] = std::string_view(p, static_cast<std::size_t>(stop - p));
+    ++n;
+    if (stop == end) return n;
+    p = stop + 1;
   }
+}
+
+/// The common case of a logged value, a plain decimal "-123.4567" of at most 15 significant
+/// digits, without std::from_chars: the digits form an integer m < 2^53 and the value is
+/// m / 10^k with k <= 22, two doubles held exactly, so the one division rounds correctly and
+/// gives from_chars's double bit for bit (Clinger's fast path). False (nothing decided) for any
+/// other text, which from_chars then reads.
+bool parsePlainDecimal(const char* p, const char* end, double* value) {
+  static constexpr double kPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                            1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                            1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  const bool negative = p != end && *p == '-';
+  if (negative) ++p;
+  std::uint64_t mantissa = 0;
+  int digits = 0;
+  int fraction = -1;  // digits after the point; -1 before a point
+  bool anyDigit = false;
+  for (; p != end; ++p) {
+    const unsigned d = static_cast<unsigned>(*p) - '0';
+    if (d <= 9) {
+      anyDigit = true;
+      // Leading zeros carry no significant digit (0.000123 has 3).
+      if (mantissa != 0 || d != 0) ++digits;
+      mantissa = mantissa * 10 + d;
+      if (fraction >= 0) ++fraction;
+      if (digits > 15 || fraction > 22) return false;
+    } else if (*p == '.' && fraction < 0) {
+      fraction = 0;
+    } else {
+      return false;  // an exponent, a second point, anything else
+    }
+  }
+  if (!anyDigit) return false;  // "", "-", "." and "-." are no numbers (from_chars decides)
+  const double magnitude =
+      static_cast<double>(mantissa) / kPowersOfTen[fraction < 0 ? 0 : fraction];
+  *value = negative ? -magnitude : magnitude;
+  return true;
 }
 
 /// Parses a finite decimal number (optional sign, exponent allowed); false for anything else.
@@ -152,6 +204,7 @@ bool parseNumber(std::string_view text, double* value) {
   // from_chars also takes "inf" and "nan"; the format wants decimal numbers only.
   const char c = *begin == '-' && begin + 1 != end ? begin[1] : *begin;
   if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '.')) return false;
+  if (parsePlainDecimal(begin, end, value)) return true;
   const auto result = std::from_chars(begin, end, *value);
   return result.ec == std::errc() && result.ptr == end && std::isfinite(*value);
 }
@@ -244,16 +297,93 @@ RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
       content.append(buffer, static_cast<std::size_t>(in.gcount()));
     }
   }
+  return parseRigLogText(content, sourceName);
+}
+
+namespace {
+/// True when no byte of `text` has its high bit set (plain ASCII, valid UTF-8 as it is); eight
+/// bytes at a time, so that a file of numbers is checked at memory speed.
+bool isAscii(std::string_view text) {
+  const char* p = text.data();
+  const char* const end = p + text.size();
+  std::uint64_t any = 0;
+  for (; end - p >= 8; p += 8) {
+    std::uint64_t word;
+    std::memcpy(&word, p, sizeof word);
+    any |= word;
+  }
+  for (; p != end; ++p) any |= static_cast<unsigned char>(*p);
+  return (any & 0x8080808080808080ULL) == 0;
+}
+
+/// Makes the pages of fresh memory present in one call instead of one page fault each (13,000
+/// faults for the columns of a 10-minute file, a third of the parse on this virtual machine).
+/// Only a hint: nothing happens where the kernel lacks MADV_POPULATE_WRITE (Linux < 5.14).
+void prefault(void* data, std::size_t bytes) {
+#ifdef MADV_POPULATE_WRITE
+  const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+  const auto begin = (reinterpret_cast<std::uintptr_t>(data) + page - 1) / page * page;
+  const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) / page * page;
+  if (end > begin) {
+    ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE);
+  }
+#else
+  (void)data;
+  (void)bytes;
+#endif
+}
+
+/// The non-blank lines of a text in order, with their 1-based numbers; "\r\n" line ends and a
+/// UTF-8 byte order mark at the start are taken off.
+class LineReader {
+ public:
+  explicit LineReader(std::string_view text) : text_(text) { advance(); }
+  bool done() const { return !has_; }
+  const Line& current() const { return current_; }
+  /// Text after the current line (for counting the lines left).
+  std::string_view rest() const { return text_.substr(std::min(start_, text_.size())); }
+  void advance() {
+    has_ = false;
+    while (start_ < text_.size()) {
+      auto end = text_.find('\n', start_);
+      if (end == std::string_view::npos) end = text_.size();
+      ++number_;
+      std::string_view line = text_.substr(start_, end - start_);
+      if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+      if (number_ == 1 && line.substr(0, 3) == "\xEF\xBB\xBF") line.remove_prefix(3);
+      start_ = end + 1;
+      // A line of numbers starts with a digit; only other lines need the blank test.
+      const char first = line.empty() ? ' ' : line[0];
+      if ((first != ' ' && first != '\t') || line.find_first_not_of(" \t") != std::string::npos) {
+        current_ = {number_, line};
+        has_ = true;
+        return;
+      }
+    }
+  }
+
+ private:
+  std::string_view text_;
+  std::size_t start_ = 0;
+  std::size_t number_ = 0;
+  Line current_{0, {}};
+  bool has_ = false;
+};
+}  // namespace
+
+RigLog parseRigLogText(std::string_view content, const std::string& sourceName) {
   const bool endsWithNewline = !content.empty() && content.back() == '\n';
-  std::vector<Line> lines;  // non-blank lines, with their numbers
-  {
+  // Every line is UTF-8, checked before anything else (so that the first problem reported is
+  // the same whatever the rest of the file holds); a file of plain ASCII needs no line walk.
+  const bool bom = content.substr(0, 3) == "\xEF\xBB\xBF";
+  if (!isAscii(content.substr(bom ? 3 : 0))) {
     std::size_t number = 0;
     std::size_t start = 0;
     while (start < content.size()) {
       auto end = content.find('\n', start);
-      if (end == std::string::npos) end = content.size();
+      if (end == std::string_view::npos) end = content.size();
       ++number;
-      std::string_view text(content.data() + start, end - start);
+      std::string_view text = content.substr(start, end - start);
       if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
       if (number == 1 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // UTF-8 BOM
       if (const std::size_t valid = validUtf8Prefix(text); valid != text.size()) {
@@ -263,21 +393,23 @@ RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
           << ") does not begin or continue a UTF-8 character";
         throw RigLogError(sourceName, number, 0, "", RigLogRule::InvalidUtf8, d.str());
       }
-      if (text.find_first_not_of(" \t") != std::string_view::npos) lines.push_back({number, text});
       start = end + 1;
     }
   }
+  LineReader lines(content);
   auto fail = [&](std::size_t line, std::size_t column, const std::string& name, RigLogRule rule,
                   const std::string& detail) {
     throw RigLogError(sourceName, line, column, name, rule, detail);
   };
-  if (lines.empty()) fail(1, 0, "", RigLogRule::EmptyFile, "no lines");
+  if (lines.done()) fail(1, 0, "", RigLogRule::EmptyFile, "no lines");
 
   RigLog log;
-  std::size_t next = 0;
+  std::size_t next = 0;  // metadata lines read
+  std::size_t lastNumber = 0;
   std::size_t sampleRateLine = 0;
-  for (; next < lines.size() && lines[next].text[0] == '#'; ++next) {
-    const Line& l = lines[next];
+  for (; !lines.done() && lines.current().text[0] == '#'; ++next, lines.advance()) {
+    const Line& l = lines.current();
+    lastNumber = l.number;
     const std::string body(l.text.substr(1));
     const auto colon = body.find(':');
     const std::string key =
@@ -324,19 +456,18 @@ RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
     }
   }
   if (next == 0) {
-    fail(lines[0].number, 0, "", RigLogRule::MissingFormatLine,
+    fail(lines.current().number, 0, "", RigLogRule::MissingFormatLine,
          "the first line must be '# format: rig-log-csv/1'");
   }
-  if (next == lines.size()) {
-    fail(lines.back().number + 1, 0, "", RigLogRule::MissingHeader,
-         "no column names after the metadata");
+  if (lines.done()) {
+    fail(lastNumber + 1, 0, "", RigLogRule::MissingHeader, "no column names after the metadata");
   }
   double rate = 0.0;
   try {
     rate = log.sampleRateHz();
   } catch (const std::invalid_argument&) {
     const auto it = log.metadata.find("sample_rate_hz");
-    fail(sampleRateLine > 0 ? sampleRateLine : lines[next].number, 0, "",
+    fail(sampleRateLine > 0 ? sampleRateLine : lines.current().number, 0, "",
          RigLogRule::MissingSampleRate,
          it == log.metadata.end()
              ? std::string("metadata key sample_rate_hz is required")
@@ -344,7 +475,8 @@ RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
   }
 
   // Header.
-  const Line& header = lines[next++];
+  const Line header = lines.current();
+  lines.advance();
   log.columnNames = splitFields(std::string(header.text));
   for (std::string& name : log.columnNames) name = trim(name);  // "t, f1_cmd" names t and f1_cmd
   std::set<std::string> seen;
@@ -367,22 +499,47 @@ RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
   // Rows.
   const std::size_t width = log.columnNames.size();
   log.columns.assign(width, {});
-  for (auto& column : log.columns) column.reserve(lines.size() - next);
+  {
+    // At most one row per line end left (blank lines are fewer rows): one allocation a column.
+    const std::string_view rest = lines.done() ? std::string_view() : lines.rest();
+    const std::size_t rows = (lines.done() ? 0 : 1) +
+                             static_cast<std::size_t>(std::count(rest.begin(), rest.end(), '\n'));
+    for (auto& column : log.columns) {
+      column.reserve(rows);
+      prefault(column.data(), column.capacity() * sizeof(double));
+    }
+  }
   const double nominal = 1.0 / rate;
   double previousT = 0.0;
-  std::vector<std::string_view> fields;
-  fields.reserve(width + 1);
-  for (std::size_t r = next; r < lines.size(); ++r) {
-    const Line& l = lines[r];
+  std::vector<std::string_view> fields(width);
+  // Rows are parsed into a small column-major block that is appended to the columns every
+  // kBlockRows rows: the columns' storage starts at the same offset in its pages, so eleven
+  // columns written a value at a time compete for the same cache sets (measured: half the parse).
+  constexpr std::size_t kBlockRows = 64;
+  std::vector<double> block(kBlockRows * width);
+  std::size_t blockRows = 0;
+  const auto flush = [&] {
+    for (std::size_t c = 0; c < width; ++c) {
+      const double* first = block.data() + c * kBlockRows;
+      log.columns[c].insert(log.columns[c].end(), first, first + blockRows);
+    }
+    blockRows = 0;
+  };
+  bool firstRow = true;
+  Line l{0, {}};
+  for (; !lines.done(); firstRow = false) {
+    if (blockRows == kBlockRows) flush();
+    l = lines.current();
+    lines.advance();
     if (l.text[0] == '#') {
       fail(l.number, 0, "", RigLogRule::BadMetadata, "metadata line after the header");
     }
-    splitFieldViews(l.text, &fields);
-    if (fields.size() != width) {
-      const bool last = r + 1 == lines.size();
-      const bool truncated = last && !endsWithNewline && fields.size() < width;
+    const std::size_t fieldCount = splitFieldViews(l.text, &fields);
+    if (fieldCount != width) {
+      const bool last = lines.done();
+      const bool truncated = last && !endsWithNewline && fieldCount < width;
       fail(l.number, 0, "", truncated ? RigLogRule::TruncatedLastLine : RigLogRule::WrongFieldCount,
-           std::to_string(fields.size()) + " fields, the header has " + std::to_string(width) +
+           std::to_string(fieldCount) + " fields, the header has " + std::to_string(width) +
                (truncated ? " (and the file ends without a line end)" : ""));
     }
     for (std::size_t c = 0; c < width; ++c) {
@@ -394,13 +551,14 @@ RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
                  (spaced ? std::string(" (a number is written without spaces or tabs)")
                          : std::string(" (leave the field empty for 'not recorded')")));
       }
-      log.columns[c].push_back(value);
+      block[c * kBlockRows + blockRows] = value;
     }
-    const double t = log.columns[timeColumn].back();
+    const double t = block[timeColumn * kBlockRows + blockRows];
+    ++blockRows;
     if (std::isnan(t)) {
       fail(l.number, timeColumn + 1, "t", RigLogRule::EmptyTime, "every row needs a time");
     }
-    if (r > next) {
+    if (!firstRow) {
       if (!(t > previousT)) {
         std::ostringstream d;
         d.precision(17);
@@ -417,8 +575,9 @@ RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
     }
     previousT = t;
   }
-  if (!endsWithNewline && next < lines.size()) {
-    const Line& last = lines.back();
+  flush();
+  if (!endsWithNewline && !firstRow) {
+    const Line& last = l;
     const auto comma = last.text.rfind(',');
     log.warnings.push_back(
         "line " + std::to_string(last.number) +
@@ -430,6 +589,27 @@ RigLog parseRigLog(std::istream& in, const std::string& sourceName) {
 }
 
 RigLog readRigLogFile(const std::string& path) {
+  {
+    // A regular file is parsed where the kernel keeps it (mapped read-only): no copy of a
+    // 60 MB file into fresh memory. Anything else (a pipe, a device) is read as a stream.
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    struct stat info {};
+    if (fd >= 0 && ::fstat(fd, &info) == 0 && S_ISREG(info.st_mode) && info.st_size > 0) {
+      const auto size = static_cast<std::size_t>(info.st_size);
+      void* mapped = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+      ::close(fd);
+      if (mapped != MAP_FAILED) {
+        struct Unmap {
+          void* address;
+          std::size_t size;
+          ~Unmap() { ::munmap(address, size); }
+        } unmap{mapped, size};
+        return parseRigLogText(std::string_view(static_cast<const char*>(mapped), size), path);
+      }
+    } else if (fd >= 0) {
+      ::close(fd);
+    }
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("rig log " + path + ": cannot open for reading");
   return parseRigLog(in, path);

@@ -8,6 +8,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -100,6 +101,8 @@ class RigLogError : public std::runtime_error {
 /// @param sourceName used in error messages (the file name).
 /// @throws RigLogError naming line, column and rule for any file that breaks the format.
 RigLog parseRigLog(std::istream& in, const std::string& sourceName = "<input>");
+/// parseRigLog of a text in memory (the same rules and errors).
+RigLog parseRigLogText(std::string_view text, const std::string& sourceName = "<input>");
 /// Reads and parses a file. @throws std::runtime_error when it cannot be opened; RigLogError.
 RigLog readRigLogFile(const std::string& path);
 

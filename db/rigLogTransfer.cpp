@@ -93,7 +93,7 @@ RigLogImportResult importRigLog(RunDatabase& db, const RigLog& log,
   result.rows = log.rowCount();
   result.timing = log.timing;
   result.warnings = log.warnings;
-  RunDatabase::Transaction tx(db);
+  RunDatabase::Transaction tx(db, RunDatabase::Journal::RollbackForBulkAppend);
   if (auto it = log.metadata.find("rig"); it != log.metadata.end()) {
     spec.rigId = db.findOrAddRig(textOf(it->second));
   }

@@ -639,15 +639,43 @@ const DatabaseOptions& RunDatabase::options() const { return impl_->options; }
 int RunDatabase::schemaVersion() const { return impl_->version; }
 const std::vector<RunId>& RunDatabase::recoveredRuns() const { return impl_->recovered; }
 
-RunDatabase::Transaction::Transaction(RunDatabase& db) : db_(db) {
-  db_.impl_->exec("BEGIN IMMEDIATE");
+RunDatabase::Transaction::Transaction(RunDatabase& db, Journal journal) : db_(db) {
+  Impl& impl = *db_.impl_;
+  if (journal == Journal::RollbackForBulkAppend && !impl.options.readOnly && !impl.isPrivate() &&
+      sqlite3_get_autocommit(impl.db) != 0) {
+    // SQLite refuses to leave WAL mode while another connection has the file open; then the
+    // answer is still "wal" (or SQLITE_BUSY) and the transaction simply uses the WAL.
+    sqlite3_stmt* statement = nullptr;
+    if (sqlite3_prepare_v2(impl.db, "PRAGMA journal_mode = DELETE", -1, &statement, nullptr) ==
+        SQLITE_OK) {
+      if (sqlite3_step(statement) == SQLITE_ROW) {
+        const auto* mode = sqlite3_column_text(statement, 0);
+        switched_ = mode && std::strcmp(reinterpret_cast<const char*>(mode), "delete") == 0;
+      }
+    }
+    sqlite3_finalize(statement);
+  }
+  try {
+    impl.exec("BEGIN IMMEDIATE");
+  } catch (...) {
+    restoreWal();
+    throw;
+  }
 }
 RunDatabase::Transaction::~Transaction() {
   if (!done_) sqlite3_exec(db_.impl_->db, "ROLLBACK", nullptr, nullptr, nullptr);
+  restoreWal();
 }
 void RunDatabase::Transaction::commit() {
   db_.impl_->exec("COMMIT");
   done_ = true;
+  restoreWal();
+}
+void RunDatabase::Transaction::restoreWal() {
+  if (!switched_) return;
+  switched_ = false;
+  // Best effort: should another connection hold the file now, the next open switches it back.
+  sqlite3_exec(db_.impl_->db, "PRAGMA journal_mode = WAL", nullptr, nullptr, nullptr);
 }
 
 namespace {

@@ -79,19 +79,35 @@ class RunDatabase {
   /// Runs this open found left `recording` by a dead recorder and marked `interrupted`.
   const std::vector<RunId>& recoveredRuns() const;
 
+  /// How a transaction journals its writes.
+  enum class Journal {
+    Wal,  ///< the file's write-ahead log (every page written twice: log, then checkpoint)
+    /// For a transaction that mostly appends (an import): the file switches to a rollback
+    /// journal for the transaction and back to WAL after it, so that appended pages are written
+    /// once and only the few pages it changes are journaled. Crash safety is the same (a killed
+    /// transaction leaves a hot journal that the next open rolls back). Where another connection
+    /// has the file open the switch is refused and the transaction uses the WAL; while it runs,
+    /// other connections wait for it (their busy timeout) instead of reading the old state.
+    RollbackForBulkAppend,
+  };
+
   /// RAII transaction: BEGIN IMMEDIATE at construction, ROLLBACK at destruction unless commit()
   /// was called. Transactions do not nest.
   class Transaction {
    public:
-    explicit Transaction(RunDatabase& db);
+    explicit Transaction(RunDatabase& db, Journal journal = Journal::Wal);
     ~Transaction();
     Transaction(const Transaction&) = delete;
     Transaction& operator=(const Transaction&) = delete;
     void commit();
+    /// True when the transaction runs with a rollback journal (RollbackForBulkAppend granted).
+    bool rollbackJournal() const { return switched_; }
 
    private:
+    void restoreWal();
     RunDatabase& db_;
     bool done_ = false;
+    bool switched_ = false;
   };
 
   // --- rigs and parameter sets ---------------------------------------------------------------

@@ -1,4 +1,8 @@
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
 #include <limits>
 #include <random>
 #include <sstream>
@@ -6,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include "db/rigLogCsv.h"
+
+#include "dbTestSupport.h"
 
 namespace rigbench::db {
 namespace {
@@ -295,6 +301,109 @@ TEST(RigLogCsv, ALastLineWithoutItsLineEndIsTakenWithAWarningNamingItsLastField)
   EXPECT_NE(log.warnings[0].find("line 5"), std::string::npos) << log.warnings[0];
   EXPECT_NE(log.warnings[0].find("'26'"), std::string::npos) << log.warnings[0];
   EXPECT_TRUE(parse(kHead + kHeader + "0,0,0,0,0,0,0\n").warnings.empty());
+}
+
+std::uint64_t bitsOf(double v) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  return bits;
+}
+
+// The reader's own decimal path (plain decimals up to 15 significant digits) and std::from_chars
+// (everything else) must both give the correctly rounded double: strtod is the oracle.
+TEST(RigLogCsv, DecimalFieldsReadBitForBitAsStrtodReadsThem) {
+  std::mt19937_64 random(20261217);
+  std::vector<std::string> texts = {"0",
+                                    "-0",
+                                    "0.0",
+                                    "-0.000",
+                                    ".5",
+                                    "-.25",
+                                    "5.",
+                                    "007.5",
+                                    "1e3",
+                                    "-2.5E-7",
+                                    "0.1",
+                                    "0.3",
+                                    "9007199254740993",
+                                    "123456789012345",
+                                    "1234567890123456",
+                                    "0.0000000000000000000001",
+                                    "0.00000000000000000000001",
+                                    "+12.5"};
+  for (int i = 0; i < 20000; ++i) {
+    const int digits = 1 + static_cast<int>(random() % 18);
+    std::string d;
+    for (int k = 0; k < digits; ++k) d += static_cast<char>('0' + random() % 10);
+    const std::size_t point = random() % (d.size() + 1);
+    std::string text = (random() % 2 ? "-" : "") + d.substr(0, point) + "." + d.substr(point);
+    if (point == d.size() && random() % 2) text.pop_back();  // no point at all
+    if (random() % 8 == 0) text = "0.000" + d;               // leading zeros
+    if (random() % 16 == 0) text += "e" + std::to_string(static_cast<int>(random() % 40) - 20);
+    texts.push_back(text);
+  }
+  std::string csv = kHead + kHeader;
+  for (std::size_t i = 0; i < texts.size(); ++i) {
+    csv += std::to_string(i) + "," + texts[i] + ",0,0,0,0,0\n";
+  }
+  const RigLog log = parse(csv);
+  ASSERT_EQ(log.rowCount(), texts.size());
+  const std::vector<double>& f1 = *log.column("f1_cmd");
+  for (std::size_t i = 0; i < texts.size(); ++i) {
+    const double expected = std::strtod(texts[i].c_str(), nullptr);
+    EXPECT_EQ(bitsOf(f1[i]), bitsOf(expected)) << "'" << texts[i] << "': " << f1[i];
+  }
+}
+
+// readRigLogFile maps a regular file instead of reading it as a stream: the same file must
+// give the same log either way, also with CRLF line ends, blank lines, a byte order mark and
+// a missing last line end; and a refused file the same error.
+TEST(RigLogCsv, AMappedFileGivesWhatItsTextParsedAsAStreamGives) {
+  test::TempDir dir;
+  const std::string texts[] = {
+      "\xEF\xBB\xBF" + kHead + "# rig: b\xC3\xBChne\r\n" + kHeader + "0,1.5,-2,3,4,5,6\r\n\r\n" +
+          "  \t\n0.001,,7e-3,0.25,0,0,0\n0.003,1,2,3,4,5,26.27",
+      kHead + kHeader + "0,1,2,3,4,5,6\n0.001,1,2,x,4,5,6\n",
+      kHead + kHeader,
+  };
+  for (const std::string& text : texts) {
+    const std::string path = dir.file("mapped.csv");
+    {
+      std::ofstream out(path, std::ios::binary);
+      out << text;
+    }
+    std::string streamError, fileError;
+    RigLog fromStream, fromFile;
+    try {
+      fromStream = parse(text);
+    } catch (const RigLogError& e) {
+      streamError = std::string(e.what()).substr(std::string("mem.csv").size());
+    }
+    try {
+      fromFile = readRigLogFile(path);
+    } catch (const RigLogError& e) {
+      fileError = std::string(e.what()).substr(path.size());
+    }
+    EXPECT_EQ(fileError, streamError);
+    EXPECT_EQ(fromFile.metadata, fromStream.metadata);
+    EXPECT_EQ(fromFile.columnNames, fromStream.columnNames);
+    ASSERT_EQ(fromFile.columns.size(), fromStream.columns.size());
+    for (std::size_t c = 0; c < fromFile.columns.size(); ++c) {
+      ASSERT_EQ(fromFile.columns[c].size(), fromStream.columns[c].size());
+      for (std::size_t r = 0; r < fromFile.columns[c].size(); ++r) {
+        EXPECT_EQ(bitsOf(fromFile.columns[c][r]), bitsOf(fromStream.columns[c][r]));
+      }
+    }
+    EXPECT_EQ(fromFile.warnings, fromStream.warnings);
+    EXPECT_EQ(fromFile.timing.worstLine, fromStream.timing.worstLine);
+  }
+  // The first text, checked by value: 3 rows (blank lines skipped), the empty field NaN.
+  const RigLog first = parse(texts[0]);
+  ASSERT_EQ(first.rowCount(), 3u);
+  EXPECT_TRUE(std::isnan(first.column("f1_cmd")->at(1)));
+  EXPECT_EQ(first.column("f2_cmd")->at(1), 0.007);
+  EXPECT_EQ(first.column("fs2")->at(2), 26.27);
+  EXPECT_EQ(first.metadata.at("rig"), "b\xC3\xBChne");
 }
 
 }  // namespace

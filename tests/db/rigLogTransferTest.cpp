@@ -1,12 +1,17 @@
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <limits>
 #include <random>
 #include <sstream>
+#include <thread>
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "db/dbTestSupport.h"
 #include "db/rigLogTransfer.h"
@@ -180,6 +185,91 @@ TEST(RigLogTransfer, AnImportThatFailsHalfwayInTheDatabaseIsRolledBackCompletely
   EXPECT_EQ(test::RawDb(path).dump(), before);
   EXPECT_FALSE(db.findRig("a rig that does not exist yet"));
   EXPECT_EQ(db.findRuns().size(), 1u);
+}
+
+/// A log of `rows` rows at 1 kHz, eight columns.
+RigLog bigLog(std::size_t rows) {
+  RigLog log;
+  log.metadata["format"] = kRigLogFormat;
+  log.metadata["sample_rate_hz"] = 1000;
+  log.metadata["rig"] = "a rig added by the import";
+  log.columnNames = {"t", "f1_cmd", "f2_cmd", "lvdt1", "lvdt2", "fs1", "fs2", "gamma"};
+  log.columns.assign(log.columnNames.size(), std::vector<double>(rows));
+  for (std::size_t i = 0; i < rows; ++i) {
+    log.columns[0][i] = 1e-3 * static_cast<double>(i);
+    for (std::size_t c = 1; c < log.columns.size(); ++c) {
+      log.columns[c][i] = std::sin(1e-3 * static_cast<double>(i * c));
+    }
+  }
+  return log;
+}
+
+// The import's transaction leaves WAL for a rollback journal (its appended pages are written
+// once): a process killed in the middle of it must still leave the database as it was, and the
+// next open must find the file intact and in WAL mode again.
+TEST(RigLogTransfer, AnImportKilledInTheMiddleOfItsTransactionLeavesTheDatabaseAsItWas) {
+  test::TempDir dir;
+  const std::string path = dir.file("runs.db");
+  {
+    RunDatabase db(path);
+    importRigLogFile(db, kData + "goodPd.csv");
+  }
+  const std::string before = test::RawDb(path).dump();
+  const RigLog log = bigLog(600000);  // about 38 MB of samples: a second or more to write
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    try {
+      RunDatabase db(path);
+      importRigLog(db, log);
+    } catch (...) {
+      _exit(3);
+    }
+    _exit(0);
+  }
+  // The rollback journal exists from the transaction's first write until its commit.
+  const std::string journal = path + "-journal";
+  bool seen = false;
+  for (int i = 0; i < 200000 && !seen; ++i) {
+    seen = access(journal.c_str(), F_OK) == 0;
+    if (!seen) std::this_thread::sleep_for(std::chrono::microseconds(100));
+  }
+  ASSERT_EQ(kill(child, SIGKILL), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(seen) << "the import never opened a rollback journal";
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the import finished before it was killed: make it longer";
+  EXPECT_EQ(test::RawDb(path).dump(), before);  // the first reader rolls the hot journal back
+  RunDatabase db(path);
+  EXPECT_EQ(db.findRuns().size(), 1u);
+  EXPECT_FALSE(db.findRig("a rig added by the import"));
+  EXPECT_EQ(test::RawDb(path).scalar("PRAGMA journal_mode"), "wal");
+  EXPECT_EQ(test::RawDb(path).scalar("PRAGMA quick_check"), "ok");
+}
+
+// After an import the file is in WAL mode again; with another connection open the import keeps
+// the WAL (SQLite cannot leave it then), and the other connection reads the new run.
+TEST(RigLogTransfer, AnImportReturnsTheFileToWalAndKeepsTheWalWhileAnotherConnectionIsOpen) {
+  test::TempDir dir;
+  const std::string path = dir.file("runs.db");
+  {
+    RunDatabase db(path);
+    importRigLog(db, bigLog(3000));
+    EXPECT_EQ(test::RawDb(path).scalar("PRAGMA journal_mode"), "wal");
+  }
+  RunDatabase reader(path);
+  EXPECT_EQ(reader.findRuns().size(), 1u);
+  {
+    RunDatabase writer(path);
+    RunDatabase::Transaction tx(writer, RunDatabase::Journal::RollbackForBulkAppend);
+    EXPECT_FALSE(tx.rollbackJournal());
+  }
+  {
+    RunDatabase writer(path);
+    importRigLog(writer, bigLog(3000));
+  }
+  EXPECT_EQ(reader.findRuns().size(), 2u);
+  EXPECT_EQ(test::RawDb(path).scalar("PRAGMA journal_mode"), "wal");
 }
 
 TEST(RigLogTransfer, ARefusedRunExportsItsStatusAndReasonAndImportsBackAsRefused) {
