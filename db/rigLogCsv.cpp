@@ -1,6 +1,7 @@
 #include "db/rigLogCsv.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -8,6 +9,7 @@
 #include <fstream>
 #include <istream>
 #include <limits>
+#include <memory>
 #include <ostream>
 #include <set>
 #include <sstream>
@@ -146,8 +148,9 @@ std::size_t splitFieldViews(std::string_view line, std::vector<std::string_view>
   const char* const end = p + line.size();
   std::size_t n = 0;
   while (true) {
-    const void* found = std::memchr(p, ',', static_cast<std::size_t>(end - p));
-    const char* stop = found ? static_cast<const char*>(found) : end;
+    // A field is a few characters: a plain loop beats a call of memchr per field.
+    const char* stop = p;
+    while (stop != end && *stop != ',') ++stop;
     if (n < capacity) out[n] = std::string_view(p, static_cast<std::size_t>(stop - p));
     ++n;
     if (stop == end) return n;
@@ -591,7 +594,11 @@ RigLog parseRigLogText(std::string_view content, const std::string& sourceName) 
 RigLog readRigLogFile(const std::string& path) {
   {
     // A regular file is parsed where the kernel keeps it (mapped read-only): no copy of a
-    // 60 MB file into fresh memory. Anything else (a pipe, a device) is read as a stream.
+    // 60 MB file into fresh memory (read() into a buffer made the parse 1.8 times as long on
+    // this machine, where memory bandwidth is the limit). The price: a file that another
+    // process cuts short while it is parsed kills the reader with SIGBUS (the database is then
+    // unchanged, as after any killed import). Anything else (a pipe, a device) is read as a
+    // stream.
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     struct stat info {};
     if (fd >= 0 && ::fstat(fd, &info) == 0 && S_ISREG(info.st_mode) && info.st_size > 0) {

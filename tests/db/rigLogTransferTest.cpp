@@ -234,11 +234,15 @@ TEST(RigLogTransfer, AnImportKilledInTheMiddleOfItsTransactionLeavesTheDatabaseA
     seen = access(journal.c_str(), F_OK) == 0;
     if (!seen) std::this_thread::sleep_for(std::chrono::microseconds(100));
   }
+  // Past the journal mode switch (which may journal page 1 for a moment) into the bulk insert.
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const bool stillInTransaction = access(journal.c_str(), F_OK) == 0;
   ASSERT_EQ(kill(child, SIGKILL), 0);
   int status = 0;
   ASSERT_EQ(waitpid(child, &status, 0), child);
   ASSERT_TRUE(seen) << "the import never opened a rollback journal";
   ASSERT_TRUE(WIFSIGNALED(status)) << "the import finished before it was killed: make it longer";
+  ASSERT_TRUE(stillInTransaction) << "the journal was gone before the kill";
   EXPECT_EQ(test::RawDb(path).dump(), before);  // the first reader rolls the hot journal back
   RunDatabase db(path);
   EXPECT_EQ(db.findRuns().size(), 1u);
