@@ -62,12 +62,16 @@ if(TARGET rigbench-cli AND TARGET rigbench_session)
   add_test(NAME Cli.CalibrateKinematicsStoresUsesComparesAndExportsCalibrations
            COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                    -P "${CMAKE_CURRENT_SOURCE_DIR}/calibrationCommands.cmake")
+  add_test(NAME Cli.IdentifyRecordedStoresModelsAndExportsCsvAndArx
+           COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+                   -P "${CMAKE_CURRENT_SOURCE_DIR}/identifyRecordedStoresAndExports.cmake")
+  set_tests_properties(Cli.IdentifyRecordedStoresModelsAndExportsCsvAndArx PROPERTIES TIMEOUT 120)
 endif()
 # End to end over loopback with the real rig-emulator (started by withEmulator.sh on a port the
 # kernel picks, so these run in parallel; the helper never leaves an emulator running).
 if(TARGET rigbench-cli AND TARGET rigbench_session AND TARGET rig-emulator)
   foreach(script emulatorRunRecordsAnExperiment emulatorRunCountsInjectedFaults
-                 killedEmulatorTripsTheWatchdog)
+                 killedEmulatorTripsTheWatchdog emulatorIdentifyJointRecordsARun)
     add_test(NAME Cli.${script}
              COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli>
                      -DEMULATOR=$<TARGET_FILE:rig-emulator>
@@ -76,6 +80,8 @@ if(TARGET rigbench-cli AND TARGET rigbench_session AND TARGET rig-emulator)
                      -P "${CMAKE_CURRENT_SOURCE_DIR}/${script}.cmake")
     set_tests_properties(Cli.${script} PROPERTIES TIMEOUT 120)
   endforeach()
+  # A 12 s chirp on the wall clock (18 s in all).
+  set_tests_properties(Cli.emulatorIdentifyJointRecordsARun PROPERTIES LABELS "long")
 endif()
 # The sim-to-real diagnosis end to end (docs/diagnosis.md): three short simulated runs.
 if(TARGET rigbench-cli AND TARGET rigbench_sim_diagnosis)
