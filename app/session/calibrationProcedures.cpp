@@ -108,6 +108,14 @@ SessionResult recordedRun(const hw::Experiment& experiment, RigInterface& rig,
   if (std::find(session.tags.begin(), session.tags.end(), "calibration") == session.tags.end()) {
     session.tags.push_back("calibration");
   }
+  // A lockstep backend runs as fast as it can: on a loaded machine the recorder's writer falls
+  // behind and its ring (8 s by default) overflows, losing frames the fit needs (seen: 13 s of a
+  // 40 s chirp). Give it room for the whole run.
+  if (rig.lockstep()) {
+    const auto ticks =
+        static_cast<std::size_t>(std::ceil(experiment.loop.duration * experiment.loop.rateHz));
+    session.recorder.ringFrames = std::max(session.recorder.ringFrames, ticks + 8192);
+  }
   ExperimentSession* self = nullptr;
   const ProcedureControl control = options.control;
   const double duration = experiment.loop.duration;
@@ -484,8 +492,15 @@ ActuatorIdentificationRun runActuatorIdentification(
   o.settleS = options.settleS;
   o.durationS = options.durationS;
   o.candidates = options.candidates;
-  const sim::ActuatorIdentification a = sim::identifyLockedActuator(
-      sim::jointActuatorConfig(simulated.simulator().config(), index), o);
+  sim::ActuatorIdentification a;
+  try {
+    a = sim::identifyLockedActuator(sim::jointActuatorConfig(simulated.simulator().config(), index),
+                                    o);
+  } catch (const std::invalid_argument& e) {
+    // The options were checked above: what is left is a fit that failed.
+    throw std::runtime_error(std::string("the locked-actuator identification failed: ") + e.what() +
+                             "; nothing was fitted");
+  }
   if (cancelled(options.run.control)) {
     throw ProcedureCancelled("actuator identification: cancelled; nothing is kept", 0);
   }
@@ -534,18 +549,18 @@ SensorCalibrationRun runSensorCalibration(const hw::Experiment& base, RigInterfa
   const sim::JointSimulatorConfig& joint = simulated.simulator().config();
   // The rig's sensor chain: the simulator's sensor errors of this actuator (when switched on).
   sim::SensorErrors errors;
-  const sim::SensorErrorConfig& e = joint.effects.sensorErrors;
-  if (e.enabled) {
+  const sim::SensorErrorConfig& simulatedErrors = joint.effects.sensorErrors;
+  if (simulatedErrors.enabled) {
     const auto i = static_cast<std::size_t>(index);
-    if (e.forceGain[i] != 1.0) {
+    if (simulatedErrors.forceGain[i] != 1.0) {
       throw std::runtime_error(
           "the sensor calibration finds the load cell's offset, not its gain "
           "(the simulated rig's force gain error is " +
-          std::to_string(e.forceGain[i]) + "): switch that error off");
+          std::to_string(simulatedErrors.forceGain[i]) + "): switch that error off");
     }
-    errors.lvdtGain = e.lvdtGain[i];
-    errors.lvdtOffset = e.lvdtOffset[i];
-    errors.forceOffset = e.forceOffset[i];
+    errors.lvdtGain = simulatedErrors.lvdtGain[i];
+    errors.lvdtOffset = simulatedErrors.lvdtOffset[i];
+    errors.forceOffset = simulatedErrors.forceOffset[i];
   }
   sim::SensorCalibrationOptions o;
   o.retractedLength = options.retractedLength;
@@ -554,8 +569,13 @@ SensorCalibrationRun runSensorCalibration(const hw::Experiment& base, RigInterfa
   o.testForcesN = options.testForcesN;
   o.holdS = options.holdS;
   o.trimStepsA = options.trimStepsA;
-  const sim::SensorCalibrationResult c =
-      sim::calibrateSensors(sim::jointActuatorConfig(joint, index), errors, o);
+  sim::SensorCalibrationResult c;
+  try {
+    c = sim::calibrateSensors(sim::jointActuatorConfig(joint, index), errors, o);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string("the sensor calibration failed: ") + e.what() +
+                             "; nothing was fitted");
+  }
   if (cancelled(options.run.control)) {
     throw ProcedureCancelled("sensor calibration: cancelled; nothing is kept", 0);
   }

@@ -148,6 +148,36 @@ TEST_F(CalibrationStoreTest, BadCalibrationsAreRefusedNamingTheFault) {
   EXPECT_THROW(store.get(modelId), std::out_of_range);
 }
 
+TEST_F(CalibrationStoreTest, AnIdentifiedModelRoundTripsAndIsExportedAndOnlyThen) {
+  RunDatabase db(path_);
+  CalibrationStore store(db);
+  const RunId run = recordRun(db);
+  Calibration c = kinematic(run, 0.2253);
+  c.procedure = "actuator_identification";
+  c.modelJson =
+      R"({"arx":{"na":2,"nb":1,"nk":1,"a":[-1.5,0.7],"b":[0.2]},)"
+      R"("response":[{"frequency_hz":1.0,"gain_db":-0.5,"phase_deg":-10.0,"coherence":0.99}]})";
+  const ParameterSetId id = store.add(c);
+  const Calibration back = store.get(id);
+  EXPECT_EQ(nlohmann::json::parse(back.modelJson), nlohmann::json::parse(c.modelJson));
+  const nlohmann::json exported = nlohmann::json::parse(store.exportJson(id));
+  EXPECT_EQ(exported.at("model").at("arx").at("a").size(), 2u);
+  // A calibration without a model stores no "model" key and reads back "{}".
+  const ParameterSetId plain = store.add(kinematic(run, 0.2254));
+  EXPECT_EQ(store.get(plain).modelJson, "{}");
+  EXPECT_FALSE(nlohmann::json::parse(store.exportJson(plain)).contains("model"));
+  // A model that is not a JSON object is refused by name.
+  c.modelJson = "[1, 2]";
+  try {
+    store.add(c);
+    ADD_FAILURE() << "a model that is a list was stored";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("calibration.model"), std::string::npos) << e.what();
+  }
+  c.modelJson = "{not json";
+  EXPECT_THROW(store.add(c), std::invalid_argument);
+}
+
 TEST_F(CalibrationStoreTest, AnInMemoryDatabaseIsRefused) {
   RunDatabase db(":memory:");
   EXPECT_THROW(CalibrationStore store(db), std::invalid_argument);
