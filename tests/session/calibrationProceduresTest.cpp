@@ -237,6 +237,7 @@ TEST(CalibrationProcedures, AFrozenLvdtIsRefusedWithAClearMessage) {
     ADD_FAILURE() << "a frozen LVDT gave a result";
   } catch (const std::runtime_error& e) {
     const std::string message = e.what();
+    std::printf("frozen LVDT: %s\n", message.c_str());
     EXPECT_NE(message.find("frozen"), std::string::npos) << message;
     EXPECT_NE(message.find("nothing was fitted"), std::string::npos) << message;
   }
@@ -337,6 +338,29 @@ TEST(CalibrationProcedures, BackendsWithoutAValveCurrentCommandAreRefusedByName)
     EXPECT_NE(std::string(e.what()).find("valve current"), std::string::npos) << e.what();
   }
   EXPECT_THROW(runSensorCalibration(base, rig, {}), std::runtime_error);
+}
+
+TEST(CalibrationProcedures, ACancelBeforeTheStartRunsNothing) {
+  const sim::JointSimulatorConfig config = rigModel();
+  std::atomic<bool> cancel{true};
+  sim::SimulatedRig rig(config, 0.3);
+  ActuatorIdentificationRunOptions actuator;
+  actuator.run.control.cancel = &cancel;
+  EXPECT_THROW(runActuatorIdentification(baseExperiment(config), rig, actuator),
+               ProcedureCancelled);
+  SensorCalibrationRunOptions sensors;
+  sensors.run.control.cancel = &cancel;
+  EXPECT_THROW(runSensorCalibration(baseExperiment(config), rig, sensors), ProcedureCancelled);
+  JointIdentificationRunOptions joint;
+  joint.run.session.databasePath = temporaryDatabase("cancel-before-start");
+  joint.run.control.cancel = &cancel;
+  try {
+    runJointIdentification(baseExperiment(config), rig, joint);
+    ADD_FAILURE() << "a procedure cancelled before its start ran";
+  } catch (const ProcedureCancelled& e) {
+    EXPECT_EQ(e.run(), 0u);  // no run was recorded
+  }
+  EXPECT_FALSE(std::filesystem::exists(joint.run.session.databasePath));
 }
 
 TEST(CalibrationProcedures, OptionsNameTheBadField) {
