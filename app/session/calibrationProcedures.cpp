@@ -45,9 +45,10 @@ constexpr std::size_t kMaxBridgedSamples = 10;
 
 // Puts every channel of `r` on the loop's tick grid (from the recorded times) and bridges gaps
 // linearly: any gap outside the analysed window (the `count` ticks before the last `skipEnd`), up
-// to kMaxBridgedSamples ticks inside it. @throws std::runtime_error for a longer gap inside.
+// to kMaxBridgedSamples ticks inside it; a longer one inside stays NaN (counted in `longGaps`)
+// and the spectral estimate skips the segments that hold it.
 void onTickGrid(RecordedRun* r, double rateHz, std::size_t count, std::size_t skipEnd,
-                db::RunId run, const std::string& what) {
+                std::size_t* longGaps) {
   if (r->t.empty()) return;
   const double t0 = r->t.front();
   const auto last = static_cast<std::size_t>(std::llround((r->t.back() - t0) * rateHz));
@@ -74,11 +75,9 @@ void onTickGrid(RecordedRun* r, double rateHz, std::size_t count, std::size_t sk
         const double hold = k == 0 ? (end < grid.size() ? grid[end] : 0.0) : grid[k - 1];
         for (std::size_t j = k; j < end; ++j) grid[j] = hold;
       } else if (end - k > kMaxBridgedSamples && end > windowBegin && k < windowEnd) {
-        throw std::runtime_error("the " + what + " run (run " + std::to_string(run) + ") lost " +
-                                 std::to_string(end - k) + " consecutive samples at t = " +
-                                 std::to_string(t0 + static_cast<double>(k) / rateHz) +
-                                 " s (more than " + std::to_string(kMaxBridgedSamples) +
-                                 " cannot be bridged); nothing was fitted");
+        // Too long to bridge: left missing, so that the Welch segments holding it are skipped. A
+        // missed frame misses every channel: counted once.
+        if (c == channels[0]) ++*longGaps;
       } else {
         for (std::size_t j = k; j < end; ++j) {
           const double a = static_cast<double>(j - k + 1) / static_cast<double>(end - k + 1);
@@ -147,6 +146,30 @@ SessionResult recordedRun(const hw::Experiment& experiment, RigInterface& rig,
   }
   report(options.control, "fitting", 0.9, duration, duration);
   return result;
+}
+
+// H1 over the segments free of long gaps; at least four are needed.
+diagnosis::FrequencyResponseEstimate estimate(const std::vector<double>& u,
+                                              const std::vector<double>& y,
+                                              const diagnosis::WelchOptions& welch,
+                                              std::size_t longGaps, db::RunId run,
+                                              const std::string& what) {
+  const std::string lost = "the " + what + " run (run " + std::to_string(run) + ") lost " +
+                           std::to_string(longGaps) + " stretches of more than " +
+                           std::to_string(kMaxBridgedSamples) +
+                           " samples in the excitation (frames missed on the link or by the "
+                           "recorder)";
+  diagnosis::FrequencyResponseEstimate e;
+  try {
+    e = diagnosis::estimateFrequencyResponse(u, y, welch);
+  } catch (const std::invalid_argument& error) {
+    throw std::runtime_error(lost + ": " + error.what() + "; nothing was fitted");
+  }
+  if (e.segments < 4) {
+    throw std::runtime_error(lost + ": only " + std::to_string(e.segments) +
+                             " whole segments are left, 4 are needed; nothing was fitted");
+  }
+  return e;
 }
 
 RecordedRun readBack(const std::string& path, db::RunId run) {
@@ -292,7 +315,8 @@ JointIdentificationRun runJointIdentification(const hw::Experiment& base, RigInt
   refuseFrozen(r, out.session.run, "joint identification");
   const auto count = static_cast<std::size_t>(std::llround(options.chirpDurationS * rate));
   const auto settle = static_cast<std::size_t>(std::llround(base.checks.settleMargin * rate));
-  onTickGrid(&r, rate, count, settle, out.session.run, "joint identification");
+  std::size_t longGaps = 0;
+  onTickGrid(&r, rate, count, settle, &longGaps);
   const std::vector<double> u = window(r.gammaDes, count, settle, options.offsetRad);
   const std::vector<double> y = window(r.gamma, count, settle, options.offsetRad);
   if (u.size() < 4 * options.segmentSamples) {
@@ -304,7 +328,7 @@ JointIdentificationRun runJointIdentification(const hw::Experiment& base, RigInt
   diagnosis::WelchOptions welch;
   welch.sampleRateHz = rate;
   welch.segmentLength = options.segmentSamples;
-  out.measured = diagnosis::estimateFrequencyResponse(u, y, welch);
+  out.measured = estimate(u, y, welch, longGaps, out.session.run, "joint identification");
 
   const double kp = base.law.pd.gains.kp;
   const double kd = base.law.pd.gains.kd;
@@ -389,7 +413,8 @@ ForceLoopIdentificationRun runForceLoopIdentification(
   refuseFrozen(r, out.session.run, "force-loop identification");
   const auto count = static_cast<std::size_t>(std::llround(options.durationS * rate));
   const auto settle = static_cast<std::size_t>(std::llround(base.checks.settleMargin * rate));
-  onTickGrid(&r, rate, count, settle, out.session.run, "force-loop identification");
+  std::size_t longGaps = 0;
+  onTickGrid(&r, rate, count, settle, &longGaps);
   diagnosis::WelchOptions welch;
   welch.sampleRateHz = rate;
   welch.segmentLength = options.segmentSamples;
@@ -402,7 +427,8 @@ ForceLoopIdentificationRun runForceLoopIdentification(
       throw std::runtime_error("the force-loop identification run (run " +
                                std::to_string(out.session.run) + ") holds too few samples");
     }
-    diagnosis::FrequencyResponseEstimate e = diagnosis::estimateFrequencyResponse(u, y, welch);
+    diagnosis::FrequencyResponseEstimate e =
+        estimate(u, y, welch, longGaps, out.session.run, "force-loop identification");
     // Keep the band up to maxHz: above it the PRBS has little power and the loop rate's
     // hold shapes the record.
     diagnosis::FrequencyResponseEstimate band;
