@@ -139,7 +139,9 @@ struct ForceLoopIdentificationRun {
   SessionResult session;
   diagnosis::FrequencyResponseEstimate measured[2];  ///< F_s,i / F_des,i
   double bandwidthHz[2] = {0.0, 0.0};                ///< at attenuationDb
-  identification::LoopFromClosedLoop loop[2];        ///< L = T / (1 - T) and its margins
+  /// L = T / (1 - T) and its margins, as read off the in-situ response: the arm moves with the
+  /// forces, so this is no loop of the rig's (not stored by toCalibration; for a view only).
+  identification::LoopFromClosedLoop loop[2];
   std::size_t coherentBins[2] = {0, 0};
 };
 
@@ -151,9 +153,10 @@ ForceLoopIdentificationRun runForceLoopIdentification(
 // ---------------------------------------------------------------------------------------------
 // Actuator with its piston locked (PRBS on the valve current, ARX) and sensor calibration
 
-/// Needs the valve current commanded directly and the piston locked, which only some backends
-/// offer (see docs/identification.md, "What the rig interface lacks"); the others are refused
-/// with a message that says so.
+/// Needs the valve current commanded directly and the piston locked, which RigInterface does not
+/// offer (docs/identification.md, "What the rig interface lacks"): today only the simulated rig
+/// runs it, on its actuator model without a recorded run (run = 0); the others are refused with a
+/// message that says so.
 struct ActuatorIdentificationRunOptions {
   int actuator = 0;          ///< 0 or 1
   double amplitudeA = 0.02;  ///< PRBS +-amplitude about the trim [A], > 0
@@ -205,9 +208,11 @@ struct SensorCalibrationRun {
   double residualAfterN = 0.0;   ///< with the fitted trim
 };
 
+/// Today only the simulated rig runs it, on its actuator model with the simulator's sensor errors
+/// (effects.sensor_errors), without a recorded run (run = 0).
 /// @throws std::invalid_argument for invalid options; std::runtime_error when the backend cannot
-///   switch the supply pressure off or lock the piston (the message says so), when a sensor is
-///   frozen, or when a fit fails; ProcedureCancelled when cancelled.
+///   switch the supply pressure off or lock the piston (the message says so), or when a fit fails;
+///   ProcedureCancelled when cancelled.
 SensorCalibrationRun runSensorCalibration(const hw::Experiment& base, RigInterface& rig,
                                           const SensorCalibrationRunOptions& options);
 
