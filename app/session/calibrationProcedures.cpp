@@ -1,10 +1,12 @@
 #include "app/session/calibrationProcedures.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <complex>
 #include <limits>
 #include <sstream>
+#include <thread>
 #include <utility>
 
 #include <nlohmann/json.hpp>
@@ -115,20 +117,40 @@ SessionResult recordedRun(const hw::Experiment& experiment, RigInterface& rig,
         static_cast<std::size_t>(std::ceil(experiment.loop.duration * experiment.loop.rateHz));
     session.recorder.ringFrames = std::max(session.recorder.ringFrames, ticks + 8192);
   }
-  ExperimentSession* self = nullptr;
   const ProcedureControl control = options.control;
   const double duration = experiment.loop.duration;
   const auto outer = options.session.progress;
-  session.progress = [&self, control, duration, outer](double t, std::uint64_t ticks) {
+  session.progress = [control, duration, outer](double t, std::uint64_t ticks) {
     if (outer) outer(t, ticks);
-    // The pump thread forwards the abort to the loop: the run ends at its next tick.
-    if (cancelled(control) && self != nullptr) self->abort();
     report(control, "running", 0.9 * std::clamp(t / duration, 0.0, 1.0), t, duration);
   };
   ExperimentSession runner(experiment, rig, session);
-  self = &runner;
-  SessionResult result = runner.run();
-  self = nullptr;
+  // The cancel flag is watched every millisecond and forwarded to the session (the pump thread
+  // hands it to the loop, which ends the run at its next tick): a lockstep run covers seconds of
+  // run time per 0.1 s of wall time, too fast for the progress callback to catch.
+  std::atomic<bool> finished{false};
+  std::thread watcher;
+  if (control.cancel != nullptr) {
+    watcher = std::thread([&runner, &finished, control] {
+      while (!finished.load()) {
+        if (cancelled(control)) {
+          runner.abort();
+          return;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+    });
+  }
+  SessionResult result;
+  try {
+    result = runner.run();
+  } catch (...) {
+    finished.store(true);
+    if (watcher.joinable()) watcher.join();
+    throw;
+  }
+  finished.store(true);
+  if (watcher.joinable()) watcher.join();
   if (cancelled(options.control)) {
     throw ProcedureCancelled(what + ": cancelled; the run (run " + std::to_string(result.run) +
                                  ") was aborted and nothing was fitted",

@@ -81,6 +81,29 @@ class FrozenLvdtRig final : public RigInterface {
   double frozen_ = 0.0;
 };
 
+// The simulated rig that sets `cancel` at its `ticks`-th write (as an operator would, mid-run).
+class CancelAfterTicks final : public RigInterface {
+ public:
+  CancelAfterTicks(sim::SimulatedRig& rig, std::uint64_t ticks, std::atomic<bool>* cancel)
+      : rig_(rig), ticks_(ticks), cancel_(cancel) {}
+  Status read(SensorFrame* out) noexcept override { return rig_.read(out); }
+  Status write(const CommandFrame& command) noexcept override {
+    if (++writes_ == ticks_) cancel_->store(true);
+    return rig_.write(command);
+  }
+  Status arm() override { return rig_.arm(); }
+  Status disarm() noexcept override { return rig_.disarm(); }
+  void safeState() noexcept override { rig_.safeState(); }
+  const char* name() const override { return rig_.name(); }
+  bool lockstep() const override { return rig_.lockstep(); }
+
+ private:
+  sim::SimulatedRig& rig_;
+  std::uint64_t ticks_;
+  std::uint64_t writes_ = 0;
+  std::atomic<bool>* cancel_;
+};
+
 // A backend without the valve-current command (as the emulator and the DAQ card).
 class PlainRig final : public RigInterface {
  public:
@@ -200,10 +223,9 @@ TEST(CalibrationProcedures, ACancelledRunIsRecordedAsAbortedAndNothingIsFitted) 
   options.run.session.databasePath = temporaryDatabase("cancelled-identification");
   std::atomic<bool> cancel{false};
   options.run.control.cancel = &cancel;
-  options.run.control.progress = [&cancel](const ProcedureProgress& p) {
-    if (p.runTimeS > 2.0) cancel.store(true);
-  };
-  sim::SimulatedRig rig(config, options.offsetRad);
+  // The operator presses cancel 5 s into the run (the rig's 5000th tick).
+  sim::SimulatedRig simulated(config, options.offsetRad);
+  CancelAfterTicks rig(simulated, 5000, &cancel);
   db::RunId aborted = 0;
   try {
     runJointIdentification(baseExperiment(config), rig, options);
@@ -217,8 +239,8 @@ TEST(CalibrationProcedures, ACancelledRunIsRecordedAsAbortedAndNothingIsFitted) 
     db::RunDatabase database(options.run.session.databasePath);
     const db::RunInfo info = database.run(aborted);
     EXPECT_EQ(info.status, db::RunStatus::Aborted);
-    // Aborted before the end: fewer samples than the 40 s chirp.
-    EXPECT_LT(database.readChannel(aborted, "t").size(), 40000u);
+    // Aborted soon after the cancel: far fewer samples than the 40 s chirp.
+    EXPECT_LT(database.readChannel(aborted, "t").size(), 20000u);
   }
   EXPECT_EQ(calibrationCount(options.run.session.databasePath), 0u);
   std::filesystem::remove(options.run.session.databasePath);
