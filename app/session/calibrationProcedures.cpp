@@ -1,10 +1,12 @@
 #include "app/session/calibrationProcedures.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <complex>
 #include <limits>
 #include <sstream>
+#include <thread>
 #include <utility>
 
 #include <nlohmann/json.hpp>
@@ -45,9 +47,10 @@ constexpr std::size_t kMaxBridgedSamples = 10;
 
 // Puts every channel of `r` on the loop's tick grid (from the recorded times) and bridges gaps
 // linearly: any gap outside the analysed window (the `count` ticks before the last `skipEnd`), up
-// to kMaxBridgedSamples ticks inside it. @throws std::runtime_error for a longer gap inside.
+// to kMaxBridgedSamples ticks inside it; a longer one inside stays NaN (counted in `longGaps`)
+// and the spectral estimate skips the segments that hold it.
 void onTickGrid(RecordedRun* r, double rateHz, std::size_t count, std::size_t skipEnd,
-                db::RunId run, const std::string& what) {
+                std::size_t* longGaps) {
   if (r->t.empty()) return;
   const double t0 = r->t.front();
   const auto last = static_cast<std::size_t>(std::llround((r->t.back() - t0) * rateHz));
@@ -74,11 +77,9 @@ void onTickGrid(RecordedRun* r, double rateHz, std::size_t count, std::size_t sk
         const double hold = k == 0 ? (end < grid.size() ? grid[end] : 0.0) : grid[k - 1];
         for (std::size_t j = k; j < end; ++j) grid[j] = hold;
       } else if (end - k > kMaxBridgedSamples && end > windowBegin && k < windowEnd) {
-        throw std::runtime_error("the " + what + " run (run " + std::to_string(run) + ") lost " +
-                                 std::to_string(end - k) + " consecutive samples at t = " +
-                                 std::to_string(t0 + static_cast<double>(k) / rateHz) +
-                                 " s (more than " + std::to_string(kMaxBridgedSamples) +
-                                 " cannot be bridged); nothing was fitted");
+        // Too long to bridge: left missing, so that the Welch segments holding it are skipped. A
+        // missed frame misses every channel: counted once.
+        if (c == channels[0]) ++*longGaps;
       } else {
         for (std::size_t j = k; j < end; ++j) {
           const double a = static_cast<double>(j - k + 1) / static_cast<double>(end - k + 1);
@@ -108,20 +109,48 @@ SessionResult recordedRun(const hw::Experiment& experiment, RigInterface& rig,
   if (std::find(session.tags.begin(), session.tags.end(), "calibration") == session.tags.end()) {
     session.tags.push_back("calibration");
   }
-  ExperimentSession* self = nullptr;
+  // A lockstep backend runs as fast as it can: on a loaded machine the recorder's writer falls
+  // behind and its ring (8 s by default) overflows, losing frames the fit needs (seen: 13 s of a
+  // 40 s chirp). Give it room for the whole run.
+  if (rig.lockstep()) {
+    const auto ticks =
+        static_cast<std::size_t>(std::ceil(experiment.loop.duration * experiment.loop.rateHz));
+    session.recorder.ringFrames = std::max(session.recorder.ringFrames, ticks + 8192);
+  }
   const ProcedureControl control = options.control;
   const double duration = experiment.loop.duration;
   const auto outer = options.session.progress;
-  session.progress = [&self, control, duration, outer](double t, std::uint64_t ticks) {
+  session.progress = [control, duration, outer](double t, std::uint64_t ticks) {
     if (outer) outer(t, ticks);
-    // The pump thread forwards the abort to the loop: the run ends at its next tick.
-    if (cancelled(control) && self != nullptr) self->abort();
     report(control, "running", 0.9 * std::clamp(t / duration, 0.0, 1.0), t, duration);
   };
   ExperimentSession runner(experiment, rig, session);
-  self = &runner;
-  SessionResult result = runner.run();
-  self = nullptr;
+  // The cancel flag is watched every millisecond and forwarded to the session (the pump thread
+  // hands it to the loop, which ends the run at its next tick): a lockstep run covers seconds of
+  // run time per 0.1 s of wall time, too fast for the progress callback to catch.
+  std::atomic<bool> finished{false};
+  std::thread watcher;
+  if (control.cancel != nullptr) {
+    watcher = std::thread([&runner, &finished, control] {
+      while (!finished.load()) {
+        if (cancelled(control)) {
+          runner.abort();
+          return;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+    });
+  }
+  SessionResult result;
+  try {
+    result = runner.run();
+  } catch (...) {
+    finished.store(true);
+    if (watcher.joinable()) watcher.join();
+    throw;
+  }
+  finished.store(true);
+  if (watcher.joinable()) watcher.join();
   if (cancelled(options.control)) {
     throw ProcedureCancelled(what + ": cancelled; the run (run " + std::to_string(result.run) +
                                  ") was aborted and nothing was fitted",
@@ -139,6 +168,30 @@ SessionResult recordedRun(const hw::Experiment& experiment, RigInterface& rig,
   }
   report(options.control, "fitting", 0.9, duration, duration);
   return result;
+}
+
+// H1 over the segments free of long gaps; at least four are needed.
+diagnosis::FrequencyResponseEstimate estimate(const std::vector<double>& u,
+                                              const std::vector<double>& y,
+                                              const diagnosis::WelchOptions& welch,
+                                              std::size_t longGaps, db::RunId run,
+                                              const std::string& what) {
+  const std::string lost = "the " + what + " run (run " + std::to_string(run) + ") lost " +
+                           std::to_string(longGaps) + " stretches of more than " +
+                           std::to_string(kMaxBridgedSamples) +
+                           " samples in the excitation (frames missed on the link or by the "
+                           "recorder)";
+  diagnosis::FrequencyResponseEstimate e;
+  try {
+    e = diagnosis::estimateFrequencyResponse(u, y, welch);
+  } catch (const std::invalid_argument& error) {
+    throw std::runtime_error(lost + ": " + error.what() + "; nothing was fitted");
+  }
+  if (e.segments < 4) {
+    throw std::runtime_error(lost + ": only " + std::to_string(e.segments) +
+                             " whole segments are left, 4 are needed; nothing was fitted");
+  }
+  return e;
 }
 
 RecordedRun readBack(const std::string& path, db::RunId run) {
@@ -284,7 +337,8 @@ JointIdentificationRun runJointIdentification(const hw::Experiment& base, RigInt
   refuseFrozen(r, out.session.run, "joint identification");
   const auto count = static_cast<std::size_t>(std::llround(options.chirpDurationS * rate));
   const auto settle = static_cast<std::size_t>(std::llround(base.checks.settleMargin * rate));
-  onTickGrid(&r, rate, count, settle, out.session.run, "joint identification");
+  std::size_t longGaps = 0;
+  onTickGrid(&r, rate, count, settle, &longGaps);
   const std::vector<double> u = window(r.gammaDes, count, settle, options.offsetRad);
   const std::vector<double> y = window(r.gamma, count, settle, options.offsetRad);
   if (u.size() < 4 * options.segmentSamples) {
@@ -296,7 +350,7 @@ JointIdentificationRun runJointIdentification(const hw::Experiment& base, RigInt
   diagnosis::WelchOptions welch;
   welch.sampleRateHz = rate;
   welch.segmentLength = options.segmentSamples;
-  out.measured = diagnosis::estimateFrequencyResponse(u, y, welch);
+  out.measured = estimate(u, y, welch, longGaps, out.session.run, "joint identification");
 
   const double kp = base.law.pd.gains.kp;
   const double kd = base.law.pd.gains.kd;
@@ -381,7 +435,8 @@ ForceLoopIdentificationRun runForceLoopIdentification(
   refuseFrozen(r, out.session.run, "force-loop identification");
   const auto count = static_cast<std::size_t>(std::llround(options.durationS * rate));
   const auto settle = static_cast<std::size_t>(std::llround(base.checks.settleMargin * rate));
-  onTickGrid(&r, rate, count, settle, out.session.run, "force-loop identification");
+  std::size_t longGaps = 0;
+  onTickGrid(&r, rate, count, settle, &longGaps);
   diagnosis::WelchOptions welch;
   welch.sampleRateHz = rate;
   welch.segmentLength = options.segmentSamples;
@@ -394,7 +449,8 @@ ForceLoopIdentificationRun runForceLoopIdentification(
       throw std::runtime_error("the force-loop identification run (run " +
                                std::to_string(out.session.run) + ") holds too few samples");
     }
-    diagnosis::FrequencyResponseEstimate e = diagnosis::estimateFrequencyResponse(u, y, welch);
+    diagnosis::FrequencyResponseEstimate e =
+        estimate(u, y, welch, longGaps, out.session.run, "force-loop identification");
     // Keep the band up to maxHz: above it the PRBS has little power and the loop rate's
     // hold shapes the record.
     diagnosis::FrequencyResponseEstimate band;
@@ -484,8 +540,15 @@ ActuatorIdentificationRun runActuatorIdentification(
   o.settleS = options.settleS;
   o.durationS = options.durationS;
   o.candidates = options.candidates;
-  const sim::ActuatorIdentification a = sim::identifyLockedActuator(
-      sim::jointActuatorConfig(simulated.simulator().config(), index), o);
+  sim::ActuatorIdentification a;
+  try {
+    a = sim::identifyLockedActuator(sim::jointActuatorConfig(simulated.simulator().config(), index),
+                                    o);
+  } catch (const std::invalid_argument& e) {
+    // The options were checked above: what is left is a fit that failed.
+    throw std::runtime_error(std::string("the locked-actuator identification failed: ") + e.what() +
+                             "; nothing was fitted");
+  }
   if (cancelled(options.run.control)) {
     throw ProcedureCancelled("actuator identification: cancelled; nothing is kept", 0);
   }
@@ -534,18 +597,18 @@ SensorCalibrationRun runSensorCalibration(const hw::Experiment& base, RigInterfa
   const sim::JointSimulatorConfig& joint = simulated.simulator().config();
   // The rig's sensor chain: the simulator's sensor errors of this actuator (when switched on).
   sim::SensorErrors errors;
-  const sim::SensorErrorConfig& e = joint.effects.sensorErrors;
-  if (e.enabled) {
+  const sim::SensorErrorConfig& simulatedErrors = joint.effects.sensorErrors;
+  if (simulatedErrors.enabled) {
     const auto i = static_cast<std::size_t>(index);
-    if (e.forceGain[i] != 1.0) {
+    if (simulatedErrors.forceGain[i] != 1.0) {
       throw std::runtime_error(
           "the sensor calibration finds the load cell's offset, not its gain "
           "(the simulated rig's force gain error is " +
-          std::to_string(e.forceGain[i]) + "): switch that error off");
+          std::to_string(simulatedErrors.forceGain[i]) + "): switch that error off");
     }
-    errors.lvdtGain = e.lvdtGain[i];
-    errors.lvdtOffset = e.lvdtOffset[i];
-    errors.forceOffset = e.forceOffset[i];
+    errors.lvdtGain = simulatedErrors.lvdtGain[i];
+    errors.lvdtOffset = simulatedErrors.lvdtOffset[i];
+    errors.forceOffset = simulatedErrors.forceOffset[i];
   }
   sim::SensorCalibrationOptions o;
   o.retractedLength = options.retractedLength;
@@ -554,8 +617,13 @@ SensorCalibrationRun runSensorCalibration(const hw::Experiment& base, RigInterfa
   o.testForcesN = options.testForcesN;
   o.holdS = options.holdS;
   o.trimStepsA = options.trimStepsA;
-  const sim::SensorCalibrationResult c =
-      sim::calibrateSensors(sim::jointActuatorConfig(joint, index), errors, o);
+  sim::SensorCalibrationResult c;
+  try {
+    c = sim::calibrateSensors(sim::jointActuatorConfig(joint, index), errors, o);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string("the sensor calibration failed: ") + e.what() +
+                             "; nothing was fitted");
+  }
   if (cancelled(options.run.control)) {
     throw ProcedureCancelled("sensor calibration: cancelled; nothing is kept", 0);
   }
