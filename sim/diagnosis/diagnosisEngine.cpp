@@ -660,10 +660,32 @@ DiagnosisResult Engine::run() {
   });
 
   // 5. Verdict.
-  const double gap = std::max(1e-9, result.nominalHeldOutEnergy - 1.0);
+  // The explained fraction of the held-out gap above the floor. When the held-out runs hardly
+  // show a gap (the effect is seen on a few diagnosis runs only, e.g. a fast PRBS) a held-out
+  // fraction would divide by noise: the diagnosis runs' gap is judged instead, and the candidate
+  // must not make the held-out runs worse.
+  const double heldGap = result.nominalHeldOutEnergy - 1.0;
+  const double fitGap = result.nominalFitEnergy - 1.0;
   auto explained = [&](const Fitted& f) {
-    if (!f.heldOutDone || result.nominalHeldOutEnergy <= o_.noneThreshold) return 0.0;
-    return (result.nominalHeldOutEnergy - f.heldOutEnergy) / gap;
+    if (!f.heldOutDone) return 0.0;
+    if (heldGap >= o_.significantGain) {
+      return (result.nominalHeldOutEnergy - f.heldOutEnergy) / heldGap;
+    }
+    if (fitGap < o_.significantGain ||
+        f.heldOutEnergy > result.nominalHeldOutEnergy + 0.5 * o_.significantGain) {
+      return 0.0;
+    }
+    return (result.nominalFitEnergy - f.fitEnergy) / fitGap;
+  };
+  // A gap below the `none` threshold still counts when a candidate removes a significant part
+  // of it on the held-out and on the diagnosis runs alike: the threshold allows for a floor
+  // estimated too low, so it must not also hide what a fitted effect demonstrably predicts.
+  auto significant = [&](const Fitted& f) {
+    if (!f.heldOutDone || f.noiseFit || f.composite.parts.empty()) return false;
+    const double heldGain = result.nominalHeldOutEnergy - f.heldOutEnergy;
+    const double fitGain = result.nominalFitEnergy - f.fitEnergy;
+    return heldGain >= o_.significantGain && fitGain >= o_.significantGain &&
+           heldGain >= o_.explainedFraction * std::max(heldGap, 0.0);
   };
   const Fitted* nominalRefit = &fitted[0];
   const Fitted* bestStructural = nullptr;
@@ -722,6 +744,22 @@ DiagnosisResult Engine::run() {
     progress("diagnose: LVDT noise " + std::to_string(result.lvdtNoiseRatio) +
              " x the model's; nominal residual energy against the noisy floor " +
              std::to_string(fitE / fitN) + " / " + std::to_string(heldE / heldN));
+  }
+  const Fitted* significantCandidate = nullptr;
+  if (atFloor) {
+    for (std::size_t i : ranked) {
+      if (significant(fitted[i])) {
+        significantCandidate = &fitted[i];
+        break;
+      }
+    }
+    if (significantCandidate != nullptr) {
+      atFloor = false;
+      progress("diagnose: the nominal residual is below the none threshold, but " +
+               significantCandidate->composite.name() + " lowers it from " +
+               std::to_string(result.nominalHeldOutEnergy) + " to " +
+               std::to_string(significantCandidate->heldOutEnergy) + " on the held-out runs");
+    }
   }
   Verdict& v = result.verdict;
   const Fitted* winner = nullptr;

@@ -39,6 +39,12 @@ struct DiagnosisOptions {
   /// An effect is named only when its held-out energy is below the nominal refit's by this
   /// fraction of the refit's remaining gap.
   double effectMargin = 0.25;
+  /// Residual energy (floors^2) a candidate must remove from the nominal model's, on the held-out
+  /// runs and on the diagnosis runs alike, for its gap to count as found although the nominal
+  /// residual stays below noneThreshold (a floor estimated too high, or a gap on a few runs
+  /// only); and the smallest held-out gap above the floor that the explained fraction is judged
+  /// on (below it, the diagnosis runs' gap is, provided the held-out runs are not made worse).
+  double significantGain = 0.5;
   /// LVDT white-noise level over the simulated one above which lvdt_noise is supported.
   double noiseExcessRatio = 1.6;
   std::uint64_t floorSeed = 977;                     ///< second noise seed of the floor replay
