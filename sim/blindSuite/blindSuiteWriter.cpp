@@ -307,19 +307,33 @@ BlindScenarioFiles writeBlindScenario(const BlindScenario& drawn, const std::str
   return files;
 }
 
+BlindNominalModel loadBlindNominalModel(const std::string& path) {
+  BlindNominalModel m;
+  m.path = path.empty() ? sim::defaultRigFile() : path;
+  m.text = readParameterFileText(m.path);
+  m.config = sim::parseJointSimulatorConfig(m.text, m.path);
+  m.limits = loadActuatorLimits(ParameterFile::parse(m.text, m.path));
+  return m;
+}
+
 std::vector<BlindScenarioFiles> writeBlindSuite(
     const BlindSuiteOptions& options, const std::string& dir,
     const std::function<void(const BlindScenarioFiles&, int, int)>& progress) {
-  const std::string rigFile = options.rigFile.empty() ? sim::defaultRigFile() : options.rigFile;
+  const BlindNominalModel model = loadBlindNominalModel(options.rigFile);
   const BlindBounds bounds = BlindBounds::load(
       options.catalogueFile.empty() ? defaultCatalogueFile() : options.catalogueFile);
-  const sim::JointSimulatorConfig nominal = sim::loadJointSimulatorConfig(rigFile);
-  const ActuatorLimits limits = loadActuatorLimits(ParameterFile::load(rigFile));
+  const sim::JointSimulatorConfig& nominal = model.config;
+  const ActuatorLimits& limits = model.limits;
   const std::vector<BlindScenarioRequest> plan =
       options.only.empty() ? planBlindSuite(options.scenarios, options.seed) : options.only;
   if (plan.empty()) throw std::invalid_argument("blind suite: no scenarios to write");
   fs::create_directories(dir);
-  fs::copy_file(rigFile, fs::path(dir) / "rig.toml", fs::copy_options::overwrite_existing);
+  {
+    // The text that was validated, not the file again (it may have changed since).
+    std::ofstream rig(fs::path(dir) / "rig.toml", std::ios::binary | std::ios::trunc);
+    rig << model.text;
+    if (!rig) throw std::runtime_error((fs::path(dir) / "rig.toml").string() + ": cannot write");
+  }
 
   std::vector<BlindScenarioFiles> all;
   json scenarios = json::array();

@@ -38,6 +38,21 @@ struct BlindSuiteOptions {
   std::vector<BlindScenarioRequest> only;
 };
 
+/// The nominal model of a suite, from one read of the rig file: the simulator's configuration
+/// (sim::parseJointSimulatorConfig(), the loader the simulator and the CLI use) and the actuator
+/// limits every excitation is checked against, both from the same text, which is also what the
+/// suite writes as DIR/rig.toml.
+struct BlindNominalModel {
+  std::string path;  ///< the file read
+  std::string text;  ///< its text, as validated
+  sim::JointSimulatorConfig config;
+  ActuatorLimits limits;
+};
+
+/// Reads and validates the rig file at `path` once (empty: sim::defaultRigFile()).
+/// @throws std::invalid_argument with the loaders' messages (naming the file and the key).
+BlindNominalModel loadBlindNominalModel(const std::string& path);
+
 /// A scenario's files, paths as written (DIR joined with the relative path).
 struct BlindScenarioFiles {
   std::string id;

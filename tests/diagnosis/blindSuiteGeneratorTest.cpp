@@ -397,5 +397,59 @@ TEST(BlindSuiteGenerator, ABadScenarioRequestIsRefusedNamingIt) {
   EXPECT_EQ(q.alternative, 1);
 }
 
+// The suite reads the rig file once: the simulator's loader and the limits' loader get the same
+// text, a bad file is refused with that loader's message before anything is written, and
+// DIR/rig.toml is the text that was validated.
+TEST(BlindSuiteGenerator, ReadsTheRigFileOnceAndRefusesABadOneWithTheLoadersMessage) {
+  const std::string good = slurp(sim::defaultRigFile());
+  auto variant = [&](const std::string& from, const std::string& to, const std::string& name) {
+    std::string text = good;
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    const fs::path path = scratch(name);
+    std::ofstream(path) << text;
+    return path.string();
+  };
+  BlindSuiteOptions options;
+  options.detectability = false;
+  options.only = {parseBlindScenarioRequest("none")};
+  const std::vector<std::string> bad = {
+      variant("\nsubsteps = 2 ", "\nsubsteps = 2.5 ", "substeps.toml"),
+      variant("\nmax_push_force = 900.0", "\nmax_push_force = \"900\"", "limits.toml")};
+  const std::vector<std::string> expected = {"substeps", "max_push_force"};
+  for (std::size_t i = 0; i < bad.size(); ++i) {
+    options.rigFile = bad[i];
+    std::string loaderMessage;
+    try {
+      if (i == 0) (void)sim::loadJointSimulatorConfig(bad[i]);
+      if (i == 1) (void)loadActuatorLimits(ParameterFile::load(bad[i]));
+    } catch (const std::invalid_argument& e) {
+      loaderMessage = e.what();
+    }
+    ASSERT_NE(loaderMessage.find(expected[i]), std::string::npos) << loaderMessage;
+    const fs::path dir = scratch("bad-" + std::to_string(i));
+    try {
+      (void)writeBlindSuite(options, dir.string());
+      ADD_FAILURE() << bad[i] << " was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()), loaderMessage);
+    }
+    EXPECT_FALSE(fs::exists(dir));
+    fs::remove(bad[i]);
+  }
+
+  const BlindNominalModel model = loadBlindNominalModel("");
+  EXPECT_EQ(model.path, sim::defaultRigFile());
+  EXPECT_EQ(model.text, good);
+  EXPECT_DOUBLE_EQ(model.config.inertia, 0.71);        // rig.toml [joint] inertia
+  EXPECT_DOUBLE_EQ(model.limits.maxPushForce, 900.0);  // [actuator_limits] max_push_force
+  options.rigFile.clear();
+  const fs::path dir = scratch("good");
+  (void)writeBlindSuite(options, dir.string());
+  EXPECT_EQ(slurp(dir / "rig.toml"), good);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace rigbench::diagnosis
