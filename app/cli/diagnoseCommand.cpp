@@ -13,6 +13,7 @@
 #include "sim/diagnosis/augmentedParameters.h"
 #include "sim/diagnosis/diagnosisEngine.h"
 #include "sim/diagnosis/effectsCatalogue.h"
+#include "sim/diagnosis/nominalParameterFile.h"
 #include "sim/diagnosis/recordedRun.h"
 #include "sim/jointConfig.h"
 
@@ -58,8 +59,12 @@ int runDiagnose(const DiagnoseOptions& o) {
     ~Restore() { std::signal(SIGINT, handler); }
   } restore{previous};
   try {
-    const std::string params = o.parameterFile.empty() ? sim::defaultRigFile() : o.parameterFile;
-    const sim::JointSimulatorConfig nominal = sim::loadJointSimulatorConfig(params);
+    // Read and validated once; the runs, the catalogue, the diagnosis and the augmented model
+    // all take this value.
+    const diagnosis::NominalParameterFile nominalFile =
+        diagnosis::loadNominalParameterFile(o.parameterFile);
+    const std::string& params = nominalFile.path;
+    const sim::JointSimulatorConfig& nominal = nominalFile.config;
     const std::string cataloguePath =
         o.catalogue.empty() ? diagnosis::defaultEffectsCataloguePath() : o.catalogue;
     const diagnosis::EffectsCatalogue catalogue =
@@ -98,7 +103,7 @@ int runDiagnose(const DiagnoseOptions& o) {
       if (!json) throw std::runtime_error("cannot write " + (dir / "diagnosis.json").string());
       json << diagnosisJson(result, localisation, context).dump(2) << "\n";
     }
-    writeAugmentedModel(params, result, on, held, "rigbench-cli diagnose",
+    writeAugmentedModel(nominalFile, result, on, held, "rigbench-cli diagnose",
                         (dir / "augmented.toml").string());
     // The file must load as the simulator's configuration (what reproduce and the emulator do).
     (void)sim::loadJointSimulatorConfig((dir / "augmented.toml").string());

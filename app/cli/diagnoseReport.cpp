@@ -540,13 +540,14 @@ void writeDiagnosisReport(const diagnosis::DiagnosisResult& result,
      << " % of the CPU time).\n";
 }
 
-void writeAugmentedModel(const std::string& params, const diagnosis::DiagnosisResult& result,
+void writeAugmentedModel(const diagnosis::NominalParameterFile& params,
+                         const diagnosis::DiagnosisResult& result,
                          const std::vector<diagnosis::RecordedRun>& on,
                          const std::vector<diagnosis::RecordedRun>& held,
                          const std::string& writtenBy, const std::string& path) {
   std::vector<std::string> header = {
       "RigBench augmented model, written by " + writtenBy + " (docs/diagnosis.md).",
-      "Nominal parameter file: " + params,
+      "Nominal parameter file: " + params.path,
       "Verdict: " + result.verdict.kind + " (" + result.verdict.reason + ")"};
   std::vector<std::string> effects = result.verdict.effects;
   std::map<std::string, double> parameters = result.verdict.parameters;

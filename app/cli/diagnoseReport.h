@@ -12,6 +12,7 @@
 
 #include "core/diagnosis/localisation.h"
 #include "sim/diagnosis/diagnosisEngine.h"
+#include "sim/diagnosis/nominalParameterFile.h"
 
 namespace rigbench::cli {
 
@@ -41,11 +42,13 @@ nlohmann::json diagnosisJson(const diagnosis::DiagnosisResult& result,
                              const std::vector<RunLocalisation>& localisation,
                              const DiagnoseContext& context);
 
-/// Writes the augmented parameter file of the verdict to `path`: the nominal file `params` with
+/// Writes the augmented parameter file of the verdict to `path`: the nominal file `params` (its
+/// text as read and validated once) with
 /// the verdict's effects switched on at their fitted values (none for a `none` or `unexplained`
 /// verdict), headed by where it came from (`writtenBy`, the runs). The CLI and the workbench
 /// write the same file. @throws as diagnosis::writeAugmentedParameterFile.
-void writeAugmentedModel(const std::string& params, const diagnosis::DiagnosisResult& result,
+void writeAugmentedModel(const diagnosis::NominalParameterFile& params,
+                         const diagnosis::DiagnosisResult& result,
                          const std::vector<diagnosis::RecordedRun>& on,
                          const std::vector<diagnosis::RecordedRun>& held,
                          const std::string& writtenBy, const std::string& path);

@@ -13,6 +13,7 @@
 #include "sim/diagnosis/augmentedParameters.h"
 #include "sim/diagnosis/diagnosisEngine.h"
 #include "sim/diagnosis/effectsCatalogue.h"
+#include "sim/diagnosis/nominalParameterFile.h"
 #include "sim/diagnosis/recordedRun.h"
 #include "sim/jointConfig.h"
 
@@ -26,7 +27,8 @@ void checkCancel(const std::atomic<bool>& cancel) {
 
 /// The augmented parameter file as text: written to a temporary file (the writer works on
 /// files), checked to load as the simulator's configuration, read back and removed.
-std::string augmentedText(const std::string& params, const diagnosis::DiagnosisResult& result,
+std::string augmentedText(const diagnosis::NominalParameterFile& params,
+                          const diagnosis::DiagnosisResult& result,
                           const std::vector<diagnosis::RecordedRun>& on,
                           const std::vector<diagnosis::RecordedRun>& held) {
   std::random_device seed;
@@ -112,9 +114,10 @@ widgets::DiagnosisRunner makeDiagnosisRunner(const DiagnosisRunnerOptions& optio
     const auto say = [&progress](const std::string& line) {
       if (progress) progress(line);
     };
-    const std::string params =
-        options.parameterFile.empty() ? sim::defaultRigFile() : options.parameterFile;
-    const sim::JointSimulatorConfig nominal = sim::loadJointSimulatorConfig(params);
+    const diagnosis::NominalParameterFile nominalFile =
+        diagnosis::loadNominalParameterFile(options.parameterFile);
+    const std::string& params = nominalFile.path;
+    const sim::JointSimulatorConfig& nominal = nominalFile.config;
     const std::string cataloguePath = options.catalogueFile.empty()
                                           ? diagnosis::defaultEffectsCataloguePath()
                                           : options.catalogueFile;
@@ -155,7 +158,7 @@ widgets::DiagnosisRunner makeDiagnosisRunner(const DiagnosisRunnerOptions& optio
     outcome.report = cli::diagnosisJson(result, localisation, context);
     outcome.curves = curvesOf(result, localisation);
     outcome.bounds = boundsOf(catalogue);
-    outcome.augmentedToml = augmentedText(params, result, on, held);
+    outcome.augmentedToml = augmentedText(nominalFile, result, on, held);
     std::ostringstream prov;
     prov << "workbench diagnosis (docs/diagnosis.md): verdict " << result.verdict.kind;
     for (const auto& e : result.verdict.effects) prov << " " << e;

@@ -30,14 +30,15 @@ toml::table& tableAt(toml::table& root, std::initializer_list<const char*> path,
 
 }  // namespace
 
-void writeAugmentedParameterFile(const std::string& nominalPath,
+void writeAugmentedParameterFile(const NominalParameterFile& nominal,
                                  const std::vector<std::string>& effects,
                                  const std::map<std::string, double>& parameters,
                                  sim::ForceLoop runLoop, const std::vector<std::string>& header,
                                  const std::string& outPath) {
+  const std::string& nominalPath = nominal.path;
   toml::table root;
   try {
-    root = toml::parse_file(nominalPath);
+    root = toml::parse(nominal.text, nominalPath);
   } catch (const toml::parse_error& e) {
     std::ostringstream where;
     where << nominalPath << ":" << e.source().begin.line << ": " << e.description();

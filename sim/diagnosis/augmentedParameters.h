@@ -10,18 +10,20 @@
 #include <vector>
 
 #include "sim/actuator.h"
+#include "sim/diagnosis/nominalParameterFile.h"
 
 namespace rigbench::diagnosis {
 
-/// Writes `nominalPath` with, for each effect of `effects`, [effects.<name>] enabled = true and
-/// every "<name>.<key>" of `parameters` set ("lvdtOffset[1]" sets that element of the array);
-/// "nominal.inertia" sets [joint] inertia, "nominal.valveGain" [actuator.valve] gain,
-/// "nominal.dampingScale" scales [actuator.damping] amplitudes, "nominal.forceLoopGain" sets
-/// [actuator.controller] leadLagGain (runLoop lead-lag) or kf (proportional). `header` lines are
-/// written first as comments. The file's own comments are not kept (toml++ rewrites it).
-/// @throws std::invalid_argument naming the file and key (unparsable file, unknown key);
+/// Writes the nominal file's text (as read and validated once, `nominal`) with, for each effect of
+/// `effects`, [effects.<name>] enabled = true and every "<name>.<key>" of `parameters` set
+/// ("lvdtOffset[1]" sets that element of the array); "nominal.inertia" sets [joint] inertia,
+/// "nominal.valveGain" [actuator.valve] gain, "nominal.dampingScale" scales [actuator.damping]
+/// amplitudes, "nominal.forceLoopGain" sets [actuator.controller] leadLagGain (runLoop lead-lag) or
+/// kf (proportional). `header` lines are written first as comments. The file's own comments are not
+/// kept (toml++ rewrites it).
+/// @throws std::invalid_argument naming the file and key (unparsable text, unknown key);
 ///   std::runtime_error when the output cannot be written.
-void writeAugmentedParameterFile(const std::string& nominalPath,
+void writeAugmentedParameterFile(const NominalParameterFile& nominal,
                                  const std::vector<std::string>& effects,
                                  const std::map<std::string, double>& parameters,
                                  sim::ForceLoop runLoop, const std::vector<std::string>& header,

@@ -4,6 +4,7 @@
 
 #include "sim/diagnosis/augmentedParameters.h"
 #include "sim/diagnosis/diagnosisEngine.h"
+#include "sim/diagnosis/nominalParameterFile.h"
 
 #include "diagnosis/diagnosisTestRuns.h"
 
@@ -74,7 +75,7 @@ TEST(DiagnosisEngine, RecoversAKnownBacklashWidthWithinFifteenPercent) {
   // The augmented parameter file loads as the simulator's configuration with the effect on.
   const std::string path =
       (std::filesystem::temp_directory_path() / "diagnosisEngineAugmented.toml").string();
-  writeAugmentedParameterFile(sim::defaultRigFile(), r.verdict.effects, r.verdict.parameters,
+  writeAugmentedParameterFile(loadNominalParameterFile(""), r.verdict.effects, r.verdict.parameters,
                               sim::ForceLoop::LeadLag, {"test"}, path);
   const sim::JointSimulatorConfig augmented = sim::loadJointSimulatorConfig(path);
   EXPECT_TRUE(augmented.effects.backlash.enabled);
