@@ -20,6 +20,7 @@ option(RIGBENCH_BUILD_BENCH "Build the benchmarks in bench/" ON)
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(RigBenchWarnings)
 include(RigBenchSanitizers)
+include(RigBenchVersion)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus QUIET)

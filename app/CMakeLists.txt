@@ -5,6 +5,8 @@ file(GLOB RIGBENCH_SESSION_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR
 add_library(rigbench_session STATIC ${RIGBENCH_SESSION_SOURCES})
 rigbench_target(rigbench_session)
 target_link_libraries(rigbench_session PUBLIC rigbench_hw rigbench_sim rigbench_db)
+# The generated rigbench/buildRevision.h (cmake/RigBenchVersion.cmake), read by one source file.
+target_include_directories(rigbench_session PRIVATE "${RIGBENCH_VERSION_HEADER_DIR}")
 
 # The diagnosis report (diagnosis.json, report.md and figures) of `rigbench-cli diagnose`, a
 # library so that the workbench's diagnosis panel writes the same JSON.

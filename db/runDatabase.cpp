@@ -386,6 +386,12 @@ void migrateToV4(const std::function<void(const std::string&)>& exec) {
       "CREATE INDEX events_run ON events(run_id, t);");
 }
 
+/// Version 5: every run says which source revision of the program made it (git describe at
+/// configure time; '' for runs recorded before). A new column with a default: no rebuild.
+void migrateToV5(const std::function<void(const std::string&)>& exec) {
+  exec("ALTER TABLE runs ADD COLUMN source_revision TEXT NOT NULL DEFAULT ''");
+}
+
 }  // namespace
 
 void RunDatabase::Impl::checkIdentity() {
@@ -447,6 +453,7 @@ void RunDatabase::Impl::migrateAndRecover() {
       if (fileVersion < 2) migrateToV2(db, path, run);
       if (fileVersion < 3) migrateToV3(run);
       if (fileVersion < 4) migrateToV4(run);
+      if (fileVersion < 5) migrateToV5(run);
       {
         Statement check(db, path, "PRAGMA foreign_key_check", false);
         Query q(check);
@@ -807,8 +814,8 @@ RunId RunDatabase::createRun(const RunSpec& spec, const std::vector<ChannelSpec>
     {
       Query q(impl_->cached(
           "INSERT INTO runs(rig_id, model_parameters_id, calibration_id, controller, config_json, "
-          "backend, software_version, started_at, sample_rate_hz, status, notes) "
-          "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, 'recording', ?)"));
+          "backend, software_version, source_revision, started_at, sample_rate_hz, status, notes) "
+          "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'recording', ?)"));
       q.bind(1, spec.rigId)
           .bind(2, spec.modelParametersId)
           .bind(3, spec.calibrationId)
@@ -816,9 +823,10 @@ RunId RunDatabase::createRun(const RunSpec& spec, const std::vector<ChannelSpec>
           .bind(5, spec.configJson)
           .bind(6, spec.backend)
           .bind(7, spec.softwareVersion)
-          .bind(8, spec.startedAt.empty() ? nowIso8601() : spec.startedAt)
-          .bind(9, spec.sampleRateHz)
-          .bind(10, spec.notes)
+          .bind(8, spec.sourceRevision)
+          .bind(9, spec.startedAt.empty() ? nowIso8601() : spec.startedAt)
+          .bind(10, spec.sampleRateHz)
+          .bind(11, spec.notes)
           .run();
     }
     run = sqlite3_last_insert_rowid(impl_->db);
@@ -992,7 +1000,7 @@ const char* const kRunColumns =
     "r.config_json, r.backend, r.software_version, r.started_at, r.ended_at, r.sample_rate_hz, "
     "r.status, r.trip_reason, r.statistics_json, r.notes, COALESCE(g.name, ''), "
     "(SELECT COALESCE(SUM(c.count), 0) FROM chunks c JOIN channels ch ON c.channel_id = ch.id "
-    " WHERE ch.run_id = r.id AND ch.position = 0) "
+    " WHERE ch.run_id = r.id AND ch.position = 0), r.source_revision "
     "FROM runs r LEFT JOIN rigs g ON g.id = r.rig_id ";
 
 RunInfo runFromRow(const Query& q) {
@@ -1014,6 +1022,7 @@ RunInfo runFromRow(const Query& q) {
   r.spec.notes = q.text(14);
   r.rigName = q.text(15);
   r.sampleCount = static_cast<std::uint64_t>(q.int64(16));
+  r.spec.sourceRevision = q.text(17);
   return r;
 }
 }  // namespace

@@ -58,7 +58,7 @@ struct DatabaseOptions {
 class RunDatabase {
  public:
   /// Schema version written by this program (PRAGMA user_version).
-  static constexpr int kSchemaVersion = 4;
+  static constexpr int kSchemaVersion = 5;
 
   /// Opens (creating if needed) the database file at `path` (":memory:" for a private in-memory
   /// database).

@@ -82,21 +82,25 @@ RunStatistics RunStatistics::fromJson(const std::string& json) {
 std::string runInfoToJson(const RunInfo& run) {
   nlohmann::json config = nlohmann::json::parse(run.spec.configJson, nullptr, false);
   if (config.is_discarded()) config = run.spec.configJson;
-  const nlohmann::json j = {{"id", run.id},
-                            {"rig", run.rigName},
-                            {"controller", run.spec.controller},
-                            {"backend", run.spec.backend},
-                            {"software_version", run.spec.softwareVersion},
-                            {"started_at", run.spec.startedAt},
-                            {"ended_at", run.endedAt},
-                            {"status", toString(run.status)},
-                            {"trip_reason", run.tripReason},
-                            {"sample_rate_hz", run.spec.sampleRateHz},
-                            {"sample_count", run.sampleCount},
-                            {"notes", run.spec.notes},
-                            {"tags", run.spec.tags},
-                            {"statistics", nlohmann::json::parse(run.statistics.toJson())},
-                            {"config", config}};
+  const nlohmann::json j = {
+      {"id", run.id},
+      {"rig", run.rigName},
+      {"controller", run.spec.controller},
+      {"backend", run.spec.backend},
+      {"software_version", run.spec.softwareVersion},
+      {"source_revision", run.spec.sourceRevision},
+      {"calibration_id",
+       run.spec.calibrationId ? nlohmann::json(*run.spec.calibrationId) : nlohmann::json(nullptr)},
+      {"started_at", run.spec.startedAt},
+      {"ended_at", run.endedAt},
+      {"status", toString(run.status)},
+      {"trip_reason", run.tripReason},
+      {"sample_rate_hz", run.spec.sampleRateHz},
+      {"sample_count", run.sampleCount},
+      {"notes", run.spec.notes},
+      {"tags", run.spec.tags},
+      {"statistics", nlohmann::json::parse(run.statistics.toJson())},
+      {"config", config}};
   return j.dump();
 }
 

@@ -88,8 +88,11 @@ struct RunSpec {
   std::string configJson = "{}";  ///< the full experiment configuration, a JSON value
   std::string backend;            ///< "sim", "hardware", "import", ...
   std::string softwareVersion;    ///< version of the program that made the run
-  std::string startedAt;          ///< ISO 8601; nowIso8601() when empty
-  double sampleRateHz = 0.0;      ///< nominal rate of the frames, Hz (> 0)
+  /// Source revision of that program (`git describe` at configure time, "unknown" outside a git
+  /// checkout; empty for runs recorded before schema version 5).
+  std::string sourceRevision;
+  std::string startedAt;      ///< ISO 8601; nowIso8601() when empty
+  double sampleRateHz = 0.0;  ///< nominal rate of the frames, Hz (> 0)
   std::string notes;
   std::vector<std::string> tags;
 };

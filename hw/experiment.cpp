@@ -10,6 +10,7 @@
 
 #include "core/common/jsonNesting.h"
 #include "core/common/validation.h"
+#include "hw/experimentRun.h"
 
 namespace rigbench::hw {
 
@@ -629,32 +630,17 @@ PreRunVerdict preRunCheck(const Experiment& e) {
 
 ExperimentResult runExperiment(const Experiment& experiment, RigInterface& rig,
                                Telemetry& telemetry) {
-  std::string error;
-  if (!experiment.isValid(&error)) throw std::invalid_argument(error);
-  if (experiment.backend != rig.name()) {
-    throw std::invalid_argument("Experiment.backend = '" + experiment.backend +
-                                "': the rig given is '" + rig.name() + "'");
-  }
-  const PreRunVerdict verdict = preRunCheck(experiment);
-  if (verdict.refused) {
+  ExperimentRun run(experiment, rig, telemetry);
+  if (!run.arm()) {
     ExperimentResult refused;
     refused.outcome = RunOutcome::Refused;
     refused.rateHz = experiment.loop.rateHz;
     refused.asFastAsPossible = experiment.loop.asFastAsPossible;
-    refused.warning = "arm refused: " + verdict.reason;
+    refused.warning = run.refusal();
     return refused;
   }
-  const std::unique_ptr<Trajectory> trajectory = makeTrajectory(experiment.trajectory);
-  StartRamp ramp(*trajectory, experiment.loop.moveToStartVelocity);
-  JointControlLaw law(experiment.law, ramp);
-  SafetySupervisor supervisor(experiment.limits, rig);
-  ControlLoop loop(experiment.loop, law, supervisor, rig, telemetry);
-  loop.attachStartRamp(&ramp);
-  ExperimentResult result = loop.run();
-  if (verdict.overridden) {
-    result.warning = verdict.reason + (result.warning.empty() ? "" : "; " + result.warning);
-  }
-  return result;
+  run.start();
+  return run.wait();
 }
 
 }  // namespace rigbench::hw

@@ -25,8 +25,8 @@ inline constexpr const char* kForceLoopNames[] = {"open_loop", "proportional", "
 inline constexpr const char* kExperimentSchema = "rigbench-experiment/1";
 
 struct Experiment {
-  std::string name = "experiment";         ///< free text, non-empty
-  std::string backend = "sim";             ///< the backend's name() the experiment must run on
+  std::string name = "experiment";  ///< free text, non-empty
+  std::string backend = "sim";      ///< the backend's name() the experiment must run on
   /// One of kForceLoopNames; default the thesis's standard condition (lead-lag, as rig.toml).
   std::string forceLoop = "lead_lag";
   /// Controller kind and parameters (pd / pid / hinf, each with its feedforward flag),
@@ -87,10 +87,11 @@ struct PreRunVerdict {
 /// @throws std::invalid_argument as checkDesign().
 PreRunVerdict preRunCheck(const Experiment& experiment);
 
-/// Runs an experiment on a backend: validates it, checks its design (preRunCheck: a refused
-/// design ends with outcome Refused and the reason in the warning, nothing armed; an overridden
-/// one runs with the reason at the head of the warning), builds its trajectory, control law,
-/// supervisor and loop, runs to the end and returns the result. Setup code; blocks for the run.
+/// Runs an experiment on a backend to its end, blocking, without recording: an ExperimentRun
+/// (experimentRun.h) armed, started and waited for. A refused arm (design check, handshake, start
+/// position) ends with outcome Refused and the reason ("arm refused: ...") in the warning,
+/// nothing armed; an overridden design runs with the reason at the head of the warning. Setup
+/// code; blocks for the run. (app::ExperimentSession is the same with recording.)
 /// @throws std::invalid_argument for an invalid experiment or when rig.name() differs from
 ///   experiment.backend.
 ExperimentResult runExperiment(const Experiment& experiment, RigInterface& rig,

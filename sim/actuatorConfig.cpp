@@ -377,6 +377,8 @@ ActuatorConfig parseActuatorConfig(const toml::table& root, const std::string& p
   return c;
 }
 
-std::string defaultRigFile() { return std::string(RIGBENCH_RESOURCE_DIR) + "/rig.toml"; }
+// One default-path rule for everyone (core's): RIGBENCH_PARAMETERS, then RIGBENCH_RESOURCE_DIR,
+// then the build's resources/rig.toml.
+std::string defaultRigFile() { return defaultParameterFilePath(); }
 
 }  // namespace rigbench::sim

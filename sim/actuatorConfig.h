@@ -160,7 +160,9 @@ struct ActuatorConfig {
 ///   rule), or the result fails ActuatorConfig::isValid.
 ActuatorConfig loadActuatorConfig(const std::string& path);
 
-/// Path of the project's parameter file, resources/rig.toml.
+/// Path of the rig parameter file in use: the same rule as core's defaultParameterFilePath()
+/// (RIGBENCH_PARAMETERS, else $RIGBENCH_RESOURCE_DIR/rig.toml, else the build's
+/// resources/rig.toml), so that the simulator and every checker read one file.
 std::string defaultRigFile();
 
 }  // namespace rigbench::sim

@@ -49,6 +49,16 @@ QVariant RunTableModel::data(const QModelIndex& index, int role) const {
   if (role == Qt::ToolTipRole && index.column() == Outcome && !run.tripReason.empty()) {
     return toQString(run.tripReason);
   }
+  if (role == Qt::ToolTipRole && index.column() == Id) {
+    // The run's details: what made it (version, source revision) and with which calibration.
+    return QStringLiteral("run %1 on %2\nsoftware %3\nrevision %4\ncalibration %5")
+        .arg(run.id)
+        .arg(toQString(run.spec.backend),
+             toQString(run.spec.softwareVersion.empty() ? "-" : run.spec.softwareVersion),
+             toQString(run.spec.sourceRevision.empty() ? "-" : run.spec.sourceRevision),
+             run.spec.calibrationId ? QString::number(*run.spec.calibrationId)
+                                    : QStringLiteral("none"));
+  }
   if (role == Qt::TextAlignmentRole && (index.column() == Id || index.column() == Samples)) {
     return QVariant(Qt::AlignRight | Qt::AlignVCenter);
   }

@@ -257,14 +257,18 @@ TrajectoryDesigner::TrajectoryDesigner(QWidget* parent)
     : QWidget(parent), ui_(std::make_unique<Ui>()) {
   model_ = new ViaPointModel(this);
   undo_ = new QUndoStack(this);
+  const std::string path = defaultParameterFilePath();
   try {
-    const ParameterFile file = ParameterFile::load(defaultParameterFilePath());
+    const ParameterFile file = ParameterFile::load(path);
     geometry_ = loadGeometry(file);
     limits_ = loadActuatorLimits(file);
     inertia_ = file.number("joint.inertia", inertia_);
-  } catch (const std::exception&) {
-    // No parameter file: the thesis geometry with the limits of docs/model.md.
-    limits_.maxVelocity = 0.035;
+  } catch (const std::exception& e) {
+    // No silent fallback: a move checked against limits made up here could be armed on a rig
+    // whose limits are others. Every move is refused, with this reason, until setRig().
+    rigError_ = "no rig to check the move against: the parameter file " + path +
+                " cannot be used (" + e.what() + ")";
+    limits_.maxVelocity = 0.035;  // only to draw the limit lines; never to pass a move
     limits_.maxPushForce = 900.0;
     limits_.maxPullForce = -700.0;
     const Eigen::Vector2d rho = inverseKinematics(geometry_, 0.3);
@@ -450,6 +454,7 @@ void TrajectoryDesigner::setRig(const JointGeometry& geometry, const ActuatorLim
   geometry_ = geometry;
   limits_ = limits;
   inertia_ = inertia;
+  rigError_.clear();
   ui_->plots[3].limits[0]->setYValue(100.0 * limits.maxVelocity);
   ui_->plots[3].limits[1]->setYValue(-100.0 * limits.maxVelocity);
   ui_->plots[4].limits[0]->setYValue(limits.maxPushForce);
@@ -520,6 +525,11 @@ void TrajectoryDesigner::recompute() {
   try {
     const std::unique_ptr<Trajectory> trajectory = hw::makeTrajectory(spec_);
     report_ = checkFeasibility(*trajectory, geometry_, limits_, inertia_, 1e-3);
+    if (!rigError_.empty()) {
+      report_.feasible = false;
+      report_.time = 0.0;
+      report_.reason = rigError_;
+    }
     feasible_ = report_.feasible;
     const double duration = trajectory->duration();
     const double end = duration * 1.05 + 0.05;

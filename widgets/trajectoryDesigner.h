@@ -61,7 +61,10 @@ class TrajectoryDesigner : public QWidget {
   void setSpec(const hw::TrajectorySpec& spec);
   const hw::TrajectorySpec& spec() const { return spec_; }
 
-  /// True when the move can be built and passes checkFeasibility; only then may it be run.
+  /// True when the move can be built and passes checkFeasibility against a known rig; only then
+  /// may it be run. Without a rig (the parameter file, RIGBENCH_PARAMETERS or resources/rig.toml,
+  /// cannot be used and setRig() was not called) every move is refused, the status naming the
+  /// file and the reason: limits are never made up.
   bool feasible() const { return feasible_; }
   /// The feasibility report of the shown move (reason also holds a construction error).
   const FeasibilityReport& report() const { return report_; }
@@ -126,6 +129,9 @@ class TrajectoryDesigner : public QWidget {
   JointGeometry geometry_ = JointGeometry::thesisTable31();
   ActuatorLimits limits_;
   double inertia_ = 0.71;
+  // Why the rig (geometry, limits, inertia) is unknown: the parameter file could not be used and
+  // setRig() was not called. Non-empty: every move is refused with it.
+  std::string rigError_;
   bool feasible_ = false;
   FeasibilityReport report_;
   TrajectoryPreview preview_;

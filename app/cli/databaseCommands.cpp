@@ -175,6 +175,10 @@ int runShow(const ShowOptions& o) {
               << "  overruns   " << s.overruns << ", drops " << s.drops << ", stale ticks "
               << s.staleTicks << "\n"
               << "  software   " << r.spec.softwareVersion << "\n"
+              << "  revision   " << (r.spec.sourceRevision.empty() ? "-" : r.spec.sourceRevision)
+              << "\n"
+              << "  calibration "
+              << (r.spec.calibrationId ? std::to_string(*r.spec.calibrationId) : "-") << "\n"
               << "  tags       " << joined(r.spec.tags) << "\n"
               << "  notes      " << r.spec.notes << "\n"
               << "  channels  ";

@@ -11,6 +11,7 @@
 
 #include "app/cli/optionChecks.h"
 #include "app/cli/textFormat.h"
+#include "app/session/calibrationInUse.h"
 #include "app/session/experimentSession.h"
 #include "app/session/rigBackends.h"
 #include "core/params/parameterFile.h"
@@ -143,9 +144,10 @@ void printResult(const app::SessionResult& r, std::ostream& out) {
     out << "jitter       not measured (lockstep run without the wall clock)\n";
   }
   out << "overruns     " << x.overruns << " (" << x.skippedPeriods << " periods skipped)\n";
-  out << "drops       ";
+  // One count of what the recording misses (as stored), then each telemetry ring's own.
+  out << "drops        " << r.recordingDrops << " frames missing from the recording (telemetry";
   for (const auto& d : x.drops) out << " " << d.name << " " << d.drops << ";";
-  out << " recorder ring " << r.recorderDrops << "\n";
+  out << " recorder ring " << r.recorderDrops << ")\n";
   out << "stale ticks  " << x.staleFrames
       << " (no fresh sensor frame: nothing commanded, recorded as gaps)\n";
   if (!x.warning.empty()) out << "warning      " << x.warning << "\n";
@@ -183,9 +185,17 @@ void printLink(const RigInterface& rig, std::ostream& out) {
 
 int runRun(const RunOptions& o) {
   try {
-    const hw::Experiment experiment = buildExperiment(o);
+    hw::Experiment experiment = buildExperiment(o);
     std::string error;
     if (!experiment.isValid(&error)) throw std::invalid_argument(error);
+    app::SessionOptions options;
+    if (!o.noRecord) options.databasePath = o.db.empty() ? db::defaultDatabasePath() : o.db;
+    // The controller runs with the kinematic calibration in use on this rig (the backend's name,
+    // as `calibrate kinematics` stores it); the parameter file stays the simulated plant's truth.
+    if (const auto calibration = app::applyCalibrationInUse(&experiment, &options)) {
+      std::cerr << "run: controller geometry from calibration " << calibration->id << " ('"
+                << calibration->name << "') in use on rig '" << calibration->rig << "'\n";
+    }
     if (!o.writeConfig.empty()) {
       std::ofstream file(o.writeConfig);
       file << hw::toJson(experiment) << "\n";
@@ -203,8 +213,6 @@ int runRun(const RunOptions& o) {
     backendOptions.daqMapFile = o.daqMap;
     std::unique_ptr<RigInterface> rig = app::makeBackend(experiment.backend, backendOptions);
 
-    app::SessionOptions options;
-    if (!o.noRecord) options.databasePath = o.db.empty() ? db::defaultDatabasePath() : o.db;
     options.notes = o.notes;
     options.tags = o.tags;
     options.progress = [&](double runTime, std::uint64_t ticks) {

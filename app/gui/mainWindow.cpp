@@ -37,9 +37,12 @@
 #include "app/gui/diagnosisTab.h"
 #include "app/gui/emergencyStopKeys.h"
 #include "app/gui/runPlot.h"
-#include "app/gui/tripText.h"
+#include "app/session/calibrationInUse.h"
 #include "app/session/experimentSession.h"
 #include "app/session/rigBackends.h"
+#include "app/session/runSession.h"
+#include "app/session/softwareVersion.h"
+#include "app/session/tripText.h"
 #include "core/control/jointControlLaw.h"
 #include "db/runDatabase.h"
 #include "db/runRecorder.h"
@@ -89,37 +92,25 @@ std::string formatNumber(double v, int precision) {
 
 }  // namespace
 
-namespace {
-const char* const kSoftwareVersion = "rigbench workbench 0.1.0";
-}  // namespace
-
-/// One armed or running experiment. Members are destroyed in reverse order: the loop (which joins
-/// its thread) before everything it references.
+/// One armed or running experiment: the backend and the session that runs it (app/session/
+/// runSession.h: the same run path as the command line's). Members are destroyed in reverse
+/// order: the session (which stops and joins its threads) before the backend.
 struct MainWindow::Run {
-  hw::Experiment experiment;
   std::unique_ptr<RigInterface> rig;
-  hw::Telemetry telemetry;
-  hw::Telemetry::Ring* ring = nullptr;
-  std::unique_ptr<Trajectory> trajectory;
-  std::unique_ptr<hw::StartRamp> ramp;  // the law's trajectory: the move to start, then the run
-  std::unique_ptr<JointControlLaw> law;
-  std::unique_ptr<hw::SafetySupervisor> supervisor;
-  std::unique_ptr<hw::ControlLoop> loop;
-  std::unique_ptr<db::RunRecorder> recorder;
-  // Gain changes while running: the hand-off to the control thread, what each change is (by id),
-  // and the newest panel configuration not yet handed off (all slots were in flight).
-  std::unique_ptr<hw::RetuneChannel> retune;
+  std::unique_ptr<RunSession> session;
+  hw::Telemetry::Ring* ring = nullptr;  // the GUI's: plot, readouts, live jitter
+  const hw::Experiment& experiment() const { return session->experiment(); }
+  // Gain changes while running (the session's retune channel): what each change is (by id), and
+  // the newest panel configuration not yet handed off (all slots were in flight).
   std::map<std::uint64_t, std::string> retuneTexts;
   std::optional<JointControlLawConfig> pendingRetune;
   // The panel's parameters of the gains the control thread has (or has been handed), and those
   // of pendingRetune: a refused change puts the panel back to what runs.
   widgets::ControllerDesignParameters runningPanel;
   widgets::ControllerDesignParameters pendingPanel;
-  std::vector<double> frame = std::vector<double>(kRecordedChannelCount);
   // The wake-up latencies of the drained samples (GUI thread only): the jitter shown while the
   // run goes; the loop's own statistics replace it at the end.
   hw::JitterHistogram liveJitter;
-  std::string overrideNote;  // "design check overridden by the operator: ..." (empty: passed)
   bool started = false;
   QElapsedTimer wall;
 };
@@ -227,8 +218,8 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
 }
 
 MainWindow::~MainWindow() {
-  if (run_ && run_->loop && run_->started) {
-    run_->loop->abort();
+  if (running()) {
+    run_->session->abort();
     try {
       finishRun();
     } catch (const std::exception&) {
@@ -440,10 +431,12 @@ void MainWindow::buildMenus() {
 QWidget* MainWindow::showAbout() {
   return widgets::showMessage(
       this, QMessageBox::Information, QStringLiteral("About RigBench"),
-      QStringLiteral("<b>RigBench workbench 0.1.0</b><p>Runs and reviews experiments on the "
-                     "redundantly actuated hydraulic joint of Boulet (McGill, 1992): two "
-                     "jet-pipe actuators on one revolute joint.</p><p>Run database: %1</p>")
-          .arg(q(databasePath_).toHtmlEscaped()));
+      QStringLiteral("<b>RigBench workbench</b> (%2, source revision %3)<p>Runs and reviews "
+                     "experiments on the redundantly actuated hydraulic joint of Boulet (McGill, "
+                     "1992): two jet-pipe actuators on one revolute joint.</p><p>Run database: "
+                     "%1</p>")
+          .arg(q(databasePath_).toHtmlEscaped(), q(softwareVersion()).toHtmlEscaped(),
+               q(sourceRevision()).toHtmlEscaped()));
 }
 
 QMenu* MainWindow::createPopupMenu() {
@@ -522,7 +515,10 @@ void MainWindow::configurationChanged() {
     // Only the controller panel is live while running: its gains go to the control thread,
     // checked, and take effect at a tick boundary (collectRetunes() records when).
     try {
-      run_->pendingRetune = currentExperiment().law;
+      JointControlLawConfig law = currentExperiment().law;
+      // The geometry is the run's (the calibration in use, applied at arm), not the panel's.
+      law.geometry = run_->experiment().law.geometry;
+      run_->pendingRetune = law;
       run_->pendingPanel = controller_->parameters();
       offerPendingRetune();
     } catch (const std::exception& e) {
@@ -552,11 +548,12 @@ void MainWindow::configurationChanged() {
 
 void MainWindow::offerPendingRetune() {
   Run& r = *run_;
-  if (!r.pendingRetune || r.retune->inFlight() == hw::RetuneChannel::kSlots) return;
+  hw::RetuneChannel& retune = *r.session->retuneChannel();
+  if (!r.pendingRetune || retune.inFlight() == hw::RetuneChannel::kSlots) return;
   const JointControlLawConfig next = *r.pendingRetune;
-  const std::string change = describeRetune(r.retune->offered(), next);
+  const std::string change = describeRetune(retune.offered(), next);
   std::string error;
-  if (change.empty() && isRetunable(r.retune->offered(), next, &error)) {
+  if (change.empty() && isRetunable(retune.offered(), next, &error)) {
     r.pendingRetune.reset();  // nothing the control thread would see changed
     return;
   }
@@ -565,7 +562,7 @@ void MainWindow::offerPendingRetune() {
   // covers them too): an unstable or too fast retune is refused, the reason beside the gains.
   std::string refusal;
   try {
-    hw::Experiment candidate = r.experiment;
+    hw::Experiment candidate = r.experiment();
     candidate.law = next;
     const hw::PreRunVerdict verdict = hw::preRunCheck(candidate);
     if (verdict.refused) refusal = verdict.reason;
@@ -582,7 +579,7 @@ void MainWindow::offerPendingRetune() {
         false);
     return;
   }
-  const std::uint64_t id = r.retune->offer(next, &error);
+  const std::uint64_t id = retune.offer(next, &error);
   if (id == 0) {
     setStatus(QStringLiteral("Not applied while running: ") + q(error) +
                   QStringLiteral(" (the panel shows the running design again)"),
@@ -600,14 +597,14 @@ void MainWindow::offerPendingRetune() {
 void MainWindow::collectRetunes() {
   Run& r = *run_;
   hw::RetuneRecord record;
-  while (r.retune->collectApplied(&record)) {
+  while (r.session->retuneChannel()->collectApplied(&record)) {
     const std::string text = r.retuneTexts[record.id];
     r.retuneTexts.erase(record.id);
     ++appliedRetunes_;
     const std::string payload = "{\"tick\": " + std::to_string(record.tick) +
                                 ", \"change\": " + std::to_string(record.id) + "}";
     try {
-      r.recorder->addEvent(
+      r.session->addEvent(
           db::Event{0, record.runTime, db::EventKind::ParameterChange, text, payload});
     } catch (const std::exception& e) {
       setStatus(QStringLiteral("Recording the gain change failed: ") + q(e.what()), true);
@@ -657,68 +654,51 @@ bool MainWindow::arm() {
     return false;
   }
   // A valid experiment whose start is refused is recorded as a refused run (an invalid one is
-  // bad input, shown in its panel, and not a run).
+  // bad input, shown in its panel, and not a run); the session decides and records (the same
+  // path as the command line's).
   std::optional<hw::Experiment> checked;
   try {
     auto run = std::make_unique<Run>();
-    run->experiment = currentExperiment();
+    hw::Experiment experiment = currentExperiment();
     std::string error;
-    if (!run->experiment.isValid(&error)) throw std::invalid_argument(error);
-    checked = run->experiment;
-    // The sampled loop must be stable with a crossover the loop rate supports (hw/designCheck.h).
-    const hw::PreRunVerdict verdict = hw::preRunCheck(run->experiment);
-    if (verdict.refused) throw std::invalid_argument(verdict.reason);
-    if (verdict.overridden) run->overrideNote = verdict.reason;
-    run->trajectory = hw::makeTrajectory(run->experiment.trajectory);
+    if (!experiment.isValid(&error)) throw std::invalid_argument(error);
+    checked = experiment;
+    SessionOptions options = sessionOptions();
+    // The controller runs with the calibration in use on this rig, and the run records it.
+    applyCalibrationInUse(&experiment, &options);
+    checked = experiment;
     BackendOptions where;
-    where.initialAngle = run->trajectory->sample(0.0).position;
-    where.forceLoop = run->experiment.forceLoop;
+    where.initialAngle = hw::makeTrajectory(experiment.trajectory)->sample(0.0).position;
+    where.forceLoop = experiment.forceLoop;
     if (!rigAddress_.isEmpty()) where.rigAddress = rigAddress_.toStdString();
     where.daqMapFile = daqMapFile_.toStdString();
-    run->rig = makeBackend(run->experiment.backend, where);
-    // Armed only when the rig answered and its state is known (a networked rig's handshake).
-    std::string linkError;
-    SensorFrame state;
-    if (hw::linkHandshake(*run->rig, &linkError, &state) != Status::Ok) {
-      throw std::runtime_error(linkError);
-    }
-    run->ramp =
-        std::make_unique<hw::StartRamp>(*run->trajectory, run->experiment.loop.moveToStartVelocity);
-    run->ring = &run->telemetry.addConsumer("gui", 1 << 16);
-    run->law = std::make_unique<JointControlLaw>(run->experiment.law, *run->ramp);
-    if (state.sequence > 0) {
-      // The rig's state is known before anything is energised: where is the arm? (The law
-      // starts afresh at the run's first frame.)
-      run->law->reset(state);
-      JointControlOutput at;
-      run->law->step(state, &at);
-      const double start = run->trajectory->sample(0.0).position;
-      const double tolerance = run->experiment.loop.startTolerance;
-      if (std::isfinite(at.angle) && !(std::fabs(at.angle - start) <= tolerance)) {
-        moveToStart_->setEnabled(true);  // offered
-        if (!run->experiment.loop.moveToStart) {
-          throw std::runtime_error(
-              "the arm is at " + formatNumber(at.angle, 4) + " rad, " +
-              formatNumber(std::fabs(at.angle - start), 4) + " rad from the trajectory's start " +
-              formatNumber(start, 4) +
-              " rad (tolerance loop.startTolerance = " + formatNumber(tolerance, 4) +
-              " rad): tick \"move to start\" to move it there "
-              "first at up to " +
-              formatNumber(run->experiment.loop.moveToStartVelocity, 4) + " rad/s, then arm again");
-        }
+    run->rig = makeBackend(experiment.backend, where);
+    hw::Telemetry::Ring* gui = nullptr;
+    hw::Telemetry::Ring* live = nullptr;
+    options.addConsumers = [&gui, &live](hw::Telemetry& telemetry) {
+      gui = &telemetry.addConsumer("gui", 1 << 16);
+      live = &telemetry.addConsumer("live plot", 1 << 15);
+    };
+    run->session = std::make_unique<RunSession>(experiment, *run->rig, options);
+    if (!run->session->arm(!rearming_)) {
+      if (run->session->moveToStartWouldHelp()) moveToStart_->setEnabled(true);  // offered
+      const std::string refusal = run->session->refusal();
+      if (run->session->runId() != 0) {
+        lastRunId_ = run->session->runId();
+        refreshBrowser();
       }
+      releaseRun();
+      setStatus(q(refusal), true);
+      updateButtons();
+      return false;
     }
-    run->supervisor = std::make_unique<hw::SafetySupervisor>(run->experiment.limits, *run->rig);
-    run->loop = std::make_unique<hw::ControlLoop>(run->experiment.loop, *run->law, *run->supervisor,
-                                                  *run->rig, run->telemetry);
-    run->retune = std::make_unique<hw::RetuneChannel>(run->experiment.law);
-    run->loop->attachRetuneChannel(run->retune.get());
-    run->loop->attachStartRamp(run->ramp.get());  // used when loop.moveToStart is set
-    hw::Telemetry::Ring* live = &run->telemetry.addConsumer("live plot", 1 << 15);
+    run->ring = gui;
     run_ = std::move(run);
-    livePlot_->setSampleRateHz(run_->experiment.loop.rateHz);
+    livePlot_->setSampleRateHz(run_->experiment().loop.rateHz);
     livePlot_->attachRing(live);
   } catch (const std::exception& e) {
+    // Bad input or a backend that cannot be built (no card, a bad address): refused, and recorded
+    // as a refused run when the experiment was valid.
     releaseRun();
     const QString text = QStringLiteral("Refused: ") + q(e.what());
     if (checked) recordRefusal(*checked, text);
@@ -726,12 +706,15 @@ bool MainWindow::arm() {
     updateButtons();
     return false;
   }
-  const bool overridden = !run_->overrideNote.empty();
-  setStatus(QStringLiteral("Armed: ") + q(toString(run_->experiment.law.controller)) +
-                QStringLiteral(" on ") + q(run_->experiment.backend) +
-                (overridden ? QStringLiteral(" (") + q(run_->overrideNote) + QLatin1Char(')')
-                            : QString()),
-            overridden);
+  const std::string& note = run_->session->overrideNote();
+  const bool overridden = !note.empty();
+  const std::optional<db::ParameterSetId> calibration = run_->session->options().calibrationId;
+  setStatus(
+      QStringLiteral("Armed: ") + q(toString(run_->experiment().law.controller)) +
+          QStringLiteral(" on ") + q(run_->experiment().backend) +
+          (calibration ? QStringLiteral(" with calibration %1").arg(*calibration) : QString()) +
+          (overridden ? QStringLiteral(" (") + q(note) + QLatin1Char(')') : QString()),
+      overridden);
   updateButtons();
   return true;
 }
@@ -751,28 +734,21 @@ bool MainWindow::start() {
   }
   Run& r = *run_;
   try {
-    db::RunSpec spec = runSpecFor(r.experiment, kSoftwareVersion);
-    spec.tags = {"workbench"};
-    r.recorder = std::make_unique<db::RunRecorder>(databasePath_);
-    r.recorder->begin(spec, recordedChannels(r.experiment.loop.rateHz));
-    // The override is in the stored experiment; the event puts the reason on the run (as the
-    // command line does).
-    if (!r.overrideNote.empty()) {
-      r.recorder->addEvent({0, 0.0, db::EventKind::Annotation, r.overrideNote, ""});
-    }
     plot_->clear();
     appliedRetunes_ = 0;
-    rigStatus_->setLimits(r.experiment.limits);
-    const hw::SupervisorLimits& limits = r.experiment.limits;
+    const hw::Experiment& experiment = r.experiment();
+    rigStatus_->setLimits(experiment.limits);
+    const hw::SupervisorLimits& limits = experiment.limits;
     livePlot_->setLimitLines("angle", limits.minAngle, limits.maxAngle);
     livePlot_->setLimitLines("force", -limits.maxForce, limits.maxForce);
     livePlot_->setLimitLines("length", limits.minLvdt, limits.maxLvdt);
-    rigStatus_->setLink(r.experiment.backend == "emulator"
+    rigStatus_->setLink(experiment.backend == "emulator"
                             ? QStringLiteral("waiting for frames")
-                            : q(r.experiment.backend + ": no network link"),
+                            : q(experiment.backend + ": no network link"),
                         true);
-    const std::string warning = r.loop->start();
-    if (r.experiment.loop.asFastAsPossible) {
+    // Recording and the control thread (the session's pump records, whatever the GUI does).
+    const std::string warning = r.session->start();
+    if (experiment.loop.asFastAsPossible) {
       rigStatus_->setRealtime(QStringLiteral("not asked (lockstep, as fast as possible)"), true);
     } else if (warning.empty()) {
       rigStatus_->setRealtime(QStringLiteral("SCHED_FIFO granted"), true);
@@ -801,7 +777,7 @@ bool MainWindow::start() {
 
 void MainWindow::pause(bool paused) {
   if (running()) {
-    run_->loop->pause(paused);
+    run_->session->pause(paused);
     setStatus(
         paused ? QStringLiteral("Paused: holding the desired angle") : QStringLiteral("Running"),
         false);
@@ -810,7 +786,7 @@ void MainWindow::pause(bool paused) {
 
 void MainWindow::abort() {
   if (running()) {
-    run_->loop->abort();
+    run_->session->abort();
   } else if (run_ && !run_->started) {
     releaseRun();  // disarm an armed run that never started
     setStatus(QStringLiteral("Disarmed"), false);
@@ -822,7 +798,7 @@ void MainWindow::emergencyStop() {
   if (running()) {
     // The control thread trips at its next tick; poll() records the trip. Pressed again: the
     // request is already there, nothing more to do.
-    run_->supervisor->emergencyStop();
+    run_->session->emergencyStop();
     setStatus(QStringLiteral("EMERGENCY STOP"), true);
     updateButtons();
     return;
@@ -836,9 +812,7 @@ void MainWindow::emergencyStop() {
     return;
   }
   // Armed, not started: the backend goes to its safe state and the trip latches (once).
-  run_->supervisor->emergencyStop();
-  run_->rig->safeState();
-  run_->supervisor->disarm();
+  run_->session->emergencyStop();  // safe state, disarmed
   releaseRun();
   tripLatched_ = true;
   tripText_ = "emergency_stop: operator, armed run not started";
@@ -898,8 +872,6 @@ void MainWindow::drainTelemetry() {
     any = true;
     if (s.fresh) plot_->append(s);  // a tick without a fresh frame is recorded as a gap
     if (std::isfinite(s.wakeLatency)) r.liveJitter.record(s.wakeLatency);
-    recordedFrame(s, r.frame.data());
-    r.recorder->appendFrame(r.frame.data(), r.frame.size());
   }
   if (any) rigStatus_->showSample(s);  // the newest sample
   if (auto* link = dynamic_cast<const hw::NetworkedRig*>(r.rig.get())) {
@@ -923,13 +895,12 @@ void MainWindow::poll() {
   plot_->refresh();
   const double elapsed = static_cast<double>(r.wall.elapsed()) * 1e-3;
   if (elapsed > 0.0) {
-    setFitted(rateLabel_,
-              q("rate " + formatNumber(static_cast<double>(r.loop->ticks()) / elapsed, 5) + " Hz"));
+    setFitted(
+        rateLabel_,
+        q("rate " + formatNumber(static_cast<double>(r.session->ticks()) / elapsed, 5) + " Hz"));
   }
-  // A run that cannot be recorded stops at once (disk full, file locked or damaged).
-  if (r.recorder->failed()) r.supervisor->recordingFailed();
-  const std::uint64_t drops = r.telemetry.drops(0) + r.recorder->framesDropped();
-  setFitted(dropLabel_, QStringLiteral("drops %1").arg(drops));
+  // Frames missing from the recording (a failed recording stops the run from the session).
+  setFitted(dropLabel_, QStringLiteral("drops %1").arg(r.session->recordingDrops()));
   const hw::JitterStats live = r.liveJitter.stats();
   if (live.samples > 0) {
     setFitted(jitterLabel_, q("jitter p99 " + formatNumber(live.p99 * 1e6, 4) + " \u00b5s (live)"));
@@ -938,53 +909,32 @@ void MainWindow::poll() {
                                " \u00b5s, p99.9 " + formatNumber(live.p999 * 1e6, 4) +
                                " \u00b5s, max " + formatNumber(live.max * 1e6, 4) + " \u00b5s"));
   }
-  setFitted(overrunLabel_, QStringLiteral("overruns %1").arg(r.loop->overruns()));
-  if (r.supervisor->tripped() || r.supervisor->emergencyStopRequested()) {
-    setFitted(supervisorLabel_, QStringLiteral("supervisor: TRIPPING"));
-  }
-  if (!r.loop->running()) finishRun();
+  setFitted(overrunLabel_, QStringLiteral("overruns %1").arg(r.session->overruns()));
+  if (r.session->tripping()) setFitted(supervisorLabel_, QStringLiteral("supervisor: TRIPPING"));
+  if (r.session->ended()) finishRun();
 }
 
 void MainWindow::finishRun() {
   timer_->stop();
   Run& r = *run_;
-  const hw::ExperimentResult result = r.loop->wait();
+  // The session waits for the control thread and records the outcome (status, reason, trip and
+  // refusal events, statistics), as for every run.
+  r.session->setAbortReason(abortReason_);
+  abortReason_ = "aborted by the operator";
+  const SessionResult finished = r.session->finish();
+  const hw::ExperimentResult& result = finished.result;
   // Drain what the control thread published after the last poll.
   r.started = false;
   drainTelemetry();
   collectRetunes();  // changes applied after the last poll; any still pending missed the run
   r.pendingRetune.reset();
   plot_->refresh();
-  db::RunOutcome outcome;
-  outcome.status = storedStatus(result.outcome);
-  if (result.trip.tripped()) outcome.tripReason = tripText(result.trip);
-  if (result.outcome == hw::RunOutcome::Aborted) outcome.tripReason = abortReason_;
-  if (result.outcome == hw::RunOutcome::Refused) {
-    // e.g. the arm away from the trajectory's start: the reason shown is the one recorded
-    outcome.tripReason = "Refused: " + result.warning;
-    r.recorder->addEvent({0, 0.0, db::EventKind::Refusal, outcome.tripReason, ""});
-  }
-  abortReason_ = "aborted by the operator";
-  outcome.statistics.jitterP50S = result.jitter.p50;
-  outcome.statistics.jitterP99S = result.jitter.p99;
-  outcome.statistics.jitterP999S = result.jitter.p999;
-  outcome.statistics.jitterMaxS = result.jitter.max;
-  outcome.statistics.overruns = result.overruns;
-  outcome.statistics.staleTicks = result.staleFrames;
-  for (const hw::ConsumerDrops& d : result.drops) outcome.statistics.drops += d.drops;
-  try {
-    lastRunId_ = r.recorder->finish(outcome);
-  } catch (const std::exception& e) {
-    setStatus(QStringLiteral("Recording failed: ") + q(e.what()), true);
+  lastRunId_ = finished.run;
+  if (result.warning.rfind("recording failed: ", 0) == 0) {
+    setStatus(QStringLiteral("Recording failed: ") + q(result.warning), true);
   }
   lastResult_ = result;
-  if (database_) {
-    try {
-      browser_->refresh();
-    } catch (const std::exception& e) {
-      setStatus(QStringLiteral("Run browser: ") + q(e.what()), true);
-    }
-  }
+  refreshBrowser();
 
   if (result.jitter.samples > 0) {
     setFitted(jitterLabel_,
@@ -997,7 +947,7 @@ void MainWindow::finishRun() {
     setFitted(jitterLabel_, QStringLiteral("jitter \u2014 (as fast as possible)"));
   }
   setFitted(overrunLabel_, QStringLiteral("overruns %1").arg(result.overruns));
-  setFitted(dropLabel_, QStringLiteral("drops %1").arg(outcome.statistics.drops));
+  setFitted(dropLabel_, QStringLiteral("drops %1").arg(finished.recordingDrops));
   if (result.outcome == hw::RunOutcome::Tripped) {
     tripLatched_ = true;
     tripText_ = tripText(result.trip);
@@ -1033,12 +983,28 @@ void MainWindow::finishRun() {
 void MainWindow::recordRefusal(const hw::Experiment& experiment, const QString& text) {
   if (rearming_) return;
   try {
-    db::RunSpec spec = runSpecFor(experiment, kSoftwareVersion);
-    spec.tags = {"workbench"};
-    lastRunId_ = recordRefusedStart(databasePath_, spec, text.toStdString());
-    if (database_) browser_->refresh();
+    lastRunId_ = recordRefusedStart(databasePath_, sessionRunSpec(experiment, sessionOptions()),
+                                    text.toStdString());
+    refreshBrowser();
   } catch (const std::exception& e) {
     setStatus(QStringLiteral("Recording the refusal failed: ") + q(e.what()), true);
+  }
+}
+
+SessionOptions MainWindow::sessionOptions() const {
+  SessionOptions options;
+  options.databasePath = databasePath_;
+  options.tags = {"workbench"};
+  options.retune = true;  // the controller panel is live while running
+  return options;
+}
+
+void MainWindow::refreshBrowser() {
+  if (!database_) return;
+  try {
+    browser_->refresh();
+  } catch (const std::exception& e) {
+    setStatus(QStringLiteral("Run browser: ") + q(e.what()), true);
   }
 }
 
@@ -1126,7 +1092,7 @@ void MainWindow::closeEvent(QCloseEvent* event) {
     const QString question =
         QStringLiteral("A run is going (%1 s of %2 s). Stop it (recorded as aborted) and quit?")
             .arg(static_cast<double>(run_->wall.elapsed()) * 1e-3, 0, 'f', 1)
-            .arg(run_->experiment.loop.duration);
+            .arg(run_->experiment().loop.duration);
     if (quitQuestion_) {
       if (!quitQuestion_(question)) {
         event->ignore();
@@ -1155,7 +1121,7 @@ void MainWindow::closeEvent(QCloseEvent* event) {
   if (running()) {
     // Stop safely before anything goes away: abort, wait for the control thread, record.
     abortReason_ = "aborted: the operator quit the workbench during the run";
-    run_->loop->abort();
+    run_->session->abort();
     finishRun();
   } else if (run_) {
     releaseRun();  // an armed run that never started: disarm

@@ -53,6 +53,7 @@ class RunDatabase;
 namespace rigbench::app {
 
 class RunPlot;
+struct SessionOptions;
 
 struct MainWindowOptions {
   /// Run database file; empty: db::defaultDatabasePath() (XDG data directory).
@@ -188,6 +189,8 @@ class MainWindow : public QMainWindow {
   void setStatus(const QString& text, bool error);
   // Records a refused start (status refused, `text` as its event) and shows it in the browser.
   void recordRefusal(const hw::Experiment& experiment, const QString& text);
+  SessionOptions sessionOptions() const;  // the workbench's: its database, tag, live gains
+  void refreshBrowser();
   void updateButtons();
   void saveSettings() const;
   void restoreSettings();

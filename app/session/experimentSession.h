@@ -1,12 +1,9 @@
 #pragma once
 /// @file experimentSession.h
-/// Runs an experiment on a rig backend and records it in the run database: the one place where
-/// the runtime (hw), the simulator (sim) and the database (db) meet. Used by `rigbench-cli run`
-/// and the workbench window.
-///
-/// Threads: runExperiment() drives the control thread; a recorder pump thread drains this
-/// session's telemetry ring into db::RunRecorder (whose own writer thread commits to SQLite at
-/// least once a second). Neither can make the control thread wait: a full ring drops and counts.
+/// Runs an experiment on a rig backend and records it in the run database, blocking: the
+/// convenience on top of RunSession (runSession.h), the one run path that the workbench window
+/// drives without blocking. Used by `rigbench-cli run` and the procedures (calibration,
+/// diagnosis). Also the recorded channels and how outcomes are stored.
 
 #include <atomic>
 #include <cstdint>
@@ -28,7 +25,9 @@ struct SessionOptions {
   std::string databasePath;  ///< where the run is recorded; empty: not recorded
   std::string notes;
   std::vector<std::string> tags;
-  std::string softwareVersion = "rigbench 0.1.0";
+  /// The program's version stored with the run; empty: softwareVersion() (softwareVersion.h).
+  /// The source revision is always sourceRevision().
+  std::string softwareVersion;
   /// Called about every 0.1 s of wall time from the pump thread with (run time [s], ticks).
   std::function<void(double, std::uint64_t)> progress;
   /// Extra telemetry consumers (e.g. a live plot) registered before the run: name -> capacity.
@@ -39,13 +38,21 @@ struct SessionOptions {
   /// with the run (db::RunSpec) so that every run says which calibration it ran with.
   std::optional<db::RigId> rigId;
   std::optional<db::ParameterSetId> calibrationId;
+  /// Gain changes while running through a hw::RetuneChannel (RunSession::retuneChannel()).
+  bool retune = false;
+  /// Samples the recorder's telemetry ring holds (32 s at 1 kHz: the pump may fall far behind).
+  std::size_t recorderRingCapacity = std::size_t{1} << 15;
 };
 
 struct SessionResult {
   hw::ExperimentResult result;
   db::RunId run = 0;                 ///< 0 when not recorded
   std::uint64_t framesRecorded = 0;  ///< frames handed to the recorder
-  std::uint64_t recorderDrops = 0;   ///< frames the recorder's ring could not take
+  /// Frames missing from the recording: the recorder's telemetry ring's drops (also in
+  /// result.drops, under "recorder") plus those the recorder's own ring could not take. The
+  /// stored statistics' drops.
+  std::uint64_t recordingDrops = 0;
+  std::uint64_t recorderDrops = 0;  ///< of those, the recorder's own ring's
 };
 
 /// The channels recorded for every run, named as the rig-log CSV columns (so an export is a valid
@@ -64,8 +71,9 @@ void recordedFrame(const hw::TelemetrySample& sample, double* frame) noexcept;
 db::RunStatus storedStatus(hw::RunOutcome outcome) noexcept;
 
 /// What the database stores about a run of `experiment` when it starts: controller, the
-/// experiment as JSON, backend, software version and rate.
-db::RunSpec runSpecFor(const hw::Experiment& experiment, const std::string& softwareVersion);
+/// experiment as JSON, backend, the software version given (softwareVersion() when empty), the
+/// source revision (sourceRevision()) and rate.
+db::RunSpec runSpecFor(const hw::Experiment& experiment, const std::string& softwareVersion = "");
 
 /// Records a start refused before anything moved (the design check, the rig's handshake, the
 /// start position): a run with status refused, the recorded channels and no samples, the reason
@@ -74,15 +82,17 @@ db::RunSpec runSpecFor(const hw::Experiment& experiment, const std::string& soft
 db::RunId recordRefusedStart(const std::string& databasePath, const db::RunSpec& spec,
                              const std::string& reason);
 
-/// An experiment in progress; abort(), pause() and emergencyStop() may be called from any thread
-/// while run() blocks in another.
+/// An experiment run to its end (RunSession underneath); abort(), pause() and emergencyStop() may
+/// be called from any thread (abort() from a signal handler) while run() blocks in another.
 class ExperimentSession {
  public:
   ExperimentSession(hw::Experiment experiment, RigInterface& rig, SessionOptions options);
   ExperimentSession(const ExperimentSession&) = delete;
   ExperimentSession& operator=(const ExperimentSession&) = delete;
 
-  /// Runs to the end and records the run. Setup code; blocks.
+  /// Arms, starts, supervises, records and finishes the run (RunSession). A refused arm ends with
+  /// outcome Refused, the reason in the result's warning, recorded as a refused run. Setup code;
+  /// blocks.
   /// @throws std::invalid_argument for an invalid experiment; std::runtime_error from the
   ///   database (the run itself is then still reported in the exception message).
   SessionResult run();

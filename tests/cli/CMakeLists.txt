@@ -46,6 +46,12 @@ if(TARGET rigbench-cli AND TARGET rigbench_sim)
                        TIMEOUT 120)
 endif()
 if(TARGET rigbench-cli AND TARGET rigbench_session)
+  add_test(NAME Cli.RunIsStampedWithTheSourceRevisionAndRunsWithTheCalibrationInUse
+           COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+                   -DREVISION=${RIGBENCH_SOURCE_REVISION}
+                   -P "${CMAKE_CURRENT_SOURCE_DIR}/runStampedWithRevisionAndCalibration.cmake")
+  set_tests_properties(Cli.RunIsStampedWithTheSourceRevisionAndRunsWithTheCalibrationInUse
+                       PROPERTIES TIMEOUT 180)
   add_test(NAME Cli.RunRecordsASimulatedExperimentAndRefusesABrokenConfig
            COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                    -P "${CMAKE_CURRENT_SOURCE_DIR}/runRecordsAnExperiment.cmake")

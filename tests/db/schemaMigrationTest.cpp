@@ -69,7 +69,7 @@ TEST(SchemaMigration, AStoredVersion3FileIsUpgradedToTakeRefusedRunsAndKeepsEver
   }
   {
     RunDatabase db(path);
-    EXPECT_EQ(db.schemaVersion(), 4);
+    EXPECT_EQ(db.schemaVersion(), RunDatabase::kSchemaVersion);
     // Every row kept: runs (with their rig), tags, samples, both events.
     const RunInfo first = db.run(1);
     EXPECT_EQ(first.rigName, "joint prototype");
@@ -101,7 +101,7 @@ TEST(SchemaMigration, AStoredVersion3FileIsUpgradedToTakeRefusedRunsAndKeepsEver
     db.deleteRun(1);
   }
   test::RawDb raw(path);
-  EXPECT_EQ(raw.scalar("PRAGMA user_version"), "4");
+  EXPECT_EQ(raw.scalar("PRAGMA user_version"), std::to_string(RunDatabase::kSchemaVersion));
   EXPECT_EQ(raw.scalar("PRAGMA integrity_check"), "ok");
   EXPECT_EQ(raw.scalar("PRAGMA foreign_key_check"), "");
   EXPECT_EQ(raw.scalar("SELECT count(*) FROM channels WHERE run_id = 1"), "0");
@@ -110,6 +110,23 @@ TEST(SchemaMigration, AStoredVersion3FileIsUpgradedToTakeRefusedRunsAndKeepsEver
   EXPECT_EQ(raw.scalar("SELECT count(*) FROM sqlite_schema WHERE type = 'index' AND name IN "
                        "('runs_started', 'runs_rig', 'runs_controller', 'events_run')"),
             "4");
+}
+
+TEST(SchemaMigration, RunsStoredBeforeVersion5HaveNoSourceRevisionAndNewRunsKeepTheirs) {
+  test::TempDir dir;
+  const std::string path = dir.file("v3.db");
+  test::RawDb(path).exec(readText(RIGBENCH_TEST_DATA_DIR "/db/schemaV3.sql"));
+  RunDatabase db(path);
+  EXPECT_EQ(db.schemaVersion(), 5);
+  EXPECT_EQ(db.run(1).spec.sourceRevision, "");
+  RunSpec spec;
+  spec.controller = "pd";
+  spec.sampleRateHz = 1000;
+  spec.softwareVersion = "rigbench 0.1.0";
+  spec.sourceRevision = "v0.1-12-g0123abc-dirty";
+  const RunId run = db.createRun(spec, {{"t", "s", 0}});
+  EXPECT_EQ(db.run(run).spec.sourceRevision, "v0.1-12-g0123abc-dirty");
+  EXPECT_EQ(db.run(run).spec.softwareVersion, "rigbench 0.1.0");
 }
 
 TEST(SchemaMigration, AVersion1FileOpenedReadOnlyIsRefusedAndNotChanged) {

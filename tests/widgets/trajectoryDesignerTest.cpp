@@ -12,6 +12,7 @@
 #include <qwt_plot.h>
 #include <qwt_scale_map.h>
 
+#include "core/params/parameterFile.h"
 #include "core/trajectory/linearParabolicBlend.h"
 #include "core/trajectory/standardTrajectory.h"
 #include "widgets/trajectoryDesigner.h"
@@ -85,6 +86,31 @@ TEST(TrajectoryDesigner, RefusesAMoveTooFastForTheActuatorsAndSaysWhereAndWhy) {
   designer.resize(1000, 760);
   designer.grab().save(
       QString::fromStdString(test::screenshotPath("trajectoryDesigner_refused.png")));
+}
+
+// Before, a parameter file that could not be read was replaced by limits written into the
+// designer, and the standard move passed against them (and so could be armed).
+TEST(TrajectoryDesigner, WithoutAReadableRigFileEveryMoveIsRefusedNamingTheFileUntilARigIsGiven) {
+  test::application();
+  QTemporaryDir dir;
+  const QString missing = dir.filePath(QStringLiteral("no-such-rig.toml"));
+  const QByteArray before = qgetenv("RIGBENCH_PARAMETERS");
+  const bool had = qEnvironmentVariableIsSet("RIGBENCH_PARAMETERS");
+  qputenv("RIGBENCH_PARAMETERS", missing.toLocal8Bit());
+  TrajectoryDesigner designer;
+  if (had) {
+    qputenv("RIGBENCH_PARAMETERS", before);
+  } else {
+    qunsetenv("RIGBENCH_PARAMETERS");
+  }
+  EXPECT_FALSE(designer.feasible());  // the standard move, feasible on the rig of rig.toml
+  EXPECT_TRUE(designer.statusText().startsWith(QStringLiteral("Refused: no rig to check")))
+      << designer.statusText().toStdString();
+  EXPECT_TRUE(designer.statusText().contains(missing)) << designer.statusText().toStdString();
+  // The rig given explicitly (here the one of rig.toml): the move is checked and passes.
+  const ParameterFile file = ParameterFile::load(std::string(RIGBENCH_RESOURCE_DIR) + "/rig.toml");
+  designer.setRig(loadGeometry(file), loadActuatorLimits(file), file.number("joint.inertia", 0.71));
+  EXPECT_TRUE(designer.feasible()) << designer.statusText().toStdString();
 }
 
 TEST(TrajectoryDesigner, AMoveThatCannotBeBuiltIsRefusedWithTheCoreMessage) {

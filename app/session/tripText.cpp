@@ -1,4 +1,4 @@
-#include "app/gui/tripText.h"
+#include "app/session/tripText.h"
 
 #include <cmath>
 #include <sstream>

@@ -1,0 +1,63 @@
+# rigbench-cli run stamps the run with the software version and the source revision, and runs the
+# controller with the kinematic calibration in use (recorded as the run's calibration_id); show
+# prints both. REVISION is the revision CMake configured (cmake/RigBenchVersion.cmake).
+set(work "${WORK}/cli-run-stamp")
+file(REMOVE_RECURSE "${work}")
+file(MAKE_DIRECTORY "${work}")
+set(db "${work}/runs.db")
+
+function(run_cli expected_rc)
+  execute_process(COMMAND "${CLI}" ${ARGN} OUTPUT_VARIABLE out ERROR_VARIABLE err
+                  RESULT_VARIABLE rc INPUT_FILE /dev/null)
+  if(NOT rc EQUAL expected_rc)
+    message(FATAL_ERROR "rigbench-cli ${ARGN}: exit ${rc}, expected ${expected_rc}\n${out}\n${err}")
+  endif()
+  set(out "${out}" PARENT_SCOPE)
+  set(err "${err}" PARENT_SCOPE)
+endfunction()
+
+function(expect_in text part)
+  string(FIND "${text}" "${part}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "expected '${part}' in:\n${text}")
+  endif()
+endfunction()
+
+# No calibration in use: the run says none.
+run_cli(0 run --db "${db}" --duration 2.5)
+run_cli(0 show --db "${db}" 1)
+expect_in("${out}" "  software   rigbench 0.1.0\n")
+expect_in("${out}" "  revision   ${REVISION}\n")
+expect_in("${out}" "  calibration -\n")
+run_cli(0 show --db "${db}" 1 --json)
+string(JSON revision GET "${out}" source_revision)
+string(JSON calibration TYPE "${out}" calibration_id)
+if(NOT revision STREQUAL "${REVISION}" OR NOT calibration STREQUAL "NULL")
+  message(FATAL_ERROR "show --json: source_revision '${revision}', calibration_id ${calibration}")
+endif()
+
+# A kinematic calibration of the simulated rig, put in use: the next run runs with it.
+run_cli(0 calibrate kinematics --db "${db}" --poses 8 --use)
+expect_in("${out}" "saved        calibration 1 for rig 'sim', now in use")
+run_cli(0 run --db "${db}" --duration 2.5 --write-config "${work}/effective.json")
+expect_in("${err}" "run: controller geometry from calibration 1")
+run_cli(0 list --db "${db}" --json)
+string(JSON last GET "${out}" 0 id)
+run_cli(0 show --db "${db}" ${last})
+expect_in("${out}" "  calibration 1\n")
+expect_in("${out}" "  revision   ${REVISION}\n")
+# The recorded geometry is the calibration's, parameter for parameter.
+run_cli(0 calibrations export --db "${db}" 1 -o "${work}/cal.json")
+file(READ "${work}/cal.json" cal)
+run_cli(0 show --db "${db}" ${last} --json)
+set(shown "${out}")
+string(JSON count LENGTH "${cal}" parameters)
+math(EXPR lastIndex "${count} - 1")
+foreach(i RANGE ${lastIndex})
+  string(JSON name GET "${cal}" parameters ${i} name)
+  string(JSON value GET "${cal}" parameters ${i} value)
+  string(JSON recorded GET "${shown}" config law geometry ${name})
+  if(NOT recorded EQUAL value)
+    message(FATAL_ERROR "recorded geometry ${name} = ${recorded}, the calibration's ${value}")
+  endif()
+endforeach()

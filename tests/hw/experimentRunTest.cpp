@@ -1,0 +1,86 @@
+// hw::ExperimentRun, the one assembly of an experiment (runExperiment and app::RunSession are
+// built on it): arm refuses before anything is built, start needs an arm, the run goes on while
+// the owner polls, and an emergency stop of an armed run disarms it.
+#include <chrono>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "hw/experiment.h"
+#include "hw/experimentRun.h"
+#include "hw/idealJointRig.h"
+
+namespace rigbench::hw {
+namespace {
+
+Experiment lockstep() {
+  Experiment e;
+  e.backend = "ideal";
+  e.loop.asFastAsPossible = true;
+  e.loop.realtimePriority = false;
+  e.loop.lockMemory = false;
+  e.loop.duration = 2.5;  // the standard trajectory's 2.25 s and the 0.25 s settle margin
+  return e;
+}
+
+TEST(ExperimentRun, ARefusedDesignBuildsNothingAndCannotBeStarted) {
+  Experiment e = lockstep();
+  e.law.controller = ControllerKind::Pd;
+  e.law.pd.gains.kp = 1e8;  // crossover about 1e4 rad/s, beyond pi/T at 1 kHz: unstable
+  test::IdealJointRig rig;
+  Telemetry telemetry;
+  ExperimentRun run(e, rig, telemetry);
+  EXPECT_THROW(run.start(), std::logic_error);  // nothing armed
+  EXPECT_FALSE(run.arm());
+  EXPECT_FALSE(run.armed());
+  EXPECT_EQ(run.refusal().rfind("arm refused: the design check failed: PD", 0), 0u)
+      << run.refusal();
+  EXPECT_FALSE(run.moveToStartWouldHelp());
+  EXPECT_THROW(run.start(), std::logic_error);
+}
+
+TEST(ExperimentRun, RunsWhileTheOwnerPollsAndEndsAsRunExperimentDoes) {
+  test::IdealJointRig rig;
+  Telemetry telemetry;
+  ExperimentRun run(lockstep(), rig, telemetry);
+  ASSERT_TRUE(run.arm()) << run.refusal();
+  EXPECT_EQ(run.ticks(), 0u);
+  run.start();
+  EXPECT_TRUE(run.started());
+  while (!run.ended()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  const ExperimentResult polled = run.wait();
+  EXPECT_EQ(polled.outcome, RunOutcome::Completed);
+  EXPECT_EQ(polled.ticks, 2500u);  // 2.5 s at 1 kHz
+
+  test::IdealJointRig again;
+  Telemetry other;
+  const ExperimentResult blocking = runExperiment(lockstep(), again, other);
+  EXPECT_EQ(blocking.outcome, polled.outcome);
+  EXPECT_EQ(blocking.ticks, polled.ticks);
+}
+
+TEST(ExperimentRun, AnEmergencyStopOfAnArmedRunDisarmsItAndAStartedOneTrips) {
+  test::IdealJointRig rig;
+  Telemetry telemetry;
+  ExperimentRun armed(lockstep(), rig, telemetry);
+  ASSERT_TRUE(armed.arm());
+  armed.emergencyStop();
+  EXPECT_FALSE(armed.armed());
+  EXPECT_THROW(armed.start(), std::logic_error);
+
+  test::IdealJointRig rig2;
+  Telemetry telemetry2;
+  ExperimentRun running(lockstep(), rig2, telemetry2);
+  ASSERT_TRUE(running.arm());
+  running.start();
+  running.emergencyStop();
+  const ExperimentResult r = running.wait();
+  EXPECT_EQ(r.outcome, RunOutcome::Tripped);
+  EXPECT_EQ(r.trip.what, TripReason::EmergencyStop);
+  EXPECT_LT(r.ticks, 2500u);
+}
+
+}  // namespace
+}  // namespace rigbench::hw
