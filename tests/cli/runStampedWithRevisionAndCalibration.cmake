@@ -37,7 +37,7 @@ if(NOT revision STREQUAL "${REVISION}" OR NOT calibration STREQUAL "NULL")
 endif()
 
 # A kinematic calibration of the simulated rig, put in use: the next run runs with it.
-run_cli(0 calibrate kinematics --db "${db}" --poses 8 --use)
+run_cli(0 calibrate kinematics --db "${db}" --poses 20 --use)
 expect_in("${out}" "saved        calibration 1 for rig 'sim', now in use")
 run_cli(0 run --db "${db}" --duration 2.5 --write-config "${work}/effective.json")
 expect_in("${err}" "run: controller geometry from calibration 1")
