@@ -643,8 +643,10 @@ bool MainWindow::arm() {
     return false;
   }
   if (!trajectory_->feasible()) {
-    const QString text =
-        QStringLiteral("Refused: the trajectory is infeasible: ") + trajectory_->statusText();
+    // The designer's verdict without its own "Refused: ": one refusal, one reason.
+    QString why = trajectory_->statusText();
+    if (why.startsWith(QStringLiteral("Refused: "))) why.remove(0, 9);
+    const QString text = QStringLiteral("Refused: the trajectory is infeasible: ") + why;
     try {
       recordRefusal(currentExperiment(), text);
     } catch (const std::exception&) {

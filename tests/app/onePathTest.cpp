@@ -191,5 +191,30 @@ TEST(OnePath, ARefusedArmIsStoredAlikeWithTheSameReason) {
   EXPECT_EQ(workbench.events[0].text, command.events[0].text);
 }
 
+// Before, the designer swapped in limits of its own when the rig file could not be read, and the
+// standard move passed them: the workbench armed against a rig nobody described.
+TEST(OnePath, WithoutAReadableRigFileTheWorkbenchRefusesToArmNamingTheFile) {
+  application();
+  Fixture f;
+  const std::string missing = f.file("no-such-rig.toml");
+  const QByteArray before = qgetenv("RIGBENCH_PARAMETERS");
+  const bool had = qEnvironmentVariableIsSet("RIGBENCH_PARAMETERS");
+  qputenv("RIGBENCH_PARAMETERS", QByteArray::fromStdString(missing));
+  MainWindow w(f.options());
+  if (had) {
+    qputenv("RIGBENCH_PARAMETERS", before);
+  } else {
+    qunsetenv("RIGBENCH_PARAMETERS");
+  }
+  EXPECT_FALSE(w.arm());
+  const std::string status = w.statusMessage().toStdString();
+  EXPECT_EQ(
+      status.rfind("Refused: the trajectory is infeasible: no rig to check the move against", 0),
+      0u)
+      << status;
+  EXPECT_NE(status.find(missing), std::string::npos) << status;
+  EXPECT_FALSE(w.running());
+}
+
 }  // namespace
 }  // namespace rigbench::app
