@@ -39,9 +39,11 @@ string(JSON backend GET "${show}" backend)
 if(NOT status STREQUAL "completed" OR NOT backend STREQUAL "emulator")
   message(FATAL_ERROR "stored run: status ${status}, backend ${backend}")
 endif()
-# The emulator stopped cleanly on SIGINT and served exactly one session.
+# The emulator stopped cleanly on SIGINT and served exactly two sessions: the handshake before
+# arming (the rig's state, as the workbench's Arm reads it: app::RunSession, one run path), then
+# the run's.
 file(READ "${work}/emulator.err" emulatorLog)
-string(FIND "${emulatorLog}" "1 sessions" at)
+string(FIND "${emulatorLog}" " 2 sessions" at)
 if(at EQUAL -1)
   message(FATAL_ERROR "emulator log: ${emulatorLog}")
 endif()
