@@ -13,8 +13,9 @@
 /// Threads: start() starts the control thread (hw::ControlLoop) and a recorder pump thread that
 /// drains the session's own telemetry ring into db::RunRecorder (which commits from its writer
 /// thread) and stops the run at once when the recording fails. Neither can make the control
-/// thread wait: a full ring drops and counts. The other methods are for the thread that owns the
-/// session, except where they say "any thread".
+/// thread wait: a full ring drops and counts. Every method is for the thread that owns the
+/// session (the workbench's GUI thread; ExperimentSession forwards requests made from any thread,
+/// a signal handler's included, from the thread that runs it).
 
 #include <cstdint>
 #include <memory>
@@ -73,15 +74,15 @@ class RunSession {
   ///   started; the session is Idle again).
   std::string start();
 
-  /// Pauses (true) or resumes (false) a started run: the joint holds. Any thread.
+  /// Pauses (true) or resumes (false) a started run: the joint holds.
   void pause(bool paused) noexcept;
-  /// Ends a started run at the next tick, outcome aborted. Any thread.
+  /// Ends a started run at the next tick, outcome aborted.
   void abort() noexcept;
   /// The reason an aborted run is stored with (default "aborted by the operator"). Call before
   /// finish().
   void setAbortReason(std::string reason) { abortReason_ = std::move(reason); }
-  /// The emergency stop. Started: the supervisor trips at the next tick (any thread). Armed, not
-  /// started: the backend goes to its safe state and the session is disarmed (owner's thread).
+  /// The emergency stop. Started: the supervisor trips at the next tick. Armed, not started: the
+  /// backend goes to its safe state and the session is disarmed.
   void emergencyStop() noexcept;
   /// An armed run that never started is let go (nothing was energised); Idle again.
   void disarm();
@@ -96,7 +97,7 @@ class RunSession {
   /// The database id of the run being recorded or of the refusal (0: none).
   db::RunId runId() const { return runId_; }
 
-  /// A started run whose control thread ended: finish() does not wait. Any thread.
+  /// A started run whose control thread ended: finish() does not wait.
   bool ended() const noexcept;
   /// Waits for the control thread to end, stops the pump, records the outcome (status, reason,
   /// statistics, trip and refusal events) and returns the result; Finished. Safe to call once.
@@ -104,7 +105,7 @@ class RunSession {
   ///   warning ("recording failed: ..."), not thrown.
   SessionResult finish();
 
-  // Status while running (any thread).
+  // Status while running.
   std::uint64_t ticks() const noexcept { return run_ ? run_->ticks() : 0; }
   double runTime() const noexcept { return run_ ? run_->runTime() : 0.0; }
   std::uint64_t overruns() const noexcept { return run_ ? run_->overruns() : 0; }
