@@ -404,6 +404,8 @@ double fixtureCompliance(const AsBuiltEffectsConfig& effects, double force) {
   return (1.0 + 2.0 * effects.fixtureNonlinearity * std::abs(force) / kFixtureReferenceForce) / k;
 }
 
-std::string defaultRigFile() { return std::string(RIGBENCH_RESOURCE_DIR) + "/rig.toml"; }
+// One default-path rule for everyone (core's): RIGBENCH_PARAMETERS, then RIGBENCH_RESOURCE_DIR,
+// then the build's resources/rig.toml.
+std::string defaultRigFile() { return defaultParameterFilePath(); }
 
 }  // namespace rigbench::sim
