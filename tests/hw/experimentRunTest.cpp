@@ -70,16 +70,20 @@ TEST(ExperimentRun, AnEmergencyStopOfAnArmedRunDisarmsItAndAStartedOneTrips) {
   EXPECT_FALSE(armed.armed());
   EXPECT_THROW(armed.start(), std::logic_error);
 
+  // A lockstep run of 2.5 s can end before the stop on a loaded machine (seen under parallel
+  // ctest): give it 600 s of simulated time, which the stop cuts short by orders of magnitude.
+  Experiment longRun = lockstep();
+  longRun.loop.duration = 600.0;
   test::IdealJointRig rig2;
   Telemetry telemetry2;
-  ExperimentRun running(lockstep(), rig2, telemetry2);
+  ExperimentRun running(longRun, rig2, telemetry2);
   ASSERT_TRUE(running.arm());
   running.start();
   running.emergencyStop();
   const ExperimentResult r = running.wait();
   EXPECT_EQ(r.outcome, RunOutcome::Tripped);
   EXPECT_EQ(r.trip.what, TripReason::EmergencyStop);
-  EXPECT_LT(r.ticks, 2500u);
+  EXPECT_LT(r.ticks, 600000u);
 }
 
 }  // namespace
