@@ -118,7 +118,7 @@ class Struct {
       if (Mat_VarSetStructFieldByName(s.get(), f.first.c_str(), 0, f.second.get()) != nullptr) {
         throw std::runtime_error("MAT export: cannot set field " + f.first);
       }
-      f.second.release();
+      static_cast<void>(f.second.release());  // now owned by the struct
     }
     fields_.clear();
     return s;

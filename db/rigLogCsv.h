@@ -73,7 +73,7 @@ enum class RigLogRule {
 
 /// Limits on what one metadata value may hold, so that no file can exhaust the reader's stack
 /// or memory (a JSON value nested 80,000 levels deep, a line of gigabytes).
-inline constexpr std::size_t kRigLogMaxMetadataBytes = 64 * 1024;  ///< bytes of one value
+inline constexpr std::size_t kRigLogMaxMetadataBytes = std::size_t{64} * 1024;  ///< bytes of one value
 inline constexpr int kRigLogMaxJsonDepth = 32;  ///< nesting of '{' and '[' in one value
 /// Short text of a rule, e.g. "time not strictly increasing".
 const char* toString(RigLogRule rule);

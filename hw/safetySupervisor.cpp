@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <sstream>
 #include <stdexcept>
@@ -108,7 +109,15 @@ const SupervisorLimits& validated(const SupervisorLimits& limits) {
 
 constexpr double kPi = 3.14159265358979323846;
 
-bool sameBits(double a, double b) noexcept { return std::memcmp(&a, &b, sizeof(double)) == 0; }
+// A frozen channel repeats its reading bit for bit (a stuck ADC word, a held NaN); == would miss
+// the NaN and take -0.0 for 0.0.
+bool sameBits(double a, double b) noexcept {
+  std::uint64_t ua = 0;
+  std::uint64_t ub = 0;
+  std::memcpy(&ua, &a, sizeof a);
+  std::memcpy(&ub, &b, sizeof b);
+  return ua == ub;
+}
 
 Trip make(TripReason what, const char* signal, int actuator, double value, double limit, double now,
           std::uint64_t tick) noexcept {

@@ -249,7 +249,7 @@ KinematicCalibrationResult calibrateKinematics(const std::vector<MeasuredPose>& 
   }
   const Eigen::MatrixXd scaled = weightedJacobian * scale.cwiseInverse().asDiagonal();
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(scaled, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  const Eigen::VectorXd sv = svd.singularValues();
+  const Eigen::VectorXd& sv = svd.singularValues();
   const double smallest = sv(freeCount - 1);
   result.conditionNumber =
       smallest > 0.0 ? sv(0) / smallest : std::numeric_limits<double>::infinity();

@@ -83,7 +83,7 @@ double noiseFloorSigma(const std::vector<double>& signal) {
   std::size_t finiteRun = 0;  // consecutive finite samples ending at i
   for (std::size_t i = 0; i < signal.size(); ++i) {
     finiteRun = std::isfinite(signal[i]) ? finiteRun + 1 : 0;
-    if (finiteRun < static_cast<std::size_t>(k + 1)) continue;
+    if (finiteRun < static_cast<std::size_t>(k) + 1) continue;
     double value = 0.0;
     for (std::size_t j = 0; j <= static_cast<std::size_t>(k); ++j) value += taps[j] * signal[i - j];
     d.push_back(value);

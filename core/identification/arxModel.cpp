@@ -129,10 +129,10 @@ ArxFit fitArx(const std::vector<double>& u, const std::vector<double>& y, const 
   checkSignals(u, y);
   const int d = orders.parameters();
   const std::size_t lag = static_cast<std::size_t>(std::max(orders.na, orders.nk + orders.nb - 1));
-  if (u.size() <= lag || u.size() - lag < static_cast<std::size_t>(2 * d + 1)) {
+  if (u.size() <= lag || u.size() - lag < 2 * static_cast<std::size_t>(d) + 1) {
     throw std::invalid_argument("ARX fit of " + describe(orders) + ": " + std::to_string(u.size()) +
                                 " samples give too few equations (" + "need at least " +
-                                std::to_string(lag + 2 * d + 1) + ")");
+                                std::to_string(lag + 2 * static_cast<std::size_t>(d) + 1) + ")");
   }
   const auto n = static_cast<Eigen::Index>(u.size() - lag);
   Eigen::MatrixXd phi(n, d);
