@@ -830,7 +830,10 @@ void MainWindow::emergencyStop() {
   }
   // Armed, not started: the backend goes to its safe state and the trip latches (once).
   run_->session->emergencyStop();  // safe state, disarmed
-  releaseRun();
+  // Disarming freed the session's telemetry and with it the live plot's ring: detach without the
+  // last poll of releaseRun() (nothing ran, nothing was published).
+  livePlot_->attachRing(nullptr);
+  run_.reset();
   tripLatched_ = true;
   tripText_ = "emergency_stop: operator, armed run not started";
   setFitted(supervisorLabel_, QStringLiteral("supervisor: TRIPPED (emergency_stop)"));
