@@ -23,10 +23,17 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
 # on two cores. The whole tree costs 10-20 min (Eigen and Qt headers, 10-20 s of CPU a file),
 # which the 60-minute budget does not hold next to the three builds: RIGBENCH_TIDY=all
 # runs it over everything, RIGBENCH_TIDY=0 skips it.
+tidy_by=${RIGBENCH_TIDY_START_BY:-3200}
 case "${RIGBENCH_TIDY:-realtime}" in
   0) echo "== clang-tidy skipped (RIGBENCH_TIDY=0)" ;;
   all) echo "== clang-tidy over every project source ($SECONDS s so far)"; bash scripts/tidy.sh ;;
-  *) echo "== clang-tidy over the real-time path ($SECONDS s so far)"; bash scripts/tidy.sh --realtime ;;
+  *)
+    if [ "$SECONDS" -gt "$tidy_by" ]; then
+      echo "== clang-tidy SKIPPED: $SECONDS s have passed, it starts only before $tidy_by s" \
+        "(about 3 min; the script's budget is 60 min)"
+    else
+      echo "== clang-tidy over the real-time path ($SECONDS s so far)"; bash scripts/tidy.sh --realtime
+    fi ;;
 esac
 
 # ThreadSanitizer over the suites with threads of their own: hw_tests (control loop and its
@@ -34,7 +41,9 @@ esac
 # recorder, its ring, a killed recording) and session_tests (app::RunSession's recording thread,
 # the calibration procedures' watcher). The GUI is left out: Qt itself is not instrumented, so
 # TSan cannot see its synchronisation. Measured cold on this 2-core machine (no compiler cache):
-# the build of hw_tests and db_tests 11.1 CPU-min (about 6 min), their tests 30 s.
+# the build of hw_tests and db_tests 11.1 CPU-min (about 6 min), their tests 30 s. On the clean CI
+# machine the tidy and TSan stages together took about 820 s (3267 s in all against 2449 s
+# without them), so TSan is given 800 s and must start by 2700 s.
 # The stage starts only while the whole script can still end within its 60 minutes; otherwise it
 # says so and is skipped (RIGBENCH_TSAN=0 skips it always; RIGBENCH_TSAN_START_BY=seconds moves
 # the limit).
@@ -42,10 +51,10 @@ if [ "${RIGBENCH_TSAN:-1}" = 0 ]; then
   echo "== all done in $SECONDS s (ThreadSanitizer skipped: RIGBENCH_TSAN=0)"
   exit 0
 fi
-start_by=${RIGBENCH_TSAN_START_BY:-2940}
+start_by=${RIGBENCH_TSAN_START_BY:-2700}
 if [ "$SECONDS" -gt "$start_by" ]; then
   echo "== ThreadSanitizer SKIPPED: $SECONDS s have passed, it starts only before $start_by s" \
-    "(its cold build takes about 7 min; the script's budget is 60 min)"
+    "(on the clean CI machine it takes about 13 min; the script's budget is 60 min)"
   echo "== all done in $SECONDS s"
   exit 0
 fi
