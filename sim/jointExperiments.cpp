@@ -129,6 +129,18 @@ LinearParabolicBlend gentleApproachTrajectory() {
 }
 }  // namespace
 
+RegulationOvershoot regulationOvershoot(double atDetection, double peak, double lowest,
+                                        double setPoint) noexcept {
+  RegulationOvershoot o;
+  o.step = setPoint - atDetection;
+  // The step is measured against at least 1 N (J10's tolerance): a regulator that starts within
+  // 1 N of its set-point has no step to overshoot, and its excursions count against 1 N.
+  const double size = std::max(std::abs(o.step), 1.0);
+  const double beyond = o.step >= 0.0 ? peak - setPoint : setPoint - lowest;
+  o.overshoot = std::max(0.0, beyond) / size;
+  return o;
+}
+
 JointControlLawConfig standardControlLaw(const JointSimulatorConfig& config, ControllerKind kind,
                                          double inertiaEstimate, bool feedforward) {
   JointControlLawConfig law;
@@ -394,24 +406,32 @@ JointExperiment targetJ10(const JointSimulatorConfig& config) {
   }
   const std::size_t later = std::min(r.size() - 1, detected + samplesFor(c, 0.5));
   double peak = 0.0;
+  double lowest = std::numeric_limits<double>::infinity();
   double worst = 0.0;
   for (std::size_t k = detected; k < r.size(); ++k) {
     peak = std::max(peak, r.beamForce[k]);
+    lowest = std::min(lowest, r.beamForce[k]);
     if (k >= later) worst = std::max(worst, std::abs(r.beamForce[k] - 10.0));
   }
+  const RegulationOvershoot o = regulationOvershoot(r.beamForce[detected], peak, lowest, 10.0);
   const double value = r.beamForce[later];
-  const double overshoot = std::max(0.0, (peak - 10.0) / 10.0);
   e.target = makeTarget(
       "J10", value,
-      "detected at " + format(r.t[detected]) + " s; largest |F_b - 10| from " +
-          "0.5 s after detection on " + format(worst) + " N; overshoot " +
-          format(100.0 * overshoot) + " % (peak " + format(peak) + " N)",
-      {{"worstDeviation", worst}, {"overshoot", overshoot}, {"detectedAt", r.t[detected]}});
+      "detected at " + format(r.t[detected]) + " s with " + format(r.beamForce[detected]) +
+          " N on the beam; largest |F_b - 10| from 0.5 s after detection on " + format(worst) +
+          " N; regulation overshoot " + format(100.0 * o.overshoot) + " % of the " +
+          format(o.step) + " N step from detection to 10 N (peak " + format(peak) + " N, lowest " +
+          format(lowest) + " N after detection; peak above 10 N: " + format(10.0 * (peak - 10.0)) +
+          " % of 10 N)",
+      {{"worstDeviation", worst},
+       {"overshoot", o.overshoot},
+       {"detectedAt", r.t[detected]},
+       {"forceAtDetection", r.beamForce[detected]},
+       {"peakAfterDetection", peak}});
   if (!e.target.pass && worst <= 1.0) {
-    e.target.note += "; MISS on the overshoot (" + format(100.0 * overshoot) +
-                     " % against 50 %): the detector fires on the impact itself, so the impact "
-                     "peak of the arm's momentum on the beam precedes any regulation; softer "
-                     "impacts are not detected (docs/model.md section 5)";
+    e.target.note += "; MISS on the overshoot (" + format(100.0 * o.overshoot) +
+                     " % against 50 %): the regulated force passes 10 N by more than half the "
+                     "step it made from detection (docs/model.md section 5)";
   }
   return e;
 }

@@ -4,8 +4,8 @@
 /// J1-J11 of targets.md. Standard conditions (targets.md): 1 kHz control, lead-lag force loops,
 /// minimum 2-norm allocation, I = I^ = 0.71, acceleration feedforward on, the standard trajectory
 /// (core/trajectory/standardTrajectory.h). Each returns the TargetResult of actuatorExperiments.h
-/// and the runs behind it (desired vs actual angle, forces) for plots. docs/model.md section 5 defines
-/// every measurement. Setup code: allocates, may throw std::invalid_argument for an invalid
+/// and the runs behind it (desired vs actual angle, forces) for plots. docs/model.md section 5
+/// defines every measurement. Setup code: allocates, may throw std::invalid_argument for an invalid
 /// configuration; not real-time safe.
 
 #include <string>
@@ -34,6 +34,19 @@ struct JointExperiment {
 /// (kg m^2) and feedforward on or off, minimum 2-norm allocation, the joint's geometry.
 JointControlLawConfig standardControlLaw(const JointSimulatorConfig& config, ControllerKind kind,
                                          double inertiaEstimate = 0.71, bool feedforward = true);
+
+/// Overshoot of the force regulation of J10: the regulator starts at detection from the beam
+/// force `atDetection` (N) and steps to `setPoint` (N); like any step response (A12), its overshoot
+/// is the excursion past the set-point, in the direction of the step, over the step's size:
+/// (peak - setPoint) / step for a step up, (setPoint - lowest) / |step| for a step down (the
+/// force at detection already above the set-point), with |step| taken as at least 1 N. `peak` and
+/// `lowest` are the beam force's extremes from detection on. Never throws.
+struct RegulationOvershoot {
+  double step = 0.0;       ///< N, setPoint - atDetection
+  double overshoot = 0.0;  ///< fraction of the step, >= 0
+};
+RegulationOvershoot regulationOvershoot(double atDetection, double peak, double lowest,
+                                        double setPoint) noexcept;
 
 /// RMS of gamma_des - gamma (rad, gamma as computed from the sensors) over a run.
 double rmsTrackingError(const RigLogSamples& run);

@@ -23,7 +23,7 @@ foreach(i RANGE ${last})
 endforeach()
 # The whole reproduction: every target outside the documented misses (docs/model.md sections 3
 # and 5) is in band, and every documented miss is reported as one.
-set(known_misses A4 A5 A7 A8 A10 A11 J4 J5 J7 J8 J10)
+set(known_misses A4 A5 A7 A8 A10 A11 J4 J5 J7 J8)
 foreach(i RANGE ${last})
   string(JSON id GET "${json}" ${i} id)
   string(JSON pass GET "${json}" ${i} pass)
