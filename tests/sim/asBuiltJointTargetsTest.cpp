@@ -25,7 +25,7 @@ TEST(AsBuiltJointTargets, J10RegulatesToTenNewtonsWithAnOvershootOfItsStepDownBe
   const JointExperiment e = targetJ10(loadJointSimulatorConfig(asBuiltFile()));
   const TargetResult& t = e.target;
   // docs/model.md 7.5: detected at 1.568 s with 19.6 N on the beam (the PD pressed on since the
-  // first touch at 1.487 s); 9.58 N 0.5 s later, within 0.49 N of 10 N; lowest 6.55 N, so the
+  // first touch at 1.485 s); 9.58 N 0.5 s later, within 0.49 N of 10 N; lowest 6.55 N, so the
   // regulation overshoot is 3.45 / 9.56 = 36 % (the old peak-over-10-N reading: 102 %).
   EXPECT_NEAR(measure(t, "detectedAt"), 1.568, 0.02) << t.note;
   EXPECT_NEAR(t.value, 9.58, 0.3);

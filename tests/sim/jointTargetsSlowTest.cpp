@@ -53,7 +53,7 @@ TEST(JointTargetsSlow, EveryJointTargetRunsAndTheKnownMissesMissByTheirDocumente
   EXPECT_NEAR(j10.value, 9.53, 0.5);
   EXPECT_NEAR(measure(j10, "worstDeviation"), 0.50, 0.1);
   // The regulation starts at detection from 17.8 N (the PD has pressed on the beam for 70 ms
-  // since the first touch at 1.487 s): its overshoot is the dip below 10 N over that step down,
+  // since the first touch at 1.485 s): its overshoot is the dip below 10 N over that step down,
   // recomputed here from the run's own beam force (the peak above 10 N, 80 % of 10 N, is the
   // force the regulator started from, not an overshoot of it).
   const RigLogSamples& r = all[9].runs[0].samples;
