@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <memory>
 #include <mutex>
 #include <utility>
 
@@ -12,30 +13,18 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
-#include <QProgressBar>
 #include <QPushButton>
 #include <QSpinBox>
 #include <QTabWidget>
-#include <QThread>
-#include <QTimer>
 #include <QVBoxLayout>
-#include <QWizardPage>
 
+#include "app/gui/calibrationWizardPages.h"
 #include "widgets/identificationPlots.h"
 #include "widgets/nonModalDialogs.h"
 
 namespace rigbench::app {
 
 namespace {
-
-QString q(const std::string& s) { return QString::fromStdString(s); }
-
-QLabel* wrapped(const QString& text = {}) {
-  auto* label = new QLabel(text);
-  label->setWordWrap(true);
-  label->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  return label;
-}
 
 widgets::FrequencyResponseSeries series(const SampledResponse& r) {
   widgets::FrequencyResponseSeries s;
@@ -66,139 +55,84 @@ struct IdentificationWizard::Worker {
   IdentificationWizardOutcome outcome;
 };
 
-class IdentificationSettingsPage : public QWizardPage {
- public:
-  explicit IdentificationSettingsPage(IdentificationWizard* w) : wizard_(w) {
-    setTitle(QStringLiteral("Identification: what to measure"));
-    auto* form = new QFormLayout;
-    w->actuator_ = new QCheckBox(QStringLiteral("Actuator ARX model (A3)"));
-    w->actuator_->setChecked(true);
-    form->addRow(w->actuator_);
-    w->prbsAmplitude_ = numberBox(0.001, 0.2, 0.02, 3, QStringLiteral(" A"));
-    form->addRow(QStringLiteral("PRBS level on the valve current"), w->prbsAmplitude_);
-    w->prbsDuration_ = numberBox(0.2, 20.0, 2.0, 1, QStringLiteral(" s"));
-    form->addRow(QStringLiteral("PRBS record"), w->prbsDuration_);
-    w->forceLoop_ = new QCheckBox(QStringLiteral("Force loop, proportional (A4)"));
-    w->forceLoop_->setChecked(true);
-    form->addRow(w->forceLoop_);
-    w->forcePeak_ = numberBox(1.0, 1000.0, 120.0, 0, QStringLiteral(" N"));
-    form->addRow(QStringLiteral("Multisine peak on the force command"), w->forcePeak_);
-    w->forceRealisations_ = new QSpinBox;
-    w->forceRealisations_->setRange(1, 32);
-    w->forceRealisations_->setValue(4);
-    form->addRow(QStringLiteral("Force multisine realisations"), w->forceRealisations_);
-    w->joint_ = new QCheckBox(QStringLiteral("Joint under PD (J11)"));
-    w->joint_->setChecked(true);
-    form->addRow(w->joint_);
-    w->jointPeak_ = numberBox(0.005, 0.3, 0.05, 3, QStringLiteral(" rad"));
-    form->addRow(QStringLiteral("Multisine peak on the angle"), w->jointPeak_);
-    w->jointRealisations_ = new QSpinBox;
-    w->jointRealisations_->setRange(1, 32);
-    w->jointRealisations_->setValue(6);
-    form->addRow(QStringLiteral("Joint multisine realisations"), w->jointRealisations_);
-    auto* layout = new QVBoxLayout(this);
-    // The page's description, wrapped (a wizard's subtitle is clipped at one line).
-    layout->addWidget(wrapped(QStringLiteral(
-        "Actuator: piston locked at mid-stroke, a low-amplitude PRBS on the valve current at the "
-        "plant rate and an ARX fit with order selection (the thesis found a tenth-order model "
-        "with two delays, eq. 2.14). Force loop and joint: multisine excitation, the H1 frequency "
-        "response with coherence (Welch averaging).")));
-    layout->addLayout(form);
-    auto* where = wrapped();
-    where->setText(QStringLiteral("Backend: %1, rig '%2'.")
-                       .arg(q(w->rig_.backend), q(w->rig_.resolvedRigName())));
-    layout->addWidget(where);
-    w->settingsError_ = wrapped();
-    w->settingsError_->setStyleSheet(QStringLiteral("color: #b00000; font-weight: bold"));
-    layout->addWidget(w->settingsError_);
-    layout->addStretch(1);
-  }
-
-  bool validatePage() override {
-    QString error;
-    if (!wizard_->startRun(&error)) {
-      wizard_->settingsError_->setText(error);
-      return false;
-    }
-    wizard_->settingsError_->clear();
-    return true;
-  }
-
- private:
-  IdentificationWizard* wizard_;
-};
-
-class IdentificationRunPage : public QWizardPage {
- public:
-  explicit IdentificationRunPage(IdentificationWizard* w) : wizard_(w) {
-    setTitle(QStringLiteral("Identification: measuring"));
-    auto* layout = new QVBoxLayout(this);
-    busy_ = new QProgressBar;
-    busy_->setRange(0, 0);
-    layout->addWidget(busy_);
-    w->runLabel_ = wrapped();
-    layout->addWidget(w->runLabel_);
-    layout->addStretch(1);
-  }
-  bool isComplete() const override {
-    return !wizard_->running() && wizard_->outcome_ && wizard_->outcome_->completed;
-  }
-  void changed() {
-    busy_->setRange(0, wizard_->running() ? 0 : 1);
-    busy_->setValue(wizard_->running() ? 0 : 1);
-    emit completeChanged();
-  }
-
- private:
-  IdentificationWizard* wizard_;
-  QProgressBar* busy_ = nullptr;
-};
-
-class IdentificationResultPage : public QWizardPage {
- public:
-  explicit IdentificationResultPage(IdentificationWizard* w) : wizard_(w) {
-    setTitle(QStringLiteral("Identification: result"));
-    auto* layout = new QVBoxLayout(this);
-    w->tabs_ = new QTabWidget;
-    layout->addWidget(w->tabs_, 1);
-    auto* row = new QHBoxLayout;
-    row->addWidget(new QLabel(QStringLiteral("Name")));
-    w->name_ = new QLineEdit;
-    w->name_->setPlaceholderText(QStringLiteral("identification <date>"));
-    row->addWidget(w->name_, 1);
-    w->save_ = new QPushButton(QStringLiteral("Save as parameter set"));
-    row->addWidget(w->save_);
-    w->export_ = new QPushButton(QStringLiteral("Export CSV and JSON..."));
-    row->addWidget(w->export_);
-    layout->addLayout(row);
-    w->saveLabel_ = wrapped();
-    layout->addWidget(w->saveLabel_);
-    connect(w->save_, &QPushButton::clicked, w, [w] { w->save(); });
-    connect(w->export_, &QPushButton::clicked, w, [w] {
-      widgets::askFile(w, true, QStringLiteral("Export the responses (CSV)"),
-                       QStringLiteral("identification.csv"), QStringLiteral("CSV (*.csv)"),
-                       [w](const QString& path) {
-                         const QFileInfo info(path);
-                         w->exportTo(path, info.path() + QLatin1Char('/') +
-                                               info.completeBaseName() +
-                                               QStringLiteral("_arx.json"));
-                       });
-    });
-  }
-  void initializePage() override { wizard_->showResult(); }
-
- private:
-  IdentificationWizard* wizard_;
-};
-
 IdentificationWizard::IdentificationWizard(WizardRig rig, QWidget* parent)
     : QWizard(parent), rig_(std::move(rig)) {
   setWindowTitle(QStringLiteral("Identification"));
   setWindowModality(Qt::NonModal);
   setModal(false);
-  setPage(SettingsPageId, new IdentificationSettingsPage(this));
-  setPage(RunPageId, new IdentificationRunPage(this));
-  setPage(ResultPageId, new IdentificationResultPage(this));
+  run_ = new WizardWorkerRun(this, 200, [this] {
+    if (!running()) return;
+    std::lock_guard<std::mutex> lock(worker_->mutex);
+    runLabel_->setText(q(worker_->step) + QStringLiteral("..."));
+  });
+
+  // -- settings ----------------------------------------------------------------------------------
+  auto* form = new QFormLayout;
+  actuator_ = new QCheckBox(QStringLiteral("Actuator ARX model (A3)"));
+  actuator_->setChecked(true);
+  form->addRow(actuator_);
+  prbsAmplitude_ = numberBox(0.001, 0.2, 0.02, 3, QStringLiteral(" A"));
+  form->addRow(QStringLiteral("PRBS level on the valve current"), prbsAmplitude_);
+  prbsDuration_ = numberBox(0.2, 20.0, 2.0, 1, QStringLiteral(" s"));
+  form->addRow(QStringLiteral("PRBS record"), prbsDuration_);
+  forceLoop_ = new QCheckBox(QStringLiteral("Force loop, proportional (A4)"));
+  forceLoop_->setChecked(true);
+  form->addRow(forceLoop_);
+  forcePeak_ = numberBox(1.0, 1000.0, 120.0, 0, QStringLiteral(" N"));
+  form->addRow(QStringLiteral("Multisine peak on the force command"), forcePeak_);
+  forceRealisations_ = new QSpinBox;
+  forceRealisations_->setRange(1, 32);
+  forceRealisations_->setValue(4);
+  form->addRow(QStringLiteral("Force multisine realisations"), forceRealisations_);
+  joint_ = new QCheckBox(QStringLiteral("Joint under PD (J11)"));
+  joint_->setChecked(true);
+  form->addRow(joint_);
+  jointPeak_ = numberBox(0.005, 0.3, 0.05, 3, QStringLiteral(" rad"));
+  form->addRow(QStringLiteral("Multisine peak on the angle"), jointPeak_);
+  jointRealisations_ = new QSpinBox;
+  jointRealisations_->setRange(1, 32);
+  jointRealisations_->setValue(6);
+  form->addRow(QStringLiteral("Joint multisine realisations"), jointRealisations_);
+  setPage(SettingsPageId,
+          new WizardSettingsPage(
+              QStringLiteral("Identification: what to measure"),
+              QStringLiteral("Actuator: piston locked at mid-stroke, a low-amplitude PRBS on the "
+                             "valve current at the plant rate and an ARX fit with order selection "
+                             "(the thesis found a tenth-order model with two delays, eq. 2.14). "
+                             "Force loop and joint: multisine excitation, the H1 frequency "
+                             "response with coherence (Welch averaging)."),
+              form,
+              wrappedLabel(QStringLiteral("Backend: %1, rig '%2'.")
+                               .arg(q(rig_.backend), q(rig_.resolvedRigName()))),
+              [this](QString* error) { return startRun(error); }));
+
+  // -- measuring ---------------------------------------------------------------------------------
+  runPage_ = new WizardRunPage(QStringLiteral("Identification: measuring"), QString(), false,
+                               [this] { return !running() && outcome_ && outcome_->completed; });
+  runLabel_ = runPage_->messageLabel();
+  setPage(RunPageId, runPage_);
+
+  // -- result ------------------------------------------------------------------------------------
+  auto* result =
+      new WizardResultPage(QStringLiteral("Identification: result"), [this] { showResult(); });
+  auto* layout = new QVBoxLayout(result);
+  tabs_ = new QTabWidget;
+  layout->addWidget(tabs_, 1);
+  saveRow_ = std::make_unique<WizardSaveRow>(addSaveRow(
+      layout, QStringLiteral("identification <date>"), QStringLiteral("Save as parameter set")));
+  export_ = new QPushButton(QStringLiteral("Export CSV and JSON..."));
+  saveRow_->row->addWidget(export_);
+  connect(saveRow_->save, &QPushButton::clicked, this, [this] { save(); });
+  connect(export_, &QPushButton::clicked, this, [this] {
+    widgets::askFile(this, true, QStringLiteral("Export the responses (CSV)"),
+                     QStringLiteral("identification.csv"), QStringLiteral("CSV (*.csv)"),
+                     [this](const QString& path) {
+                       const QFileInfo info(path);
+                       exportTo(path, info.path() + QLatin1Char('/') + info.completeBaseName() +
+                                          QStringLiteral("_arx.json"));
+                     });
+  });
+  setPage(ResultPageId, result);
   setStartId(SettingsPageId);
   resize(1240, 720);
 
@@ -211,7 +145,7 @@ IdentificationWizard::IdentificationWizard(WizardRig rig, QWidget* parent)
     h->addWidget(left, 3);
     auto* v = new QVBoxLayout;
     v->addWidget(right, 1);
-    *summary = wrapped();
+    *summary = wrappedLabel();
     (*summary)->setAlignment(Qt::AlignTop | Qt::AlignLeft);
     v->addWidget(*summary);
     h->addLayout(v, 2);
@@ -226,22 +160,10 @@ IdentificationWizard::IdentificationWizard(WizardRig rig, QWidget* parent)
   jointBode_ = new widgets::ResponseBodePlot;
   jointNyquist_ = new widgets::ResponseNyquistPlot;
   tab(QStringLiteral("Joint"), jointBode_, jointNyquist_, &jointSummary_);
-
-  poll_ = new QTimer(this);
-  poll_->setInterval(200);
-  connect(poll_, &QTimer::timeout, this, [this] {
-    if (!running()) return;
-    std::lock_guard<std::mutex> lock(worker_->mutex);
-    runLabel_->setText(q(worker_->step) + QStringLiteral("..."));
-  });
 }
 
 IdentificationWizard::~IdentificationWizard() {
-  if (thread_ != nullptr) {
-    worker_->cancelled.store(true);
-    thread_->wait();
-    delete thread_;
-  }
+  run_->stop([this] { worker_->cancelled.store(true); });
 }
 
 IdentificationWizardSettings IdentificationWizard::settings() const {
@@ -258,8 +180,10 @@ IdentificationWizardSettings IdentificationWizard::settings() const {
   return s;
 }
 
+bool IdentificationWizard::running() const { return run_->running(); }
 QString IdentificationWizard::runMessage() const { return runLabel_->text(); }
-QString IdentificationWizard::saveText() const { return saveLabel_->text(); }
+QPushButton* IdentificationWizard::saveButton() const { return saveRow_->save; }
+QString IdentificationWizard::saveText() const { return saveRow_->status->text(); }
 
 QString IdentificationWizard::summaryText(const QString& which) const {
   if (which == QStringLiteral("actuator")) return actuatorSummary_->text();
@@ -284,41 +208,31 @@ bool IdentificationWizard::startRun(QString* error) {
   worker_ = std::make_unique<Worker>();
   Worker* worker = worker_.get();
   const WizardRig rig = rig_;
-  thread_ = QThread::create([worker, rig, s] {
-    worker->outcome = runIdentificationWizard(
-        rig, s,
-        [worker](const std::string& step) {
-          std::lock_guard<std::mutex> lock(worker->mutex);
-          worker->step = step;
-        },
-        [worker] { return worker->cancelled.load(); });
-  });
-  connect(thread_, &QThread::finished, this, [this] { runEnded(); });
-  runLabel_->setStyleSheet(QString());
-  runLabel_->setText(QStringLiteral("Starting on %1...").arg(q(rig_.backend)));
-  thread_->start();
-  poll_->start();
-  static_cast<IdentificationRunPage*>(page(RunPageId))->changed();
+  showPlain(runLabel_, QStringLiteral("Starting on %1...").arg(q(rig_.backend)));
+  run_->start(
+      [worker, rig, s] {
+        worker->outcome = runIdentificationWizard(
+            rig, s,
+            [worker](const std::string& step) {
+              std::lock_guard<std::mutex> lock(worker->mutex);
+              worker->step = step;
+            },
+            [worker] { return worker->cancelled.load(); });
+      },
+      [this] { runEnded(); });
+  runPage_->changed(true);
   return true;
 }
 
 void IdentificationWizard::runEnded() {
-  poll_->stop();
-  thread_->wait();
-  delete thread_;
-  thread_ = nullptr;
   outcome_ = std::move(worker_->outcome);
   worker_.reset();
   if (outcome_->completed) {
-    runLabel_->setStyleSheet(QString());
-    runLabel_->setText(QStringLiteral("Done. Next shows the responses."));
+    showPlain(runLabel_, QStringLiteral("Done. Next shows the responses."));
   } else {
-    runLabel_->setStyleSheet(QStringLiteral("color: #b00000; font-weight: bold"));
-    runLabel_->setText(QStringLiteral("Nothing was identified or saved: %1\nGo Back to change the "
-                                      "settings and run again.")
-                           .arg(q(outcome_->error)));
+    showRefusal(runLabel_, nothingDoneText(QStringLiteral("identified"), outcome_->error), true);
   }
-  static_cast<IdentificationRunPage*>(page(RunPageId))->changed();
+  runPage_->changed(false);
   emit runFinished();
 }
 
@@ -364,42 +278,39 @@ void IdentificationWizard::showResult() {
       break;
     }
   }
-  save_->setEnabled(savedId_ == 0);
+  saveRow_->save->setEnabled(savedId_ == 0);
   export_->setEnabled(true);
-  if (savedId_ == 0) saveLabel_->setText(QStringLiteral("Not saved yet."));
+  if (savedId_ == 0) saveRow_->status->setText(QStringLiteral("Not saved yet."));
 }
 
 bool IdentificationWizard::save() {
   if (!outcome_ || savedId_ != 0) return false;
-  try {
-    savedId_ = saveIdentifiedModels(rig_, settings(), *outcome_, name_->text().toStdString());
-    saveLabel_->setStyleSheet(QString());
-    saveLabel_->setText(QStringLiteral("Saved as parameter set %1 (model) for rig '%2'.")
-                            .arg(savedId_)
-                            .arg(q(rig_.resolvedRigName())));
-    save_->setEnabled(false);
-    return true;
-  } catch (const std::exception& e) {
-    saveLabel_->setStyleSheet(QStringLiteral("color: #b00000"));
-    saveLabel_->setText(q(e.what()));
-    return false;
-  }
+  savedId_ = saveOnce(
+      *saveRow_,
+      [this] {
+        return saveIdentifiedModels(rig_, settings(), *outcome_,
+                                    saveRow_->name->text().toStdString());
+      },
+      [this](db::ParameterSetId id) {
+        return QStringLiteral("Saved as parameter set %1 (model) for rig '%2'.")
+            .arg(id)
+            .arg(q(rig_.resolvedRigName()));
+      });
+  return savedId_ != 0;
 }
 
 bool IdentificationWizard::exportTo(const QString& csvPath, const QString& jsonPath) {
   if (!outcome_ || !outcome_->completed) {
-    saveLabel_->setText(QStringLiteral("Nothing to export: nothing was identified."));
+    saveRow_->status->setText(QStringLiteral("Nothing to export: nothing was identified."));
     return false;
   }
   try {
     exportResponsesCsv(*outcome_, csvPath.toStdString());
     exportArxJson(*outcome_, jsonPath.toStdString());
-    saveLabel_->setStyleSheet(QString());
-    saveLabel_->setText(QStringLiteral("Wrote %1 and %2.").arg(csvPath, jsonPath));
+    showPlain(saveRow_->status, QStringLiteral("Wrote %1 and %2.").arg(csvPath, jsonPath));
     return true;
   } catch (const std::exception& e) {
-    saveLabel_->setStyleSheet(QStringLiteral("color: #b00000"));
-    saveLabel_->setText(q(e.what()));
+    showRefusal(saveRow_->status, q(e.what()));
     return false;
   }
 }

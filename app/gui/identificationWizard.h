@@ -21,8 +21,6 @@ class QLineEdit;
 class QPushButton;
 class QSpinBox;
 class QTabWidget;
-class QThread;
-class QTimer;
 
 namespace rigbench::widgets {
 class PoleZeroMap;
@@ -31,6 +29,10 @@ class ResponseNyquistPlot;
 }  // namespace rigbench::widgets
 
 namespace rigbench::app {
+
+class WizardRunPage;
+class WizardWorkerRun;
+struct WizardSaveRow;
 
 class IdentificationWizard : public QWizard {
   Q_OBJECT
@@ -46,7 +48,7 @@ class IdentificationWizard : public QWizard {
   QSpinBox* forceRealisationsBox() const { return forceRealisations_; }
   QSpinBox* jointRealisationsBox() const { return jointRealisations_; }
   IdentificationWizardSettings settings() const;
-  bool running() const { return thread_ != nullptr; }
+  bool running() const;
   QString runMessage() const;
   const std::optional<IdentificationWizardOutcome>& outcome() const { return outcome_; }
   /// The result's tabs: Actuator (ARX), Force loop, Joint (those identified).
@@ -59,7 +61,7 @@ class IdentificationWizard : public QWizard {
   widgets::ResponseNyquistPlot* forceLoopNyquist() const { return forceNyquist_; }
   widgets::ResponseBodePlot* jointBode() const { return jointBode_; }
   widgets::ResponseNyquistPlot* jointNyquist() const { return jointNyquist_; }
-  QPushButton* saveButton() const { return save_; }
+  QPushButton* saveButton() const;
   QString saveText() const;
   db::ParameterSetId savedId() const { return savedId_; }
 
@@ -78,9 +80,6 @@ class IdentificationWizard : public QWizard {
   void reject() override;
 
  private:
-  friend class IdentificationSettingsPage;
-  friend class IdentificationRunPage;
-  friend class IdentificationResultPage;
   struct Worker;
   bool startRun(QString* error);
   void runEnded();
@@ -89,8 +88,8 @@ class IdentificationWizard : public QWizard {
   WizardRig rig_;
   std::optional<IdentificationWizardOutcome> outcome_;
   std::unique_ptr<Worker> worker_;
-  QThread* thread_ = nullptr;
-  QTimer* poll_ = nullptr;
+  WizardWorkerRun* run_ = nullptr;
+  WizardRunPage* runPage_ = nullptr;
   db::ParameterSetId savedId_ = 0;
 
   QCheckBox* actuator_ = nullptr;
@@ -102,7 +101,6 @@ class IdentificationWizard : public QWizard {
   QSpinBox* forceRealisations_ = nullptr;
   QDoubleSpinBox* jointPeak_ = nullptr;
   QSpinBox* jointRealisations_ = nullptr;
-  QLabel* settingsError_ = nullptr;
   QLabel* runLabel_ = nullptr;
   QTabWidget* tabs_ = nullptr;
   QLabel* actuatorSummary_ = nullptr;
@@ -114,10 +112,8 @@ class IdentificationWizard : public QWizard {
   widgets::ResponseNyquistPlot* forceNyquist_ = nullptr;
   widgets::ResponseBodePlot* jointBode_ = nullptr;
   widgets::ResponseNyquistPlot* jointNyquist_ = nullptr;
-  QLineEdit* name_ = nullptr;
-  QPushButton* save_ = nullptr;
+  std::unique_ptr<WizardSaveRow> saveRow_;
   QPushButton* export_ = nullptr;
-  QLabel* saveLabel_ = nullptr;
 };
 
 }  // namespace rigbench::app

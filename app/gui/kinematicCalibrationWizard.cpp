@@ -1,8 +1,10 @@
 #include "app/gui/kinematicCalibrationWizard.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <exception>
+#include <memory>
 #include <utility>
 
 #include <QCheckBox>
@@ -18,19 +20,15 @@
 #include <QScrollArea>
 #include <QSpinBox>
 #include <QTableWidget>
-#include <QThread>
-#include <QTimer>
 #include <QVBoxLayout>
-#include <QWizardPage>
 
+#include "app/gui/calibrationWizardPages.h"
 #include "core/calibration/loopClosure.h"
 #include "widgets/calibrationResidualPlot.h"
 
 namespace rigbench::app {
 
 namespace {
-
-QString q(const std::string& s) { return QString::fromStdString(s); }
 
 bool isLength(int j) { return static_cast<KinematicParameter>(j) != KinematicParameter::Psi; }
 
@@ -51,13 +49,6 @@ QString changeText(int j, double v) {
                      : sign + QString::number(v, 'f', 6) + QStringLiteral(" rad");
 }
 
-QLabel* wrapped(const QString& text = {}) {
-  auto* label = new QLabel(text);
-  label->setWordWrap(true);
-  label->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  return label;
-}
-
 }  // namespace
 
 struct KinematicCalibrationWizard::Worker {
@@ -66,235 +57,159 @@ struct KinematicCalibrationWizard::Worker {
   KinematicWizardOutcome outcome;  // written by the thread, read once it has finished
 };
 
-// -- pages ---------------------------------------------------------------------------------------
-
-class KinematicSettingsPage : public QWizardPage {
- public:
-  explicit KinematicSettingsPage(KinematicCalibrationWizard* w) : wizard_(w) {
-    setTitle(QStringLiteral("Kinematic calibration: settings"));
-    auto* form = new QFormLayout;
-    w->poses_ = new QSpinBox;
-    w->poses_->setRange(6, 400);
-    w->poses_->setValue(50);
-    w->poses_->setSuffix(QStringLiteral(" poses"));
-    form->addRow(QStringLiteral("Poses M"), w->poses_);
-    w->samples_ = new QSpinBox;
-    w->samples_->setRange(1, 5000);
-    w->samples_->setValue(100);
-    w->samples_->setSuffix(QStringLiteral(" samples"));
-    form->addRow(QStringLiteral("Samples averaged per dwell"), w->samples_);
-    w->fixed_ = new QComboBox;
-    w->fixed_->addItem(QStringLiteral("r and k2 (thesis' final choice)"));
-    w->fixed_->addItem(
-        QStringLiteral("r only (thesis' first try: k1, k2, rho10 poorly determined)"));
-    form->addRow(QStringLiteral("Fixed parameters"), w->fixed_);
-    w->lowAngle_ = new QDoubleSpinBox;
-    w->lowAngle_->setRange(0.01, 1.5);
-    w->lowAngle_->setDecimals(3);
-    w->lowAngle_->setSingleStep(0.05);
-    w->lowAngle_->setValue(0.05);
-    w->lowAngle_->setSuffix(QStringLiteral(" rad"));
-    form->addRow(QStringLiteral("First pose"), w->lowAngle_);
-    w->highAngle_ = new QDoubleSpinBox;
-    w->highAngle_->setRange(0.02, 1.5);
-    w->highAngle_->setDecimals(3);
-    w->highAngle_->setSingleStep(0.05);
-    w->highAngle_->setValue(0.80);
-    w->highAngle_->setSuffix(QStringLiteral(" rad"));
-    form->addRow(QStringLiteral("Last pose"), w->highAngle_);
-    auto* layout = new QVBoxLayout(this);
-    // The page's description, wrapped (a wizard's subtitle is clipped at one line).
-    layout->addWidget(wrapped(QStringLiteral(
-        "The arm moves slowly through M poses and dwells at each; both actuator lengths are "
-        "averaged over the last samples of each dwell and the kinematic parameters are fitted to "
-        "the loop-closure equation (thesis 3.3). No angle is measured: clear the workspace.")));
-    layout->addLayout(form);
-    w->settingsInfo_ = wrapped();
-    layout->addWidget(w->settingsInfo_);
-    w->settingsError_ = wrapped();
-    w->settingsError_->setStyleSheet(QStringLiteral("color: #b00000; font-weight: bold"));
-    layout->addWidget(w->settingsError_);
-    layout->addStretch(1);
-    for (QSpinBox* box : {w->poses_, w->samples_}) {
-      connect(box, qOverload<int>(&QSpinBox::valueChanged), this, [this] { describe(); });
-    }
-    for (QDoubleSpinBox* box : {w->lowAngle_, w->highAngle_}) {
-      connect(box, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this] { describe(); });
-    }
-  }
-
-  void initializePage() override { describe(); }
-
-  bool validatePage() override {
-    QString error;
-    if (!wizard_->startRun(&error)) {
-      wizard_->settingsError_->setText(error);
-      return false;
-    }
-    wizard_->settingsError_->clear();
-    return true;
-  }
-
- private:
-  // What the run will be, from the settings: where, how long, what it starts from.
-  void describe() {
-    const KinematicWizardSettings s = wizard_->settings();
-    std::string error;
-    if (!s.isValid(&error)) {
-      wizard_->settingsError_->setText(q(error));
-      return;
-    }
-    try {
-      const KinematicWizardStart start = prepareKinematicWizard(wizard_->rig_, s);
-      wizard_->settingsError_->clear();
-      wizard_->settingsInfo_->setText(
-          QStringLiteral("Backend: %1, rig '%2'. Run of about %3 s (recorded, tag calibration). "
-                         "Starts from the geometry in use: %4. Noise of a dwell-averaged length "
-                         "%5 um.")
-              .arg(q(wizard_->rig_.backend), q(wizard_->rig_.resolvedRigName()))
-              .arg(start.expectedDurationS, 0, 'f', 1)
-              .arg(q(start.inUseName))
-              .arg(start.lengthNoiseStd * 1e6, 0, 'g', 3));
-    } catch (const std::exception& e) {
-      wizard_->settingsError_->setText(q(e.what()));
-    }
-  }
-
-  KinematicCalibrationWizard* wizard_;
-};
-
-class KinematicRunPage : public QWizardPage {
- public:
-  explicit KinematicRunPage(KinematicCalibrationWizard* w) : wizard_(w) {
-    setTitle(QStringLiteral("Kinematic calibration: run"));
-    auto* layout = new QVBoxLayout(this);
-    // The page's description, wrapped (a wizard's subtitle is clipped at one line).
-    layout->addWidget(wrapped(QStringLiteral(
-        "The pose procedure runs as a recorded run under the supervisor. Cancel aborts it (the "
-        "run is recorded as aborted, nothing is fitted or saved); the emergency stop (F12, the "
-        "tool bar's stop) trips it from any window.")));
-    w->progress_ = new QProgressBar;
-    w->progress_->setRange(0, 1000);
-    w->progress_->setValue(0);
-    w->progress_->setTextVisible(true);
-    layout->addWidget(w->progress_);
-    w->runLabel_ = wrapped();
-    layout->addWidget(w->runLabel_);
-    layout->addStretch(1);
-  }
-
-  bool isComplete() const override {
-    return !wizard_->running() && wizard_->outcome_ && wizard_->outcome_->fitted;
-  }
-
-  void cleanupPage() override {
-    // Back to the settings during a run: the run is aborted.
-    if (wizard_->running()) wizard_->cancelRun();
-  }
-
-  void changed() { emit completeChanged(); }
-
- private:
-  KinematicCalibrationWizard* wizard_;
-};
-
-class KinematicResultPage : public QWizardPage {
- public:
-  explicit KinematicResultPage(KinematicCalibrationWizard* w) : wizard_(w) {
-    setTitle(QStringLiteral("Kinematic calibration: result"));
-    auto* layout = new QVBoxLayout(this);
-    w->verdict_ = wrapped();
-    w->verdict_->setAlignment(Qt::AlignTop | Qt::AlignLeft);
-    // Several refusals can take many lines: they scroll rather than squeeze the table.
-    auto* verdictArea = new QScrollArea;
-    verdictArea->setWidget(w->verdict_);
-    verdictArea->setWidgetResizable(true);
-    verdictArea->setFrameShape(QFrame::NoFrame);
-    verdictArea->setMaximumHeight(96);
-    layout->addWidget(verdictArea);
-    w->table_ = new QTableWidget(kKinematicParameterCount, 6);
-    w->table_->setHorizontalHeaderLabels({QStringLiteral("Parameter"), QStringLiteral("Fitted"),
-                                          QStringLiteral("Std dev (a posteriori)"),
-                                          QStringLiteral("In use"), QStringLiteral("Change"),
-                                          QStringLiteral("Note")});
-    w->table_->verticalHeader()->setVisible(false);
-    w->table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
-    w->table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
-    w->table_->horizontalHeader()->setStretchLastSection(true);
-    w->table_->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-    // Six rows, all visible.
-    w->table_->setFixedHeight(w->table_->horizontalHeader()->sizeHint().height() +
-                              kKinematicParameterCount *
-                                  w->table_->verticalHeader()->defaultSectionSize() +
-                              2 * w->table_->frameWidth() + 2);
-    layout->addWidget(w->table_);
-    auto* lower = new QHBoxLayout;
-    w->residualPlot_ = new widgets::CalibrationResidualPlot;
-    w->residualPlot_->setMinimumSize(420, 160);
-    lower->addWidget(w->residualPlot_, 3);
-    w->condition_ = wrapped();
-    w->condition_->setAlignment(Qt::AlignTop | Qt::AlignLeft);
-    lower->addWidget(w->condition_, 2);
-    layout->addLayout(lower, 1);
-    auto* saveRow = new QHBoxLayout;
-    saveRow->addWidget(new QLabel(QStringLiteral("Name")));
-    w->name_ = new QLineEdit;
-    w->name_->setPlaceholderText(QStringLiteral("kinematic <date>"));
-    saveRow->addWidget(w->name_, 1);
-    w->use_ = new QCheckBox(QStringLiteral("Use it once saved"));
-    saveRow->addWidget(w->use_);
-    w->save_ = new QPushButton(QStringLiteral("Save calibration"));
-    saveRow->addWidget(w->save_);
-    w->useNow_ = new QPushButton(QStringLiteral("Use it"));
-    w->useNow_->setVisible(false);
-    saveRow->addWidget(w->useNow_);
-    layout->addLayout(saveRow);
-    w->saveLabel_ = wrapped();
-    layout->addWidget(w->saveLabel_);
-    connect(w->save_, &QPushButton::clicked, w, [w] { w->save(); });
-    connect(w->useNow_, &QPushButton::clicked, w, [w] {
-      try {
-        useCalibration(w->rig_, w->savedId_);
-        w->saveLabel_->setText(QStringLiteral("Calibration %1 is now in use on rig '%2'.")
-                                   .arg(w->savedId_)
-                                   .arg(q(w->rig_.resolvedRigName())));
-        w->useNow_->setEnabled(false);
-        emit w->calibrationSaved(w->savedId_, true);
-      } catch (const std::exception& e) {
-        w->saveLabel_->setText(q(e.what()));
-      }
-    });
-  }
-
-  void initializePage() override { wizard_->showResult(); }
-
- private:
-  KinematicCalibrationWizard* wizard_;
-};
-
-// -- the wizard ----------------------------------------------------------------------------------
-
 KinematicCalibrationWizard::KinematicCalibrationWizard(WizardRig rig, QWidget* parent)
     : QWizard(parent), rig_(std::move(rig)) {
   setWindowTitle(QStringLiteral("Kinematic calibration"));
   setWindowModality(Qt::NonModal);
   setModal(false);
   setOption(QWizard::NoBackButtonOnLastPage, false);
-  setPage(SettingsPageId, new KinematicSettingsPage(this));
-  setPage(RunPageId, new KinematicRunPage(this));
-  setPage(ResultPageId, new KinematicResultPage(this));
+  run_ = new WizardWorkerRun(this, 100, [this] { pollProgress(); });
+
+  // -- settings ----------------------------------------------------------------------------------
+  auto* form = new QFormLayout;
+  poses_ = new QSpinBox;
+  poses_->setRange(6, 400);
+  poses_->setValue(50);
+  poses_->setSuffix(QStringLiteral(" poses"));
+  form->addRow(QStringLiteral("Poses M"), poses_);
+  samples_ = new QSpinBox;
+  samples_->setRange(1, 5000);
+  samples_->setValue(100);
+  samples_->setSuffix(QStringLiteral(" samples"));
+  form->addRow(QStringLiteral("Samples averaged per dwell"), samples_);
+  fixed_ = new QComboBox;
+  fixed_->addItem(QStringLiteral("r and k2 (thesis' final choice)"));
+  fixed_->addItem(QStringLiteral("r only (thesis' first try: k1, k2, rho10 poorly determined)"));
+  form->addRow(QStringLiteral("Fixed parameters"), fixed_);
+  lowAngle_ = new QDoubleSpinBox;
+  lowAngle_->setRange(0.01, 1.5);
+  lowAngle_->setDecimals(3);
+  lowAngle_->setSingleStep(0.05);
+  lowAngle_->setValue(0.05);
+  lowAngle_->setSuffix(QStringLiteral(" rad"));
+  form->addRow(QStringLiteral("First pose"), lowAngle_);
+  highAngle_ = new QDoubleSpinBox;
+  highAngle_->setRange(0.02, 1.5);
+  highAngle_->setDecimals(3);
+  highAngle_->setSingleStep(0.05);
+  highAngle_->setValue(0.80);
+  highAngle_->setSuffix(QStringLiteral(" rad"));
+  form->addRow(QStringLiteral("Last pose"), highAngle_);
+  settingsInfo_ = wrappedLabel();
+  settingsPage_ = new WizardSettingsPage(
+      QStringLiteral("Kinematic calibration: settings"),
+      QStringLiteral("The arm moves slowly through M poses and dwells at each; both actuator "
+                     "lengths are averaged over the last samples of each dwell and the kinematic "
+                     "parameters are fitted to the loop-closure equation (thesis 3.3). No angle "
+                     "is measured: clear the workspace."),
+      form, settingsInfo_, [this](QString* error) { return startRun(error); });
+  settingsPage_->setOnShow([this] { describe(); });
+  for (QSpinBox* box : {poses_, samples_}) {
+    connect(box, qOverload<int>(&QSpinBox::valueChanged), this, [this] { describe(); });
+  }
+  for (QDoubleSpinBox* box : {lowAngle_, highAngle_}) {
+    connect(box, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this] { describe(); });
+  }
+  setPage(SettingsPageId, settingsPage_);
+
+  // -- run ---------------------------------------------------------------------------------------
+  runPage_ = new WizardRunPage(
+      QStringLiteral("Kinematic calibration: run"),
+      QStringLiteral("The pose procedure runs as a recorded run under the supervisor. Cancel "
+                     "aborts it (the run is recorded as aborted, nothing is fitted or saved); the "
+                     "emergency stop (F12, the tool bar's stop) trips it from any window."),
+      true, [this] { return !running() && outcome_ && outcome_->fitted; });
+  // Back to the settings during a run: the run is aborted.
+  runPage_->setOnBack([this] {
+    if (running()) cancelRun();
+  });
+  runLabel_ = runPage_->messageLabel();
+  setPage(RunPageId, runPage_);
+
+  // -- result ------------------------------------------------------------------------------------
+  auto* result = new WizardResultPage(QStringLiteral("Kinematic calibration: result"),
+                                      [this] { showResult(); });
+  auto* layout = new QVBoxLayout(result);
+  verdict_ = wrappedLabel();
+  verdict_->setAlignment(Qt::AlignTop | Qt::AlignLeft);
+  // Several refusals can take many lines: they scroll rather than squeeze the table.
+  auto* verdictArea = new QScrollArea;
+  verdictArea->setWidget(verdict_);
+  verdictArea->setWidgetResizable(true);
+  verdictArea->setFrameShape(QFrame::NoFrame);
+  verdictArea->setMaximumHeight(96);
+  layout->addWidget(verdictArea);
+  table_ = parameterTable(kKinematicParameterCount,
+                          {QStringLiteral("Parameter"), QStringLiteral("Fitted"),
+                           QStringLiteral("Std dev (a posteriori)"), QStringLiteral("In use"),
+                           QStringLiteral("Change"), QStringLiteral("Note")});
+  table_->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  // Six rows, all visible.
+  table_->setFixedHeight(table_->horizontalHeader()->sizeHint().height() +
+                         kKinematicParameterCount * table_->verticalHeader()->defaultSectionSize() +
+                         2 * table_->frameWidth() + 2);
+  layout->addWidget(table_);
+  auto* lower = new QHBoxLayout;
+  residualPlot_ = new widgets::CalibrationResidualPlot;
+  residualPlot_->setMinimumSize(420, 160);
+  lower->addWidget(residualPlot_, 3);
+  condition_ = wrappedLabel();
+  condition_->setAlignment(Qt::AlignTop | Qt::AlignLeft);
+  lower->addWidget(condition_, 2);
+  layout->addLayout(lower, 1);
+  saveRow_ = std::make_unique<WizardSaveRow>(
+      addSaveRow(layout, QStringLiteral("kinematic <date>"), QStringLiteral("Save calibration")));
+  use_ = new QCheckBox(QStringLiteral("Use it once saved"));
+  saveRow_->row->insertWidget(saveRow_->row->indexOf(saveRow_->save), use_);
+  useNow_ = new QPushButton(QStringLiteral("Use it"));
+  useNow_->setVisible(false);
+  saveRow_->row->addWidget(useNow_);
+  connect(saveRow_->save, &QPushButton::clicked, this, [this] { save(); });
+  connect(useNow_, &QPushButton::clicked, this, [this] { useSaved(); });
+  setPage(ResultPageId, result);
+
   setStartId(SettingsPageId);
   resize(1100, 720);
-  poll_ = new QTimer(this);
-  poll_->setInterval(100);
-  connect(poll_, &QTimer::timeout, this, [this] { pollProgress(); });
 }
 
 KinematicCalibrationWizard::~KinematicCalibrationWizard() {
-  if (thread_ != nullptr) {
-    worker_->control.abort();
-    thread_->wait();
-    delete thread_;
+  run_->stop([this] { worker_->control.abort(); });
+}
+
+// What the run will be, from the settings: where, how long, what it starts from.
+void KinematicCalibrationWizard::describe() {
+  const KinematicWizardSettings s = settings();
+  std::string error;
+  if (!s.isValid(&error)) {
+    settingsPage_->errorLabel()->setText(q(error));
+    return;
+  }
+  try {
+    const KinematicWizardStart start = prepareKinematicWizard(rig_, s);
+    settingsPage_->errorLabel()->clear();
+    settingsInfo_->setText(
+        QStringLiteral("Backend: %1, rig '%2'. Run of about %3 s (recorded, tag calibration). "
+                       "Starts from the geometry in use: %4. Noise of a dwell-averaged length "
+                       "%5 um.")
+            .arg(q(rig_.backend), q(rig_.resolvedRigName()))
+            .arg(start.expectedDurationS, 0, 'f', 1)
+            .arg(q(start.inUseName))
+            .arg(start.lengthNoiseStd * 1e6, 0, 'g', 3));
+  } catch (const std::exception& e) {
+    settingsPage_->errorLabel()->setText(q(e.what()));
+  }
+}
+
+void KinematicCalibrationWizard::useSaved() {
+  try {
+    useCalibration(rig_, savedId_);
+    saveRow_->status->setText(QStringLiteral("Calibration %1 is now in use on rig '%2'.")
+                                  .arg(savedId_)
+                                  .arg(q(rig_.resolvedRigName())));
+    useNow_->setEnabled(false);
+    emit calibrationSaved(savedId_, true);
+  } catch (const std::exception& e) {
+    saveRow_->status->setText(q(e.what()));
   }
 }
 
@@ -308,12 +223,15 @@ KinematicWizardSettings KinematicCalibrationWizard::settings() const {
   return s;
 }
 
-bool KinematicCalibrationWizard::running() const { return thread_ != nullptr; }
+bool KinematicCalibrationWizard::running() const { return run_->running(); }
 
+QProgressBar* KinematicCalibrationWizard::progressBar() const { return runPage_->progressBar(); }
 QString KinematicCalibrationWizard::runMessage() const { return runLabel_->text(); }
 QString KinematicCalibrationWizard::verdictText() const { return verdict_->text(); }
 QString KinematicCalibrationWizard::conditionText() const { return condition_->text(); }
-QString KinematicCalibrationWizard::saveText() const { return saveLabel_->text(); }
+QPushButton* KinematicCalibrationWizard::saveButton() const { return saveRow_->save; }
+QLineEdit* KinematicCalibrationWizard::nameEdit() const { return saveRow_->name; }
+QString KinematicCalibrationWizard::saveText() const { return saveRow_->status->text(); }
 
 bool KinematicCalibrationWizard::startRun(QString* error) {
   if (running()) {
@@ -332,18 +250,17 @@ bool KinematicCalibrationWizard::startRun(QString* error) {
   worker_ = std::make_unique<Worker>();
   Worker* worker = worker_.get();
   const WizardRig rig = rig_;
-  thread_ = QThread::create([worker, rig, s] {
-    worker->outcome = runKinematicWizard(
-        rig, s, [worker](double t) { worker->runTime.store(t); }, worker->control);
-  });
-  connect(thread_, &QThread::finished, this, [this] { runEnded(); });
-  progress_->setValue(0);
-  progress_->setFormat(QStringLiteral("%p %"));
-  runLabel_->setStyleSheet(QString());
-  runLabel_->setText(QStringLiteral("Starting the calibration run on %1...").arg(q(rig_.backend)));
-  thread_->start();
-  poll_->start();
-  static_cast<KinematicRunPage*>(page(RunPageId))->changed();
+  progressBar()->setValue(0);
+  progressBar()->setFormat(QStringLiteral("%p %"));
+  showPlain(runLabel_,
+            QStringLiteral("Starting the calibration run on %1...").arg(q(rig_.backend)));
+  run_->start(
+      [worker, rig, s] {
+        worker->outcome = runKinematicWizard(
+            rig, s, [worker](double t) { worker->runTime.store(t); }, worker->control);
+      },
+      [this] { runEnded(); });
+  runPage_->changed(true);
   return true;
 }
 
@@ -351,7 +268,7 @@ void KinematicCalibrationWizard::pollProgress() {
   if (!running() || !start_) return;
   const double t = worker_->runTime.load();
   const double total = std::max(start_->expectedDurationS, 1e-3);
-  progress_->setValue(static_cast<int>(std::min(1.0, t / total) * 1000.0));
+  progressBar()->setValue(static_cast<int>(std::min(1.0, t / total) * 1000.0));
   QString text = QStringLiteral("Run time %1 s of about %2 s.")
                      .arg(t, 0, 'f', 1)
                      .arg(start_->expectedDurationS, 0, 'f', 1);
@@ -366,31 +283,23 @@ void KinematicCalibrationWizard::pollProgress() {
 }
 
 void KinematicCalibrationWizard::runEnded() {
-  poll_->stop();
-  thread_->wait();
-  delete thread_;
-  thread_ = nullptr;
   outcome_ = std::move(worker_->outcome);
   worker_.reset();
   if (outcome_->fitted) {
-    progress_->setValue(1000);
-    runLabel_->setStyleSheet(QString());
-    runLabel_->setText(
-        QStringLiteral("Run %1 completed (%2 frames recorded), %3 poses averaged; the fit %4 "
-                       "after %5 iterations. Next shows the result.")
-            .arg(outcome_->run.session.run)
-            .arg(outcome_->run.session.framesRecorded)
-            .arg(outcome_->run.dwells.poses.size())
-            .arg(outcome_->run.fit.converged ? QStringLiteral("converged")
-                                             : QStringLiteral("did NOT converge"))
-            .arg(outcome_->run.fit.iterations));
+    progressBar()->setValue(1000);
+    showPlain(runLabel_,
+              QStringLiteral("Run %1 completed (%2 frames recorded), %3 poses averaged; the fit %4 "
+                             "after %5 iterations. Next shows the result.")
+                  .arg(outcome_->run.session.run)
+                  .arg(outcome_->run.session.framesRecorded)
+                  .arg(outcome_->run.dwells.poses.size())
+                  .arg(outcome_->run.fit.converged ? QStringLiteral("converged")
+                                                   : QStringLiteral("did NOT converge"))
+                  .arg(outcome_->run.fit.iterations));
   } else {
-    runLabel_->setStyleSheet(QStringLiteral("color: #b00000; font-weight: bold"));
-    runLabel_->setText(QStringLiteral("Nothing was fitted or saved: %1\nGo Back to change the "
-                                      "settings and run again.")
-                           .arg(q(outcome_->error)));
+    showRefusal(runLabel_, nothingDoneText(QStringLiteral("fitted"), outcome_->error), true);
   }
-  static_cast<KinematicRunPage*>(page(RunPageId))->changed();
+  runPage_->changed(false);
   emit runFinished();
 }
 
@@ -409,18 +318,11 @@ void KinematicCalibrationWizard::showResult() {
       note = QStringLiteral("poorly determined: predicted std %1")
                  .arg(deviationText(j, fit.predictedStandardDeviation(j)));
     }
-    const QStringList cells = {
-        q(kinematicParameterName(p)),
-        valueText(j, fitted(j)),
-        isFixed ? QStringLiteral("(fixed)") : deviationText(j, fit.standardDeviation(j)),
-        valueText(j, inUse(j)),
-        changeText(j, fitted(j) - inUse(j)),
-        note};
-    for (int c = 0; c < cells.size(); ++c) {
-      auto* item = new QTableWidgetItem(cells[c]);
-      if (poor) item->setForeground(QColor(0xb0, 0, 0));
-      table_->setItem(j, c, item);
-    }
+    setTableRow(table_, j,
+                {q(kinematicParameterName(p)), valueText(j, fitted(j)),
+                 isFixed ? QStringLiteral("(fixed)") : deviationText(j, fit.standardDeviation(j)),
+                 valueText(j, inUse(j)), changeText(j, fitted(j) - inUse(j)), note},
+                poor);
   }
   // The planned pose angles (the arm's true angle is what the calibration cannot measure).
   std::vector<double> angles = outcome_->run.plan.angles;
@@ -455,7 +357,7 @@ void KinematicCalibrationWizard::showResult() {
 
   const std::vector<std::string> refusals = outcome_->saveRefusals();
   if (fit.accepted) {
-    verdict_->setStyleSheet(QStringLiteral("color: #006000; font-weight: bold"));
+    verdict_->setStyleSheet(QStringLiteral("color: #006000; font-weight: bold"));  // green
     verdict_->setText(QStringLiteral("Accepted: converged in %1 iterations, residual explained "
                                      "by the sensor noise, every free parameter determined "
                                      "(run %2).")
@@ -464,47 +366,44 @@ void KinematicCalibrationWizard::showResult() {
   } else {
     QString why;
     for (const std::string& r : refusals) why += QStringLiteral("\n- ") + q(r);
-    verdict_->setStyleSheet(QStringLiteral("color: #b00000; font-weight: bold"));
-    verdict_->setText(QStringLiteral("Refused (run %1):").arg(outcome_->run.session.run) + why);
+    showRefusal(verdict_, QStringLiteral("Refused (run %1):").arg(outcome_->run.session.run) + why,
+                true);
   }
-  save_->setEnabled(fit.accepted && savedId_ == 0);
+  saveRow_->save->setEnabled(fit.accepted && savedId_ == 0);
   use_->setEnabled(fit.accepted && savedId_ == 0);
   useNow_->setVisible(false);
-  if (savedId_ == 0) {
-    saveLabel_->setStyleSheet(fit.accepted ? QString() : QStringLiteral("color: #b00000"));
-    saveLabel_->setText(fit.accepted ? QStringLiteral("Not saved yet.")
-                                     : QStringLiteral("Save is refused: the fit was refused "
-                                                      "(see above); nothing was saved."));
+  if (savedId_ == 0 && fit.accepted) showPlain(saveRow_->status, QStringLiteral("Not saved yet."));
+  if (savedId_ == 0 && !fit.accepted) {
+    showRefusal(saveRow_->status, QStringLiteral("Save is refused: the fit was refused (see "
+                                                 "above); nothing was saved."));
   }
 }
 
 bool KinematicCalibrationWizard::save() {
   if (!outcome_ || savedId_ != 0) {
-    saveLabel_->setText(savedId_ != 0 ? saveLabel_->text()
-                                      : QStringLiteral("Nothing to save: no fit."));
+    if (savedId_ == 0) saveRow_->status->setText(QStringLiteral("Nothing to save: no fit."));
     return false;
   }
-  try {
-    const bool use = use_->isChecked();
-    savedId_ =
-        saveKinematicCalibration(rig_, settings(), *outcome_, name_->text().toStdString(), use);
-    saveLabel_->setStyleSheet(QString());
-    saveLabel_->setText(QStringLiteral("Saved as calibration %1 for rig '%2'%3.")
-                            .arg(savedId_)
-                            .arg(q(rig_.resolvedRigName()))
-                            .arg(use ? QStringLiteral(", now in use")
-                                     : QStringLiteral(" (not in use: Use it puts it in use)")));
-    save_->setEnabled(false);
-    use_->setEnabled(false);
-    useNow_->setVisible(!use);
-    useNow_->setEnabled(!use);
-    emit calibrationSaved(savedId_, use);
-    return true;
-  } catch (const std::exception& e) {
-    saveLabel_->setStyleSheet(QStringLiteral("color: #b00000"));
-    saveLabel_->setText(q(e.what()));
-    return false;
-  }
+  const bool use = use_->isChecked();
+  savedId_ = saveOnce(
+      *saveRow_,
+      [this, use] {
+        return saveKinematicCalibration(rig_, settings(), *outcome_,
+                                        saveRow_->name->text().toStdString(), use);
+      },
+      [this, use](db::ParameterSetId id) {
+        return QStringLiteral("Saved as calibration %1 for rig '%2'%3.")
+            .arg(id)
+            .arg(q(rig_.resolvedRigName()))
+            .arg(use ? QStringLiteral(", now in use")
+                     : QStringLiteral(" (not in use: Use it puts it in use)"));
+      });
+  if (savedId_ == 0) return false;
+  use_->setEnabled(false);
+  useNow_->setVisible(!use);
+  useNow_->setEnabled(!use);
+  emit calibrationSaved(savedId_, use);
+  return true;
 }
 
 void KinematicCalibrationWizard::cancelRun() {

@@ -25,14 +25,17 @@ class QProgressBar;
 class QPushButton;
 class QSpinBox;
 class QTableWidget;
-class QThread;
-class QTimer;
 
 namespace rigbench::widgets {
 class CalibrationResidualPlot;
 }  // namespace rigbench::widgets
 
 namespace rigbench::app {
+
+class WizardRunPage;
+class WizardSettingsPage;
+class WizardWorkerRun;
+struct WizardSaveRow;
 
 class KinematicCalibrationWizard : public QWizard {
   Q_OBJECT
@@ -55,7 +58,7 @@ class KinematicCalibrationWizard : public QWizard {
 
   // The run page.
   bool running() const;
-  QProgressBar* progressBar() const { return progress_; }
+  QProgressBar* progressBar() const;
   /// The run page's message (progress, or why nothing was fitted).
   QString runMessage() const;
 
@@ -67,9 +70,9 @@ class KinematicCalibrationWizard : public QWizard {
   QString verdictText() const;
   QString conditionText() const;
   widgets::CalibrationResidualPlot* residualPlot() const { return residualPlot_; }
-  QPushButton* saveButton() const { return save_; }
+  QPushButton* saveButton() const;
   QCheckBox* useBox() const { return use_; }
-  QLineEdit* nameEdit() const { return name_; }
+  QLineEdit* nameEdit() const;
   /// Why Save is refused, or what was saved.
   QString saveText() const;
   /// The calibration saved by this wizard (0: none).
@@ -94,10 +97,9 @@ class KinematicCalibrationWizard : public QWizard {
   void reject() override;
 
  private:
-  friend class KinematicSettingsPage;
-  friend class KinematicRunPage;
-  friend class KinematicResultPage;
   struct Worker;
+  void describe();
+  void useSaved();
   bool startRun(QString* error);
   void pollProgress();
   void runEnded();
@@ -107,8 +109,9 @@ class KinematicCalibrationWizard : public QWizard {
   std::optional<KinematicWizardStart> start_;
   std::optional<KinematicWizardOutcome> outcome_;
   std::unique_ptr<Worker> worker_;
-  QThread* thread_ = nullptr;
-  QTimer* poll_ = nullptr;
+  WizardWorkerRun* run_ = nullptr;
+  WizardSettingsPage* settingsPage_ = nullptr;
+  WizardRunPage* runPage_ = nullptr;
   db::ParameterSetId savedId_ = 0;
 
   QSpinBox* poses_ = nullptr;
@@ -117,18 +120,14 @@ class KinematicCalibrationWizard : public QWizard {
   QDoubleSpinBox* lowAngle_ = nullptr;
   QDoubleSpinBox* highAngle_ = nullptr;
   QLabel* settingsInfo_ = nullptr;
-  QLabel* settingsError_ = nullptr;
-  QProgressBar* progress_ = nullptr;
   QLabel* runLabel_ = nullptr;
   QLabel* verdict_ = nullptr;
   QTableWidget* table_ = nullptr;
   QLabel* condition_ = nullptr;
   widgets::CalibrationResidualPlot* residualPlot_ = nullptr;
-  QLineEdit* name_ = nullptr;
+  std::unique_ptr<WizardSaveRow> saveRow_;
   QCheckBox* use_ = nullptr;
-  QPushButton* save_ = nullptr;
   QPushButton* useNow_ = nullptr;
-  QLabel* saveLabel_ = nullptr;
 };
 
 }  // namespace rigbench::app

@@ -2,34 +2,23 @@
 
 #include <atomic>
 #include <cmath>
+#include <memory>
 #include <utility>
 
 #include <QDoubleSpinBox>
 #include <QFormLayout>
-#include <QHBoxLayout>
-#include <QHeaderView>
 #include <QLabel>
 #include <QLineEdit>
-#include <QProgressBar>
 #include <QPushButton>
 #include <QSpinBox>
 #include <QTableWidget>
-#include <QThread>
 #include <QVBoxLayout>
-#include <QWizardPage>
+
+#include "app/gui/calibrationWizardPages.h"
 
 namespace rigbench::app {
 
 namespace {
-
-QString q(const std::string& s) { return QString::fromStdString(s); }
-
-QLabel* wrapped(const QString& text = {}) {
-  auto* label = new QLabel(text);
-  label->setWordWrap(true);
-  label->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  return label;
-}
 
 // A value in the unit shown: lengths in mm, the rest as stored.
 QString shownValue(const std::string& unit, double v, bool uncertainty, bool change = false) {
@@ -59,150 +48,85 @@ struct SensorCalibrationWizard::Worker {
   SensorWizardOutcome outcome;
 };
 
-class SensorSettingsPage : public QWizardPage {
- public:
-  explicit SensorSettingsPage(SensorCalibrationWizard* w) : wizard_(w) {
-    setTitle(QStringLiteral("Sensor calibration and valve trim: settings"));
-    auto* form = new QFormLayout;
-    w->actuator_ = new QSpinBox;
-    w->actuator_->setRange(1, 2);
-    form->addRow(QStringLiteral("Actuator"), w->actuator_);
-    w->retracted_ = new QDoubleSpinBox;
-    w->retracted_->setRange(-100.0, 100.0);
-    w->retracted_->setDecimals(2);
-    w->retracted_->setValue(0.0);
-    w->retracted_->setSuffix(QStringLiteral(" mm"));
-    form->addRow(QStringLiteral("Piston extension at the retracted stop"), w->retracted_);
-    w->extended_ = new QDoubleSpinBox;
-    w->extended_->setRange(-100.0, 100.0);
-    w->extended_->setDecimals(2);
-    w->extended_->setValue(50.0);
-    w->extended_->setSuffix(QStringLiteral(" mm"));
-    form->addRow(QStringLiteral("Piston extension at the extended stop"), w->extended_);
-    w->samples_ = new QSpinBox;
-    w->samples_->setRange(2, 10000);
-    w->samples_->setValue(100);
-    w->samples_->setSuffix(QStringLiteral(" readings"));
-    form->addRow(QStringLiteral("Readings averaged per stroke end"), w->samples_);
-    w->force_ = new QDoubleSpinBox;
-    w->force_->setRange(10.0, 2000.0);
-    w->force_->setDecimals(0);
-    w->force_->setValue(500.0);
-    w->force_->setSuffix(QStringLiteral(" N"));
-    form->addRow(QStringLiteral("Largest locked-piston test force"), w->force_);
-    auto* layout = new QVBoxLayout(this);
-    // The page's description, wrapped (a wizard's subtitle is clipped at one line).
-    layout->addWidget(wrapped(QStringLiteral(
-        "Supply pressure off, the piston is moved to its two stroke ends (LVDT offset and gain) "
-        "and the load cell read at zero load; then the piston is locked and held at a few force "
-        "levels (load-cell stiffness k_s); then the valve current is stepped about the trim in "
-        "use to find the current at which the force at rest is zero (A14).")));
-    layout->addLayout(form);
-    auto* where = wrapped();
-    where->setText(QStringLiteral("Backend: %1, rig '%2'. The simulated rig's sensor errors are "
-                                  "those of its parameter file ([effects.sensor_errors]).")
-                       .arg(q(w->rig_.backend), q(w->rig_.resolvedRigName())));
-    layout->addWidget(where);
-    w->settingsError_ = wrapped();
-    w->settingsError_->setStyleSheet(QStringLiteral("color: #b00000; font-weight: bold"));
-    layout->addWidget(w->settingsError_);
-    layout->addStretch(1);
-  }
-
-  bool validatePage() override {
-    QString error;
-    if (!wizard_->startRun(&error)) {
-      wizard_->settingsError_->setText(error);
-      return false;
-    }
-    wizard_->settingsError_->clear();
-    return true;
-  }
-
- private:
-  SensorCalibrationWizard* wizard_;
-};
-
-class SensorRunPage : public QWizardPage {
- public:
-  explicit SensorRunPage(SensorCalibrationWizard* w) : wizard_(w) {
-    setTitle(QStringLiteral("Sensor calibration and valve trim: tests"));
-    auto* layout = new QVBoxLayout(this);
-    busy_ = new QProgressBar;
-    busy_->setRange(0, 0);  // the tests report no progress of their own
-    layout->addWidget(busy_);
-    w->runLabel_ = wrapped();
-    layout->addWidget(w->runLabel_);
-    layout->addStretch(1);
-  }
-  bool isComplete() const override {
-    return !wizard_->running() && wizard_->outcome_ && wizard_->outcome_->fitted;
-  }
-  void changed() {
-    busy_->setRange(0, wizard_->running() ? 0 : 1);
-    busy_->setValue(wizard_->running() ? 0 : 1);
-    emit completeChanged();
-  }
-
- private:
-  SensorCalibrationWizard* wizard_;
-  QProgressBar* busy_ = nullptr;
-};
-
-class SensorResultPage : public QWizardPage {
- public:
-  explicit SensorResultPage(SensorCalibrationWizard* w) : wizard_(w) {
-    setTitle(QStringLiteral("Sensor calibration and valve trim: result"));
-    auto* layout = new QVBoxLayout(this);
-    w->measured_ = wrapped();
-    layout->addWidget(w->measured_);
-    w->table_ = new QTableWidget(0, 5);
-    w->table_->setHorizontalHeaderLabels({QStringLiteral("Quantity"), QStringLiteral("Fitted"),
-                                          QStringLiteral("Uncertainty (1 sigma)"),
-                                          QStringLiteral("In use"), QStringLiteral("Change")});
-    w->table_->verticalHeader()->setVisible(false);
-    w->table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
-    w->table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
-    w->table_->horizontalHeader()->setStretchLastSection(true);
-    layout->addWidget(w->table_, 1);
-    w->trim_ = wrapped();
-    layout->addWidget(w->trim_);
-    auto* row = new QHBoxLayout;
-    row->addWidget(new QLabel(QStringLiteral("Name")));
-    w->name_ = new QLineEdit;
-    w->name_->setPlaceholderText(QStringLiteral("sensors <actuator> <date>"));
-    row->addWidget(w->name_, 1);
-    w->save_ = new QPushButton(QStringLiteral("Save calibration"));
-    row->addWidget(w->save_);
-    layout->addLayout(row);
-    w->saveLabel_ = wrapped();
-    layout->addWidget(w->saveLabel_);
-    connect(w->save_, &QPushButton::clicked, w, [w] { w->save(); });
-  }
-  void initializePage() override { wizard_->showResult(); }
-
- private:
-  SensorCalibrationWizard* wizard_;
-};
-
 SensorCalibrationWizard::SensorCalibrationWizard(WizardRig rig, QWidget* parent)
     : QWizard(parent), rig_(std::move(rig)) {
   setWindowTitle(QStringLiteral("Sensor calibration and valve trim"));
   setWindowModality(Qt::NonModal);
   setModal(false);
-  setPage(SettingsPageId, new SensorSettingsPage(this));
-  setPage(RunPageId, new SensorRunPage(this));
-  setPage(ResultPageId, new SensorResultPage(this));
+  run_ = new WizardWorkerRun(this);
+
+  // Settings.
+  auto* form = new QFormLayout;
+  actuator_ = new QSpinBox;
+  actuator_->setRange(1, 2);
+  form->addRow(QStringLiteral("Actuator"), actuator_);
+  retracted_ = new QDoubleSpinBox;
+  retracted_->setRange(-100.0, 100.0);
+  retracted_->setDecimals(2);
+  retracted_->setValue(0.0);
+  retracted_->setSuffix(QStringLiteral(" mm"));
+  form->addRow(QStringLiteral("Piston extension at the retracted stop"), retracted_);
+  extended_ = new QDoubleSpinBox;
+  extended_->setRange(-100.0, 100.0);
+  extended_->setDecimals(2);
+  extended_->setValue(50.0);
+  extended_->setSuffix(QStringLiteral(" mm"));
+  form->addRow(QStringLiteral("Piston extension at the extended stop"), extended_);
+  samples_ = new QSpinBox;
+  samples_->setRange(2, 10000);
+  samples_->setValue(100);
+  samples_->setSuffix(QStringLiteral(" readings"));
+  form->addRow(QStringLiteral("Readings averaged per stroke end"), samples_);
+  force_ = new QDoubleSpinBox;
+  force_->setRange(10.0, 2000.0);
+  force_->setDecimals(0);
+  force_->setValue(500.0);
+  force_->setSuffix(QStringLiteral(" N"));
+  form->addRow(QStringLiteral("Largest locked-piston test force"), force_);
+  QLabel* where = wrappedLabel(QStringLiteral("Backend: %1, rig '%2'. The simulated rig's sensor "
+                                              "errors are those of its parameter file "
+                                              "([effects.sensor_errors]).")
+                                   .arg(q(rig_.backend), q(rig_.resolvedRigName())));
+  setPage(SettingsPageId,
+          new WizardSettingsPage(
+              QStringLiteral("Sensor calibration and valve trim: settings"),
+              QStringLiteral("Supply pressure off, the piston is moved to its two stroke ends "
+                             "(LVDT offset and gain) and the load cell read at zero load; then "
+                             "the piston is locked and held at a few force levels (load-cell "
+                             "stiffness k_s); then the valve current is stepped about the trim in "
+                             "use to find the current at which the force at rest is zero (A14)."),
+              form, where, [this](QString* error) { return startRun(error); }));
+
+  // The tests.
+  runPage_ =
+      new WizardRunPage(QStringLiteral("Sensor calibration and valve trim: tests"), QString(),
+                        false, [this] { return !running() && outcome_ && outcome_->fitted; });
+  runLabel_ = runPage_->messageLabel();
+  setPage(RunPageId, runPage_);
+
+  // The result.
+  auto* result = new WizardResultPage(QStringLiteral("Sensor calibration and valve trim: result"),
+                                      [this] { showResult(); });
+  auto* layout = new QVBoxLayout(result);
+  measured_ = wrappedLabel();
+  layout->addWidget(measured_);
+  table_ = parameterTable(0, {QStringLiteral("Quantity"), QStringLiteral("Fitted"),
+                              QStringLiteral("Uncertainty (1 sigma)"), QStringLiteral("In use"),
+                              QStringLiteral("Change")});
+  layout->addWidget(table_, 1);
+  trim_ = wrappedLabel();
+  layout->addWidget(trim_);
+  saveRow_ = std::make_unique<WizardSaveRow>(addSaveRow(
+      layout, QStringLiteral("sensors <actuator> <date>"), QStringLiteral("Save calibration")));
+  connect(saveRow_->save, &QPushButton::clicked, this, [this] { save(); });
+  setPage(ResultPageId, result);
+
   setStartId(SettingsPageId);
   resize(1000, 640);
 }
 
 SensorCalibrationWizard::~SensorCalibrationWizard() {
-  if (thread_ != nullptr) {
-    worker_->cancelled.store(true);
-    thread_->wait();
-    delete thread_;
-  }
+  run_->stop([this] { worker_->cancelled.store(true); });
 }
 
 SensorWizardSettings SensorCalibrationWizard::settings() const {
@@ -215,9 +139,11 @@ SensorWizardSettings SensorCalibrationWizard::settings() const {
   return s;
 }
 
+bool SensorCalibrationWizard::running() const { return run_->running(); }
 QString SensorCalibrationWizard::runMessage() const { return runLabel_->text(); }
 QString SensorCalibrationWizard::measuredText() const { return measured_->text(); }
-QString SensorCalibrationWizard::saveText() const { return saveLabel_->text(); }
+QPushButton* SensorCalibrationWizard::saveButton() const { return saveRow_->save; }
+QString SensorCalibrationWizard::saveText() const { return saveRow_->status->text(); }
 
 bool SensorCalibrationWizard::startRun(QString* error) {
   if (running()) {
@@ -235,36 +161,28 @@ bool SensorCalibrationWizard::startRun(QString* error) {
   worker_ = std::make_unique<Worker>();
   Worker* worker = worker_.get();
   const WizardRig rig = rig_;
-  thread_ = QThread::create([worker, rig, s] {
-    worker->outcome = runSensorWizard(rig, s, [worker] { return worker->cancelled.load(); });
-  });
-  connect(thread_, &QThread::finished, this, [this] { runEnded(); });
-  runLabel_->setStyleSheet(QString());
-  runLabel_->setText(QStringLiteral("Stroke ends, locked-piston test and valve trim on actuator "
-                                    "%1 (%2)...")
-                         .arg(s.actuator)
-                         .arg(q(rig_.backend)));
-  thread_->start();
-  static_cast<SensorRunPage*>(page(RunPageId))->changed();
+  showPlain(runLabel_, QStringLiteral("Stroke ends, locked-piston test and valve trim on "
+                                      "actuator %1 (%2)...")
+                           .arg(s.actuator)
+                           .arg(q(rig_.backend)));
+  run_->start(
+      [worker, rig, s] {
+        worker->outcome = runSensorWizard(rig, s, [worker] { return worker->cancelled.load(); });
+      },
+      [this] { runEnded(); });
+  runPage_->changed(true);
   return true;
 }
 
 void SensorCalibrationWizard::runEnded() {
-  thread_->wait();
-  delete thread_;
-  thread_ = nullptr;
   outcome_ = std::move(worker_->outcome);
   worker_.reset();
   if (outcome_->fitted) {
-    runLabel_->setStyleSheet(QString());
-    runLabel_->setText(QStringLiteral("Done. ") + q(outcome_->measured));
+    showPlain(runLabel_, QStringLiteral("Done. ") + q(outcome_->measured));
   } else {
-    runLabel_->setStyleSheet(QStringLiteral("color: #b00000; font-weight: bold"));
-    runLabel_->setText(QStringLiteral("Nothing was fitted or saved: %1\nGo Back to change the "
-                                      "settings and run again.")
-                           .arg(q(outcome_->error)));
+    showRefusal(runLabel_, nothingDoneText(QStringLiteral("fitted"), outcome_->error), true);
   }
-  static_cast<SensorRunPage*>(page(RunPageId))->changed();
+  runPage_->changed(false);
   emit runFinished();
 }
 
@@ -274,35 +192,34 @@ void SensorCalibrationWizard::showResult() {
   table_->setRowCount(static_cast<int>(outcome_->values.size()));
   for (int i = 0; i < table_->rowCount(); ++i) {
     const SensorWizardValue& v = outcome_->values[static_cast<std::size_t>(i)];
-    const QStringList cells = {
-        q(v.label), shownValue(v.unit, v.value, false), shownValue(v.unit, v.uncertainty, true),
-        shownValue(v.unit, v.inUse, false), shownValue(v.unit, v.value - v.inUse, false, true)};
-    for (int c = 0; c < cells.size(); ++c) table_->setItem(i, c, new QTableWidgetItem(cells[c]));
+    setTableRow(
+        table_, i,
+        {q(v.label), shownValue(v.unit, v.value, false), shownValue(v.unit, v.uncertainty, true),
+         shownValue(v.unit, v.inUse, false), shownValue(v.unit, v.value - v.inUse, false, true)});
   }
   trim_->setText(QStringLiteral("Force at rest with zero command (A14, below 1 N): %1 N with the "
                                 "trim in use, %2 N with the fitted trim. In use: %3.")
                      .arg(outcome_->residualBeforeN, 0, 'f', 2)
                      .arg(outcome_->residualAfterN, 0, 'f', 2)
                      .arg(q(outcome_->inUseName)));
-  save_->setEnabled(savedId_ == 0);
-  if (savedId_ == 0) saveLabel_->setText(QStringLiteral("Not saved yet."));
+  saveRow_->save->setEnabled(savedId_ == 0);
+  if (savedId_ == 0) saveRow_->status->setText(QStringLiteral("Not saved yet."));
 }
 
 bool SensorCalibrationWizard::save() {
   if (!outcome_ || savedId_ != 0) return false;
-  try {
-    savedId_ = saveSensorCalibration(rig_, settings(), *outcome_, name_->text().toStdString());
-    saveLabel_->setStyleSheet(QString());
-    saveLabel_->setText(QStringLiteral("Saved as calibration %1 for rig '%2'.")
-                            .arg(savedId_)
-                            .arg(q(rig_.resolvedRigName())));
-    save_->setEnabled(false);
-    return true;
-  } catch (const std::exception& e) {
-    saveLabel_->setStyleSheet(QStringLiteral("color: #b00000"));
-    saveLabel_->setText(q(e.what()));
-    return false;
-  }
+  savedId_ = saveOnce(
+      *saveRow_,
+      [this] {
+        return saveSensorCalibration(rig_, settings(), *outcome_,
+                                     saveRow_->name->text().toStdString());
+      },
+      [this](db::ParameterSetId id) {
+        return QStringLiteral("Saved as calibration %1 for rig '%2'.")
+            .arg(id)
+            .arg(q(rig_.resolvedRigName()));
+      });
+  return savedId_ != 0;
 }
 
 void SensorCalibrationWizard::cancelRun() {

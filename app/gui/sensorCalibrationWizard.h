@@ -21,9 +21,12 @@ class QLineEdit;
 class QPushButton;
 class QSpinBox;
 class QTableWidget;
-class QThread;
 
 namespace rigbench::app {
+
+class WizardRunPage;
+class WizardWorkerRun;
+struct WizardSaveRow;
 
 class SensorCalibrationWizard : public QWizard {
   Q_OBJECT
@@ -36,14 +39,14 @@ class SensorCalibrationWizard : public QWizard {
 
   QSpinBox* actuatorBox() const { return actuator_; }
   SensorWizardSettings settings() const;
-  bool running() const { return thread_ != nullptr; }
+  bool running() const;
   QString runMessage() const;
   const std::optional<SensorWizardOutcome>& outcome() const { return outcome_; }
   /// Rows: LVDT gain, LVDT offset, load-cell offset, k_s, valve trim; columns: quantity, fitted,
   /// uncertainty, in use, change.
   QTableWidget* resultTable() const { return table_; }
   QString measuredText() const;
-  QPushButton* saveButton() const { return save_; }
+  QPushButton* saveButton() const;
   QString saveText() const;
   db::ParameterSetId savedId() const { return savedId_; }
 
@@ -61,9 +64,6 @@ class SensorCalibrationWizard : public QWizard {
   void reject() override;
 
  private:
-  friend class SensorSettingsPage;
-  friend class SensorRunPage;
-  friend class SensorResultPage;
   struct Worker;
   bool startRun(QString* error);
   void runEnded();
@@ -72,7 +72,8 @@ class SensorCalibrationWizard : public QWizard {
   WizardRig rig_;
   std::optional<SensorWizardOutcome> outcome_;
   std::unique_ptr<Worker> worker_;
-  QThread* thread_ = nullptr;
+  WizardWorkerRun* run_ = nullptr;
+  WizardRunPage* runPage_ = nullptr;
   db::ParameterSetId savedId_ = 0;
 
   QSpinBox* actuator_ = nullptr;
@@ -80,14 +81,11 @@ class SensorCalibrationWizard : public QWizard {
   QDoubleSpinBox* extended_ = nullptr;
   QSpinBox* samples_ = nullptr;
   QDoubleSpinBox* force_ = nullptr;
-  QLabel* settingsError_ = nullptr;
   QLabel* runLabel_ = nullptr;
   QLabel* measured_ = nullptr;
   QTableWidget* table_ = nullptr;
   QLabel* trim_ = nullptr;
-  QLineEdit* name_ = nullptr;
-  QPushButton* save_ = nullptr;
-  QLabel* saveLabel_ = nullptr;
+  std::unique_ptr<WizardSaveRow> saveRow_;
 };
 
 }  // namespace rigbench::app

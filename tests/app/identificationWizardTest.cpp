@@ -25,43 +25,14 @@
 #include "db/runDatabase.h"
 #include "widgets/identificationPlots.h"
 
+#include "tests/app/wizardTestFixture.h"
+
 namespace rigbench::app {
 namespace {
 
+using namespace wizardTest;  // NOLINT(google-build-using-namespace): the shared fixture
+
 constexpr double kPi = 3.14159265358979323846;
-
-QApplication& application() {
-  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
-  static int argc = 1;
-  static char name[] = "app_tests";
-  static char* argv[] = {name, nullptr};
-  static QApplication* app = new QApplication(argc, argv);  // never destroyed (see widgets tests)
-  return *app;
-}
-
-QString screenshotPath(const char* file) {
-  const QString dir = QStringLiteral(RIGBENCH_SCREENSHOT_DIR);
-  QDir().mkpath(dir);
-  return dir + QLatin1Char('/') + QString::fromLatin1(file);
-}
-
-bool waitUntil(const std::function<bool()>& done, int ms) {
-  QElapsedTimer timer;
-  timer.start();
-  while (!done() && timer.elapsed() < ms) {
-    QApplication::processEvents(QEventLoop::AllEvents, 20);
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return done();
-}
-
-WizardRig simulatedRig(const QTemporaryDir& dir) {
-  WizardRig rig;
-  rig.backend = "sim";
-  rig.databasePath = dir.filePath(QStringLiteral("runs.db")).toStdString();
-  { db::RunDatabase create(rig.databasePath); }
-  return rig;
-}
 
 // The number after `key` in `text` (e.g. "Kp 123.4 1/s^2" -> 123.4).
 double numberAfter(const QString& text, const QString& key) {

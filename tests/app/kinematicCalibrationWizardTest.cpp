@@ -34,33 +34,12 @@
 #include "db/runDatabase.h"
 #include "widgets/calibrationResidualPlot.h"
 
+#include "tests/app/wizardTestFixture.h"
+
 namespace rigbench::app {
 namespace {
 
-QApplication& application() {
-  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
-  static int argc = 1;
-  static char name[] = "app_tests";
-  static char* argv[] = {name, nullptr};
-  static QApplication* app = new QApplication(argc, argv);  // never destroyed (see widgets tests)
-  return *app;
-}
-
-QString screenshotPath(const char* file) {
-  const QString dir = QStringLiteral(RIGBENCH_SCREENSHOT_DIR);
-  QDir().mkpath(dir);
-  return dir + QLatin1Char('/') + QString::fromLatin1(file);
-}
-
-bool waitUntil(const std::function<bool()>& done, int ms) {
-  QElapsedTimer timer;
-  timer.start();
-  while (!done() && timer.elapsed() < ms) {
-    QApplication::processEvents(QEventLoop::AllEvents, 20);
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return done();
-}
+using namespace wizardTest;  // NOLINT(google-build-using-namespace): the shared fixture
 
 // The rig as built (as tests/session/kinematicCalibrationRunTest): Table 3.1 with k1 +1.5 mm,
 // rho10 +1.0 mm, rho20 +1.2 mm, psi -0.006 rad; r and k2 as measured (the drawing's).
@@ -69,47 +48,15 @@ constexpr double kTrueRho10 = 0.2219;
 constexpr double kTrueRho20 = 0.2216;
 constexpr double kTruePsi = 0.627;
 
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const std::size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
-
 // The simulated rig's parameter file: resources/rig.toml with the true geometry.
-std::string writeTrueRig(const QTemporaryDir& dir) {
-  std::ifstream in(defaultParameterFilePath());
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string rig = text.str();
-  rig = replaced(rig, "k1 = 0.2230 ", "k1 = 0.2245 ");
-  rig = replaced(rig, "rho10 = 0.2209 ", "rho10 = 0.2219 ");
-  rig = replaced(rig, "rho20 = 0.2204 ", "rho20 = 0.2216 ");
-  rig = replaced(rig, "psi = 0.633 ", "psi = 0.627 ");
-  const std::string path = dir.filePath(QStringLiteral("rig-as-built.toml")).toStdString();
-  std::ofstream(path) << rig;
-  return path;
-}
-
-WizardRig simulatedRig(const QTemporaryDir& dir) {
-  WizardRig rig;
-  rig.backend = "sim";
-  rig.backendOptions.parameterFile = writeTrueRig(dir);
-  rig.databasePath = dir.filePath(QStringLiteral("runs.db")).toStdString();
-  { db::RunDatabase create(rig.databasePath); }
-  return rig;
-}
-
-std::size_t storedCalibrationCount(const WizardRig& rig) {
-  db::RunDatabase database(rig.databasePath);
-  db::CalibrationStore store(database);
-  return store.list().size();
-}
-
-// The number shown in a result cell such as "224.5123 mm" (in the unit shown).
-double shown(const QTableWidget& table, int row, int column) {
-  const QString text = table.item(row, column)->text();
-  return text.section(QLatin1Char(' '), 0, 0).toDouble();
+// The simulated rig with the true geometry in its parameter file (resources/rig.toml edited).
+WizardRig trueRig(const QTemporaryDir& dir) {
+  return simulatedRig(dir, writeEditedRig(dir, "rig-as-built.toml", [](std::string rig) {
+                        rig = replaced(rig, "k1 = 0.2230 ", "k1 = 0.2245 ");
+                        rig = replaced(rig, "rho10 = 0.2209 ", "rho10 = 0.2219 ");
+                        rig = replaced(rig, "rho20 = 0.2204 ", "rho20 = 0.2216 ");
+                        return replaced(rig, "psi = 0.633 ", "psi = 0.627 ");
+                      }));
 }
 
 // Row of each parameter in the table (KinematicParameter order).
@@ -118,7 +65,7 @@ constexpr int kK1 = 0, kK2 = 1, kR = 2, kRho10 = 3, kRho20 = 4, kPsi = 5;
 TEST(KinematicCalibrationWizard, ShowsTheSimulatedRigsTrueGeometryAndSavesIt) {
   application();
   QTemporaryDir dir;
-  const WizardRig rig = simulatedRig(dir);
+  const WizardRig rig = trueRig(dir);
   KinematicCalibrationWizard wizard(rig);
   wizard.show();
   ASSERT_EQ(wizard.currentId(), KinematicCalibrationWizard::SettingsPageId);
@@ -193,7 +140,7 @@ TEST(KinematicCalibrationWizard, ShowsTheSimulatedRigsTrueGeometryAndSavesIt) {
 TEST(KinematicCalibrationWizard, CancelDuringTheRunAbortsItAndSavesNothing) {
   application();
   QTemporaryDir dir;
-  const WizardRig rig = simulatedRig(dir);
+  const WizardRig rig = trueRig(dir);
   KinematicCalibrationWizard wizard(rig);
   wizard.show();
   wizard.next();
@@ -225,7 +172,7 @@ TEST(KinematicCalibrationWizard, RefusesToSaveAFitWithROnlyFixedAndSaysWhy) {
   // scales): the fit is refused and Save says so.
   application();
   QTemporaryDir dir;
-  const WizardRig rig = simulatedRig(dir);
+  const WizardRig rig = trueRig(dir);
   KinematicCalibrationWizard wizard(rig);
   wizard.show();
   wizard.fixedBox()->setCurrentIndex(1);

@@ -25,76 +25,30 @@
 #include "db/calibrationStore.h"
 #include "db/runDatabase.h"
 
+#include "tests/app/wizardTestFixture.h"
+
 namespace rigbench::app {
 namespace {
 
-QApplication& application() {
-  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
-  static int argc = 1;
-  static char name[] = "app_tests";
-  static char* argv[] = {name, nullptr};
-  static QApplication* app = new QApplication(argc, argv);  // never destroyed (see widgets tests)
-  return *app;
-}
-
-QString screenshotPath(const char* file) {
-  const QString dir = QStringLiteral(RIGBENCH_SCREENSHOT_DIR);
-  QDir().mkpath(dir);
-  return dir + QLatin1Char('/') + QString::fromLatin1(file);
-}
-
-bool waitUntil(const std::function<bool()>& done, int ms) {
-  QElapsedTimer timer;
-  timer.start();
-  while (!done() && timer.elapsed() < ms) {
-    QApplication::processEvents(QEventLoop::AllEvents, 20);
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return done();
-}
-
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const std::size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
+using namespace wizardTest;  // NOLINT(google-build-using-namespace): the shared fixture
 
 // resources/rig.toml's trim is the null of its valve: restCurrentOffset() (its comment, A14).
 constexpr double kNullCurrent = -0.1673;
 constexpr double kTrueStiffness = 3.9e6;
 
 WizardRig miscalibratedRig(const QTemporaryDir& dir, double lvdtGain) {
-  std::ifstream in(defaultParameterFilePath());
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string rig = text.str();
-  rig = replaced(rig, "[effects.sensor_errors]\nenabled = false",
-                 "[effects.sensor_errors]\nenabled = true");
-  rig = replaced(rig, "lvdtOffset = [0.0, 0.0]", "lvdtOffset = [0.0012, 0.0]");
-  std::ostringstream gain;
-  gain << "lvdtGain = [" << lvdtGain << ", 1.0]";
-  rig = replaced(rig, "lvdtGain = [1.0, 1.0]", gain.str());
-  rig = replaced(rig, "forceOffset = [0.0, 0.0]", "forceOffset = [4.2, 0.0]");
-  rig = replaced(rig, "currentOffset = -0.1673", "currentOffset = -0.1573");
-  rig = replaced(rig, "sensorStiffness = 3.7592e6", "sensorStiffness = 3.9e6");
-  WizardRig w;
-  w.backend = "sim";
-  w.backendOptions.parameterFile = dir.filePath(QStringLiteral("rig-as-built.toml")).toStdString();
-  std::ofstream(w.backendOptions.parameterFile) << rig;
-  w.databasePath = dir.filePath(QStringLiteral("runs.db")).toStdString();
-  { db::RunDatabase create(w.databasePath); }
-  return w;
-}
-
-double shown(const QTableWidget& t, int row, int column) {
-  return t.item(row, column)->text().section(QLatin1Char(' '), 0, 0).toDouble();
-}
-
-std::size_t storedCalibrationCount(const WizardRig& rig) {
-  db::RunDatabase database(rig.databasePath);
-  db::CalibrationStore store(database);
-  return store.list().size();
+  const std::string file = writeEditedRig(dir, "rig-as-built.toml", [lvdtGain](std::string rig) {
+    rig = replaced(rig, "[effects.sensor_errors]\nenabled = false",
+                   "[effects.sensor_errors]\nenabled = true");
+    rig = replaced(rig, "lvdtOffset = [0.0, 0.0]", "lvdtOffset = [0.0012, 0.0]");
+    std::ostringstream gain;
+    gain << "lvdtGain = [" << lvdtGain << ", 1.0]";
+    rig = replaced(rig, "lvdtGain = [1.0, 1.0]", gain.str());
+    rig = replaced(rig, "forceOffset = [0.0, 0.0]", "forceOffset = [4.2, 0.0]");
+    rig = replaced(rig, "currentOffset = -0.1673", "currentOffset = -0.1573");
+    return replaced(rig, "sensorStiffness = 3.7592e6", "sensorStiffness = 3.9e6");
+  });
+  return simulatedRig(dir, file);
 }
 
 TEST(SensorCalibrationWizard, ShowsTheRigsSensorErrorsAndTrimAndSavesThem) {
