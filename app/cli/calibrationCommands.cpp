@@ -11,7 +11,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/cli/commandSupport.h"
 #include "app/cli/textFormat.h"
+#include "app/session/calibrationInUse.h"
 #include "app/session/calibrationProcedures.h"
 #include "app/session/kinematicCalibrationRun.h"
 #include "app/session/rigBackends.h"
@@ -28,12 +30,6 @@ namespace {
 
 using nlohmann::json;
 
-constexpr int kOk = 0;
-constexpr int kBadInput = 2;
-constexpr int kDatabaseError = 3;
-constexpr int kRunFailed = 5;
-constexpr int kFitRefused = 8;
-
 // A calibration run that could not be fitted (as opposed to a database or rig fault).
 struct RunFailed : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -41,29 +37,10 @@ struct RunFailed : std::runtime_error {
 
 template <typename Body>
 int guarded(const char* command, Body body) {
-  try {
-    return body();
-  } catch (const RunFailed& e) {
-    std::cerr << "rigbench-cli " << command << ": " << e.what() << "\n";
-    return kRunFailed;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "rigbench-cli " << command << ": " << e.what() << "\n";
-    return kBadInput;
-  } catch (const std::out_of_range& e) {
-    std::cerr << "rigbench-cli " << command << ": " << e.what() << "\n";
-    return kBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "rigbench-cli " << command << ": " << e.what() << "\n";
-    return kDatabaseError;
-  }
+  return guardedCommand<RunFailed, kRunFailed>(command, body);
 }
 
-std::string databasePath(const std::string& requested) {
-  const std::string path = requested.empty() ? db::defaultDatabasePath() : requested;
-  const auto parent = std::filesystem::path(path).parent_path();
-  if (!parent.empty()) std::filesystem::create_directories(parent);
-  return path;
-}
+std::string databasePath(const std::string& requested) { return preparedDatabasePath(requested); }
 
 std::vector<KinematicParameter> parseFixed(const std::string& text) {
   std::vector<KinematicParameter> fixed;
@@ -78,17 +55,6 @@ std::vector<KinematicParameter> parseFixed(const std::string& text) {
     fixed.push_back(p);
   }
   return fixed;
-}
-
-// The geometry of a stored kinematic calibration (its parameters over a base geometry).
-JointGeometry geometryOf(const db::Calibration& c, JointGeometry g) {
-  KinematicParameterVector p = toParameterVector(g);
-  for (int j = 0; j < kKinematicParameterCount; ++j) {
-    const db::CalibratedParameter* q =
-        c.find(kinematicParameterName(static_cast<KinematicParameter>(j)));
-    if (q != nullptr) p(j) = q->value;
-  }
-  return toJointGeometry(p);
 }
 
 // -- calibrate kinematics ------------------------------------------------------------------------
@@ -147,7 +113,7 @@ int runCalibrateKinematics(const CalibrateOptions& o) {
       db::RunDatabase database(path);
       db::CalibrationStore store(database);
       inUse = store.inUse(rigName);
-      if (inUse) base.law.geometry = geometryOf(store.get(*inUse), base.law.geometry);
+      if (inUse) base.law.geometry = app::calibratedGeometry(store.get(*inUse), base.law.geometry);
     }
 
     app::KinematicCalibrationRunOptions options;

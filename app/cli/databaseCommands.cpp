@@ -11,8 +11,10 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include "app/cli/commandSupport.h"
 #include "app/cli/optionChecks.h"
 #include "app/cli/textFormat.h"
+#include "app/session/softwareVersion.h"
 #include "db/matExport.h"
 #include "db/rigLogCsv.h"
 #include "db/rigLogTransfer.h"
@@ -24,11 +26,6 @@ namespace {
 
 using nlohmann::json;
 
-constexpr int kOk = 0;
-constexpr int kBadInput = 2;
-constexpr int kDatabaseError = 3;
-constexpr int kRefused = 4;
-
 struct DbOption {
   std::string path;
 };
@@ -36,9 +33,7 @@ struct DbOption {
 // Opens the database, creating its folder on first use. A command that writes checks the file
 // first (a damaged file takes writes without a word from SQLite).
 std::unique_ptr<db::RunDatabase> openDatabase(const std::string& requested, bool writing = false) {
-  const std::string path = requested.empty() ? db::defaultDatabasePath() : requested;
-  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-  if (!parent.empty()) std::filesystem::create_directories(parent);
+  const std::string path = preparedDatabasePath(requested);
   db::DatabaseOptions options;
   options.checkIntegrity = writing;
   auto database = std::make_unique<db::RunDatabase>(path, options);
@@ -49,24 +44,10 @@ std::unique_ptr<db::RunDatabase> openDatabase(const std::string& requested, bool
   return database;
 }
 
-// Runs a command body, mapping exceptions to exit codes with a message naming the command.
+// Runs a command body (a rig-log CSV error is bad input).
 template <typename Body>
 int guarded(const char* command, Body body) {
-  try {
-    return body();
-  } catch (const db::RigLogError& e) {
-    std::cerr << "rigbench-cli " << command << ": " << e.what() << "\n";
-    return kBadInput;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "rigbench-cli " << command << ": " << e.what() << "\n";
-    return kBadInput;
-  } catch (const std::out_of_range& e) {
-    std::cerr << "rigbench-cli " << command << ": " << e.what() << "\n";
-    return kBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "rigbench-cli " << command << ": " << e.what() << "\n";
-    return kDatabaseError;
-  }
+  return guardedCommand<db::RigLogError, kBadInput>(command, body);
 }
 
 // The database's own JSON form of a run (db::runInfoToJson), so scripts see one schema.
@@ -231,6 +212,7 @@ int runImport(const ImportOptions& o) {
     db::RigLogImportOptions options;
     options.tags = o.tags;
     options.softwareVersion = "rigbench-cli import";
+    options.sourceRevision = "imported by " + app::softwareVersion() + " " + app::sourceRevision();
     int status = kOk;
     for (const std::string& file : o.files) {
       try {

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/session/calibrationInUse.h"
 #include "app/session/calibrationProcedures.h"
 #include "core/params/parameterFile.h"
 #include "db/runDatabase.h"
@@ -24,17 +25,6 @@ using nlohmann::json;
 
 std::string parameterFileOf(const WizardRig& rig) {
   return rig.parameterFile.empty() ? defaultParameterFilePath() : rig.parameterFile;
-}
-
-// The geometry of a stored kinematic calibration: its parameters over `g`.
-JointGeometry geometryOf(const db::Calibration& c, JointGeometry g) {
-  KinematicParameterVector p = toParameterVector(g);
-  for (int j = 0; j < kKinematicParameterCount; ++j) {
-    const db::CalibratedParameter* q =
-        c.find(kinematicParameterName(static_cast<KinematicParameter>(j)));
-    if (q != nullptr) p(j) = q->value;
-  }
-  return toJointGeometry(p);
 }
 
 hw::Experiment baseExperiment(const WizardRig& rig, const sim::JointSimulatorConfig& model,
@@ -130,7 +120,7 @@ KinematicWizardStart prepareKinematicWizard(const WizardRig& rig,
     start.inUseId = store.inUse(rig.resolvedRigName());
     if (start.inUseId) {
       const db::Calibration c = store.get(*start.inUseId);
-      start.inUse = geometryOf(c, model.geometry);
+      start.inUse = calibratedGeometry(c, model.geometry);
       start.inUseName = "calibration " + std::to_string(c.id) + " '" + c.name + "'";
     }
   }
