@@ -54,8 +54,17 @@ RigLogImportResult importRigLog(RunDatabase& db, const RigLog& log,
   spec.sampleRateHz = rate;
   spec.configJson = config.dump();
   spec.backend = options.backend;
-  spec.softwareVersion = options.softwareVersion;
   spec.tags = options.tags;
+  // Provenance: what the file says it was written by, else who imported it (never empty: an
+  // empty revision would look like a run of unknown origin recorded here).
+  spec.softwareVersion = options.softwareVersion;
+  if (auto it = log.metadata.find("software_version"); it != log.metadata.end()) {
+    spec.softwareVersion = textOf(it->second);
+  }
+  spec.sourceRevision = options.sourceRevision.empty() ? "imported" : options.sourceRevision;
+  if (auto it = log.metadata.find("source_revision"); it != log.metadata.end()) {
+    spec.sourceRevision = textOf(it->second);
+  }
   if (auto it = log.metadata.find("controller"); it != log.metadata.end()) {
     spec.controller = textOf(it->second);
   }

@@ -23,8 +23,12 @@ namespace rigbench::db {
 /// Settings of an import.
 struct RigLogImportOptions {
   std::string backend = "import";  ///< RunSpec::backend of the new run
-  std::string softwareVersion;     ///< RunSpec::softwareVersion of the new run
-  std::vector<std::string> tags;   ///< tags of the new run
+  /// RunSpec::softwareVersion of the new run, unless the file's `software_version` says one.
+  std::string softwareVersion;
+  /// RunSpec::sourceRevision of the new run, unless the file's `source_revision` says one: who
+  /// imported it (e.g. "imported by rigbench 0.1.0 d239e4b"); empty: "imported".
+  std::string sourceRevision;
+  std::vector<std::string> tags;  ///< tags of the new run
 };
 
 /// What an import did.

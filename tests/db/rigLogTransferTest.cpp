@@ -325,3 +325,40 @@ TEST(RigLogTransfer, AnUnknownOrRecordingStatusIsRefusedNamingTheKeyAndChangesNo
 
 }  // namespace
 }  // namespace rigbench::db
+
+namespace rigbench::db {
+namespace {
+
+std::string writeLog(const test::TempDir& dir, const char* name, const std::string& extra) {
+  const std::string path = dir.file(name);
+  std::ofstream(path) << "# format: rig-log-csv/1\n# sample_rate_hz: 1000\n"
+                      << extra << "t,f1_cmd,f2_cmd,lvdt1,lvdt2,fs1,fs2\n0,0,0,0,0,0,0\n"
+                      << "0.001,1,2,0.001,0.002,3,4\n";
+  return path;
+}
+
+TEST(RigLogTransfer, AnImportedRunStoresTheFilesSoftwareAndRevisionOrWhoImportedIt) {
+  test::TempDir dir;
+  RunDatabase db(dir.file("runs.db"));
+  RigLogImportOptions options;
+  options.softwareVersion = "rigbench-cli import";
+  options.sourceRevision = "imported by rigbench 0.1.0 abc1234";
+  // The file names its writer: that is what the run stores.
+  const RunId named = importRigLogFile(db,
+                                       writeLog(dir, "named.csv",
+                                                "# software_version: rig logger 2.3\n"
+                                                "# source_revision: v2.3-7-gdeadbee\n"),
+                                       options)
+                          .run;
+  EXPECT_EQ(db.run(named).spec.softwareVersion, "rig logger 2.3");
+  EXPECT_EQ(db.run(named).spec.sourceRevision, "v2.3-7-gdeadbee");
+  // It names none: the importing program, never an empty revision.
+  const RunId plain = importRigLogFile(db, writeLog(dir, "plain.csv", ""), options).run;
+  EXPECT_EQ(db.run(plain).spec.softwareVersion, "rigbench-cli import");
+  EXPECT_EQ(db.run(plain).spec.sourceRevision, "imported by rigbench 0.1.0 abc1234");
+  const RunId bare = importRigLogFile(db, writeLog(dir, "bare.csv", "")).run;
+  EXPECT_EQ(db.run(bare).spec.sourceRevision, "imported");
+}
+
+}  // namespace
+}  // namespace rigbench::db
