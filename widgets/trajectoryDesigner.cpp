@@ -32,7 +32,6 @@
 
 #include "core/allocation/forceAllocation.h"
 #include "core/kinematics/jointKinematics.h"
-#include "core/params/parameterFile.h"
 #include "widgets/plotStyle.h"
 #include "widgets/viaPointModel.h"
 
@@ -257,24 +256,16 @@ TrajectoryDesigner::TrajectoryDesigner(QWidget* parent)
     : QWidget(parent), ui_(std::make_unique<Ui>()) {
   model_ = new ViaPointModel(this);
   undo_ = new QUndoStack(this);
-  const std::string path = defaultParameterFilePath();
-  try {
-    const ParameterFile file = ParameterFile::load(path);
-    geometry_ = loadGeometry(file);
-    limits_ = loadActuatorLimits(file);
-    inertia_ = file.number("joint.inertia", inertia_);
-  } catch (const std::exception& e) {
-    // No silent fallback: a move checked against limits made up here could be armed on a rig
-    // whose limits are others. Every move is refused, with this reason, until setRig().
-    rigError_ = "no rig to check the move against: the parameter file " + path +
-                " cannot be used (" + e.what() + ")";
-    limits_.maxVelocity = 0.035;  // only to draw the limit lines; never to pass a move
-    limits_.maxPushForce = 900.0;
-    limits_.maxPullForce = -700.0;
-    const Eigen::Vector2d rho = inverseKinematics(geometry_, 0.3);
-    limits_.minLength = rho.array() - 0.0365;
-    limits_.maxLength = rho.array() + 0.0365;
-  }
+  // No rig until setRig(): widgets never read files (the application parses the rig once and
+  // hands the same value to the designer, the simulator and the controller). No silent fallback:
+  // every move is refused until then; these limits only draw the limit lines.
+  rigError_ = "no rig to check the move against: none was given";
+  limits_.maxVelocity = 0.035;
+  limits_.maxPushForce = 900.0;
+  limits_.maxPullForce = -700.0;
+  const Eigen::Vector2d rho = inverseKinematics(geometry_, 0.3);
+  limits_.minLength = rho.array() - 0.0365;
+  limits_.maxLength = rho.array() + 0.0365;
 
   auto* top = new QHBoxLayout(this);
   auto* left = new QVBoxLayout;
@@ -459,6 +450,11 @@ void TrajectoryDesigner::setRig(const JointGeometry& geometry, const ActuatorLim
   ui_->plots[3].limits[1]->setYValue(-100.0 * limits.maxVelocity);
   ui_->plots[4].limits[0]->setYValue(limits.maxPushForce);
   ui_->plots[4].limits[1]->setYValue(limits.maxPullForce);
+  recompute();
+}
+
+void TrajectoryDesigner::setRigUnavailable(const std::string& reason) {
+  rigError_ = "no rig to check the move against: " + reason;
   recompute();
 }
 

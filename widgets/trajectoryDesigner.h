@@ -55,16 +55,20 @@ class TrajectoryDesigner : public QWidget {
 
   /// The rig the move is checked against: geometry, actuator limits and the joint inertia
   /// [kg m^2]. @throws std::invalid_argument for invalid geometry or limits or inertia <= 0.
+  /// The only way the designer learns the rig: it reads no file (the application parses the rig
+  /// once and hands it here).
   void setRig(const JointGeometry& geometry, const ActuatorLimits& limits, double inertia);
+  /// No rig can be given (e.g. the parameter file cannot be used): every move is refused,
+  /// the status saying "no rig to check the move against: <reason>".
+  void setRigUnavailable(const std::string& reason);
 
   /// Shows `spec` as an undoable edit.
   void setSpec(const hw::TrajectorySpec& spec);
   const hw::TrajectorySpec& spec() const { return spec_; }
 
   /// True when the move can be built and passes checkFeasibility against a known rig; only then
-  /// may it be run. Without a rig (the parameter file, RIGBENCH_PARAMETERS or resources/rig.toml,
-  /// cannot be used and setRig() was not called) every move is refused, the status naming the
-  /// file and the reason: limits are never made up.
+  /// may it be run. Without a rig (setRig() not called, or setRigUnavailable()) every move is
+  /// refused, the status saying why: limits are never made up.
   bool feasible() const { return feasible_; }
   /// The feasibility report of the shown move (reason also holds a construction error).
   const FeasibilityReport& report() const { return report_; }
@@ -129,8 +133,8 @@ class TrajectoryDesigner : public QWidget {
   JointGeometry geometry_ = JointGeometry::thesisTable31();
   ActuatorLimits limits_;
   double inertia_ = 0.71;
-  // Why the rig (geometry, limits, inertia) is unknown: the parameter file could not be used and
-  // setRig() was not called. Non-empty: every move is refused with it.
+  // Why the rig (geometry, limits, inertia) is unknown: setRig() was not called (or the rig is
+  // unavailable). Non-empty: every move is refused with it.
   std::string rigError_;
   bool feasible_ = false;
   FeasibilityReport report_;

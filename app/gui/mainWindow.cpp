@@ -45,6 +45,7 @@
 #include "app/session/softwareVersion.h"
 #include "app/session/tripText.h"
 #include "core/control/jointControlLaw.h"
+#include "core/params/parameterFile.h"
 #include "db/runDatabase.h"
 #include "db/runRecorder.h"
 #include "hw/controlLoop.h"
@@ -65,6 +66,20 @@
 namespace rigbench::app {
 
 namespace {
+
+// The rig the trajectory designer checks moves against, parsed here (widgets never read files)
+// from the parameter file the simulated backend reads: RIGBENCH_PARAMETERS, else
+// resources/rig.toml. A file that cannot be used is said, and every move is refused.
+void giveTheDesignerItsRig(widgets::TrajectoryDesigner& designer) {
+  const std::string path = defaultParameterFilePath();
+  try {
+    const ParameterFile file = ParameterFile::load(path);
+    designer.setRig(loadGeometry(file), loadActuatorLimits(file),
+                    file.number("joint.inertia", 0.71));
+  } catch (const std::exception& e) {
+    designer.setRigUnavailable("the parameter file " + path + " cannot be used (" + e.what() + ")");
+  }
+}
 
 QString q(const std::string& s) { return QString::fromStdString(s); }
 
@@ -99,7 +114,8 @@ std::string formatNumber(double v, int precision) {
 struct MainWindow::Run {
   std::unique_ptr<RigInterface> rig;
   std::unique_ptr<RunSession> session;
-  hw::Telemetry::Ring* ring = nullptr;  // the GUI's: plot, readouts, live jitter
+  hw::Telemetry::Ring* ring = nullptr;      // the GUI's: plot, readouts, live jitter
+  hw::Telemetry::Ring* liveRing = nullptr;  // the live plot's
   const hw::Experiment& experiment() const { return session->experiment(); }
   // Gain changes while running (the session's retune channel): what each change is (by id), and
   // the newest panel configuration not yet handed off (all slots were in flight).
@@ -235,6 +251,7 @@ MainWindow::~MainWindow() {
 void MainWindow::buildDocks() {
   controller_ = new widgets::ControllerPanel;
   trajectory_ = new widgets::TrajectoryDesigner;
+  giveTheDesignerItsRig(*trajectory_);
   bode_ = new widgets::BodeView;
   nyquist_ = new widgets::NyquistView;
   const auto dock = [this](QWidget* w, const QString& title, const QString& name,
@@ -690,11 +707,12 @@ bool MainWindow::arm() {
     if (!rigAddress_.isEmpty()) where.rigAddress = rigAddress_.toStdString();
     where.daqMapFile = daqMapFile_.toStdString();
     run->rig = makeBackend(experiment.backend, where);
-    hw::Telemetry::Ring* gui = nullptr;
-    hw::Telemetry::Ring* live = nullptr;
-    options.addConsumers = [&gui, &live](hw::Telemetry& telemetry) {
-      gui = &telemetry.addConsumer("gui", 1 << 16);
-      live = &telemetry.addConsumer("live plot", 1 << 15);
+    // The session keeps this callback (and calls it at each of its arms): it captures the Run
+    // that owns the session, never this function's locals, which are gone once arm() returns.
+    Run* armed = run.get();
+    options.addConsumers = [armed](hw::Telemetry& telemetry) {
+      armed->ring = &telemetry.addConsumer("gui", 1 << 16);
+      armed->liveRing = &telemetry.addConsumer("live plot", 1 << 15);
     };
     run->session = std::make_unique<RunSession>(experiment, *run->rig, options);
     if (!run->session->arm(!rearming_)) {
@@ -709,10 +727,9 @@ bool MainWindow::arm() {
       updateButtons();
       return false;
     }
-    run->ring = gui;
     run_ = std::move(run);
     livePlot_->setSampleRateHz(run_->experiment().loop.rateHz);
-    livePlot_->attachRing(live);
+    livePlot_->attachRing(run_->liveRing);
   } catch (const std::exception& e) {
     // Bad input or a backend that cannot be built (no card, a bad address): refused, and recorded
     // as a refused run when the experiment was valid.

@@ -929,3 +929,72 @@ TEST(MainWindow, AnUnstableOrTooFastRetuneWhileRunningIsRefusedWithTheReasonBesi
 }
 
 }  // namespace rigbench::app
+
+namespace rigbench::app {
+namespace {
+
+// The session keeps the window's consumer callback beyond arm(): it must reach the run's own
+// rings, not arm()'s locals, through a disarm, a re-arm by a design change and a new arm.
+TEST(MainWindow, ArmingDisarmingAndReArmingFeedsTheLivePlotFromTheRunThatRuns) {
+  application();
+  Fixture f;
+  MainWindow w(f.options());
+  w.show();
+  w.setRunDuration(2.5);
+  ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
+  w.abort();  // disarms the run that never started
+  EXPECT_FALSE(w.start());
+  ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
+  widgets::ControllerDesignParameters p = w.controllerPanel()->parameters();
+  p.pdZeta = 0.8;
+  w.controllerPanel()->setParameters(p);  // re-arms: a new session, the old one released
+  ASSERT_TRUE(w.statusMessage().startsWith(QStringLiteral("Re-armed")))
+      << w.statusMessage().toStdString();
+  ASSERT_TRUE(w.start()) << w.statusMessage().toStdString();
+  ASSERT_TRUE(waitForEnd(w, 30000));
+  ASSERT_TRUE(w.lastResult().has_value());
+  EXPECT_EQ(w.lastResult()->outcome, hw::RunOutcome::Completed) << w.statusMessage().toStdString();
+  // Every tick reached the GUI's ring (plotted) and the live plot's (collected or dropped).
+  EXPECT_EQ(w.plottedSamples(), w.lastResult()->ticks);
+  EXPECT_EQ(w.livePlot()->collectedSamples() + w.livePlot()->drops(), w.lastResult()->ticks);
+}
+
+}  // namespace
+}  // namespace rigbench::app
+
+namespace rigbench::app {
+namespace {
+
+// The designer reads no file: the window parses the rig once and gives it to the designer (its
+// standard move passes); a parameter file that cannot be used is named in the designer's refusal
+// and Arm is refused with it.
+TEST(MainWindow, GivesTheDesignerTheRigItParsedAndNamesAFileThatCannotBeUsed) {
+  application();
+  {
+    Fixture f;
+    MainWindow w(f.options());
+    EXPECT_TRUE(w.trajectoryDesigner()->feasible())
+        << w.trajectoryDesigner()->statusText().toStdString();
+  }
+  Fixture f;
+  const QString missing = f.dir.filePath(QStringLiteral("no-such-rig.toml"));
+  const QByteArray before = qgetenv("RIGBENCH_PARAMETERS");
+  const bool had = qEnvironmentVariableIsSet("RIGBENCH_PARAMETERS");
+  qputenv("RIGBENCH_PARAMETERS", missing.toLocal8Bit());
+  {
+    MainWindow w(f.options());
+    EXPECT_FALSE(w.trajectoryDesigner()->feasible());
+    EXPECT_TRUE(w.trajectoryDesigner()->statusText().contains(missing))
+        << w.trajectoryDesigner()->statusText().toStdString();
+    EXPECT_FALSE(w.arm());
+    EXPECT_TRUE(w.statusMessage().contains(missing)) << w.statusMessage().toStdString();
+  }
+  if (had) {
+    qputenv("RIGBENCH_PARAMETERS", before);
+  } else {
+    qunsetenv("RIGBENCH_PARAMETERS");
+  }
+}
+
+}  // namespace
+}  // namespace rigbench::app

@@ -32,6 +32,16 @@ hw::TrajectorySpec viaPoints(std::vector<double> times, std::vector<double> posi
   return s;
 }
 
+// A designer given the rig of resources/rig.toml, as the workbench gives it (the designer reads
+// no file).
+struct RiggedDesigner : TrajectoryDesigner {
+  RiggedDesigner() {
+    const ParameterFile file =
+        ParameterFile::load(std::string(RIGBENCH_RESOURCE_DIR) + "/rig.toml");
+    setRig(loadGeometry(file), loadActuatorLimits(file), file.number("joint.inertia", 0.71));
+  }
+};
+
 TEST(ViaPointModel, PassesTheItemModelTesterThroughEditsInsertsAndRemovals) {
   test::application();
   ViaPointModel model;
@@ -53,7 +63,7 @@ TEST(ViaPointModel, PassesTheItemModelTesterThroughEditsInsertsAndRemovals) {
 
 TEST(TrajectoryDesigner, TheStandardMoveIsFeasibleAndItsPlotsHoldTheMove) {
   test::application();
-  TrajectoryDesigner designer;
+  RiggedDesigner designer;
   designer.setSpec(viaPoints({0.0, 1.0, 1.25, 2.25}, {0.0, 0.5, 0.5, 0.0}, 10.0));
   EXPECT_TRUE(designer.feasible()) << designer.statusText().toStdString();
   // Same samples as core's standard trajectory, and rho' = J gamma' within 2.3 cm/s.
@@ -73,7 +83,7 @@ TEST(TrajectoryDesigner, TheStandardMoveIsFeasibleAndItsPlotsHoldTheMove) {
 
 TEST(TrajectoryDesigner, RefusesAMoveTooFastForTheActuatorsAndSaysWhereAndWhy) {
   test::application();
-  TrajectoryDesigner designer;
+  RiggedDesigner designer;
   // 0 -> 0.5 rad in 0.4 s: about 1.4 rad/s, beyond 3.5 cm/s of actuator travel, while the
   // blend forces (30 rad/s^2) stay within the actuators' force range.
   designer.setSpec(viaPoints({0.0, 0.4, 1.5}, {0.0, 0.5, 0.5}, 30.0));
@@ -88,15 +98,16 @@ TEST(TrajectoryDesigner, RefusesAMoveTooFastForTheActuatorsAndSaysWhereAndWhy) {
       QString::fromStdString(test::screenshotPath("trajectoryDesigner_refused.png")));
 }
 
-// Before, a parameter file that could not be read was replaced by limits written into the
-// designer, and the standard move passed against them (and so could be armed).
-TEST(TrajectoryDesigner, WithoutAReadableRigFileEveryMoveIsRefusedNamingTheFileUntilARigIsGiven) {
+// Before, the designer read the parameter file itself (a third parse, a second default-path
+// rule), and a file it could not read was replaced by limits written into it. Now it reads no
+// file: without a rig given, every move is refused, even where RIGBENCH_PARAMETERS names a good
+// file, until the application gives one (or says why there is none).
+TEST(TrajectoryDesigner, ReadsNoFileAndRefusesEveryMoveUntilARigIsGiven) {
   test::application();
-  QTemporaryDir dir;
-  const QString missing = dir.filePath(QStringLiteral("no-such-rig.toml"));
   const QByteArray before = qgetenv("RIGBENCH_PARAMETERS");
   const bool had = qEnvironmentVariableIsSet("RIGBENCH_PARAMETERS");
-  qputenv("RIGBENCH_PARAMETERS", missing.toLocal8Bit());
+  const std::string rigFile = std::string(RIGBENCH_RESOURCE_DIR) + "/rig.toml";
+  qputenv("RIGBENCH_PARAMETERS", QByteArray::fromStdString(rigFile));
   TrajectoryDesigner designer;
   if (had) {
     qputenv("RIGBENCH_PARAMETERS", before);
@@ -104,18 +115,22 @@ TEST(TrajectoryDesigner, WithoutAReadableRigFileEveryMoveIsRefusedNamingTheFileU
     qunsetenv("RIGBENCH_PARAMETERS");
   }
   EXPECT_FALSE(designer.feasible());  // the standard move, feasible on the rig of rig.toml
-  EXPECT_TRUE(designer.statusText().startsWith(QStringLiteral("Refused: no rig to check")))
+  EXPECT_EQ(designer.statusText(),
+            QStringLiteral("Refused: no rig to check the move against: none was given"))
       << designer.statusText().toStdString();
-  EXPECT_TRUE(designer.statusText().contains(missing)) << designer.statusText().toStdString();
+  designer.setRigUnavailable("the parameter file /x/rig.toml cannot be used (no such file)");
+  EXPECT_FALSE(designer.feasible());
+  EXPECT_TRUE(designer.statusText().contains(QStringLiteral("/x/rig.toml cannot be used")))
+      << designer.statusText().toStdString();
   // The rig given explicitly (here the one of rig.toml): the move is checked and passes.
-  const ParameterFile file = ParameterFile::load(std::string(RIGBENCH_RESOURCE_DIR) + "/rig.toml");
+  const ParameterFile file = ParameterFile::load(rigFile);
   designer.setRig(loadGeometry(file), loadActuatorLimits(file), file.number("joint.inertia", 0.71));
   EXPECT_TRUE(designer.feasible()) << designer.statusText().toStdString();
 }
 
 TEST(TrajectoryDesigner, AMoveThatCannotBeBuiltIsRefusedWithTheCoreMessage) {
   test::application();
-  TrajectoryDesigner designer;
+  RiggedDesigner designer;
   designer.setSpec(viaPoints({0.0, 0.0}, {0.0, 0.1}, 10.0));  // times do not increase
   EXPECT_FALSE(designer.feasible());
   EXPECT_NE(designer.report().reason.find("TrajectorySpec(via_points)"), std::string::npos)
@@ -124,7 +139,7 @@ TEST(TrajectoryDesigner, AMoveThatCannotBeBuiltIsRefusedWithTheCoreMessage) {
 
 TEST(TrajectoryDesigner, EditsInTheTableAreUndoneAndRedone) {
   test::application();
-  TrajectoryDesigner designer;
+  RiggedDesigner designer;
   designer.setSpec(viaPoints({0.0, 1.0, 1.25, 2.25}, {0.0, 0.5, 0.5, 0.0}, 10.0));
   ViaPointModel* model = designer.viaPointModel();
   const int before = designer.undoStack()->count();
@@ -155,7 +170,7 @@ std::pair<double, double> pixelWorth(const QwtPlot& plot) {
 
 // A designer shown on screen (offscreen platform) so that its plots have their layout.
 struct ShownDesigner {
-  TrajectoryDesigner designer;
+  RiggedDesigner designer;
   QwtPlot* gamma = nullptr;
   explicit ShownDesigner(const hw::TrajectorySpec& spec) {
     designer.setSpec(spec);
@@ -186,7 +201,7 @@ struct ShownDesigner {
 
 TEST(TrajectoryDesigner, DraggingAViaPointUpdatesTableAndCurvesLiveAndIsOneUndoStep) {
   test::application();
-  TrajectoryDesigner designer;
+  RiggedDesigner designer;
   const hw::TrajectorySpec start = viaPoints({0.0, 1.0, 1.25, 2.25}, {0.0, 0.5, 0.5, 0.0}, 10.0);
   designer.setSpec(start);
   ViaPointModel* model = designer.viaPointModel();
@@ -240,7 +255,7 @@ TEST(TrajectoryDesigner, DraggingAViaPointUpdatesTableAndCurvesLiveAndIsOneUndoS
 
 TEST(TrajectoryDesigner, DraggedTimesStayBetweenTheNeighboursAndBadDragsAreRefused) {
   test::application();
-  TrajectoryDesigner designer;
+  RiggedDesigner designer;
   designer.setSpec(viaPoints({0.0, 1.0, 1.25, 2.25}, {0.0, 0.5, 0.5, 0.0}, 10.0));
   const double gap = TrajectoryDesigner::kMinViaPointGap;
   ASSERT_TRUE(designer.dragViaPoint(1, 5.0, 0.5));
@@ -336,8 +351,8 @@ TEST(TrajectoryDesigner, SavedMovesLoadBackUnchangedForEveryKind) {
   test::application();
   QTemporaryDir dir;
   ASSERT_TRUE(dir.isValid());
-  TrajectoryDesigner a;
-  TrajectoryDesigner b;
+  RiggedDesigner a;
+  RiggedDesigner b;
   hw::TrajectorySpec chirp;
   chirp.kind = hw::TrajectoryKind::Chirp;
   chirp.offset = 0.3;
@@ -378,7 +393,7 @@ TEST(TrajectoryDesigner, BadFilesAreRejectedNamingTheProblem) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("trajectory.to"), std::string::npos) << e.what();
   }
-  TrajectoryDesigner designer;
+  RiggedDesigner designer;
   EXPECT_THROW(designer.loadFromFile(QStringLiteral("/nonexistent/move.json")), std::runtime_error);
 }
 
