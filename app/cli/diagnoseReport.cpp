@@ -8,6 +8,7 @@
 #include <map>
 
 #include "app/cli/textFormat.h"
+#include "core/diagnosis/heldOutShrink.h"
 #include "sim/diagnosis/augmentedParameters.h"
 #include "widgets/figureRenderer.h"
 
@@ -96,6 +97,22 @@ std::string stem(const std::string& name) {
 
 }  // namespace
 
+diagnosis::HeldOutShrink heldOutShrinkOf(const diagnosis::DiagnosisResult& result,
+                                         const std::vector<RunLocalisation>& localisation) {
+  std::vector<diagnosis::ChannelNrmsePair> pairs;
+  for (std::size_t i = 0; i < result.replays.size(); ++i) {
+    const diagnosis::RunReplays& r = result.replays[i];
+    if (!r.heldOut && result.heldOutMode == "given") continue;
+    const bool located = i < localisation.size() && localisation[i].ok;
+    for (const auto& s : result.scores) {
+      if (s.run != r.run->name || s.heldOut != r.heldOut) continue;
+      const auto* b = located ? localisation[i].before.channel(s.channel) : nullptr;
+      pairs.push_back({s.nrmseBefore, s.nrmseAfter, b != nullptr && b->significant});
+    }
+  }
+  return diagnosis::heldOutShrink(pairs);
+}
+
 std::vector<RunLocalisation> localiseRuns(const diagnosis::DiagnosisResult& result,
                                           double windowSeconds) {
   std::vector<RunLocalisation> out(result.replays.size());
@@ -140,11 +157,20 @@ json diagnosisJson(const diagnosis::DiagnosisResult& result,
   for (const auto& r : result.replays) {
     if (r.heldOut || result.heldOutMode != "given") heldRuns.push_back(r.run->name);
   }
-  j["heldOut"] = {{"mode", result.heldOutMode},
-                  {"runs", heldRuns},
-                  {"nrmseBefore", number(result.heldOutNrmseBefore)},
-                  {"nrmseAfter", number(result.heldOutNrmseAfter)},
-                  {"shrink", number(result.heldOutShrink)}};
+  const diagnosis::HeldOutShrink shrink = heldOutShrinkOf(result, localisation);
+  j["heldOut"] = {
+      {"mode", result.heldOutMode},
+      {"runs", heldRuns},
+      {"nrmseBefore", number(result.heldOutNrmseBefore)},
+      {"nrmseAfter", number(result.heldOutNrmseAfter)},
+      {"shrinkAllChannels", number(result.heldOutShrink)},
+      {"comparedChannels", shrink.compared},
+      {"localisedChannels", shrink.localised},
+      {"nrmseBeforeLocalised", number(shrink.nrmseBeforeLocalised)},
+      {"nrmseAfterLocalised", number(shrink.nrmseAfterLocalised)},
+      {"shrinkLocalised", number(shrink.shrinkLocalised)},
+      {"shrink", number(shrink.shrinkIsLocalised ? shrink.shrinkLocalised : result.heldOutShrink)},
+      {"shrinkBasis", shrink.shrinkIsLocalised ? "localised" : "all channels"}};
   j["residualEnergy"] = {{"nominalDiagnosis", number(result.nominalFitEnergy)},
                          {"nominalHeldOut", number(result.nominalHeldOutEnergy)},
                          {"unit", "mean square residual over the floor^2 (1 = at the floor)"}};
@@ -313,13 +339,18 @@ void writeDiagnosisReport(const diagnosis::DiagnosisResult& result,
     }
     md << "\n";
   }
+  const diagnosis::HeldOutShrink heldShrink = heldOutShrinkOf(result, localisation);
   md << "Held out: " << result.heldOutMode
      << (result.heldOutMode == "given" ? ""
                                        : " (no held-out runs were given: each run was "
                                          "predicted by a fit made without it)")
-     << ". Mean NRMSE over the held-out runs and channels "
-     << formatNumber(result.heldOutNrmseBefore, 3) << " (nominal) -> "
-     << formatNumber(result.heldOutNrmseAfter, 3) << " (augmented): shrink "
+     << ". Mean NRMSE over the " << heldShrink.localised << " held-out channels where the gap was "
+     << "localised (of " << heldShrink.compared << ") "
+     << formatNumber(heldShrink.nrmseBeforeLocalised, 3) << " (nominal) -> "
+     << formatNumber(heldShrink.nrmseAfterLocalised, 3) << " (augmented): shrink "
+     << formatNumber(100.0 * heldShrink.shrinkLocalised, 3) << " %; over every channel "
+     << formatNumber(result.heldOutNrmseBefore, 3) << " -> "
+     << formatNumber(result.heldOutNrmseAfter, 3) << ": shrink "
      << formatNumber(100.0 * result.heldOutShrink, 3)
      << " %. Residual energy over the floor (1 = at the floor): nominal "
      << formatNumber(result.nominalFitEnergy, 3) << " on the diagnosis runs, "

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/diagnosis/heldOutShrink.h"
 #include "core/diagnosis/localisation.h"
 #include "sim/diagnosis/diagnosisEngine.h"
 #include "sim/diagnosis/nominalParameterFile.h"
@@ -28,6 +29,12 @@ struct RunLocalisation {
 /// Localises every run of `result` (same order as result.replays).
 std::vector<RunLocalisation> localiseRuns(const diagnosis::DiagnosisResult& result,
                                           double windowSeconds);
+
+/// The held-out NRMSE shrink (core/diagnosis/heldOutShrink.h) over the held-out runs (every run
+/// of a leave-one-run-out diagnosis): localised = the channel's nominal residual is significant
+/// in the free replay's localisation (`before`) of that run. Never throws.
+diagnosis::HeldOutShrink heldOutShrinkOf(const diagnosis::DiagnosisResult& result,
+                                         const std::vector<RunLocalisation>& localisation);
 
 /// Inputs named in the report.
 struct DiagnoseContext {

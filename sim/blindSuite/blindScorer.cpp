@@ -64,9 +64,11 @@ std::string readVerdict(const json& d, BlindScenarioScore* s) {
     s->nrmseBefore = numberAt(*h, "nrmseBefore");
     s->nrmseAfter = numberAt(*h, "nrmseAfter");
     s->shrink = numberAt(*h, "shrink");
-    if (!s->shrink && s->nrmseBefore && s->nrmseAfter && *s->nrmseBefore > 0.0) {
-      s->shrink = 1.0 - *s->nrmseAfter / *s->nrmseBefore;
+    s->shrinkAllChannels = numberAt(*h, "shrinkAllChannels");
+    if (!s->shrinkAllChannels && s->nrmseBefore && s->nrmseAfter && *s->nrmseBefore > 0.0) {
+      s->shrinkAllChannels = 1.0 - *s->nrmseAfter / *s->nrmseBefore;
     }
+    if (!s->shrink) s->shrink = s->shrinkAllChannels;
   }
   return "";
 }
@@ -215,6 +217,7 @@ BlindSuiteScore aggregateBlindScores(std::vector<BlindScenarioScore> scenarios,
   r.targets = targets;
   std::vector<double> shrink;
   std::vector<double> shrinkAll;
+  std::vector<double> shrinkAllChannels;
   std::vector<double> parameter;
   std::vector<double> seconds;
   for (const BlindScenarioScore& s : scenarios) {
@@ -239,12 +242,16 @@ BlindSuiteScore aggregateBlindScores(std::vector<BlindScenarioScore> scenarios,
         shrinkAll.push_back(*s.shrink);
         if (s.magnitude != "small") shrink.push_back(*s.shrink);
       }
+      if (s.truthEffect != "lvdt_noise" && s.shrinkAllChannels && s.magnitude != "small") {
+        shrinkAllChannels.push_back(*s.shrinkAllChannels);
+      }
       if (s.parameterError) parameter.push_back(*s.parameterError);
     }
   }
   r.medianShrink = median(shrink);
   r.shrinkCount = static_cast<int>(shrink.size());
   r.medianShrinkAllEffects = median(shrinkAll);
+  r.medianShrinkAllChannels = median(shrinkAllChannels);
   r.medianParameterError = median(parameter);
   r.parameterErrorCount = static_cast<int>(parameter.size());
   if (!seconds.empty()) {
@@ -284,7 +291,7 @@ const char* mark(bool met) { return met ? "met" : "NOT met"; }
 std::string formatBlindSuiteScore(const BlindSuiteScore& r) {
   std::ostringstream o;
   o << "scenario  truth                         magnitude  mechanism    verdict                  "
-       "ok  shrink  par.err  detect  time\n";
+       "ok  shrink  sh.all  par.err  detect  time\n";
   for (const BlindScenarioScore& s : r.scenarios) {
     std::string truth = s.truthKind == "none" ? "none" : s.truthEffect;
     if (s.truthKind == "out_of_catalogue") truth += " (outside)";
@@ -294,11 +301,12 @@ std::string formatBlindSuiteScore(const BlindSuiteScore& r) {
     }
     char line[320];
     std::snprintf(
-        line, sizeof line, "%-9s %-29s %-10s %-12s %-24s %-3s %7s %8s %7s %6s\n", s.id.c_str(),
+        line, sizeof line, "%-9s %-29s %-10s %-12s %-24s %-3s %7s %7s %8s %7s %6s\n", s.id.c_str(),
         truth.c_str(), s.magnitude.empty() ? "-" : s.magnitude.c_str(),
         s.mechanism.empty() ? "-" : s.mechanism.c_str(), verdict.c_str(), s.correct ? "yes" : "no",
-        optionalNumber(s.shrink, 2).c_str(), optionalNumber(s.parameterError, 2).c_str(),
-        optionalNumber(s.detectability, 1).c_str(), optionalNumber(s.seconds, 1, "s").c_str());
+        optionalNumber(s.shrink, 2).c_str(), optionalNumber(s.shrinkAllChannels, 2).c_str(),
+        optionalNumber(s.parameterError, 2).c_str(), optionalNumber(s.detectability, 1).c_str(),
+        optionalNumber(s.seconds, 1, "s").c_str());
     o << line;
     if (!s.problem.empty()) o << "          problem: " << s.problem << "\n";
   }
@@ -314,11 +322,14 @@ std::string formatBlindSuiteScore(const BlindSuiteScore& r) {
   o << "unexplained, out-of-catalogue effects:   " << percent(r.unexplained)
     << "  target >= " << 100.0 * r.targets.unexplained << " %: " << mark(r.unexplainedMet())
     << "\n";
-  o << "median held-out NRMSE shrink (medium/large, " << r.shrinkCount
+  o << "median held-out NRMSE shrink, localised channels (medium/large, " << r.shrinkCount
     << " scenarios): " << optionalPercent(r.medianShrink)
     << "  target >= " << 100.0 * r.targets.shrink << " %: " << mark(r.shrinkMet()) << "\n";
-  o << "median held-out NRMSE shrink, every magnitude: "
+  o << "median held-out NRMSE shrink, localised channels, every magnitude: "
     << optionalPercent(r.medianShrinkAllEffects) << "\n";
+  o << "median held-out NRMSE shrink, every channel (medium/large): "
+    << optionalPercent(r.medianShrinkAllChannels) << "  (no target: channels the effect "
+    << "never touched dilute it)\n";
   o << "lvdt_noise named with its level within 30 %: " << percent(r.noiseLevel) << "\n";
   o << "median relative parameter error (" << r.parameterErrorCount
     << " correct attributions): " << optionalPercent(r.medianParameterError) << "\n";
@@ -352,6 +363,7 @@ json toJson(const BlindSuiteScore& r) {
          {"confidence", opt(s.confidence)},
          {"correct", s.correct},
          {"shrink", opt(s.shrink)},
+         {"shrinkAllChannels", opt(s.shrinkAllChannels)},
          {"parameterErrors", errors},
          {"missingParameters", s.missingParameters},
          {"parameterError", opt(s.parameterError)},
@@ -368,6 +380,7 @@ json toJson(const BlindSuiteScore& r) {
           {"noiseLevel", rate(r.noiseLevel)},
           {"medianShrink", opt(r.medianShrink)},
           {"medianShrinkAllEffects", opt(r.medianShrinkAllEffects)},
+          {"medianShrinkAllChannels", opt(r.medianShrinkAllChannels)},
           {"medianParameterError", opt(r.medianParameterError)},
           {"medianSeconds", opt(r.medianSeconds)},
           {"meanSeconds", opt(r.meanSeconds)},

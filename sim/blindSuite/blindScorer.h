@@ -30,7 +30,12 @@ struct BlindScenarioScore {
   std::optional<double> confidence;
   bool correct = false;        ///< see scoreBlindScenario()
   bool namedAnEffect = false;  ///< the verdict names an effect (kind effect or pair)
-  std::optional<double> nrmseBefore, nrmseAfter, shrink;  ///< held out
+  std::optional<double> nrmseBefore, nrmseAfter;  ///< held out, mean over every channel
+  /// Held-out NRMSE shrink, the headline: heldOut.shrink, over the channels where the gap was
+  /// localised (docs/diagnosis.md "Quantify"); else 1 - nrmseAfter / nrmseBefore.
+  std::optional<double> shrink;
+  /// heldOut.shrinkAllChannels: over every compared channel (else 1 - nrmseAfter / nrmseBefore).
+  std::optional<double> shrinkAllChannels;
   /// Relative error of each scored parameter the verdict gives (correct attributions only):
   /// |fitted - true| / |true - ideal|, ideal 1 for gains, else 0; arrays per element "key[i]".
   std::vector<std::pair<std::string, double>> parameterErrors;
@@ -84,7 +89,9 @@ struct BlindSuiteScore {
   std::optional<double> medianShrink;
   int shrinkCount = 0;
   std::optional<double> medianShrinkAllEffects;  ///< the same over every magnitude
-  std::optional<double> medianParameterError;    ///< over correct attributions
+  /// The medium/large median of shrinkAllChannels (every channel, not only the localised ones).
+  std::optional<double> medianShrinkAllChannels;
+  std::optional<double> medianParameterError;  ///< over correct attributions
   int parameterErrorCount = 0;
   std::optional<double> medianSeconds, meanSeconds, maxSeconds;
   BlindTargets targets;

@@ -13,6 +13,7 @@
 
 #include <time.h>
 
+#include "core/diagnosis/colouredNoiseLevel.h"
 #include "core/diagnosis/fitMetrics.h"
 #include "core/diagnosis/modelSelection.h"
 #include "sim/diagnosis/boundedSimplex.h"
@@ -134,6 +135,16 @@ double variance(const std::vector<double>& x) {
 double safeNoiseFloor(const std::vector<double>& x) {
   try {
     return noiseFloorSigma(x);
+  } catch (const std::exception&) {
+    return 0.0;
+  }
+}
+
+/// The LVDT noise level: the marginal level of a possibly coloured noise (colouredNoiseLevel.h),
+/// which a white-noise model must reproduce; 0 when it cannot be estimated.
+double safeNoiseLevel(const std::vector<double>& x) {
+  try {
+    return colouredNoiseLevel(x).sigma;
   } catch (const std::exception&) {
     return 0.0;
   }
@@ -321,7 +332,7 @@ Fitted Engine::fitNoise(const CandidateSpec& spec) {
   for (int i = 0; i < 9; ++i) {
     const double mid = 0.5 * (lo + hi);
     const ChannelMap s = simulate(configFor(f.composite, {mid}, d.base), *d.run, n);
-    const double level = 0.5 * (safeNoiseFloor(s.at("lvdt1")) + safeNoiseFloor(s.at("lvdt2")));
+    const double level = 0.5 * (safeNoiseLevel(s.at("lvdt1")) + safeNoiseLevel(s.at("lvdt2")));
     ++f.evaluations;
     (level < target ? lo : hi) = mid;
   }
@@ -522,10 +533,10 @@ DiagnosisResult Engine::run() {
     d.effectiveSamples = std::max(1.0, taus[taus.size() / 2]);
     d.fitEffectiveSamples = d.effectiveSamples * static_cast<double>(d.fitSamples - d.skip) /
                             static_cast<double>(d.run->size() - d.skip);
-    d.lvdtNoiseMeasured = 0.5 * (safeNoiseFloor(d.run->measured.at("lvdt1")) +
-                                 safeNoiseFloor(d.run->measured.at("lvdt2")));
+    d.lvdtNoiseMeasured = 0.5 * (safeNoiseLevel(d.run->measured.at("lvdt1")) +
+                                 safeNoiseLevel(d.run->measured.at("lvdt2")));
     d.lvdtNoiseSimulated =
-        0.5 * (safeNoiseFloor(d.nominal.at("lvdt1")) + safeNoiseFloor(d.nominal.at("lvdt2")));
+        0.5 * (safeNoiseLevel(d.nominal.at("lvdt1")) + safeNoiseLevel(d.nominal.at("lvdt2")));
   });
   result.channels = runs_.front().channels;
   nEffFit_ = 0.0;

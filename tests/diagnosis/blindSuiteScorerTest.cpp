@@ -216,6 +216,39 @@ TEST(BlindSuiteScorer, TheSuiteFiguresAndTargetsComeOutOfKnownCounts) {
   EXPECT_EQ(toJson(r)["top1MediumLarge"]["hits"], 9);
 }
 
+/// The headline shrink is the diagnosis's heldOut.shrink (over the localised channels); the
+/// all-channel figure is kept beside it and never replaces the headline.
+TEST(BlindSuiteScorer, TheHeadlineShrinkIsTheLocalisedOneWithTheAllChannelMedianBesideIt) {
+  std::vector<BlindScenarioScore> all;
+  const double localised[] = {0.7, 0.6, 0.8};
+  const double everyChannel[] = {0.4, 0.3, 0.5};
+  for (int i = 0; i < 3; ++i) {
+    const json truth = truthOf("e" + std::to_string(i), "effect", "transport_delay", "large",
+                               {{"transport_delay.delay", 0.004}}, {"transport_delay.delay"});
+    json d = diagnosisOf("effect", {"transport_delay"}, {{"transport_delay.delay", 0.004}}, 0.5,
+                         0.5 * (1.0 - everyChannel[i]));
+    d["heldOut"]["shrinkAllChannels"] = everyChannel[i];
+    d["heldOut"]["shrink"] = localised[i];
+    all.push_back(scoreBlindScenario(truth, &d));
+  }
+  // An older diagnosis.json without shrinkAllChannels: 1 - after / before (0.5 -> 0.4).
+  const json truth = truthOf("old", "effect", "transport_delay", "medium",
+                             {{"transport_delay.delay", 0.004}}, {"transport_delay.delay"});
+  json d = diagnosisOf("effect", {"transport_delay"}, {{"transport_delay.delay", 0.004}}, 0.5, 0.4);
+  d["heldOut"]["shrink"] = 0.9;
+  const BlindScenarioScore old = scoreBlindScenario(truth, &d);
+  EXPECT_NEAR(*old.shrinkAllChannels, 0.2, 1e-12);
+  EXPECT_NEAR(*old.shrink, 0.9, 1e-12);
+  all.push_back(old);
+  const BlindSuiteScore r = aggregateBlindScores(all);
+  EXPECT_EQ(r.shrinkCount, 4);
+  EXPECT_NEAR(*r.medianShrink, 0.75, 1e-12);             // 0.6 0.7 | 0.8 0.9
+  EXPECT_NEAR(*r.medianShrinkAllChannels, 0.35, 1e-12);  // 0.2 0.3 | 0.4 0.5
+  EXPECT_TRUE(r.shrinkMet());
+  const std::string text = formatBlindSuiteScore(r);
+  EXPECT_NE(text.find("every channel (medium/large):  35.0 %"), std::string::npos) << text;
+}
+
 TEST(BlindSuiteScorer, AnEmptySuiteMeetsNoTarget) {
   const BlindSuiteScore r = aggregateBlindScores({});
   EXPECT_TRUE(std::isnan(r.top1MediumLarge.value()));
