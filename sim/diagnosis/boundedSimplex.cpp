@@ -147,7 +147,43 @@ void nelderMead(Evaluator& f, std::vector<double> start, const SimplexOptions& o
   }
 }
 
+/// The scan of SimplexOptions::scanStart; returns the best point scanned (start if none).
+std::vector<double> scan(Evaluator& f, const std::vector<double>& start) {
+  const std::size_t n = start.size();
+  std::vector<std::vector<double>> points;
+  if (n == 2) {
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) points.push_back({(2 * i + 1) / 6.0, (2 * j + 1) / 6.0});
+    }
+  } else {
+    points.push_back(start);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (double step : {-1.0 / 3.0, 1.0 / 3.0}) {
+        std::vector<double> u = start;
+        u[i] += step;
+        points.push_back(u);
+      }
+    }
+  }
+  std::vector<double> best = start;
+  double bestCost = std::numeric_limits<double>::infinity();
+  for (auto& u : points) {
+    const double c = f(u);
+    if (f.stop) break;
+    if (c < bestCost) {
+      bestCost = c;
+      best = u;
+    }
+  }
+  return best;
+}
+
 }  // namespace
+
+int scanEvaluations(int dimensions) {
+  if (dimensions < 2) return 0;
+  return dimensions == 2 ? 9 : 2 * dimensions + 1;
+}
 
 SimplexResult minimiseInUnitBox(const std::function<double(const std::vector<double>&)>& cost,
                                 std::vector<double> start, const SimplexOptions& options) {
@@ -158,7 +194,8 @@ SimplexResult minimiseInUnitBox(const std::function<double(const std::vector<dou
   if (start.size() == 1) {
     golden1d(f, start[0], options);
   } else if (!start.empty()) {
-    nelderMead(f, start, options);
+    if (options.scanStart && options.localRadius <= 0.0) start = scan(f, start);
+    if (!f.stop) nelderMead(f, start, options);
   }
   if (result.x.empty()) result.x = start;
   return result;

@@ -20,7 +20,16 @@ struct SimplexOptions {
   /// > 0: a local search around `start` (warm start): in one dimension golden-section in
   /// [start - localRadius, start + localRadius] without the grid scan.
   double localRadius = 0.0;
+  /// In two or more dimensions without localRadius: scan the box before the simplex, and start
+  /// it from the best point scanned (a simplex from the centre with a budget of a few dozen
+  /// evaluations stays in the basin it starts in). Two dimensions: the 3 x 3 cell centres
+  /// {1/6, 1/2, 5/6}^2 (9 evaluations); more: `start` and start +- 1/3 along each axis (2n + 1).
+  /// The scan counts in maxEvaluations (scanEvaluations() says how many it takes).
+  bool scanStart = false;
 };
+
+/// Evaluations the scan of SimplexOptions::scanStart takes in `dimensions` dimensions (0 below 2).
+int scanEvaluations(int dimensions);
 
 struct SimplexResult {
   std::vector<double> x;  ///< best point, unit-box coordinates in [0, 1]

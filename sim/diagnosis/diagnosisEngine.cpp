@@ -254,7 +254,7 @@ class Engine {
     return out;
   }
   Fitted fit(const Composite& c, std::vector<double> start, int budget, double radius,
-             const std::vector<const RunData*>& runs);
+             const std::vector<const RunData*>& runs, bool scanStart = false);
   Fitted fitNoise(const CandidateSpec& spec);
   void parallel(std::size_t count, const std::function<void(std::size_t)>& work);
   void evaluateHeldOut(Fitted* f);
@@ -289,11 +289,12 @@ RunData Engine::prepare(const RecordedRun& r, bool heldOut) {
 }
 
 Fitted Engine::fit(const Composite& c, std::vector<double> start, int budget, double radius,
-                   const std::vector<const RunData*>& runs) {
+                   const std::vector<const RunData*>& runs, bool scanStart) {
   Fitted f;
   f.composite = c;
   SimplexOptions so;
   so.maxEvaluations = budget;
+  so.scanStart = scanStart;
   so.localRadius = radius;
   if (radius > 0.0) so.initialStep = radius;
   bool cancelled = false;
@@ -592,8 +593,12 @@ DiagnosisResult Engine::run() {
       fitted[i] = fitNoise(*c.parts.front());
     } else {
       const int k = c.dims();
-      fitted[i] = fit(c, std::vector<double>(static_cast<std::size_t>(k), 0.5),
-                      o_.budgetBase + o_.budgetPerParameter * k, 0.0, fitRuns());
+      // A scan of the box first (boundedSimplex.h): from the centre alone the simplex stays in
+      // the basin it starts in (mount_compliance of blind s021, seed 1: both stiffnesses at
+      // their bounds, fit energy 35 against about 1 at the truth).
+      fitted[i] =
+          fit(c, std::vector<double>(static_cast<std::size_t>(k), 0.5),
+              o_.budgetBase + o_.budgetPerParameter * k + scanEvaluations(k), 0.0, fitRuns(), true);
     }
     progress("diagnose: fitted " + c.name() + " (" + std::to_string(++done) + "/" +
              std::to_string(singles.size()) + "): energy " + std::to_string(fitted[i].fitEnergy) +
@@ -612,6 +617,34 @@ DiagnosisResult Engine::run() {
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     return fitCriterion(fitted[a]) < fitCriterion(fitted[b]);
   });
+  // Polish: the simplex's budget often ends before it has converged (a residual energy of 18
+  // floors^2 left by mount_compliance in blind s021 of seed 1, its push stiffness 28 % off). The
+  // leading effect and the nominal refit, its competitor in the verdict, get a second, local
+  // search from their optimum with the same budget again when they leave a gap above the
+  // `none` threshold; a polish that does not improve is dropped.
+  {
+    std::vector<std::size_t> polish;
+    if (!fitted.empty() && !fitted[0].noiseFit) polish.push_back(0);
+    if (!order.empty()) polish.push_back(order.front());
+    parallel(polish.size(), [&](std::size_t j) {
+      Fitted& f = fitted[polish[j]];
+      const int k = f.composite.dims();
+      if (k == 0 || !(f.fitEnergy > o_.noneThreshold)) return;
+      Fitted again =
+          fit(f.composite, f.unit, o_.budgetBase + o_.budgetPerParameter * k, 0.1, fitRuns());
+      again.evaluations += f.evaluations;
+      if (again.fitEnergy < f.fitEnergy) {
+        progress("diagnose: polished " + f.composite.name() + ": energy " +
+                 std::to_string(f.fitEnergy) + " -> " + std::to_string(again.fitEnergy));
+        f = std::move(again);
+      } else {
+        f.evaluations = again.evaluations;
+      }
+    });
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return fitCriterion(fitted[a]) < fitCriterion(fitted[b]);
+    });
+  }
   const double bestSingleEnergy =
       order.empty() ? fitted[0].fitEnergy
                     : std::min(fitted[0].fitEnergy, fitted[order.front()].fitEnergy);
