@@ -122,6 +122,8 @@ std::uint32_t ComediRig::forceToCounts(int i, double newtons) const noexcept {
 
 Status ComediRig::write(const CommandFrame& command) noexcept {
   if (!armed_) return Status::Error;
+  // No valve-current output in the channel map: the valves are reached through the force loops.
+  if (command.mode != CommandMode::Force) return Status::InvalidInput;
   if (!std::isfinite(command.force[0]) || !std::isfinite(command.force[1])) {
     return Status::InvalidInput;
   }

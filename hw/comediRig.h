@@ -43,7 +43,8 @@ class ComediRig final : public RigInterface {
   /// @note real-time safe: no allocation, no locks; one device access per input channel.
   Status read(SensorFrame* out) noexcept override;
   /// @return Ok (also when a force was clamped: see clampedWrites()); InvalidInput for a
-  ///   non-finite force (nothing written); Error when not armed or the card refused.
+  ///   non-finite force or CommandMode::ValveCurrent (nothing written); Error when not armed or
+  ///   the card refused.
   /// @note real-time safe: no allocation, no locks; one device access per output.
   Status write(const CommandFrame& command) noexcept override;
   /// Zero force on both outputs, then the arm line (if any) to its armed level.
@@ -55,6 +56,12 @@ class ComediRig final : public RigInterface {
   void safeState() noexcept override;
   const char* name() const override { return "comedi"; }
   bool lockstep() const override { return false; }
+  /// The channel map has no valve-current output: valve currents cannot be commanded (0).
+  std::string valveCurrentMissing() const override {
+    return "the 'comedi' backend has no valve-current output channel in its DAQ channel map (the "
+           "valves are driven through the analog force loops only): wire one to command valve "
+           "currents directly";
+  }
 
   bool armed() const noexcept { return armed_; }
   bool inSafeState() const noexcept { return safe_; }

@@ -333,6 +333,11 @@ void ControlLoop::attachRetuneChannel(RetuneChannel* channel) {
   retune_ = channel;
 }
 
+void ControlLoop::attachDirectCommand(const DirectCommandSource* source) {
+  if (running()) throw std::logic_error("ControlLoop.attachDirectCommand: a run is active");
+  tick_.setDirectCommand(source);
+}
+
 void ControlLoop::attachStartRamp(StartRamp* ramp) {
   if (running() || thread_.joinable()) {
     throw std::logic_error("ControlLoop.attachStartRamp: a run is active");

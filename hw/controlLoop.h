@@ -108,6 +108,10 @@ class ControlLoop {
   /// The ramp the control law's trajectory runs through (it must be the law's trajectory), used
   /// when moveToStart is set. nullptr detaches. @throws std::logic_error while a run is active.
   void attachStartRamp(StartRamp* ramp);
+  /// A direct-command run (hw/directCommand.h): every tick writes `source`'s command instead of
+  /// the law's (nullptr: the law's). Must outlive the run. @throws std::logic_error while a run
+  /// is active.
+  void attachDirectCommand(const DirectCommandSource* source);
 
   /// Pauses (true) or resumes (false): while paused the run time and the trajectory stop, the
   /// joint is held at the desired angle of the pause instant, and supervision and telemetry go

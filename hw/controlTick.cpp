@@ -63,6 +63,12 @@ Trip ControlTick::step(double runTime, double now, std::uint64_t tick, bool paus
       lawStatus = law_.step(lawFrame, &output_);
     }
   }
+  if (direct_ != nullptr) {
+    // A direct-command run: the law's output is kept for the supervisor's motion checks, its
+    // command replaced (and no force is clipped by the law, so no saturation either).
+    direct_->command(runTime, &output_.command);
+    output_.saturated = false;
+  }
   Trip trip = supervisor_.check(frame_, output_, lawStatus, now, tick);
   if (!trip.tripped()) {
     const Status writeStatus = rig_.write(output_.command);
@@ -88,6 +94,7 @@ Trip ControlTick::step(double runTime, double now, std::uint64_t tick, bool paus
   s.torque = output_.torque;
   // After a trip the rig holds its safe state, not this tick's command.
   s.forceCommand = trip.tripped() ? std::array<double, 2>{0.0, 0.0} : output_.command.force;
+
   s.sensedForce = frame_.force;
   s.lvdt = frame_.lvdt;
   s.valveCurrent = frame_.valveCurrent;

@@ -7,6 +7,7 @@
 
 #include "core/control/jointControlLaw.h"
 #include "core/control/rigInterface.h"
+#include "hw/directCommand.h"
 #include "hw/safetySupervisor.h"
 #include "hw/startRamp.h"
 #include "hw/telemetry.h"
@@ -44,6 +45,12 @@ class ControlTick {
   /// @note real-time safe: no allocation, no locks, no I/O; never throws.
   Trip step(double runTime, double now, std::uint64_t tick, bool paused) noexcept;
 
+  /// Replaces the control law's command by `source` (at the trajectory's run time) from the next
+  /// tick on, or gives it back (nullptr). The law still runs on every frame (angle, velocity,
+  /// tracking for the supervisor); the supervisor checks the replaced command. The source must
+  /// outlive its use. Call between runs. @note real-time safe.
+  void setDirectCommand(const DirectCommandSource* source) noexcept { direct_ = source; }
+
   /// [s] The wake-up latency of the coming tick, published with its sample (NaN: not measured).
   /// @note real-time safe.
   void setWakeLatency(double seconds) noexcept { wakeLatency_ = seconds; }
@@ -69,6 +76,7 @@ class ControlTick {
   double startTolerance_ = std::numeric_limits<double>::infinity();
   bool startRefused_ = false;
   StartRamp* ramp_ = nullptr;
+  const DirectCommandSource* direct_ = nullptr;
   double startAngle_ = std::numeric_limits<double>::quiet_NaN();
   double startTarget_ = std::numeric_limits<double>::quiet_NaN();
 };

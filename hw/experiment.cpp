@@ -39,6 +39,21 @@ bool Experiment::isValid(std::string* error) const {
   check(limits.isValid(&part), "limits");
   const bool checksOk = checks.isValid(&part);
   check(checksOk, "checks");
+  if (direct.enabled) {
+    const bool directOk = direct.isValid(&part);
+    check(directOk, "direct");
+    if (directOk) {
+      const bool current = direct.mode == CommandMode::ValveCurrent;
+      const double bound = current ? limits.maxValveCurrent : limits.maxForce;
+      v.require(direct.limit <= bound, "direct.limit", direct.limit,
+                std::string("must not exceed the supervisor's ") +
+                    (current ? "limits.maxValveCurrent = " : "limits.maxForce = ") +
+                    std::to_string(bound));
+      v.require(
+          !(loop.duration < direct.duration()), "duration", loop.duration,
+          "must be at least the direct command's " + std::to_string(direct.duration()) + " s");
+    }
+  }
   // A run shorter than its move would end with the arm in motion.
   if (trajectoryOk && checksOk && std::isfinite(loop.duration)) {
     const double move = makeTrajectory(trajectory)->duration();
@@ -201,6 +216,7 @@ json toJsonValue(const SupervisorLimits& l) {
               {"frozenSamples", l.frozenSamples},
               {"frozenLvdtMotion", number(l.frozenLvdtMotion)},
               {"frozenForceMotion", number(l.frozenForceMotion)},
+              {"frozenCurrentMotion", number(l.frozenCurrentMotion)},
               {"watchdogTimeout", number(l.watchdogTimeout)},
               {"linkStartupGrace", number(l.linkStartupGrace)},
               {"maxSaturationTime", number(l.maxSaturationTime)},
@@ -210,6 +226,23 @@ json toJsonValue(const SupervisorLimits& l) {
               {"oscillationTime", number(l.oscillationTime)},
               {"maxTrackingError", number(l.maxTrackingError)},
               {"trackingErrorTime", number(l.trackingErrorTime)}};
+}
+
+json toJsonValue(const DirectCommand& d) {
+  json levels = json::array();
+  for (double x : d.levels) levels.push_back(number(x));
+  return json{{"mode", toString(d.mode)},
+              {"hold", {number(d.hold[0]), number(d.hold[1])}},
+              {"actuator", d.actuator},
+              {"levels", levels},
+              {"levelHoldS", number(d.levelHoldS)},
+              {"prbsAmplitude", number(d.prbsAmplitude)},
+              {"prbsStartS", number(d.prbsStartS)},
+              {"prbsDuration", number(d.prbsDuration)},
+              {"prbsBitPeriod", number(d.prbsBitPeriod)},
+              {"prbsRegister", d.prbsRegister},
+              {"prbsSeed", d.prbsSeed},
+              {"limit", number(d.limit)}};
 }
 
 json toJsonValue(const RunChecks& c) {
@@ -238,6 +271,8 @@ std::string toJson(const Experiment& e) {
          {"limits", toJsonValue(e.limits)},
          {"checks", toJsonValue(e.checks)},
          {"overrideDesignCheck", e.overrideDesignCheck}};
+  // Only a direct-command run carries the key, so every other experiment's JSON is unchanged.
+  if (e.direct.enabled) j["direct"] = toJsonValue(e.direct);
   return j.dump(2);
 }
 
@@ -547,6 +582,7 @@ void readLimits(Reader& r, SupervisorLimits* l) {
   r.integer("frozenSamples", &l->frozenSamples);
   r.number("frozenLvdtMotion", &l->frozenLvdtMotion);
   r.number("frozenForceMotion", &l->frozenForceMotion);
+  r.number("frozenCurrentMotion", &l->frozenCurrentMotion);
   r.number("watchdogTimeout", &l->watchdogTimeout);
   r.number("linkStartupGrace", &l->linkStartupGrace);
   r.number("maxSaturationTime", &l->maxSaturationTime);
@@ -556,6 +592,24 @@ void readLimits(Reader& r, SupervisorLimits* l) {
   r.number("oscillationTime", &l->oscillationTime);
   r.number("maxTrackingError", &l->maxTrackingError);
   r.number("trackingErrorTime", &l->trackingErrorTime);
+}
+
+void readDirect(Reader& r, DirectCommand* d) {
+  d->enabled = true;
+  enumeration(r, "mode", {CommandMode::Force, CommandMode::ValveCurrent}, &d->mode);
+  Eigen::Vector2d hold(d->hold[0], d->hold[1]);
+  r.vector2("hold", &hold);
+  d->hold = {hold(0), hold(1)};
+  r.integer("actuator", &d->actuator);
+  r.numbers("levels", &d->levels);
+  r.number("levelHoldS", &d->levelHoldS);
+  r.number("prbsAmplitude", &d->prbsAmplitude);
+  r.number("prbsStartS", &d->prbsStartS);
+  r.number("prbsDuration", &d->prbsDuration);
+  r.number("prbsBitPeriod", &d->prbsBitPeriod);
+  r.integer("prbsRegister", &d->prbsRegister);
+  r.integer("prbsSeed", &d->prbsSeed);
+  r.number("limit", &d->limit);
 }
 
 void readChecks(Reader& r, RunChecks* c) {
@@ -602,6 +656,7 @@ Experiment experimentFromJson(const std::string& text) {
   r.object("loop", [&e](Reader& l) { readLoop(l, &e.loop); });
   r.object("limits", [&e](Reader& l) { readLimits(l, &e.limits); });
   r.object("checks", [&e](Reader& c) { readChecks(c, &e.checks); });
+  r.object("direct", [&e](Reader& d) { readDirect(d, &e.direct); });
   r.boolean("overrideDesignCheck", &e.overrideDesignCheck);
   r.finish();
   return e;

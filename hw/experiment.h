@@ -10,6 +10,7 @@
 #include "core/control/rigInterface.h"
 #include "hw/controlLoop.h"
 #include "hw/designCheck.h"
+#include "hw/directCommand.h"
 #include "hw/runResult.h"
 #include "hw/safetySupervisor.h"
 #include "hw/telemetry.h"
@@ -36,6 +37,12 @@ struct Experiment {
   TrajectorySpec trajectory;
   ControlLoopConfig loop;  ///< rate, duration, scheduling
   SupervisorLimits limits;
+  /// A direct-command run (procedures: actuator identification, sensor calibration): the
+  /// actuators are driven by this instead of the control law's command (disabled by default).
+  /// The run must last at least direct.duration(); ValveCurrent needs a backend whose
+  /// valveCurrentLimit() is above zero (checked when armed), and direct.limit must not exceed
+  /// limits.maxValveCurrent (ValveCurrent) or limits.maxForce (Force).
+  DirectCommand direct;
   RunChecks checks;  ///< rules of the pre-run checks (design check, run long enough for its move)
   /// Run even when the design check fails (the operator's explicit decision). Stored with the
   /// experiment, so every recorded run says whether it was overridden.

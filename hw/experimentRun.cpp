@@ -36,6 +36,7 @@ ExperimentRun::~ExperimentRun() {
 
 void ExperimentRun::release() noexcept {
   loop_.reset();
+  direct_.reset();
   retune_.reset();
   supervisor_.reset();
   law_.reset();
@@ -67,6 +68,11 @@ bool ExperimentRun::arm() {
   // Armed only when the rig answered and its state is known (a networked rig's handshake).
   SensorFrame state;
   if (linkHandshake(rig_, &error, &state) != Status::Ok) return refuse(error);
+  // Valve currents only where the backend can command them (known after the handshake).
+  if (experiment_.direct.enabled && experiment_.direct.mode == CommandMode::ValveCurrent &&
+      !(rig_.valveCurrentLimit() > 0.0)) {
+    return refuse("the run commands valve currents directly, and " + rig_.valveCurrentMissing());
+  }
   trajectory_ = makeTrajectory(experiment_.trajectory);
   ramp_ = std::make_unique<StartRamp>(*trajectory_, experiment_.loop.moveToStartVelocity);
   law_ = std::make_unique<JointControlLaw>(experiment_.law, *ramp_);
@@ -92,6 +98,10 @@ bool ExperimentRun::arm() {
   supervisor_ = std::make_unique<SafetySupervisor>(experiment_.limits, rig_);
   loop_ = std::make_unique<ControlLoop>(experiment_.loop, *law_, *supervisor_, rig_, telemetry_);
   loop_->attachStartRamp(ramp_.get());  // used when loop.moveToStart is set
+  if (experiment_.direct.enabled) {
+    direct_ = std::make_unique<DirectCommandSource>(experiment_.direct);
+    loop_->attachDirectCommand(direct_.get());
+  }
   if (retuneWanted_) {
     retune_ = std::make_unique<RetuneChannel>(experiment_.law);
     loop_->attachRetuneChannel(retune_.get());

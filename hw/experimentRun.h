@@ -12,6 +12,7 @@
 #include "core/control/jointControlLaw.h"
 #include "core/control/rigInterface.h"
 #include "hw/controlLoop.h"
+#include "hw/directCommand.h"
 #include "hw/experiment.h"
 #include "hw/retuneChannel.h"
 #include "hw/runResult.h"
@@ -106,6 +107,7 @@ class ExperimentRun {
   std::unique_ptr<JointControlLaw> law_;
   std::unique_ptr<SafetySupervisor> supervisor_;
   std::unique_ptr<RetuneChannel> retune_;
+  std::unique_ptr<DirectCommandSource> direct_;  // a direct-command run's command
   std::unique_ptr<ControlLoop> loop_;
 };
 

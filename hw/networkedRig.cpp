@@ -194,8 +194,12 @@ int NetworkedRig::receive(udp::Packet* packet, std::int64_t* arrivalNs) noexcept
     }
   }
   if (*arrivalNs == 0) *arrivalNs = realtimeNs();
+  udp::PacketError error = udp::PacketError::None;
   if ((msg.msg_flags & MSG_TRUNC) != 0 ||
-      udp::decode(buffer, static_cast<std::size_t>(n), packet) != Status::Ok) {
+      udp::decode(buffer, static_cast<std::size_t>(n), packet, &error) != Status::Ok) {
+    if (error == udp::PacketError::WrongVersion) {
+      peerVersion_ = udp::peerVersion(buffer, static_cast<std::size_t>(n));
+    }
     bump(counters_.malformed);
     return -1;
   }
@@ -222,6 +226,8 @@ void NetworkedRig::acceptSensorFrame(const udp::Packet& packet, std::int64_t arr
       window_ = 1u;
     }
     newest_ = udp::toSensorFrame(packet);
+    reportedLock_.locked = {(packet.flags & udp::kSensorPiston1Locked) != 0,
+                            (packet.flags & udp::kSensorPiston2Locked) != 0};
     newestArrivalNs_ = arrivalNs;
     haveFrame_ = true;
     fresh_ = true;
@@ -290,22 +296,62 @@ Status NetworkedRig::read(SensorFrame* out) noexcept {
   return Status::Ok;
 }
 
-void NetworkedRig::sendCommand(const std::array<double, 2>& force, std::uint32_t flags) noexcept {
+void NetworkedRig::sendCommand(const std::array<double, 2>& force, std::uint32_t flags,
+                               CommandMode mode, const std::array<double, 2>& current) noexcept {
   udp::Packet p;
   p.type = udp::PacketType::CommandFrame;
   p.sequence = ++commandSequence_;
   p.force = force;
-  p.flags = flags;
+  p.flags = flags | lockFlags();
+  p.mode = mode;
+  p.valveCurrent = current;
   if (sendPacket(p)) bump(counters_.commandsSent);
+}
+
+std::uint32_t NetworkedRig::lockFlags() const noexcept {
+  return (requestedLock_.locked[0] ? udp::kCommandLockPiston1 : 0u) |
+         (requestedLock_.locked[1] ? udp::kCommandLockPiston2 : 0u);
+}
+
+Status NetworkedRig::lockPistons(const PistonLock& lock, std::string* error) {
+  (void)error;
+  requestedLock_ = lock;
+  return Status::Ok;
+}
+
+std::string NetworkedRig::valveCurrentMissing() const {
+  if (valveCurrentLimit_ > 0.0) return "";
+  if (!helloAnswered_) {
+    return "the 'emulator' backend at " + address() +
+           " has not answered yet (its valve-current limit comes with the handshake)";
+  }
+  return "the rig at " + address() + " announced no valve-current output (limit 0 A)";
+}
+
+std::string NetworkedRig::versionNote() const {
+  if (peerVersion_ == 0 || peerVersion_ == udp::kVersion) return "";
+  return " (it speaks link protocol version " + std::to_string(peerVersion_) +
+         ", this workbench version " + std::to_string(udp::kVersion) +
+         ": update the rig-emulator or the workbench)";
 }
 
 Status NetworkedRig::write(const CommandFrame& command) noexcept {
   if (!armed()) return Status::Error;
-  if (!std::isfinite(command.force[0]) || !std::isfinite(command.force[1])) {
+  if (command.mode == CommandMode::ValveCurrent) {
+    if (!std::isfinite(command.valveCurrent[0]) || !std::isfinite(command.valveCurrent[1]) ||
+        !(valveCurrentLimit_ > 0.0)) {
+      return Status::InvalidInput;
+    }
+  } else if (!std::isfinite(command.force[0]) || !std::isfinite(command.force[1])) {
     return Status::InvalidInput;
   }
   if (safe_) {
     sendCommand({0.0, 0.0}, udp::kCommandZeroForce);
+  } else if (command.mode == CommandMode::ValveCurrent) {
+    const double l = valveCurrentLimit_;
+    sendCommand(
+        {0.0, 0.0}, 0, CommandMode::ValveCurrent,
+        {std::clamp(command.valveCurrent[0], -l, l), std::clamp(command.valveCurrent[1], -l, l)});
   } else {
     sendCommand(command.force, 0);
   }
@@ -370,6 +416,7 @@ Status NetworkedRig::arm() {
     if (now >= deadline) {
       armError_ = noAnswer;
       if (accepted) armError_ += " to the arm request";
+      armError_ += versionNote();
       return Status::Error;
     }
     if (requestSequence == 0 || now - lastRequest >= retry) {
@@ -406,6 +453,8 @@ Status NetworkedRig::arm() {
         }
       }
       if (answersHello) {
+        valveCurrentLimit_ = reply.valveCurrentLimit;
+        helloAnswered_ = true;
         accepted = true;
         requestSequence = 0;  // send the ArmRequest now
         break;
@@ -453,7 +502,7 @@ Status NetworkedRig::probe(SensorFrame* state) {
                                  "within " +
                                  std::to_string(timeoutMs) + " ms"
                            : "no rig-emulator answered at " + address() + " within " +
-                                 std::to_string(timeoutMs) + " ms";
+                                 std::to_string(timeoutMs) + " ms" + versionNote();
       break;
     }
     if (!answered && (helloSequence == 0 || now - lastHello >= retry)) {
@@ -478,7 +527,11 @@ Status NetworkedRig::probe(SensorFrame* state) {
         done = true;
         break;
       }
-      if (reply.type == udp::PacketType::Hello) answered = true;
+      if (reply.type == udp::PacketType::Hello) {
+        answered = true;
+        valveCurrentLimit_ = reply.valveCurrentLimit;
+        helloAnswered_ = true;
+      }
       if (answered && reply.type == udp::PacketType::SensorFrame) {
         if (state != nullptr) *state = udp::toSensorFrame(reply);
         result = Status::Ok;

@@ -93,8 +93,11 @@ class NetworkedRig final : public RigInterface {
   /// @note real-time safe: no allocation, no locks, only non-blocking socket calls; never throws.
   Status read(SensorFrame* out) noexcept override;
 
-  /// Sends one command frame (non-blocking; a full socket buffer drops it, counted).
-  /// @return Ok; InvalidInput for a non-finite force (nothing sent); Error when not armed.
+  /// Sends one command frame (non-blocking; a full socket buffer drops it, counted), with its
+  /// mode, the valve currents clamped to +-valveCurrentLimit() (the card clamps again) and the
+  /// requested piston lock.
+  /// @return Ok; InvalidInput for a non-finite value of the mode, or ValveCurrent when the card
+  ///   announced no valve-current limit (nothing sent); Error when not armed.
   /// @note real-time safe: no allocation, no locks, one non-blocking send; never throws.
   Status write(const CommandFrame& command) noexcept override;
 
@@ -124,6 +127,15 @@ class NetworkedRig final : public RigInterface {
   void safeState() noexcept override;
 
   const char* name() const override { return "emulator"; }
+  /// The limit the card announced in its last Hello reply (probe() or arm()); 0 before one or
+  /// when the card cannot command valve currents. @note real-time safe.
+  double valveCurrentLimit() const noexcept override { return valveCurrentLimit_; }
+  std::string valveCurrentMissing() const override;
+  /// Remembers the lock: every later command frame asks the card for it (an emulated fixture).
+  /// The card confirms it in its sensor frames (pistonLock() then reports it). Always Ok.
+  Status lockPistons(const PistonLock& lock, std::string* error) override;
+  /// The lock the card reports in its newest sensor frame.
+  PistonLock pistonLock() const noexcept override { return reportedLock_; }
   bool lockstep() const override { return false; }
 
   /// The counters since the last arm() (any thread; each field is read atomically).
@@ -140,7 +152,11 @@ class NetworkedRig final : public RigInterface {
   // 1: a packet of this session; 0: nothing more to read; -1: skip it (counted).
   int receive(udp::Packet* packet, std::int64_t* arrivalNs) noexcept;
   void acceptSensorFrame(const udp::Packet& packet, std::int64_t arrivalNs) noexcept;
-  void sendCommand(const std::array<double, 2>& force, std::uint32_t flags) noexcept;
+  void sendCommand(const std::array<double, 2>& force, std::uint32_t flags,
+                   CommandMode mode = CommandMode::Force,
+                   const std::array<double, 2>& current = {0.0, 0.0}) noexcept;
+  std::uint32_t lockFlags() const noexcept;
+  std::string versionNote() const;  // " (it speaks link protocol version N, ...)" or ""
 
   NetworkedRigConfig config_;
   int socket_ = -1;
@@ -154,6 +170,11 @@ class NetworkedRig final : public RigInterface {
   std::int64_t newestArrivalNs_ = 0;  // CLOCK_REALTIME arrival of newest_
   std::int64_t lastSendNs_ = 0;       // CLOCK_MONOTONIC of the last packet sent
   std::string armError_;
+  double valveCurrentLimit_ = 0.0;  // [A] from the card's Hello reply
+  bool helloAnswered_ = false;      // a Hello reply of this workbench's version arrived
+  PistonLock requestedLock_;
+  PistonLock reportedLock_;
+  std::uint8_t peerVersion_ = 0;  // version byte of the last datagram of another version
 
   // Newest frame and the receive window: bit i of window_ set = sequence newest_ - i received.
   bool haveFrame_ = false;

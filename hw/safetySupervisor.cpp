@@ -32,6 +32,7 @@ bool SupervisorLimits::isValid(std::string* error) const {
                "must be 0 (off) or >= 2")
       .nonNegative("frozenLvdtMotion", frozenLvdtMotion)
       .nonNegative("frozenForceMotion", frozenForceMotion)
+      .nonNegative("frozenCurrentMotion", frozenCurrentMotion)
       .positive("watchdogTimeout", watchdogTimeout)
       .positive("linkStartupGrace", linkStartupGrace);
   // A detector's limit may be +inf (off); its times must be finite.
@@ -158,6 +159,8 @@ void SafetySupervisor::beginRun(double now) noexcept {
   stretchOtherLvdt_.fill(0.0);
   stretchCommand_.fill({0.0, 0.0});
   previousCommand_.fill(0.0);
+  stretchCurrent_.fill({0.0, 0.0});
+  previousCurrent_.fill(0.0);
   runStart_ = now;
   haveDynamics_ = false;
   lastCheck_ = now;
@@ -203,11 +206,18 @@ Trip SafetySupervisor::noFreshFrame(double now, std::uint64_t tick) noexcept {
   return Trip{};
 }
 
+std::array<double, 2> SafetySupervisor::commandedCurrent(const JointControlOutput& out) noexcept {
+  return out.command.mode == CommandMode::ValveCurrent ? out.command.valveCurrent
+                                                       : std::array<double, 2>{0.0, 0.0};
+}
+
 bool SafetySupervisor::motionEvidence(std::size_t c, const std::array<double, 4>& reading,
                                       const JointControlOutput& out) const noexcept {
   if (c >= 2) {  // load cell c - 2: its own force command has moved
     const std::size_t k = c - 2;
-    return std::fabs(previousCommand_[k] - stretchCommand_[c][k]) > limits_.frozenForceMotion;
+    // In valve-current mode the force command stays 0: the commanded current is the evidence.
+    return std::fabs(previousCommand_[k] - stretchCommand_[c][k]) > limits_.frozenForceMotion ||
+           std::fabs(previousCurrent_[k] - stretchCurrent_[c][k]) > limits_.frozenCurrentMotion;
   }
   const std::size_t other = 1 - c;
   const double otherMotion = std::fabs(reading[other] - stretchOtherLvdt_[c]);
@@ -264,6 +274,9 @@ Trip SafetySupervisor::sensorSanity(const SensorFrame& f, const JointControlOutp
         frozenCount_[c] = 0;
         stretchOtherLvdt_[c] = c < 2 ? reading[1 - c] : 0.0;
         stretchCommand_[c] = previousCommand_;
+        // At a run's first frame nothing was commanded before: the current held from the start
+        // (the trim) is no motion.
+        stretchCurrent_[c] = haveFrame_ ? previousCurrent_ : commandedCurrent(out);
       } else if (motionEvidence(c, reading, out)) {
         ++frozenCount_[c];
       }
@@ -320,6 +333,11 @@ Trip SafetySupervisor::limitChecks(const SensorFrame& f, const JointControlOutpu
     if (!(std::fabs(out.command.force[k]) <= limits_.maxForce)) {
       return make(TripReason::ForceLimit, "force command", i + 1, out.command.force[k],
                   limits_.maxForce, now, tick);
+    }
+    if (out.command.mode == CommandMode::ValveCurrent &&
+        !(std::fabs(out.command.valveCurrent[k]) <= limits_.maxValveCurrent)) {
+      return make(TripReason::ValveCurrentLimit, "valve current command", i + 1,
+                  out.command.valveCurrent[k], limits_.maxValveCurrent, now, tick);
     }
   }
   return Trip{};
@@ -411,6 +429,7 @@ Trip SafetySupervisor::check(const SensorFrame& frame, const JointControlOutput&
   lastFreshTime_ = now;
   previousReading_ = {frame.lvdt[0], frame.lvdt[1], frame.force[0], frame.force[1]};
   previousCommand_ = output.command.force;
+  previousCurrent_ = commandedCurrent(output);
 
   if (t.tripped()) return raise(t);
   return t;

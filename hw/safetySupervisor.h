@@ -43,6 +43,9 @@ struct SupervisorLimits {
   double frozenLvdtMotion = 3.56e-5;
   /// [N] >= 0: force-command motion that must show on the load cell (about five 0.37 N counts).
   double frozenForceMotion = 2.0;
+  /// [A] >= 0: in CommandMode::ValveCurrent, commanded valve-current motion that must show on
+  /// the load cell (a locked piston answers 2 mA with about 3 N: see docs/identification.md).
+  double frozenCurrentMotion = 0.002;
   /// [s] > 0: longest time without a fresh frame (larger sequence number) before the
   /// communication watchdog trips.
   double watchdogTimeout = 0.05;
@@ -93,7 +96,7 @@ enum class TripReason : std::uint8_t {
   SensorFrozen,       ///< a reading stayed bit-identical while the commands changed
   CommunicationLost,  ///< no fresh frame for longer than the watchdog timeout
   ForceLimit,         ///< |sensed force| or |force command| above maxForce
-  ValveCurrentLimit,  ///< |valve current| above maxValveCurrent
+  ValveCurrentLimit,  ///< |valve current| (measured or commanded) above maxValveCurrent
   StrokeLimit,        ///< LVDT reading outside [minLvdt, maxLvdt]
   AngleLimit,         ///< joint angle outside [minAngle, maxAngle]
   VelocityLimit,      ///< |joint velocity| above maxVelocity
@@ -210,6 +213,7 @@ class SafetySupervisor {
   Trip limitChecks(const SensorFrame& frame, const JointControlOutput& output, Status lawStatus,
                    double now, std::uint64_t tick) noexcept;
   void updateFrozen(const SensorFrame& frame) noexcept;
+  static std::array<double, 2> commandedCurrent(const JointControlOutput& out) noexcept;
   Trip dynamicChecks(const JointControlOutput& output, double now, std::uint64_t tick) noexcept;
   Trip raise(const Trip& t) noexcept;
 
@@ -232,6 +236,8 @@ class SafetySupervisor {
   std::array<double, 4> stretchOtherLvdt_{};
   std::array<std::array<double, 2>, 4> stretchCommand_{};
   std::array<double, 2> previousCommand_{};  // the command written at the previous tick
+  std::array<std::array<double, 2>, 4> stretchCurrent_{};  // valve-current commands, as above
+  std::array<double, 2> previousCurrent_{};  // 0 unless the previous tick was ValveCurrent
   double runStart_ = 0.0;
   // Limit-cycle detectors: the time of the previous checked tick, the saturation clock, the
   // high-pass state (previous error and output), the swing detector (side of the hysteresis,

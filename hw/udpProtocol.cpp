@@ -9,7 +9,7 @@ namespace {
 // Byte offsets (docs/protocol.md, "Packets").
 constexpr std::size_t kOffMagic = 0, kOffVersion = 4, kOffType = 5, kOffSize = 6, kOffSession = 8,
                       kOffSequence = 12, kOffTime = 20;
-constexpr std::size_t kControlSize = 48, kSensorSize = 116, kCommandSize = 52;
+constexpr std::size_t kControlSize = 48, kSensorSize = 116, kCommandSize = 72;
 
 struct CrcTable {
   std::uint32_t entry[256];
@@ -186,11 +186,17 @@ Status encode(const Packet& packet, std::uint8_t* buffer, std::size_t capacity,
     putDouble(p + 0, packet.force[0]);
     putDouble(p + 8, packet.force[1]);
     put32(p + 16, packet.flags);
+    put8(p + 20, static_cast<std::uint8_t>(packet.mode));
+    putDouble(p + 24, packet.valveCurrent[0]);
+    putDouble(p + 32, packet.valveCurrent[1]);
   } else {
     put64(p + 0, packet.requestSequence);
     put32(p + 8, packet.periodNs);
     put8(p + 12, static_cast<std::uint8_t>(packet.reason));
     put8(p + 13, packet.armed ? 1 : 0);
+    // mA in a u16: limits beyond 65.5 A or not finite are written as 0 (cannot).
+    const double mA = packet.valveCurrentLimit * 1e3;
+    put16(p + 14, mA > 0.0 && mA < 65535.5 ? static_cast<std::uint16_t>(mA + 0.5) : 0);
   }
   put32(b + size - kChecksumSize, crc32(b, size - kChecksumSize));
   if (written != nullptr) *written = size;
@@ -232,15 +238,26 @@ Status decode(const std::uint8_t* data, std::size_t size, Packet* out,
   } else if (type == PacketType::CommandFrame) {
     p.force = {getDouble(q + 0), getDouble(q + 8)};
     p.flags = get32(q + 16);
+    if (q[20] > static_cast<std::uint8_t>(CommandMode::ValveCurrent)) {
+      return refuse(error, PacketError::WrongSize);
+    }
+    p.mode = static_cast<CommandMode>(q[20]);
+    p.valveCurrent = {getDouble(q + 24), getDouble(q + 32)};
   } else {
     p.requestSequence = get64(q + 0);
     p.periodNs = get32(q + 8);
     p.reason = static_cast<RefuseReason>(q[12]);
     p.armed = q[13] != 0;
+    p.valveCurrentLimit = static_cast<double>(get16(q + 14)) * 1e-3;
   }
   *out = p;
   if (error != nullptr) *error = PacketError::None;
   return Status::Ok;
+}
+
+std::uint8_t peerVersion(const std::uint8_t* data, std::size_t size) noexcept {
+  if (data == nullptr || size <= kOffVersion || get32(data + kOffMagic) != kMagic) return 0;
+  return data[kOffVersion];
 }
 
 Packet sensorPacket(const SensorFrame& frame, std::uint32_t session, std::int64_t timeNs,

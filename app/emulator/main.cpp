@@ -74,6 +74,9 @@ int main(int argc, char** argv) {
                    "Probability that a frame is sent after the next one")
       ->check(CLI::Range(0.0, 1.0));
   faults->add_option("--fault-seed", faultSeed, "Seed of the fault injection (default 1)");
+  app.add_option("--max-valve-current", config.maxValveCurrent,
+                 "Valve-current limit [A] of the valve-current command mode (default 0.5)")
+      ->check(CLI::Range(1e-3, 65.0));
   CLI11_PARSE(app, argc, argv);
 
   try {

@@ -62,6 +62,8 @@ bool EmulatorConfig::isValid(std::string* error) const {
       .positive("maxPushForce", maxPushForce)
       .require(maxPullForce < 0.0 && std::isfinite(maxPullForce), "maxPullForce", maxPullForce,
                "must be finite and < 0 (a pulling force)")
+      .require(maxValveCurrent > 0.0 && maxValveCurrent <= 65.0, "maxValveCurrent", maxValveCurrent,
+               "must lie in (0, 65] A")
       .positive("commandTimeout", commandTimeout)
       .positive("sessionTimeout", sessionTimeout)
       .require(priority >= 0 && priority <= 99, "priority", priority, "must lie in [0, 99]")
@@ -106,8 +108,10 @@ void enableEffects(const std::string& list, sim::UnmodelledEffectsConfig* e) {
 }
 
 RigEmulator::RigEmulator(const EmulatorConfig& config)
-    : config_(config), simulator_(validated(config)), random_(config.faults.seed) {
-  simulator_.reset(config_.initialAngle);
+    : config_(config),
+      simulator_(validated(config), config.initialAngle),
+      random_(config.faults.seed) {
+  simulator_.arm();  // the card's plant always runs; arming is the session's state
   periodNs_ = std::llround(config_.rig.controlPeriod * 1e9);
   held_.reserve(kMaxHeld);
 
@@ -158,6 +162,7 @@ EmulatorStatistics RigEmulator::statistics() const {
   s.malformed = get(counters_.malformed);
   s.refused = get(counters_.refused);
   s.sessions = get(counters_.sessions);
+  s.lockChanges = get(counters_.lockChanges);
   return s;
 }
 
@@ -205,6 +210,7 @@ void RigEmulator::handle(const udp::Packet& p, const sockaddr_in& from, std::int
       // force, whatever the last session left (an arm driven past its stroke would otherwise
       // trip every later run at its first tick).
       simulator_.reset(config_.initialAngle);
+      wantedLock_ = PistonLock{};
     }
     connected_ = true;
     armed_ = false;
@@ -215,6 +221,7 @@ void RigEmulator::handle(const udp::Packet& p, const sockaddr_in& from, std::int
     commandSequence_ = 0;
     answer.type = udp::PacketType::Hello;
     answer.periodNs = static_cast<std::uint32_t>(periodNs_);
+    answer.valveCurrentLimit = std::min(config_.maxValveCurrent, simulator_.valveCurrentLimit());
     reply(answer, from);
     return;
   }
@@ -248,16 +255,35 @@ void RigEmulator::handle(const udp::Packet& p, const sockaddr_in& from, std::int
       }
       haveCommand_ = true;
       commandSequence_ = p.sequence;
-      commandZeroForce_ = (p.flags & udp::kCommandZeroForce) != 0 || !std::isfinite(p.force[0]) ||
-                          !std::isfinite(p.force[1]);
-      // The card's own limits: a command beyond what the actuators can do is clamped to it.
-      for (std::size_t i = 0; i < 2; ++i) {
-        commandForce_[i] = commandZeroForce_
-                               ? 0.0
-                               : std::clamp(p.force[i], config_.maxPullForce, config_.maxPushForce);
-      }
-      if (commandForce_[0] != p.force[0] || commandForce_[1] != p.force[1]) {
-        if (!commandZeroForce_) bump(counters_.commandsClamped);
+      wantedLock_.locked = {(p.flags & udp::kCommandLockPiston1) != 0,
+                            (p.flags & udp::kCommandLockPiston2) != 0};
+      commandMode_ = p.mode;
+      if (commandMode_ == CommandMode::ValveCurrent) {
+        // Valve currents only with a piston held (the joint's plant takes forces only).
+        const bool lockWanted = wantedLock_.locked[0] || wantedLock_.locked[1];
+        commandZeroForce_ = (p.flags & udp::kCommandZeroForce) != 0 || !lockWanted ||
+                            !std::isfinite(p.valveCurrent[0]) || !std::isfinite(p.valveCurrent[1]);
+        const double limit = std::min(config_.maxValveCurrent, simulator_.valveCurrentLimit());
+        for (std::size_t i = 0; i < 2; ++i) {
+          commandCurrent_[i] =
+              commandZeroForce_ ? 0.0 : std::clamp(p.valveCurrent[i], -limit, limit);
+        }
+        if (!commandZeroForce_ &&
+            (commandCurrent_[0] != p.valveCurrent[0] || commandCurrent_[1] != p.valveCurrent[1])) {
+          bump(counters_.commandsClamped);
+        }
+      } else {
+        commandZeroForce_ = (p.flags & udp::kCommandZeroForce) != 0 || !std::isfinite(p.force[0]) ||
+                            !std::isfinite(p.force[1]);
+        // The card's own limits: a command beyond what the actuators can do is clamped to it.
+        for (std::size_t i = 0; i < 2; ++i) {
+          commandForce_[i] = commandZeroForce_ ? 0.0
+                                               : std::clamp(p.force[i], config_.maxPullForce,
+                                                            config_.maxPushForce);
+        }
+        if (commandForce_[0] != p.force[0] || commandForce_[1] != p.force[1]) {
+          if (!commandZeroForce_) bump(counters_.commandsClamped);
+        }
       }
       lastCommandNs_ = nowNs;
       bump(counters_.commandsApplied);
@@ -303,21 +329,42 @@ void RigEmulator::simulatePeriod(std::int64_t nowNs) {
       haveCommand_ && nowNs - lastCommandNs_ > std::llround(config_.commandTimeout * 1e9);
   if (armed_ && commandTimedOut) bump(counters_.commandTimeouts);
   zeroForceNow_ = !armed_ || !haveCommand_ || commandZeroForce_ || commandTimedOut;
+  // The emulated fixture follows the workbench's request (allocates the locked actuators' state:
+  // the card's loop, not the workbench's real-time path).
+  if (armed_ && haveCommand_ && wantedLock_.locked != simulator_.pistonLock().locked) {
+    simulator_.lockPistons(wantedLock_, nullptr);
+    bump(counters_.lockChanges);
+  }
   CommandFrame command;
   command.sequence = commandSequence_;
-  command.force = zeroForceNow_ ? std::array<double, 2>{0.0, 0.0} : commandForce_;
-  simulator_.stepControlPeriod(command);
+  const bool current = commandMode_ == CommandMode::ValveCurrent && simulator_.locked();
+  if (current && !zeroForceNow_) {
+    command.mode = CommandMode::ValveCurrent;
+    command.valveCurrent = commandCurrent_;
+  } else {
+    command.force = zeroForceNow_ || commandMode_ == CommandMode::ValveCurrent
+                        ? std::array<double, 2>{0.0, 0.0}
+                        : commandForce_;
+  }
+  simulator_.write(command);
   ++frameSequence_;
   bump(counters_.periods);
 }
 
 void RigEmulator::sendFrame(std::int64_t nowNs) {
   if (!connected_) return;
-  SensorFrame frame = simulator_.sensors();
+  SensorFrame frame;
+  simulator_.read(&frame);
   frame.sequence = frameSequence_;
   std::uint32_t flags = 0;
   if (armed_) flags |= udp::kSensorArmed;
   if (zeroForceNow_) flags |= udp::kSensorZeroForce;
+  const PistonLock lock = simulator_.pistonLock();
+  if (lock.locked[0]) flags |= udp::kSensorPiston1Locked;
+  if (lock.locked[1]) flags |= udp::kSensorPiston2Locked;
+  if (commandMode_ == CommandMode::ValveCurrent && simulator_.locked() && !zeroForceNow_) {
+    flags |= udp::kSensorValveCurrentMode;
+  }
   const udp::Packet packet = udp::sensorPacket(frame, session_, nowNs, commandSequence_, flags);
   Held h;
   if (udp::encode(packet, h.bytes, sizeof h.bytes, &h.size) != Status::Ok) return;

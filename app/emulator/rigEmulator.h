@@ -18,6 +18,7 @@
 #include "hw/udpProtocol.h"
 #include "sim/jointConfig.h"
 #include "sim/jointSimulator.h"
+#include "sim/simulatedRig.h"
 
 namespace rigbench::emulator {
 
@@ -36,6 +37,10 @@ struct FaultInjection {
 struct EmulatorConfig {
   sim::JointSimulatorConfig rig;  ///< the rig model; its controlPeriod is the emulator's period
   double initialAngle = 0.0;      ///< [rad] the arm at rest at start-up and at each session
+  /// [A] > 0: the valve-current limit of CommandMode::ValveCurrent (absolute: the trim, about
+  /// -0.17 A, included), announced in the Hello reply;
+  /// every commanded current is clamped to +-this at the card (and to the valves' saturation).
+  double maxValveCurrent = 0.5;
   /// [N] > 0 and < 0: the actuators' force limits ([actuator_limits] of the rig file). Every
   /// commanded force is clamped to [maxPullForce, maxPushForce] at the card, whatever the
   /// workbench sends (its own clip is not trusted).
@@ -72,6 +77,8 @@ struct EmulatorStatistics {
   std::uint64_t commandsApplied = 0;  ///< command frames accepted (newer than the previous)
   std::uint64_t commandsStale = 0;    ///< command frames older than one already applied
   std::uint64_t commandsClamped = 0;  ///< applied command frames clamped to the force limits
+                                      ///< (or, in valve-current mode, to the current limit)
+  std::uint64_t lockChanges = 0;      ///< piston locks applied or released on request
   std::uint64_t commandTimeouts = 0;  ///< periods at zero force because commands stopped
   std::uint64_t malformed = 0;        ///< datagrams decode() refused
   std::uint64_t refused = 0;          ///< requests refused (busy, not connected, version)
@@ -123,7 +130,7 @@ class RigEmulator {
   bool chance(double probability);
 
   EmulatorConfig config_;
-  sim::JointSimulator simulator_;
+  sim::SimulatedRig simulator_;  // the card's joint, with its emulated locked-piston fixture
   int socket_ = -1;
   int port_ = 0;
   std::int64_t periodNs_ = 0;
@@ -141,6 +148,9 @@ class RigEmulator {
   bool haveCommand_ = false;
   std::uint64_t commandSequence_ = 0;
   std::array<double, 2> commandForce_{};
+  CommandMode commandMode_ = CommandMode::Force;
+  std::array<double, 2> commandCurrent_{};
+  PistonLock wantedLock_;
   bool commandZeroForce_ = false;
   std::int64_t lastCommandNs_ = 0;
   bool zeroForceNow_ = true;
@@ -155,7 +165,7 @@ class RigEmulator {
     std::atomic<std::uint64_t> periods{0}, overruns{0}, framesSent{0}, framesDropped{0},
         framesDelayed{0}, framesDuplicated{0}, framesReordered{0}, commandsApplied{0},
         commandsStale{0}, commandsClamped{0}, commandTimeouts{0}, malformed{0}, refused{0},
-        sessions{0};
+        sessions{0}, lockChanges{0};
   };
   Counters counters_;
 };

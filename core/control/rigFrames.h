@@ -23,10 +23,28 @@ struct SensorFrame {
   std::array<double, 2> valveCurrent{kNotMeasured, kNotMeasured};  ///< [A], when measured
 };
 
-/// One command to the rig: force set-points for the two analog force loops [N].
+/// What a command frame drives (docs/rig-link.md "Command modes").
+enum class CommandMode : std::uint8_t {
+  /// Force set-points for the two analog force loops (every joint run).
+  Force = 0,
+  /// Valve currents written directly to the valve drivers, the analog force loops and their
+  /// trim bypassed (actuator identification and sensor calibration, piston locked). Only on a
+  /// backend whose RigInterface::valveCurrentLimit() is above zero.
+  ValveCurrent = 1,
+};
+
+/// "force", "valve_current" (never allocates).
+constexpr const char* toString(CommandMode mode) {
+  return mode == CommandMode::ValveCurrent ? "valve_current" : "force";
+}
+
+/// One command to the rig: force set-points for the two analog force loops [N], or, in
+/// ValveCurrent mode, the two valve currents [A] (absolute: the trim current included).
 struct CommandFrame {
   std::uint64_t sequence = 0;
-  std::array<double, 2> force{};
+  std::array<double, 2> force{};  ///< [N] Force mode
+  CommandMode mode = CommandMode::Force;
+  std::array<double, 2> valveCurrent{};  ///< [A] ValveCurrent mode
 };
 
 }  // namespace rigbench

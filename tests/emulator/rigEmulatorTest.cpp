@@ -7,7 +7,12 @@
 #include <string>
 #include <thread>
 
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include "app/emulator/rigEmulator.h"
 #include "hw/experiment.h"
@@ -206,6 +211,110 @@ TEST(RigEmulator, AHugeCommandIsClampedAndTheNextSessionStartsAtRestWhereTheFirs
     EXPECT_NEAR(after.lvdt[i], before.lvdt[i], 2e-4) << "actuator " << i + 1;
     EXPECT_NEAR(after.force[i], before.force[i], 5.0) << "actuator " << i + 1;
   }
+}
+
+/// Reads and writes valve currents every millisecond for `seconds`; returns the newest frame.
+SensorFrame driveCurrents(hw::NetworkedRig& rig, double seconds, double i1, double i2) {
+  SensorFrame frame, newest;
+  std::uint64_t last = 0;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    if (rig.read(&frame) == Status::Ok && frame.sequence != last) {
+      last = frame.sequence;
+      newest = frame;
+      CommandFrame c;
+      c.mode = CommandMode::ValveCurrent;
+      c.valveCurrent = {i1, i2};
+      rig.write(c);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return newest;
+}
+
+TEST(RigEmulator, AnnouncesItsValveCurrentLimitLocksPistonsAndAppliesClampedValveCurrents) {
+  EmulatorConfig config = defaultConfig();
+  config.maxValveCurrent = 0.4;
+  RunningEmulator card(config);
+  hw::NetworkedRig rig(card.rigConfig());
+  EXPECT_EQ(rig.valveCurrentLimit(), 0.0);  // unknown before the handshake
+  EXPECT_NE(rig.valveCurrentMissing().find("has not answered yet"), std::string::npos);
+  ASSERT_EQ(hw::linkHandshake(rig, nullptr), Status::Ok) << rig.armError();
+  EXPECT_DOUBLE_EQ(rig.valveCurrentLimit(), 0.4);
+  ASSERT_EQ(rig.lockPistons(PistonLock{{true, true}}, nullptr), Status::Ok);
+  ASSERT_EQ(rig.arm(), Status::Ok) << rig.armError();
+  const double q = config.rig.actuator.controller.currentResolution;
+  SensorFrame f = driveCurrents(rig, 0.3, -0.15, 0.25);
+  EXPECT_TRUE(rig.pistonLock().locked[0]);  // confirmed by the card's frames
+  EXPECT_TRUE(rig.pistonLock().locked[1]);
+  EXPECT_NEAR(f.valveCurrent[0], -0.15, q / 2 + 1e-12);
+  EXPECT_NEAR(f.valveCurrent[1], 0.25, q / 2 + 1e-12);
+  // Beyond the card's limit: clamped at the workbench and again at the card.
+  f = driveCurrents(rig, 0.2, -3.0, 3.0);
+  EXPECT_NEAR(f.valveCurrent[0], -0.4, q);
+  EXPECT_NEAR(f.valveCurrent[1], 0.4, q);
+  rig.disarm();
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(card.emulator().statistics().lockChanges, 1u);
+}
+
+TEST(RigEmulator, ValveCurrentsWithoutALockedPistonAreHeldAtZeroForce) {
+  RunningEmulator card(defaultConfig());
+  hw::NetworkedRig rig(card.rigConfig());
+  ASSERT_EQ(rig.arm(), Status::Ok) << rig.armError();
+  const SensorFrame f = driveCurrents(rig, 0.3, 0.3, 0.3);
+  // The joint takes force set-points only: the card's force loops hold zero force, near the
+  // trim current (about -0.17 A), not the 0.3 A asked for.
+  EXPECT_LT(std::abs(f.force[0]), 5.0);
+  EXPECT_GT(std::abs(f.valveCurrent[0] - 0.3), 0.3);
+  EXPECT_FALSE(rig.pistonLock().locked[0]);
+}
+
+TEST(RigEmulator, AnOldProtocolVersionIsNamedInTheHandshakeError) {
+  // A version-1 card: answers every datagram with a version-1 refusal.
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+  socklen_t length = sizeof address;
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length);
+  std::atomic<bool> stop{false};
+  std::thread old([&] {
+    while (!stop.load()) {
+      pollfd p{fd, POLLIN, 0};
+      if (::poll(&p, 1, 10) <= 0) continue;
+      std::uint8_t in[512];
+      sockaddr_in from{};
+      socklen_t fromLength = sizeof from;
+      const ssize_t n =
+          ::recvfrom(fd, in, sizeof in, 0, reinterpret_cast<sockaddr*>(&from), &fromLength);
+      if (n < 8) continue;
+      hw::udp::Packet refuse;
+      refuse.type = hw::udp::PacketType::Refuse;
+      refuse.reason = hw::udp::RefuseReason::VersionMismatch;
+      std::uint8_t out[hw::udp::kMaxPacketSize];
+      std::size_t size = 0;
+      hw::udp::encode(refuse, out, sizeof out, &size);
+      out[4] = 1;  // what a version-1 card sends
+      ::sendto(fd, out, size, 0, reinterpret_cast<sockaddr*>(&from), fromLength);
+    }
+  });
+  hw::NetworkedRigConfig c;
+  c.port = ntohs(address.sin_port);
+  c.armTimeout = 0.2;
+  hw::NetworkedRig rig(c);
+  std::string error;
+  EXPECT_EQ(hw::linkHandshake(rig, &error), Status::Error);
+  EXPECT_NE(error.find("speaks link protocol version 1, this workbench version 2"),
+            std::string::npos)
+      << error;
+  EXPECT_EQ(rig.arm(), Status::Error);
+  EXPECT_NE(rig.armError().find("version 1"), std::string::npos) << rig.armError();
+  stop.store(true);
+  old.join();
+  ::close(fd);
 }
 
 TEST(RigEmulator, BadConfigurationAndUnknownEffectsAreRefusedNamingThem) {

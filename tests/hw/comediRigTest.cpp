@@ -374,3 +374,29 @@ TEST(ComediRigFactory, ABadMapFileIsRefusedBeforeTheCardIsOpened) {
 
 }  // namespace
 }  // namespace rigbench::hw
+
+namespace rigbench::hw {
+namespace {
+
+TEST(ComediRig, RefusesValveCurrentsAndPistonLocksNamingWhatIsMissing) {
+  test::FakeDaqDevice card;
+  ComediRig rig(DaqChannelMap{}, card);
+  ASSERT_EQ(rig.arm(), Status::Ok);
+  EXPECT_EQ(rig.valveCurrentLimit(), 0.0);
+  EXPECT_NE(rig.valveCurrentMissing().find("no valve-current output channel"), std::string::npos);
+  CommandFrame c;
+  c.mode = CommandMode::ValveCurrent;
+  c.valveCurrent = {0.01, 0.01};
+  const std::uint64_t before = card.analogWrites();
+  EXPECT_EQ(rig.write(c), Status::InvalidInput);
+  EXPECT_EQ(card.analogWrites(), before);  // nothing reached the card
+  std::string error;
+  EXPECT_EQ(rig.lockPistons(PistonLock{{true, false}}, &error), Status::Error);
+  EXPECT_EQ(error,
+            "the 'comedi' backend cannot lock a piston: on the rig the locked-piston fixture is "
+            "fitted by the operator (fit it and confirm that it is fitted)");
+  EXPECT_EQ(rig.lockPistons(PistonLock{}, &error), Status::Ok);  // nothing to lock
+}
+
+}  // namespace
+}  // namespace rigbench::hw

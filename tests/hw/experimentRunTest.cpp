@@ -25,6 +25,42 @@ Experiment lockstep() {
   return e;
 }
 
+Experiment directRun(CommandMode mode) {
+  Experiment e = lockstep();
+  e.trajectory.kind = TrajectoryKind::Step;  // hold the angle where the arm rests
+  e.trajectory.duration = 0.1;
+  e.loop.duration = 0.5;
+  e.direct.enabled = true;
+  e.direct.mode = mode;
+  e.direct.limit = mode == CommandMode::Force ? 100.0 : 0.1;
+  return e;
+}
+
+TEST(ExperimentRun, ADirectCommandRunWritesItsLevelsInsteadOfTheControlLaw) {
+  Experiment e = directRun(CommandMode::Force);
+  e.direct.hold = {0.0, -1.0};
+  e.direct.actuator = 0;
+  e.direct.levels = {1.0, 2.0, 3.0, 250.0};  // the last beyond the limit: clamped to 100 N
+  e.direct.levelHoldS = 0.1;
+  test::IdealJointRig rig;  // its load cells read exactly the force written
+  Telemetry telemetry;
+  const ExperimentResult r = runExperiment(e, rig, telemetry);
+  EXPECT_EQ(r.outcome, RunOutcome::Completed) << r.warning;
+  EXPECT_EQ(rig.lastFrame().force[0], 100.0);
+  EXPECT_EQ(rig.lastFrame().force[1], -1.0);
+}
+
+TEST(ExperimentRun, AValveCurrentRunOnABackendThatCannotIsRefusedSayingWhatItLacks) {
+  test::IdealJointRig rig;
+  Telemetry telemetry;
+  ExperimentRun run(directRun(CommandMode::ValveCurrent), rig, telemetry);
+  EXPECT_FALSE(run.arm());
+  EXPECT_EQ(run.refusal(),
+            "arm refused: the run commands valve currents directly, and the 'ideal' backend "
+            "cannot command a valve current directly (it drives force set-points only)");
+  EXPECT_EQ(rig.armCalls(), 0);
+}
+
 TEST(ExperimentRun, ARefusedDesignBuildsNothingAndCannotBeStarted) {
   Experiment e = lockstep();
   e.law.controller = ControllerKind::Pd;

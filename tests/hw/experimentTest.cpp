@@ -108,6 +108,21 @@ Experiment unusualExperiment() {
   e.checks.maxCrossoverFraction = 0.5 / 3.0;
   e.checks.settleMargin = 0.1 / 3.0;
   e.overrideDesignCheck = true;
+  s.frozenCurrentMotion = 0.003 / 7.0;
+  DirectCommand& d = e.direct;
+  d.enabled = true;
+  d.mode = CommandMode::ValveCurrent;
+  d.hold = {-0.1673 / 3.0, 0.01 / 7.0};
+  d.actuator = 1;
+  d.levels = {-0.01 / 3.0, 0.0, 0.005};
+  d.levelHoldS = 0.3 / 7.0;
+  d.prbsAmplitude = 0.02 / 3.0;
+  d.prbsStartS = 0.2 / 3.0;
+  d.prbsDuration = 2.0 / 3.0;
+  d.prbsBitPeriod = 1.0 / 3000.0;
+  d.prbsRegister = 11;
+  d.prbsSeed = 77;
+  d.limit = 0.6;
   return e;
 }
 
@@ -207,6 +222,21 @@ void expectSame(const Experiment& a, const Experiment& b) {
   EXPECT_EQ(a.checks.maxCrossoverFraction, b.checks.maxCrossoverFraction);
   EXPECT_EQ(a.checks.settleMargin, b.checks.settleMargin);
   EXPECT_EQ(a.overrideDesignCheck, b.overrideDesignCheck);
+  EXPECT_EQ(s.frozenCurrentMotion, t.frozenCurrentMotion);
+  const DirectCommand &d = a.direct, &g = b.direct;
+  EXPECT_EQ(d.enabled, g.enabled);
+  EXPECT_EQ(d.mode, g.mode);
+  EXPECT_EQ(d.hold, g.hold);
+  EXPECT_EQ(d.actuator, g.actuator);
+  EXPECT_EQ(d.levels, g.levels);
+  EXPECT_EQ(d.levelHoldS, g.levelHoldS);
+  EXPECT_EQ(d.prbsAmplitude, g.prbsAmplitude);
+  EXPECT_EQ(d.prbsStartS, g.prbsStartS);
+  EXPECT_EQ(d.prbsDuration, g.prbsDuration);
+  EXPECT_EQ(d.prbsBitPeriod, g.prbsBitPeriod);
+  EXPECT_EQ(d.prbsRegister, g.prbsRegister);
+  EXPECT_EQ(d.prbsSeed, g.prbsSeed);
+  EXPECT_EQ(d.limit, g.limit);
 }
 
 TEST(Experiment, DefaultsAreValid) {
@@ -224,6 +254,24 @@ TEST(Experiment, JsonRoundTripIsLosslessForEveryField) {
   const Experiment back = experimentFromJson(toJson(original));
   expectSame(original, back);
   EXPECT_EQ(toJson(back), toJson(original));
+}
+
+TEST(Experiment, AnOrdinaryRunsJsonHasNoDirectCommandAndADirectOnesLimitIsTheSupervisors) {
+  Experiment e;
+  EXPECT_EQ(toJson(e).find("\"direct\""), std::string::npos);
+  EXPECT_FALSE(experimentFromJson(toJson(e)).direct.enabled);
+  e.direct.enabled = true;
+  e.direct.limit = 2.0;  // the supervisor's maxValveCurrent is 1 A
+  std::string error;
+  EXPECT_FALSE(e.isValid(&error));
+  EXPECT_NE(error.find("direct.limit"), std::string::npos) << error;
+  EXPECT_NE(error.find("limits.maxValveCurrent"), std::string::npos) << error;
+  e.direct.limit = 0.1;
+  e.direct.levels = {0.01, 0.02};
+  e.direct.levelHoldS = 2.0;  // 4 s of levels in a run of the default length
+  e.loop.duration = 3.0;
+  EXPECT_FALSE(e.isValid(&error));
+  EXPECT_NE(error.find("the direct command's 4"), std::string::npos) << error;
 }
 
 TEST(Experiment, EveryTrajectoryKindRoundTrips) {

@@ -33,7 +33,8 @@ TEST(RigLinkBadInput, EveryDatagramOfTheCorpusDecodesOrIsRefusedWithItsReason) {
   const Case cases[] = {
       {"commandFrameBadCrc.bin", udp::PacketError::WrongChecksum},
       {"commandFrameTruncated.bin", udp::PacketError::WrongSize},
-      {"commandFrameVersion2.bin", udp::PacketError::WrongVersion},
+      {"commandFrameVersion1.bin", udp::PacketError::WrongVersion},  // an old peer's frame
+      {"commandFrameUnknownMode.bin", udp::PacketError::WrongSize},
       {"commandFrameSizeFieldLies.bin", udp::PacketError::WrongSize},
       {"unknownType.bin", udp::PacketError::UnknownType},
       {"empty.bin", udp::PacketError::WrongSize},

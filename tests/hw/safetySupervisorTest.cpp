@@ -194,6 +194,71 @@ TEST(SafetySupervisor, AStillLoadCellIsFrozenOnlyOnceItsCommandMoves) {
   EXPECT_DOUBLE_EQ(t.value, 5.0);
 }
 
+JointControlOutput currents(double i1, double i2) {
+  JointControlOutput out;
+  out.command.mode = CommandMode::ValveCurrent;
+  out.command.valveCurrent = {i1, i2};
+  return out;
+}
+
+TEST(SafetySupervisor, InValveCurrentModeAStillLoadCellIsFrozenOnceTheCommandedCurrentMoves) {
+  SupervisorLimits l;
+  l.frozenSamples = 5;  // frozenCurrentMotion 2 mA
+  IdealJointRig rig;
+  SafetySupervisor s(l, rig);
+  s.beginRun(0.0);
+  // The force command stays 0 in this mode: without the current as evidence nothing would trip.
+  for (std::uint64_t k = 0; k < 50; ++k) {
+    ASSERT_FALSE(s.check(frame(k), currents(0.0, 0.0), Status::Ok, 1e-3 * k, k).tripped()) << k;
+  }
+  // Current 2 steps by 1 mA per tick from tick 50 (a PRBS would jump by 2 amplitudes).
+  Trip t;
+  for (std::uint64_t k = 50; k < 80 && !t.tripped(); ++k) {
+    const double i = 1e-3 * static_cast<double>(k - 49);
+    t = s.check(frame(k), currents(0.0, i), Status::Ok, 1e-3 * k, k);
+  }
+  EXPECT_EQ(t.what, TripReason::SensorFrozen);
+  EXPECT_STREQ(t.signal, "load-cell force");
+  EXPECT_EQ(t.actuator, 2);
+  // Written before tick k: (k - 50) mA, beyond 2 mA from tick 53; five samples: tick 57.
+  EXPECT_EQ(t.tick, 57u);
+}
+
+TEST(SafetySupervisor, AValveCurrentHeldFromTheStartOfARunIsNoEvidenceOfMotion) {
+  SupervisorLimits l;
+  l.frozenSamples = 5;
+  IdealJointRig rig;
+  SafetySupervisor s(l, rig);
+  s.beginRun(0.0);
+  // The trim current from the first tick, load cells still: a locked piston at rest.
+  for (std::uint64_t k = 0; k < 300; ++k) {
+    ASSERT_FALSE(s.check(frame(k), currents(-0.1673, -0.1673), Status::Ok, 1e-3 * k, k).tripped())
+        << k;
+  }
+}
+
+TEST(SafetySupervisor, ACommandedValveCurrentBeyondTheLimitTripsAndTheStrokeIsStillWatched) {
+  SupervisorLimits l;
+  l.maxValveCurrent = 0.1;
+  IdealJointRig rig;
+  {
+    SafetySupervisor s(l, rig);
+    s.beginRun(0.0);
+    const Trip t = s.check(frame(1), currents(0.0, -0.15), Status::Ok, 1e-3, 1);
+    EXPECT_EQ(t.what, TripReason::ValveCurrentLimit);
+    EXPECT_STREQ(t.signal, "valve current command");
+    EXPECT_EQ(t.actuator, 2);
+    EXPECT_DOUBLE_EQ(t.value, -0.15);
+    EXPECT_DOUBLE_EQ(t.limit, 0.1);
+  }
+  {
+    SafetySupervisor s(l, rig);
+    s.beginRun(0.0);
+    const Trip t = s.check(frame(1, 0.036), currents(0.05, 0.0), Status::Ok, 1e-3, 1);
+    EXPECT_EQ(t.what, TripReason::StrokeLimit);
+  }
+}
+
 TEST(SafetySupervisor, AStillLvdtIsFrozenOnlyWhereTheOtherLvdtSaysItShouldMove) {
   SupervisorLimits l;
   l.frozenSamples = 10;

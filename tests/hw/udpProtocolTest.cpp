@@ -31,12 +31,15 @@ Packet samplePacket(PacketType type) {
     p.flags = kSensorArmed | kSensorZeroForce;
   } else if (type == PacketType::CommandFrame) {
     p.force = {-250.5, 999.75};
-    p.flags = kCommandZeroForce;
+    p.flags = kCommandZeroForce | kCommandLockPiston2;
+    p.mode = CommandMode::ValveCurrent;
+    p.valveCurrent = {-0.0625, 0.03125};
   } else {
     p.requestSequence = 77;
     p.periodNs = 1000000;
     p.reason = RefuseReason::Busy;
     p.armed = true;
+    p.valveCurrentLimit = 0.25;
   }
   return p;
 }
@@ -53,6 +56,8 @@ void expectEqual(const Packet& a, const Packet& b) {
   EXPECT_EQ(a.periodNs, b.periodNs);
   EXPECT_EQ(a.reason, b.reason);
   EXPECT_EQ(a.armed, b.armed);
+  EXPECT_EQ(a.mode, b.mode);
+  EXPECT_EQ(a.valveCurrentLimit, b.valveCurrentLimit);
   EXPECT_TRUE(same(a.sensorTime, b.sensorTime));
   for (int i = 0; i < 2; ++i) {
     EXPECT_TRUE(same(a.lvdt[i], b.lvdt[i]));
@@ -106,14 +111,14 @@ TEST(UdpProtocol, EveryPacketTypeSurvivesARoundTrip) {
 TEST(UdpProtocol, PacketsHaveTheDocumentedSizesAndLittleEndianHeader) {
   EXPECT_EQ(packetSize(PacketType::Hello), 48u);
   EXPECT_EQ(packetSize(PacketType::SensorFrame), 116u);
-  EXPECT_EQ(packetSize(PacketType::CommandFrame), 52u);
+  EXPECT_EQ(packetSize(PacketType::CommandFrame), 72u);
   EXPECT_EQ(packetSize(static_cast<PacketType>(99)), 0u);
   const Encoded e = encoded(samplePacket(PacketType::CommandFrame));
-  // "RBLK", version 1, type 8, size 52 (LE), session LE, sequence LE.
+  // "RBLK", version 2, type 8, size 72 (LE), session LE, sequence LE.
   EXPECT_EQ(std::string(reinterpret_cast<const char*>(e.bytes), 4), "RBLK");
-  EXPECT_EQ(e.bytes[4], 1);
+  EXPECT_EQ(e.bytes[4], 2);
   EXPECT_EQ(e.bytes[5], 8);
-  EXPECT_EQ(e.bytes[6], 52);
+  EXPECT_EQ(e.bytes[6], 72);
   EXPECT_EQ(e.bytes[7], 0);
   EXPECT_EQ(e.bytes[8], 0xD4);
   EXPECT_EQ(e.bytes[11], 0xA1);
@@ -126,9 +131,17 @@ TEST(UdpProtocol, PacketsHaveTheDocumentedSizesAndLittleEndianHeader) {
   std::memcpy(&force, &bits, sizeof force);
   EXPECT_EQ(force, -250.5);
   // The trailer is the CRC-32 of everything before it.
-  const std::uint32_t crc = crc32(e.bytes, 48);
-  EXPECT_EQ(e.bytes[48], crc & 0xFFu);
-  EXPECT_EQ(e.bytes[51], crc >> 24);
+  // Version 2: flags at 44, the mode byte at 48, valve current 1 at 52 (LE double).
+  EXPECT_EQ(e.bytes[44], kCommandZeroForce | kCommandLockPiston2);
+  EXPECT_EQ(e.bytes[48], 1);
+  double current = 0.0;
+  bits = 0;
+  for (int i = 7; i >= 0; --i) bits = (bits << 8) | e.bytes[52 + i];
+  std::memcpy(&current, &bits, sizeof current);
+  EXPECT_EQ(current, -0.0625);
+  const std::uint32_t crc = crc32(e.bytes, 68);
+  EXPECT_EQ(e.bytes[68], crc & 0xFFu);
+  EXPECT_EQ(e.bytes[71], crc >> 24);
 }
 
 TEST(UdpProtocol, ASensorFrameSurvivesThePacketConversion) {
@@ -179,6 +192,39 @@ TEST(UdpProtocol, AnotherProtocolVersionIsRefused) {
   Encoded e = encoded(samplePacket(PacketType::Hello));
   e.bytes[4] = kVersion + 1;
   EXPECT_EQ(decodeError(e.bytes, e.size), PacketError::WrongVersion);
+}
+
+TEST(UdpProtocol, AVersionOneCommandFrameIsRefusedByVersionAndItsVersionIsReadable) {
+  // A version-1 peer's 52-byte command frame: refused for its version before its size.
+  Encoded e = encoded(samplePacket(PacketType::CommandFrame));
+  e.bytes[4] = 1;
+  EXPECT_EQ(decodeError(e.bytes, 52), PacketError::WrongVersion);
+  EXPECT_EQ(peerVersion(e.bytes, 52), 1);
+  EXPECT_EQ(peerVersion(e.bytes, 3), 0);
+  e.bytes[0] ^= 0x01;
+  EXPECT_EQ(peerVersion(e.bytes, 52), 0);  // no magic: no version to speak of
+}
+
+TEST(UdpProtocol, ACommandFrameWithAnUnknownModeIsRefused) {
+  Encoded e = encoded(samplePacket(PacketType::CommandFrame));
+  e.bytes[48] = 2;
+  const std::uint32_t crc = crc32(e.bytes, 68);
+  for (int i = 0; i < 4; ++i) e.bytes[68 + i] = static_cast<std::uint8_t>(crc >> (8 * i));
+  EXPECT_EQ(decodeError(e.bytes, e.size), PacketError::WrongSize);
+}
+
+TEST(UdpProtocol, AHelloReplyCarriesTheValveCurrentLimitInMilliamps) {
+  Packet p = samplePacket(PacketType::Hello);
+  p.valveCurrentLimit = 0.1;
+  Packet back;
+  Encoded e = encoded(p);
+  ASSERT_EQ(decode(e.bytes, e.size, &back), Status::Ok);
+  EXPECT_DOUBLE_EQ(back.valveCurrentLimit, 0.1);
+  EXPECT_EQ(e.bytes[28 + 14], 100);  // 100 mA, little-endian u16
+  p.valveCurrentLimit = 0.0;         // cannot
+  e = encoded(p);
+  ASSERT_EQ(decode(e.bytes, e.size, &back), Status::Ok);
+  EXPECT_EQ(back.valveCurrentLimit, 0.0);
 }
 
 TEST(UdpProtocol, AnUnknownTypeIsRefused) {
