@@ -137,3 +137,7 @@ endif()
 if(TARGET rigbench_session)
   rigbench_test_suite(session_tests session rigbench_session)
 endif()
+# session procedures on an in-process rig-emulator (the rig link with its command modes).
+if(TARGET session_tests AND TARGET rigbench_emulator)
+  target_link_libraries(session_tests PRIVATE rigbench_emulator)
+endif()

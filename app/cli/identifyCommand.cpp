@@ -44,8 +44,10 @@ struct IdentifyOptions {
   std::string rigAddress = "127.0.0.1:47800";
   std::string rig;  // rig name in the database; default: the backend's name
   bool save = false;
-  double offset = 0.3;     // rad, operating angle of the joint and force-loop runs
-  double durationS = 0.0;  // s, excitation of a recorded run; 0: the procedure's default
+  double offset = 0.3;         // rad, operating angle of the joint and force-loop runs
+  double durationS = 0.0;      // s, excitation of a recorded run; 0: the procedure's default
+  int actuator = 1;            // actuator: which one is excited (1 or 2)
+  bool fixtureFitted = false;  // actuator: the operator fitted the locked-piston fixture
 };
 
 // Welch segments for an excitation of `seconds` at `rateHz`: the procedure's default when it
@@ -418,6 +420,12 @@ int identifyActuatorRecorded(const IdentifyOptions& o, const std::string& file) 
   const std::string path = databaseFile(o.db);
   app::ActuatorIdentificationRunOptions options;
   options.run = procedureOptions(o, path, "locked-actuator identification (PRBS)");
+  options.actuator = o.actuator - 1;
+  options.fixtureConfirmed = o.fixtureFitted;
+  // A backend other than the simulator does not say its trim: the parameter file's.
+  if (o.backend != "sim") {
+    options.trimA = sim::jointActuatorConfig(model, options.actuator).controller.currentOffset;
+  }
   std::unique_ptr<RigInterface> rig = backendFor(o, file);
   const app::ActuatorIdentificationRun a =
       app::runActuatorIdentification(baseExperiment(o, model), *rig, options);
@@ -426,7 +434,7 @@ int identifyActuatorRecorded(const IdentifyOptions& o, const std::string& file) 
             << ", nk " << fit.model.orders.nk << "), simulation fit "
             << formatNumber(fit.fitPercent, 4) << " % (estimation), "
             << formatNumber(a.selection.validationFitPercent, 4) << " % (held out) on "
-            << rig->name()
+            << rig->name() << ", recorded run " << a.run
             << "\n  A3 open-loop -3 dB (ARX): " << formatNumber(a.openLoopBandwidthHz, 4)
             << " Hz (target 15-25)\n";
   saveIfAsked(o, path, app::toCalibration(a, options, o.rig.empty() ? o.backend : o.rig));
@@ -467,7 +475,7 @@ void addIdentifyCommand(CLI::App& app) {
       "identify",
       "Identify the simulated rig: actuator (ARX, force loop), joint (PD response) or sensors "
       "(calibration and valve trim); with --db as recorded runs on a rig backend (joint, "
-      "actuator; force-loop always)");
+      "actuator: piston locked, valve current commanded directly; force-loop always)");
   cmd->add_option("what", o->what, "actuator | joint | force-loop | sensors")
       ->required()
       ->check(CLI::IsMember({"actuator", "joint", "force-loop", "sensors"}));
@@ -489,6 +497,10 @@ void addIdentifyCommand(CLI::App& app) {
   cmd->add_option("--duration", o->durationS,
                   "Excitation of a recorded joint or force-loop run [s] (default 40 / 20)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--actuator", o->actuator, "actuator: the actuator excited (1 or 2)")
+      ->check(CLI::Range(1, 2));
+  cmd->add_flag("--fixture-fitted", o->fixtureFitted,
+                "actuator: the locked-piston fixture is fitted (a backend that cannot lock)");
   cmd->add_flag("--save", o->save, "Store the identified model as a calibration in the database");
   cmd->callback([o]() { throw CLI::RuntimeError(runIdentify(*o)); });
 }

@@ -14,7 +14,10 @@
 #include "core/common/validation.h"
 #include "core/lti/frequencyAnalysis.h"
 #include "core/lti/transferFunction.h"
+#include "core/trajectory/step.h"
 #include "db/runDatabase.h"
+#include "hw/directCommand.h"
+#include "hw/networkedRig.h"
 #include "sim/identificationExperiments.h"
 #include "sim/jointSimulator.h"
 #include "sim/sensorCalibrationExperiments.h"
@@ -38,7 +41,7 @@ bool cancelled(const ProcedureControl& control) {
 
 // The recorded channels of one run, read back from the database.
 struct RecordedRun {
-  std::vector<double> t, gammaDes, gamma, f1Cmd, f2Cmd, lvdt1, lvdt2, fs1, fs2;
+  std::vector<double> t, gammaDes, gamma, f1Cmd, f2Cmd, lvdt1, lvdt2, fs1, fs2, i1, i2;
 };
 
 // Longest run of missing samples bridged by interpolation (a wall-clock backend misses a frame
@@ -56,8 +59,8 @@ void onTickGrid(RecordedRun* r, double rateHz, std::size_t count, std::size_t sk
   const auto last = static_cast<std::size_t>(std::llround((r->t.back() - t0) * rateHz));
   const std::size_t windowEnd = last + 1 > skipEnd ? last + 1 - skipEnd : 0;
   const std::size_t windowBegin = windowEnd > count ? windowEnd - count : 0;
-  std::vector<double>* channels[] = {&r->gammaDes, &r->gamma, &r->f1Cmd, &r->f2Cmd,
-                                     &r->lvdt1,    &r->lvdt2, &r->fs1,   &r->fs2};
+  std::vector<double>* channels[] = {&r->gammaDes, &r->gamma, &r->f1Cmd, &r->f2Cmd, &r->lvdt1,
+                                     &r->lvdt2,    &r->fs1,   &r->fs2,   &r->i1,    &r->i2};
   for (std::vector<double>* c : channels) {
     std::vector<double> grid(last + 1, std::numeric_limits<double>::quiet_NaN());
     for (std::size_t k = 0; k < r->t.size() && k < c->size(); ++k) {
@@ -208,6 +211,8 @@ RecordedRun readBack(const std::string& path, db::RunId run) {
   r.lvdt2 = database.readChannel(run, "lvdt2");
   r.fs1 = database.readChannel(run, "fs1");
   r.fs2 = database.readChannel(run, "fs2");
+  r.i1 = database.readChannel(run, "i1");  // NaN where the backend does not measure them
+  r.i2 = database.readChannel(run, "i2");
   return r;
 }
 
@@ -512,6 +517,8 @@ int checkedActuator(int actuator, const char* where) {
 bool ActuatorIdentificationRunOptions::isValid(std::string* error) const {
   Validator v("ActuatorIdentificationRunOptions");
   v.require(actuator == 0 || actuator == 1, "actuator", actuator, "must be 0 or 1");
+  v.require(std::isnan(trimA) || std::abs(trimA) < 1.0, "trimA", trimA,
+            "must be NaN (the simulated rig's own) or a current below 1 A");
   v.positive("amplitudeA", amplitudeA);
   v.inRange("registerLength", registerLength, 4, 20);
   v.nonNegative("settleS", settleS);
@@ -519,45 +526,254 @@ bool ActuatorIdentificationRunOptions::isValid(std::string* error) const {
   return v.report(error);
 }
 
+namespace {
+
+// The arm's angle now, as the base law measures it (the rig's handshake frame, or a plain read
+// on a backend without one). A locked-piston run holds the arm there.
+double restingAngle(const hw::Experiment& base, RigInterface& rig, const std::string& what) {
+  std::string error;
+  SensorFrame state;
+  if (hw::linkHandshake(rig, &error, &state) != Status::Ok) {
+    throw std::runtime_error(what + ": " + error);
+  }
+  if (state.sequence == 0 && rig.read(&state) != Status::Ok) {
+    throw std::runtime_error(what + ": the '" + std::string(rig.name()) +
+                             "' backend gave no sensor frame");
+  }
+  const Step still(0.0, 0.0, 0.0, 1.0);
+  JointControlLaw law(base.law, still);
+  law.reset(state);
+  JointControlOutput at;
+  law.step(state, &at);
+  if (!std::isfinite(at.angle)) {
+    throw std::runtime_error(what + ": the arm's angle cannot be measured (LVDTs " +
+                             std::to_string(state.lvdt[0]) + ", " + std::to_string(state.lvdt[1]) +
+                             " m)");
+  }
+  return at.angle;
+}
+
+// Holds the pistons for a procedure and releases them however it ends. A backend that cannot
+// lock (real hardware) is accepted only when the operator confirmed the fixture.
+class PistonLockGuard {
+ public:
+  PistonLockGuard(RigInterface& rig, bool fixtureConfirmed, const std::string& what) : rig_(rig) {
+    std::string error;
+    if (rig_.lockPistons(PistonLock{{true, true}}, &error) == Status::Ok) {
+      locked_ = true;
+    } else if (!fixtureConfirmed) {
+      throw std::runtime_error(what + " needs the piston locked, and " + error +
+                               "; nothing was run");
+    }
+  }
+  ~PistonLockGuard() {
+    if (locked_) rig_.lockPistons(PistonLock{}, nullptr);
+  }
+  PistonLockGuard(const PistonLockGuard&) = delete;
+  PistonLockGuard& operator=(const PistonLockGuard&) = delete;
+
+ private:
+  RigInterface& rig_;
+  bool locked_ = false;
+};
+
+// The experiment of a locked-piston run: the arm held at `angle` (the law's trajectory a
+// constant), the actuators driven by `direct`, for the direct command's duration plus the settle
+// margin; the supervisor as the base has it.
+hw::Experiment lockedPistonExperiment(const hw::Experiment& base, const std::string& name,
+                                      double angle, const hw::DirectCommand& direct) {
+  hw::Experiment e = base;
+  e.name = name;
+  e.trajectory = hw::TrajectorySpec{};
+  e.trajectory.kind = hw::TrajectoryKind::Step;
+  e.trajectory.from = e.trajectory.to = angle;
+  e.trajectory.duration = 0.1;
+  e.loop.moveToStart = false;
+  e.direct = direct;
+  e.direct.enabled = true;
+  e.loop.duration = std::max(direct.duration(), e.trajectory.duration) + base.checks.settleMargin;
+  return e;
+}
+
+// A load cell or valve current that did not move while its actuator was excited: frozen, or a
+// valve that does not answer.
+void refuseStill(const std::vector<double>& values, const std::string& channel, db::RunId run,
+                 const std::string& what) {
+  double low = std::numeric_limits<double>::infinity();
+  double high = -low;
+  for (double v : values) {
+    if (!std::isfinite(v)) continue;
+    low = std::min(low, v);
+    high = std::max(high, v);
+  }
+  if (!(high > low)) {
+    throw std::runtime_error("the " + what + " run (run " + std::to_string(run) + "): " + channel +
+                             " read the same value for the whole excitation: a frozen sensor; "
+                             "nothing was fitted");
+  }
+}
+
+}  // namespace
+
 ActuatorIdentificationRun runActuatorIdentification(
     const hw::Experiment& base, RigInterface& rig,
     const ActuatorIdentificationRunOptions& options) {
-  (void)base;
+  const std::string what = "locked-actuator identification";
   std::string error;
   if (!options.isValid(&error)) throw std::invalid_argument(error);
   const int index = checkedActuator(options.actuator, "ActuatorIdentificationRunOptions");
-  sim::SimulatedRig& simulated = simulatedRigOrRefuse(
-      rig, "the locked-actuator identification",
-      "the valve current commanded directly (a PRBS about the trim) with the piston locked");
   if (cancelled(options.run.control)) {
     throw ProcedureCancelled("actuator identification: cancelled before it started", 0);
   }
-  report(options.run.control, "running", 0.0);
-  sim::ActuatorIdentificationOptions o;
-  o.amplitudeA = options.amplitudeA;
-  o.registerLength = options.registerLength;
-  o.seed = options.seed;
-  o.settleS = options.settleS;
-  o.durationS = options.durationS;
-  o.candidates = options.candidates;
-  sim::ActuatorIdentification a;
-  try {
-    a = sim::identifyLockedActuator(sim::jointActuatorConfig(simulated.simulator().config(), index),
-                                    o);
-  } catch (const std::invalid_argument& e) {
-    // The options were checked above: what is left is a fit that failed.
-    throw std::runtime_error(std::string("the locked-actuator identification failed: ") + e.what() +
-                             "; nothing was fitted");
+  const double angle = restingAngle(base, rig, "the " + what);
+  // Valve currents only where the backend can command them (known after the handshake).
+  if (!(rig.valveCurrentLimit() > 0.0)) {
+    throw std::runtime_error("the " + what +
+                             " needs the valve current commanded directly (a PRBS about the "
+                             "trim) with the piston locked, and " +
+                             rig.valveCurrentMissing() + "; nothing was run");
   }
-  if (cancelled(options.run.control)) {
-    throw ProcedureCancelled("actuator identification: cancelled; nothing is kept", 0);
+  double trim = options.trimA;
+  if (!std::isfinite(trim)) {
+    auto* simulated = dynamic_cast<sim::SimulatedRig*>(&rig);
+    if (simulated == nullptr) {
+      throw std::invalid_argument(
+          "ActuatorIdentificationRunOptions: trimA is not given: the '" + std::string(rig.name()) +
+          "' backend does not say its valve trim (give the sensor calibration's "
+          "valve_current_offset, or the parameter file's)");
+    }
+    trim = simulated->simulator().actuator(index).config().controller.currentOffset;
   }
+  const double period = 1.0 / base.loop.rateHz;
+  hw::DirectCommand direct;
+  direct.mode = CommandMode::ValveCurrent;
+  direct.hold = {trim, trim};
+  direct.actuator = index;
+  direct.prbsAmplitude = options.amplitudeA;
+  direct.prbsStartS = 0.0;
+  // The PRBS runs through the settling time too (its start moves the hysteresis to the centre of
+  // the minor loops it then traces); one bit per loop period.
+  direct.prbsDuration = options.settleS + options.durationS;
+  direct.prbsBitPeriod = period;
+  direct.prbsRegister = options.registerLength;
+  direct.prbsSeed = options.seed;
+  direct.limit = std::min(base.limits.maxValveCurrent, rig.valveCurrentLimit());
+  const hw::Experiment experiment = lockedPistonExperiment(
+      base, "locked actuator " + std::to_string(index + 1) + " PRBS on the valve current", angle,
+      direct);
+
+  PistonLockGuard lock(rig, options.fixtureConfirmed, "the " + what);
+  const SessionResult session = recordedRun(experiment, rig, options.run, what);
+  RecordedRun r = readBack(options.run.session.databasePath, session.run);
   ActuatorIdentificationRun out;
-  out.selection = a.selection;
-  out.measured = a.measured;
-  out.sampleTimeS = a.sampleTime;
-  out.openLoopBandwidthHz = a.openLoopBandwidthHz;
-  report(options.run.control, "done", 1.0);
+  out.run = session.run;
+  out.sampleTimeS = period;
+  // The record on the tick grid (a wall-clock backend misses a frame now and then: gaps up to
+  // kMaxBridgedSamples are bridged, a longer one inside the record refuses it): the commanded
+  // current (the recorded direct command at each tick's run time) and the sensed force of the
+  // excited actuator, after the settling time, means removed.
+  const auto record = static_cast<std::size_t>(std::llround(options.durationS / period));
+  const auto tail = static_cast<std::size_t>(
+      std::llround((experiment.loop.duration - options.settleS - options.durationS) / period));
+  const std::size_t first = static_cast<std::size_t>(std::llround(options.settleS / period));
+  // An ARX simulation fit needs an unbroken record: a bridged sample is a made-up input and
+  // output (on a loaded link the fit fell from 93 % to 33 % with a few bridged stretches).
+  std::size_t missing = first + record + 1;
+  if (!r.t.empty()) {
+    std::vector<bool> seen(first + record + 1, false);
+    const std::vector<double>& f = index == 0 ? r.fs1 : r.fs2;
+    for (std::size_t k = 0; k < r.t.size() && k < f.size(); ++k) {
+      const auto at = static_cast<std::size_t>(std::llround((r.t[k] - r.t.front()) / period));
+      if (at >= first && at < seen.size() && std::isfinite(f[k]) && !seen[at]) {
+        seen[at] = true;
+        --missing;
+      }
+    }
+    missing -= first;
+  }
+  std::size_t longGaps = 0;
+  onTickGrid(&r, base.loop.rateHz, record, tail, &longGaps);
+  if (missing > 0) {
+    throw std::runtime_error("the " + what + " run (run " + std::to_string(session.run) +
+                             ") lost " + std::to_string(missing) +
+                             " samples of its excitation (frames missed on the link or by the "
+                             "recorder): an ARX fit needs an unbroken record; nothing was fitted");
+  }
+  if (longGaps > 0) {
+    throw std::runtime_error("the " + what + " run (run " + std::to_string(session.run) +
+                             ") lost " + std::to_string(longGaps) + " stretches of more than " +
+                             std::to_string(kMaxBridgedSamples) +
+                             " samples in the excitation (frames missed on the link or by the "
+                             "recorder); nothing was fitted");
+  }
+  const hw::DirectCommandSource source(experiment.direct);
+  const std::vector<double>& force = index == 0 ? r.fs1 : r.fs2;
+  const std::vector<double>& current = index == 0 ? r.i1 : r.i2;
+  if (force.size() < first + record + 1) {
+    throw std::runtime_error("the " + what + " run (run " + std::to_string(session.run) +
+                             ") recorded " + std::to_string(force.size()) + " of its " +
+                             std::to_string(first + record + 1) + " samples; nothing was fitted");
+  }
+  // The input: the valve current the rig measured where it does (on a link the card applies the
+  // newest command at its own period, so the command's time is not the current's), else the
+  // command. The frame of tick k + 1 carries the current held over the period the force of that
+  // frame answers: u[k] = i[k + 1] keeps the ARX's one-sample delay as with the command.
+  bool measured = current.size() >= first + record + 1;
+  for (std::size_t k = first + 1; measured && k <= first + record; ++k) {
+    measured = std::isfinite(current[k]);
+  }
+  std::vector<double> u, y;
+  u.reserve(record);
+  y.reserve(record);
+  for (std::size_t k = first; k < first + record; ++k) {
+    if (measured) {
+      u.push_back(current[k + 1] - trim);
+    } else {
+      CommandFrame c;
+      source.command(static_cast<double>(k) * period, &c);
+      u.push_back(c.valveCurrent[static_cast<std::size_t>(index)] - trim);
+    }
+    y.push_back(force[k]);
+  }
+  out.inputMeasured = measured;
+  refuseStill(y, index == 0 ? "fs1" : "fs2", session.run, what);
+  auto removeMean = [](std::vector<double>* x) {
+    double mean = 0.0;
+    for (double v : *x) mean += v;
+    mean /= static_cast<double>(x->size());
+    for (double& v : *x) v -= mean;
+  };
+  removeMean(&u);
+  removeMean(&y);
+  std::vector<identification::ArxOrders> candidates = options.candidates;
+  if (candidates.empty()) {
+    for (int na = 2; na <= 10; na += 2) {
+      for (int nb = 2; nb <= 8; nb += 2) {
+        for (int nk = 1; nk <= 4; ++nk) candidates.push_back({na, nb, nk});
+      }
+    }
+  }
+  try {
+    out.selection = identification::selectArxOrders(u, y, candidates, period);
+    out.measured = diagnosis::estimateFrequencyResponse(
+        u, y,
+        {1.0 / period, std::min<std::size_t>(1024, diagnosis::defaultSegmentLength(u.size())),
+         0.5});
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error("the " + what + " run (run " + std::to_string(session.run) +
+                             ") could not be fitted: " + e.what() + "; nothing was fitted");
+  }
+  // A3 from the model: -3 dB against 2 Hz, on a 0.1 Hz grid up to half the sample rate.
+  const identification::ArxModel& model = out.selection.chosen.model;
+  const double reference = std::abs(model.response(2.0));
+  out.openLoopBandwidthHz = std::numeric_limits<double>::infinity();
+  for (double f = 2.0; f < 0.5 / period; f += 0.1) {
+    if (std::abs(model.response(f)) < reference / std::sqrt(2.0)) {
+      out.openLoopBandwidthHz = f;
+      break;
+    }
+  }
+  report(options.run.control, "done", 1.0, experiment.loop.duration, experiment.loop.duration);
   return out;
 }
 

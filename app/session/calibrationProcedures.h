@@ -18,6 +18,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -153,13 +154,20 @@ ForceLoopIdentificationRun runForceLoopIdentification(
 // ---------------------------------------------------------------------------------------------
 // Actuator with its piston locked (PRBS on the valve current, ARX) and sensor calibration
 
-/// Needs the valve current commanded directly and the piston locked, which RigInterface does not
-/// offer (docs/identification.md, "What the rig interface lacks"): today only the simulated rig
-/// runs it, on its actuator model without a recorded run (run = 0); the others are refused with a
-/// message that says so.
+/// A recorded run through the rig interface (docs/identification.md "Locked actuator"): both
+/// pistons locked (RigInterface::lockPistons; on a backend that cannot, the operator's fixture,
+/// confirmed by fixtureConfirmed), the arm held where it rests, the valve current of `actuator`
+/// commanded directly (CommandMode::ValveCurrent: the trim plus a PRBS, one bit per loop period,
+/// the other actuator at the trim), the supervisor armed as in any run; the commanded current and
+/// the sensed force read back from the run database and fitted (ARX order search, H1).
 struct ActuatorIdentificationRunOptions {
   int actuator = 0;          ///< 0 or 1
   double amplitudeA = 0.02;  ///< PRBS +-amplitude about the trim [A], > 0
+  /// [A] the trim current the PRBS is about; NaN: the simulated rig's own (its actuator model),
+  /// required on the other backends (the sensor calibration's valve_current_offset).
+  double trimA = std::numeric_limits<double>::quiet_NaN();
+  /// The operator has fitted the locked-piston fixture (for a backend that cannot lock itself).
+  bool fixtureConfirmed = false;
   int registerLength = 12;
   std::uint32_t seed = 1;
   double settleS = 0.2;
@@ -172,15 +180,20 @@ struct ActuatorIdentificationRunOptions {
 
 struct ActuatorIdentificationRun {
   db::RunId run = 0;  ///< the recorded run (0 when the backend records none)
+  /// The ARX input was the valve current the rig measured (else the recorded command).
+  bool inputMeasured = false;
   identification::ArxOrderSelection selection;
   diagnosis::FrequencyResponseEstimate measured;  ///< H1 of the same record (N/A)
   double sampleTimeS = 0.0;
   double openLoopBandwidthHz = 0.0;  ///< -3 dB of the chosen model against 2 Hz (A3)
 };
 
-/// @throws std::invalid_argument for invalid options; std::runtime_error when the backend cannot
-///   command a valve current with a locked piston (the message names the backend and what it
-///   lacks); ProcedureCancelled when cancelled.
+/// @throws std::invalid_argument for invalid options, no database, or no trim on a backend that
+///   does not say its own; std::runtime_error when the backend cannot command a valve current or
+///   lock the piston without a confirmed fixture (the message names the backend and what it
+///   lacks), when the run did not complete (the supervisor's reason: a frozen load cell among
+///   them), when the load cell did not answer the PRBS, or when frames were lost;
+///   ProcedureCancelled when cancelled (the aborted run stays recorded, nothing is fitted).
 ActuatorIdentificationRun runActuatorIdentification(
     const hw::Experiment& base, RigInterface& rig, const ActuatorIdentificationRunOptions& options);
 

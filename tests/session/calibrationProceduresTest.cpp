@@ -11,15 +11,18 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <thread>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include "app/emulator/rigEmulator.h"
 #include "app/session/calibrationProcedures.h"
 #include "core/trajectory/sinusoid.h"
 #include "db/calibrationStore.h"
 #include "db/runDatabase.h"
+#include "hw/networkedRig.h"
 #include "sim/actuatorConfig.h"
 #include "sim/identificationExperiments.h"
 #include "sim/jointConfig.h"
@@ -96,6 +99,12 @@ class CancelAfterTicks final : public RigInterface {
   void safeState() noexcept override { rig_.safeState(); }
   const char* name() const override { return rig_.name(); }
   bool lockstep() const override { return rig_.lockstep(); }
+  double valveCurrentLimit() const noexcept override { return rig_.valveCurrentLimit(); }
+  std::string valveCurrentMissing() const override { return rig_.valveCurrentMissing(); }
+  Status lockPistons(const PistonLock& lock, std::string* error) override {
+    return rig_.lockPistons(lock, error);
+  }
+  PistonLock pistonLock() const noexcept override { return rig_.pistonLock(); }
 
  private:
   sim::SimulatedRig& rig_;
@@ -104,7 +113,39 @@ class CancelAfterTicks final : public RigInterface {
   std::atomic<bool>* cancel_;
 };
 
-// A backend without the valve-current command (as the emulator and the DAQ card).
+// The simulated rig with load cell 1 stuck at its first reading (valve currents and the lock
+// forwarded).
+class FrozenLoadCellRig final : public RigInterface {
+ public:
+  explicit FrozenLoadCellRig(sim::SimulatedRig& rig) : rig_(rig) {}
+  Status read(SensorFrame* out) noexcept override {
+    const Status s = rig_.read(out);
+    if (s != Status::Ok) return s;
+    if (!held_) {
+      frozen_ = out->force[0];
+      held_ = true;
+    }
+    out->force[0] = frozen_;
+    return s;
+  }
+  Status write(const CommandFrame& command) noexcept override { return rig_.write(command); }
+  Status arm() override { return rig_.arm(); }
+  Status disarm() noexcept override { return rig_.disarm(); }
+  void safeState() noexcept override { rig_.safeState(); }
+  const char* name() const override { return rig_.name(); }
+  bool lockstep() const override { return rig_.lockstep(); }
+  double valveCurrentLimit() const noexcept override { return rig_.valveCurrentLimit(); }
+  Status lockPistons(const PistonLock& lock, std::string* error) override {
+    return rig_.lockPistons(lock, error);
+  }
+
+ private:
+  sim::SimulatedRig& rig_;
+  bool held_ = false;
+  double frozen_ = 0.0;
+};
+
+// A backend without the valve-current command (as the DAQ card).
 class PlainRig final : public RigInterface {
  public:
   Status read(SensorFrame* out) noexcept override {
@@ -303,8 +344,26 @@ TEST(CalibrationProcedures, LockedActuatorArxOnTheSimulatedRigFitsAndIsStoredWit
   const ActuatorIdentificationRun run =
       runActuatorIdentification(baseExperiment(config), rig, options);
   const identification::ArxOrders chosen = run.selection.chosen.model.orders;
-  std::printf("actuator: ARX(%d, %d, %d), held-out fit %.1f %%, bandwidth %.1f Hz\n", chosen.na,
-              chosen.nb, chosen.nk, run.selection.validationFitPercent, run.openLoopBandwidthHz);
+  std::printf(
+      "actuator: run %lld, ARX(%d, %d, %d), fit %.1f %% / held-out %.1f %%, static gain %.0f N/A, "
+      "bandwidth %.1f Hz\n",
+      static_cast<long long>(run.run), chosen.na, chosen.nb, chosen.nk,
+      run.selection.chosen.fitPercent, run.selection.validationFitPercent,
+      run.selection.chosen.model.staticGain(), run.openLoopBandwidthHz);
+  // A recorded run through the rig interface, completed, its pistons released afterwards.
+  EXPECT_GT(run.run, 0);
+  EXPECT_FALSE(rig.locked());
+  {
+    db::RunDatabase database(options.run.session.databasePath);
+    const db::RunInfo record = database.run(run.run);
+    EXPECT_EQ(record.status, db::RunStatus::Completed);
+    EXPECT_NE(record.spec.configJson.find("\"valve_current\""), std::string::npos);
+  }
+  EXPECT_DOUBLE_EQ(run.sampleTimeS, config.controlPeriod);
+  // The static gain the simulator's own procedure finds on the actuator model directly, at the
+  // plant's 5 kHz without rig, session or database (docs/identification.md: 1365 N/A for the
+  // same 0.02 A PRBS); through the rig at 1 kHz within 5 %.
+  EXPECT_NEAR(run.selection.chosen.model.staticGain(), 1365.0, 0.05 * 1365.0);
   // A simulation fit (not one-step prediction) on held-out data.
   EXPECT_GE(run.selection.validationFitPercent, 85.0);
   // At least second order with a delay (valve and fluid dynamics, the transport delay).
@@ -320,6 +379,91 @@ TEST(CalibrationProcedures, LockedActuatorArxOnTheSimulatedRigFitsAndIsStoredWit
   EXPECT_EQ(arx.at("a").size(), static_cast<std::size_t>(chosen.na));
   EXPECT_EQ(arx.at("b").size(), static_cast<std::size_t>(chosen.nb));
   EXPECT_EQ(arx.at("poles").size(), static_cast<std::size_t>(chosen.na));
+  std::filesystem::remove(options.run.session.databasePath);
+}
+
+TEST(CalibrationProcedures, ALockedActuatorRunCancelledMidwayIsRecordedAbortedAndNothingIsFitted) {
+  const sim::JointSimulatorConfig config = rigModel();
+  std::atomic<bool> cancel{false};
+  sim::SimulatedRig simulated(config, 0.3);
+  CancelAfterTicks rig(simulated, 1000, &cancel);
+  ActuatorIdentificationRunOptions options;
+  options.run.session.databasePath = temporaryDatabase("actuator-cancel");
+  options.run.control.cancel = &cancel;
+  options.trimA = sim::jointActuatorConfig(config, 0).controller.currentOffset;
+  try {
+    runActuatorIdentification(baseExperiment(config), rig, options);
+    ADD_FAILURE() << "a cancelled identification returned a result";
+  } catch (const ProcedureCancelled& e) {
+    ASSERT_GT(e.run(), 0);
+    db::RunDatabase database(options.run.session.databasePath);
+    EXPECT_EQ(database.run(e.run()).status, db::RunStatus::Aborted);
+  }
+  EXPECT_FALSE(simulated.locked());  // released however the procedure ended
+  EXPECT_EQ(calibrationCount(options.run.session.databasePath), 0u);
+  std::filesystem::remove(options.run.session.databasePath);
+}
+
+TEST(CalibrationProcedures, AFrozenLoadCellStopsTheLockedActuatorRunWithAClearMessage) {
+  const sim::JointSimulatorConfig config = rigModel();
+  sim::SimulatedRig simulated(config, 0.3);
+  FrozenLoadCellRig rig(simulated);
+  ActuatorIdentificationRunOptions options;
+  options.run.session.databasePath = temporaryDatabase("actuator-frozen");
+  options.trimA = sim::jointActuatorConfig(config, 0).controller.currentOffset;
+  try {
+    runActuatorIdentification(baseExperiment(config), rig, options);
+    ADD_FAILURE() << "a frozen load cell was fitted";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("sensor_frozen: load-cell force 1"), std::string::npos) << what;
+    EXPECT_NE(what.find("a frozen sensor"), std::string::npos) << what;
+    EXPECT_NE(what.find("nothing was fitted"), std::string::npos) << what;
+  }
+  std::filesystem::remove(options.run.session.databasePath);
+}
+
+TEST(CalibrationProcedures, LockedActuatorArxRunsOnTheRigEmulatorThroughTheLink) {
+  const sim::JointSimulatorConfig config = rigModel();
+  emulator::EmulatorConfig card;
+  card.rig = config;
+  card.port = 0;
+  card.initialAngle = 0.3;
+  emulator::RigEmulator rigEmulator(card);
+  std::atomic<bool> stop{false};
+  std::thread cardThread([&] { rigEmulator.run(stop); });
+  hw::NetworkedRigConfig link;
+  link.port = rigEmulator.port();
+  hw::NetworkedRig rig(link);
+  hw::Experiment base = baseExperiment(config);
+  base.backend = "emulator";
+  base.loop.asFastAsPossible = false;  // the card's wall clock
+  ActuatorIdentificationRunOptions options;
+  options.durationS = 1.0;  // 1000 samples: a wall-clock run of 1.45 s
+  options.trimA = sim::jointActuatorConfig(config, 0).controller.currentOffset;
+  options.candidates = {{2, 2, 1}, {4, 4, 2}, {8, 2, 2}};
+  options.run.session.databasePath = temporaryDatabase("actuator-emulator");
+  ActuatorIdentificationRun run;
+  try {
+    run = runActuatorIdentification(base, rig, options);
+  } catch (const std::runtime_error& e) {
+    // Frames lost on the loaded machine's loopback refuse the record, saying so: not a wrong fit.
+    const std::string what = e.what();
+    EXPECT_NE(what.find("lost"), std::string::npos) << what;
+    std::printf("actuator on the emulator refused: %s\n", what.c_str());
+  }
+  stop.store(true);
+  cardThread.join();
+  if (run.run != 0) {
+    std::printf(
+        "actuator on the emulator: run %lld, ARX(%d, %d, %d), held-out fit %.1f %%, "
+        "static gain %.0f N/A\n",
+        static_cast<long long>(run.run), run.selection.chosen.model.orders.na,
+        run.selection.chosen.model.orders.nb, run.selection.chosen.model.orders.nk,
+        run.selection.validationFitPercent, run.selection.chosen.model.staticGain());
+    EXPECT_GE(run.selection.validationFitPercent, 80.0);
+    EXPECT_NEAR(run.selection.chosen.model.staticGain(), 1365.0, 0.1 * 1365.0);
+  }
   std::filesystem::remove(options.run.session.databasePath);
 }
 
@@ -352,6 +496,7 @@ TEST(CalibrationProcedures, BackendsWithoutAValveCurrentCommandAreRefusedByName)
   PlainRig rig;
   hw::Experiment base = baseExperiment(config);
   base.backend = "emulator";
+  // (PlainRig calls itself "emulator" but cannot command valve currents, as the DAQ card.)
   try {
     runActuatorIdentification(base, rig, {});
     ADD_FAILURE() << "the emulator ran a locked-piston PRBS";
