@@ -20,6 +20,7 @@
 #include "sim/identificationExperiments.h"
 #include "sim/jointConfig.h"
 #include "sim/jointExperiments.h"
+#include "sim/jointSimulator.h"
 #include "sim/sensorCalibrationExperiments.h"
 
 namespace rigbench::cli {

@@ -487,9 +487,10 @@ ForceLoopIdentificationRun runForceLoopIdentification(
 }
 
 // ----------------------------------------------------------------------------------------------
-// Actuator and sensors: these need the valve current commanded directly, the piston locked and
-// the supply pressure switched off, which RigInterface does not offer. The simulated rig runs
-// them on its own actuator model (not as a recorded run); the other backends are refused.
+// Actuator and sensors. The locked actuator runs through the rig interface's valve-current mode
+// and piston lock. The sensor calibration also needs the supply pressure switched off and the
+// pistons held at their stroke ends, which RigInterface does not offer: the simulated rig runs it
+// on its own actuator model (not as a recorded run); the other backends are refused.
 
 namespace {
 
@@ -499,7 +500,8 @@ sim::SimulatedRig& simulatedRigOrRefuse(RigInterface& rig, const std::string& wh
   if (simulated == nullptr) {
     throw std::runtime_error(what + " needs " + needs + ", which the '" + rig.name() +
                              "' backend's interface does not offer (docs/identification.md, "
-                             "\"What the rig interface lacks\"); only the simulated rig runs it");
+                             "\"Sensor calibration: not yet through the rig interface\"); only "
+                             "the simulated rig runs it");
   }
   return *simulated;
 }
