@@ -47,6 +47,7 @@ class Peer {
       r.timeNs = monotonicNs();
       r.type = p.type == udp::PacketType::Hello ? udp::PacketType::Hello : udp::PacketType::ArmAck;
       r.armed = true;
+      r.valveCurrentLimit = 0.5;  // the card can command valve currents
       send(r);
       if (p.type == udp::PacketType::ArmRequest) return;
     }
@@ -94,12 +95,16 @@ TEST(NetworkedRigAllocation, ReadWriteAndSafeStateAllocateNothing) {
     std::this_thread::sleep_for(std::chrono::microseconds(500));
     if (rig.read(&frame) == Status::Ok) ++reads;
     command.force = {static_cast<double>(k), -static_cast<double>(k)};
+    // Every third tick in valve-current mode (clamped to the card's 0.5 A on the way out).
+    command.mode = k % 3 == 0 ? CommandMode::ValveCurrent : CommandMode::Force;
+    command.valveCurrent = {1e-3 * static_cast<double>(k), -0.2};
     EXPECT_EQ(rig.write(command), Status::Ok);
   }
   rig.safeState();
   EXPECT_EQ(rig.write(command), Status::Ok);
   const LinkStatistics s = rig.statistics();
   EXPECT_EQ(guard.allocations(), 0u);
+  EXPECT_DOUBLE_EQ(rig.valveCurrentLimit(), 0.5);
   EXPECT_GT(reads, 150);
   EXPECT_GT(s.duplicate, 0u);
   EXPECT_EQ(s.malformed, 4u);
