@@ -438,10 +438,16 @@ void ControllerPanel::translateError() {
       const auto* label = form ? qobject_cast<QLabel*>(form->labelForField(spin)) : nullptr;
       const std::string name =
           label ? label->text().toStdString() : spin->objectName().toStdString();
-      text = name + " = " + m[3].str() + spin->suffix().toStdString() + ": " + rule;
+      // Appended in place (one string, no temporaries:
+      // performance-inefficient-string-concatenation).
+      text = name;
+      text.append(" = ").append(m[3].str()).append(spin->suffix().toStdString()).append(": ");
+      text.append(rule);
       if (std::find(bad.begin(), bad.end(), spin) == bad.end()) bad.push_back(spin);
     } else {
-      text = m[1].str() + "." + m[2].str() + " = " + m[3].str() + ": " + rule;
+      text = m[1].str();
+      text.append(".").append(m[2].str()).append(" = ").append(m[3].str()).append(": ");
+      text.append(rule);
     }
     if (std::find(texts.begin(), texts.end(), text) == texts.end()) texts.push_back(text);
   }

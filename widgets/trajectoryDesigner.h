@@ -8,6 +8,7 @@
 /// reason of the first violation are marked on the plots and shown in red. Every edit is undoable
 /// (QUndoStack); moves are saved and loaded as JSON files.
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -39,12 +40,14 @@ hw::TrajectorySpec trajectoryFromJson(const QByteArray& json);
 
 /// What the designer computed for the shown move, sampled for the plots.
 struct TrajectoryPreview {
-  std::vector<double> time;                 ///< [s]
-  std::vector<double> position;             ///< gamma [rad]
-  std::vector<double> velocity;             ///< gamma' [rad/s]
-  std::vector<double> acceleration;         ///< gamma'' [rad/s^2]
-  std::vector<double> actuatorVelocity[2];  ///< rho_i' [m/s]
-  std::vector<double> actuatorForce[2];     ///< minimum 2-norm forces [N]
+  std::vector<double> time;          ///< [s]
+  std::vector<double> position;      ///< gamma [rad]
+  std::vector<double> velocity;      ///< gamma' [rad/s]
+  std::vector<double> acceleration;  ///< gamma'' [rad/s^2]
+  // std::array, not C arrays: their implicit copy names a reserved loop index (__i0), which
+  // clang-tidy's bugprone-reserved-identifier reports against this struct.
+  std::array<std::vector<double>, 2> actuatorVelocity;  ///< rho_i' [m/s]
+  std::array<std::vector<double>, 2> actuatorForce;     ///< minimum 2-norm forces [N]
 };
 
 class TrajectoryDesigner : public QWidget {

@@ -55,7 +55,7 @@ QWidget* openCalibrationWizard(QMainWindow& window, const CalibrationMenuHooks& 
   return nullptr;
 }
 
-QMenu* addCalibrationMenu(QMainWindow& window, CalibrationMenuHooks hooks) {
+QMenu* addCalibrationMenu(QMainWindow& window, const CalibrationMenuHooks& hooks) {
   QMenu* menu = window.menuBar()->addMenu(QStringLiteral("&Calibration"));
   QMainWindow* w = &window;
   menu->addAction(QStringLiteral("&Kinematic calibration..."), w,

@@ -29,7 +29,7 @@ struct CalibrationMenuHooks {
 };
 
 /// Adds the menu to `window`'s menu bar. @return the menu.
-QMenu* addCalibrationMenu(QMainWindow& window, CalibrationMenuHooks hooks);
+QMenu* addCalibrationMenu(QMainWindow& window, const CalibrationMenuHooks& hooks);
 
 /// Opens (or raises) the wizard of the menu entry: "kinematic", "sensors" or "identification".
 /// @return the wizard, or nullptr when refused (the reason shown in a non-modal box).

@@ -10,34 +10,37 @@
 #include "sim/blindSuite/blindSuiteWriter.h"
 
 int main(int argc, char** argv) {
-  using namespace rigbench::diagnosis;
-  CLI::App app{
-      "Writes a blind suite for the sim-to-real diagnosis: per scenario 6 diagnosis and 4 "
-      "held-out rig-log CSV runs, and the hidden truth in a separate truth.json."};
-  BlindSuiteOptions options;
-  std::string out;
-  std::vector<std::string> only;
-  std::string nominalOff = "drawn";
-  bool noDetectability = false;
-  app.add_option("--out", out, "directory to write the suite into")->required();
-  app.add_option("-n,--scenarios", options.scenarios, "number of scenarios")
-      ->check(CLI::Range(1, 10000));
-  app.add_option("--seed", options.seed, "suite seed");
-  app.add_option("--params", options.rigFile,
-                 "nominal parameter file (default resources/rig.toml)");
-  app.add_option("--catalogue", options.catalogueFile,
-                 "effects catalogue with the bounds (default resources/effects-catalogue.toml "
-                 "when it exists, else the blind suite's own table)");
-  app.add_option("--only", only,
-                 "these scenarios instead of a drawn suite: none, <effect>[:small|medium|large]"
-                 "[@sim|@alt], e.g. --only none transport_delay:large backlash:large");
-  app.add_option("--nominal-off", nominalOff,
-                 "slightly-off nominal parameters: drawn, never, always")
-      ->check(CLI::IsMember({"drawn", "never", "always"}));
-  app.add_flag("--no-detectability", noDetectability,
-               "skip the noise-only and effect-free simulations behind truth.json's detectability");
-  CLI11_PARSE(app, argc, argv);
+  // Everything inside: an exception from building the options (or from CLI11's own exit) is a
+  // message and exit code 1, never std::terminate.
   try {
+    using namespace rigbench::diagnosis;
+    CLI::App app{
+        "Writes a blind suite for the sim-to-real diagnosis: per scenario 6 diagnosis and 4 "
+        "held-out rig-log CSV runs, and the hidden truth in a separate truth.json."};
+    BlindSuiteOptions options;
+    std::string out;
+    std::vector<std::string> only;
+    std::string nominalOff = "drawn";
+    bool noDetectability = false;
+    app.add_option("--out", out, "directory to write the suite into")->required();
+    app.add_option("-n,--scenarios", options.scenarios, "number of scenarios")
+        ->check(CLI::Range(1, 10000));
+    app.add_option("--seed", options.seed, "suite seed");
+    app.add_option("--params", options.rigFile,
+                   "nominal parameter file (default resources/rig.toml)");
+    app.add_option("--catalogue", options.catalogueFile,
+                   "effects catalogue with the bounds (default resources/effects-catalogue.toml "
+                   "when it exists, else the blind suite's own table)");
+    app.add_option("--only", only,
+                   "these scenarios instead of a drawn suite: none, <effect>[:small|medium|large]"
+                   "[@sim|@alt], e.g. --only none transport_delay:large backlash:large");
+    app.add_option("--nominal-off", nominalOff,
+                   "slightly-off nominal parameters: drawn, never, always")
+        ->check(CLI::IsMember({"drawn", "never", "always"}));
+    app.add_flag(
+        "--no-detectability", noDetectability,
+        "skip the noise-only and effect-free simulations behind truth.json's detectability");
+    CLI11_PARSE(app, argc, argv);
     options.detectability = !noDetectability;
     for (const std::string& text : only) {
       BlindScenarioRequest q = parseBlindScenarioRequest(text);
@@ -55,6 +58,9 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rigbench-blind-generate: %s\n", e.what());
+    return 1;
+  } catch (...) {
+    std::fprintf(stderr, "rigbench-blind-generate: unknown error\n");
     return 1;
   }
 }
