@@ -1,5 +1,6 @@
 #include "app/gui/calibrationWizardPages.h"
 
+#include <cstdint>
 #include <exception>
 #include <stdexcept>
 #include <utility>
@@ -70,8 +71,12 @@ void WizardWorkerRun::start(std::function<void()> work, std::function<void()> en
   if (running()) throw std::logic_error("WizardWorkerRun::start: a procedure is running");
   ended_ = std::move(ended);
   thread_ = QThread::create(std::move(work));
-  // Queued to this (GUI) thread: ended_ runs once the work returned.
-  connect(thread_, &QThread::finished, this, [this] { finished(); });
+  // Queued to this (GUI) thread: ended_ runs once the work returned. The generation drops the
+  // end of a work that stop() already joined, should it arrive after a new start().
+  const std::uint64_t generation = ++generation_;
+  connect(thread_, &QThread::finished, this, [this, generation] {
+    if (generation == generation_) finished();
+  });
   thread_->start();
   if (poll_ != nullptr) poll_->start();
 }
@@ -84,6 +89,7 @@ void WizardWorkerRun::stop(const std::function<void()>& cancel) {
   delete thread_;
   thread_ = nullptr;
   ended_ = nullptr;
+  ++generation_;
 }
 
 void WizardWorkerRun::finished() {

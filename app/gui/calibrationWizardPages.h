@@ -5,6 +5,7 @@
 /// its progress poll, the result page's parameter table and save row, the save/refuse logic and
 /// the status texts. Each wizard keeps its own settings, procedure and result. GUI thread only.
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -64,6 +65,7 @@ class WizardWorkerRun : public QObject {
   QThread* thread_ = nullptr;
   QTimer* poll_ = nullptr;
   std::function<void()> ended_;
+  std::uint64_t generation_ = 0;  // of the work started last
 };
 
 /// The settings page: a description, the settings' form, an information line (the caller's),

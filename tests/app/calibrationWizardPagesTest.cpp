@@ -66,8 +66,21 @@ TEST(WizardWorkerRun, StopCancelsAndJoinsTheWorkWithoutReportingItsEnd) {
       [&ended] { ++ended; });
   run.stop([&cancelled] { cancelled.store(true); });
   EXPECT_FALSE(run.running());
+  // A new work at once: the stopped one's end (queued, if any) is not taken for its end.
+  std::atomic<bool> release{false};
+  int endedAgain = 0;
+  run.start(
+      [&release] {
+        while (!release.load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      },
+      [&endedAgain] { ++endedAgain; });
   waitUntil([] { return false; }, 50);  // a queued end, if any, would arrive now
   EXPECT_EQ(ended, 0);
+  EXPECT_EQ(endedAgain, 0);
+  EXPECT_TRUE(run.running());
+  release.store(true);
+  ASSERT_TRUE(waitUntil([&] { return endedAgain > 0; }, 5000));
+  EXPECT_EQ(endedAgain, 1);
 }
 
 TEST(WizardSaveRow, SavesOnceAndARefusedSaveSaysWhyAndStaysEnabled) {
