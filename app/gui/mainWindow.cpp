@@ -366,7 +366,7 @@ void MainWindow::buildActions() {
   armAction_ = bar->addAction(QStringLiteral("Arm"), this, [this] { arm(); });
   armAction_->setToolTip(QStringLiteral("Build and check the experiment; the rig is armed"));
   startAction_ = bar->addAction(QStringLiteral("Start"), this, [this] { start(); });
-  startAction_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
+  startAction_->setShortcut(QKeySequence(QStringLiteral("Ctrl+R")));  // no mixed enums
   startAction_->setToolTip(QStringLiteral("Start the armed run (Ctrl+R)"));
   pauseAction_ =
       bar->addAction(QStringLiteral("Pause"), this, [this](bool checked) { pause(checked); });

@@ -220,9 +220,13 @@ TEST(KinematicCalibrationWizard, TheWorkbenchsEmergencyStopKeyTripsTheWizardsRun
   ASSERT_NE(wizard, nullptr);
   EXPECT_TRUE(wizard->isVisible());
   EXPECT_FALSE(wizard->isModal());
+  // The longest pose plan: as fast as possible, the default 50 poses can end between two 0.1 s
+  // progress polls on a loaded machine, before F12 is pressed (the run then completes); it trips
+  // long before its end.
+  wizard->posesBox()->setValue(400);
   wizard->next();
   ASSERT_TRUE(wizard->running());
-  ASSERT_TRUE(waitUntil([&] { return wizard->progressBar()->value() > 50; }, 120000));
+  ASSERT_TRUE(waitUntil([&] { return wizard->progressBar()->value() > 20; }, 120000));
   // F12 in the wizard's window: the application-wide stop keys trip the wizard's run.
   QTest::keyClick(wizard, Qt::Key_F12);
   ASSERT_TRUE(waitUntil([&] { return !wizard->running(); }, 60000));
