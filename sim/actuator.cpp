@@ -37,7 +37,8 @@ Actuator::Actuator(const ActuatorConfig& config, ForceLoop loop)
       force_(config.force, config.supplyPressure),
       damping_(config.damping, config.supplyPressure),
       leadLag_(makeLeadLag(config.controller)),
-      velocityPole_(kTwoPi * config.damping.velocityFilterHz) {
+      velocityPole_(kTwoPi * config.damping.velocityFilterHz),
+      inverseMass_(1.0 / config.mechanics.mass) {
   nullPosition_ = force_.nullPosition();
   fluidDcGain_ = fluid_.dcGain();
   forceStepLimit_ = config.asBuilt.forceRateLimit * config.samplePeriod;
@@ -82,8 +83,8 @@ void Actuator::derivatives(const State& x, std::size_t offset, State& dxdt) cons
   const double relativeVelocity = heldPistonVelocity_ + heldVelocityFactor_ * xi[1];
   const double damping = heldCurve_.force(xi[2]);
   di[0] = xi[1];
-  di[1] =
-      (heldForce_ - damping - xi[3] - m.sensorStiffness * xi[0] - m.sensorDamping * xi[1]) / m.mass;
+  di[1] = (heldForce_ - damping - xi[3] - m.sensorStiffness * xi[0] - m.sensorDamping * xi[1]) *
+          inverseMass_;
   di[2] = velocityPole_ * (relativeVelocity - xi[2]);
   di[3] =
       dahlFrictionRate(xi[3], relativeVelocity, config_.friction.sigma, config_.friction.coulomb);

@@ -162,6 +162,7 @@ class Actuator {
   LeadLagRealisation leadLag_;
   double nullPosition_ = 0.0;
   double velocityPole_ = 0.0;  // rad/s
+  double inverseMass_ = 0.0;   // 1/kg: a product in the derivatives instead of a division
 
   // Running state.
   ActuatorContinuousState x_{};

@@ -10,20 +10,22 @@
 #include <cstddef>
 
 #include "sim/actuatorConfig.h"
+#include "sim/tableExp.h"
 
 namespace rigbench::sim {
 
-/// tanh(x) through one std::exp: sgn(x) (1 - e) / (1 + e) with e = exp(-2|x|), exactly odd.
+/// tanh(x) through one exponential: sgn(x) (1 - e) / (1 + e) with e = exp(-2|x|), exactly odd.
 /// Absolute error below 1e-15 everywhere; about three times cheaper than glibc's std::tanh (which
 /// goes through expm1), and the damping and the joint friction evaluate it in every derivative of
-/// the integration. From |x| >= 19 on it returns sgn(x) without the exp: there e <= exp(-38) <
-/// 2^-54, so 1 - e and 1 + e both round to 1 and the quotient is exactly 1 (the same bits as the
-/// formula; it also skips glibc's slow underflow path of exp for the joint friction's saturated
-/// sign, |gamma'| / 1e-3 rad/s up to 1e3). @note real-time safe.
+/// the integration. The exponential is tableExp (inline, within 2 ulp of std::exp; no libm call
+/// in the integration's inner loop). From |x| >= 19 on it returns sgn(x) without the exp: there
+/// e <= exp(-38) < 2^-54, so 1 - e and 1 + e both round to 1 and the quotient is exactly 1 (the
+/// same bits as the formula; the joint friction's sign, |gamma'| / 1e-3 rad/s up to 1e3, is
+/// saturated most of a run). @note real-time safe.
 inline double tanhByExp(double x) {
   const double magnitude = std::abs(x);
   if (magnitude >= 19.0) return std::copysign(1.0, x);
-  const double e = std::exp(-2.0 * magnitude);  // in (0, 1]: no overflow
+  const double e = tableExp(-2.0 * magnitude);  // in (0, 1], argument in (-38, 0]
   return std::copysign((1.0 - e) / (1.0 + e), x);
 }
 

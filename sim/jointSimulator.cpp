@@ -65,6 +65,10 @@ JointSimulator::JointSimulator(const JointSimulatorConfig& config)
     armInertia_ = config_.inertia;
   }
   halfPlay_ = e.backlash.enabled ? 0.5 * e.backlash.width : 0.0;
+  inverseInertia_ = 1.0 / config_.inertia;
+  inverseHubInertia_ = shaftFlexible_ ? 1.0 / hubInertia_ : 0.0;
+  inverseArmInertia_ = 1.0 / armInertia_;
+  inverseCoulombVelocity_ = 1.0 / config_.friction.coulombVelocity;
   delay_.configure(
       e.transportDelay.enabled
           ? static_cast<int>(std::lround(e.transportDelay.delay / config_.actuator.samplePeriod))
@@ -110,11 +114,11 @@ void JointSimulator::reset(double angle) noexcept {
 void JointSimulator::derivatives(const JointMechanicalState& x,
                                  JointMechanicalState& dxdt) const noexcept {
   const JointFrictionConfig& f = config_.friction;
-  const double friction = f.viscous * x[1] + f.coulomb * tanhByExp(x[1] / f.coulombVelocity);
+  const double friction = f.viscous * x[1] + f.coulomb * tanhByExp(x[1] * inverseCoulombVelocity_);
   const double contact =
       config_.contact.enabled ? contactForce(config_.contact, x[0], x[1]).torque : 0.0;
   if (!shaftFlexible_) {
-    const double acceleration = (heldActuatorTorque_ - friction + contact) / config_.inertia;
+    const double acceleration = (heldActuatorTorque_ - friction + contact) * inverseInertia_;
     dxdt = {x[1], acceleration, x[1], acceleration};
     return;
   }
@@ -127,9 +131,9 @@ void JointSimulator::derivatives(const JointMechanicalState& x,
     shaft = shaftStiffness_ * (twist + halfPlay_) + shaftDamping_ * (x[3] - x[1]);
   }
   dxdt[0] = x[1];
-  dxdt[1] = (shaft - friction + contact) / armInertia_;
+  dxdt[1] = (shaft - friction + contact) * inverseArmInertia_;
   dxdt[2] = x[3];
-  dxdt[3] = (heldActuatorTorque_ - shaft) / hubInertia_;
+  dxdt[3] = (heldActuatorTorque_ - shaft) * inverseHubInertia_;
 }
 
 Status JointSimulator::stepPlant(const std::array<double, 2>& forceCommand) noexcept {
@@ -143,11 +147,20 @@ Status JointSimulator::stepPlant(const std::array<double, 2>& forceCommand) noex
   const double hub = x_[2];
   const double hubRate = x_[3];
   const JointGeometry& g = config_.geometry;
-  const Eigen::Vector2d rho = inverseKinematics(g, hub);
-  // rigbench::jacobian(g, hub), term for term, from the lengths just computed (it would compute
-  // them again; jointSimulatorTest checks the piston velocities against it).
-  const Eigen::Vector2d jac(g.lambda1() * g.r * std::sin(hub) / rho(0),
-                            -g.lambda2() * g.r * std::sin(g.psi - hub) / rho(1));
+  // rigbench::inverseKinematics and rigbench::jacobian(g, hub), term for term (the same bits;
+  // jointSimulatorTest checks the piston velocities against jacobian), with one sincos per angle
+  // instead of their separate sin and cos calls.
+  double sinHub = 0.0;
+  double cosHub = 0.0;
+  double sinOther = 0.0;
+  double cosOther = 0.0;
+  ::sincos(hub, &sinHub, &cosHub);
+  ::sincos(g.psi - hub, &sinOther, &cosOther);
+  const double l1 = g.lambda1();
+  const double l2 = g.lambda2();
+  const Eigen::Vector2d rho(std::sqrt(l1 * l1 + g.r * g.r - 2.0 * l1 * g.r * cosHub),
+                            std::sqrt(l2 * l2 + g.r * g.r - 2.0 * l2 * g.r * cosOther));
+  const Eigen::Vector2d jac(l1 * g.r * sinHub / rho(0), -l2 * g.r * sinOther / rho(1));
   const double rho0[2] = {g.rho10, g.rho20};
   Actuator* actuators[2] = {&actuator1_, &actuator2_};
 

@@ -95,6 +95,12 @@ class JointSimulator {
   double shaftStiffness_ = 0.0;
   double shaftDamping_ = 0.0;
   double halfPlay_ = 0.0;
+  // Reciprocals and the kinematics' constants, so that the per-step code multiplies instead of
+  // dividing (the arm's derivative is a serial chain).
+  double inverseInertia_ = 0.0;
+  double inverseHubInertia_ = 0.0;
+  double inverseArmInertia_ = 0.0;
+  double inverseCoulombVelocity_ = 0.0;
   CommandDelay delay_;
   boost::numeric::odeint::runge_kutta4<JointMechanicalState> stepper_;
 
