@@ -58,9 +58,14 @@ inline double tableExp(double x) {
   constexpr double kInvStep = 0x1.71547652b82fep+7;   // 128 / ln2
   constexpr double kStepHigh = 0x1.62e42fef00000p-8;  // ln2 / 128, 32 bits: k kStepHigh is exact
   constexpr double kStepLow = 0x1.473de6af278edp-41;  // ln2 / 128 - kStepHigh
-  const double k = (x * kInvStep + kShift) - kShift;  // nearest integer to 128 x / ln2
+  const double shifted = x * kInvStep + kShift;
+  const double k = shifted - kShift;  // nearest integer to 128 x / ln2
   const double r = (x - k * kStepHigh) - k * kStepLow;
-  const auto n = static_cast<std::int64_t>(k);
+  // k as an integer from the low mantissa bits of `shifted` (two's complement there), not by a
+  // cast: a NaN x gives a NaN result instead of the undefined conversion of NaN to an integer.
+  std::uint64_t shiftedBits = 0;
+  std::memcpy(&shiftedBits, &shifted, sizeof shiftedBits);
+  const std::int64_t n = static_cast<std::int32_t>(static_cast<std::uint32_t>(shiftedBits));
   const std::int64_t j = n & 127;
   // 2^m 2^(j/128): m = (n - j) / 128 (exact) added to the table entry's exponent field.
   std::uint64_t bits = 0;

@@ -42,5 +42,9 @@ TEST(TableExp, MatchesTheExactValuesWithinTwoUlp) {
   for (const auto& c : cases) EXPECT_NEAR(tableExp(c.x), c.exact, 2.0 * kUlp * c.exact) << c.x;
 }
 
+TEST(TableExp, PropagatesANaN) {
+  EXPECT_TRUE(std::isnan(tableExp(std::numeric_limits<double>::quiet_NaN())));
+}
+
 }  // namespace
 }  // namespace rigbench::sim
