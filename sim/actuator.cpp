@@ -34,6 +34,9 @@ Actuator::Actuator(const ActuatorConfig& config, ForceLoop loop)
           config.asBuilt.driverBandwidthHz > 0.0
               ? 1.0 - std::exp(-kTwoPi * config.asBuilt.driverBandwidthHz * config.samplePeriod)
               : 0.0),
+      lowFrequencyGain_(config.asBuilt.lowFrequencyGainRatio,
+                        config.asBuilt.lowFrequencyGainCornerHz, config.samplePeriod,
+                        config.asBuilt.lowFrequencyGainSpan),
       force_(config.force, config.supplyPressure),
       damping_(config.damping, config.supplyPressure),
       leadLag_(makeLeadLag(config.controller)),
@@ -57,7 +60,8 @@ void Actuator::reset(double pistonPosition) {
   valve_.reset(xTilde);
   arx_.reset(xTilde);
   const double xv = valve_.dcGain() * xTilde;
-  const double fTilde = force_.force(xv);
+  lowFrequencyGain_.reset(xv - nullPosition_);
+  const double fTilde = force_.force(seenOpening(xv));
   limitedForce_ = fTilde;
   fluid_.reset(fTilde);
   const double f = fluid_.dcGain() * fTilde;
@@ -95,6 +99,11 @@ void Actuator::derivatives(const State& x, std::size_t offset, State& dxdt) cons
     di[4] = 0.0;
     di[5] = 0.0;
   }
+}
+
+double Actuator::seenOpening(double xv) {
+  if (!lowFrequencyGain_.enabled()) return xv;
+  return nullPosition_ + lowFrequencyGain_.step(xv - nullPosition_);
 }
 
 bool Actuator::isFinite(const ActuatorInput& input) {
@@ -139,7 +148,7 @@ Status Actuator::beginStep(const ActuatorInput& input) {
 
   const double xTilde = hysteresis_.update(current);
   const double xv = useArx_ ? arx_.step(xTilde) : valve_.step(xTilde);
-  double fTilde = force_.force(xv, supplyPressure_);
+  double fTilde = force_.force(seenOpening(xv), supplyPressure_);
   if (forceStepLimit_ > 0.0) {
     limitedForce_ += std::clamp(fTilde - limitedForce_, -forceStepLimit_, forceStepLimit_);
     fTilde = limitedForce_;

@@ -22,6 +22,7 @@
 #include "core/common/standardNormal.h"
 #include "core/common/status.h"
 #include "sim/actuatorConfig.h"
+#include "sim/actuatorLowFrequencyGain.h"
 #include "sim/forceCharacteristic.h"
 #include "sim/hydraulicDamping.h"
 #include "sim/linearBlocks.h"
@@ -135,6 +136,8 @@ class Actuator {
   void derivatives(const State& x, std::size_t offset, State& dxdt) const;
   void endStep(const ActuatorInput& input, ActuatorOutput* out);
   static bool isFinite(const ActuatorInput& input);
+  // The valve opening F~ sees (m): x_v itself, or with the low-frequency null gain when on.
+  double seenOpening(double xv);
 
   ActuatorConfig config_;
   ForceLoop loop_;
@@ -156,7 +159,8 @@ class Actuator {
   // 1 + k_s dx_f/dF at the period's start: v_rel = v_p + factor x_s' (exactly 1 when rigid, so
   // the published model's arithmetic is unchanged).
   double heldVelocityFactor_ = 1.0;
-  double fixtureDeflection_ = 0.0;  // m, x_f(F_s) at the end of the period
+  double fixtureDeflection_ = 0.0;     // m, x_f(F_s) at the end of the period
+  LowFrequencyGain lowFrequencyGain_;  // the opening F~ sees: null pressure gain at low frequency
   ForceCharacteristic force_;
   HydraulicDamping damping_;
   LeadLagRealisation leadLag_;

@@ -131,6 +131,19 @@ bool ActuatorConfig::isValid(std::string* error) const {
       .require(asBuilt.fixtureNonlinearity >= -0.45 && asBuilt.fixtureNonlinearity <= 10.0,
                "asBuilt.fixtureNonlinearity", asBuilt.fixtureNonlinearity,
                "must lie in [-0.45, 10]");
+  const bool lowFrequencyGainOff = asBuilt.lowFrequencyGainRatio == 1.0;
+  v.require(lowFrequencyGainOff ||
+                (asBuilt.lowFrequencyGainRatio > 1.0 && asBuilt.lowFrequencyGainRatio <= 10.0),
+            "asBuilt.lowFrequencyGainRatio", asBuilt.lowFrequencyGainRatio,
+            "must be 1 (off) or lie in (1, 10]")
+      .require(lowFrequencyGainOff || (asBuilt.lowFrequencyGainCornerHz >= 0.01 &&
+                                       asBuilt.lowFrequencyGainCornerHz <= 100.0),
+               "asBuilt.lowFrequencyGainCornerHz", asBuilt.lowFrequencyGainCornerHz,
+               "must lie in [0.01, 100] Hz when lowFrequencyGainRatio is not 1")
+      .require(asBuilt.lowFrequencyGainSpan == 0.0 ||
+                   (asBuilt.lowFrequencyGainSpan >= 1e-8 && asBuilt.lowFrequencyGainSpan <= 1e-3),
+               "asBuilt.lowFrequencyGainSpan", asBuilt.lowFrequencyGainSpan,
+               "must be 0 (unlimited) or lie in [1e-8, 1e-3] m");
 
   v.finite("fluid.gain", fluid.gain)
       .finite("fluid.realZero", fluid.realZero)
@@ -385,6 +398,9 @@ ActuatorConfig parseActuatorConfig(const toml::table& root, const std::string& p
     c.asBuilt.fixtureStiffnessPush = as.number("fixtureStiffnessPush", 0.0);
     c.asBuilt.fixtureStiffnessPull = as.number("fixtureStiffnessPull", 0.0);
     c.asBuilt.fixtureNonlinearity = as.number("fixtureNonlinearity", 0.0);
+    c.asBuilt.lowFrequencyGainRatio = as.number("lowFrequencyGainRatio", 1.0);
+    c.asBuilt.lowFrequencyGainCornerHz = as.number("lowFrequencyGainCornerHz", 0.0);
+    c.asBuilt.lowFrequencyGainSpan = as.number("lowFrequencyGainSpan", 0.0);
   }
 
   std::string error;

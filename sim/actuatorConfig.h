@@ -137,6 +137,15 @@ struct AsBuiltEffectsConfig {
   /// stiffness by the sign of F; n > 0 softens (bends more at high force), n < 0 hardens, 0 is
   /// linear. The lower bound keeps the compliance dx_f/dF > 0 up to 1000 N.
   double fixtureNonlinearity = 0.0;
+  /// Static pressure gain at null over the identified (high-frequency) one, g, dimensionless:
+  /// the opening F~ sees is x_v + (g - 1) LP(x_v - x_null), LP a first-order low-pass at
+  /// lowFrequencyGainCornerHz (sim/actuatorLowFrequencyGain.h). 1 = off, else in (1, 10].
+  double lowFrequencyGainRatio = 1.0;
+  /// Hz, corner of that low-pass (the pole; the zero is at g times it); in [0.01, 100] when on.
+  double lowFrequencyGainCornerHz = 0.0;
+  /// m, largest low-passed opening from null the boost acts on (the underlap region: the gain
+  /// rises near null only); 0 = unlimited, else in [1e-8, 1e-3].
+  double lowFrequencyGainSpan = 0.0;
 };
 
 /// N, the force at which the fixture's nonlinear term changes its compliance by n (see

@@ -54,6 +54,8 @@ TEST(ActuatorStepAllocation, StepWithEveryAsBuiltEffectOnAllocatesNothing) {
   c.asBuilt.fixtureStiffnessPush = 1.0e6;
   c.asBuilt.fixtureStiffnessPull = 5.0e5;
   c.asBuilt.fixtureNonlinearity = 0.5;
+  c.asBuilt.lowFrequencyGainRatio = 2.0;
+  c.asBuilt.lowFrequencyGainCornerHz = 1.0;
   Actuator actuator(c, ForceLoop::LeadLag);
   ActuatorOutput out;
   ActuatorInput in;

@@ -87,6 +87,8 @@ TEST(AsBuiltEffects, AreOffInThePublishedModel) {
   EXPECT_EQ(c.asBuilt.fixtureStiffnessPush, 0.0);
   EXPECT_EQ(c.asBuilt.fixtureStiffnessPull, 0.0);
   EXPECT_EQ(c.asBuilt.fixtureNonlinearity, 0.0);
+  EXPECT_EQ(c.asBuilt.lowFrequencyGainRatio, 1.0);
+  EXPECT_EQ(c.asBuilt.lowFrequencyGainSpan, 0.0);
 }
 
 TEST(AsBuiltEffects, AsBuiltFileSwitchesTheFittedEffectsOnWithTheRestTrimOfItsUnderlap) {
@@ -102,6 +104,8 @@ TEST(AsBuiltEffects, AsBuiltFileSwitchesTheFittedEffectsOnWithTheRestTrimOfItsUn
   EXPECT_GE(c.asBuilt.fixtureStiffnessPush, 1e6);
   EXPECT_LE(c.asBuilt.fixtureStiffnessPull, 5e7);
   EXPECT_GT(c.asBuilt.fixtureStiffnessPull, c.asBuilt.fixtureStiffnessPush);
+  // The low-frequency null gain is off as built (it trades J10 for A10: docs/model.md 7.5).
+  EXPECT_EQ(c.asBuilt.lowFrequencyGainRatio, 1.0);
   // The trim is recomputed for the refitted underlap: F~ = 0 at rest (to the file's 1e-4 A).
   EXPECT_NE(c.controller.currentOffset, published.controller.currentOffset);
   EXPECT_NEAR(c.controller.currentOffset, restCurrentOffset(c), 1e-4);
