@@ -402,7 +402,7 @@ DiagnosisPanel::DiagnosisPanel(QWidget* parent) : QWidget(parent), impl_(std::ma
       makeTable({QStringLiteral("Rank"), QStringLiteral("Candidate"),
                  QStringLiteral("Parameters\n\u00b1 1 sigma [bounds]"), QStringLiteral("k"),
                  QStringLiteral("Fit\nenergy"), QStringLiteral("Held-out\nenergy"),
-                 QStringLiteral("Held-out\nNRMSE"), QStringLiteral("NRMSE\nshrink"),
+                 QStringLiteral("Held-out\nNRMSE"), QStringLiteral("NRMSE shrink\n(all channels)"),
                  QStringLiteral("Gap\nexplained"), QStringLiteral("Criterion")},
                 verdictBottom);
   d.candidates->setWordWrap(true);
@@ -781,19 +781,27 @@ void DiagnosisPanel::showOutcome(const DiagnosisOutcome& outcome) {
   const std::string mode = reportText(held, "mode");
   d.summary->setText(
       toQString(reportText(v, "reason")) + QStringLiteral(".<br>") +
-      QStringLiteral("Held out: <b>%1</b>%2 (%3). Mean held-out NRMSE %4 (nominal) \u2192 %5 "
-                     "(augmented): shrink <b>%6</b>. Residual energy of the nominal model "
-                     "(1 = at the floor): %7 on the diagnosis runs, %8 held out. LVDT noise "
-                     "%9 \u00d7 the model's.")
+      QStringLiteral("Held out: <b>%1</b>%2 (%3). Held-out NRMSE shrink <b>%4</b> (%5). Mean "
+                     "held-out NRMSE over every channel %6 (nominal) \u2192 %7 (augmented): "
+                     "shrink %8. Residual energy of the nominal model (1 = at the floor): %9 on "
+                     "the diagnosis runs, %10 held out. LVDT noise %11 \u00d7 the model's.")
           .arg(toQString(mode),
                mode == "leave-one-run-out"
                    ? QStringLiteral(", no held-out runs given: each run predicted by a fit "
                                     "made without it")
                    : QString(),
-               heldRuns.join(QStringLiteral(", ")), fmt(num(held, "nrmseBefore"), 3),
-               fmt(num(held, "nrmseAfter"), 3), percent(num(held, "shrink")),
-               fmt(num(energy, "nominalDiagnosis"), 3), fmt(num(energy, "nominalHeldOut"), 3),
-               fmt(num(r, "lvdtNoiseRatio"), 3)));
+               heldRuns.join(QStringLiteral(", ")), percent(num(held, "shrink")),
+               reportText(held, "shrinkBasis") == "localised"
+                   ? QStringLiteral("over the %1 of %2 channels where the gap was localised: "
+                                    "%3 \u2192 %4")
+                         .arg(fmt(num(held, "localisedChannels"), 6),
+                              fmt(num(held, "comparedChannels"), 6),
+                              fmt(num(held, "nrmseBeforeLocalised"), 3),
+                              fmt(num(held, "nrmseAfterLocalised"), 3))
+                   : QStringLiteral("over every channel: no gap was localised"),
+               fmt(num(held, "nrmseBefore"), 3), fmt(num(held, "nrmseAfter"), 3),
+               percent(num(held, "shrinkAllChannels")), fmt(num(energy, "nominalDiagnosis"), 3),
+               fmt(num(energy, "nominalHeldOut"), 3), fmt(num(r, "lvdtNoiseRatio"), 3)));
   d.summary->setTextFormat(Qt::RichText);
 
   d.parameters->setRowCount(0);
@@ -1088,6 +1096,7 @@ db::ParameterSetId DiagnosisPanel::saveAugmentedParameterSet(const std::string& 
 }
 
 QLabel& DiagnosisPanel::verdictLabel() { return *impl_->verdict; }
+QLabel& DiagnosisPanel::summaryLabel() { return *impl_->summary; }
 QTableWidget& DiagnosisPanel::runTable() { return *impl_->runs; }
 QTableWidget& DiagnosisPanel::parameterTable() { return *impl_->parameters; }
 QTableWidget& DiagnosisPanel::candidateTable() { return *impl_->candidates; }

@@ -150,6 +150,7 @@ class DiagnosisPanel : public QWidget {
 
   // The parts, for tests and screenshots.
   QLabel& verdictLabel();
+  QLabel& summaryLabel();  ///< the verdict's reason and the held-out figures
   QTableWidget& runTable();
   QTableWidget& parameterTable();
   QTableWidget& candidateTable();

@@ -53,7 +53,14 @@ json knownReport() {
                   {"runs", {"prbs6"}},
                   {"nrmseBefore", 0.197},
                   {"nrmseAfter", 0.058},
-                  {"shrink", 1.0 - 0.058 / 0.197}};
+                  {"shrinkAllChannels", 1.0 - 0.058 / 0.197},
+                  {"comparedChannels", 9},
+                  {"localisedChannels", 4},
+                  {"nrmseBeforeLocalised", 0.40},
+                  {"nrmseAfterLocalised", 0.08},
+                  {"shrinkLocalised", 0.8},
+                  {"shrink", 0.8},
+                  {"shrinkBasis", "localised"}};
   j["residualEnergy"] = {{"nominalDiagnosis", 41.5}, {"nominalHeldOut", 38.2}};
   j["lvdtNoiseRatio"] = 1.02;
   j["effectiveSamples"] = 900.0;
@@ -245,6 +252,12 @@ TEST(DiagnosisPanel, AKnownReportShowsItsVerdictParametersBoundsAndRanking) {
   EXPECT_EQ(cell(c, 2, 7), QStringLiteral("0.0 %"));   // none is the nominal model
   EXPECT_EQ(cell(c, 0, 8), QStringLiteral("97.0 %"));  // gap explained
   EXPECT_EQ(cell(c, 2, 9), QStringLiteral("-"));       // null criterion
+
+  // The headline shrink is over the localised channels, the all-channel one beside it.
+  const std::string summary = panel.summaryLabel().text().toStdString();
+  EXPECT_THAT(summary, HasSubstr("shrink <b>80.0 %</b> (over the 4 of 9 channels where the gap "
+                                 "was localised: 0.4 \u2192 0.08)"));
+  EXPECT_THAT(summary, HasSubstr("0.197 (nominal) \u2192 0.058 (augmented): shrink 70.6 %"));
 }
 
 TEST(DiagnosisPanel, TheHeldOutTableListsOnlyTheHeldOutRunBeforeAndAfter) {
