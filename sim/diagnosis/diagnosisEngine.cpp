@@ -619,13 +619,18 @@ DiagnosisResult Engine::run() {
   });
   // Polish: the simplex's budget often ends before it has converged (a residual energy of 18
   // floors^2 left by mount_compliance in blind s021 of seed 1, its push stiffness 28 % off). The
-  // leading effect and the nominal refit, its competitor in the verdict, get a second, local
-  // search from their optimum with the same budget again when they leave a gap above the
-  // `none` threshold; a polish that does not improve is dropped.
+  // leading effect (two parameters or more) and the nominal refit, its competitor in the
+  // verdict, get a second, local search from their optimum with the same budget again when the
+  // effect leaves a gap above the `none` threshold; a polish that does not improve is dropped.
   {
+    // One parameter: golden section has converged already. The refit is polished only with
+    // the effect, so that the two stay on equal terms.
     std::vector<std::size_t> polish;
-    if (!fitted.empty() && !fitted[0].noiseFit) polish.push_back(0);
-    if (!order.empty()) polish.push_back(order.front());
+    if (!order.empty() && fitted[order.front()].composite.dims() >= 2 &&
+        fitted[order.front()].fitEnergy > o_.noneThreshold) {
+      polish.push_back(order.front());
+      if (!fitted[0].noiseFit) polish.push_back(0);
+    }
     parallel(polish.size(), [&](std::size_t j) {
       Fitted& f = fitted[polish[j]];
       const int k = f.composite.dims();
