@@ -402,7 +402,7 @@ DiagnosisPanel::DiagnosisPanel(QWidget* parent) : QWidget(parent), impl_(std::ma
       makeTable({QStringLiteral("Rank"), QStringLiteral("Candidate"),
                  QStringLiteral("Parameters\n\u00b1 1 sigma [bounds]"), QStringLiteral("k"),
                  QStringLiteral("Fit\nenergy"), QStringLiteral("Held-out\nenergy"),
-                 QStringLiteral("Held-out\nNRMSE"), QStringLiteral("NRMSE shrink\n(all channels)"),
+                 QStringLiteral("Held-out\nNRMSE"), QStringLiteral("Shrink\n(all ch.)"),
                  QStringLiteral("Gap\nexplained"), QStringLiteral("Criterion")},
                 verdictBottom);
   d.candidates->setWordWrap(true);
@@ -411,7 +411,8 @@ DiagnosisPanel::DiagnosisPanel(QWidget* parent) : QWidget(parent), impl_(std::ma
   d.candidates->horizontalHeader()->setSectionResizeMode(2, QHeaderView::Stretch);
   d.candidates->setToolTip(QStringLiteral(
       "Energies are mean square residuals over the floor (1 = at the floor). Criterion: "
-      "N_eff ln(held-out energy) + k ln(N_eff), lower is better."));
+      "N_eff ln(held-out energy) + k ln(N_eff), lower is better. Shrink (all ch.): of the mean "
+      "held-out NRMSE over every channel against the nominal model's."));
   candidatesLayout->addWidget(
       new QLabel(QStringLiteral("Ranked candidates (energy: mean square residual over the floor, "
                                 "1 = at the floor):"),
@@ -467,11 +468,12 @@ DiagnosisPanel::DiagnosisPanel(QWidget* parent) : QWidget(parent), impl_(std::ma
   locLayout->addWidget(locSplit, 1);
   d.tabs->addTab(locTab, QStringLiteral("Localisation"));
 
-  d.heldOut = makeTable(
-      {QStringLiteral("Run"), QStringLiteral("Channel"), QStringLiteral("NRMSE before"),
-       QStringLiteral("NRMSE after"), QStringLiteral("Fit % before"), QStringLiteral("Fit % after"),
-       QStringLiteral("Energy before"), QStringLiteral("Energy after")},
-      d.tabs);
+  d.heldOut =
+      makeTable({QStringLiteral("Run"), QStringLiteral("Channel"), QStringLiteral("NRMSE before"),
+                 QStringLiteral("NRMSE after"), QStringLiteral("Fit % before"),
+                 QStringLiteral("Fit % after"), QStringLiteral("Energy before"),
+                 QStringLiteral("Energy after"), QStringLiteral("Gap localised (in the shrink)")},
+                d.tabs);
   d.tabs->addTab(d.heldOut, QStringLiteral("Held-out runs before/after"));
   splitter->setStretchFactor(0, 0);
   splitter->setStretchFactor(1, 1);
@@ -834,11 +836,11 @@ void DiagnosisPanel::showOutcome(const DiagnosisOutcome& outcome) {
       const bool isHeld = reportFlag(run, "heldOut") || mode == "leave-one-run-out";
       if (!isHeld || !run.contains("channels")) continue;
       for (const json& c : run.at("channels")) {
-        appendRow(*d.heldOut,
-                  {toQString(reportText(run, "name")), toQString(reportText(c, "channel")),
-                   fmt(num(c, "nrmseBefore"), 3), fmt(num(c, "nrmseAfter"), 3),
-                   fmt(num(c, "fitPercentBefore"), 3), fmt(num(c, "fitPercentAfter"), 3),
-                   fmt(num(c, "energyBefore"), 3), fmt(num(c, "energyAfter"), 3)});
+        appendRow(*d.heldOut, {toQString(reportText(run, "name")),
+                               toQString(reportText(c, "channel")), fmt(num(c, "nrmseBefore"), 3),
+                               fmt(num(c, "nrmseAfter"), 3), fmt(num(c, "fitPercentBefore"), 3),
+                               fmt(num(c, "fitPercentAfter"), 3), fmt(num(c, "energyBefore"), 3),
+                               fmt(num(c, "energyAfter"), 3), yesNo(c, "significantBefore")});
       }
     }
   }

@@ -272,6 +272,7 @@ TEST(DiagnosisPanel, TheHeldOutTableListsOnlyTheHeldOutRunBeforeAndAfter) {
   EXPECT_DOUBLE_EQ(cell(h, row, 3).toDouble(), 0.058);
   EXPECT_DOUBLE_EQ(cell(h, row, 4).toDouble(), 80.3);
   EXPECT_DOUBLE_EQ(cell(h, row, 5).toDouble(), 94.2);
+  EXPECT_EQ(cell(h, row, 8), QStringLiteral("yes"));  // significant before: in the shrink
   EXPECT_EQ(findRow(h, QStringLiteral("standard0")), -1);
 }
 
