@@ -593,12 +593,15 @@ DiagnosisResult Engine::run() {
       fitted[i] = fitNoise(*c.parts.front());
     } else {
       const int k = c.dims();
-      // A scan of the box first (boundedSimplex.h): from the centre alone the simplex stays in
-      // the basin it starts in (mount_compliance of blind s021, seed 1: both stiffnesses at
-      // their bounds, fit energy 35 against about 1 at the truth).
-      fitted[i] =
-          fit(c, std::vector<double>(static_cast<std::size_t>(k), 0.5),
-              o_.budgetBase + o_.budgetPerParameter * k + scanEvaluations(k), 0.0, fitRuns(), true);
+      // Two parameters: a 3 x 3 scan of the box first (boundedSimplex.h): from the centre
+      // alone the simplex stays in the basin it starts in (mount_compliance of blind s021,
+      // seed 1: both stiffnesses at their bounds, fit energy 35, named as a pair with
+      // backlash). Not above two: the centre is the natural start there (the nominal values,
+      // zero sensor offsets) and an axial scan would cost 2 k + 1 fits of every run.
+      const bool scan = k == 2;
+      fitted[i] = fit(c, std::vector<double>(static_cast<std::size_t>(k), 0.5),
+                      o_.budgetBase + o_.budgetPerParameter * k + (scan ? scanEvaluations(k) : 0),
+                      0.0, fitRuns(), scan);
     }
     progress("diagnose: fitted " + c.name() + " (" + std::to_string(++done) + "/" +
              std::to_string(singles.size()) + "): energy " + std::to_string(fitted[i].fitEnergy) +
