@@ -402,7 +402,7 @@ DiagnosisPanel::DiagnosisPanel(QWidget* parent) : QWidget(parent), impl_(std::ma
       makeTable({QStringLiteral("Rank"), QStringLiteral("Candidate"),
                  QStringLiteral("Parameters\n\u00b1 1 sigma [bounds]"), QStringLiteral("k"),
                  QStringLiteral("Fit\nenergy"), QStringLiteral("Held-out\nenergy"),
-                 QStringLiteral("Held-out\nNRMSE"), QStringLiteral("NRMSE\nshrink"),
+                 QStringLiteral("Held-out\nNRMSE"), QStringLiteral("Shrink\n(all ch.)"),
                  QStringLiteral("Gap\nexplained"), QStringLiteral("Criterion")},
                 verdictBottom);
   d.candidates->setWordWrap(true);
@@ -411,7 +411,8 @@ DiagnosisPanel::DiagnosisPanel(QWidget* parent) : QWidget(parent), impl_(std::ma
   d.candidates->horizontalHeader()->setSectionResizeMode(2, QHeaderView::Stretch);
   d.candidates->setToolTip(QStringLiteral(
       "Energies are mean square residuals over the floor (1 = at the floor). Criterion: "
-      "N_eff ln(held-out energy) + k ln(N_eff), lower is better."));
+      "N_eff ln(held-out energy) + k ln(N_eff), lower is better. Shrink (all ch.): of the mean "
+      "held-out NRMSE over every channel against the nominal model's."));
   candidatesLayout->addWidget(
       new QLabel(QStringLiteral("Ranked candidates (energy: mean square residual over the floor, "
                                 "1 = at the floor):"),
@@ -467,11 +468,12 @@ DiagnosisPanel::DiagnosisPanel(QWidget* parent) : QWidget(parent), impl_(std::ma
   locLayout->addWidget(locSplit, 1);
   d.tabs->addTab(locTab, QStringLiteral("Localisation"));
 
-  d.heldOut = makeTable(
-      {QStringLiteral("Run"), QStringLiteral("Channel"), QStringLiteral("NRMSE before"),
-       QStringLiteral("NRMSE after"), QStringLiteral("Fit % before"), QStringLiteral("Fit % after"),
-       QStringLiteral("Energy before"), QStringLiteral("Energy after")},
-      d.tabs);
+  d.heldOut =
+      makeTable({QStringLiteral("Run"), QStringLiteral("Channel"), QStringLiteral("NRMSE before"),
+                 QStringLiteral("NRMSE after"), QStringLiteral("Fit % before"),
+                 QStringLiteral("Fit % after"), QStringLiteral("Energy before"),
+                 QStringLiteral("Energy after"), QStringLiteral("Gap localised (in the shrink)")},
+                d.tabs);
   d.tabs->addTab(d.heldOut, QStringLiteral("Held-out runs before/after"));
   splitter->setStretchFactor(0, 0);
   splitter->setStretchFactor(1, 1);
@@ -781,19 +783,27 @@ void DiagnosisPanel::showOutcome(const DiagnosisOutcome& outcome) {
   const std::string mode = reportText(held, "mode");
   d.summary->setText(
       toQString(reportText(v, "reason")) + QStringLiteral(".<br>") +
-      QStringLiteral("Held out: <b>%1</b>%2 (%3). Mean held-out NRMSE %4 (nominal) \u2192 %5 "
-                     "(augmented): shrink <b>%6</b>. Residual energy of the nominal model "
-                     "(1 = at the floor): %7 on the diagnosis runs, %8 held out. LVDT noise "
-                     "%9 \u00d7 the model's.")
+      QStringLiteral("Held out: <b>%1</b>%2 (%3). Held-out NRMSE shrink <b>%4</b> (%5). Mean "
+                     "held-out NRMSE over every channel %6 (nominal) \u2192 %7 (augmented): "
+                     "shrink %8. Residual energy of the nominal model (1 = at the floor): %9 on "
+                     "the diagnosis runs, %10 held out. LVDT noise %11 \u00d7 the model's.")
           .arg(toQString(mode),
                mode == "leave-one-run-out"
                    ? QStringLiteral(", no held-out runs given: each run predicted by a fit "
                                     "made without it")
                    : QString(),
-               heldRuns.join(QStringLiteral(", ")), fmt(num(held, "nrmseBefore"), 3),
-               fmt(num(held, "nrmseAfter"), 3), percent(num(held, "shrink")),
-               fmt(num(energy, "nominalDiagnosis"), 3), fmt(num(energy, "nominalHeldOut"), 3),
-               fmt(num(r, "lvdtNoiseRatio"), 3)));
+               heldRuns.join(QStringLiteral(", ")), percent(num(held, "shrink")),
+               reportText(held, "shrinkBasis") == "localised"
+                   ? QStringLiteral("over the %1 of %2 channels where the gap was localised: "
+                                    "%3 \u2192 %4")
+                         .arg(fmt(num(held, "localisedChannels"), 6),
+                              fmt(num(held, "comparedChannels"), 6),
+                              fmt(num(held, "nrmseBeforeLocalised"), 3),
+                              fmt(num(held, "nrmseAfterLocalised"), 3))
+                   : QStringLiteral("over every channel: no gap was localised"),
+               fmt(num(held, "nrmseBefore"), 3), fmt(num(held, "nrmseAfter"), 3),
+               percent(num(held, "shrinkAllChannels")), fmt(num(energy, "nominalDiagnosis"), 3),
+               fmt(num(energy, "nominalHeldOut"), 3), fmt(num(r, "lvdtNoiseRatio"), 3)));
   d.summary->setTextFormat(Qt::RichText);
 
   d.parameters->setRowCount(0);
@@ -826,11 +836,11 @@ void DiagnosisPanel::showOutcome(const DiagnosisOutcome& outcome) {
       const bool isHeld = reportFlag(run, "heldOut") || mode == "leave-one-run-out";
       if (!isHeld || !run.contains("channels")) continue;
       for (const json& c : run.at("channels")) {
-        appendRow(*d.heldOut,
-                  {toQString(reportText(run, "name")), toQString(reportText(c, "channel")),
-                   fmt(num(c, "nrmseBefore"), 3), fmt(num(c, "nrmseAfter"), 3),
-                   fmt(num(c, "fitPercentBefore"), 3), fmt(num(c, "fitPercentAfter"), 3),
-                   fmt(num(c, "energyBefore"), 3), fmt(num(c, "energyAfter"), 3)});
+        appendRow(*d.heldOut, {toQString(reportText(run, "name")),
+                               toQString(reportText(c, "channel")), fmt(num(c, "nrmseBefore"), 3),
+                               fmt(num(c, "nrmseAfter"), 3), fmt(num(c, "fitPercentBefore"), 3),
+                               fmt(num(c, "fitPercentAfter"), 3), fmt(num(c, "energyBefore"), 3),
+                               fmt(num(c, "energyAfter"), 3), yesNo(c, "significantBefore")});
       }
     }
   }
@@ -1088,6 +1098,7 @@ db::ParameterSetId DiagnosisPanel::saveAugmentedParameterSet(const std::string& 
 }
 
 QLabel& DiagnosisPanel::verdictLabel() { return *impl_->verdict; }
+QLabel& DiagnosisPanel::summaryLabel() { return *impl_->summary; }
 QTableWidget& DiagnosisPanel::runTable() { return *impl_->runs; }
 QTableWidget& DiagnosisPanel::parameterTable() { return *impl_->parameters; }
 QTableWidget& DiagnosisPanel::candidateTable() { return *impl_->candidates; }

@@ -593,12 +593,15 @@ DiagnosisResult Engine::run() {
       fitted[i] = fitNoise(*c.parts.front());
     } else {
       const int k = c.dims();
-      // A scan of the box first (boundedSimplex.h): from the centre alone the simplex stays in
-      // the basin it starts in (mount_compliance of blind s021, seed 1: both stiffnesses at
-      // their bounds, fit energy 35 against about 1 at the truth).
-      fitted[i] =
-          fit(c, std::vector<double>(static_cast<std::size_t>(k), 0.5),
-              o_.budgetBase + o_.budgetPerParameter * k + scanEvaluations(k), 0.0, fitRuns(), true);
+      // Two parameters: a 3 x 3 scan of the box first (boundedSimplex.h): from the centre
+      // alone the simplex stays in the basin it starts in (mount_compliance of blind s021,
+      // seed 1: both stiffnesses at their bounds, fit energy 35, named as a pair with
+      // backlash). Not above two: the centre is the natural start there (the nominal values,
+      // zero sensor offsets) and an axial scan would cost 2 k + 1 fits of every run.
+      const bool scan = k == 2;
+      fitted[i] = fit(c, std::vector<double>(static_cast<std::size_t>(k), 0.5),
+                      o_.budgetBase + o_.budgetPerParameter * k + (scan ? scanEvaluations(k) : 0),
+                      0.0, fitRuns(), scan);
     }
     progress("diagnose: fitted " + c.name() + " (" + std::to_string(++done) + "/" +
              std::to_string(singles.size()) + "): energy " + std::to_string(fitted[i].fitEnergy) +
@@ -619,13 +622,18 @@ DiagnosisResult Engine::run() {
   });
   // Polish: the simplex's budget often ends before it has converged (a residual energy of 18
   // floors^2 left by mount_compliance in blind s021 of seed 1, its push stiffness 28 % off). The
-  // leading effect and the nominal refit, its competitor in the verdict, get a second, local
-  // search from their optimum with the same budget again when they leave a gap above the
-  // `none` threshold; a polish that does not improve is dropped.
+  // leading effect (two parameters or more) and the nominal refit, its competitor in the
+  // verdict, get a second, local search from their optimum with the same budget again when the
+  // effect leaves a gap above the `none` threshold; a polish that does not improve is dropped.
   {
+    // One parameter: golden section has converged already. The refit is polished only with
+    // the effect, so that the two stay on equal terms.
     std::vector<std::size_t> polish;
-    if (!fitted.empty() && !fitted[0].noiseFit) polish.push_back(0);
-    if (!order.empty()) polish.push_back(order.front());
+    if (!order.empty() && fitted[order.front()].composite.dims() >= 2 &&
+        fitted[order.front()].fitEnergy > o_.noneThreshold) {
+      polish.push_back(order.front());
+      if (!fitted[0].noiseFit) polish.push_back(0);
+    }
     parallel(polish.size(), [&](std::size_t j) {
       Fitted& f = fitted[polish[j]];
       const int k = f.composite.dims();
