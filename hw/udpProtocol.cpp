@@ -1,5 +1,6 @@
 #include "hw/udpProtocol.h"
 
+#include <cmath>
 #include <cstring>
 
 namespace rigbench::hw::udp {
@@ -196,7 +197,7 @@ Status encode(const Packet& packet, std::uint8_t* buffer, std::size_t capacity,
     put8(p + 13, packet.armed ? 1 : 0);
     // mA in a u16: limits beyond 65.5 A or not finite are written as 0 (cannot).
     const double mA = packet.valveCurrentLimit * 1e3;
-    put16(p + 14, mA > 0.0 && mA < 65535.5 ? static_cast<std::uint16_t>(mA + 0.5) : 0);
+    put16(p + 14, mA > 0.0 && mA < 65535.5 ? static_cast<std::uint16_t>(std::lround(mA)) : 0);
   }
   put32(b + size - kChecksumSize, crc32(b, size - kChecksumSize));
   if (written != nullptr) *written = size;
