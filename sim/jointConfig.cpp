@@ -39,7 +39,12 @@ bool JointSimulatorConfig::isValid(std::string* error) const {
                "must be -1 or +1")
       .positive("contact.radius", contact.radius)
       .positive("contact.stiffness", contact.stiffness)
-      .nonNegative("contact.damping", contact.damping);
+      .nonNegative("contact.damping", contact.damping)
+      .nonNegative("contact.modalMass", contact.modalMass);
+  if (contact.modalMass > 0.0) {
+    v.positive("contact.contactStiffness", contact.contactStiffness)
+        .nonNegative("contact.contactDissipation", contact.contactDissipation);
+  }
   v.nonNegative("sensors.lvdtNoise", sensors.lvdtNoise);
 
   const UnmodelledEffectsConfig& e = effects;
@@ -191,6 +196,9 @@ JointSimulatorConfig parseJointSimulatorConfig(const std::string& text, const st
   contact.number("radius", &c.contact.radius);
   contact.number("stiffness", &c.contact.stiffness);
   contact.number("damping", &c.contact.damping);
+  contact.number("modalMass", &c.contact.modalMass);
+  contact.number("contactStiffness", &c.contact.contactStiffness);
+  contact.number("contactDissipation", &c.contact.contactDissipation);
 
   const OptionalTable sensors(root, "sensors", path);
   sensors.number("lvdtNoise", &c.sensors.lvdtNoise);

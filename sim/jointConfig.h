@@ -24,9 +24,17 @@ struct JointFrictionConfig {
 };
 
 /// The contact environment: a beam touched by the end of a rod at `radius` from the joint axis.
-/// Contact is one-sided: the beam is touched when side (gamma - angle) > 0; then the penetration
-/// is delta = radius side (gamma - angle) (m) and the beam pushes back with
-/// F_b = max(0, stiffness delta + damping delta') (N, never pulls).
+/// Contact is one-sided. The rod's travel into the beam is p = radius side (gamma - angle) (m).
+/// Massless beam (modalMass = 0, the published model): the beam is touched when p > 0 and
+/// pushes back with F_b = max(0, stiffness p + damping p') (N, never pulls).
+/// Beam with a modal mass (modalMass > 0, the rig as built): the rod hits the beam's modal mass
+/// m_b, which sits on the beam's bending spring-damper (stiffness, damping) with deflection y
+/// (m, along p; y = 0 at rest); the rod touches when the gap g = p - y > 0, and the local
+/// contact (rod tip, rod bending, the beam's local deformation) pushes with the Hunt-Crossley
+/// force F_b = max(0, contactStiffness g + contactDissipation g g') (damping in proportion to the
+/// indentation, so the force starts from zero at the touch and the impact's restitution falls
+/// with contactDissipation), and
+/// m_b y'' = F_b - stiffness y - damping y'. docs/model.md section 5 and 7.1.
 struct ContactConfig {
   bool enabled = false;
   double angle = 0.15;        ///< rad, arm angle at first touch
@@ -34,6 +42,9 @@ struct ContactConfig {
   double radius = 0.49;       ///< m, > 0 (thesis: about 0.49 m)
   double stiffness = 2500.0;  ///< N/m, > 0 (beam bending at the contact point)
   double damping = 50.0;      ///< N s/m, >= 0
+  double modalMass = 0.0;     ///< kg, >= 0: the beam's modal mass at the contact (0 = massless)
+  double contactStiffness = 2.0e5;  ///< N/m, > 0 when modalMass > 0: rod-beam contact
+  double contactDissipation = 2.0e7;  ///< N s/m^2, >= 0: rod-beam contact (Hunt-Crossley)
 };
 
 /// Sensors of the joint beyond what each actuator reports (12-bit LVDT and load-cell quantisation

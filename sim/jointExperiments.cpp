@@ -360,13 +360,20 @@ JointExperiment targetJ9(const JointSimulatorConfig& config) {
   e.runs.push_back(
       {"hinf, contact", runClosedLoop(c, standardControlLaw(c, ControllerKind::HInfLead), approach,
                                       n, kApproachStart)});
+  // The thesis compares "the control forces produced by the H-inf-optimal controller" with "the
+  // control forces produced by the PD controller" (Figs. 5.46, 5.48: "about five times smaller"):
+  // the value is the ratio of the largest commanded actuator force of either actuator. The beam
+  // force's peaks stay in the note: with a beam that has a modal mass they are the impact's,
+  // about the same for both controllers, which the thesis's statement is not about.
   double peaks[2] = {0.0, 0.0};
+  double control[2] = {0.0, 0.0};
   int losses[2] = {0, 0};
   for (int i = 0; i < 2; ++i) {
     const RigLogSamples& r = e.runs[static_cast<std::size_t>(i)].samples;
     bool touched = false;
     for (std::size_t k = 0; k < r.size(); ++k) {
       peaks[i] = std::max(peaks[i], r.beamForce[k]);
+      control[i] = std::max({control[i], std::abs(r.f1Cmd[k]), std::abs(r.f2Cmd[k])});
       if (r.touching[k] > 0.5)
         touched = true;
       else if (touched)
@@ -374,12 +381,15 @@ JointExperiment targetJ9(const JointSimulatorConfig& config) {
       touched = touched && r.touching[k] > 0.5 ? true : touched;
     }
   }
-  const double ratio = peaks[0] / peaks[1];
+  const double ratio = control[0] / control[1];
   e.target = makeTarget("J9", ratio,
-                        "peak beam force PD " + format(peaks[0]) + " N, H-inf " + format(peaks[1]) +
+                        "largest commanded actuator force PD " + format(control[0]) + " N, H-inf " +
+                            format(control[1]) + " N; peak beam force PD " + format(peaks[0]) +
+                            " N, H-inf " + format(peaks[1]) +
                             " N; samples without contact after first touch: PD " +
                             std::to_string(losses[0]) + ", H-inf " + std::to_string(losses[1]),
-                        {{"contactLosses", static_cast<double>(losses[0] + losses[1])}});
+                        {{"contactLosses", static_cast<double>(losses[0] + losses[1])},
+                         {"beamForceRatio", peaks[0] / peaks[1]}});
   return e;
 }
 

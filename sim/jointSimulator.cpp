@@ -77,7 +77,7 @@ JointSimulator::JointSimulator(const JointSimulatorConfig& config)
 }
 
 void JointSimulator::reset(double angle) noexcept {
-  x_ = {angle, 0.0, angle, 0.0};
+  x_ = {angle, 0.0, angle, 0.0, 0.0, 0.0};
   plantSteps_ = 0;
   controlTicks_ = 0;
   mountDeflection_ = {0.0, 0.0};
@@ -115,11 +115,18 @@ void JointSimulator::derivatives(const JointMechanicalState& x,
                                  JointMechanicalState& dxdt) const noexcept {
   const JointFrictionConfig& f = config_.friction;
   const double friction = f.viscous * x[1] + f.coulomb * tanhByExp(x[1] * inverseCoulombVelocity_);
-  const double contact =
-      config_.contact.enabled ? contactForce(config_.contact, x[0], x[1]).torque : 0.0;
+  const BeamContact beam = config_.contact.enabled
+                               ? beamContact(config_.contact, x[0], x[1], x[4], x[5])
+                               : BeamContact{};
+  const double contact = beam.contact.torque;
+  dxdt[4] = x[5];
+  dxdt[5] = beam.beamAcceleration;
   if (!shaftFlexible_) {
     const double acceleration = (heldActuatorTorque_ - friction + contact) * inverseInertia_;
-    dxdt = {x[1], acceleration, x[1], acceleration};
+    dxdt[0] = x[1];
+    dxdt[1] = acceleration;
+    dxdt[2] = x[1];
+    dxdt[3] = acceleration;
     return;
   }
   // Shaft between hub (actuators) and arm: dead band of +-halfPlay, then spring and damper.
@@ -232,7 +239,7 @@ Status JointSimulator::stepPlant(const std::array<double, 2>& forceCommand) noex
   }
   ++plantSteps_;
 
-  const ContactForce contact = contactForce(config_.contact, x_[0], x_[1]);
+  const ContactForce contact = beamContact(config_.contact, x_[0], x_[1], x_[4], x_[5]).contact;
   signals_.time = time();
   signals_.angle = x_[0];
   signals_.velocity = x_[1];

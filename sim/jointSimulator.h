@@ -24,9 +24,10 @@
 
 namespace rigbench::sim {
 
-/// Arm state: [gamma, gamma', hub angle, hub rate] (rad, rad/s). Without backlash or resonance
-/// the hub is the arm (entries 2-3 equal 0-1).
-using JointMechanicalState = std::array<double, 4>;
+/// Arm state: [gamma, gamma', hub angle, hub rate] (rad, rad/s), then the contact beam's modal
+/// mass [deflection, rate] (m, m/s; 0 unless the beam has a modal mass, ContactConfig). Without
+/// backlash or resonance the hub is the arm (entries 2-3 equal 0-1).
+using JointMechanicalState = std::array<double, 6>;
 
 /// Physical signals after a plant step (values at its end unless stated).
 struct JointSignals {

@@ -26,8 +26,8 @@ if(TARGET rigbench-cli AND TARGET rigbench_sim AND TARGET rigbench_widgets)
   # The as-built set (docs/model.md section 7): its misses and its count, asserted by value.
   add_test(NAME Cli.ReproduceAsBuiltKeepsEveryNominalPassAndReportsBothSideBySide
            COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
-                   -DRESOURCES=${CMAKE_SOURCE_DIR}/resources "-DAS_BUILT_MISSES=A10;A11;J4;J5;J7;J8"
-                   -DAS_BUILT_PASSED=23
+                   -DRESOURCES=${CMAKE_SOURCE_DIR}/resources "-DAS_BUILT_MISSES=A11;J4;J5;J7;J8"
+                   -DAS_BUILT_PASSED=24
                    -P "${CMAKE_CURRENT_SOURCE_DIR}/reproduceAsBuilt.cmake")
   set_tests_properties(Cli.ReproduceAsBuiltKeepsEveryNominalPassAndReportsBothSideBySide PROPERTIES
                        ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 600 LABELS "long")

@@ -104,8 +104,11 @@ TEST(AsBuiltEffects, AsBuiltFileSwitchesTheFittedEffectsOnWithTheRestTrimOfItsUn
   EXPECT_GE(c.asBuilt.fixtureStiffnessPush, 1e6);
   EXPECT_LE(c.asBuilt.fixtureStiffnessPull, 5e7);
   EXPECT_GT(c.asBuilt.fixtureStiffnessPull, c.asBuilt.fixtureStiffnessPush);
-  // The low-frequency null gain is off as built (it trades J10 for A10: docs/model.md 7.5).
-  EXPECT_EQ(c.asBuilt.lowFrequencyGainRatio, 1.0);
+  // The low-frequency null gain is on as built since the fifth round (fit run 9, docs/model.md
+  // 7.3), inside the plausible range of 7.1: static gain up to about 2, corner 1e-3 to 200 Hz.
+  EXPECT_NEAR(c.asBuilt.lowFrequencyGainRatio, 1.30, 1e-12);
+  EXPECT_NEAR(c.asBuilt.lowFrequencyGainCornerHz, 0.165, 1e-12);
+  EXPECT_EQ(c.asBuilt.lowFrequencyGainSpan, 0.0);
   // The trim is recomputed for the refitted underlap: F~ = 0 at rest (to the file's 1e-4 A).
   EXPECT_NE(c.controller.currentOffset, published.controller.currentOffset);
   EXPECT_NEAR(c.controller.currentOffset, restCurrentOffset(c), 1e-4);

@@ -37,7 +37,11 @@ TEST(JointTargets, J6PidWithAFifthOfTheInertiaAndNoFeedforwardIsNearlyUnstable) 
 }
 
 TEST(JointTargets, J9ContactIsNeverLostAndPdPeakForceIsSeveralTimesHInf) {
-  expectPass(targetJ9(nominal()));
+  const JointExperiment e = targetJ9(nominal());
+  expectPass(e);
+  // docs/model.md section 5: the control forces, PD at the 900 N command limit (the thesis:
+  // "actuator 2 saturates") against H-inf's 237.4 N: 3.79 ("about five times smaller").
+  EXPECT_NEAR(e.target.value, 900.0 / 237.4, 0.1) << e.target.note;
 }
 
 TEST(JointTargets, J11PdAngleLoopFollowsTheIdealDesignWithinTwoDecibels) {
