@@ -203,7 +203,10 @@ void exportRunMat(const RunDatabase& db, RunId runId, const std::string& path,
   top.add("channels", values.build(nullptr));
   top.add("units", units.build(nullptr));
   top.add("config_json", text(run.spec.configJson));
-  const nlohmann::json config = nlohmann::json::parse(run.spec.configJson, nullptr, false);
+  // fromJson() recurses per level: a configuration nested too deep is exported as text only.
+  const nlohmann::json config = storedJsonIsParsable(run.spec.configJson)
+                                    ? nlohmann::json::parse(run.spec.configJson, nullptr, false)
+                                    : nlohmann::json(nlohmann::json::value_t::discarded);
   top.add("config", config.is_discarded() ? doubles({}, true) : fromJson(config));
 
   Struct info;

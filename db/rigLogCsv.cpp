@@ -442,7 +442,8 @@ RigLog parseRigLogText(std::string_view content, const std::string& sourceName) 
     nlohmann::json value;
     std::string problem;
     if (!parseMetadataValue(valueText, &value, &problem)) {
-      fail(l.number, 0, "", RigLogRule::BadMetadata, "key '" + key + "': " + problem);
+      problem.insert(0, "key '" + key + "': ");
+      fail(l.number, 0, "", RigLogRule::BadMetadata, problem);
     }
     if (!log.metadata.emplace(key, value).second) {
       fail(l.number, 0, "", RigLogRule::BadMetadata, "key '" + key + "' appears twice");

@@ -122,7 +122,9 @@ RigLogImportResult importRigLogFile(RunDatabase& db, const std::string& path,
 RigLog exportRigLog(const RunDatabase& db, RunId runId, const Progress& progress) {
   const RunInfo run = db.run(runId);
   RigLog log;
-  const nlohmann::json config = nlohmann::json::parse(run.spec.configJson, nullptr, false);
+  const nlohmann::json config = storedJsonIsParsable(run.spec.configJson)
+                                    ? nlohmann::json::parse(run.spec.configJson, nullptr, false)
+                                    : nlohmann::json(nlohmann::json::value_t::discarded);
   if (config.is_object()) {
     for (const auto& [key, value] : config.items()) log.metadata[key] = value;
   } else if (!config.is_discarded()) {

@@ -795,6 +795,11 @@ RunId RunDatabase::createRun(const RunSpec& spec, const std::vector<ChannelSpec>
   Validator v("RunSpec");
   v.positive("sampleRateHz", spec.sampleRateHz);
   v.throwIfInvalid();
+  if (!storedJsonIsParsable(spec.configJson)) {
+    throw std::invalid_argument("RunSpec.configJson = '" + spec.configJson.substr(0, 80) +
+                                "...': nested deeper than " + std::to_string(kMaxStoredJsonDepth) +
+                                " levels");
+  }
   if (!nlohmann::json::accept(spec.configJson)) {
     throw std::invalid_argument("RunSpec.configJson = '" + spec.configJson.substr(0, 80) +
                                 "': must be valid JSON");
@@ -932,6 +937,11 @@ std::int64_t RunDatabase::addEvent(RunId run, const Event& event) {
   if (!std::isfinite(event.timeS)) {
     throw std::invalid_argument("Event.timeS = " + std::to_string(event.timeS) +
                                 ": must be finite");
+  }
+  if (!storedJsonIsParsable(event.payloadJson)) {
+    throw std::invalid_argument("Event.payloadJson = '" + event.payloadJson.substr(0, 80) +
+                                "...': nested deeper than " + std::to_string(kMaxStoredJsonDepth) +
+                                " levels");
   }
   if (!event.payloadJson.empty() && !nlohmann::json::accept(event.payloadJson)) {
     throw std::invalid_argument("Event.payloadJson = '" + event.payloadJson.substr(0, 80) +

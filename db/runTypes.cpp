@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/common/jsonNesting.h"
+
 namespace rigbench::db {
 
 std::string nowIso8601() {
@@ -79,8 +81,15 @@ RunStatistics RunStatistics::fromJson(const std::string& json) {
   return s;
 }
 
+bool storedJsonIsParsable(const std::string& text) noexcept {
+  return firstDeeperThan(text, kMaxStoredJsonDepth) == std::string_view::npos;
+}
+
 std::string runInfoToJson(const RunInfo& run) {
-  nlohmann::json config = nlohmann::json::parse(run.spec.configJson, nullptr, false);
+  // Text that is not JSON, or nests too deep to parse safely, is shown as the text it is.
+  nlohmann::json config = storedJsonIsParsable(run.spec.configJson)
+                              ? nlohmann::json::parse(run.spec.configJson, nullptr, false)
+                              : nlohmann::json(nlohmann::json::value_t::discarded);
   if (config.is_discarded()) config = run.spec.configJson;
   const nlohmann::json j = {
       {"id", run.id},

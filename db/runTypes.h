@@ -16,6 +16,18 @@ using RigId = std::int64_t;
 using ParameterSetId = std::int64_t;
 using RunId = std::int64_t;
 
+/// Deepest nesting of '{' and '[' in JSON stored with a run (RunSpec::configJson,
+/// Event::payloadJson): deeper text is refused when written (RunDatabase::createRun, addEvent),
+/// and deeper text found in a database file written by something else is read as plain text,
+/// never parsed (storedJsonIsParsable()): a parse, a dump or the MAT export recurses per level,
+/// and 20,000 levels crashed `export --format mat`. An experiment nests at most 16 levels
+/// (hw::kMaxExperimentJsonDepth), an imported rig log 33 (its metadata values, 32 each, in one
+/// object).
+inline constexpr int kMaxStoredJsonDepth = 64;
+/// Whether stored JSON text may be parsed: it nests at most kMaxStoredJsonDepth levels (valid
+/// JSON or not: the parser decides that).
+bool storedJsonIsParsable(const std::string& text) noexcept;
+
 /// The current UTC time as ISO 8601 with milliseconds, e.g. "2026-12-13T21:40:00.123Z". Strings
 /// in this form sort in time order, which the date filters of RunFilter rely on.
 std::string nowIso8601();
@@ -85,7 +97,8 @@ struct RunSpec {
   std::optional<ParameterSetId> modelParametersId;
   std::optional<ParameterSetId> calibrationId;
   std::string controller;         ///< "pd", "pid", "hinf", "force", "open_loop", ...
-  std::string configJson = "{}";  ///< the full experiment configuration, a JSON value
+  /// The full experiment configuration, a JSON value nested at most kMaxStoredJsonDepth levels.
+  std::string configJson = "{}";
   std::string backend;            ///< "sim", "hardware", "import", ...
   std::string softwareVersion;    ///< version of the program that made the run
   /// Source revision of that program (`git describe` at configure time, "unknown" outside a git
@@ -141,7 +154,7 @@ struct Event {
   double timeS = 0.0;   ///< s since the start of the run
   EventKind kind = EventKind::Annotation;
   std::string text;
-  std::string payloadJson;  ///< JSON value, or empty for none
+  std::string payloadJson;  ///< JSON value (at most kMaxStoredJsonDepth levels), or empty for none
 };
 
 /// Filters for RunDatabase::findRuns(); every set field must match (AND). Text is always bound as

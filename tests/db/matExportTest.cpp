@@ -130,6 +130,27 @@ TEST(MatExport, AMat5FileReadBackWithMatioHoldsTheChannelsTimeUnitsAndConfigurat
   checkFile(dir.file("run.mat"), db, run);
 }
 
+// Issue 12: a configuration nested 20,000 levels deep crashed `export --format mat` (fromJson()
+// recursed per level until the stack ran out). The database refuses such text when written; one
+// found in a file written by something else is exported as its text, not as a struct.
+TEST(MatExport, AConfigurationNestedTooDeepIsExportedAsItsTextOnly) {
+  test::TempDir dir;
+  RunDatabase db(dir.file("runs.db"));
+  const RunId run = makeRun(db);
+  const std::string deep = std::string(20000, '[') + std::string(20000, ']');
+  {
+    test::RawDb raw(dir.file("runs.db"));
+    raw.exec("UPDATE runs SET config_json = '" + deep + "' WHERE id = " + std::to_string(run));
+  }
+  exportRunMat(db, run, dir.file("run.mat"));
+  std::unique_ptr<mat_t, MatCloser> mat(Mat_Open(dir.file("run.mat").c_str(), MAT_ACC_RDONLY));
+  ASSERT_TRUE(mat);
+  std::unique_ptr<matvar_t, VarFree> var(Mat_VarRead(mat.get(), "run"));
+  ASSERT_TRUE(var);
+  EXPECT_EQ(textOf(field(var.get(), "config_json")), deep);
+  EXPECT_TRUE(doublesOf(field(var.get(), "config")).empty());  // [] stands for "no structure"
+}
+
 TEST(MatExport, ACancelledExportCreatesNoFile) {
   test::TempDir dir;
   RunDatabase db(dir.file("runs.db"));

@@ -401,6 +401,40 @@ TEST(RunDatabase, TheDefaultFileLivesInTheXdgDataDirectoryWhichIsCreatedOnFirstU
   }
 }
 
+// Issue 12: JSON nested thousands of levels deep made `show --json` and `list --json` take
+// minutes and crashed the MAT export. Written, it is refused naming the limit; found in a file
+// written by something else, it is shown as its text and never parsed.
+TEST(RunDatabase, JsonNestedBeyondTheStoredDepthIsRefusedWhenWrittenAndShownAsTextWhenRead) {
+  TempDir dir;
+  const std::string path = dir.file("runs.db");
+  RunDatabase db(path);
+  const auto nested = [](int levels) {
+    return std::string(static_cast<std::size_t>(levels), '[') +
+           std::string(static_cast<std::size_t>(levels), ']');
+  };
+  RunSpec spec = specAt("2026-12-01T10:00:00.000Z");
+  spec.configJson = nested(kMaxStoredJsonDepth + 1);
+  try {
+    db.createRun(spec, kChannels);
+    FAIL() << "a configuration nested " << kMaxStoredJsonDepth + 1 << " levels was stored";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("RunSpec.configJson"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("deeper than 64 levels"), std::string::npos) << e.what();
+  }
+  spec.configJson = nested(kMaxStoredJsonDepth);  // at the limit: stored and parsed
+  const RunId run = db.createRun(spec, kChannels);
+  EXPECT_TRUE(nlohmann::json::parse(runInfoToJson(db.run(run)))["config"].is_array());
+  EXPECT_THROW(db.addEvent(run, {0, 0.1, EventKind::Annotation, "deep", nested(65)}),
+               std::invalid_argument);
+
+  const std::string deep = nested(20000);
+  RawDb(path).exec("UPDATE runs SET config_json = '" + deep +
+                   "' WHERE id = " + std::to_string(run));
+  const nlohmann::json shown = nlohmann::json::parse(runInfoToJson(db.run(run)));
+  ASSERT_TRUE(shown["config"].is_string());
+  EXPECT_EQ(shown["config"].get<std::string>(), deep);
+}
+
 TEST(RunDatabase, AShownRunAsJsonCarriesItsOutcomeStatisticsAndConfiguration) {
   RunDatabase db(":memory:");
   const RunId run = db.createRun(specAt("2026-01-01T00:00:00.000Z"), kChannels);
