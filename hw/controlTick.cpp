@@ -94,7 +94,6 @@ Trip ControlTick::step(double runTime, double now, std::uint64_t tick, bool paus
   s.torque = output_.torque;
   // After a trip the rig holds its safe state, not this tick's command.
   s.forceCommand = trip.tripped() ? std::array<double, 2>{0.0, 0.0} : output_.command.force;
-
   s.sensedForce = frame_.force;
   s.lvdt = frame_.lvdt;
   s.valveCurrent = frame_.valveCurrent;

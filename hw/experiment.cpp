@@ -620,7 +620,7 @@ void readChecks(Reader& r, RunChecks* c) {
 
 }  // namespace
 
-Experiment experimentFromJson(const std::string& text) {
+Experiment experimentFromJson(const std::string& text, const Experiment& base) {
   if (text.size() > kMaxExperimentJsonBytes) {
     throw std::invalid_argument(
         "experiment: " + std::to_string(text.size()) + " bytes, larger than the " +
@@ -639,7 +639,7 @@ Experiment experimentFromJson(const std::string& text) {
     // parse_error, and out_of_range for a number beyond a double (1e3080)
     throw std::invalid_argument(std::string("experiment: malformed JSON: ") + e.what());
   }
-  Experiment e;
+  Experiment e = base;
   Reader r(j, "experiment");
   std::string schema;
   r.text("schema", &schema);

@@ -66,14 +66,15 @@ inline constexpr std::size_t kMaxExperimentJsonBytes = 1u << 20;
 /// Deepest nesting of objects and arrays accepted in experiment JSON (the format needs 4).
 inline constexpr int kMaxExperimentJsonDepth = 16;
 
-/// Parses experiment JSON. Keys left out keep their defaults; unknown keys are errors. Text
-/// larger than kMaxExperimentJsonBytes or nested deeper than kMaxExperimentJsonDepth is refused
-/// before it is parsed.
+/// Parses experiment JSON. Keys left out keep their values in `base` (default: Experiment's
+/// defaults; the command line gives the rig's numbers, app::applyRigModel()); unknown keys are
+/// errors. Text larger than kMaxExperimentJsonBytes or nested deeper than kMaxExperimentJsonDepth
+/// is refused before it is parsed.
 /// @throws std::invalid_argument naming the JSON path and the problem, e.g.
 ///   "experiment.controller.pd.kp: expected a number, got string", for malformed JSON, a wrong
 ///   schema, wrong types, unknown names or keys, "nan" for a number. The result is not
 ///   validated: call isValid().
-Experiment experimentFromJson(const std::string& text);
+Experiment experimentFromJson(const std::string& text, const Experiment& base = Experiment{});
 
 /// JSON of a result (outcome, trip, jitter, counts, drops, warnings); for reports.
 std::string toJson(const ExperimentResult& result);

@@ -14,7 +14,6 @@
 #include "app/session/calibrationInUse.h"
 #include "app/session/experimentSession.h"
 #include "app/session/rigBackends.h"
-#include "core/params/parameterFile.h"
 #include "db/runDatabase.h"
 #include "hw/experiment.h"
 #include "hw/networkedRig.h"
@@ -77,9 +76,12 @@ std::string readFile(const std::string& path) {
   return text.str();
 }
 
-hw::Experiment buildExperiment(const RunOptions& o) {
+/// The experiment of the options on the rig `rig`: the controller starts from the rig's numbers
+/// (app::applyRigModel()); what the --config file gives, then every flag, overrides them.
+hw::Experiment buildExperiment(const RunOptions& o, const app::RigModel& rig) {
   hw::Experiment e;
-  if (!o.config.empty()) e = hw::experimentFromJson(readFile(o.config));
+  app::applyRigModel(rig, &e);
+  if (!o.config.empty()) e = hw::experimentFromJson(readFile(o.config), e);
   // The file's backend is honoured; --backend, like every flag, overrides the file.
   if (o.config.empty() || o.backendGiven) e.backend = o.backend;
   if (!o.controller.empty()) {
@@ -185,7 +187,10 @@ void printLink(const RigInterface& rig, std::ostream& out) {
 
 int runRun(const RunOptions& o) {
   try {
-    hw::Experiment experiment = buildExperiment(o);
+    // The rig file, read once: the controller's numbers and the simulated plant both come from
+    // this value (no other read of the file on the run path).
+    const std::shared_ptr<const app::RigModel> rigModel = app::loadRigModel(o.parameterFile);
+    hw::Experiment experiment = buildExperiment(o, *rigModel);
     std::string error;
     if (!experiment.isValid(&error)) throw std::invalid_argument(error);
     app::SessionOptions options;
@@ -201,10 +206,8 @@ int runRun(const RunOptions& o) {
       file << hw::toJson(experiment) << "\n";
       if (!file) throw std::runtime_error("cannot write " + o.writeConfig);
     }
-    const std::string params =
-        o.parameterFile.empty() ? defaultParameterFilePath() : o.parameterFile;
     app::BackendOptions backendOptions;
-    backendOptions.parameterFile = params;
+    backendOptions.rig = rigModel;
     backendOptions.initialAngle =
         o.initialAngleGiven ? o.initialAngle
                             : hw::makeTrajectory(experiment.trajectory)->sample(0.0).position;
@@ -213,6 +216,7 @@ int runRun(const RunOptions& o) {
     backendOptions.daqMapFile = o.daqMap;
     std::unique_ptr<RigInterface> rig = app::makeBackend(experiment.backend, backendOptions);
 
+    options.rig = rigModel;  // the move is checked against the rig's actuators at arm
     options.notes = o.notes;
     options.tags = o.tags;
     options.progress = [&](double runTime, std::uint64_t ticks) {
@@ -276,7 +280,11 @@ void addRunCommand(CLI::App& app) {
   cmd->add_option("--daq-map", o->daqMap,
                   "Channel and scale map of the DAQ card for --backend comedi (TOML; default "
                   "resources/comedi.toml)");
-  cmd->add_option("--params", o->parameterFile, "Rig parameter file (TOML)");
+  cmd->add_option(
+      "--params", o->parameterFile,
+      "Rig parameter file (TOML; default RIGBENCH_PARAMETERS, else resources/rig.toml), "
+      "read once: the simulated plant and the controller's geometry, force clip, load "
+      "cells and design-check inertia");
   cmd->add_option("--controller", o->controller, "pd, pid or hinf");
   cmd->add_option("--allocation", o->allocation, "min_2norm or min_infnorm");
   cmd->add_option("--trajectory", o->trajectory,

@@ -67,17 +67,19 @@ namespace rigbench::app {
 
 namespace {
 
-// The rig the trajectory designer checks moves against, parsed here (widgets never read files)
-// from the parameter file the simulated backend reads: RIGBENCH_PARAMETERS, else
-// resources/rig.toml. A file that cannot be used is said, and every move is refused.
-void giveTheDesignerItsRig(widgets::TrajectoryDesigner& designer) {
+// The rig file read once (app::loadRigModel: RIGBENCH_PARAMETERS, else resources/rig.toml) into
+// the value that the trajectory designer checks moves against (widgets never read files), the
+// controller is built with (currentExperiment) and the simulated backend runs (arm). A file that
+// cannot be used is said, every move is refused, and so is Arm.
+std::shared_ptr<const RigModel> giveTheDesignerItsRig(widgets::TrajectoryDesigner& designer) {
   const std::string path = defaultParameterFilePath();
   try {
-    const ParameterFile file = ParameterFile::load(path);
-    designer.setRig(loadGeometry(file), loadActuatorLimits(file),
-                    file.number("joint.inertia", 0.71));
+    std::shared_ptr<const RigModel> rig = loadRigModel(path);
+    designer.setRig(rig->geometry, rig->limits, rig->inertia);
+    return rig;
   } catch (const std::exception& e) {
     designer.setRigUnavailable("the parameter file " + path + " cannot be used (" + e.what() + ")");
+    return nullptr;
   }
 }
 
@@ -251,7 +253,7 @@ MainWindow::~MainWindow() {
 void MainWindow::buildDocks() {
   controller_ = new widgets::ControllerPanel;
   trajectory_ = new widgets::TrajectoryDesigner;
-  giveTheDesignerItsRig(*trajectory_);
+  rigModel_ = giveTheDesignerItsRig(*trajectory_);
   bode_ = new widgets::BodeView;
   nyquist_ = new widgets::NyquistView;
   const auto dock = [this](QWidget* w, const QString& title, const QString& name,
@@ -661,6 +663,8 @@ hw::Experiment MainWindow::currentExperiment() const {
   // mlockall: it would lock the whole GUI process's memory, not just the loop's.
   e.loop.realtimePriority = true;
   e.loop.lockMemory = false;
+  // The rig the designer checks against and the simulator runs.
+  if (rigModel_) applyRigModel(*rigModel_, &e);
   controller_->applyTo(&e);
   e.trajectory = trajectory_->spec();
   return e;
@@ -701,7 +705,10 @@ bool MainWindow::arm() {
     // The controller runs with the calibration in use on this rig, and the run records it.
     applyCalibrationInUse(&experiment, &options);
     checked = experiment;
+    // Without the rig file nothing can be armed (the designer refuses every move first).
+    if (!rigModel_) throw std::invalid_argument("no rig parameter file could be used");
     BackendOptions where;
+    where.rig = rigModel_;  // the value loaded once: the file is not read again
     where.initialAngle = hw::makeTrajectory(experiment.trajectory)->sample(0.0).position;
     where.forceLoop = experiment.forceLoop;
     if (!rigAddress_.isEmpty()) where.rigAddress = rigAddress_.toStdString();
@@ -1033,6 +1040,7 @@ SessionOptions MainWindow::sessionOptions() const {
   options.databasePath = databasePath_;
   options.tags = {"workbench"};
   options.retune = true;  // the controller panel is live while running
+  options.rig = rigModel_;  // the session checks the move on the rig the designer checks it on
   return options;
 }
 

@@ -53,6 +53,7 @@ class RunDatabase;
 namespace rigbench::app {
 
 class RunPlot;
+struct RigModel;
 struct SessionOptions;
 
 struct MainWindowOptions {
@@ -200,6 +201,8 @@ class MainWindow : public QMainWindow {
   std::unique_ptr<Run> run_;
   MainWindowOptions options_;
   std::string databasePath_;
+  // The rig file read once at start-up (designer, controller, simulator); null: it could not be.
+  std::shared_ptr<const RigModel> rigModel_;
 
   widgets::ControllerPanel* controller_ = nullptr;
   widgets::TrajectoryDesigner* trajectory_ = nullptr;

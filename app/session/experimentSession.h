@@ -21,6 +21,8 @@
 
 namespace rigbench::app {
 
+struct RigModel;  // rigBackends.h
+
 struct SessionOptions {
   std::string databasePath;  ///< where the run is recorded; empty: not recorded
   std::string notes;
@@ -38,6 +40,11 @@ struct SessionOptions {
   /// with the run (db::RunSpec) so that every run says which calibration it ran with.
   std::optional<db::RigId> rigId;
   std::optional<db::ParameterSetId> calibrationId;
+  /// The rig the experiment's move must be feasible on (loadRigModel(): its geometry, actuator
+  /// limits and inertia, checked as the workbench's trajectory designer checks them): a move
+  /// beyond them is refused at arm. Null: not checked (the procedures, whose runs drive the
+  /// actuators directly or stay within their own ranges).
+  std::shared_ptr<const RigModel> rig;
   /// Gain changes while running through a hw::RetuneChannel (RunSession::retuneChannel()).
   bool retune = false;
   /// Samples the recorder's telemetry ring holds (32 s at 1 kHz: the pump may fall far behind).

@@ -2,13 +2,39 @@
 
 #include <stdexcept>
 
+#include "core/params/parameterFile.h"
 #include "hw/comediRig.h"
+#include "hw/experiment.h"
 #include "hw/networkedRig.h"
 #include "sim/actuatorConfig.h"
 #include "sim/jointConfig.h"
 #include "sim/simulatedRig.h"
 
 namespace rigbench::app {
+
+std::shared_ptr<const RigModel> loadRigModel(const std::string& path) {
+  auto rig = std::make_shared<RigModel>();
+  rig->path = path.empty() ? defaultParameterFilePath() : path;
+  // One read of the file; the simulator's configuration and the limits come from the same text.
+  const std::string text = readParameterFileText(rig->path);
+  auto simulator = std::make_shared<const sim::JointSimulatorConfig>(
+      sim::parseJointSimulatorConfig(text, rig->path));
+  rig->geometry = simulator->geometry;
+  rig->inertia = simulator->inertia;
+  rig->sensorStiffness = simulator->actuator.mechanics.sensorStiffness;
+  rig->limits = loadActuatorLimits(ParameterFile::parse(text, rig->path));
+  rig->simulator = std::move(simulator);
+  return rig;
+}
+
+void applyRigModel(const RigModel& rig, hw::Experiment* experiment) {
+  JointControlLawConfig& law = experiment->law;
+  law.geometry = rig.geometry;
+  law.maxPushForce = rig.limits.maxPushForce;
+  law.maxPullForce = rig.limits.maxPullForce;
+  law.velocity.loadCellStiffness.setConstant(rig.sensorStiffness);
+  experiment->checks.plantInertia = rig.inertia;
+}
 
 std::vector<BackendChoice> availableBackends() {
   return {{"sim", "Simulated rig (sim)"},
@@ -18,9 +44,15 @@ std::vector<BackendChoice> availableBackends() {
 
 std::unique_ptr<RigInterface> makeBackend(const std::string& name, const BackendOptions& options) {
   if (name == "sim") {
-    const std::string file =
-        options.parameterFile.empty() ? sim::defaultRigFile() : options.parameterFile;
-    sim::JointSimulatorConfig config = sim::loadJointSimulatorConfig(file);
+    if (options.rig && !options.rig->simulator) {
+      throw std::invalid_argument("the rig model of " + options.rig->path +
+                                  " holds no simulator configuration (use loadRigModel())");
+    }
+    sim::JointSimulatorConfig config =
+        options.rig
+            ? *options.rig->simulator
+            : sim::loadJointSimulatorConfig(options.parameterFile.empty() ? sim::defaultRigFile()
+                                                                          : options.parameterFile);
     if (options.forceLoop == "lead_lag") {
       config.forceLoop = sim::ForceLoop::LeadLag;
     } else if (options.forceLoop == "proportional") {

@@ -1,15 +1,54 @@
 #pragma once
 /// @file rigBackends.h
-/// The rig backends the workbench and the command line can run on, built by name. Built without
-/// Qt in sight (sim's headers use names that Qt defines as macros, such as `signals`).
+/// The rig backends the workbench and the command line can run on, built by name, and the rig's
+/// parameter file read once into the value that the trajectory designer, the controller and the
+/// simulated backend are all given. Built without Qt in sight (sim's headers use names that Qt
+/// defines as macros, such as `signals`: the simulator's configuration is only declared here).
 
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "core/control/rigInterface.h"
+#include "core/kinematics/jointGeometry.h"
+#include "core/trajectory/feasibility.h"
+
+namespace rigbench::hw {
+struct Experiment;
+}  // namespace rigbench::hw
+
+namespace rigbench::sim {
+struct JointSimulatorConfig;
+}  // namespace rigbench::sim
 
 namespace rigbench::app {
+
+/// The rig parameter file (resources/rig.toml form) read once and validated: one value handed to
+/// whoever needs the rig (the trajectory designer, the controller through applyRigModel(), the
+/// simulated backend through BackendOptions::rig), so that all of them see the same numbers and
+/// nobody reads the file again (a file changed or deleted after loading changes nothing).
+struct RigModel {
+  std::string path;              ///< the file it was read from (for messages)
+  JointGeometry geometry;        ///< [geometry] (m, rad)
+  ActuatorLimits limits;         ///< [actuator_limits]: stroke, piston velocity, stall forces
+  double inertia = 0.0;          ///< [joint] inertia I [kg m^2]
+  double sensorStiffness = 0.0;  ///< [actuator] sensorStiffness k_s of both load cells [N/m]
+  /// The whole simulated joint of the same text (sim::parseJointSimulatorConfig), validated.
+  std::shared_ptr<const sim::JointSimulatorConfig> simulator;
+};
+
+/// Reads the rig parameter file at `path` (empty: defaultParameterFilePath(), i.e.
+/// RIGBENCH_PARAMETERS, else the resources' rig.toml) once and validates it. Setup code.
+/// @throws std::invalid_argument naming the file and the key or rule, as
+///   sim::loadJointSimulatorConfig() and loadActuatorLimits() (a missing file, a directory, a
+///   wrong schema or type, an invalid value).
+std::shared_ptr<const RigModel> loadRigModel(const std::string& path = "");
+
+/// Gives the controller of `experiment` the rig's numbers: law.geometry (before any calibration
+/// in use replaces it), the force clip law.maxPushForce / maxPullForce (the stall forces of
+/// [actuator_limits]), both load-cell stiffnesses of the velocity estimator, and the plant
+/// inertia of the design check (checks.plantInertia).
+void applyRigModel(const RigModel& rig, hw::Experiment* experiment);
 
 /// One selectable backend: its RigInterface::name() and a label for the UI.
 struct BackendChoice {
@@ -19,7 +58,11 @@ struct BackendChoice {
 
 /// Where and how to reach a backend. Fields a backend does not use are ignored.
 struct BackendOptions {
-  std::string parameterFile;  ///< rig model (TOML) for "sim"; empty: resources/rig.toml
+  /// The rig model for "sim" (loadRigModel()): the simulator runs its `simulator` configuration,
+  /// and no file is read. Without it, "sim" reads parameterFile.
+  std::shared_ptr<const RigModel> rig;
+  /// Rig model file (TOML) for "sim" when `rig` is not given; empty: defaultParameterFilePath().
+  std::string parameterFile;
   /// The actuators' force loop for "sim" (one of hw::kForceLoopNames but "open_loop", which
   /// cannot drive the joint); empty: the parameter file's `joint_model.forceLoop`. A real rig's
   /// force loops are analog: there the experiment's value is a record, not a setting.
@@ -34,7 +77,8 @@ struct BackendOptions {
 /// The backends this build offers, in the order a UI lists them ("sim" first: the default).
 std::vector<BackendChoice> availableBackends();
 
-/// Builds the backend named `name` ("sim": the full nonlinear joint simulator in lockstep;
+/// Builds the backend named `name` ("sim": the full nonlinear joint simulator of options.rig (else
+/// of options.parameterFile) in lockstep;
 /// "emulator": a rig-emulator at options.rigAddress over UDP, on the wall clock; "comedi": a DAQ
 /// card through libcomedi with the channel map options.daqMapFile, on the wall clock).
 /// Setup code.

@@ -7,10 +7,17 @@
 #include <stdexcept>
 #include <thread>
 
+#include "app/session/rigBackends.h"
 #include "app/session/softwareVersion.h"
 #include "app/session/tripText.h"
+#include "core/trajectory/feasibility.h"
+#include "hw/trajectorySpec.h"
 
 namespace rigbench::app {
+
+namespace {
+constexpr double kFeasibilitySampleTime = 1e-3;  // [s], as the trajectory designer samples a move
+}  // namespace
 
 db::RunSpec sessionRunSpec(const hw::Experiment& experiment, const SessionOptions& options) {
   db::RunSpec spec = runSpecFor(experiment, options.softwareVersion);
@@ -62,6 +69,29 @@ bool RunSession::arm(bool recordRefusal) {
   overrideNote_.clear();
   startOffered_ = false;
   runId_ = 0;
+  const auto refuse = [&](const std::string& refusal) {
+    state_ = SessionState::Refused;
+    refusal_ = refusal;
+    if (recordRefusal && !options_.databasePath.empty()) {
+      runId_ = recordRefusedStart(options_.databasePath, sessionRunSpec(experiment_, options_),
+                                  refusal_);
+    }
+    return false;
+  };
+  if (options_.rig && !experiment_.direct.enabled) {
+    // The move within what the actuators can do (thesis 2.1.4), as the trajectory designer
+    // checks it: the command line's runs are refused where the workbench's are.
+    std::string error;
+    if (!experiment_.isValid(&error)) throw std::invalid_argument(error);
+    const RigModel& rig = *options_.rig;
+    const FeasibilityReport report =
+        checkFeasibility(*hw::makeTrajectory(experiment_.trajectory), rig.geometry, rig.limits,
+                         rig.inertia, kFeasibilitySampleTime);
+    if (!report.feasible) {
+      return refuse("arm refused: the trajectory is infeasible on the rig of " + rig.path + ": " +
+                    report.reason);
+    }
+  }
   telemetry_ = std::make_unique<hw::Telemetry>();
   recorderConsumer_ = 0;
   recorderRing_ = &telemetry_->addConsumer("recorder", options_.recorderRingCapacity);
@@ -79,13 +109,7 @@ bool RunSession::arm(bool recordRefusal) {
     startOffered_ = run_->moveToStartWouldHelp();
     const std::string refusal = run_->refusal();
     releaseRun();
-    state_ = SessionState::Refused;
-    refusal_ = refusal;
-    if (recordRefusal && !options_.databasePath.empty()) {
-      runId_ = recordRefusedStart(options_.databasePath, sessionRunSpec(experiment_, options_),
-                                  refusal_);
-    }
-    return false;
+    return refuse(refusal);
   }
   overrideNote_ = run_->overrideNote();
   state_ = SessionState::Armed;

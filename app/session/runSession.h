@@ -57,9 +57,11 @@ class RunSession {
   RunSession(const RunSession&) = delete;
   RunSession& operator=(const RunSession&) = delete;
 
-  /// Checks the experiment and builds its run (hw::ExperimentRun::arm(): the design check, the
-  /// rig's handshake, the arm's position against the trajectory's start where the rig reports it
-  /// before the run). A refusal returns
+  /// Checks the experiment and builds its run: with options.rig, the move within the actuators'
+  /// limits on that rig (checkFeasibility() every 1 ms, as the trajectory designer; "arm refused:
+  /// the trajectory is infeasible on the rig of <file>: t = ... s: ..."); then
+  /// hw::ExperimentRun::arm(): the design check, the rig's handshake, the arm's position against
+  /// the trajectory's start where the rig reports it before the run. A refusal returns
   /// false with the operator's words in refusal(), "arm refused: <reason>", and is recorded as a
   /// refused run (status refused, no samples, the reason as its trip reason and as a Refusal
   /// event) when a database is set and `recordRefusal`.

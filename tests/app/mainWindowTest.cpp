@@ -35,6 +35,7 @@
 #include <QTimer>
 
 #include "app/gui/mainWindow.h"
+#include "core/params/parameterFile.h"
 #include "db/runDatabase.h"
 #include "widgets/bodeView.h"
 #include "widgets/controllerPanel.h"
@@ -994,6 +995,65 @@ TEST(MainWindow, GivesTheDesignerTheRigItParsedAndNamesAFileThatCannotBeUsed) {
   } else {
     qunsetenv("RIGBENCH_PARAMETERS");
   }
+}
+
+// One parameter source: the window reads the rig file once, and that value is what the designer
+// checks, the controller is built with and the simulator runs. Before, Arm read the file again
+// (a file deleted after start-up refused the run: "cannot open the parameter file") and the
+// controller kept the compiled-in Table 3.1 geometry and 0.71 kg m^2 whatever the file said.
+TEST(MainWindow, ARunArmedAfterTheRigFileWasDeletedRunsTheRigThatWasLoaded) {
+  application();
+  Fixture f;
+  const QString rigPath = f.dir.filePath(QStringLiteral("rig-b.toml"));
+  {
+    QFile shipped(QString::fromStdString(defaultParameterFilePath()));
+    ASSERT_TRUE(shipped.open(QIODevice::ReadOnly));
+    QByteArray text = shipped.readAll();
+    // k1 22.40 cm (shipped 22.30), inertia 0.75 kg m^2 (0.71)
+    ASSERT_TRUE(text.contains("k1 = 0.2230") && text.contains("inertia = 0.71"));
+    text.replace("k1 = 0.2230", "k1 = 0.2240").replace("inertia = 0.71", "inertia = 0.75");
+    QFile other(rigPath);
+    ASSERT_TRUE(other.open(QIODevice::WriteOnly));
+    other.write(text);
+  }
+  const QByteArray before = qgetenv("RIGBENCH_PARAMETERS");
+  const bool had = qEnvironmentVariableIsSet("RIGBENCH_PARAMETERS");
+  qputenv("RIGBENCH_PARAMETERS", rigPath.toLocal8Bit());
+  auto w = std::make_unique<MainWindow>(f.options());
+  if (had) {
+    qputenv("RIGBENCH_PARAMETERS", before);
+  } else {
+    qunsetenv("RIGBENCH_PARAMETERS");
+  }
+  ASSERT_TRUE(QFile::remove(rigPath));
+  EXPECT_TRUE(w->trajectoryDesigner()->feasible())
+      << w->trajectoryDesigner()->statusText().toStdString();
+  w->setRunDuration(2.5);
+  w->setAsFastAsPossible(true);
+  ASSERT_TRUE(w->arm()) << w->statusMessage().toStdString();
+  ASSERT_TRUE(w->start()) << w->statusMessage().toStdString();
+  ASSERT_TRUE(waitForEnd(*w, 60000));
+  const std::int64_t id = w->lastRunId();
+  w.reset();
+  db::RunDatabase database(f.options().databasePath);
+  const db::RunInfo run = database.run(id);
+  ASSERT_EQ(run.status, db::RunStatus::Completed) << run.tripReason;
+  // The controller: the file's geometry and inertia, as stored with the run.
+  const hw::Experiment e = hw::experimentFromJson(run.spec.configJson);
+  EXPECT_DOUBLE_EQ(e.law.geometry.k1, 0.2240);
+  EXPECT_DOUBLE_EQ(e.checks.plantInertia, 0.75);
+  // The simulator: at rest at gamma = 0 (the standard move's start) actuator 1 is k1 long
+  // (pivot 1, the axis and the arm's tip in a line), so its LVDT reads k1 - rho10 plus the load
+  // cell's deflection F / k_s: 3.1 mm with the file's k1 (2.1 mm with the shipped one).
+  const std::vector<double> lvdt = database.readChannel(id, "lvdt1", 0, 1);
+  const std::vector<double> force = database.readChannel(id, "fs1", 0, 1);
+  ASSERT_EQ(lvdt.size(), 1u);
+  ASSERT_EQ(force.size(), 1u);
+  EXPECT_NEAR(lvdt[0] - force[0] / 3.7592e6, 0.2240 - 0.2209, 5e-5);
+  // And the controller, with the same geometry, measures the arm where it is.
+  const std::vector<double> angle = database.readChannel(id, "gamma", 0, 1);
+  ASSERT_EQ(angle.size(), 1u);
+  EXPECT_NEAR(angle[0], 0.0, 2e-3);
 }
 
 }  // namespace

@@ -65,6 +65,10 @@ if(TARGET rigbench-cli AND TARGET rigbench_session)
   add_test(NAME Cli.RunUsesTheStandardConditionsAndStartsAtTheTrajectoryStart
            COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                    -P "${CMAKE_CURRENT_SOURCE_DIR}/runStartsAtTheTrajectoryStart.cmake")
+  add_test(NAME Cli.RunGivesTheControllerTheRigFilesNumbers
+           COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+                   -DRESOURCES=${CMAKE_SOURCE_DIR}/resources
+                   -P "${CMAKE_CURRENT_SOURCE_DIR}/runGivesTheControllerTheRigFilesNumbers.cmake")
   add_test(NAME Cli.CalibrateKinematicsStoresUsesComparesAndExportsCalibrations
            COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                    -P "${CMAKE_CURRENT_SOURCE_DIR}/calibrationCommands.cmake")

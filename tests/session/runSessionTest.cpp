@@ -104,6 +104,41 @@ TEST(RunSession, ARefusedArmIsStoredWithTheRevisionAndTheReasonAsItsOnlyEvent) {
   std::filesystem::remove(path);
 }
 
+// The move within what the actuators can do (thesis 2.1.4), checked by the session as the
+// workbench's trajectory designer checks it. Before, only the designer checked, so the command
+// line ran a move the workbench refused: 0.3 rad at 2 Hz (3.8 rad/s at its peak) asks the
+// pistons for more than the 0.035 m/s of rig.toml wherever |J| > 0.0093 m/rad.
+TEST(RunSession, AMoveBeyondTheActuatorsIsRefusedAtArmAndRecordedWithTheReason) {
+  const std::string path = temporaryDatabase("infeasible");
+  hw::Experiment e = lockstepExperiment();
+  e.trajectory.kind = hw::TrajectoryKind::Sinusoid;
+  e.trajectory.offset = 0.3;
+  e.trajectory.amplitude = 0.3;
+  e.trajectory.frequencyHz = 2.0;
+  e.trajectory.phase = 0.0;
+  e.trajectory.duration = 2.0;
+  const std::unique_ptr<RigInterface> rig = makeBackend("sim", {});
+  SessionOptions options;
+  options.databasePath = path;
+  options.rig = loadRigModel();
+  RunSession session(e, *rig, options);
+  EXPECT_FALSE(session.arm());
+  EXPECT_EQ(session.state(), SessionState::Refused);
+  EXPECT_EQ(session.refusal().rfind("arm refused: the trajectory is infeasible on the rig of ", 0),
+            0u)
+      << session.refusal();
+  EXPECT_NE(session.refusal().find("velocity"), std::string::npos) << session.refusal();
+  db::RunDatabase database(path);
+  const db::RunInfo run = database.run(session.runId());
+  EXPECT_EQ(run.status, db::RunStatus::Refused);
+  EXPECT_EQ(run.tripReason, session.refusal());
+  // The standard move is within the actuators: armed.
+  RunSession standard(lockstepExperiment(), *rig, options);
+  EXPECT_TRUE(standard.arm()) << standard.refusal();
+  standard.disarm();
+  std::filesystem::remove(path);
+}
+
 // Before, the stored drops were the sum over every telemetry consumer plus the recorder's ring:
 // a live plot that fell behind counted as frames lost from the recording.
 TEST(RunSession, StoredDropsAreTheFramesMissingFromTheRecordingAndNotALivePlotsDrops) {
