@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <stdexcept>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 #include <sqlite3.h>
@@ -42,6 +44,7 @@ class Statement {
     return rc == SQLITE_ROW;
   }
   std::int64_t integer(int column) const { return sqlite3_column_int64(stmt_, column); }
+  sqlite3_stmt* handle() const { return stmt_; }
   std::string text(int column) const {
     const unsigned char* t = sqlite3_column_text(stmt_, column);
     return t != nullptr ? reinterpret_cast<const char*>(t) : "";
@@ -94,6 +97,27 @@ Calibration fromParameterSet(const ParameterSet& set, const std::string& rigName
 
 }  // namespace
 
+std::string useKind(const Calibration& calibration) {
+  const std::string& p = calibration.procedure;
+  if (p == "sensors" || p == "sensor_calibration") {
+    // The wizard names its parameters by actuator (lvdt1_gain); the command line's settings say
+    // which actuator (1-based).
+    for (const char* actuator : {"1", "2"}) {
+      if (calibration.find(std::string("lvdt") + actuator + "_gain") != nullptr) {
+        return std::string("sensors") + actuator;
+      }
+    }
+    const nlohmann::json settings = nlohmann::json::parse(calibration.settingsJson, nullptr, false);
+    if (settings.is_object() && settings.contains("actuator") &&
+        settings["actuator"].is_number_integer()) {
+      const int actuator = settings["actuator"].get<int>();
+      if (actuator == 1 || actuator == 2) return "sensors" + std::to_string(actuator);
+    }
+    return "sensors";
+  }
+  return p;
+}
+
 const CalibratedParameter* Calibration::find(const std::string& parameterName) const {
   for (const CalibratedParameter& p : parameters) {
     if (p.name == parameterName) return &p;
@@ -103,6 +127,75 @@ const CalibratedParameter* Calibration::find(const std::string& parameterName) c
 
 struct CalibrationStore::Impl {
   sqlite3* db = nullptr;
+
+  void exec(const char* sql) {
+    char* error = nullptr;
+    if (sqlite3_exec(db, sql, nullptr, nullptr, &error) != SQLITE_OK) {
+      const std::string message = error != nullptr ? error : "unknown error";
+      sqlite3_free(error);
+      throw std::runtime_error(message);
+    }
+  }
+
+  bool hasColumn(const char* table, const std::string& column) {
+    Statement q(db, (std::string("PRAGMA table_info(") + table + ")").c_str());
+    while (q.step()) {
+      if (q.text(1) == column) return true;
+    }
+    return false;
+  }
+
+  bool upToDate() {
+    Statement tables(db,
+                     "SELECT count(*) FROM sqlite_schema WHERE type = 'table' AND name IN "
+                     "('calibration_use', 'run_calibrations')");
+    if (!tables.step() || tables.integer(0) != 2 || !hasColumn("calibration_use", "kind")) {
+      return false;
+    }
+    Statement untyped(db, "SELECT count(*) FROM calibration_use WHERE kind = ''");
+    return untyped.step() && untyped.integer(0) == 0;
+  }
+
+  // The store's tables, in one transaction (another process may open the file at the same time).
+  // Version 1 of calibration_use had no kind (one calibration in use per rig): each row gets its
+  // calibration's kind, read from the parameter set it names.
+  void createOrUpgrade(RunDatabase& database) {
+    if (upToDate()) return;  // no write lock for a file that needs nothing
+    exec("BEGIN IMMEDIATE");
+    try {
+      exec(
+          "CREATE TABLE IF NOT EXISTS calibration_use("
+          "  id INTEGER PRIMARY KEY,"
+          "  rig_id INTEGER NOT NULL REFERENCES rigs(id),"
+          "  parameter_set_id INTEGER NOT NULL REFERENCES parameter_sets(id),"
+          "  since TEXT NOT NULL,"
+          "  kind TEXT NOT NULL DEFAULT '');"
+          "CREATE INDEX IF NOT EXISTS calibration_use_rig ON calibration_use(rig_id);"
+          "CREATE TABLE IF NOT EXISTS run_calibrations("
+          "  run_id INTEGER NOT NULL REFERENCES runs(id) ON DELETE CASCADE,"
+          "  parameter_set_id INTEGER NOT NULL REFERENCES parameter_sets(id),"
+          "  kind TEXT NOT NULL,"
+          "  PRIMARY KEY(run_id, parameter_set_id)) WITHOUT ROWID;");
+      if (!hasColumn("calibration_use", "kind")) {
+        exec("ALTER TABLE calibration_use ADD COLUMN kind TEXT NOT NULL DEFAULT ''");
+      }
+      std::vector<std::pair<std::int64_t, ParameterSetId>> untyped;
+      {
+        Statement q(db, "SELECT id, parameter_set_id FROM calibration_use WHERE kind = ''");
+        while (q.step()) untyped.emplace_back(q.integer(0), q.integer(1));
+      }
+      for (const auto& [row, set] : untyped) {
+        const std::string kind = useKind(fromParameterSet(database.parameterSet(set), ""));
+        Statement update(db, "UPDATE calibration_use SET kind = ? WHERE id = ?");
+        update.bind(1, kind).bind(2, row);
+        update.step();
+      }
+      exec("COMMIT");
+    } catch (...) {
+      sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+      throw;
+    }
+  }
 };
 
 CalibrationStore::CalibrationStore(RunDatabase& database) : database_(database), impl_(new Impl) {
@@ -121,23 +214,13 @@ CalibrationStore::CalibrationStore(RunDatabase& database) : database_(database),
     throw std::runtime_error("calibration store: cannot open " + database.path() + ": " + message);
   }
   sqlite3_busy_timeout(impl_->db, database.options().busyTimeoutMs);
-  char* error = nullptr;
-  const int made =
-      sqlite3_exec(impl_->db,
-                   "CREATE TABLE IF NOT EXISTS calibration_use("
-                   "  id INTEGER PRIMARY KEY,"
-                   "  rig_id INTEGER NOT NULL REFERENCES rigs(id),"
-                   "  parameter_set_id INTEGER NOT NULL REFERENCES parameter_sets(id),"
-                   "  since TEXT NOT NULL);"
-                   "CREATE INDEX IF NOT EXISTS calibration_use_rig ON calibration_use(rig_id);",
-                   nullptr, nullptr, &error);
-  if (made != SQLITE_OK) {
-    const std::string message = error != nullptr ? error : "unknown error";
-    sqlite3_free(error);
+  try {
+    impl_->createOrUpgrade(database_);
+  } catch (const std::exception& e) {
     sqlite3_close(impl_->db);
     delete impl_;
-    throw std::runtime_error("calibration store: cannot create its table in " + database.path() +
-                             ": " + message);
+    throw std::runtime_error("calibration store: cannot create or upgrade its tables in " +
+                             database.path() + ": " + e.what());
   }
 }
 
@@ -241,15 +324,28 @@ void CalibrationStore::use(ParameterSetId id) {
   const Calibration c = get(id);
   const std::optional<Rig> rig = database_.findRig(c.rig);
   Statement insert(impl_->db,
-                   "INSERT INTO calibration_use(rig_id, parameter_set_id, since) VALUES (?, ?, ?)");
-  insert.bind(1, rig->id).bind(2, id).bind(3, nowIso8601());
+                   "INSERT INTO calibration_use(rig_id, parameter_set_id, since, kind) "
+                   "VALUES (?, ?, ?, ?)");
+  insert.bind(1, rig->id).bind(2, id).bind(3, nowIso8601()).bind(4, useKind(c));
   insert.step();
 }
 
-std::optional<ParameterSetId> CalibrationStore::inUse(const std::string& rig) const {
-  const std::vector<CalibrationUse> h = history(rig);
-  if (h.empty()) return std::nullopt;
-  return h.back().calibration;
+std::optional<ParameterSetId> CalibrationStore::inUse(const std::string& rig,
+                                                      const std::string& kind) const {
+  std::optional<ParameterSetId> current;
+  for (const CalibrationUse& u : history(rig)) {
+    if (u.kind == kind) current = u.calibration;
+  }
+  return current;
+}
+
+std::vector<CalibrationUse> CalibrationStore::allInUse(const std::string& rig) const {
+  std::map<std::string, CalibrationUse> last;
+  for (const CalibrationUse& u : history(rig)) last[u.kind] = u;
+  std::vector<CalibrationUse> out;
+  out.reserve(last.size());
+  for (const auto& entry : last) out.push_back(entry.second);
+  return out;
 }
 
 std::vector<CalibrationUse> CalibrationStore::history(const std::string& rig) const {
@@ -257,9 +353,37 @@ std::vector<CalibrationUse> CalibrationStore::history(const std::string& rig) co
   const std::optional<Rig> r = database_.findRig(rig);
   if (!r) return out;
   Statement q(impl_->db,
-              "SELECT parameter_set_id, since FROM calibration_use WHERE rig_id = ? ORDER BY id");
+              "SELECT parameter_set_id, since, kind FROM calibration_use WHERE rig_id = ? "
+              "ORDER BY id");
   q.bind(1, r->id);
-  while (q.step()) out.push_back({rig, q.integer(0), q.text(1)});
+  while (q.step()) out.push_back({rig, q.integer(0), q.text(1), q.text(2)});
+  return out;
+}
+
+void CalibrationStore::recordRun(RunId run, const std::vector<ParameterSetId>& ids) {
+  try {
+    database_.run(run);
+  } catch (const std::out_of_range&) {
+    throw std::out_of_range("run " + std::to_string(run) + " does not exist");
+  }
+  std::vector<std::pair<ParameterSetId, std::string>> rows;
+  for (ParameterSetId id : ids) rows.emplace_back(id, useKind(get(id)));  // throws for unknown
+  Statement insert(impl_->db,
+                   "INSERT OR IGNORE INTO run_calibrations(run_id, parameter_set_id, kind) "
+                   "VALUES (?, ?, ?)");
+  for (const auto& [id, kind] : rows) {
+    sqlite3_reset(insert.handle());
+    insert.bind(1, run).bind(2, id).bind(3, kind);
+    insert.step();
+  }
+}
+
+std::vector<ParameterSetId> CalibrationStore::runCalibrations(RunId run) const {
+  std::vector<ParameterSetId> out;
+  Statement q(impl_->db,
+              "SELECT parameter_set_id FROM run_calibrations WHERE run_id = ? ORDER BY kind");
+  q.bind(1, run);
+  while (q.step()) out.push_back(q.integer(0));
   return out;
 }
 
@@ -269,7 +393,7 @@ std::string CalibrationStore::exportJson(ParameterSetId id) const {
   j["id"] = c.id;
   j["name"] = c.name;
   j["created_at"] = c.createdAt;
-  const std::optional<ParameterSetId> current = inUse(c.rig);
+  const std::optional<ParameterSetId> current = inUse(c.rig, useKind(c));
   j["in_use"] = current && *current == id;
   return j.dump(2);
 }

@@ -3,9 +3,10 @@
 /// Calibrations in the run database: a calibration is a parameter set of kind `calibration`
 /// (db::ParameterSet) whose content is JSON holding the fitted values with their uncertainties,
 /// the runs it was computed from, the procedure and its settings, its verdict and when and on
-/// which rig it was made; the table `calibration_use` (created on first use, beside the run
-/// database's own schema) says which calibration each rig uses, with the history of changes.
-/// docs/calibration.md.
+/// which rig it was made. The store's two tables (created on first use, beside the run database's
+/// own schema): `calibration_use` says which calibration of each kind each rig uses, with the
+/// history of changes; `run_calibrations` which calibrations each run ran with.
+/// docs/calibration.md "Storage".
 
 #include <optional>
 #include <string>
@@ -45,11 +46,18 @@ struct Calibration {
   const CalibratedParameter* find(const std::string& parameterName) const;
 };
 
+/// The kind of use of a calibration: one calibration of each kind is in use on a rig at a time.
+/// "kinematic" (procedure kinematic); "sensors1" / "sensors2" for the sensor calibration of
+/// actuator 1 / 2 (procedure "sensors" with parameters lvdt<i>_..., or "sensor_calibration" with
+/// settings.actuator = i); any other procedure is its own kind (e.g. "actuator_identification").
+std::string useKind(const Calibration& calibration);
+
 /// A change of the calibration in use.
 struct CalibrationUse {
   std::string rig;
   ParameterSetId calibration = 0;
   std::string since;  ///< ISO 8601 (UTC)
+  std::string kind;   ///< useKind() of the calibration
 };
 
 /// Reads and writes calibrations of one run database. Not thread-safe (as RunDatabase).
@@ -57,6 +65,9 @@ class CalibrationStore {
  public:
   /// @param database an open, writable run database on a file (not ":memory:": the store keeps
   ///   its own connection to the same file).
+  /// Creates the store's tables when absent and upgrades a `calibration_use` of the first
+  /// version (one calibration in use per rig, no kind column) in one transaction: each row gets
+  /// its calibration's kind, so the last use of each kind is in use after the upgrade.
   /// @throws std::invalid_argument for an in-memory database; std::runtime_error from SQLite.
   explicit CalibrationStore(RunDatabase& database);
   ~CalibrationStore();
@@ -73,13 +84,24 @@ class CalibrationStore {
   Calibration get(ParameterSetId id) const;
   /// Every calibration, oldest first; of one rig when `rig` is given.
   std::vector<Calibration> list(const std::optional<std::string>& rig = {}) const;
-  /// Makes `id` the calibration in use on its rig (also to go back to an earlier one).
+  /// Makes `id` the calibration of its kind (useKind) in use on its rig (also to go back to an
+  /// earlier one); the calibrations of other kinds in use stay in use.
   /// @throws std::out_of_range for an unknown id.
   void use(ParameterSetId id);
-  /// The calibration in use on `rig`, if any.
-  std::optional<ParameterSetId> inUse(const std::string& rig) const;
-  /// The changes of the calibration in use on `rig`, oldest first.
+  /// The calibration of `kind` in use on `rig`, if any.
+  std::optional<ParameterSetId> inUse(const std::string& rig,
+                                      const std::string& kind = "kinematic") const;
+  /// Every calibration in use on `rig`, one per kind, ordered by kind.
+  std::vector<CalibrationUse> allInUse(const std::string& rig) const;
+  /// The changes of the calibrations in use on `rig`, every kind, oldest first.
   std::vector<CalibrationUse> history(const std::string& rig) const;
+
+  /// Records that run `run` ran with the calibrations `ids` (each kept once).
+  /// @throws std::out_of_range for an unknown run or calibration.
+  void recordRun(RunId run, const std::vector<ParameterSetId>& ids);
+  /// The calibrations run `run` ran with, by id (empty for a run recorded without any, or before
+  /// the table existed: then the run's calibration_id is the one it ran with).
+  std::vector<ParameterSetId> runCalibrations(RunId run) const;
   /// The calibration as the JSON its parameter set stores (schema rigbench-calibration/1) with
   /// its id and whether it is in use.
   std::string exportJson(ParameterSetId id) const;

@@ -196,6 +196,7 @@ struct SensorCalibrateOptions {
   std::string rig;
   int actuator = 1;
   std::string name;
+  bool use = false;
 };
 
 int runCalibrateSensors(const SensorCalibrateOptions& o) {
@@ -243,7 +244,13 @@ int runCalibrateSensors(const SensorCalibrateOptions& o) {
     db::Calibration c = app::toCalibration(r, options, rigName);
     c.name = o.name.empty() ? c.name + " " + db::nowIso8601().substr(0, 19) : o.name;
     const db::ParameterSetId id = store.add(c);
-    std::cout << "saved        calibration " << id << " for rig '" << rigName << "'\n";
+    std::cout << "saved        calibration " << id << " for rig '" << rigName << "'";
+    if (o.use) {
+      // In use for this actuator (kind sensors<i>): the kinematic calibration stays in use.
+      store.use(id);
+      std::cout << ", now in use (" << db::useKind(c) << ")";
+    }
+    std::cout << "\n";
     return kOk;
   });
 }
@@ -297,7 +304,8 @@ int runList(const CalibrationsOptions& o) {
     for (const db::Calibration& c : all) {
       std::string runs;
       for (db::RunId r : c.sourceRuns) runs += (runs.empty() ? "" : ",") + std::to_string(r);
-      const auto current = store.inUse(c.rig);
+      // One calibration of each kind is in use (the kinematic one, each actuator's sensors).
+      const auto current = store.inUse(c.rig, db::useKind(c));
       std::printf("%6lld  %-20s  %-16s  %-10s  %-8s  %-6s  %s\n", static_cast<long long>(c.id),
                   c.createdAt.substr(0, 19).c_str(), c.rig.c_str(), c.procedure.c_str(),
                   runs.c_str(), current && *current == c.id ? "yes" : "", c.name.c_str());
@@ -320,10 +328,11 @@ int runShow(const CalibrationsOptions& o) {
     std::optional<db::Calibration> reference;
     if (o.against != 0) {
       reference = store.get(o.against);
-    } else if (const auto current = store.inUse(c.rig); current && *current != c.id) {
+    } else if (const auto current = store.inUse(c.rig, db::useKind(c));
+               current && *current != c.id) {
       reference = store.get(*current);
     }
-    const auto current = store.inUse(c.rig);
+    const auto current = store.inUse(c.rig, db::useKind(c));
     std::cout << "calibration  " << c.id << " '" << c.name << "' (" << c.procedure << ")"
               << (current && *current == c.id ? ", in use" : "") << "\nrig          " << c.rig
               << "\ncreated      " << c.createdAt << "\nfrom runs   ";
@@ -366,7 +375,8 @@ int runUse(const CalibrationsOptions& o) {
     db::CalibrationStore store(database);
     store.use(o.id);
     const db::Calibration c = store.get(o.id);
-    std::cout << "calibration " << c.id << " is now in use on rig '" << c.rig << "'\n";
+    std::cout << "calibration " << c.id << " is now in use on rig '" << c.rig << "' (kind "
+              << db::useKind(c) << "; the other kinds in use stay in use)\n";
     return kOk;
   });
 }
@@ -426,6 +436,8 @@ void addCalibrationCommands(CLI::App& app) {
   sensors->add_option("--rig", sOpt->rig, "Rig name in the database (default: the backend's name)");
   sensors->add_option("--actuator", sOpt->actuator, "Actuator 1 or 2 (default 1)");
   sensors->add_option("--name", sOpt->name, "Name of the stored calibration");
+  sensors->add_flag("--use", sOpt->use,
+                    "Put it in use for its actuator once saved (the run corrects the readings)");
   sensors->callback([sOpt]() { throw CLI::RuntimeError(runCalibrateSensors(*sOpt)); });
 
   CLI::App* cals = app.add_subcommand("calibrations", "The stored calibrations and the one in use");

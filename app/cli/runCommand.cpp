@@ -196,11 +196,6 @@ int runRun(const RunOptions& o) {
       std::cerr << "run: controller geometry from calibration " << calibration->id << " ('"
                 << calibration->name << "') in use on rig '" << calibration->rig << "'\n";
     }
-    if (!o.writeConfig.empty()) {
-      std::ofstream file(o.writeConfig);
-      file << hw::toJson(experiment) << "\n";
-      if (!file) throw std::runtime_error("cannot write " + o.writeConfig);
-    }
     const std::string params =
         o.parameterFile.empty() ? defaultParameterFilePath() : o.parameterFile;
     app::BackendOptions backendOptions;
@@ -211,7 +206,22 @@ int runRun(const RunOptions& o) {
     backendOptions.forceLoop = experiment.forceLoop;
     backendOptions.rigAddress = o.rigAddress;
     backendOptions.daqMapFile = o.daqMap;
-    std::unique_ptr<RigInterface> rig = app::makeBackend(experiment.backend, backendOptions);
+    // The sensor calibrations in use: readings corrected, k_s and the valve trim applied.
+    const auto sensors = app::applySensorCalibrationsInUse(&experiment, &options, &backendOptions);
+    if (sensors) {
+      for (const db::Calibration& c : sensors->calibrations) {
+        std::cerr << "run: sensors from calibration " << c.id << " ('" << c.name << "', "
+                  << db::useKind(c) << ") in use on rig '" << c.rig << "'\n";
+      }
+      if (!sensors->note.empty()) std::cerr << "run: " << sensors->note << "\n";
+    }
+    if (!o.writeConfig.empty()) {
+      std::ofstream file(o.writeConfig);
+      file << hw::toJson(experiment) << "\n";
+      if (!file) throw std::runtime_error("cannot write " + o.writeConfig);
+    }
+    std::unique_ptr<RigInterface> rig =
+        app::withSensorCorrection(app::makeBackend(experiment.backend, backendOptions), sensors);
 
     options.notes = o.notes;
     options.tags = o.tags;
@@ -235,7 +245,7 @@ int runRun(const RunOptions& o) {
     gSession = nullptr;
     std::cerr << "\n";
     printResult(result, std::cout);
-    printLink(*rig, std::cout);
+    printLink(app::unwrappedBackend(*rig), std::cout);
     switch (result.result.outcome) {
       case hw::RunOutcome::Completed:
         return 0;

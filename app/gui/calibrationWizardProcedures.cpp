@@ -325,7 +325,8 @@ SensorWizardOutcome runSensorWizard(const WizardRig& rig, const SensorWizardSett
     if (cancelled && cancelled()) {
       throw std::runtime_error("cancelled by the operator; nothing was saved");
     }
-    // The values in use: the last sensor calibration of this actuator, else the parameter file's.
+    // The values in use: the sensor calibration in use for this actuator, else the parameter
+    // file's.
     const std::string n = std::to_string(settings.actuator);
     std::vector<SensorWizardValue> values = {
         {"lvdt" + n + "_gain", "LVDT gain", "m/m", r.lvdt.gain.value, r.lvdt.gain.uncertainty, 1.0},
@@ -340,9 +341,11 @@ SensorWizardOutcome runSensorWizard(const WizardRig& rig, const SensorWizardSett
     out.inUseName = "parameter file " + parameterFileOf(rig);
     db::Calibration last;
     bool haveLast = false;
-    for (const db::Calibration& c : storedCalibrations(rig)) {
-      if (c.procedure == "sensors" && c.find(values.front().name) != nullptr) {
-        last = c;
+    {
+      db::RunDatabase database(databaseOf(rig));
+      db::CalibrationStore store(database);
+      if (const auto id = store.inUse(rig.resolvedRigName(), "sensors" + n)) {
+        last = store.get(*id);
         haveLast = true;
       }
     }
@@ -355,6 +358,7 @@ SensorWizardOutcome runSensorWizard(const WizardRig& rig, const SensorWizardSett
     out.values = values;
     out.residualBeforeN = r.residualBeforeN;
     out.residualAfterN = r.residualAfterN;
+    out.run = r.run;
     std::ostringstream m;
     m.precision(6);
     m << "Actuator " << settings.actuator << ", supply pressure off: LVDT reading "
@@ -362,11 +366,12 @@ SensorWizardOutcome runSensorWizard(const WizardRig& rig, const SensorWizardSett
       << settings.retractedLengthM * 1e3 << " mm), " << r.lvdt.extendedReading.value * 1e3
       << " mm at the extended stop (" << settings.extendedLengthM * 1e3 << " mm), "
       << settings.samplesPerPose << " readings each; load cell " << r.forceOffset.value
-      << " N at zero load.\nLocked piston: " << options.testForcesN.size()
-      << " force levels up to +-" << f << " N, length against force slope "
-      << r.stiffness.line.slope << " m/N (residual " << r.stiffness.line.residualSigma
-      << " m).\nValve trim: force at rest against current, slope " << r.valveTrim.line.slope
-      << " N/A; force at rest with zero command " << r.residualBeforeN
+      << " N at zero load.\nLocked piston"
+      << (r.run != 0 ? " (recorded run " + std::to_string(r.run) + ")" : std::string()) << ": "
+      << options.testForcesN.size() << " force levels up to +-" << f
+      << " N, length against force slope " << r.stiffness.line.slope << " m/N (residual "
+      << r.stiffness.line.residualSigma << " m).\nValve trim: force at rest against current, slope "
+      << r.valveTrim.line.slope << " N/A; force at rest with zero command " << r.residualBeforeN
       << " N with the trim in use, " << r.residualAfterN << " N with the fitted trim (A14).";
     out.measured = m.str();
     out.fitted = true;
@@ -379,7 +384,7 @@ SensorWizardOutcome runSensorWizard(const WizardRig& rig, const SensorWizardSett
 
 db::ParameterSetId saveSensorCalibration(const WizardRig& rig, const SensorWizardSettings& settings,
                                          const SensorWizardOutcome& outcome,
-                                         const std::string& name) {
+                                         const std::string& name, bool use) {
   if (!outcome.fitted) {
     throw std::logic_error("not saved: " +
                            (outcome.error.empty() ? "nothing was fitted" : outcome.error));
@@ -393,6 +398,7 @@ db::ParameterSetId saveSensorCalibration(const WizardRig& rig, const SensorWizar
   for (const SensorWizardValue& v : outcome.values) {
     c.parameters.push_back({v.name, v.unit, v.value, v.uncertainty, false});
   }
+  if (outcome.run != 0) c.sourceRuns = {outcome.run};
   c.settingsJson = json{{"backend", rig.backend},
                         {"via", "workbench wizard"},
                         {"actuator", settings.actuator},
@@ -404,7 +410,9 @@ db::ParameterSetId saveSensorCalibration(const WizardRig& rig, const SensorWizar
   c.verdict = outcome.measured;
   db::RunDatabase database(databaseOf(rig));
   db::CalibrationStore store(database);
-  return store.add(c);
+  const db::ParameterSetId id = store.add(c);
+  if (use) store.use(id);
+  return id;
 }
 
 }  // namespace rigbench::app

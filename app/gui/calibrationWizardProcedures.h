@@ -150,6 +150,7 @@ struct SensorWizardOutcome {
   double residualBeforeN = 0.0;  ///< A14: force at rest, zero command, trim in use
   double residualAfterN = 0.0;   ///< with the fitted trim
   std::string inUseName;         ///< where the "in use" values come from
+  db::RunId run = 0;             ///< the recorded locked-piston run (the calibration's source)
 };
 
 /// Runs the stroke-end, locked-piston and trim tests through runSensorCalibration on the backend
@@ -159,10 +160,11 @@ struct SensorWizardOutcome {
 SensorWizardOutcome runSensorWizard(const WizardRig& rig, const SensorWizardSettings& settings,
                                     const std::function<bool()>& cancelled);
 
-/// Stores the sensor calibration (procedure "sensors"). @throws std::logic_error when not fitted;
-/// as the store otherwise. @return its id.
+/// Stores the sensor calibration (procedure "sensors") and, if `use`, puts it in use for its
+/// actuator (kind sensors<i>: the kinematic calibration in use stays). @throws std::logic_error
+/// when not fitted; as the store otherwise. @return its id.
 db::ParameterSetId saveSensorCalibration(const WizardRig& rig, const SensorWizardSettings& settings,
                                          const SensorWizardOutcome& outcome,
-                                         const std::string& name);
+                                         const std::string& name, bool use = false);
 
 }  // namespace rigbench::app

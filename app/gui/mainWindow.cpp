@@ -666,6 +666,15 @@ hw::Experiment MainWindow::currentExperiment() const {
   return e;
 }
 
+std::unique_ptr<RigInterface> MainWindow::sensorCalibratedBackend(hw::Experiment* experiment,
+                                                                  SessionOptions* options,
+                                                                  BackendOptions* where) {
+  // The sensor calibrations in use: the readings corrected, k_s and the valve trim applied.
+  const auto sensors = applySensorCalibrationsInUse(experiment, options, where);
+  sensorNote_ = sensors ? sensors->note : std::string();
+  return withSensorCorrection(makeBackend(experiment->backend, *where), sensors);
+}
+
 bool MainWindow::arm() {
   if (running()) return false;
   if (tripLatched_) {
@@ -706,7 +715,8 @@ bool MainWindow::arm() {
     where.forceLoop = experiment.forceLoop;
     if (!rigAddress_.isEmpty()) where.rigAddress = rigAddress_.toStdString();
     where.daqMapFile = daqMapFile_.toStdString();
-    run->rig = makeBackend(experiment.backend, where);
+    run->rig = sensorCalibratedBackend(&experiment, &options, &where);
+    checked = experiment;
     // The session keeps this callback (and calls it at each of its arms): it captures the Run
     // that owns the session, never this function's locals, which are gone once arm() returns.
     Run* armed = run.get();
@@ -742,13 +752,14 @@ bool MainWindow::arm() {
   }
   const std::string& note = run_->session->overrideNote();
   const bool overridden = !note.empty();
-  const std::optional<db::ParameterSetId> calibration = run_->session->options().calibrationId;
-  setStatus(
-      QStringLiteral("Armed: ") + q(toString(run_->experiment().law.controller)) +
-          QStringLiteral(" on ") + q(run_->experiment().backend) +
-          (calibration ? QStringLiteral(" with calibration %1").arg(*calibration) : QString()) +
-          (overridden ? QStringLiteral(" (") + q(note) + QLatin1Char(')') : QString()),
-      overridden);
+  // Every calibration the run is made with (kinematic, each actuator's sensors), with its kind.
+  const std::string calibrations = calibrationsInUseText(run_->session->options());
+  setStatus(QStringLiteral("Armed: ") + q(toString(run_->experiment().law.controller)) +
+                QStringLiteral(" on ") + q(run_->experiment().backend) +
+                (calibrations.empty() ? QString() : QLatin1Char(' ') + q(calibrations)) +
+                (sensorNote_.empty() ? QString() : QStringLiteral("; ") + q(sensorNote_)) +
+                (overridden ? QStringLiteral(" (") + q(note) + QLatin1Char(')') : QString()),
+            overridden);
   updateButtons();
   return true;
 }
@@ -911,7 +922,7 @@ void MainWindow::drainTelemetry() {
     if (std::isfinite(s.wakeLatency)) r.liveJitter.record(s.wakeLatency);
   }
   if (any) rigStatus_->showSample(s);  // the newest sample
-  if (auto* link = dynamic_cast<const hw::NetworkedRig*>(r.rig.get())) {
+  if (auto* link = dynamic_cast<const hw::NetworkedRig*>(&unwrappedBackend(*r.rig))) {
     const hw::LinkStatistics l = link->statistics();
     rigStatus_->setLink(QStringLiteral("%1 frames, %2 lost, %3 late, %4 link time-outs; largest "
                                        "transit %5 ms")

@@ -54,6 +54,7 @@ namespace rigbench::app {
 
 class RunPlot;
 struct SessionOptions;
+struct BackendOptions;
 
 struct MainWindowOptions {
   /// Run database file; empty: db::defaultDatabasePath() (XDG data directory).
@@ -190,6 +191,11 @@ class MainWindow : public QMainWindow {
   // Records a refused start (status refused, `text` as its event) and shows it in the browser.
   void recordRefusal(const hw::Experiment& experiment, const QString& text);
   SessionOptions sessionOptions() const;  // the workbench's: its database, tag, live gains
+  // The run's backend with the sensor calibrations in use applied (calibrationInUse.h); what
+  // could not be applied goes to sensorNote_ for the status line.
+  std::unique_ptr<RigInterface> sensorCalibratedBackend(hw::Experiment* experiment,
+                                                        SessionOptions* options,
+                                                        BackendOptions* where);
   void refreshBrowser();
   void updateButtons();
   void saveSettings() const;
@@ -246,6 +252,7 @@ class MainWindow : public QMainWindow {
   bool quitConfirmed_ = false;
   std::string abortReason_ = "aborted by the operator";  // of the next aborted run, recorded
   std::string tripText_;
+  std::string sensorNote_;
   std::optional<hw::ExperimentResult> lastResult_;
   std::int64_t lastRunId_ = 0;
 };

@@ -5,6 +5,7 @@
 #include <memory>
 #include <utility>
 
+#include <QCheckBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QLabel>
@@ -118,6 +119,9 @@ SensorCalibrationWizard::SensorCalibrationWizard(WizardRig rig, QWidget* parent)
   layout->addWidget(trim_);
   saveRow_ = std::make_unique<WizardSaveRow>(addSaveRow(
       layout, QStringLiteral("sensors <actuator> <date>"), QStringLiteral("Save calibration")));
+  use_ = new QCheckBox(QStringLiteral("Use it once saved"));
+  use_->setChecked(true);
+  saveRow_->row->insertWidget(saveRow_->row->indexOf(saveRow_->save), use_);
   connect(saveRow_->save, &QPushButton::clicked, this, [this] { save(); });
   setPage(ResultPageId, result);
 
@@ -203,22 +207,30 @@ void SensorCalibrationWizard::showResult() {
                      .arg(outcome_->residualAfterN, 0, 'f', 2)
                      .arg(q(outcome_->inUseName)));
   saveRow_->save->setEnabled(savedId_ == 0);
+  use_->setEnabled(savedId_ == 0);
   if (savedId_ == 0) saveRow_->status->setText(QStringLiteral("Not saved yet."));
 }
 
 bool SensorCalibrationWizard::save() {
   if (!outcome_ || savedId_ != 0) return false;
+  const bool use = use_->isChecked();
+  const int actuator = settings().actuator;
   savedId_ = saveOnce(
       *saveRow_,
-      [this] {
+      [this, use] {
         return saveSensorCalibration(rig_, settings(), *outcome_,
-                                     saveRow_->name->text().toStdString());
+                                     saveRow_->name->text().toStdString(), use);
       },
-      [this](db::ParameterSetId id) {
-        return QStringLiteral("Saved as calibration %1 for rig '%2'.")
+      [this, use, actuator](db::ParameterSetId id) {
+        return QStringLiteral("Saved as calibration %1 for rig '%2'%3.")
             .arg(id)
-            .arg(q(rig_.resolvedRigName()));
+            .arg(q(rig_.resolvedRigName()))
+            .arg(use ? QStringLiteral(", now in use for actuator %1 (its readings are corrected "
+                                      "and its trim applied in every run from now on)")
+                           .arg(actuator)
+                     : QStringLiteral(" (not in use)"));
       });
+  if (savedId_ != 0) use_->setEnabled(false);
   return savedId_ != 0;
 }
 

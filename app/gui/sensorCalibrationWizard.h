@@ -22,6 +22,8 @@ class QPushButton;
 class QSpinBox;
 class QTableWidget;
 
+class QCheckBox;
+
 namespace rigbench::app {
 
 class WizardRunPage;
@@ -48,6 +50,9 @@ class SensorCalibrationWizard : public QWizard {
   QString measuredText() const;
   QPushButton* saveButton() const;
   QString saveText() const;
+  /// "Use it once saved": the saved calibration becomes the one in use for its actuator (the
+  /// kinematic calibration and the other actuator's stay in use).
+  QCheckBox* useBox() const { return use_; }
   db::ParameterSetId savedId() const { return savedId_; }
 
  public slots:
@@ -86,6 +91,7 @@ class SensorCalibrationWizard : public QWizard {
   QTableWidget* table_ = nullptr;
   QLabel* trim_ = nullptr;
   std::unique_ptr<WizardSaveRow> saveRow_;
+  QCheckBox* use_ = nullptr;
 };
 
 }  // namespace rigbench::app

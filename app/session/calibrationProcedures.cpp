@@ -48,6 +48,15 @@ struct RecordedRun {
 // now and then: the tick records NaN or nothing).
 constexpr std::size_t kMaxBridgedSamples = 10;
 
+// "the <what> run (run N) lost K stretches of more than 10 samples in the excitation (...)".
+std::string lostStretchesText(const std::string& what, db::RunId run, std::size_t longGaps) {
+  std::ostringstream text;
+  text << "the " << what << " run (run " << run << ") lost " << longGaps
+       << " stretches of more than " << kMaxBridgedSamples
+       << " samples in the excitation (frames missed on the link or by the recorder)";
+  return text.str();
+}
+
 // Puts every channel of `r` on the loop's tick grid (from the recorded times) and bridges gaps
 // linearly: any gap outside the analysed window (the `count` ticks before the last `skipEnd`), up
 // to kMaxBridgedSamples ticks inside it; a longer one inside stays NaN (counted in `longGaps`)
@@ -179,11 +188,7 @@ diagnosis::FrequencyResponseEstimate estimate(const std::vector<double>& u,
                                               const diagnosis::WelchOptions& welch,
                                               std::size_t longGaps, db::RunId run,
                                               const std::string& what) {
-  const std::string lost = "the " + what + " run (run " + std::to_string(run) + ") lost " +
-                           std::to_string(longGaps) + " stretches of more than " +
-                           std::to_string(kMaxBridgedSamples) +
-                           " samples in the excitation (frames missed on the link or by the "
-                           "recorder)";
+  const std::string lost = lostStretchesText(what, run, longGaps);
   diagnosis::FrequencyResponseEstimate e;
   try {
     e = diagnosis::estimateFrequencyResponse(u, y, welch);
@@ -284,6 +289,17 @@ void addFigure(db::Calibration* c, const std::string& name, const std::string& u
                double deviation = 0.0) {
   if (!std::isfinite(value)) return;
   c->parameters.push_back({name, unit, value, std::isfinite(deviation) ? deviation : 0.0, false});
+}
+
+// A result to store: its rig, procedure, name and the recorded run it came from (none: 0).
+db::Calibration storedResult(const std::string& rig, const std::string& procedure,
+                             const std::string& name, db::RunId run) {
+  db::Calibration c;
+  c.rig = rig;
+  c.procedure = procedure;
+  c.name = name;
+  if (run != 0) c.sourceRuns.push_back(run);
+  return c;
 }
 
 void requirePd(const hw::Experiment& base, const std::string& what) {
@@ -702,11 +718,8 @@ ActuatorIdentificationRun runActuatorIdentification(
                              "recorder): an ARX fit needs an unbroken record; nothing was fitted");
   }
   if (longGaps > 0) {
-    throw std::runtime_error("the " + what + " run (run " + std::to_string(session.run) +
-                             ") lost " + std::to_string(longGaps) + " stretches of more than " +
-                             std::to_string(kMaxBridgedSamples) +
-                             " samples in the excitation (frames missed on the link or by the "
-                             "recorder); nothing was fitted");
+    throw std::runtime_error(lostStretchesText(what, session.run, longGaps) +
+                             "; nothing was fitted");
   }
   const hw::DirectCommandSource source(experiment.direct);
   const std::vector<double>& force = index == 0 ? r.fs1 : r.fs2;
@@ -779,6 +792,72 @@ ActuatorIdentificationRun runActuatorIdentification(
   return out;
 }
 
+namespace {
+
+// The locked-piston force test as a recorded run on the rig: both pistons locked, the force
+// levels on actuator `index` (the other at 0 N) through its analog loop, holdS each, an event at
+// each level; the second half of each hold gives the calibrated LVDT length against the
+// offset-free force, whose slope is 1 / k_s.
+identification::StiffnessEstimate recordedStiffnessTest(
+    const hw::Experiment& base, RigInterface& rig, const SensorCalibrationRunOptions& options,
+    int index, const identification::LvdtCalibration& lvdt, double forceOffset, db::RunId* run) {
+  const std::string what = "locked-piston force test";
+  const double angle = restingAngle(base, rig, "the " + what);
+  hw::DirectCommand direct;
+  direct.mode = CommandMode::Force;
+  direct.hold = {0.0, 0.0};
+  direct.actuator = index;
+  direct.levels = options.testForcesN;
+  direct.levelHoldS = options.holdS;
+  direct.limit = base.limits.maxForce;
+  const std::string actuator = std::to_string(index + 1);
+  hw::Experiment experiment = lockedPistonExperiment(
+      base, "locked piston " + actuator + ": force levels for k_s", angle, direct);
+  // The supervisor's frozen-LVDT evidence is the free joint's kinematics (one LVDT moving means
+  // the other must); with the pistons locked each LVDT moves only by its own load cell's
+  // deflection (3.7 counts per 250 N step), so the other one's stillness is no fault. A frozen
+  // LVDT or load cell is refused below, from the recorded run.
+  experiment.limits.frozenSamples = 0;
+  PistonLockGuard lock(rig, false, "the " + what);
+  const SessionResult session = recordedRun(experiment, rig, options.run, what);
+  *run = session.run;
+  const std::string& path = options.run.session.databasePath;
+  {
+    db::RunDatabase database(path);
+    for (std::size_t k = 0; k < options.testForcesN.size(); ++k) {
+      std::ostringstream text;
+      text << "force level " << options.testForcesN[k] << " N on actuator " << actuator
+           << ", pistons locked";
+      database.annotate(session.run, static_cast<double>(k) * options.holdS, text.str());
+    }
+  }
+  const RecordedRun r = readBack(path, session.run);
+  const std::vector<double>& reading = index == 0 ? r.lvdt1 : r.lvdt2;
+  const std::vector<double>& sensed = index == 0 ? r.fs1 : r.fs2;
+  refuseStill(sensed, index == 0 ? "fs1" : "fs2", session.run, what);
+  refuseStill(reading, index == 0 ? "lvdt1" : "lvdt2", session.run, what);
+  std::vector<double> force;
+  std::vector<double> length;
+  const double t0 = r.t.empty() ? 0.0 : r.t.front();
+  for (std::size_t k = 0; k < r.t.size() && k < reading.size() && k < sensed.size(); ++k) {
+    const double t = r.t[k] - t0;
+    const double level = std::floor(t / options.holdS);
+    if (level >= static_cast<double>(options.testForcesN.size())) continue;
+    if (t - level * options.holdS < 0.5 * options.holdS) continue;  // settling
+    if (!std::isfinite(reading[k]) || !std::isfinite(sensed[k])) continue;
+    force.push_back(sensed[k] - forceOffset);
+    length.push_back((reading[k] - lvdt.offset.value) / lvdt.gain.value);
+  }
+  try {
+    return identification::stiffnessFromLockedPiston(force, length);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error("the " + what + " run (run " + std::to_string(session.run) +
+                             ") could not be fitted: " + e.what() + "; nothing was fitted");
+  }
+}
+
+}  // namespace
+
 bool SensorCalibrationRunOptions::isValid(std::string* error) const {
   Validator v("SensorCalibrationRunOptions");
   v.require(actuator == 0 || actuator == 1, "actuator", actuator, "must be 0 or 1");
@@ -800,7 +879,6 @@ bool SensorCalibrationRunOptions::isValid(std::string* error) const {
 
 SensorCalibrationRun runSensorCalibration(const hw::Experiment& base, RigInterface& rig,
                                           const SensorCalibrationRunOptions& options) {
-  (void)base;
   std::string error;
   if (!options.isValid(&error)) throw std::invalid_argument(error);
   const int index = checkedActuator(options.actuator, "SensorCalibrationRunOptions");
@@ -849,6 +927,13 @@ SensorCalibrationRun runSensorCalibration(const hw::Experiment& base, RigInterfa
   out.lvdt = c.lvdt;
   out.forceOffset = c.forceOffset;
   out.stiffness = c.stiffness;
+  // With a database the locked-piston test is a recorded run on the rig itself (the stroke ends,
+  // the zero load and the trim need the supply pressure off or a fresh actuator per current,
+  // which the rig interface does not offer: those stay on the simulated actuator model).
+  if (!options.run.session.databasePath.empty()) {
+    out.stiffness =
+        recordedStiffnessTest(base, rig, options, index, c.lvdt, c.forceOffset.value, &out.run);
+  }
   out.valveTrim = c.valveTrim;
   out.trimInUseA = c.trimInUseA;
   out.residualBeforeN = c.residualBeforeN;
@@ -857,16 +942,70 @@ SensorCalibrationRun runSensorCalibration(const hw::Experiment& base, RigInterfa
   return out;
 }
 
+bool RestForceRunOptions::isValid(std::string* error) const {
+  Validator v("RestForceRunOptions");
+  v.positive("holdS", holdS);
+  return v.report(error);
+}
+
+RestForceRun runRestForceCheck(const hw::Experiment& base, RigInterface& rig,
+                               const RestForceRunOptions& options) {
+  const std::string what = "force-at-rest check";
+  std::string error;
+  if (!options.isValid(&error)) throw std::invalid_argument(error);
+  if (cancelled(options.run.control)) {
+    throw ProcedureCancelled("force-at-rest check: cancelled before it started", 0);
+  }
+  const double angle = restingAngle(base, rig, "the " + what);
+  hw::DirectCommand direct;
+  direct.mode = CommandMode::Force;
+  direct.hold = {0.0, 0.0};
+  direct.levels = {0.0};
+  direct.levelHoldS = options.holdS;
+  direct.limit = base.limits.maxForce;
+  const hw::Experiment experiment =
+      lockedPistonExperiment(base, "force at rest, zero command (A14)", angle, direct);
+  PistonLockGuard lock(rig, options.fixtureConfirmed, "the " + what);
+  const SessionResult session = recordedRun(experiment, rig, options.run, what);
+  const RecordedRun r = readBack(options.run.session.databasePath, session.run);
+  RestForceRun out;
+  out.run = session.run;
+  const double from = r.t.empty() ? 0.0 : r.t.front() + 0.5 * options.holdS;
+  const double to = r.t.empty() ? 0.0 : r.t.front() + options.holdS;
+  const std::vector<double>* forces[2] = {&r.fs1, &r.fs2};
+  for (std::size_t i = 0; i < 2; ++i) {
+    double sum = 0.0;
+    double squares = 0.0;
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < r.t.size() && k < forces[i]->size(); ++k) {
+      const double f = (*forces[i])[k];
+      if (r.t[k] < from || r.t[k] > to || !std::isfinite(f)) continue;
+      sum += f;
+      squares += f * f;
+      ++n;
+    }
+    if (n < 2) {
+      throw std::runtime_error("the " + what + " run (run " + std::to_string(session.run) +
+                               ") recorded no force of actuator " + std::to_string(i + 1) +
+                               " in the second half of its hold; nothing was measured");
+    }
+    const double mean = sum / static_cast<double>(n);
+    out.meanForceN[i] = mean;
+    out.stdForceN[i] = std::sqrt(std::max(
+        0.0, (squares - static_cast<double>(n) * mean * mean) / static_cast<double>(n - 1)));
+    out.samples = n;
+  }
+  report(options.run.control, "done", 1.0, experiment.loop.duration, experiment.loop.duration);
+  return out;
+}
+
 // ----------------------------------------------------------------------------------------------
 
 db::Calibration toCalibration(const JointIdentificationRun& result,
                               const JointIdentificationRunOptions& options,
                               const std::string& rig) {
-  db::Calibration c;
-  c.rig = rig;
-  c.procedure = "joint_identification";
-  c.name = "joint identification";
-  if (result.session.run != 0) c.sourceRuns.push_back(result.session.run);
+  db::Calibration c =
+      storedResult(rig, "joint_identification", "joint identification", result.session.run);
   addFigure(&c, "bandwidth", "Hz", result.bandwidthHz);
   addFigure(&c, "design_bandwidth", "Hz", result.designBandwidthHz);
   addFigure(&c, "gain_crossover", "Hz", result.loop.margins.gainCrossoverHz);
@@ -899,11 +1038,8 @@ db::Calibration toCalibration(const JointIdentificationRun& result,
 db::Calibration toCalibration(const ForceLoopIdentificationRun& result,
                               const ForceLoopIdentificationRunOptions& options,
                               const std::string& rig) {
-  db::Calibration c;
-  c.rig = rig;
-  c.procedure = "force_loop_identification";
-  c.name = "force-loop identification";
-  if (result.session.run != 0) c.sourceRuns.push_back(result.session.run);
+  db::Calibration c = storedResult(rig, "force_loop_identification", "force-loop identification",
+                                   result.session.run);
   nlohmann::json responses = nlohmann::json::array();
   for (int i = 0; i < 2; ++i) {
     const std::string a = "actuator" + std::to_string(i + 1) + "_";
@@ -951,11 +1087,9 @@ db::Calibration toCalibration(const ForceLoopIdentificationRun& result,
 db::Calibration toCalibration(const ActuatorIdentificationRun& result,
                               const ActuatorIdentificationRunOptions& options,
                               const std::string& rig) {
-  db::Calibration c;
-  c.rig = rig;
-  c.procedure = "actuator_identification";
-  c.name = "locked actuator " + std::to_string(options.actuator + 1) + " ARX";
-  if (result.run != 0) c.sourceRuns.push_back(result.run);
+  db::Calibration c =
+      storedResult(rig, "actuator_identification",
+                   "locked actuator " + std::to_string(options.actuator + 1) + " ARX", result.run);
   const identification::ArxFit& chosen = result.selection.chosen;
   const identification::ArxModel& m = chosen.model;
   addFigure(&c, "na", "", m.orders.na);
@@ -1002,11 +1136,9 @@ db::Calibration toCalibration(const ActuatorIdentificationRun& result,
 
 db::Calibration toCalibration(const SensorCalibrationRun& result,
                               const SensorCalibrationRunOptions& options, const std::string& rig) {
-  db::Calibration c;
-  c.rig = rig;
-  c.procedure = "sensor_calibration";
-  c.name = "sensors of actuator " + std::to_string(options.actuator + 1);
-  if (result.run != 0) c.sourceRuns.push_back(result.run);
+  db::Calibration c =
+      storedResult(rig, "sensor_calibration",
+                   "sensors of actuator " + std::to_string(options.actuator + 1), result.run);
   addFigure(&c, "lvdt_gain", "", result.lvdt.gain.value, result.lvdt.gain.uncertainty);
   addFigure(&c, "lvdt_offset", "m", result.lvdt.offset.value, result.lvdt.offset.uncertainty);
   addFigure(&c, "force_offset", "N", result.forceOffset.value, result.forceOffset.uncertainty);

@@ -15,6 +15,7 @@
 ///
 /// Setup code: allocates and blocks for the run; call from a worker thread in a GUI.
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -211,7 +212,7 @@ struct SensorCalibrationRunOptions {
 };
 
 struct SensorCalibrationRun {
-  db::RunId run = 0;  ///< the recorded run (0 when the backend records none)
+  db::RunId run = 0;  ///< the recorded locked-piston run (0 without a database)
   identification::LvdtCalibration lvdt;
   identification::Estimate forceOffset;  ///< N
   identification::StiffnessEstimate stiffness;
@@ -221,13 +222,44 @@ struct SensorCalibrationRun {
   double residualAfterN = 0.0;   ///< with the fitted trim
 };
 
-/// Today only the simulated rig runs it, on its actuator model with the simulator's sensor errors
-/// (effects.sensor_errors), without a recorded run (run = 0).
+/// Only the simulated rig runs it. The stroke ends and the zero-load offset (supply pressure off)
+/// and the valve trim (a fresh actuator per trim current) run on its actuator model with the
+/// simulator's sensor errors (effects.sensor_errors); the locked-piston force test for k_s is a
+/// recorded run on the rig (RigInterface::lockPistons, force levels as a direct command, an
+/// annotation event per level, tag calibration) when options.run.session.databasePath is set
+/// (else on the model too, run = 0).
 /// @throws std::invalid_argument for invalid options; std::runtime_error when the backend cannot
 ///   switch the supply pressure off or lock the piston (the message says so), or when a fit fails;
 ///   ProcedureCancelled when cancelled.
 SensorCalibrationRun runSensorCalibration(const hw::Experiment& base, RigInterface& rig,
                                           const SensorCalibrationRunOptions& options);
+
+/// Target A14 on the rig as a recorded run: both pistons locked (RigInterface::lockPistons; on a
+/// backend that cannot, the operator's fixture, confirmed by fixtureConfirmed), zero force
+/// set-points on both analog force loops (a direct command in Force mode) for holdS, the force
+/// at rest read back: the mean and standard deviation of each sensed force over the second half
+/// of the hold. The readings are those of the rig it is given: through a CorrectedRig (the sensor
+/// calibrations in use) they are the corrected forces.
+struct RestForceRunOptions {
+  double holdS = 1.0;  ///< s, > 0
+  bool fixtureConfirmed = false;
+  ProcedureOptions run;
+
+  bool isValid(std::string* error) const;
+};
+
+struct RestForceRun {
+  db::RunId run = 0;
+  std::array<double, 2> meanForceN{0.0, 0.0};  ///< A14: |.| below 1 N
+  std::array<double, 2> stdForceN{0.0, 0.0};
+  std::size_t samples = 0;  ///< averaged per actuator
+};
+
+/// @throws std::invalid_argument for invalid options or no database; std::runtime_error when the
+///   piston cannot be locked without a confirmed fixture, or the run did not complete (the
+///   supervisor's reason), or recorded no force; ProcedureCancelled when cancelled.
+RestForceRun runRestForceCheck(const hw::Experiment& base, RigInterface& rig,
+                               const RestForceRunOptions& options);
 
 // ---------------------------------------------------------------------------------------------
 // Storage: an identified model or a sensor calibration as a parameter set with provenance

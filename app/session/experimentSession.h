@@ -38,6 +38,9 @@ struct SessionOptions {
   /// with the run (db::RunSpec) so that every run says which calibration it ran with.
   std::optional<db::RigId> rigId;
   std::optional<db::ParameterSetId> calibrationId;
+  /// Every calibration the run is made with (kinematic and sensor calibrations), stored with the
+  /// run in the calibration store's run_calibrations when it is recorded (calibrationInUse.h).
+  std::vector<db::ParameterSetId> calibrationIds;
   /// Gain changes while running through a hw::RetuneChannel (RunSession::retuneChannel()).
   bool retune = false;
   /// Samples the recorder's telemetry ring holds (32 s at 1 kHz: the pump may fall far behind).

@@ -1,6 +1,8 @@
 #include "app/session/rigBackends.h"
 
+#include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "hw/comediRig.h"
 #include "hw/networkedRig.h"
@@ -9,6 +11,30 @@
 #include "sim/simulatedRig.h"
 
 namespace rigbench::app {
+
+namespace {
+
+// A calibrated valve trim into the simulated joint's analog controllers (one configuration for
+// both actuators: the mean of the trims given).
+void applyValveTrim(const std::array<double, 2>& trim, sim::JointSimulatorConfig* config) {
+  double sum = 0.0;
+  int given = 0;
+  for (double t : trim) {
+    if (std::isfinite(t)) {
+      sum += t;
+      ++given;
+    }
+  }
+  if (given == 0) return;
+  config->actuator.controller.currentOffset = sum / given;
+  std::string error;
+  if (!config->isValid(&error)) {
+    throw std::invalid_argument("the valve trim " + std::to_string(sum / given) +
+                                " A does not suit the simulated rig: " + error);
+  }
+}
+
+}  // namespace
 
 std::vector<BackendChoice> availableBackends() {
   return {{"sim", "Simulated rig (sim)"},
@@ -30,6 +56,7 @@ std::unique_ptr<RigInterface> makeBackend(const std::string& name, const Backend
                                   "' cannot drive the simulated joint (it commands forces): "
                                   "use lead_lag or proportional");
     }
+    applyValveTrim(options.valveCurrentTrim, &config);
     return std::make_unique<sim::SimulatedRig>(config, options.initialAngle);
   }
   if (name == "emulator") {

@@ -3,6 +3,7 @@
 /// The rig backends the workbench and the command line can run on, built by name. Built without
 /// Qt in sight (sim's headers use names that Qt defines as macros, such as `signals`).
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -25,6 +26,10 @@ struct BackendOptions {
   /// force loops are analog: there the experiment's value is a record, not a setting.
   std::string forceLoop;
   double initialAngle = 0.0;  ///< [rad] the simulated arm at rest at the start
+  /// [A] the valve current trim of each actuator's analog controller for "sim" (a sensor
+  /// calibration's valve trim, calibrationInUse.h); NaN: the parameter file's. The simulated
+  /// joint has one actuator configuration for both: it takes the mean of those given.
+  std::array<double, 2> valveCurrentTrim{kNotMeasured, kNotMeasured};
   /// "HOST:PORT" of a running rig-emulator for "emulator" (hw::NetworkedRig).
   std::string rigAddress = "127.0.0.1:47800";
   /// Channel and scale map (TOML) of the DAQ card for "comedi"; empty: resources/comedi.toml.

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "app/session/calibrationInUse.h"
 #include "app/session/softwareVersion.h"
 #include "app/session/tripText.h"
 
@@ -84,6 +85,7 @@ bool RunSession::arm(bool recordRefusal) {
     if (recordRefusal && !options_.databasePath.empty()) {
       runId_ = recordRefusedStart(options_.databasePath, sessionRunSpec(experiment_, options_),
                                   refusal_);
+      recordRunCalibrations(options_.databasePath, runId_, options_.calibrationIds);
     }
     return false;
   }
@@ -101,6 +103,8 @@ std::string RunSession::start() {
       recorder_ = std::make_unique<db::RunRecorder>(options_.databasePath, options_.recorder);
       runId_ = recorder_->begin(sessionRunSpec(experiment_, options_),
                                 recordedChannels(experiment_.loop.rateHz));
+      // Every calibration the run is made with (the spec holds the kinematic one only).
+      recordRunCalibrations(options_.databasePath, runId_, options_.calibrationIds);
       // The override is in the stored experiment JSON; the event puts the reason on the run.
       if (!overrideNote_.empty()) {
         recorder_->addEvent({0, 0.0, db::EventKind::Annotation, overrideNote_, ""});

@@ -35,6 +35,7 @@
 #include <QTimer>
 
 #include "app/gui/mainWindow.h"
+#include "db/calibrationStore.h"
 #include "db/runDatabase.h"
 #include "widgets/bodeView.h"
 #include "widgets/controllerPanel.h"
@@ -994,6 +995,52 @@ TEST(MainWindow, GivesTheDesignerTheRigItParsedAndNamesAFileThatCannotBeUsed) {
   } else {
     qunsetenv("RIGBENCH_PARAMETERS");
   }
+}
+
+TEST(MainWindow, ARunIsArmedAndRecordedWithTheKinematicAndTheSensorCalibrationInUse) {
+  application();
+  Fixture f;
+  db::ParameterSetId geometry = 0;
+  db::ParameterSetId sensors = 0;
+  {
+    db::RunDatabase database(f.options().databasePath);
+    db::CalibrationStore store(database);
+    const JointGeometry g = JointGeometry::thesisTable31();
+    db::Calibration k;
+    k.rig = "sim";
+    k.name = "kinematic";
+    k.procedure = "kinematic";
+    k.parameters = {{"k1", "m", g.k1, 1e-4, false},       {"k2", "m", g.k2, 0.0, true},
+                    {"r", "m", g.r, 0.0, true},           {"rho10", "m", g.rho10, 1e-4, false},
+                    {"rho20", "m", g.rho20, 1e-6, false}, {"psi", "rad", g.psi, 1e-4, false}};
+    geometry = store.add(k);
+    db::Calibration s;
+    s.rig = "sim";
+    s.name = "sensors 1";
+    s.procedure = "sensors";
+    s.parameters = {{"lvdt1_gain", "m/m", 1.0, 1.5e-4, false},
+                    {"force1_offset", "N", 0.5, 0.11, false}};
+    sensors = store.add(s);
+    store.use(geometry);
+    store.use(sensors);  // both stay in use: one of each kind
+  }
+  MainWindow w(f.options());
+  w.show();
+  w.setRunDuration(2.5);
+  w.setAsFastAsPossible(true);
+  ASSERT_TRUE(w.arm()) << w.statusMessage().toStdString();
+  const QString armed = w.statusMessage();
+  EXPECT_TRUE(armed.contains(
+      QStringLiteral("with calibrations %1 (kinematic), %2 (sensors1)").arg(geometry).arg(sensors)))
+      << armed.toStdString();
+  ASSERT_TRUE(w.start()) << w.statusMessage().toStdString();
+  ASSERT_TRUE(waitForEnd(w, 60000));
+  ASSERT_NE(w.lastRunId(), 0);
+  db::RunDatabase database(f.options().databasePath);
+  db::CalibrationStore store(database);
+  EXPECT_EQ(database.run(w.lastRunId()).spec.calibrationId, geometry);
+  EXPECT_EQ(store.runCalibrations(w.lastRunId()),
+            (std::vector<db::ParameterSetId>{geometry, sensors}));
 }
 
 }  // namespace

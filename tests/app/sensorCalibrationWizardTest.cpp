@@ -103,6 +103,18 @@ TEST(SensorCalibrationWizard, ShowsTheRigsSensorErrorsAndTrimAndSavesThem) {
   EXPECT_NEAR(c.find("ks1")->value, kTrueStiffness, 3.0 * c.find("ks1")->standardDeviation);
   EXPECT_NEAR(c.find("lvdt1_offset")->value, 0.0012,
               3.0 * c.find("lvdt1_offset")->standardDeviation);
+  // "Use it once saved" (checked by default): in use for actuator 1, beside any other kind.
+  EXPECT_EQ(store.inUse(rig.resolvedRigName(), "sensors1"), wizard.savedId());
+  EXPECT_FALSE(store.inUse(rig.resolvedRigName(), "kinematic").has_value());
+  EXPECT_TRUE(wizard.saveText().contains(QStringLiteral("now in use for actuator 1")))
+      << wizard.saveText().toStdString();
+  QApplication::processEvents();
+  wizard.grab().save(screenshotPath("sensorWizard_saved.png"));
+  // Its source is the recorded locked-piston run, which the page names.
+  ASSERT_EQ(c.sourceRuns.size(), 1u);
+  EXPECT_TRUE(
+      wizard.measuredText().contains(QStringLiteral("recorded run %1").arg(c.sourceRuns.front())))
+      << wizard.measuredText().toStdString();
 }
 
 TEST(SensorCalibrationWizard, AFrozenLvdtSaysWhyAndStoresNothing) {

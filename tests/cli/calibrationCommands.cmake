@@ -70,3 +70,18 @@ if(NOT runs EQUAL 3)
 endif()
 run_cli(2 calibrations show --db "${db}" 99)
 expect_in("${err}" "calibration 99 does not exist")
+
+# A sensor calibration put in use for actuator 1 keeps the kinematic calibration 2 in use (one of
+# each kind); the next run runs with both, corrects actuator 1's readings and records both.
+run_cli(0 calibrate sensors --db "${db}" --actuator 1 --use)
+expect_in("${out}" "saved        calibration 3 for rig 'sim', now in use (sensors1)")
+run_cli(0 calibrations list --db "${db}")
+string(REGEX MATCHALL "[0-9]+  [^\n]* yes  " inUse "${out}")
+list(LENGTH inUse inUseCount)
+if(NOT inUseCount EQUAL 2)
+  message(FATAL_ERROR "expected calibrations 2 and 3 in use, found ${inUseCount}:\n${out}")
+endif()
+run_cli(0 run --db "${db}" --duration 2.5)
+expect_in("${err}" "run: controller geometry from calibration 2")
+expect_in("${err}" "run: sensors from calibration 3")
+expect_in("${err}" "sensors1) in use on rig 'sim'")

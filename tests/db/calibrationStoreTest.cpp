@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <sqlite3.h>
 #include <unistd.h>
 
 #include "db/calibrationStore.h"
@@ -51,8 +52,141 @@ class CalibrationStoreTest : public ::testing::Test {
     c.verdict = "verdict: accepted";
     return c;
   }
+  static Calibration sensors(RunId source, int actuator, double forceOffset) {
+    Calibration c;
+    c.rig = "joint prototype";
+    c.name = "sensors " + std::to_string(actuator);
+    c.procedure = "sensors";
+    const std::string n = std::to_string(actuator);
+    c.parameters = {{"lvdt" + n + "_gain", "m/m", 1.03, 1.5e-4, false},
+                    {"lvdt" + n + "_offset", "m", 0.0012, 5.3e-6, false},
+                    {"force" + n + "_offset", "N", forceOffset, 0.11, false},
+                    {"valve" + n + "_current_offset", "A", -0.16736, 1.4e-4, false}};
+    c.sourceRuns = {source};
+    return c;
+  }
+  // Runs SQL on the file through a connection of its own (to write what an older program wrote).
+  void rawSql(const std::string& sql) {
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open(path_.c_str(), &raw), SQLITE_OK);
+    char* error = nullptr;
+    const int rc = sqlite3_exec(raw, sql.c_str(), nullptr, nullptr, &error);
+    const std::string message = error != nullptr ? error : "";
+    sqlite3_free(error);
+    sqlite3_close(raw);
+    ASSERT_EQ(rc, SQLITE_OK) << message;
+  }
   std::string path_;
 };
+
+TEST_F(CalibrationStoreTest, OneCalibrationOfEachKindIsInUseSoASensorCalibrationKeepsTheKinematic) {
+  RunDatabase db(path_);
+  CalibrationStore store(db);
+  const RunId run = recordRun(db);
+  const ParameterSetId geometry = store.add(kinematic(run, 0.2253));
+  const ParameterSetId actuator1 = store.add(sensors(run, 1, 4.2));
+  const ParameterSetId actuator2 = store.add(sensors(run, 2, -3.1));
+  // The command line's sensor calibration names its actuator in its settings.
+  Calibration cli = sensors(run, 1, 4.0);
+  cli.procedure = "sensor_calibration";
+  cli.parameters = {{"lvdt_gain", "", 1.03, 1.5e-4, false}};
+  cli.settingsJson = R"({"actuator":2})";
+  const ParameterSetId fromCli = store.add(cli);
+  EXPECT_EQ(useKind(store.get(geometry)), "kinematic");
+  EXPECT_EQ(useKind(store.get(actuator1)), "sensors1");
+  EXPECT_EQ(useKind(store.get(actuator2)), "sensors2");
+  EXPECT_EQ(useKind(store.get(fromCli)), "sensors2");
+  store.use(geometry);
+  store.use(actuator1);
+  store.use(actuator2);
+  EXPECT_EQ(store.inUse("joint prototype"), geometry);
+  EXPECT_EQ(store.inUse("joint prototype", "kinematic"), geometry);
+  EXPECT_EQ(store.inUse("joint prototype", "sensors1"), actuator1);
+  EXPECT_EQ(store.inUse("joint prototype", "sensors2"), actuator2);
+  store.use(fromCli);  // replaces actuator 2's only
+  EXPECT_EQ(store.inUse("joint prototype", "sensors2"), fromCli);
+  EXPECT_EQ(store.inUse("joint prototype", "sensors1"), actuator1);
+  EXPECT_EQ(store.inUse("joint prototype"), geometry);
+  const std::vector<CalibrationUse> now = store.allInUse("joint prototype");
+  ASSERT_EQ(now.size(), 3u);
+  EXPECT_EQ(now[0].kind, "kinematic");
+  EXPECT_EQ(now[0].calibration, geometry);
+  EXPECT_EQ(now[2].calibration, fromCli);
+  EXPECT_TRUE(nlohmann::json::parse(store.exportJson(geometry))["in_use"].get<bool>());
+  EXPECT_TRUE(nlohmann::json::parse(store.exportJson(actuator1))["in_use"].get<bool>());
+  EXPECT_FALSE(nlohmann::json::parse(store.exportJson(actuator2))["in_use"].get<bool>());
+  EXPECT_EQ(store.history("joint prototype").size(), 4u);
+}
+
+TEST_F(CalibrationStoreTest, ARunRecordsEveryCalibrationItRanWithAndLosesThemWhenDeleted) {
+  RunDatabase db(path_);
+  CalibrationStore store(db);
+  const ParameterSetId geometry = store.add(kinematic(recordRun(db), 0.2253));
+  const ParameterSetId actuator1 = store.add(sensors(recordRun(db), 1, 4.2));
+  const RunId run = recordRun(db, geometry);
+  store.recordRun(run, {actuator1, geometry, actuator1});
+  EXPECT_EQ(store.runCalibrations(run), (std::vector<ParameterSetId>{geometry, actuator1}));
+  EXPECT_TRUE(store.runCalibrations(run + 1).empty());
+  EXPECT_THROW(store.recordRun(run + 100, {geometry}), std::out_of_range);
+  EXPECT_THROW(store.recordRun(run, {999}), std::out_of_range);
+  db.deleteRun(run);
+  EXPECT_TRUE(store.runCalibrations(run).empty());
+}
+
+TEST_F(CalibrationStoreTest, TheFirstVersionsTableIsUpgradedWithTheKindOfEveryUse) {
+  ParameterSetId geometry = 0;
+  ParameterSetId later = 0;
+  ParameterSetId actuator1 = 0;
+  {
+    RunDatabase db(path_);
+    CalibrationStore store(db);
+    const RunId run = recordRun(db);
+    geometry = store.add(kinematic(run, 0.2253));
+    later = store.add(kinematic(run, 0.2254));
+    actuator1 = store.add(sensors(run, 1, 4.2));
+  }
+  // The file as the first version of the store left it: calibration_use without a kind (the
+  // table verbatim), no run_calibrations; geometry used, then later, then actuator 1's sensors,
+  // which took the kinematic calibration out of use there.
+  rawSql(
+      "DROP TABLE calibration_use; DROP TABLE run_calibrations;"
+      "CREATE TABLE calibration_use("
+      "  id INTEGER PRIMARY KEY,"
+      "  rig_id INTEGER NOT NULL REFERENCES rigs(id),"
+      "  parameter_set_id INTEGER NOT NULL REFERENCES parameter_sets(id),"
+      "  since TEXT NOT NULL);"
+      "CREATE INDEX calibration_use_rig ON calibration_use(rig_id);"
+      "INSERT INTO calibration_use(rig_id, parameter_set_id, since) VALUES"
+      " (1, " +
+      std::to_string(geometry) +
+      ", '2026-12-17T03:40:00.000Z'),"
+      " (1, " +
+      std::to_string(later) +
+      ", '2026-12-18T03:40:00.000Z'),"
+      " (1, " +
+      std::to_string(actuator1) + ", '2026-12-19T03:40:00.000Z');");
+  RunDatabase db(path_);
+  CalibrationStore store(db);
+  const std::vector<CalibrationUse> h = store.history("joint prototype");
+  ASSERT_EQ(h.size(), 3u);
+  EXPECT_EQ(h[0].kind, "kinematic");
+  EXPECT_EQ(h[0].since, "2026-12-17T03:40:00.000Z");
+  EXPECT_EQ(h[1].kind, "kinematic");
+  EXPECT_EQ(h[2].kind, "sensors1");
+  // The last use of each kind is in use: the kinematic calibration is back beside the sensors.
+  EXPECT_EQ(store.inUse("joint prototype", "kinematic"), later);
+  EXPECT_EQ(store.inUse("joint prototype", "sensors1"), actuator1);
+  // The upgraded table takes new uses and runs record their calibrations.
+  store.use(geometry);
+  EXPECT_EQ(store.inUse("joint prototype"), geometry);
+  EXPECT_EQ(store.inUse("joint prototype", "sensors1"), actuator1);
+  const RunId run = recordRun(db, geometry);
+  store.recordRun(run, {geometry, actuator1});
+  EXPECT_EQ(store.runCalibrations(run).size(), 2u);
+  // A second open finds nothing to upgrade and changes nothing.
+  CalibrationStore again(db);
+  EXPECT_EQ(again.history("joint prototype").size(), 4u);
+}
 
 TEST_F(CalibrationStoreTest, ACalibrationRoundTripsWithValuesUncertaintiesSourcesAndSettings) {
   RunDatabase db(path_);

@@ -4,6 +4,7 @@
 // loop, the locked actuator's ARX, sensor errors set in the simulator recovered within their
 // uncertainty; a cancelled run saves nothing, a frozen sensor is refused, and the backends that
 // cannot command a valve current are refused by name.
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <complex>
@@ -473,11 +474,34 @@ TEST(CalibrationProcedures, SensorErrorsSetInTheSimulatorAreRecoveredWithinTheir
   config.effects.sensorErrors.lvdtGain = {1.03, 0.98};
   config.effects.sensorErrors.lvdtOffset = {0.0012, -0.0007};
   config.effects.sensorErrors.forceOffset = {4.2, -3.1};
+  const std::string path = temporaryDatabase("sensor-calibration");
   for (int actuator = 0; actuator < 2; ++actuator) {
     SensorCalibrationRunOptions options;
     options.actuator = actuator;
+    options.run.session.databasePath = path;
     sim::SimulatedRig rig(config, 0.3);
     const SensorCalibrationRun run = runSensorCalibration(baseExperiment(config), rig, options);
+    // The locked-piston test is a recorded run on the rig, tagged, with an event per force level.
+    ASSERT_NE(run.run, 0);
+    {
+      db::RunDatabase database(path);
+      const db::RunInfo info = database.run(run.run);
+      EXPECT_EQ(info.status, db::RunStatus::Completed);
+      EXPECT_NE(std::find(info.spec.tags.begin(), info.spec.tags.end(), "calibration"),
+                info.spec.tags.end());
+      std::size_t levels = 0;
+      for (const db::Event& e : database.events(run.run)) {
+        if (e.kind == db::EventKind::Annotation &&
+            e.text.find("force level") != std::string::npos) {
+          ++levels;
+        }
+      }
+      EXPECT_EQ(levels, options.testForcesN.size());
+    }
+    // k_s within the locked-piston test's known bias (docs/calibration.md: 7.5 LVDT counts of
+    // deflection at 500 N) of the parameter file's.
+    EXPECT_NEAR(run.stiffness.stiffness.value, config.actuator.mechanics.sensorStiffness,
+                0.05 * config.actuator.mechanics.sensorStiffness);
     const auto i = static_cast<std::size_t>(actuator);
     const auto& e = config.effects.sensorErrors;
     EXPECT_NEAR(run.lvdt.gain.value, e.lvdtGain[i], 3.0 * run.lvdt.gain.uncertainty);
@@ -489,6 +513,7 @@ TEST(CalibrationProcedures, SensorErrorsSetInTheSimulatorAreRecoveredWithinTheir
     // A14 after the trim: < 1 N at rest with zero command.
     EXPECT_LT(std::abs(run.residualAfterN), 1.0);
   }
+  std::filesystem::remove(path);
 }
 
 TEST(CalibrationProcedures, BackendsWithoutAValveCurrentCommandAreRefusedByName) {
