@@ -1,5 +1,7 @@
 #include "app/gui/calibrationMenu.h"
 
+#include <exception>
+
 #include <QAction>
 #include <QMainWindow>
 #include <QMenu>
@@ -55,6 +57,23 @@ QWidget* openCalibrationWizard(QMainWindow& window, const CalibrationMenuHooks& 
   return nullptr;
 }
 
+QWidget* showCalibrationsInUse(QMainWindow& window, const CalibrationMenuHooks& hooks) {
+  QString text;
+  QMessageBox::Icon icon = QMessageBox::Information;
+  try {
+    text = QString::fromStdString(calibrationsInUseReport(hooks.rig()));
+  } catch (const std::exception& e) {
+    text = QStringLiteral("The calibrations in use cannot be read: ") + QString::fromUtf8(e.what());
+    icon = QMessageBox::Warning;
+  }
+  QMessageBox* box =
+      widgets::showMessage(&window, icon, QStringLiteral("Calibrations in use"), text);
+  // Wide enough for a parameter with its deviation on one line.
+  if (box != nullptr)
+    box->setStyleSheet(QStringLiteral("QLabel#qt_msgbox_label { min-width: 560px; }"));
+  return box;
+}
+
 QMenu* addCalibrationMenu(QMainWindow& window, const CalibrationMenuHooks& hooks) {
   QMenu* menu = window.menuBar()->addMenu(QStringLiteral("&Calibration"));
   QMainWindow* w = &window;
@@ -66,6 +85,9 @@ QMenu* addCalibrationMenu(QMainWindow& window, const CalibrationMenuHooks& hooks
   menu->addAction(QStringLiteral("&Identification..."), w, [w, hooks] {
     openCalibrationWizard(*w, hooks, QStringLiteral("identification"));
   });
+  menu->addSeparator();
+  menu->addAction(QStringLiteral("Calibrations in &use..."), w,
+                  [w, hooks] { showCalibrationsInUse(*w, hooks); });
   return menu;
 }
 

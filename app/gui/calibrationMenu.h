@@ -3,7 +3,7 @@
 /// The workbench's Calibration menu: opens the kinematic calibration, the sensor calibration and
 /// valve trim, and the identification wizards, each non-modal (one of each at a time), on the
 /// backend and database the window uses, with the window's emergency stop wired to the run a
-/// wizard has going.
+/// wizard has going; and shows the calibrations in use on the rig (one of each kind).
 
 #include <functional>
 
@@ -35,5 +35,9 @@ QMenu* addCalibrationMenu(QMainWindow& window, const CalibrationMenuHooks& hooks
 /// @return the wizard, or nullptr when refused (the reason shown in a non-modal box).
 QWidget* openCalibrationWizard(QMainWindow& window, const CalibrationMenuHooks& hooks,
                                const QString& which);
+
+/// Shows the calibrations in use on the rig (calibrationsInUseReport) in a non-modal box.
+/// @return the box.
+QWidget* showCalibrationsInUse(QMainWindow& window, const CalibrationMenuHooks& hooks);
 
 }  // namespace rigbench::app

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <filesystem>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -249,6 +250,48 @@ std::vector<db::Calibration> storedCalibrations(const WizardRig& rig) {
   db::RunDatabase database(databaseOf(rig));
   db::CalibrationStore store(database);
   return store.list(rig.resolvedRigName());
+}
+
+std::string calibrationsInUseReport(const WizardRig& rig) {
+  const std::string name = rig.resolvedRigName();
+  std::ostringstream out;
+  std::vector<db::CalibrationUse> uses;
+  std::vector<db::Calibration> calibrations;
+  std::error_code ec;
+  if (!rig.databasePath.empty() && std::filesystem::exists(rig.databasePath, ec)) {
+    db::RunDatabase database(rig.databasePath);
+    db::CalibrationStore store(database);
+    uses = store.allInUse(name);
+    for (const db::CalibrationUse& u : uses) calibrations.push_back(store.get(u.calibration));
+  }
+  if (uses.empty()) {
+    out << "No calibration is in use on rig '" << name
+        << "': the controller runs with the parameter file's values.";
+    return out.str();
+  }
+  out << "In use on rig '" << name << "' (one of each kind; every run records them):";
+  out.precision(7);
+  for (std::size_t k = 0; k < uses.size(); ++k) {
+    const db::Calibration& c = calibrations[k];
+    // ISO 8601 UTC to the second, with a space for the T.
+    auto when = [](std::string iso) {
+      iso = iso.substr(0, 19);
+      if (iso.size() > 10 && iso[10] == 'T') iso[10] = ' ';
+      return iso;
+    };
+    out << "\n\n"
+        << uses[k].kind << ": calibration " << c.id << " '" << c.name << "' (made "
+        << when(c.createdAt) << " UTC, in use since " << when(uses[k].since) << " UTC)";
+    for (const db::CalibratedParameter& p : c.parameters) {
+      out << "\n    " << p.name << " = " << p.value << (p.unit.empty() ? "" : " ") << p.unit;
+      if (p.fixed) {
+        out << " (fixed)";
+      } else if (p.standardDeviation > 0.0) {
+        out << " +- " << p.standardDeviation << (p.unit.empty() ? "" : " ") << p.unit;
+      }
+    }
+  }
+  return out.str();
 }
 
 // -- sensor calibration and valve trim ----------------------------------------------------------

@@ -120,6 +120,13 @@ void useCalibration(const WizardRig& rig, db::ParameterSetId id);
 /// The calibrations stored for the rig (oldest first). @throws std::runtime_error from SQLite.
 std::vector<db::Calibration> storedCalibrations(const WizardRig& rig);
 
+/// The calibrations in use on the rig, one per kind, in the operator's words: per kind a line
+/// "kinematic: calibration 3 'name' (made 2026-12-25 10:40:00 UTC, in use since ...)" and its values
+/// with units; "No calibration is in use on rig 'sim': the controller runs with the parameter
+/// file's values." when none. Nothing is created without a database file.
+/// @throws std::runtime_error from SQLite.
+std::string calibrationsInUseReport(const WizardRig& rig);
+
 // -- sensor calibration and valve trim ----------------------------------------------------------
 
 /// The sensor wizard's settings (one actuator at a time).

@@ -1056,8 +1056,12 @@ db::Calibration toCalibration(const ForceLoopIdentificationRun& result,
         if (std::abs(e.frequencyHz[k] - at) < std::abs(e.frequencyHz[best] - at)) best = k;
       }
       const std::string where = std::to_string(static_cast<int>(at)) + "hz";
-      addFigure(&c, a + "gain_" + where, "dB", 20.0 * std::log10(std::abs(e.response[best])));
-      addFigure(&c, a + "phase_" + where, "deg", std::arg(e.response[best]) * 180.0 / kPi);
+      std::string gain = a;
+      gain.append("gain_").append(where);
+      std::string phase = a;
+      phase.append("phase_").append(where);
+      addFigure(&c, gain, "dB", 20.0 * std::log10(std::abs(e.response[best])));
+      addFigure(&c, phase, "deg", std::arg(e.response[best]) * 180.0 / kPi);
     }
     responses.push_back(responseJson(result.measured[i], 0.0, options.maxHz));
   }
