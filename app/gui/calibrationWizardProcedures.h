@@ -120,6 +120,13 @@ void useCalibration(const WizardRig& rig, db::ParameterSetId id);
 /// The calibrations stored for the rig (oldest first). @throws std::runtime_error from SQLite.
 std::vector<db::Calibration> storedCalibrations(const WizardRig& rig);
 
+/// The calibrations in use on the rig, one per kind, in the operator's words: per kind a line
+/// "kinematic: calibration 3 'name' (made 2026-12-25 10:40:00 UTC, in use since ...)" and its values
+/// with units; "No calibration is in use on rig 'sim': the controller runs with the parameter
+/// file's values." when none. Nothing is created without a database file.
+/// @throws std::runtime_error from SQLite.
+std::string calibrationsInUseReport(const WizardRig& rig);
+
 // -- sensor calibration and valve trim ----------------------------------------------------------
 
 /// The sensor wizard's settings (one actuator at a time).
@@ -150,6 +157,7 @@ struct SensorWizardOutcome {
   double residualBeforeN = 0.0;  ///< A14: force at rest, zero command, trim in use
   double residualAfterN = 0.0;   ///< with the fitted trim
   std::string inUseName;         ///< where the "in use" values come from
+  db::RunId run = 0;             ///< the recorded locked-piston run (the calibration's source)
 };
 
 /// Runs the stroke-end, locked-piston and trim tests through runSensorCalibration on the backend
@@ -159,10 +167,11 @@ struct SensorWizardOutcome {
 SensorWizardOutcome runSensorWizard(const WizardRig& rig, const SensorWizardSettings& settings,
                                     const std::function<bool()>& cancelled);
 
-/// Stores the sensor calibration (procedure "sensors"). @throws std::logic_error when not fitted;
-/// as the store otherwise. @return its id.
+/// Stores the sensor calibration (procedure "sensors") and, if `use`, puts it in use for its
+/// actuator (kind sensors<i>: the kinematic calibration in use stays). @throws std::logic_error
+/// when not fitted; as the store otherwise. @return its id.
 db::ParameterSetId saveSensorCalibration(const WizardRig& rig, const SensorWizardSettings& settings,
                                          const SensorWizardOutcome& outcome,
-                                         const std::string& name);
+                                         const std::string& name, bool use = false);
 
 }  // namespace rigbench::app

@@ -45,6 +45,9 @@ struct SessionOptions {
   /// beyond them is refused at arm. Null: not checked (the procedures, whose runs drive the
   /// actuators directly or stay within their own ranges).
   std::shared_ptr<const RigModel> rig;
+  /// Every calibration the run is made with (kinematic and sensor calibrations), stored with the
+  /// run in the calibration store's run_calibrations when it is recorded (calibrationInUse.h).
+  std::vector<db::ParameterSetId> calibrationIds;
   /// Gain changes while running through a hw::RetuneChannel (RunSession::retuneChannel()).
   bool retune = false;
   /// Samples the recorder's telemetry ring holds (32 s at 1 kHz: the pump may fall far behind).
