@@ -2,8 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <mutex>
 #include <stdexcept>
 #include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <unsupported/Eigen/MatrixFunctions>
 
 namespace rigbench::sim {
 
@@ -19,6 +25,153 @@ const ActuatorConfig& validated(const ActuatorConfig& config) {
 double quantise(double value, double resolution) {
   return resolution > 0.0 ? resolution * std::round(value / resolution) : value;
 }
+
+// Damping slopes of the exponential integrator's grid: D_j = D_0 2^(j/2), j = 0..kSlopes-1,
+// D_0 = max(c, kLowestSlope) (the damping's slope never falls below its linear term c).
+constexpr std::size_t kSlopes = 24;
+constexpr double kLowestSlope = 100.0;  // N s/m, for a damping without linear term
+// RK4 steps per period: `substeps`, and at least 2 where the exponential integrator was asked
+// for but cannot serve (a compliant fixture), the RK4 step the as-built file uses.
+int rungeKuttaSubsteps(const ActuatorConfig& config) {
+  return config.integrator == ActuatorIntegrator::Exponential ? std::max(2, config.substeps)
+                                                              : config.substeps;
+}
+}  // namespace
+
+// The continuous part x = (x_s, x_s', v_f, F_f, c_1, c_2) is split as x' = L_j x + g(x): L_j the
+// linear part with the damping linearised at the grid slope D_j (the load cell, the friction
+// force's action on it, the velocity filter, the lead-lag driven by -k_s x_s; the friction row is
+// zero), g = f - L_j x the rest: (F - F_d(v_f) + D_j v_f) / m, 2 pi f_v v_p, the Dahl rate and
+// F_des in rows 1, 2, 3, 5. Cox-Matthews ETDRK4 over a step h:
+//   a = E_2 x + Q g(x),  b = E_2 x + Q g(a),  c = E_2 a + Q (2 g(b) - g(x)),
+//   x+ = E x + W_1 g(x) + W_2 (g(a) + g(b)) + W_3 g(c),
+// E = e^(L h), E_2 = e^(L h / 2), Q = h/2 phi_1(L h / 2), W_1 = h (phi_1 - 3 phi_2 + 4 phi_3),
+// W_2 = 2 h (phi_2 - 2 phi_3), W_3 = h (4 phi_3 - phi_2) at L h. Q and the W keep the columns
+// 1, 2, 3, 5 only (g's other rows are zero). Row-major.
+struct ExponentialCoefficients {
+  std::array<double, 36> e{};
+  std::array<double, 36> eHalf{};
+  std::array<double, 24> q{};
+  std::array<double, 24> w1{};
+  std::array<double, 24> w2{};
+  std::array<double, 24> w3{};
+};
+
+struct ExponentialTable {
+  // What the coefficients depend on (the cache's key).
+  std::array<double, 8> key{};
+  double lowestSlope = 0.0;
+  std::array<double, kSlopes> slopes{};  // N s/m, D_j
+  std::array<ExponentialCoefficients, kSlopes> at{};
+};
+
+namespace {
+
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
+
+std::array<double, 36> rowMajor(const Matrix6& m) {
+  std::array<double, 36> out{};
+  for (int r = 0; r < 6; ++r) {
+    for (int c = 0; c < 6; ++c) out[static_cast<std::size_t>(6 * r + c)] = m(r, c);
+  }
+  return out;
+}
+
+std::array<double, 24> remainderColumns(const Matrix6& m) {
+  constexpr int kColumns[4] = {1, 2, 3, 5};
+  std::array<double, 24> out{};
+  for (int r = 0; r < 6; ++r) {
+    for (int c = 0; c < 4; ++c) out[static_cast<std::size_t>(4 * r + c)] = m(r, kColumns[c]);
+  }
+  return out;
+}
+
+// phi_0..phi_3 of M (phi_0 = e^M) from the exponential of the augmented block matrix
+// [[M, I, 0, 0], [0, 0, I, 0], [0, 0, 0, I], [0, 0, 0, 0]], whose first block row they are.
+std::array<Matrix6, 4> phiFunctions(const Matrix6& m) {
+  Eigen::Matrix<double, 24, 24> big = Eigen::Matrix<double, 24, 24>::Zero();
+  big.block<6, 6>(0, 0) = m;
+  for (int k = 0; k < 3; ++k) big.block<6, 6>(6 * k, 6 * (k + 1)).setIdentity();
+  const Eigen::Matrix<double, 24, 24> exp = big.exp();
+  return {exp.block<6, 6>(0, 0), exp.block<6, 6>(0, 6), exp.block<6, 6>(0, 12),
+          exp.block<6, 6>(0, 18)};
+}
+
+std::shared_ptr<const ExponentialTable> makeExponentialTable(const std::array<double, 8>& key) {
+  const double h = key[0], mass = key[1], ks = key[2], bs = key[3], pole = key[4];
+  const double a0 = key[5], a1 = key[6];
+  auto table = std::make_shared<ExponentialTable>();
+  table->key = key;
+  table->lowestSlope = key[7];
+  for (std::size_t j = 0; j < kSlopes; ++j) {
+    const double slope = key[7] * std::exp2(0.5 * static_cast<double>(j));
+    table->slopes[j] = slope;
+    Matrix6 l = Matrix6::Zero();
+    l(0, 1) = 1.0;
+    l(1, 0) = -ks / mass;
+    l(1, 1) = -bs / mass;
+    l(1, 2) = -slope / mass;
+    l(1, 3) = -1.0 / mass;
+    l(2, 1) = pole;
+    l(2, 2) = -pole;
+    l(4, 5) = 1.0;
+    l(5, 0) = -ks;
+    l(5, 4) = -a0;
+    l(5, 5) = -a1;
+    std::array<Matrix6, 4> full = phiFunctions(l * h);
+    std::array<Matrix6, 4> half = phiFunctions(l * (0.5 * h));
+    // Rows 0-3 do not see the lead-lag (L is block lower triangular); keep those zeros exact.
+    for (auto* m : {&full, &half}) {
+      for (Matrix6& phi : *m) phi.block<4, 2>(0, 4).setZero();
+    }
+    ExponentialCoefficients& c = table->at[j];
+    c.e = rowMajor(full[0]);
+    c.eHalf = rowMajor(half[0]);
+    c.q = remainderColumns(0.5 * h * half[1]);
+    c.w1 = remainderColumns(h * (full[1] - 3.0 * full[2] + 4.0 * full[3]));
+    c.w2 = remainderColumns(2.0 * h * (full[2] - 2.0 * full[3]));
+    c.w3 = remainderColumns(h * (4.0 * full[3] - full[2]));
+  }
+  return table;
+}
+
+// One table per linear part: the joint's two actuators and every simulator a diagnosis builds
+// for the same rig share it (building one takes about a millisecond).
+std::shared_ptr<const ExponentialTable> exponentialTable(const ActuatorConfig& config,
+                                                         const LeadLagRealisation& leadLag,
+                                                         double velocityPole) {
+  const MechanicsConfig& m = config.mechanics;
+  const std::array<double, 8> key = {config.samplePeriod / config.substeps,
+                                     m.mass,
+                                     m.sensorStiffness,
+                                     m.sensorDamping,
+                                     velocityPole,
+                                     leadLag.a0,
+                                     leadLag.a1,
+                                     std::max(config.damping.linear, kLowestSlope)};
+  static std::mutex mutex;
+  static std::vector<std::shared_ptr<const ExponentialTable>> cache;
+  const std::lock_guard<std::mutex> lock(mutex);
+  for (const auto& table : cache) {
+    if (table->key == key) return table;
+  }
+  if (cache.size() >= 16) cache.erase(cache.begin());
+  cache.push_back(makeExponentialTable(key));
+  return cache.back();
+}
+
+// Index j of the largest grid slope D_0 2^(j/2) <= slope (0 below D_0 or for NaN, the last one
+// above the grid): from the exponent and the leading mantissa bits of slope / D_0, no log.
+std::size_t slopeIndex(double ratio) {
+  if (!(ratio > 1.0)) return 0;
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &ratio, sizeof bits);
+  const auto exponent = static_cast<std::size_t>((bits >> 52) - 1023);  // ratio > 1: >= 0
+  constexpr std::uint64_t kMantissaSqrt2 = 0x6a09e667f3bcdULL;          // sqrt(2) = 1.6a09e...
+  const std::size_t j = 2 * exponent + ((bits & 0xfffffffffffffULL) >= kMantissaSqrt2 ? 1 : 0);
+  return std::min(j, kSlopes - 1);
+}
+
 }  // namespace
 
 Actuator::Actuator(const ActuatorConfig& config, ForceLoop loop)
@@ -46,6 +199,11 @@ Actuator::Actuator(const ActuatorConfig& config, ForceLoop loop)
   fluidDcGain_ = fluid_.dcGain();
   forceStepLimit_ = config.asBuilt.forceRateLimit * config.samplePeriod;
   fixtureCompliant_ = config.asBuilt.fixtureStiffnessPush > 0.0;
+  // The table holds v_rel = v_p + x_s'; a compliant fixture scales x_s' by a factor held per
+  // period (up to about 20 on a soft side), which it cannot: such an actuator integrates with RK4.
+  if (config.integrator == ActuatorIntegrator::Exponential && !fixtureCompliant_) {
+    exponential_ = exponentialTable(config_, leadLag_, velocityPole_);
+  }
   reset();
 }
 
@@ -99,6 +257,115 @@ void Actuator::derivatives(const State& x, std::size_t offset, State& dxdt) cons
   } else {
     di[4] = 0.0;
     di[5] = 0.0;
+  }
+}
+
+void Actuator::remainder(const double* x, double slope, double damping, double* g) const {
+  const double relativeVelocity = heldPistonVelocity_ + heldVelocityFactor_ * x[1];
+  g[0] = (heldForce_ - damping + slope * x[2]) * inverseMass_;
+  // (factor - 1) x_s' is exactly 0 with a rigid fixture: the filter's input is then v_p alone.
+  g[1] = velocityPole_ * (heldPistonVelocity_ + (heldVelocityFactor_ - 1.0) * x[1]);
+  g[2] = dahlFrictionRate(x[3], relativeVelocity, config_.friction.sigma, config_.friction.coulomb);
+  g[3] = heldCommand_;
+}
+
+template <std::size_t Count>
+void Actuator::exponentialSteps(const std::array<Actuator*, Count>& actuators) {
+  // L's structure keeps the work small: rows 0-3 (x_s, x_s', v_f, F_f) do not depend on the
+  // lead-lag states (columns 4, 5), and the remainder g reads only x_s', v_f and F_f; so the
+  // stages need rows 0-3 (a) or 1-3 (b, c) and only the final update touches rows 4, 5. The
+  // remainder's last entry (F_des, into the lead-lag) reaches rows 4 and 5 only.
+  const int substeps = actuators[0]->config_.substeps;
+  std::array<double, 2 * Count> leadLagStates{};
+  for (std::size_t i = 0; i < Count; ++i) {
+    leadLagStates[2 * i] = actuators[i]->x_[4];
+    leadLagStates[2 * i + 1] = actuators[i]->x_[5];
+  }
+  for (int step = 0; step < substeps; ++step) {
+    std::array<const ExponentialCoefficients*, Count> k{};
+    std::array<double, Count> slope{};
+    double x[Count][6], gx[Count][4], a[Count][4], ga[Count][4], b[Count][4], gb[Count][4];
+    double c[Count][4], gc[Count][4], half[Count][4];
+    for (std::size_t i = 0; i < Count; ++i) {
+      Actuator& act = *actuators[i];
+      std::copy(act.x_.begin(), act.x_.end(), x[i]);
+      // The grid slope at or below the damping's slope at the step's start.
+      double localSlope = 0.0;
+      const double damping = act.heldCurve_.force(x[i][2], &localSlope);
+      const ExponentialTable& table = *act.exponential_;
+      const std::size_t j = slopeIndex(localSlope / table.lowestSlope);
+      k[i] = &table.at[j];
+      slope[i] = table.slopes[j];
+      act.remainder(x[i], slope[i], damping, gx[i]);
+    }
+    // a = E_2 x + Q g(x), rows 0-3 (E_2 x kept for b).
+    for (std::size_t i = 0; i < Count; ++i) {
+      const double* e2 = k[i]->eHalf.data();
+      const double* q = k[i]->q.data();
+      for (std::size_t r = 0; r < 4; ++r) {
+        const double* row = e2 + 6 * r;
+        half[i][r] = (row[0] * x[i][0] + row[1] * x[i][1]) + (row[2] * x[i][2] + row[3] * x[i][3]);
+        const double* qr = q + 4 * r;
+        a[i][r] = half[i][r] + ((qr[0] * gx[i][0] + qr[1] * gx[i][1]) + qr[2] * gx[i][2]);
+      }
+      actuators[i]->remainder(a[i], slope[i], actuators[i]->heldCurve_.force(a[i][2]), ga[i]);
+    }
+    // b = E_2 x + Q g(a), rows 1-3.
+    for (std::size_t i = 0; i < Count; ++i) {
+      const double* q = k[i]->q.data();
+      b[i][0] = 0.0;
+      for (std::size_t r = 1; r < 4; ++r) {
+        const double* qr = q + 4 * r;
+        b[i][r] = half[i][r] + ((qr[0] * ga[i][0] + qr[1] * ga[i][1]) + qr[2] * ga[i][2]);
+      }
+      actuators[i]->remainder(b[i], slope[i], actuators[i]->heldCurve_.force(b[i][2]), gb[i]);
+    }
+    // c = E_2 a + Q (2 g(b) - g(x)), rows 1-3.
+    for (std::size_t i = 0; i < Count; ++i) {
+      const double* e2 = k[i]->eHalf.data();
+      const double* q = k[i]->q.data();
+      const double d0 = 2.0 * gb[i][0] - gx[i][0];
+      const double d1 = 2.0 * gb[i][1] - gx[i][1];
+      const double d2 = 2.0 * gb[i][2] - gx[i][2];
+      c[i][0] = 0.0;
+      for (std::size_t r = 1; r < 4; ++r) {
+        const double* row = e2 + 6 * r;
+        const double* qr = q + 4 * r;
+        c[i][r] = ((row[0] * a[i][0] + row[1] * a[i][1]) + (row[2] * a[i][2] + row[3] * a[i][3])) +
+                  ((qr[0] * d0 + qr[1] * d1) + qr[2] * d2);
+      }
+      actuators[i]->remainder(c[i], slope[i], actuators[i]->heldCurve_.force(c[i][2]), gc[i]);
+    }
+    // x+ = E x + W_1 g(x) + W_2 (g(a) + g(b)) + W_3 g(c), every row.
+    for (std::size_t i = 0; i < Count; ++i) {
+      const double* e = k[i]->e.data();
+      const double* w1 = k[i]->w1.data();
+      const double* w2 = k[i]->w2.data();
+      const double* w3 = k[i]->w3.data();
+      double sum[4];
+      for (std::size_t r = 0; r < 4; ++r) sum[r] = ga[i][r] + gb[i][r];
+      double* out = actuators[i]->x_.data();
+      for (std::size_t r = 0; r < 6; ++r) {
+        const double* row = e + 6 * r;
+        double linear =
+            (row[0] * x[i][0] + row[1] * x[i][1]) + (row[2] * x[i][2] + row[3] * x[i][3]);
+        if (r >= 4) linear += row[4] * x[i][4] + row[5] * x[i][5];
+        const std::size_t o = 4 * r;
+        double rest = ((w1[o] * gx[i][0] + w1[o + 1] * gx[i][1]) + w1[o + 2] * gx[i][2]) +
+                      ((w2[o] * sum[0] + w2[o + 1] * sum[1]) + w2[o + 2] * sum[2]) +
+                      ((w3[o] * gc[i][0] + w3[o + 1] * gc[i][1]) + w3[o + 2] * gc[i][2]);
+        if (r >= 4) rest += w1[o + 3] * gx[i][3] + w2[o + 3] * sum[3] + w3[o + 3] * gc[i][3];
+        out[r] = linear + rest;
+      }
+    }
+  }
+  // The lead-lag states move only in lead-lag mode (as with RK4); the table always has them,
+  // and they feed nothing else back within the step.
+  for (std::size_t i = 0; i < Count; ++i) {
+    if (actuators[i]->loop_ != ForceLoop::LeadLag) {
+      actuators[i]->x_[4] = leadLagStates[2 * i];
+      actuators[i]->x_[5] = leadLagStates[2 * i + 1];
+    }
   }
 }
 
@@ -207,12 +474,18 @@ void Actuator::endStep(const ActuatorInput& input, ActuatorOutput* out) {
 Status Actuator::step(const ActuatorInput& input, ActuatorOutput* out) {
   if (out == nullptr || !isFinite(input)) return Status::InvalidInput;
   const Status status = beginStep(input);
-  const double dt = config_.samplePeriod / config_.substeps;
+  if (exponential_ != nullptr) {
+    exponentialSteps<1>({this});
+    endStep(input, out);
+    return status;
+  }
+  const int substeps = rungeKuttaSubsteps(config_);
+  const double dt = config_.samplePeriod / substeps;
   double t = time();
   auto system = [this](const ActuatorContinuousState& x, ActuatorContinuousState& dxdt, double) {
     derivatives(x, 0, dxdt);
   };
-  for (int i = 0; i < config_.substeps; ++i) {
+  for (int i = 0; i < substeps; ++i) {
     stepper_.do_step(system, x_, t, dt);
     t += dt;
   }
@@ -225,25 +498,34 @@ std::array<Status, 2> Actuator::stepPair(Actuator& a, const ActuatorInput& input
                                          const ActuatorInput& inputB, ActuatorOutput* outB) {
   if (outA == nullptr || outB == nullptr || !isFinite(inputA) || !isFinite(inputB) ||
       a.config_.samplePeriod != b.config_.samplePeriod ||
-      a.config_.substeps != b.config_.substeps) {
+      a.config_.substeps != b.config_.substeps ||
+      rungeKuttaSubsteps(a.config_) != rungeKuttaSubsteps(b.config_) ||
+      (a.exponential_ == nullptr) != (b.exponential_ == nullptr)) {
     const Status statusA = a.step(inputA, outA);
     return {statusA, b.step(inputB, outB)};
   }
   const std::array<Status, 2> status{a.beginStep(inputA), b.beginStep(inputB)};
+  if (a.exponential_ != nullptr) {
+    exponentialSteps<2>({&a, &b});
+    a.endStep(inputA, outA);
+    b.endStep(inputB, outB);
+    return status;
+  }
   // The same runge_kutta4 as step() on the two states side by side: odeint's algebra works entry
   // by entry, so each half sees exactly the operations of its own 6-entry integration.
   using PairState = std::array<double, 12>;
   PairState x{};
   std::copy(a.x_.begin(), a.x_.end(), x.begin());
   std::copy(b.x_.begin(), b.x_.end(), x.begin() + 6);
-  const double dt = a.config_.samplePeriod / a.config_.substeps;
+  const int substeps = rungeKuttaSubsteps(a.config_);
+  const double dt = a.config_.samplePeriod / substeps;
   double t = a.time();
   auto system = [&a, &b](const PairState& state, PairState& dxdt, double) {
     a.derivatives(state, 0, dxdt);
     b.derivatives(state, 6, dxdt);
   };
   boost::numeric::odeint::runge_kutta4<PairState> stepper;
-  for (int i = 0; i < a.config_.substeps; ++i) {
+  for (int i = 0; i < substeps; ++i) {
     stepper.do_step(system, x, t, dt);
     t += dt;
   }

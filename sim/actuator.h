@@ -3,9 +3,11 @@
 /// One ASI jet-pipe hydraulic actuator with its force loop: every block of thesis Fig. 2.4.
 /// Discrete blocks (valve G(z), fluid D(z)) run at the plant sample period (5 kHz) with
 /// zero-order holds; the continuous parts (load-cell mechanics, band-limited velocity, Dahl
-/// friction, analog lead-lag) are integrated by Boost.Odeint's fixed-step runge_kutta4 over each
-/// sample period. The piston is either locked (pistonVelocity = 0) or driven by a load (the joint)
-/// that imposes the piston velocity each step and receives the actuator's force on it.
+/// friction, analog lead-lag) are integrated over each sample period by Boost.Odeint's fixed-step
+/// runge_kutta4 or by an exponential integrator (ETDRK4 with the linear part exact), as
+/// ActuatorConfig::integrator says (docs/model.md 1.1). The piston is either locked (pistonVelocity
+/// = 0) or driven by a load (the joint) that imposes the piston velocity each step and receives the
+/// actuator's force on it.
 ///
 /// Sign conventions (docs/model.md): positive force pushes (extends the actuator); the load-cell
 /// deflection x_s > 0 under push; piston velocity v_p > 0 extends; the velocity of the piston
@@ -16,6 +18,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
 
@@ -73,6 +76,11 @@ struct ActuatorOutput {
 /// Running state of the continuous part: x_s, x_s', filtered v_rel, F_f, lead-lag (x1, x2).
 using ActuatorContinuousState = std::array<double, 6>;
 
+/// Coefficients of the exponential integrator (ActuatorIntegrator::Exponential) for one step
+/// length, on a grid of damping slopes (defined in actuator.cpp; shared by the actuators whose
+/// linear part is the same).
+struct ExponentialTable;
+
 class Actuator {
  public:
   /// @throws std::invalid_argument if `config` fails ActuatorConfig::isValid (message names the
@@ -92,9 +100,10 @@ class Actuator {
 
   /// Advances `a` and `b` one sample period each with the same results, bit for bit, as
   /// a.step(inputA, outA) followed by b.step(inputB, outB), but with their continuous parts
-  /// integrated in one RK4 on the joined 12-entry state, so that the two independent derivative
-  /// evaluations of every stage overlap in the CPU (the joint's hot path). Actuators with different
-  /// sample periods or substeps are simply stepped one after the other.
+  /// integrated together stage by stage (one RK4 on the joined 12-entry state, or the exponential
+  /// integrator's stages side by side), so that the two independent evaluations of every stage
+  /// overlap in the CPU (the joint's hot path). Actuators with different sample periods,
+  /// substeps or integrators are simply stepped one after the other.
   /// @return the two statuses as step() gives them (an InvalidInput one leaves that actuator and
   /// its
   ///   output untouched; the other still advances).
@@ -135,6 +144,13 @@ class Actuator {
   template <class State>
   void derivatives(const State& x, std::size_t offset, State& dxdt) const;
   void endStep(const ActuatorInput& input, ActuatorOutput* out);
+  // The exponential integrator's remainder g = f - L_j x in its rows 1, 2, 3, 5 (rows 0 and 4
+  // are zero) at state x, with L_j's damping slope `slope` (N s/m) and F_d(x) = `damping` (N).
+  void remainder(const double* x, double slope, double damping, double* g) const;
+  // `substeps` exponential steps of the continuous parts of `count` (1 or 2) actuators whose
+  // beginStep() has run, stage by stage together (the CPU overlaps them).
+  template <std::size_t Count>
+  static void exponentialSteps(const std::array<Actuator*, Count>& actuators);
   static bool isFinite(const ActuatorInput& input);
   // The valve opening F~ sees (m): x_v itself, or with the low-frequency null gain when on.
   double seenOpening(double xv);
@@ -175,6 +191,7 @@ class Actuator {
   double supplyPressure_ = 0.0;  // Pa
   StandardNormal noise_;         // defined sequence: a seed is the same run with every library
   boost::numeric::odeint::runge_kutta4<ActuatorContinuousState> stepper_;
+  std::shared_ptr<const ExponentialTable> exponential_;  // null with the RK4 integrator
 
   // Inputs held over the current period (read by derivatives()).
   double heldForce_ = 0.0;

@@ -305,6 +305,16 @@ ActuatorConfig parseActuatorConfig(const toml::table& root, const std::string& p
   const TableReader top(root, "actuator", path);
   c.samplePeriod = top.number("samplePeriod");
   c.substeps = static_cast<int>(top.integer("substeps", 1, 64));
+  if (top.has("integrator")) {
+    const toml::node& node = *root.at_path("actuator.integrator").node();
+    const auto name = node.value_exact<std::string>();
+    if (!name || (*name != "rk4" && *name != "exponential")) {
+      throw std::invalid_argument("rig file " + path + ": key 'actuator.integrator' = " +
+                                  describeTomlValue(node) + ": must be \"rk4\" or \"exponential\"");
+    }
+    c.integrator =
+        *name == "rk4" ? ActuatorIntegrator::RungeKutta4 : ActuatorIntegrator::Exponential;
+  }
   c.supplyPressure = top.number("supplyPressure");
 
   const TableReader ctl(root, "actuator.controller", path);

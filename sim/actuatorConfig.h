@@ -164,11 +164,21 @@ double fixtureCompliance(const AsBuiltEffectsConfig& effects, double force);
 /// Largest extra force-loop delay, in plant periods.
 inline constexpr int kMaxLoopDelaySteps = 32;
 
+/// How the continuous part (docs/model.md 1.1) is integrated over each sample period.
+enum class ActuatorIntegrator : std::uint8_t {
+  RungeKutta4,  ///< Boost.Odeint runge_kutta4, `substeps` fixed steps (rig file: "rk4")
+  /// Exponential (ETDRK4, Cox-Matthews) on the load cell, band-limited velocity and lead-lag with
+  /// the damping linearised on a slope grid, exactly; the rest explicitly ("exponential")
+  Exponential,
+};
+
 /// Complete configuration of one actuator. Defaults are the published values; the chosen values
 /// (hysteresis loop, damping knots, trim) come from rig.toml.
 struct ActuatorConfig {
-  double samplePeriod = 2.0e-4;    ///< s, plant rate of the discrete blocks (5 kHz), > 0
-  int substeps = 4;                ///< RK4 steps per sample period (1..64)
+  double samplePeriod = 2.0e-4;  ///< s, plant rate of the discrete blocks (5 kHz), > 0
+  int substeps = 4;              ///< integrator steps per sample period (1..64)
+  /// rig file key `integrator` ("rk4" when absent)
+  ActuatorIntegrator integrator = ActuatorIntegrator::RungeKutta4;
   double supplyPressure = 3.45e6;  ///< Pa, > 0; hydraulic and damping forces scale with it
   ControllerConfig controller;
   HysteresisConfig hysteresis;

@@ -76,6 +76,17 @@ struct DampingCurve {
     const double sign = velocity > 0.0 ? 1.0 : (velocity < 0.0 ? -1.0 : 0.0);
     return shaped * sign + linear * velocity;
   }
+  /// F_d at velocity v (m/s), the same number as force(v), and in `slope` its derivative
+  /// dF_d/dv = A s (1 - tanh^2(s (|v| + d))) + c (N s/m, > 0; at v = 0 the limit from either
+  /// side). @note real-time safe.
+  double force(double velocity, double* slope) const {
+    const double magnitude = std::abs(velocity);
+    const double shape = tanhByExp(sharpness * (magnitude + offset));
+    *slope = amplitude * sharpness * (1.0 - shape * shape) + linear;
+    const double shaped = amplitude * (shape - base);
+    const double sign = velocity > 0.0 ? 1.0 : (velocity < 0.0 ? -1.0 : 0.0);
+    return shaped * sign + linear * velocity;
+  }
 };
 
 class HydraulicDamping {

@@ -203,46 +203,52 @@ void expectSameBits(const ActuatorOutput& a, const ActuatorOutput& b, int k) {
 TEST(Actuator, StepPairGivesTheBitsOfTwoSingleSteps) {
   // Two differently seeded noisy actuators with moving pistons, a varying supply and commands
   // that saturate the valve now and then: stepping them as a pair changes no bit of any output or
-  // state against stepping each alone.
-  ActuatorConfig c1 = rig();
-  c1.sensors.forceNoise = 0.5;
-  c1.sensors.lvdtNoise = 1e-5;
-  ActuatorConfig c2 = c1;
-  c2.sensors.seed = 7;
-  for (const ForceLoop loop : {ForceLoop::OpenLoop, ForceLoop::Proportional, ForceLoop::LeadLag}) {
-    Actuator single1(c1, loop);
-    Actuator single2(c2, loop);
-    Actuator pair1(c1, loop);
-    Actuator pair2(c2, loop);
-    for (int k = 0; k < 2000; ++k) {
-      const double t = 2e-4 * k;
-      ActuatorInput in1;
-      ActuatorInput in2;
-      in1.forceCommand = 400.0 * std::sin(40.0 * t) + (k % 400 < 20 ? 900.0 : 0.0);
-      in2.forceCommand = -300.0 * std::cos(25.0 * t);
-      in1.currentCommand = 0.4 * std::sin(30.0 * t);
-      in2.currentCommand = -0.2 + 0.001 * (k % 50);
-      in1.pistonVelocity = 0.02 * std::sin(9.0 * t);
-      in2.pistonVelocity = -0.015 * std::sin(7.0 * t);
-      const double supply = (1.0 - 2e-4 * (k % 500)) * c1.supplyPressure;
-      for (Actuator* a : {&single2, &pair2}) ASSERT_EQ(a->setSupplyPressure(supply), Status::Ok);
-      ActuatorOutput s1;
-      ActuatorOutput s2;
-      ActuatorOutput p1;
-      ActuatorOutput p2;
-      const Status status1 = single1.step(in1, &s1);
-      const Status status2 = single2.step(in2, &s2);
-      const std::array<Status, 2> paired = Actuator::stepPair(pair1, in1, &p1, pair2, in2, &p2);
-      ASSERT_EQ(paired[0], status1);
-      ASSERT_EQ(paired[1], status2);
-      expectSameBits(s1, p1, k);
-      expectSameBits(s2, p2, k);
-      ASSERT_EQ(std::memcmp(&single1.continuousState(), &pair1.continuousState(),
-                            sizeof(ActuatorContinuousState)),
-                0);
-      ASSERT_EQ(std::memcmp(&single2.continuousState(), &pair2.continuousState(),
-                            sizeof(ActuatorContinuousState)),
-                0);
+  // state against stepping each alone, with either integrator.
+  for (const ActuatorIntegrator integrator :
+       {ActuatorIntegrator::Exponential, ActuatorIntegrator::RungeKutta4}) {
+    ActuatorConfig c1 = rig();
+    c1.integrator = integrator;
+    c1.substeps = integrator == ActuatorIntegrator::RungeKutta4 ? 2 : 1;
+    c1.sensors.forceNoise = 0.5;
+    c1.sensors.lvdtNoise = 1e-5;
+    ActuatorConfig c2 = c1;
+    c2.sensors.seed = 7;
+    for (const ForceLoop loop :
+         {ForceLoop::OpenLoop, ForceLoop::Proportional, ForceLoop::LeadLag}) {
+      Actuator single1(c1, loop);
+      Actuator single2(c2, loop);
+      Actuator pair1(c1, loop);
+      Actuator pair2(c2, loop);
+      for (int k = 0; k < 2000; ++k) {
+        const double t = 2e-4 * k;
+        ActuatorInput in1;
+        ActuatorInput in2;
+        in1.forceCommand = 400.0 * std::sin(40.0 * t) + (k % 400 < 20 ? 900.0 : 0.0);
+        in2.forceCommand = -300.0 * std::cos(25.0 * t);
+        in1.currentCommand = 0.4 * std::sin(30.0 * t);
+        in2.currentCommand = -0.2 + 0.001 * (k % 50);
+        in1.pistonVelocity = 0.02 * std::sin(9.0 * t);
+        in2.pistonVelocity = -0.015 * std::sin(7.0 * t);
+        const double supply = (1.0 - 2e-4 * (k % 500)) * c1.supplyPressure;
+        for (Actuator* a : {&single2, &pair2}) ASSERT_EQ(a->setSupplyPressure(supply), Status::Ok);
+        ActuatorOutput s1;
+        ActuatorOutput s2;
+        ActuatorOutput p1;
+        ActuatorOutput p2;
+        const Status status1 = single1.step(in1, &s1);
+        const Status status2 = single2.step(in2, &s2);
+        const std::array<Status, 2> paired = Actuator::stepPair(pair1, in1, &p1, pair2, in2, &p2);
+        ASSERT_EQ(paired[0], status1);
+        ASSERT_EQ(paired[1], status2);
+        expectSameBits(s1, p1, k);
+        expectSameBits(s2, p2, k);
+        ASSERT_EQ(std::memcmp(&single1.continuousState(), &pair1.continuousState(),
+                              sizeof(ActuatorContinuousState)),
+                  0);
+        ASSERT_EQ(std::memcmp(&single2.continuousState(), &pair2.continuousState(),
+                              sizeof(ActuatorContinuousState)),
+                  0);
+      }
     }
   }
 }

@@ -37,6 +37,7 @@ TEST(IntegrationStep, LeadLagForceStepMatchesTheFineStepReferenceWithinOneForceC
   const ActuatorConfig shipped = loadActuatorConfig(defaultRigFile());
   ActuatorConfig fine = shipped;
   fine.substeps = kReferenceSubsteps;
+  fine.integrator = ActuatorIntegrator::RungeKutta4;
   for (const ForceLoop loop : {ForceLoop::Proportional, ForceLoop::LeadLag}) {
     for (const double step : {20.0, 200.0}) {
       const StepMetrics a = forceStep(shipped, loop, step, 0.3);
@@ -52,6 +53,7 @@ TEST(IntegrationStep, LeadLagSineResponseMatchesTheFineStepReferenceWithinOneFor
   const ActuatorConfig shipped = loadActuatorConfig(defaultRigFile());
   ActuatorConfig fine = shipped;
   fine.substeps = kReferenceSubsteps;
+  fine.integrator = ActuatorIntegrator::RungeKutta4;
   for (const double frequencyHz : {5.0, 50.0, 150.0}) {
     auto sine = [frequencyHz](double t) {
       return 200.0 * std::sin(6.283185307179586 * frequencyHz * t);
@@ -78,6 +80,7 @@ TEST(IntegrationStep, ClosedLoopJointRunMatchesTheFineStepReferenceWithinOneSens
   smooth.sensors.lvdtNoise = 0.0;
   JointSimulatorConfig fine = smooth;
   fine.actuator.substeps = kReferenceSubsteps;
+  fine.actuator.integrator = ActuatorIntegrator::RungeKutta4;
   const JointControlLawConfig law = standardControlLaw(shipped, ControllerKind::Pd);
   const LinearParabolicBlend trajectory = standardTrajectory();
   auto runOnce = [&](const JointSimulatorConfig& c, std::vector<double>* angle,

@@ -51,6 +51,8 @@ TEST(RigFileBadInput, EveryFileOfTheBadCorpusIsRefusedNamingFileKeyValueAndRule)
       {"schemaNumber.toml", "key 'schema' = 1 (integer)", "must be \"rigbench-rig/1\""},
       {"foreignToml.toml", "key 'schema' is missing", "a rig parameter file"},
       {"deeplyNestedArray.toml", "rig file", "line 2"},
+      {"integratorUnknown.toml", "key 'actuator.integrator' = 'euler' (string)",
+       "must be \"rk4\" or \"exponential\""},
   };
   std::size_t files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(kBad)) {
