@@ -71,17 +71,18 @@ using Matrix6 = Eigen::Matrix<double, 6, 6>;
 
 std::array<double, 36> rowMajor(const Matrix6& m) {
   std::array<double, 36> out{};
-  for (int r = 0; r < 6; ++r) {
-    for (int c = 0; c < 6; ++c) out[static_cast<std::size_t>(6 * r + c)] = m(r, c);
+  for (Eigen::Index r = 0; r < 6; ++r) {
+    for (Eigen::Index c = 0; c < 6; ++c) out[static_cast<std::size_t>(6 * r + c)] = m(r, c);
   }
   return out;
 }
 
 std::array<double, 24> remainderColumns(const Matrix6& m) {
-  constexpr int kColumns[4] = {1, 2, 3, 5};
+  constexpr Eigen::Index kColumns[4] = {1, 2, 3, 5};
   std::array<double, 24> out{};
-  for (int r = 0; r < 6; ++r) {
-    for (int c = 0; c < 4; ++c) out[static_cast<std::size_t>(4 * r + c)] = m(r, kColumns[c]);
+  for (Eigen::Index r = 0; r < 6; ++r) {
+    for (Eigen::Index c = 0; c < 4; ++c)
+      out[static_cast<std::size_t>(4 * r + c)] = m(r, kColumns[c]);
   }
   return out;
 }
@@ -91,7 +92,7 @@ std::array<double, 24> remainderColumns(const Matrix6& m) {
 std::array<Matrix6, 4> phiFunctions(const Matrix6& m) {
   Eigen::Matrix<double, 24, 24> big = Eigen::Matrix<double, 24, 24>::Zero();
   big.block<6, 6>(0, 0) = m;
-  for (int k = 0; k < 3; ++k) big.block<6, 6>(6 * k, 6 * (k + 1)).setIdentity();
+  for (Eigen::Index k = 0; k < 3; ++k) big.block<6, 6>(6 * k, 6 * (k + 1)).setIdentity();
   const Eigen::Matrix<double, 24, 24> exp = big.exp();
   return {exp.block<6, 6>(0, 0), exp.block<6, 6>(0, 6), exp.block<6, 6>(0, 12),
           exp.block<6, 6>(0, 18)};
