@@ -415,7 +415,7 @@ TEST(BlindSuiteGenerator, ReadsTheRigFileOnceAndRefusesABadOneWithTheLoadersMess
   options.detectability = false;
   options.only = {parseBlindScenarioRequest("none")};
   const std::vector<std::string> bad = {
-      variant("\nsubsteps = 1 ", "\nsubsteps = 2.5 ", "substeps.toml"),
+      variant("\nsubsteps = 2 ", "\nsubsteps = 2.5 ", "substeps.toml"),
       variant("\nmax_push_force = 900.0", "\nmax_push_force = \"900\"", "limits.toml")};
   const std::vector<std::string> expected = {"substeps", "max_push_force"};
   for (std::size_t i = 0; i < bad.size(); ++i) {

@@ -31,7 +31,7 @@ std::string slurp(const fs::path& p) {
 
 TEST(NominalParameterFile, ABadFileIsRefusedWithTheSimulatorLoadersMessage) {
   std::string text = slurp(sim::defaultRigFile());
-  const std::string from = "\nsubsteps = 1 ";
+  const std::string from = "\nsubsteps = 2 ";
   const auto at = text.find(from);
   ASSERT_NE(at, std::string::npos);
   text.replace(at, from.size(), "\nsubsteps = 2.5 ");

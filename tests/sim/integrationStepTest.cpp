@@ -1,4 +1,5 @@
-// The shipped integration step (rig.toml [actuator] substeps) against a fine-step reference of 16
+// The shipped integration step (rig.toml [actuator] integrator and substeps) and the opt-in
+// exponential integrator with one step per period, each against a fine-step reference of 16
 // RK4 substeps per 5 kHz plant period. The tolerance is the sensors' quantisation: a coarser step
 // is acceptable when no response differs from the reference by more than one count of the
 // 12-bit force A/D (0.37 N) or of the LVDT (1.78e-5 m, i.e. 1.78e-5 / J rad of arm angle).
@@ -28,6 +29,14 @@ double largestDifference(const std::vector<double>& a, const std::vector<double>
   return worst;
 }
 
+// The schemes under test: the shipped one, and ETDRK4 with one step per period (opt-in).
+std::vector<ActuatorConfig> schemesOf(const ActuatorConfig& shipped) {
+  ActuatorConfig exponential = shipped;
+  exponential.integrator = ActuatorIntegrator::Exponential;
+  exponential.substeps = 1;
+  return {shipped, exponential};
+}
+
 TEST(IntegrationStep, ShippedSubstepsAreCoarserThanTheReference) {
   const ActuatorConfig shipped = loadActuatorConfig(defaultRigFile());
   EXPECT_LT(shipped.substeps, kReferenceSubsteps);
@@ -38,13 +47,17 @@ TEST(IntegrationStep, LeadLagForceStepMatchesTheFineStepReferenceWithinOneForceC
   ActuatorConfig fine = shipped;
   fine.substeps = kReferenceSubsteps;
   fine.integrator = ActuatorIntegrator::RungeKutta4;
-  for (const ForceLoop loop : {ForceLoop::Proportional, ForceLoop::LeadLag}) {
-    for (const double step : {20.0, 200.0}) {
-      const StepMetrics a = forceStep(shipped, loop, step, 0.3);
-      const StepMetrics b = forceStep(fine, loop, step, 0.3);
-      ASSERT_EQ(a.record.force.size(), b.record.force.size());
-      EXPECT_LT(largestDifference(a.record.force, b.record.force), shipped.sensors.forceResolution)
-          << step << " N step, loop " << static_cast<int>(loop);
+  for (const ActuatorConfig& scheme : schemesOf(shipped)) {
+    for (const ForceLoop loop : {ForceLoop::Proportional, ForceLoop::LeadLag}) {
+      for (const double step : {20.0, 200.0}) {
+        const StepMetrics a = forceStep(scheme, loop, step, 0.3);
+        const StepMetrics b = forceStep(fine, loop, step, 0.3);
+        ASSERT_EQ(a.record.force.size(), b.record.force.size());
+        EXPECT_LT(largestDifference(a.record.force, b.record.force),
+                  shipped.sensors.forceResolution)
+            << step << " N step, loop " << static_cast<int>(loop) << ", integrator "
+            << static_cast<int>(scheme.integrator);
+      }
     }
   }
 }
@@ -54,14 +67,16 @@ TEST(IntegrationStep, LeadLagSineResponseMatchesTheFineStepReferenceWithinOneFor
   ActuatorConfig fine = shipped;
   fine.substeps = kReferenceSubsteps;
   fine.integrator = ActuatorIntegrator::RungeKutta4;
-  for (const double frequencyHz : {5.0, 50.0, 150.0}) {
-    auto sine = [frequencyHz](double t) {
-      return 200.0 * std::sin(6.283185307179586 * frequencyHz * t);
-    };
-    const Record a = simulate(shipped, ForceLoop::LeadLag, sine, 0.2);
-    const Record b = simulate(fine, ForceLoop::LeadLag, sine, 0.2);
-    EXPECT_LT(largestDifference(a.force, b.force), shipped.sensors.forceResolution)
-        << frequencyHz << " Hz";
+  for (const ActuatorConfig& scheme : schemesOf(shipped)) {
+    for (const double frequencyHz : {5.0, 50.0, 150.0}) {
+      auto sine = [frequencyHz](double t) {
+        return 200.0 * std::sin(6.283185307179586 * frequencyHz * t);
+      };
+      const Record a = simulate(scheme, ForceLoop::LeadLag, sine, 0.2);
+      const Record b = simulate(fine, ForceLoop::LeadLag, sine, 0.2);
+      EXPECT_LT(largestDifference(a.force, b.force), shipped.sensors.forceResolution)
+          << frequencyHz << " Hz, integrator " << static_cast<int>(scheme.integrator);
+    }
   }
 }
 
@@ -98,9 +113,13 @@ TEST(IntegrationStep, ClosedLoopJointRunMatchesTheFineStepReferenceWithinOneSens
       force->push_back(sim.signals().sensedForce[1]);
     }
   };
-  std::vector<double> angleA, forceA, angleB, forceB;
+  std::vector<double> angleA, forceA, angleB, forceB, angleC, forceC;
   runOnce(smooth, &angleA, &forceA);
   runOnce(fine, &angleB, &forceB);
+  JointSimulatorConfig exponential = smooth;
+  exponential.actuator.integrator = ActuatorIntegrator::Exponential;
+  exponential.actuator.substeps = 1;
+  runOnce(exponential, &angleC, &forceC);
   double largestJacobian = 0.0;
   for (const double g : angleB) {
     const Eigen::Vector2d j = jacobian(shipped.geometry, g);
@@ -109,6 +128,9 @@ TEST(IntegrationStep, ClosedLoopJointRunMatchesTheFineStepReferenceWithinOneSens
   const double angleCount = shipped.actuator.sensors.lvdtResolution / largestJacobian;
   EXPECT_LT(largestDifference(angleA, angleB), angleCount);
   EXPECT_LT(largestDifference(forceA, forceB), shipped.actuator.sensors.forceResolution);
+  EXPECT_LT(largestDifference(angleC, angleB), angleCount) << "exponential, one step";
+  EXPECT_LT(largestDifference(forceC, forceB), shipped.actuator.sensors.forceResolution)
+      << "exponential, one step";
 }
 
 }  // namespace
