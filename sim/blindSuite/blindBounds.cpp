@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <fstream>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include <toml++/toml.h>
 
@@ -119,7 +121,9 @@ BlindBounds BlindBounds::fromCatalogueFile(const std::string& path) {
             if (k.compare(bracket, 3, "[0]") != 0) continue;
             k = k.substr(0, bracket);
           }
-          b.held_.emplace_back(effect + "." + k, *v);
+          std::string name = effect;
+          name.append(".").append(k);
+          b.held_.emplace_back(std::move(name), *v);
         }
       }
     }
@@ -136,9 +140,11 @@ BlindBounds BlindBounds::fromCatalogueFile(const std::string& path) {
       if (!rangeOf(node, &lo, &hi)) continue;
       std::string k(key.str());
       if (!(lo <= hi)) {
-        throw std::invalid_argument(path + ": " + effect + "." + k + ": lower bound " +
-                                    std::to_string(lo) + " is above the upper bound " +
-                                    std::to_string(hi));
+        std::string message = path;
+        message.append(": ").append(effect).append(".").append(k).append(": lower bound ");
+        message.append(std::to_string(lo)).append(" is above the upper bound ");
+        message.append(std::to_string(hi));
+        throw std::invalid_argument(message);
       }
       // "key[i]": one range for the whole array, the union of its elements'.
       if (const auto bracket = k.find('['); bracket != std::string::npos) k = k.substr(0, bracket);

@@ -198,17 +198,46 @@ double BlindRate::value() const {
   return total == 0 ? kNaN : static_cast<double>(hits) / static_cast<double>(total);
 }
 
-bool BlindSuiteScore::top1Met() const {
-  return top1MediumLarge.total > 0 && top1MediumLarge.value() >= targets.top1;
+const char* toString(TargetStatus status) {
+  switch (status) {
+    case TargetStatus::Met:
+      return "met";
+    case TargetStatus::NotMet:
+      return "NOT met";
+    case TargetStatus::NotApplicable:
+      break;
+  }
+  return "n/a";
 }
-bool BlindSuiteScore::falseAttributionMet() const {
-  return falseAttribution.total > 0 && falseAttribution.value() <= targets.falseAttribution;
+
+namespace {
+TargetStatus statusOf(bool applicable, bool met) {
+  if (!applicable) return TargetStatus::NotApplicable;
+  return met ? TargetStatus::Met : TargetStatus::NotMet;
 }
-bool BlindSuiteScore::unexplainedMet() const {
-  return unexplained.total > 0 && unexplained.value() >= targets.unexplained;
+}  // namespace
+
+TargetStatus BlindSuiteScore::top1Status() const {
+  return statusOf(top1MediumLarge.total > 0, top1MediumLarge.value() >= targets.top1);
 }
-bool BlindSuiteScore::shrinkMet() const {
-  return medianShrink.has_value() && *medianShrink >= targets.shrink;
+TargetStatus BlindSuiteScore::falseAttributionStatus() const {
+  return statusOf(falseAttribution.total > 0, falseAttribution.value() <= targets.falseAttribution);
+}
+TargetStatus BlindSuiteScore::unexplainedStatus() const {
+  return statusOf(unexplained.total > 0, unexplained.value() >= targets.unexplained);
+}
+TargetStatus BlindSuiteScore::shrinkStatus() const {
+  return statusOf(medianShrink.has_value(), medianShrink.value_or(0.0) >= targets.shrink);
+}
+bool BlindSuiteScore::allMet() const {
+  const TargetStatus all[] = {top1Status(), falseAttributionStatus(), unexplainedStatus(),
+                              shrinkStatus()};
+  bool any = false;
+  for (TargetStatus s : all) {
+    if (s == TargetStatus::NotMet) return false;
+    any = any || s == TargetStatus::Met;
+  }
+  return any;
 }
 
 BlindSuiteScore aggregateBlindScores(std::vector<BlindScenarioScore> scenarios,
@@ -285,7 +314,6 @@ std::string optionalNumber(const std::optional<double>& x, int digits, const cha
   std::snprintf(buffer, sizeof buffer, "%.*f%s", digits, *x, unit);
   return buffer;
 }
-const char* mark(bool met) { return met ? "met" : "NOT met"; }
 }  // namespace
 
 std::string formatBlindSuiteScore(const BlindSuiteScore& r) {
@@ -313,18 +341,18 @@ std::string formatBlindSuiteScore(const BlindSuiteScore& r) {
   o << "\n";
   o << "diagnosed: " << r.diagnosed << " of " << r.scenarios.size() << " scenarios\n";
   o << "top-1 attribution, medium/large effects: " << percent(r.top1MediumLarge)
-    << "  target >= " << 100.0 * r.targets.top1 << " %: " << mark(r.top1Met()) << "\n";
+    << "  target >= " << 100.0 * r.targets.top1 << " %: " << toString(r.top1Status()) << "\n";
   o << "top-1 attribution, small effects:        " << percent(r.top1Small) << "  (no target)\n";
   o << "false attribution, no-effect scenarios:  " << percent(r.falseAttribution)
     << "  target <= " << 100.0 * r.targets.falseAttribution
-    << " %: " << mark(r.falseAttributionMet()) << "\n";
+    << " %: " << toString(r.falseAttributionStatus()) << "\n";
   o << "none/nominal on no-effect scenarios:     " << percent(r.noEffectCorrect) << "\n";
   o << "unexplained, out-of-catalogue effects:   " << percent(r.unexplained)
-    << "  target >= " << 100.0 * r.targets.unexplained << " %: " << mark(r.unexplainedMet())
+    << "  target >= " << 100.0 * r.targets.unexplained << " %: " << toString(r.unexplainedStatus())
     << "\n";
   o << "median held-out NRMSE shrink, localised channels (medium/large, " << r.shrinkCount
     << " scenarios): " << optionalPercent(r.medianShrink)
-    << "  target >= " << 100.0 * r.targets.shrink << " %: " << mark(r.shrinkMet()) << "\n";
+    << "  target >= " << 100.0 * r.targets.shrink << " %: " << toString(r.shrinkStatus()) << "\n";
   o << "median held-out NRMSE shrink, localised channels, every magnitude: "
     << optionalPercent(r.medianShrinkAllEffects) << "\n";
   o << "median held-out NRMSE shrink, every channel (medium/large): "
@@ -346,6 +374,11 @@ json toJson(const BlindSuiteScore& r) {
                 {"value", x.total == 0 ? json(nullptr) : json(x.value())}};
   };
   auto opt = [](const std::optional<double>& x) { return x ? json(*x) : json(nullptr); };
+  // null: not applicable (no scenario in the subset), neither met nor missed.
+  auto met = [](TargetStatus status) {
+    return status == TargetStatus::NotApplicable ? json(nullptr)
+                                                 : json(status == TargetStatus::Met);
+  };
   json scenarios = json::array();
   for (const BlindScenarioScore& s : r.scenarios) {
     json errors = json::object();
@@ -386,10 +419,10 @@ json toJson(const BlindSuiteScore& r) {
           {"meanSeconds", opt(r.meanSeconds)},
           {"maxSeconds", opt(r.maxSeconds)},
           {"targetsMet",
-           {{"top1", r.top1Met()},
-            {"falseAttribution", r.falseAttributionMet()},
-            {"unexplained", r.unexplainedMet()},
-            {"shrink", r.shrinkMet()}}},
+           {{"top1", met(r.top1Status())},
+            {"falseAttribution", met(r.falseAttributionStatus())},
+            {"unexplained", met(r.unexplainedStatus())},
+            {"shrink", met(r.shrinkStatus())}}},
           {"scenarios", scenarios}};
 }
 

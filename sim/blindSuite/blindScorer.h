@@ -76,6 +76,14 @@ struct BlindTargets {
   double shrink = 0.50;            ///< median held-out NRMSE shrink, at least
 };
 
+/// A target's state on a suite: NotApplicable when the subset it is measured on is empty (no
+/// out-of-catalogue scenario for the `unexplained` rate, no medium/large effect for the shrink):
+/// a rate of 0 of 0 is neither met nor missed. Printed "n/a", null in scores.json.
+enum class TargetStatus { Met, NotMet, NotApplicable };
+
+/// "met", "NOT met" or "n/a".
+const char* toString(TargetStatus status);
+
 struct BlindSuiteScore {
   std::vector<BlindScenarioScore> scenarios;
   int diagnosed = 0;
@@ -96,13 +104,18 @@ struct BlindSuiteScore {
   std::optional<double> medianSeconds, meanSeconds, maxSeconds;
   BlindTargets targets;
 
-  bool top1Met() const;
-  bool falseAttributionMet() const;
-  bool unexplainedMet() const;
-  bool shrinkMet() const;
-  bool allMet() const {
-    return top1Met() && falseAttributionMet() && unexplainedMet() && shrinkMet();
-  }
+  TargetStatus top1Status() const;
+  TargetStatus falseAttributionStatus() const;
+  TargetStatus unexplainedStatus() const;
+  TargetStatus shrinkStatus() const;
+  /// The target is met (false when it is missed or not applicable).
+  bool top1Met() const { return top1Status() == TargetStatus::Met; }
+  bool falseAttributionMet() const { return falseAttributionStatus() == TargetStatus::Met; }
+  bool unexplainedMet() const { return unexplainedStatus() == TargetStatus::Met; }
+  bool shrinkMet() const { return shrinkStatus() == TargetStatus::Met; }
+  /// No target is missed and at least one applies (what --require-targets checks): a subset
+  /// without scenarios does not fail the suite.
+  bool allMet() const;
 };
 
 BlindSuiteScore aggregateBlindScores(std::vector<BlindScenarioScore> scenarios,

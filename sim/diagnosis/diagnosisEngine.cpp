@@ -108,6 +108,10 @@ struct RunData {
   std::vector<std::string> channels;
   std::vector<double> weights;
   std::vector<double> floors;
+  /// Per channel, the measured channel's white-noise variance (the floor's "own" part) and the
+  /// guard below which no floor goes: a model's own floor is made by the same rule.
+  std::vector<double> ownNoise2, floorGuard2;
+  std::size_t index = 0;  ///< among the engine's runs (the twin's noise seed)
   std::size_t skip = 0;
   std::size_t fitSamples = 0;
   double effectiveSamples = 1.0;  ///< of the whole run
@@ -150,8 +154,14 @@ double safeNoiseLevel(const std::vector<double>& x) {
   }
 }
 
-/// Residual energy of a run over its floors, over samples [skip, n).
-double runEnergy(const RunData& d, const ChannelMap& simulated, std::size_t n) {
+/// Residual energy of a run over its floors, over samples [skip, n). With `modelFloors` (a
+/// model's own floors, each >= the nominal one, modelFloorsOf()) each channel's term is the
+/// Gaussian log-likelihood form mean(r^2) / s_m^2 + ln(s_m^2 / s_0^2): a model that carries more
+/// noise round the loop than the nominal one (a soft mount: blind s005 of seed 2, fs1's replay
+/// spread 13 times the nominal one) is judged against the spread it predicts, and charged for
+/// it, so that claiming a larger spread than the residual shows does not pay.
+double runEnergy(const RunData& d, const ChannelMap& simulated, std::size_t n,
+                 const std::vector<double>* modelFloors = nullptr) {
   double total = 0.0, weights = 0.0;
   for (std::size_t c = 0; c < d.channels.size(); ++c) {
     const std::vector<double>& m = d.run->measured.at(d.channels[c]);
@@ -167,7 +177,11 @@ double runEnergy(const RunData& d, const ChannelMap& simulated, std::size_t n) {
       }
     }
     if (count == 0) continue;
-    const double e = sum / static_cast<double>(count) / (d.floors[c] * d.floors[c]);
+    double e = sum / static_cast<double>(count) / (d.floors[c] * d.floors[c]);
+    if (modelFloors != nullptr) {
+      const double ratio2 = std::pow((*modelFloors)[c] / d.floors[c], 2);
+      e = e / ratio2 + std::log(ratio2);
+    }
     total += d.weights[c] * e;
     weights += d.weights[c];
   }
@@ -175,6 +189,49 @@ double runEnergy(const RunData& d, const ChannelMap& simulated, std::size_t n) {
   if (!(weights > 0.0)) return 1e12;
   return total / weights;
 }
+
+/// A model's own floors on a run (the nominal floors' rule, docs/diagnosis.md section 2, on the
+/// model's replay `a` and its twin `b` with the nominal twin's noise seed), over samples
+/// [skip, n); never below the nominal floors, so that a model as noisy as the nominal one is
+/// judged exactly as before.
+std::vector<double> modelFloorsOf(const RunData& d, const ChannelMap& a, const ChannelMap& b,
+                                  std::size_t n) {
+  std::vector<double> floors(d.channels.size());
+  for (std::size_t c = 0; c < d.channels.size(); ++c) {
+    const std::vector<double>& x = a.at(d.channels[c]);
+    const std::vector<double>& y = b.at(d.channels[c]);
+    const std::size_t end = std::min({n, x.size(), y.size()});
+    std::vector<double> diff;
+    diff.reserve(end > d.skip ? end - d.skip : 0);
+    for (std::size_t k = d.skip; k < end; ++k) diff.push_back(x[k] - y[k]);
+    const double pair = variance(diff) / 2.0;
+    const double floor2 = std::max(pair + std::max(d.ownNoise2[c], pair), d.floorGuard2[c]);
+    floors[c] = std::max(d.floors[c], std::sqrt(floor2));
+  }
+  return floors;
+}
+
+/// The model floors of a candidate at points already visited by one fit: the replay spread is a
+/// smooth property of the model, so a point within `radius` (unit box, largest coordinate
+/// difference) of a visited one takes its floors instead of simulating a twin again.
+struct SpreadCache {
+  double radius = 0.2;
+  std::vector<std::vector<double>> points;
+  std::vector<std::map<const RunData*, std::vector<double>>> floors;
+  const std::map<const RunData*, std::vector<double>>* near(const std::vector<double>& u) const {
+    const std::map<const RunData*, std::vector<double>>* best = nullptr;
+    double closest = radius;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      double d = 0.0;
+      for (std::size_t j = 0; j < u.size(); ++j) d = std::max(d, std::abs(u[j] - points[i][j]));
+      if (d <= closest) {
+        closest = d;
+        best = &floors[i];
+      }
+    }
+    return best;
+  }
+};
 
 struct Fitted {
   Composite composite;
@@ -204,8 +261,12 @@ class Engine {
   }
 
   DiagnosisResult run();
+  /// modelResidualEnergy(): the floors, then `model` on every run.
+  ModelResidualEnergy energyOfModel(const sim::JointSimulatorConfig& model);
 
  private:
+  /// Run i's nominal replay, its twin and its floors (docs/diagnosis.md section 2).
+  void prepareFloors(std::size_t i);
   void progress(const std::string& line) const {
     if (o_.progress) o_.progress(line);
   }
@@ -229,13 +290,45 @@ class Engine {
   }
 
   RunData prepare(const RecordedRun& r, bool heldOut);
-  /// Mean residual energy of `composite` at u over runs (fit length or whole).
+  /// Mean residual energy of `composite` at u over runs (fit length or whole), against the
+  /// model's own floors (runEnergy) unless `ownFloors` is false (the nominal floors: the LVDT
+  /// noise level's fit, whose noise is judged by its level). `cache`: reuse the floors of
+  /// nearby points of the same fit (SpreadCache); nullptr: a twin replay at u itself.
   double energy(const Composite& c, const std::vector<double>& u,
-                const std::vector<const RunData*>& runs, bool fitLength) {
+                const std::vector<const RunData*>& runs, bool fitLength, bool ownFloors = true,
+                SpreadCache* cache = nullptr) {
+    const bool twin = ownFloors && !c.parts.empty();
+    const std::map<const RunData*, std::vector<double>>* cached =
+        twin && cache != nullptr ? cache->near(u) : nullptr;
+    if (cached != nullptr) {
+      for (const RunData* d : runs) {
+        if (cached->count(d) == 0) cached = nullptr;
+        if (cached == nullptr) break;
+      }
+    }
+    std::map<const RunData*, std::vector<double>> computed;
     double total = 0.0;
     for (const RunData* d : runs) {
       const std::size_t n = fitLength ? d->fitSamples : d->run->size();
-      total += runEnergy(*d, simulate(configFor(c, u, d->base), *d->run, n), n);
+      const sim::JointSimulatorConfig cfg = configFor(c, u, d->base);
+      const ChannelMap a = simulate(cfg, *d->run, n);
+      if (!twin) {
+        total += runEnergy(*d, a, n);
+        continue;
+      }
+      if (cached != nullptr) {
+        total += runEnergy(*d, a, n, &cached->at(d));
+        continue;
+      }
+      sim::JointSimulatorConfig other = cfg;
+      other.sensors.seed = o_.floorSeed + d->index;
+      std::vector<double> floors = modelFloorsOf(*d, a, simulate(other, *d->run, n), n);
+      total += runEnergy(*d, a, n, &floors);
+      computed.emplace(d, std::move(floors));
+    }
+    if (twin && cache != nullptr && cached == nullptr) {
+      cache->points.push_back(u);
+      cache->floors.push_back(std::move(computed));
     }
     return total / static_cast<double>(runs.size());
   }
@@ -258,6 +351,9 @@ class Engine {
   Fitted fitNoise(const CandidateSpec& spec);
   void parallel(std::size_t count, const std::function<void(std::size_t)>& work);
   void evaluateHeldOut(Fitted* f);
+  /// Energy of a candidate's replay `simulated` (at u) of a whole run, against its own floors.
+  double heldOutRunEnergy(const Fitted& f, const RunData& d, const std::vector<double>& u,
+                          const ChannelMap& simulated);
   void curvature(Fitted* f);
   double nrmseOf(const RunData& d, const ChannelMap& sim) const;
 
@@ -298,10 +394,11 @@ Fitted Engine::fit(const Composite& c, std::vector<double> start, int budget, do
   so.localRadius = radius;
   if (radius > 0.0) so.initialStep = radius;
   bool cancelled = false;
+  SpreadCache cache;
   const SimplexResult r = minimiseInUnitBox(
       [&](const std::vector<double>& u) {
         try {
-          return energy(c, u, runs, true);
+          return energy(c, u, runs, true, true, &cache);
         } catch (const DiagnosisCancelled&) {
           cancelled = true;
           return kNaN;
@@ -314,6 +411,16 @@ Fitted Engine::fit(const Composite& c, std::vector<double> start, int budget, do
   f.unit = r.x;
   f.fitEnergy = r.cost;
   f.evaluations = r.evaluations;
+  if (!c.parts.empty() &&
+      std::find(cache.points.begin(), cache.points.end(), f.unit) == cache.points.end()) {
+    // The optimum's floors were borrowed from a nearby point: its energy with its own twin.
+    try {
+      f.fitEnergy = energy(c, f.unit, runs, true);
+      ++f.evaluations;
+    } catch (const std::invalid_argument&) {
+      f.fitEnergy = 1e12;
+    }
+  }
   return f;
 }
 
@@ -338,7 +445,7 @@ Fitted Engine::fitNoise(const CandidateSpec& spec) {
     (level < target ? lo : hi) = mid;
   }
   f.unit = {0.5 * (lo + hi)};
-  f.fitEnergy = energy(f.composite, f.unit, fitRuns(), true);
+  f.fitEnergy = energy(f.composite, f.unit, fitRuns(), true, false);
   ++f.evaluations;
   return f;
 }
@@ -387,13 +494,23 @@ double Engine::nrmseOf(const RunData& d, const ChannelMap& simulated) const {
   return count == 0 ? kNaN : total / count;
 }
 
+double Engine::heldOutRunEnergy(const Fitted& f, const RunData& d, const std::vector<double>& u,
+                                const ChannelMap& simulated) {
+  const std::size_t n = d.run->size();
+  if (f.noiseFit || f.composite.parts.empty()) return runEnergy(d, simulated, n);
+  sim::JointSimulatorConfig other = configFor(f.composite, u, d.base);
+  other.sensors.seed = o_.floorSeed + d.index;
+  const std::vector<double> floors = modelFloorsOf(d, simulated, simulate(other, *d.run, 0), n);
+  return runEnergy(d, simulated, n, &floors);
+}
+
 void Engine::evaluateHeldOut(Fitted* f) {
   const int k = f->composite.dims();
   if (given_) {
     double e = 0.0, nrmse = 0.0;
     for (const RunData* d : heldRuns()) {
       const ChannelMap s = simulate(configFor(f->composite, f->unit, d->base), *d->run, 0);
-      e += runEnergy(*d, s, d->run->size());
+      e += heldOutRunEnergy(*f, *d, f->unit, s);
       nrmse += nrmseOf(*d, s);
     }
     f->heldOutEnergy = e / static_cast<double>(heldRuns().size());
@@ -411,7 +528,7 @@ void Engine::evaluateHeldOut(Fitted* f) {
       }
       f->foldUnits[i] = u;
       const ChannelMap s = simulate(configFor(f->composite, u, runs_[i].base), *runs_[i].run, 0);
-      e += runEnergy(runs_[i], s, runs_[i].run->size());
+      e += heldOutRunEnergy(*f, runs_[i], u, s);
       nrmse += nrmseOf(runs_[i], s);
       ++folds;
     }
@@ -481,6 +598,74 @@ void Engine::curvature(Fitted* f) {
   f->uncertaintyMethod = "curvature of the cost at the optimum";
 }
 
+void Engine::prepareFloors(std::size_t i) {
+  RunData& d = runs_[i];
+  d.index = i;
+  d.nominal = simulate(d.base, *d.run, 0);
+  sim::JointSimulatorConfig other = d.base;
+  other.sensors.seed = o_.floorSeed + i;
+  d.twin = simulate(other, *d.run, 0);
+  const ChannelMap& twin = d.twin;
+  std::vector<double> taus;
+  for (const auto& [name, weight] : comparedChannels()) {
+    const std::vector<double>* m = d.run->channel(name);
+    if (m == nullptr) continue;
+    std::size_t finite = 0;
+    for (double v : *m) finite += std::isfinite(v) ? 1 : 0;
+    if (finite < d.run->size() / 2) continue;
+    std::vector<double> diff(d.run->size());
+    std::vector<double> resid(d.run->size());
+    for (std::size_t k = 0; k < diff.size(); ++k) {
+      diff[k] = k < d.skip ? kNaN : d.nominal.at(name)[k] - twin.at(name)[k];
+      resid[k] = k < d.skip ? kNaN : (*m)[k] - d.nominal.at(name)[k];
+    }
+    const double pair = variance(diff) / 2.0;
+    const double own = std::pow(safeNoiseFloor(*m), 2);
+    double floor2 = pair + std::max(own, pair);
+    const double guard = 1e-4 * std::sqrt(variance(*m)) + 1e-12;
+    floor2 = std::max(floor2, guard * guard);
+    d.ownNoise2.push_back(own);
+    d.floorGuard2.push_back(guard * guard);
+    d.channels.push_back(name);
+    d.weights.push_back(weight);
+    d.floors.push_back(std::sqrt(floor2));
+    try {
+      taus.push_back(effectiveSampleCount(resid));
+    } catch (const std::exception&) {
+      taus.push_back(1.0);
+    }
+  }
+  if (d.channels.empty()) {
+    throw std::invalid_argument(d.run->source + ": no channel to compare");
+  }
+  // Effective independent samples of the run (median over its channels' residuals).
+  std::nth_element(taus.begin(), taus.begin() + taus.size() / 2, taus.end());
+  d.effectiveSamples = std::max(1.0, taus[taus.size() / 2]);
+  d.fitEffectiveSamples = d.effectiveSamples * static_cast<double>(d.fitSamples - d.skip) /
+                          static_cast<double>(d.run->size() - d.skip);
+  d.lvdtNoiseMeasured = 0.5 * (safeNoiseLevel(d.run->measured.at("lvdt1")) +
+                               safeNoiseLevel(d.run->measured.at("lvdt2")));
+  d.lvdtNoiseSimulated =
+      0.5 * (safeNoiseLevel(d.nominal.at("lvdt1")) + safeNoiseLevel(d.nominal.at("lvdt2")));
+}
+
+ModelResidualEnergy Engine::energyOfModel(const sim::JointSimulatorConfig& model) {
+  parallel(runs_.size(), [&](std::size_t i) { prepareFloors(i); });
+  ModelResidualEnergy out;
+  for (const RunData& d : runs_) {
+    const sim::JointSimulatorConfig cfg = configForRun(model, *d.run);
+    const ChannelMap a = simulate(cfg, *d.run, 0);
+    sim::JointSimulatorConfig other = cfg;
+    other.sensors.seed = o_.floorSeed + d.index;
+    const std::size_t n = d.run->size();
+    const std::vector<double> floors = modelFloorsOf(d, a, simulate(other, *d.run, 0), n);
+    out.againstNominalFloors += runEnergy(d, a, n) / static_cast<double>(runs_.size());
+    out.againstOwnFloors += runEnergy(d, a, n, &floors) / static_cast<double>(runs_.size());
+    out.nominal += runEnergy(d, d.nominal, n) / static_cast<double>(runs_.size());
+  }
+  return out;
+}
+
 DiagnosisResult Engine::run() {
   const auto started = Clock::now();
   const std::clock_t cpuStarted = std::clock();
@@ -492,53 +677,7 @@ DiagnosisResult Engine::run() {
 
   // 1. Nominal replays and residual floors (the nominal simulator against itself with another
   //    noise seed, and the measured channel's own white-noise level).
-  parallel(runs_.size(), [&](std::size_t i) {
-    RunData& d = runs_[i];
-    d.nominal = simulate(d.base, *d.run, 0);
-    sim::JointSimulatorConfig other = d.base;
-    other.sensors.seed = o_.floorSeed + i;
-    d.twin = simulate(other, *d.run, 0);
-    const ChannelMap& twin = d.twin;
-    std::vector<double> taus;
-    for (const auto& [name, weight] : comparedChannels()) {
-      const std::vector<double>* m = d.run->channel(name);
-      if (m == nullptr) continue;
-      std::size_t finite = 0;
-      for (double v : *m) finite += std::isfinite(v) ? 1 : 0;
-      if (finite < d.run->size() / 2) continue;
-      std::vector<double> diff(d.run->size());
-      std::vector<double> resid(d.run->size());
-      for (std::size_t k = 0; k < diff.size(); ++k) {
-        diff[k] = k < d.skip ? kNaN : d.nominal.at(name)[k] - twin.at(name)[k];
-        resid[k] = k < d.skip ? kNaN : (*m)[k] - d.nominal.at(name)[k];
-      }
-      const double pair = variance(diff) / 2.0;
-      const double own = std::pow(safeNoiseFloor(*m), 2);
-      double floor2 = pair + std::max(own, pair);
-      const double guard = 1e-4 * std::sqrt(variance(*m)) + 1e-12;
-      floor2 = std::max(floor2, guard * guard);
-      d.channels.push_back(name);
-      d.weights.push_back(weight);
-      d.floors.push_back(std::sqrt(floor2));
-      try {
-        taus.push_back(effectiveSampleCount(resid));
-      } catch (const std::exception&) {
-        taus.push_back(1.0);
-      }
-    }
-    if (d.channels.empty()) {
-      throw std::invalid_argument(d.run->source + ": no channel to compare");
-    }
-    // Effective independent samples of the run (median over its channels' residuals).
-    std::nth_element(taus.begin(), taus.begin() + taus.size() / 2, taus.end());
-    d.effectiveSamples = std::max(1.0, taus[taus.size() / 2]);
-    d.fitEffectiveSamples = d.effectiveSamples * static_cast<double>(d.fitSamples - d.skip) /
-                            static_cast<double>(d.run->size() - d.skip);
-    d.lvdtNoiseMeasured = 0.5 * (safeNoiseLevel(d.run->measured.at("lvdt1")) +
-                                 safeNoiseLevel(d.run->measured.at("lvdt2")));
-    d.lvdtNoiseSimulated =
-        0.5 * (safeNoiseLevel(d.nominal.at("lvdt1")) + safeNoiseLevel(d.nominal.at("lvdt2")));
-  });
+  parallel(runs_.size(), [&](std::size_t i) { prepareFloors(i); });
   result.channels = runs_.front().channels;
   nEffFit_ = 0.0;
   nEffHeld_ = 0.0;
@@ -1053,6 +1192,16 @@ DiagnosisResult diagnose(const std::vector<RecordedRun>& diagnosis,
   }
   Engine engine(diagnosis, heldOut, nominal, catalogue, options);
   return engine.run();
+}
+
+ModelResidualEnergy modelResidualEnergy(const std::vector<RecordedRun>& runs,
+                                        const sim::JointSimulatorConfig& nominal,
+                                        const sim::JointSimulatorConfig& model,
+                                        const DiagnosisOptions& options) {
+  if (runs.empty()) throw std::invalid_argument("modelResidualEnergy: no runs");
+  static const EffectsCatalogue noCatalogue;
+  Engine engine(runs, {}, nominal, noCatalogue, options);
+  return engine.energyOfModel(model);
 }
 
 }  // namespace rigbench::diagnosis

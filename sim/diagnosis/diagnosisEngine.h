@@ -140,6 +140,24 @@ DiagnosisResult diagnose(const std::vector<RecordedRun>& diagnosis,
                          const sim::JointSimulatorConfig& nominal,
                          const EffectsCatalogue& catalogue, const DiagnosisOptions& options);
 
+/// Residual energies (1 = at the floor, docs/diagnosis.md section 2) of one model on runs, mean
+/// over the runs, whole runs.
+struct ModelResidualEnergy {
+  double nominal = 0.0;               ///< the nominal model against its floors
+  double againstNominalFloors = 0.0;  ///< `model` against the nominal floors
+  /// `model` against its own floors (its replay against its twin, never below the nominal
+  /// floors) with the charge ln(s_m^2 / s_0^2) per channel: what the fits and the verdict use.
+  double againstOwnFloors = 0.0;
+};
+
+/// The residual energy the diagnosis gives `model` (a configuration like `nominal`, e.g. with an
+/// effect switched on) on `runs`, the floors made from `nominal` as diagnose() makes them.
+/// @throws std::invalid_argument for no runs or a run the simulator refuses.
+ModelResidualEnergy modelResidualEnergy(const std::vector<RecordedRun>& runs,
+                                        const sim::JointSimulatorConfig& nominal,
+                                        const sim::JointSimulatorConfig& model,
+                                        const DiagnosisOptions& options = {});
+
 /// The channels compared, with their weights in the residual energy.
 const std::vector<std::pair<std::string, double>>& comparedChannels();
 

@@ -258,6 +258,56 @@ TEST(BlindSuiteScorer, AnEmptySuiteMeetsNoTarget) {
   EXPECT_FALSE(r.shrinkMet());
 }
 
+TEST(BlindSuiteScorer, ARateWithNoScenarioInItsSubsetIsNotApplicableRatherThanMissed) {
+  // Seed 2's subset had effects and no-effect scenarios but no out-of-catalogue one: the
+  // unexplained rate is 0 of 0, which is neither met nor missed.
+  std::vector<BlindScenarioScore> all;
+  const json truth = truthOf("e0", "effect", "transport_delay", "large",
+                             {{"transport_delay.delay", 0.004}}, {"transport_delay.delay"});
+  const json d =
+      diagnosisOf("effect", {"transport_delay"}, {{"transport_delay.delay", 0.004}}, 0.5, 0.1);
+  all.push_back(scoreBlindScenario(truth, &d));
+  const json none = diagnosisOf("none");
+  all.push_back(scoreBlindScenario(truthOf("n0", "none", "", ""), &none));
+  const BlindSuiteScore r = aggregateBlindScores(all);
+  EXPECT_EQ(r.unexplained.total, 0);
+  EXPECT_EQ(r.unexplainedStatus(), TargetStatus::NotApplicable);
+  EXPECT_FALSE(r.unexplainedMet());
+  EXPECT_EQ(r.top1Status(), TargetStatus::Met);
+  EXPECT_EQ(r.falseAttributionStatus(), TargetStatus::Met);
+  EXPECT_EQ(r.shrinkStatus(), TargetStatus::Met);  // 1 - 0.1 / 0.5 = 0.8
+  // Not applicable does not fail the suite (--require-targets).
+  EXPECT_TRUE(r.allMet());
+  const std::string text = formatBlindSuiteScore(r);
+  const std::size_t line = text.find("unexplained, out-of-catalogue effects:");
+  ASSERT_NE(line, std::string::npos) << text;
+  const std::string unexplainedLine = text.substr(line, text.find('\n', line) - line);
+  EXPECT_NE(unexplainedLine.find("n/a"), std::string::npos) << unexplainedLine;
+  EXPECT_EQ(unexplainedLine.find("NOT met"), std::string::npos) << unexplainedLine;
+  EXPECT_EQ(text.find("NOT met"), std::string::npos) << text;
+  const json j = toJson(r);
+  EXPECT_TRUE(j.at("targetsMet").at("unexplained").is_null());
+  EXPECT_EQ(j.at("targetsMet").at("top1"), true);
+
+  // With nothing but no-effect scenarios, every denominator but one is 0: only the false
+  // attribution rate is judged, and a missed one still fails the suite.
+  const json wrong = diagnosisOf("effect", {"backlash"});
+  const BlindSuiteScore n =
+      aggregateBlindScores({scoreBlindScenario(truthOf("n1", "none", "", ""), &wrong)});
+  EXPECT_EQ(n.top1Status(), TargetStatus::NotApplicable);
+  EXPECT_EQ(n.shrinkStatus(), TargetStatus::NotApplicable);
+  EXPECT_EQ(n.falseAttributionStatus(), TargetStatus::NotMet);
+  EXPECT_FALSE(n.allMet());
+  const std::string nText = formatBlindSuiteScore(n);
+  const std::size_t shrinkLine = nText.find("median held-out NRMSE shrink, localised channels (");
+  ASSERT_NE(shrinkLine, std::string::npos) << nText;
+  EXPECT_NE(nText.substr(shrinkLine, nText.find('\n', shrinkLine) - shrinkLine).find("%: n/a"),
+            std::string::npos)
+      << nText;
+}
+
+TEST(BlindSuiteScorer, AnEmptySuiteIsNotAllMet) { EXPECT_FALSE(aggregateBlindScores({}).allMet()); }
+
 TEST(BlindSuiteScorer, FilesAreReadAndAMissingDiagnosisFileIsNamed) {
   const auto dir = std::filesystem::temp_directory_path() /
                    ("rigbench-blind-scorer-" + std::to_string(::getpid()));

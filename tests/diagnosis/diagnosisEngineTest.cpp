@@ -117,6 +117,45 @@ TEST(DiagnosisEngine, AHigherLvdtNoiseIsNamedWithItsLevelMatched) {
   EXPECT_GT(r.lvdtNoiseRatio, 3.0);
 }
 
+// Blind scenario s005 of seed 2: a large mount compliance (push 6.2e5, pull 1.79e6 N/m) was
+// answered `unexplained` because its own replays differ from one noise seed to the next far more
+// than the nominal model's (the soft mount carries the noise round the loops: the load-cell
+// floor 13 times the nominal one on a PRBS run), so even the true model left an energy of about
+// 30 against the nominal floors. Against its own floors it is at the floor, charged for the
+// spread it claims. Two 3 s runs of the H-infinity loop (the spread grows along a run).
+TEST(DiagnosisEngine, ASoftMountAtItsTrueValuesIsJudgedAgainstTheSpreadItsOwnReplaysShow) {
+  sim::JointSimulatorConfig truth = nominalConfig();
+  auto& m = truth.effects.mountCompliance;
+  m.enabled = true;
+  m.pushStiffness = 6.18e5;
+  m.pullStiffness = 1.79e6;
+  m.hardeningForce = 300.0;
+  // s005's controller: the H-infinity lead (the PD loop carries less of the noise round).
+  auto hinfRun = [&](const std::string& kind, std::uint64_t seed) {
+    sim::JointSimulatorConfig c = truth;
+    c.sensors.seed = seed;
+    JointControlLawConfig law = testing::pdLaw(c);
+    law.controller = ControllerKind::HInfLead;
+    const auto trajectory = excitationTrajectory(kind, 3.0, static_cast<unsigned>(seed));
+    return recordedRunFromRigLog(
+        simulatedRigLog(c, law, *trajectory, 3.0, trajectory->sample(0.0).position, kind),
+        kind + ".csv", nominalConfig());
+  };
+  const std::vector<RecordedRun> runs{hinfRun("prbs", 21), hinfRun("chirp", 22)};
+  const ModelResidualEnergy e = modelResidualEnergy(runs, nominalConfig(), truth);
+  EXPECT_GT(e.nominal, 100.0);  // the gap the nominal model leaves
+  // The old rule: the very model that made the runs above the `none` threshold (3).
+  EXPECT_GT(e.againstNominalFloors, 3.0);
+  // Against its own spread it is at the floor (2: 1.4 floors RMS; measured 1.86).
+  EXPECT_LT(e.againstOwnFloors, 2.0);
+  EXPECT_GT(e.againstOwnFloors, 0.5);
+
+  // The nominal model has the nominal floors: charged nothing, judged exactly as before.
+  const ModelResidualEnergy same = modelResidualEnergy(runs, nominalConfig(), nominalConfig());
+  EXPECT_DOUBLE_EQ(same.againstOwnFloors, same.nominal);
+  EXPECT_DOUBLE_EQ(same.againstNominalFloors, same.nominal);
+}
+
 TEST(DiagnosisEngine, RefusesNoRunsAndASingleRunWithoutHeldOutRuns) {
   const EffectsCatalogue catalogue =
       loadEffectsCatalogue(defaultEffectsCataloguePath(), nominalConfig());
