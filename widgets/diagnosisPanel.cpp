@@ -14,7 +14,9 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
+#include <QEvent>
 #include <QFileDialog>
+#include <QFontMetrics>
 #include <QFormLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
@@ -90,6 +92,60 @@ QTableWidget* makeTable(const QStringList& headers, QWidget* parent) {
   t->horizontalHeader()->setStretchLastSection(true);
   t->setWordWrap(false);
   return t;
+}
+
+/// Keeps one column of a table at the width the others leave (as QHeaderView::Stretch does), but
+/// never below `minimum` px: below that the table scrolls sideways instead of squeezing the
+/// column until its header is clipped (the candidates' parameters, "arameter gma [bo", at
+/// 1366x768 with the Controller and frequency-response docks open). Owned by the table.
+class ColumnFiller : public QObject {
+ public:
+  ColumnFiller(QTableWidget* table, int column, int minimum)
+      : QObject(table), table_(table), column_(column), minimum_(minimum) {
+    QHeaderView* header = table->horizontalHeader();
+    header->setStretchLastSection(false);
+    header->setSectionResizeMode(column, QHeaderView::Fixed);
+    table->setHorizontalScrollMode(QAbstractItemView::ScrollPerPixel);
+    table->viewport()->installEventFilter(this);
+    connect(header, &QHeaderView::sectionResized, this, [this](int index, int, int) {
+      if (index != column_) fit();
+    });
+  }
+  void fit() {
+    QHeaderView* header = table_->horizontalHeader();
+    int others = 0;
+    for (int c = 0; c < table_->columnCount(); ++c) {
+      if (c != column_ && !table_->isColumnHidden(c)) others += header->sectionSize(c);
+    }
+    const int width = std::max(minimum_, table_->viewport()->width() - others);
+    if (header->sectionSize(column_) != width) {
+      header->resizeSection(column_, width);
+      table_->resizeRowsToContents();  // the wrapped parameters take other heights
+    }
+  }
+
+ protected:
+  bool eventFilter(QObject* watched, QEvent* event) override {
+    if (watched == table_->viewport() && event->type() == QEvent::Resize) fit();
+    return QObject::eventFilter(watched, event);
+  }
+
+ private:
+  QTableWidget* table_;
+  int column_;
+  int minimum_;
+};
+
+/// Width (px) that shows every line of a column's header text, with the header's margins.
+int headerTextWidth(const QTableWidget& table, int column) {
+  const QTableWidgetItem* item = table.horizontalHeaderItem(column);
+  if (item == nullptr) return 0;
+  const QFontMetrics metrics(table.horizontalHeader()->font());
+  int widest = 0;
+  for (const QString& line : item->text().split(QLatin1Char('\n'))) {
+    widest = std::max(widest, metrics.horizontalAdvance(line));
+  }
+  return widest + 4 * metrics.averageCharWidth();
 }
 
 void setRow(QTableWidget& t, int row, const QStringList& cells) {
@@ -238,6 +294,7 @@ struct DiagnosisPanel::Impl {
   QTabWidget* tabs = nullptr;
   QTableWidget* parameters = nullptr;
   QTableWidget* candidates = nullptr;
+  ColumnFiller* candidateColumns = nullptr;  ///< owned by `candidates`
   QComboBox* runChoice = nullptr;
   QComboBox* channelChoice = nullptr;
   QTableWidget* channels = nullptr;
@@ -290,7 +347,6 @@ DiagnosisPanel::DiagnosisPanel(QWidget* parent) : QWidget(parent), impl_(std::ma
   auto* leftScroll = new QScrollArea(splitter);
   leftScroll->setWidgetResizable(true);
   leftScroll->setFrameShape(QFrame::NoFrame);
-  leftScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
   auto* left = new QWidget(leftScroll);
   leftScroll->setWidget(left);
   auto* leftLayout = new QVBoxLayout(left);
@@ -406,9 +462,12 @@ DiagnosisPanel::DiagnosisPanel(QWidget* parent) : QWidget(parent), impl_(std::ma
                  QStringLiteral("Gap\nexplained"), QStringLiteral("Criterion")},
                 verdictBottom);
   d.candidates->setWordWrap(true);
-  // The parameters take the width left over (wrapped), so that every score column stays visible.
-  d.candidates->horizontalHeader()->setStretchLastSection(false);
-  d.candidates->horizontalHeader()->setSectionResizeMode(2, QHeaderView::Stretch);
+  // The parameters take the width left over (wrapped), but at least their header's and about
+  // two parameters a line; on a narrow panel the table scrolls sideways rather than clip it.
+  d.candidateColumns =
+      new ColumnFiller(d.candidates, 2,
+                       std::max(headerTextWidth(*d.candidates, 2),
+                                QFontMetrics(d.candidates->font()).averageCharWidth() * 34));
   d.candidates->setToolTip(QStringLiteral(
       "Energies are mean square residuals over the floor (1 = at the floor). Criterion: "
       "N_eff ln(held-out energy) + k ln(N_eff), lower is better. Shrink (all ch.): of the mean "
@@ -462,7 +521,9 @@ DiagnosisPanel::DiagnosisPanel(QWidget* parent) : QWidget(parent), impl_(std::ma
   detail::applyThesisStyle(*d.spectrumPlot.plot, "frequency [Hz]", "residual PSD [dB]", true);
   detail::setLogX(*d.spectrumPlot.plot);
   for (QwtPlot* p : {d.residualPlot.plot, d.spectrumPlot.plot}) {
-    p->setMinimumSize(300, 220);
+    // Small enough minimum that the panel fits beside the docks at 1366x768 (two plots of 300
+    // px made the results pane at least 620 px wide and the tab cut it off on the right).
+    p->setMinimumSize(180, 200);
     plotsLayout->addWidget(p);
   }
   locLayout->addWidget(locSplit, 1);
@@ -478,7 +539,10 @@ DiagnosisPanel::DiagnosisPanel(QWidget* parent) : QWidget(parent), impl_(std::ma
   splitter->setStretchFactor(0, 0);
   splitter->setStretchFactor(1, 1);
   splitter->setSizes({330, 1000});
-  leftScroll->setMinimumWidth(left->sizeHint().width() + 16);
+  // The controls scroll sideways below their natural width rather than take half a narrow
+  // panel: the results are what a short window is for.
+  leftScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAsNeeded);
+  leftScroll->setMinimumWidth(std::min(left->sizeHint().width() + 16, 240));
 
   d.tick = new QTimer(this);
   d.tick->setInterval(500);
@@ -829,6 +893,7 @@ void DiagnosisPanel::showOutcome(const DiagnosisOutcome& outcome) {
                  fmt(num(c, "criterion"), 6)});
     }
   }
+  d.candidateColumns->fit();
   d.candidates->resizeRowsToContents();
   d.heldOut->setRowCount(0);
   if (r.contains("runs")) {

@@ -70,6 +70,9 @@ struct DiagnosisChannelCurves {
 
 /// What a finished diagnosis gives the panel.
 struct DiagnosisOutcome {
+  // User-provided, so not implicitly noexcept: the defaulted one would be noexcept while the
+  // json member's value constructor it calls may throw (bugprone-exception-escape).
+  DiagnosisOutcome() {}   // NOLINT(modernize-use-equals-default)
   nlohmann::json report;  ///< rigbench-diagnosis/1 (docs/diagnosis.md)
   std::vector<DiagnosisChannelCurves> curves;
   std::map<std::string, ParameterBounds> bounds;  ///< "<effect>.<key>", "nominal.<name>"

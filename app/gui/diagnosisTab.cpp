@@ -42,7 +42,8 @@ widgets::DiagnosisPanel* installDiagnosisPanel(QMainWindow& window, widgets::Run
   area->setWidget(panel);
   area->setWidgetResizable(true);
   area->setFrameShape(QFrame::NoFrame);
-  area->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  // Sideways too where the window is narrower than the panel's minimum: never cut off silently.
+  area->setHorizontalScrollBarPolicy(Qt::ScrollBarAsNeeded);
   panel->setMinimumHeight(420);
   QWidget* container = area;
   if (auto* tabs = qobject_cast<QTabWidget*>(window.centralWidget())) {
