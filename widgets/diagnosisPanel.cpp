@@ -101,12 +101,13 @@ QTableWidget* makeTable(const QStringList& headers, QWidget* parent) {
 class ColumnFiller : public QObject {
  public:
   ColumnFiller(QTableWidget* table, int column, int minimum)
-      : QObject(table), table_(table), column_(column), minimum_(minimum) {
+      : QObject(table), table_(table), viewport_(table->viewport()), column_(column),
+        minimum_(minimum) {
     QHeaderView* header = table->horizontalHeader();
     header->setStretchLastSection(false);
     header->setSectionResizeMode(column, QHeaderView::Fixed);
     table->setHorizontalScrollMode(QAbstractItemView::ScrollPerPixel);
-    table->viewport()->installEventFilter(this);
+    viewport_->installEventFilter(this);
     connect(header, &QHeaderView::sectionResized, this, [this](int index, int, int) {
       if (index != column_) fit();
     });
@@ -126,12 +127,15 @@ class ColumnFiller : public QObject {
 
  protected:
   bool eventFilter(QObject* watched, QEvent* event) override {
-    if (watched == table_->viewport() && event->type() == QEvent::Resize) fit();
+    // The type first, and the viewport as stored: while the table is being destroyed its viewport
+    // still sends events, and the table is then no longer a QAbstractScrollArea to ask.
+    if (event->type() == QEvent::Resize && watched == viewport_) fit();
     return QObject::eventFilter(watched, event);
   }
 
  private:
   QTableWidget* table_;
+  QWidget* viewport_;
   int column_;
   int minimum_;
 };
