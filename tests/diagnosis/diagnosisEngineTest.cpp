@@ -1,7 +1,9 @@
+#include <cmath>
 #include <filesystem>
 
 #include <gtest/gtest.h>
 
+#include "core/common/standardNormal.h"
 #include "sim/diagnosis/augmentedParameters.h"
 #include "sim/diagnosis/diagnosisEngine.h"
 #include "sim/diagnosis/nominalParameterFile.h"
@@ -154,6 +156,67 @@ TEST(DiagnosisEngine, ASoftMountAtItsTrueValuesIsJudgedAgainstTheSpreadItsOwnRep
   const ModelResidualEnergy same = modelResidualEnergy(runs, nominalConfig(), nominalConfig());
   EXPECT_DOUBLE_EQ(same.againstOwnFloors, same.nominal);
   EXPECT_DOUBLE_EQ(same.againstNominalFloors, same.nominal);
+}
+
+// A random, band-limited disturbance on the measured channels, which no catalogue effect makes:
+// a first-order low pass (corner `cornerHz`) of white noise, RMS `level` N on the load cells and
+// the same in proportion on the angle (1e-4 rad per N) and the LVDTs (1e-6 m per N). A stand-in
+// for what a rig can add that the simulator has no form for (a vibrating base, interference).
+RecordedRun withDisturbance(RecordedRun r, double level, double cornerHz, std::uint64_t seed) {
+  StandardNormal white(seed);
+  const double a = std::exp(-2.0 * M_PI * cornerHz * r.samplePeriod);
+  const double unitRms = std::sqrt((1.0 + a) / (1.0 - a));  // the low pass's RMS gain is its inverse
+  for (const auto& [channel, perNewton] :
+       std::vector<std::pair<std::string, double>>{{"fs1", 1.0}, {"fs2", 1.0}, {"gamma", 1e-4},
+                                                   {"lvdt1", 1e-6}, {"lvdt2", 1e-6}}) {
+    auto it = r.measured.find(channel);
+    if (it == r.measured.end()) continue;
+    double y = 0.0;
+    for (double& v : it->second) {
+      y = a * y + (1.0 - a) * unitRms * white();
+      v += level * perNewton * y;
+    }
+  }
+  return r;
+}
+
+// The spread charge (section 2 of docs/diagnosis.md) lets a candidate that makes its replays
+// noisier, a soft mount or a lightly damped resonance, lower a residual it does not predict by
+// claiming a spread as large as the residual; its charge ln(s_m^2 / s_0^2) is meant to stop that.
+// Runs of the nominal rig under the H-infinity lead (the loop that carries the most noise round,
+// blind s005) with an out-of-catalogue disturbance (5 N RMS below 8 Hz) get `unexplained`, not an
+// effect. Measured: nominal held-out energy 3.82; mount_compliance and resonance raise it (7.7,
+// 10.0). Without the charge they did too (measured with another noise draw, also at 40 N RMS:
+// held out 16.5 -> 18.3 and 18.4): at their fitted points
+// their replays spread hardly more than the nominal ones, so this guards the verdict, while the
+// charge itself is exercised by the soft-mount test above.
+TEST(DiagnosisEngine, AnUnpredictableDisturbanceIsNotExplainedByACandidateThatOnlyAddsSpread) {
+  auto hinf = [](const std::string& kind, double seconds, std::uint64_t seed) {
+    sim::JointSimulatorConfig c = nominalConfig();
+    c.sensors.seed = seed;
+    JointControlLawConfig law = testing::pdLaw(c);
+    law.controller = ControllerKind::HInfLead;
+    const auto trajectory = excitationTrajectory(kind, seconds, static_cast<unsigned>(seed));
+    return recordedRunFromRigLog(
+        simulatedRigLog(c, law, *trajectory, seconds, trajectory->sample(0.0).position, kind),
+        kind + std::to_string(seed) + ".csv", nominalConfig());
+  };
+  Scenario s;
+  s.on = {hinf("prbs", 2.0, 11), hinf("step", 2.0, 12), hinf("sine", 2.0, 13)};
+  s.held = {hinf("chirp", 2.0, 14)};
+  std::uint64_t seed = 1;
+  for (RecordedRun& r : s.on) r = withDisturbance(r, 5.0, 8.0, seed++);
+  for (RecordedRun& r : s.held) r = withDisturbance(r, 5.0, 8.0, seed++);
+  const DiagnosisResult r = run(s, {"mount_compliance", "resonance"});
+  // A gap above the `none` threshold (3) is there to be explained or not.
+  EXPECT_GT(r.nominalHeldOutEnergy, 3.0);
+  EXPECT_EQ(r.verdict.kind, "unexplained");
+  EXPECT_TRUE(r.verdict.effects.empty());
+  for (const CandidateResult& c : r.candidates) {
+    if (!c.effects.empty()) {
+      EXPECT_LT(c.explained, 0.5) << c.name;
+    }
+  }
 }
 
 TEST(DiagnosisEngine, RefusesNoRunsAndASingleRunWithoutHeldOutRuns) {
