@@ -199,6 +199,7 @@ Actuator::Actuator(const ActuatorConfig& config, ForceLoop loop)
   nullPosition_ = force_.nullPosition();
   fluidDcGain_ = fluid_.dcGain();
   forceStepLimit_ = config.asBuilt.forceRateLimit * config.samplePeriod;
+  slewStep_ = config.asBuilt.driverSlewRate * config.samplePeriod;
   fixtureCompliant_ = config.asBuilt.fixtureStiffnessPush > 0.0;
   // The table holds v_rel = v_p + x_s'; a compliant fixture scales x_s' by a factor held per
   // period (up to about 20 on a soft side), which it cannot: such an actuator integrates with RK4.
@@ -216,6 +217,7 @@ void Actuator::reset(double pistonPosition) {
   delayLine_.fill(current);
   delayIndex_ = 0;
   driverCurrent_ = current;
+  slewCurrent_ = current;
   const double xTilde = hysteresis_.output();
   valve_.reset(xTilde);
   arx_.reset(xTilde);
@@ -413,6 +415,11 @@ Status Actuator::beginStep(const ActuatorInput& input) {
   if (driverAlpha_ > 0.0) {
     driverCurrent_ += driverAlpha_ * (current - driverCurrent_);
     current = driverCurrent_;
+  }
+  if (slewStep_ > 0.0) {
+    // The driver's voltage limit: the coil current moves by at most S T per period.
+    slewCurrent_ += std::clamp(current - slewCurrent_, -slewStep_, slewStep_);
+    current = slewCurrent_;
   }
 
   const double xTilde = hysteresis_.update(current);

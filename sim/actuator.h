@@ -169,6 +169,8 @@ class Actuator {
   std::array<double, kMaxLoopDelaySteps + 1> delayLine_{};
   int delayIndex_ = 0;
   double driverCurrent_ = 0.0;   // A, coil current behind the driver's lag
+  double slewStep_ = 0.0;        // A per plant period, 0 = no driver slew limit
+  double slewCurrent_ = 0.0;     // A, coil current behind the slew limit
   double forceStepLimit_ = 0.0;  // N per plant period, 0 = no flow limit
   double limitedForce_ = 0.0;    // N, F~ behind the flow limit
   bool fixtureCompliant_ = false;

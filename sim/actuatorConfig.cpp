@@ -113,6 +113,10 @@ bool ActuatorConfig::isValid(std::string* error) const {
                 (asBuilt.driverBandwidthHz >= 20.0 && asBuilt.driverBandwidthHz <= 5000.0),
             "asBuilt.driverBandwidthHz", asBuilt.driverBandwidthHz,
             "must be 0 (off) or lie in [20, 5000] Hz")
+      .require(asBuilt.driverSlewRate == 0.0 ||
+                   (asBuilt.driverSlewRate >= 1.0 && asBuilt.driverSlewRate <= 1e6),
+               "asBuilt.driverSlewRate", asBuilt.driverSlewRate,
+               "must be 0 (off) or lie in [1, 1e6] A/s")
       .require(asBuilt.loopDelay >= 0.0 &&
                    asBuilt.loopDelay <= kMaxLoopDelaySteps * samplePeriod + 1e-12,
                "asBuilt.loopDelay", asBuilt.loopDelay, "must lie in [0, 32 plant periods] s")
@@ -403,6 +407,7 @@ ActuatorConfig parseActuatorConfig(const toml::table& root, const std::string& p
       c.asBuilt.arxLinearPart = *part == "arx";
     }
     c.asBuilt.driverBandwidthHz = as.number("driverBandwidthHz", 0.0);
+    c.asBuilt.driverSlewRate = as.number("driverSlewRate", 0.0);
     c.asBuilt.loopDelay = as.number("loopDelay", 0.0);
     c.asBuilt.forceRateLimit = as.number("forceRateLimit", 0.0);
     c.asBuilt.fixtureStiffnessPush = as.number("fixtureStiffnessPush", 0.0);

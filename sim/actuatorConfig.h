@@ -120,6 +120,11 @@ struct AsBuiltEffectsConfig {
   /// Hz, bandwidth of the valve driver (a first-order lag on the valve current after the
   /// saturation); 0 = ideal driver (off), else in [20, 5000].
   double driverBandwidthHz = 0.0;
+  /// A/s, largest rate of change of the valve coil current the driver delivers (its slew rate:
+  /// the amplifier's voltage limit over the coil's inductance), after the saturation, the delay
+  /// and the driver's lag; 0 = off (the current follows the controller at once), else in
+  /// [1, 1e6].
+  double driverSlewRate = 0.0;
   /// s, extra transport delay between the controller's current and the valve, a whole number of
   /// plant periods (rounded), 0 = off, at most kMaxLoopDelaySteps periods.
   double loopDelay = 0.0;

@@ -27,7 +27,7 @@ if(TARGET rigbench-cli AND TARGET rigbench_sim AND TARGET rigbench_widgets)
   add_test(NAME Cli.ReproduceAsBuiltKeepsEveryNominalPassAndReportsBothSideBySide
            COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                    -DRESOURCES=${CMAKE_SOURCE_DIR}/resources "-DAS_BUILT_MISSES=A11;J4;J5;J7;J8"
-                   -DAS_BUILT_PASSED=24
+                   -DAS_BUILT_PASSED=24 "-DAS_BUILT_VALUES=A10=6.9:7.3;A11=0.0025:0.0027;A12=11.5:12.1;A13=0.093:0.097"
                    -P "${CMAKE_CURRENT_SOURCE_DIR}/reproduceAsBuilt.cmake")
   set_tests_properties(Cli.ReproduceAsBuiltKeepsEveryNominalPassAndReportsBothSideBySide PROPERTIES
                        ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 600 LABELS "long")

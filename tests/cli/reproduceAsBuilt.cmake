@@ -2,7 +2,8 @@
 # section 7) beside the published model. Asserts the as-built results as the nominal reproduction
 # test asserts the nominal ones: every target outside the documented as-built misses is in band,
 # every documented miss is reported as one, every target in band with the published model stays in
-# band, and the report shows both columns.
+# band, and the report shows both columns. AS_BUILT_VALUES lists ID=low:high: the as-built values
+# of docs/model.md 7.4 (the lead-lag step's, which the sixth round's evidence in 7.5 rests on).
 cmake_policy(SET CMP0057 NEW)  # if(IN_LIST) in script mode
 set(out "${WORK}/reproduceAsBuilt")
 file(REMOVE_RECURSE "${out}")
@@ -35,6 +36,14 @@ foreach(i RANGE ${last})
   elseif(NOT pass)
     message(FATAL_ERROR "as built, target ${id} is out of band: value ${value}")
   endif()
+  foreach(expected ${AS_BUILT_VALUES})
+    # if(LESS/GREATER) compares the two texts as floating-point numbers.
+    if(expected MATCHES "^${id}=([^:]+):(.+)$")
+      if(value LESS CMAKE_MATCH_1 OR value GREATER CMAKE_MATCH_2)
+        message(FATAL_ERROR "as built, target ${id} is ${value}, documented in [${CMAKE_MATCH_1}, ${CMAKE_MATCH_2}]")
+      endif()
+    endif()
+  endforeach()
 endforeach()
 if(NOT passed EQUAL ${AS_BUILT_PASSED})
   message(FATAL_ERROR "as built: ${passed} targets in band, expected ${AS_BUILT_PASSED}")

@@ -49,6 +49,7 @@ TEST(ActuatorStepAllocation, StepWithEveryAsBuiltEffectOnAllocatesNothing) {
   ActuatorConfig c = loadActuatorConfig(defaultRigFile());
   c.asBuilt.arxLinearPart = true;
   c.asBuilt.driverBandwidthHz = 150.0;
+  c.asBuilt.driverSlewRate = 300.0;
   c.asBuilt.loopDelay = 6 * c.samplePeriod;
   c.asBuilt.forceRateLimit = 5.0e4;
   c.asBuilt.fixtureStiffnessPush = 1.0e6;

@@ -82,6 +82,7 @@ TEST(AsBuiltEffects, AreOffInThePublishedModel) {
   const ActuatorConfig c = loadActuatorConfig(defaultRigFile());
   EXPECT_FALSE(c.asBuilt.arxLinearPart);
   EXPECT_EQ(c.asBuilt.driverBandwidthHz, 0.0);
+  EXPECT_EQ(c.asBuilt.driverSlewRate, 0.0);
   EXPECT_EQ(c.asBuilt.loopDelay, 0.0);
   EXPECT_EQ(c.asBuilt.forceRateLimit, 0.0);
   EXPECT_EQ(c.asBuilt.fixtureStiffnessPush, 0.0);
@@ -96,6 +97,8 @@ TEST(AsBuiltEffects, AsBuiltFileSwitchesTheFittedEffectsOnWithTheRestTrimOfItsUn
   const ActuatorConfig published = loadActuatorConfig(defaultRigFile());
   EXPECT_TRUE(c.asBuilt.arxLinearPart);
   EXPECT_EQ(c.asBuilt.driverBandwidthHz, 0.0);
+  // The driver's slew limit stays off as built (sixth round, docs/model.md 7.5).
+  EXPECT_EQ(c.asBuilt.driverSlewRate, 0.0);
   EXPECT_NEAR(c.asBuilt.loopDelay, 3 * kT, 1e-12);
   EXPECT_GE(c.asBuilt.forceRateLimit, 2e4);  // docs/model.md 7.1: plausible 2e4-1e6 N/s
   EXPECT_LE(c.asBuilt.forceRateLimit, 1e6);
@@ -149,6 +152,37 @@ TEST(AsBuiltEffects, ValveDriverIsAFirstOrderLagOfItsBandwidth) {
   }
 }
 
+TEST(AsBuiltEffects, DriverSlewRateRampsTheCurrentAtItsRateToTheCommandedValue) {
+  ActuatorConfig c = loadActuatorConfig(defaultRigFile());
+  c.controller.currentResolution = 0.0;
+  c.asBuilt.driverSlewRate = 500.0;  // 0.1 A per plant period of 0.2 ms
+  // A 0.35 A step: 0.1, 0.2, 0.3 A after one, two, three periods, then the command itself.
+  const auto up = currentAfterStep(c, 0.35, 6);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(up[k], 0.1 * (k + 1), 1e-12) << k;
+  for (int k = 3; k < 6; ++k) EXPECT_NEAR(up[k], 0.35, 1e-12) << k;
+  // Downwards alike, and a step inside one period's slew passes at once.
+  const auto down = currentAfterStep(c, -0.25, 4);
+  EXPECT_NEAR(down[0], -0.1, 1e-12);
+  EXPECT_NEAR(down[1], -0.2, 1e-12);
+  EXPECT_NEAR(down[2], -0.25, 1e-12);
+  EXPECT_NEAR(currentAfterStep(c, 0.05, 1)[0], 0.05, 1e-12);
+}
+
+TEST(AsBuiltEffects, DriverSlewRateFollowsTheDriverLagAndStartsAtTheTrim) {
+  ActuatorConfig c = loadActuatorConfig(defaultRigFile());
+  c.controller.currentResolution = 0.0;
+  c.asBuilt.driverBandwidthHz = 100.0;
+  c.asBuilt.driverSlewRate = 50.0;  // 0.01 A per period: slower than the lag's first steps
+  // At rest with no command the slew limiter holds the trim (nothing to slew).
+  EXPECT_NEAR(currentAfterStep(c, 0.0, 3)[2], 0.0, 1e-15);
+  const auto current = currentAfterStep(c, 0.1, 60);
+  // The lag's first step is 0.1 (1 - exp(-2 pi 100 T)) = 0.0118 A > 0.01 A: the slew limits it.
+  EXPECT_NEAR(current[0], 0.01, 1e-12);
+  // Late in the step the lag's steps are small and the slewed current reaches the lag's value
+  // (the lag itself runs unlimited ahead of the slew limiter).
+  EXPECT_NEAR(current[59], 0.1 * (1.0 - std::exp(-2.0 * kPi * 100.0 * 60 * kT)), 1e-9);
+}
+
 TEST(AsBuiltEffects, ForceRateLimitBoundsThePressureForceRateAndKeepsItsEndValue) {
   ActuatorConfig c = loadActuatorConfig(defaultRigFile());
   c.asBuilt.forceRateLimit = 2.0e4;
@@ -194,11 +228,13 @@ TEST(AsBuiltEffects, ArxLinearPartKeepsTheLockedStaticForces) {
 TEST(AsBuiltEffects, ValidationNamesTheFieldValueAndRule) {
   ActuatorConfig c;
   c.asBuilt.driverBandwidthHz = 5.0;
+  c.asBuilt.driverSlewRate = 0.5;
   c.asBuilt.loopDelay = 1.0;
   c.asBuilt.forceRateLimit = 10.0;
   std::string error;
   EXPECT_FALSE(c.isValid(&error));
   EXPECT_NE(error.find("asBuilt.driverBandwidthHz"), std::string::npos) << error;
+  EXPECT_NE(error.find("asBuilt.driverSlewRate"), std::string::npos) << error;
   EXPECT_NE(error.find("asBuilt.loopDelay"), std::string::npos) << error;
   EXPECT_NE(error.find("asBuilt.forceRateLimit"), std::string::npos) << error;
 }
