@@ -189,6 +189,7 @@ json diagnosisJson(const diagnosis::DiagnosisResult& result,
                           {"fitEnergy", number(c.fitEnergy)},
                           {"heldOutEnergy", number(c.heldOutEnergy)},
                           {"heldOutNrmse", number(c.heldOutNrmse)},
+                          {"heldOutNominalFloorsEnergy", number(c.heldOutNominalFloorsEnergy)},
                           {"criterion", number(c.criterion)},
                           {"explained", number(c.explained)},
                           {"rank", c.rank}});

@@ -242,6 +242,7 @@ struct Fitted {
   // Held-out evaluation.
   bool heldOutDone = false;
   double heldOutEnergy = kNaN;
+  double heldOutNominalFloorsEnergy = kNaN;  ///< the same replays against the nominal floors
   double heldOutNrmse = kNaN;
   std::vector<std::vector<double>> foldUnits;  ///< LORO: fitted without run i
   std::map<std::string, double> uncertainty;
@@ -507,17 +508,19 @@ double Engine::heldOutRunEnergy(const Fitted& f, const RunData& d, const std::ve
 void Engine::evaluateHeldOut(Fitted* f) {
   const int k = f->composite.dims();
   if (given_) {
-    double e = 0.0, nrmse = 0.0;
+    double e = 0.0, raw = 0.0, nrmse = 0.0;
     for (const RunData* d : heldRuns()) {
       const ChannelMap s = simulate(configFor(f->composite, f->unit, d->base), *d->run, 0);
       e += heldOutRunEnergy(*f, *d, f->unit, s);
+      raw += runEnergy(*d, s, d->run->size());
       nrmse += nrmseOf(*d, s);
     }
     f->heldOutEnergy = e / static_cast<double>(heldRuns().size());
+    f->heldOutNominalFloorsEnergy = raw / static_cast<double>(heldRuns().size());
     f->heldOutNrmse = nrmse / static_cast<double>(heldRuns().size());
   } else {
     // Leave one run out: refit (warm start, local) without run i, predict run i.
-    double e = 0.0, nrmse = 0.0;
+    double e = 0.0, raw = 0.0, nrmse = 0.0;
     int folds = 0;
     f->foldUnits.assign(runs_.size(), f->unit);
     for (std::size_t i = 0; i < runs_.size(); ++i) {
@@ -529,10 +532,12 @@ void Engine::evaluateHeldOut(Fitted* f) {
       f->foldUnits[i] = u;
       const ChannelMap s = simulate(configFor(f->composite, u, runs_[i].base), *runs_[i].run, 0);
       e += heldOutRunEnergy(*f, runs_[i], u, s);
+      raw += runEnergy(runs_[i], s, runs_[i].run->size());
       nrmse += nrmseOf(runs_[i], s);
       ++folds;
     }
     f->heldOutEnergy = e / folds;
+    f->heldOutNominalFloorsEnergy = raw / folds;
     f->heldOutNrmse = nrmse / folds;
     if (k > 0 && !f->noiseFit) {
       // Jackknife spread of the fold parameters.
@@ -860,7 +865,16 @@ DiagnosisResult Engine::run() {
   auto explained = [&](const Fitted& f) {
     if (!f.heldOutDone) return 0.0;
     if (heldGap >= o_.significantGain) {
-      return (result.nominalHeldOutEnergy - f.heldOutEnergy) / heldGap;
+      const double own = (result.nominalHeldOutEnergy - f.heldOutEnergy) / heldGap;
+      // A candidate judged against its own replay spread must also predict: a model that only
+      // scatters widely (a very soft mount under a gap it does not make: blind s001 of seed 3,
+      // 7774 -> 193 against its spread, 7786 against the nominal floors) explains nothing.
+      if (!f.noiseFit && !f.composite.parts.empty()) {
+        const double predicted =
+            (result.nominalHeldOutEnergy - f.heldOutNominalFloorsEnergy) / heldGap;
+        if (predicted < o_.predictedFraction) return std::min(own, predicted);
+      }
+      return own;
     }
     if (fitGap < o_.significantGain ||
         f.heldOutEnergy > result.nominalHeldOutEnergy + 0.5 * o_.significantGain) {
@@ -983,6 +997,12 @@ DiagnosisResult Engine::run() {
       v.reason = "the best candidate (" + best->composite.name() + ") removes only " +
                  std::to_string(static_cast<int>(std::round(100 * std::max(0.0, phi)))) +
                  " % of the held-out gap";
+      const double ownFraction = (result.nominalHeldOutEnergy - best->heldOutEnergy) / heldGap;
+      if (heldGap >= o_.significantGain && ownFraction >= o_.explainedFraction) {
+        v.reason += " (against the spread of its own replays it would remove " +
+                    std::to_string(static_cast<int>(std::round(100 * ownFraction))) +
+                    " %, but its replays come no closer to the runs than the nominal model's)";
+      }
     } else {
       winner = best;
       std::vector<std::string> effects;
@@ -1082,6 +1102,7 @@ DiagnosisResult Engine::run() {
     c.fitEnergy = f.fitEnergy;
     c.heldOutEnergy = f.heldOutDone ? f.heldOutEnergy : kNaN;
     c.heldOutNrmse = f.heldOutDone ? f.heldOutNrmse : kNaN;
+    c.heldOutNominalFloorsEnergy = f.heldOutDone ? f.heldOutNominalFloorsEnergy : kNaN;
     c.criterion = f.criterion;
     c.explained = explained(f);
     c.rank = ++rank;

@@ -36,6 +36,11 @@ struct DiagnosisOptions {
   /// A candidate must remove at least this fraction of the held-out gap above the floor, else
   /// `unexplained`.
   double explainedFraction = 0.5;
+  /// A candidate judged against its own replay spread must remove at least this fraction of the
+  /// held-out gap against the nominal floors too (its replays closer to the runs, not only more
+  /// scattered); else its explained fraction is that one. True soft mounts of the blind suite:
+  /// 0.30-0.88; a scattering mount under a gravity torque it does not make: 0.00.
+  double predictedFraction = 0.15;
   /// An effect is named only when its held-out energy is below the nominal refit's by this
   /// fraction of the refit's remaining gap.
   double effectMargin = 0.25;
@@ -71,6 +76,9 @@ struct CandidateResult {
   double fitEnergy = 0.0;      ///< residual energy over the floor on the diagnosis runs
   double heldOutEnergy = 0.0;  ///< on the held-out runs (or left-out runs)
   double heldOutNrmse = 0.0;   ///< mean over held-out runs and channels
+  /// The held-out residual energy against the nominal model's floors, with no credit for the
+  /// spread the candidate's own replays show (heldOutEnergy's charge): what it predicts.
+  double heldOutNominalFloorsEnergy = 0.0;
   double criterion = 0.0;      ///< N_eff ln(heldOutEnergy) + k ln(N_eff); lower is better
   double explained = 0.0;      ///< fraction of the held-out gap above the floor removed
   int rank = 0;
