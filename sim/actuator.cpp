@@ -36,6 +36,74 @@ int rungeKuttaSubsteps(const ActuatorConfig& config) {
   return config.integrator == ActuatorIntegrator::Exponential ? std::max(2, config.substeps)
                                                               : config.substeps;
 }
+#if defined(__SSE2__)
+// stepPair's RK4 evaluates the two actuators' derivatives in the two lanes of SSE2 vectors, on a
+// state interleaved entry by entry (x[2 k + lane]): the same IEEE operations in the same order as
+// Actuator::derivatives, DampingCurve::force, tanhByExp, tableExp and dahlFrictionRate (no FMA on
+// baseline x86-64), so each lane has the bits of its actuator's own derivatives() (actuatorTest's
+// StepPairGivesTheBitsOfTwoSingleSteps). The held inputs and parameters of the period, per lane:
+struct PairLanes {
+  __m128d pistonVelocity, velocityFactor, amplitude, sharpness, offset, base, linear, force,
+      stiffness, sensorDamping, inverseMass, velocityPole, sigma, coulomb, command, minusA0, a1;
+  __m128d leadLag;  // all ones in a lane whose loop is LeadLag (its rows 4, 5 move), else zero
+};
+
+__m128d lanes(double a, double b) { return _mm_set_pd(b, a); }
+
+// -1, 0 or 1 by lane from the sign of v (0 for 0 and NaN), as the scalar code's ternaries.
+__m128d signOf(__m128d v, __m128d magnitude) {
+  const __m128d zero = _mm_setzero_pd();
+  return _mm_or_pd(_mm_and_pd(_mm_cmpgt_pd(v, zero), magnitude),
+                   _mm_and_pd(_mm_cmplt_pd(v, zero), _mm_sub_pd(zero, magnitude)));
+}
+
+// tanhByExp by lane: the |x| >= 19 lanes take sgn(x) (their exp is computed and discarded).
+__m128d tanhByExpPair(__m128d x) {
+  const __m128d signBit = _mm_set1_pd(-0.0);
+  const __m128d one = _mm_set1_pd(1.0);
+  const __m128d magnitude = _mm_andnot_pd(signBit, x);
+  const __m128d e = tableExpPair(_mm_mul_pd(_mm_set1_pd(-2.0), magnitude));
+  const __m128d ratio = _mm_div_pd(_mm_sub_pd(one, e), _mm_add_pd(one, e));
+  const __m128d saturated = _mm_cmpge_pd(magnitude, _mm_set1_pd(19.0));
+  const __m128d value = _mm_or_pd(_mm_and_pd(saturated, one), _mm_andnot_pd(saturated, ratio));
+  return _mm_or_pd(_mm_andnot_pd(signBit, value), _mm_and_pd(signBit, x));
+}
+
+template <class State>
+void pairDerivatives(const PairLanes& p, const State& x, State& dxdt) {
+  const __m128d x0 = _mm_loadu_pd(x.data());
+  const __m128d x1 = _mm_loadu_pd(x.data() + 2);
+  const __m128d x2 = _mm_loadu_pd(x.data() + 4);
+  const __m128d x3 = _mm_loadu_pd(x.data() + 6);
+  const __m128d x4 = _mm_loadu_pd(x.data() + 8);
+  const __m128d x5 = _mm_loadu_pd(x.data() + 10);
+  const __m128d one = _mm_set1_pd(1.0);
+  const __m128d relativeVelocity = _mm_add_pd(p.pistonVelocity, _mm_mul_pd(p.velocityFactor, x1));
+  // DampingCurve::force(x2)
+  const __m128d magnitude = _mm_andnot_pd(_mm_set1_pd(-0.0), x2);
+  const __m128d shape = tanhByExpPair(_mm_mul_pd(p.sharpness, _mm_add_pd(magnitude, p.offset)));
+  const __m128d shaped = _mm_mul_pd(p.amplitude, _mm_sub_pd(shape, p.base));
+  const __m128d damping =
+      _mm_add_pd(_mm_mul_pd(shaped, signOf(x2, one)), _mm_mul_pd(p.linear, x2));
+  const __m128d d1 = _mm_mul_pd(
+      _mm_sub_pd(_mm_sub_pd(_mm_sub_pd(_mm_sub_pd(p.force, damping), x3), _mm_mul_pd(p.stiffness, x0)),
+                 _mm_mul_pd(p.sensorDamping, x1)),
+      p.inverseMass);
+  const __m128d d2 = _mm_mul_pd(p.velocityPole, _mm_sub_pd(relativeVelocity, x2));
+  // dahlFrictionRate(x3, relativeVelocity, sigma, coulomb)
+  const __m128d gap = _mm_sub_pd(x3, signOf(relativeVelocity, p.coulomb));
+  const __m128d d3 = _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(p.sigma, gap), gap), relativeVelocity);
+  const __m128d error = _mm_sub_pd(p.command, _mm_mul_pd(p.stiffness, x0));
+  const __m128d d5 = _mm_add_pd(_mm_sub_pd(_mm_mul_pd(p.minusA0, x4), _mm_mul_pd(p.a1, x5)), error);
+  _mm_storeu_pd(dxdt.data(), x1);
+  _mm_storeu_pd(dxdt.data() + 2, d1);
+  _mm_storeu_pd(dxdt.data() + 4, d2);
+  _mm_storeu_pd(dxdt.data() + 6, d3);
+  _mm_storeu_pd(dxdt.data() + 8, _mm_and_pd(p.leadLag, x5));
+  _mm_storeu_pd(dxdt.data() + 10, _mm_and_pd(p.leadLag, d5));
+}
+#endif
+
 }  // namespace
 
 // The continuous part x = (x_s, x_s', v_f, F_f, c_1, c_2) is split as x' = L_j x + g(x): L_j the
@@ -515,12 +583,56 @@ std::array<Status, 2> Actuator::stepPair(Actuator& a, const ActuatorInput& input
   // The same runge_kutta4 as step() on the two states side by side: odeint's algebra works entry
   // by entry, so each half sees exactly the operations of its own 6-entry integration.
   using PairState = std::array<double, 12>;
-  PairState x{};
-  std::copy(a.x_.begin(), a.x_.end(), x.begin());
-  std::copy(b.x_.begin(), b.x_.end(), x.begin() + 6);
   const int substeps = rungeKuttaSubsteps(a.config_);
   const double dt = a.config_.samplePeriod / substeps;
   double t = a.time();
+#if defined(__SSE2__)
+  {
+    // Interleaved (x[2 k] of a, x[2 k + 1] of b), both derivatives in SSE2 lanes (above).
+    const MechanicsConfig& ma = a.config_.mechanics;
+    const MechanicsConfig& mb = b.config_.mechanics;
+    const PairLanes lanesAB{
+        lanes(a.heldPistonVelocity_, b.heldPistonVelocity_),
+        lanes(a.heldVelocityFactor_, b.heldVelocityFactor_),
+        lanes(a.heldCurve_.amplitude, b.heldCurve_.amplitude),
+        lanes(a.heldCurve_.sharpness, b.heldCurve_.sharpness),
+        lanes(a.heldCurve_.offset, b.heldCurve_.offset),
+        lanes(a.heldCurve_.base, b.heldCurve_.base),
+        lanes(a.heldCurve_.linear, b.heldCurve_.linear),
+        lanes(a.heldForce_, b.heldForce_),
+        lanes(ma.sensorStiffness, mb.sensorStiffness),
+        lanes(ma.sensorDamping, mb.sensorDamping),
+        lanes(a.inverseMass_, b.inverseMass_),
+        lanes(a.velocityPole_, b.velocityPole_),
+        lanes(a.config_.friction.sigma, b.config_.friction.sigma),
+        lanes(a.config_.friction.coulomb, b.config_.friction.coulomb),
+        lanes(a.heldCommand_, b.heldCommand_),
+        lanes(-a.leadLag_.a0, -b.leadLag_.a0),
+        lanes(a.leadLag_.a1, b.leadLag_.a1),
+        _mm_castsi128_pd(_mm_set_epi64x(b.loop_ == ForceLoop::LeadLag ? -1 : 0,
+                                        a.loop_ == ForceLoop::LeadLag ? -1 : 0))};
+    PairState x{};
+    for (std::size_t r = 0; r < 6; ++r) {
+      x[2 * r] = a.x_[r];
+      x[2 * r + 1] = b.x_[r];
+    }
+    auto system = [&lanesAB](const PairState& state, PairState& dxdt, double) {
+      pairDerivatives(lanesAB, state, dxdt);
+    };
+    boost::numeric::odeint::runge_kutta4<PairState> stepper;
+    for (int i = 0; i < substeps; ++i) {
+      stepper.do_step(system, x, t, dt);
+      t += dt;
+    }
+    for (std::size_t r = 0; r < 6; ++r) {
+      a.x_[r] = x[2 * r];
+      b.x_[r] = x[2 * r + 1];
+    }
+  }
+#else
+  PairState x{};
+  std::copy(a.x_.begin(), a.x_.end(), x.begin());
+  std::copy(b.x_.begin(), b.x_.end(), x.begin() + 6);
   auto system = [&a, &b](const PairState& state, PairState& dxdt, double) {
     a.derivatives(state, 0, dxdt);
     b.derivatives(state, 6, dxdt);
@@ -532,6 +644,7 @@ std::array<Status, 2> Actuator::stepPair(Actuator& a, const ActuatorInput& input
   }
   std::copy(x.begin(), x.begin() + 6, a.x_.begin());
   std::copy(x.begin() + 6, x.end(), b.x_.begin());
+#endif
   a.endStep(inputA, outA);
   b.endStep(inputB, outB);
   return status;

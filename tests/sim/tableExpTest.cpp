@@ -1,5 +1,6 @@
 // tableExp, the hot path's inline exponential, against std::exp and exact values.
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 
@@ -45,6 +46,25 @@ TEST(TableExp, MatchesTheExactValuesWithinTwoUlp) {
 TEST(TableExp, PropagatesANaN) {
   EXPECT_TRUE(std::isnan(tableExp(std::numeric_limits<double>::quiet_NaN())));
 }
+
+#if defined(__SSE2__)
+TEST(TableExp, PairGivesTheBitsOfTheScalarInEachLane) {
+  // Actuator::stepPair's derivatives use the two-lane version: each lane must be tableExp's
+  // number bit for bit, over the tanh range and the whole domain, lanes differing.
+  std::mt19937_64 generator(5);
+  std::uniform_real_distribution<double> uniform(-708.0, 0.0);
+  int mismatches = 0;
+  for (int i = 0; i < 400000; ++i) {
+    const double x0 = i < 200000 ? -38.0 * i / 200000.0 : uniform(generator);
+    const double x1 = uniform(generator);
+    double out[2];
+    _mm_storeu_pd(out, tableExpPair(_mm_set_pd(x1, x0)));
+    const double expected[2] = {tableExp(x0), tableExp(x1)};
+    if (std::memcmp(out, expected, sizeof out) != 0) ++mismatches;
+  }
+  EXPECT_EQ(mismatches, 0);
+}
+#endif
 
 }  // namespace
 }  // namespace rigbench::sim
