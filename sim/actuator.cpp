@@ -69,38 +69,57 @@ __m128d tanhByExpPair(__m128d x) {
   return _mm_or_pd(_mm_andnot_pd(signBit, value), _mm_and_pd(signBit, x));
 }
 
-template <class State>
-void pairDerivatives(const PairLanes& p, const State& x, State& dxdt) {
-  const __m128d x0 = _mm_loadu_pd(x.data());
-  const __m128d x1 = _mm_loadu_pd(x.data() + 2);
-  const __m128d x2 = _mm_loadu_pd(x.data() + 4);
-  const __m128d x3 = _mm_loadu_pd(x.data() + 6);
-  const __m128d x4 = _mm_loadu_pd(x.data() + 8);
-  const __m128d x5 = _mm_loadu_pd(x.data() + 10);
+// The derivatives of both lanes at x (rows 0..5 of the interleaved state, one vector per row).
+inline __attribute__((always_inline)) void pairDerivatives(const PairLanes& p, const __m128d* x,
+                                                           __m128d* d) {
   const __m128d one = _mm_set1_pd(1.0);
-  const __m128d relativeVelocity = _mm_add_pd(p.pistonVelocity, _mm_mul_pd(p.velocityFactor, x1));
+  const __m128d relativeVelocity =
+      _mm_add_pd(p.pistonVelocity, _mm_mul_pd(p.velocityFactor, x[1]));
   // DampingCurve::force(x2)
-  const __m128d magnitude = _mm_andnot_pd(_mm_set1_pd(-0.0), x2);
+  const __m128d magnitude = _mm_andnot_pd(_mm_set1_pd(-0.0), x[2]);
   const __m128d shape = tanhByExpPair(_mm_mul_pd(p.sharpness, _mm_add_pd(magnitude, p.offset)));
   const __m128d shaped = _mm_mul_pd(p.amplitude, _mm_sub_pd(shape, p.base));
   const __m128d damping =
-      _mm_add_pd(_mm_mul_pd(shaped, signOf(x2, one)), _mm_mul_pd(p.linear, x2));
-  const __m128d d1 = _mm_mul_pd(
-      _mm_sub_pd(_mm_sub_pd(_mm_sub_pd(_mm_sub_pd(p.force, damping), x3), _mm_mul_pd(p.stiffness, x0)),
-                 _mm_mul_pd(p.sensorDamping, x1)),
-      p.inverseMass);
-  const __m128d d2 = _mm_mul_pd(p.velocityPole, _mm_sub_pd(relativeVelocity, x2));
+      _mm_add_pd(_mm_mul_pd(shaped, signOf(x[2], one)), _mm_mul_pd(p.linear, x[2]));
+  d[0] = x[1];
+  d[1] = _mm_mul_pd(_mm_sub_pd(_mm_sub_pd(_mm_sub_pd(_mm_sub_pd(p.force, damping), x[3]),
+                                          _mm_mul_pd(p.stiffness, x[0])),
+                               _mm_mul_pd(p.sensorDamping, x[1])),
+                    p.inverseMass);
+  d[2] = _mm_mul_pd(p.velocityPole, _mm_sub_pd(relativeVelocity, x[2]));
   // dahlFrictionRate(x3, relativeVelocity, sigma, coulomb)
-  const __m128d gap = _mm_sub_pd(x3, signOf(relativeVelocity, p.coulomb));
-  const __m128d d3 = _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(p.sigma, gap), gap), relativeVelocity);
-  const __m128d error = _mm_sub_pd(p.command, _mm_mul_pd(p.stiffness, x0));
-  const __m128d d5 = _mm_add_pd(_mm_sub_pd(_mm_mul_pd(p.minusA0, x4), _mm_mul_pd(p.a1, x5)), error);
-  _mm_storeu_pd(dxdt.data(), x1);
-  _mm_storeu_pd(dxdt.data() + 2, d1);
-  _mm_storeu_pd(dxdt.data() + 4, d2);
-  _mm_storeu_pd(dxdt.data() + 6, d3);
-  _mm_storeu_pd(dxdt.data() + 8, _mm_and_pd(p.leadLag, x5));
-  _mm_storeu_pd(dxdt.data() + 10, _mm_and_pd(p.leadLag, d5));
+  const __m128d gap = _mm_sub_pd(x[3], signOf(relativeVelocity, p.coulomb));
+  d[3] = _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(p.sigma, gap), gap), relativeVelocity);
+  const __m128d error = _mm_sub_pd(p.command, _mm_mul_pd(p.stiffness, x[0]));
+  d[4] = _mm_and_pd(p.leadLag, x[5]);
+  d[5] = _mm_and_pd(
+      p.leadLag,
+      _mm_add_pd(_mm_sub_pd(_mm_mul_pd(p.minusA0, x[4]), _mm_mul_pd(p.a1, x[5])), error));
+}
+
+// odeint's runge_kutta4 (do_step: k1 at x; x_tmp = 1 x + dh k; ...; x = 1 x + dt6 k1 + dt3 k2 +
+// dt3 k3 + dt6 k4, summed left to right), operation for operation, on the vectors of the two
+// lanes, so that the state stays in registers through the stages.
+void pairRungeKutta4(const PairLanes& p, __m128d* x, double dt) {
+  const __m128d one = _mm_set1_pd(1.0);
+  const __m128d half = _mm_set1_pd(dt / 2.0);
+  const __m128d full = _mm_set1_pd(dt);
+  const __m128d sixth = _mm_set1_pd(dt / 6.0);
+  const __m128d third = _mm_set1_pd(dt / 3.0);
+  __m128d k1[6], k2[6], k3[6], k4[6], tmp[6];
+  pairDerivatives(p, x, k1);
+  for (std::size_t r = 0; r < 6; ++r) tmp[r] = _mm_add_pd(_mm_mul_pd(one, x[r]), _mm_mul_pd(half, k1[r]));
+  pairDerivatives(p, tmp, k2);
+  for (std::size_t r = 0; r < 6; ++r) tmp[r] = _mm_add_pd(_mm_mul_pd(one, x[r]), _mm_mul_pd(half, k2[r]));
+  pairDerivatives(p, tmp, k3);
+  for (std::size_t r = 0; r < 6; ++r) tmp[r] = _mm_add_pd(_mm_mul_pd(one, x[r]), _mm_mul_pd(full, k3[r]));
+  pairDerivatives(p, tmp, k4);
+  for (std::size_t r = 0; r < 6; ++r) {
+    __m128d sum = _mm_add_pd(_mm_mul_pd(one, x[r]), _mm_mul_pd(sixth, k1[r]));
+    sum = _mm_add_pd(sum, _mm_mul_pd(third, k2[r]));
+    sum = _mm_add_pd(sum, _mm_mul_pd(third, k3[r]));
+    x[r] = _mm_add_pd(sum, _mm_mul_pd(sixth, k4[r]));
+  }
 }
 #endif
 
@@ -580,15 +599,13 @@ std::array<Status, 2> Actuator::stepPair(Actuator& a, const ActuatorInput& input
     b.endStep(inputB, outB);
     return status;
   }
-  // The same runge_kutta4 as step() on the two states side by side: odeint's algebra works entry
-  // by entry, so each half sees exactly the operations of its own 6-entry integration.
-  using PairState = std::array<double, 12>;
   const int substeps = rungeKuttaSubsteps(a.config_);
   const double dt = a.config_.samplePeriod / substeps;
-  double t = a.time();
 #if defined(__SSE2__)
   {
-    // Interleaved (x[2 k] of a, x[2 k + 1] of b), both derivatives in SSE2 lanes (above).
+    // The same runge_kutta4 as step(), with the two states in the lanes of SSE2 vectors (entry r
+    // of a in the low lane, of b in the high one): odeint's algebra works entry by entry, so each
+    // lane sees exactly the operations of its own 6-entry integration (pairRungeKutta4 above).
     const MechanicsConfig& ma = a.config_.mechanics;
     const MechanicsConfig& mb = b.config_.mechanics;
     const PairLanes lanesAB{
@@ -611,25 +628,19 @@ std::array<Status, 2> Actuator::stepPair(Actuator& a, const ActuatorInput& input
         lanes(a.leadLag_.a1, b.leadLag_.a1),
         _mm_castsi128_pd(_mm_set_epi64x(b.loop_ == ForceLoop::LeadLag ? -1 : 0,
                                         a.loop_ == ForceLoop::LeadLag ? -1 : 0))};
-    PairState x{};
+    __m128d x[6];
+    for (std::size_t r = 0; r < 6; ++r) x[r] = lanes(a.x_[r], b.x_[r]);
+    for (int i = 0; i < substeps; ++i) pairRungeKutta4(lanesAB, x, dt);
     for (std::size_t r = 0; r < 6; ++r) {
-      x[2 * r] = a.x_[r];
-      x[2 * r + 1] = b.x_[r];
-    }
-    auto system = [&lanesAB](const PairState& state, PairState& dxdt, double) {
-      pairDerivatives(lanesAB, state, dxdt);
-    };
-    boost::numeric::odeint::runge_kutta4<PairState> stepper;
-    for (int i = 0; i < substeps; ++i) {
-      stepper.do_step(system, x, t, dt);
-      t += dt;
-    }
-    for (std::size_t r = 0; r < 6; ++r) {
-      a.x_[r] = x[2 * r];
-      b.x_[r] = x[2 * r + 1];
+      _mm_storel_pd(&a.x_[r], x[r]);
+      _mm_storeh_pd(&b.x_[r], x[r]);
     }
   }
 #else
+  // The same runge_kutta4 as step() on the two states side by side: odeint's algebra works entry
+  // by entry, so each half sees exactly the operations of its own 6-entry integration.
+  using PairState = std::array<double, 12>;
+  double t = a.time();
   PairState x{};
   std::copy(a.x_.begin(), a.x_.end(), x.begin());
   std::copy(b.x_.begin(), b.x_.end(), x.begin() + 6);
