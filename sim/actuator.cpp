@@ -58,7 +58,7 @@ __m128d signOf(__m128d v, __m128d magnitude) {
 }
 
 // tanhByExp by lane: the |x| >= 19 lanes take sgn(x) (their exp is computed and discarded).
-__m128d tanhByExpPair(__m128d x) {
+inline __attribute__((always_inline)) __m128d tanhByExpPair(__m128d x) {
   const __m128d signBit = _mm_set1_pd(-0.0);
   const __m128d one = _mm_set1_pd(1.0);
   const __m128d magnitude = _mm_andnot_pd(signBit, x);
