@@ -11,6 +11,8 @@
 #include <Eigen/Dense>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "sim/tableExpPair.h"
+
 namespace rigbench::sim {
 
 namespace {

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "sim/tableExp.h"
+#include "sim/tableExpPair.h"
 
 namespace rigbench::sim {
 namespace {
