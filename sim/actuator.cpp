@@ -11,6 +11,8 @@
 #include <Eigen/Dense>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "sim/tableExpPair.h"
+
 namespace rigbench::sim {
 
 namespace {
@@ -36,6 +38,93 @@ int rungeKuttaSubsteps(const ActuatorConfig& config) {
   return config.integrator == ActuatorIntegrator::Exponential ? std::max(2, config.substeps)
                                                               : config.substeps;
 }
+#if defined(__SSE2__)
+// stepPair's RK4 evaluates the two actuators' derivatives in the two lanes of SSE2 vectors, on a
+// state interleaved entry by entry (x[2 k + lane]): the same IEEE operations in the same order as
+// Actuator::derivatives, DampingCurve::force, tanhByExp, tableExp and dahlFrictionRate (no FMA on
+// baseline x86-64), so each lane has the bits of its actuator's own derivatives() (actuatorTest's
+// StepPairGivesTheBitsOfTwoSingleSteps). The held inputs and parameters of the period, per lane:
+struct PairLanes {
+  __m128d pistonVelocity, velocityFactor, amplitude, sharpness, offset, base, linear, force,
+      stiffness, sensorDamping, inverseMass, velocityPole, sigma, coulomb, command, minusA0, a1;
+  __m128d leadLag;  // all ones in a lane whose loop is LeadLag (its rows 4, 5 move), else zero
+};
+
+__m128d lanes(double a, double b) { return _mm_set_pd(b, a); }
+
+// -1, 0 or 1 by lane from the sign of v (0 for 0 and NaN), as the scalar code's ternaries.
+__m128d signOf(__m128d v, __m128d magnitude) {
+  const __m128d zero = _mm_setzero_pd();
+  return _mm_or_pd(_mm_and_pd(_mm_cmpgt_pd(v, zero), magnitude),
+                   _mm_and_pd(_mm_cmplt_pd(v, zero), _mm_sub_pd(zero, magnitude)));
+}
+
+// tanhByExp by lane: the |x| >= 19 lanes take sgn(x) (their exp is computed and discarded).
+inline __attribute__((always_inline)) __m128d tanhByExpPair(__m128d x) {
+  const __m128d signBit = _mm_set1_pd(-0.0);
+  const __m128d one = _mm_set1_pd(1.0);
+  const __m128d magnitude = _mm_andnot_pd(signBit, x);
+  const __m128d e = tableExpPair(_mm_mul_pd(_mm_set1_pd(-2.0), magnitude));
+  const __m128d ratio = _mm_div_pd(_mm_sub_pd(one, e), _mm_add_pd(one, e));
+  const __m128d saturated = _mm_cmpge_pd(magnitude, _mm_set1_pd(19.0));
+  const __m128d value = _mm_or_pd(_mm_and_pd(saturated, one), _mm_andnot_pd(saturated, ratio));
+  return _mm_or_pd(_mm_andnot_pd(signBit, value), _mm_and_pd(signBit, x));
+}
+
+// The derivatives of both lanes at x (rows 0..5 of the interleaved state, one vector per row).
+inline __attribute__((always_inline)) void pairDerivatives(const PairLanes& p, const __m128d* x,
+                                                           __m128d* d) {
+  const __m128d one = _mm_set1_pd(1.0);
+  const __m128d relativeVelocity =
+      _mm_add_pd(p.pistonVelocity, _mm_mul_pd(p.velocityFactor, x[1]));
+  // DampingCurve::force(x2)
+  const __m128d magnitude = _mm_andnot_pd(_mm_set1_pd(-0.0), x[2]);
+  const __m128d shape = tanhByExpPair(_mm_mul_pd(p.sharpness, _mm_add_pd(magnitude, p.offset)));
+  const __m128d shaped = _mm_mul_pd(p.amplitude, _mm_sub_pd(shape, p.base));
+  const __m128d damping =
+      _mm_add_pd(_mm_mul_pd(shaped, signOf(x[2], one)), _mm_mul_pd(p.linear, x[2]));
+  d[0] = x[1];
+  d[1] = _mm_mul_pd(_mm_sub_pd(_mm_sub_pd(_mm_sub_pd(_mm_sub_pd(p.force, damping), x[3]),
+                                          _mm_mul_pd(p.stiffness, x[0])),
+                               _mm_mul_pd(p.sensorDamping, x[1])),
+                    p.inverseMass);
+  d[2] = _mm_mul_pd(p.velocityPole, _mm_sub_pd(relativeVelocity, x[2]));
+  // dahlFrictionRate(x3, relativeVelocity, sigma, coulomb)
+  const __m128d gap = _mm_sub_pd(x[3], signOf(relativeVelocity, p.coulomb));
+  d[3] = _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(p.sigma, gap), gap), relativeVelocity);
+  const __m128d error = _mm_sub_pd(p.command, _mm_mul_pd(p.stiffness, x[0]));
+  d[4] = _mm_and_pd(p.leadLag, x[5]);
+  d[5] = _mm_and_pd(
+      p.leadLag,
+      _mm_add_pd(_mm_sub_pd(_mm_mul_pd(p.minusA0, x[4]), _mm_mul_pd(p.a1, x[5])), error));
+}
+
+// odeint's runge_kutta4 (do_step: k1 at x; x_tmp = 1 x + dh k; ...; x = 1 x + dt6 k1 + dt3 k2 +
+// dt3 k3 + dt6 k4, summed left to right), operation for operation, on the vectors of the two
+// lanes, so that the state stays in registers through the stages.
+void pairRungeKutta4(const PairLanes& p, __m128d* x, double dt) {
+  const __m128d one = _mm_set1_pd(1.0);
+  const __m128d half = _mm_set1_pd(dt / 2.0);
+  const __m128d full = _mm_set1_pd(dt);
+  const __m128d sixth = _mm_set1_pd(dt / 6.0);
+  const __m128d third = _mm_set1_pd(dt / 3.0);
+  __m128d k1[6], k2[6], k3[6], k4[6], tmp[6];
+  pairDerivatives(p, x, k1);
+  for (std::size_t r = 0; r < 6; ++r) tmp[r] = _mm_add_pd(_mm_mul_pd(one, x[r]), _mm_mul_pd(half, k1[r]));
+  pairDerivatives(p, tmp, k2);
+  for (std::size_t r = 0; r < 6; ++r) tmp[r] = _mm_add_pd(_mm_mul_pd(one, x[r]), _mm_mul_pd(half, k2[r]));
+  pairDerivatives(p, tmp, k3);
+  for (std::size_t r = 0; r < 6; ++r) tmp[r] = _mm_add_pd(_mm_mul_pd(one, x[r]), _mm_mul_pd(full, k3[r]));
+  pairDerivatives(p, tmp, k4);
+  for (std::size_t r = 0; r < 6; ++r) {
+    __m128d sum = _mm_add_pd(_mm_mul_pd(one, x[r]), _mm_mul_pd(sixth, k1[r]));
+    sum = _mm_add_pd(sum, _mm_mul_pd(third, k2[r]));
+    sum = _mm_add_pd(sum, _mm_mul_pd(third, k3[r]));
+    x[r] = _mm_add_pd(sum, _mm_mul_pd(sixth, k4[r]));
+  }
+}
+#endif
+
 }  // namespace
 
 // The continuous part x = (x_s, x_s', v_f, F_f, c_1, c_2) is split as x' = L_j x + g(x): L_j the
@@ -519,15 +608,51 @@ std::array<Status, 2> Actuator::stepPair(Actuator& a, const ActuatorInput& input
     b.endStep(inputB, outB);
     return status;
   }
+  const int substeps = rungeKuttaSubsteps(a.config_);
+  const double dt = a.config_.samplePeriod / substeps;
+#if defined(__SSE2__)
+  {
+    // The same runge_kutta4 as step(), with the two states in the lanes of SSE2 vectors (entry r
+    // of a in the low lane, of b in the high one): odeint's algebra works entry by entry, so each
+    // lane sees exactly the operations of its own 6-entry integration (pairRungeKutta4 above).
+    const MechanicsConfig& ma = a.config_.mechanics;
+    const MechanicsConfig& mb = b.config_.mechanics;
+    const PairLanes lanesAB{
+        lanes(a.heldPistonVelocity_, b.heldPistonVelocity_),
+        lanes(a.heldVelocityFactor_, b.heldVelocityFactor_),
+        lanes(a.heldCurve_.amplitude, b.heldCurve_.amplitude),
+        lanes(a.heldCurve_.sharpness, b.heldCurve_.sharpness),
+        lanes(a.heldCurve_.offset, b.heldCurve_.offset),
+        lanes(a.heldCurve_.base, b.heldCurve_.base),
+        lanes(a.heldCurve_.linear, b.heldCurve_.linear),
+        lanes(a.heldForce_, b.heldForce_),
+        lanes(ma.sensorStiffness, mb.sensorStiffness),
+        lanes(ma.sensorDamping, mb.sensorDamping),
+        lanes(a.inverseMass_, b.inverseMass_),
+        lanes(a.velocityPole_, b.velocityPole_),
+        lanes(a.config_.friction.sigma, b.config_.friction.sigma),
+        lanes(a.config_.friction.coulomb, b.config_.friction.coulomb),
+        lanes(a.heldCommand_, b.heldCommand_),
+        lanes(-a.leadLag_.a0, -b.leadLag_.a0),
+        lanes(a.leadLag_.a1, b.leadLag_.a1),
+        _mm_castsi128_pd(_mm_set_epi64x(b.loop_ == ForceLoop::LeadLag ? -1 : 0,
+                                        a.loop_ == ForceLoop::LeadLag ? -1 : 0))};
+    __m128d x[6];
+    for (std::size_t r = 0; r < 6; ++r) x[r] = lanes(a.x_[r], b.x_[r]);
+    for (int i = 0; i < substeps; ++i) pairRungeKutta4(lanesAB, x, dt);
+    for (std::size_t r = 0; r < 6; ++r) {
+      _mm_storel_pd(&a.x_[r], x[r]);
+      _mm_storeh_pd(&b.x_[r], x[r]);
+    }
+  }
+#else
   // The same runge_kutta4 as step() on the two states side by side: odeint's algebra works entry
   // by entry, so each half sees exactly the operations of its own 6-entry integration.
   using PairState = std::array<double, 12>;
+  double t = a.time();
   PairState x{};
   std::copy(a.x_.begin(), a.x_.end(), x.begin());
   std::copy(b.x_.begin(), b.x_.end(), x.begin() + 6);
-  const int substeps = rungeKuttaSubsteps(a.config_);
-  const double dt = a.config_.samplePeriod / substeps;
-  double t = a.time();
   auto system = [&a, &b](const PairState& state, PairState& dxdt, double) {
     a.derivatives(state, 0, dxdt);
     b.derivatives(state, 6, dxdt);
@@ -539,6 +664,7 @@ std::array<Status, 2> Actuator::stepPair(Actuator& a, const ActuatorInput& input
   }
   std::copy(x.begin(), x.begin() + 6, a.x_.begin());
   std::copy(x.begin() + 6, x.end(), b.x_.begin());
+#endif
   a.endStep(inputA, outA);
   b.endStep(inputB, outB);
   return status;
