@@ -92,16 +92,55 @@ Calibration fromParameterSet(const ParameterSet& set, const std::string& rigName
   c.settingsJson = j.at("settings").dump();
   if (j.contains("verdict")) c.verdict = j.at("verdict").get<std::string>();
   if (j.contains("model")) c.modelJson = j.at("model").dump();
-  return c;
+  return canonicalCalibration(std::move(c));
 }
 
 }  // namespace
 
+Calibration canonicalCalibration(Calibration c) {
+  if (c.procedure != "sensors") return c;
+  // The wizard's first form named each parameter after its actuator.
+  int actuator = 0;
+  for (int i = 1; i <= 2 && actuator == 0; ++i) {
+    const std::string n = std::to_string(i);
+    for (const char* stem : {"lvdt#_gain", "lvdt#_offset", "force#_offset", "ks#",
+                             "valve#_current_offset"}) {
+      std::string name = stem;
+      name.replace(name.find('#'), 1, n);
+      if (c.find(name) != nullptr) actuator = i;
+    }
+  }
+  nlohmann::json settings = nlohmann::json::parse(c.settingsJson, nullptr, false);
+  if (!settings.is_object()) return c;  // add() refuses it, naming the settings
+  if (actuator == 0 && settings.contains("actuator") &&
+      settings["actuator"].is_number_integer()) {
+    actuator = settings["actuator"].get<int>();
+  }
+  if (actuator != 1 && actuator != 2) return c;  // no actuator to name: left as it is
+  const std::string n = std::to_string(actuator);
+  const std::pair<std::string, std::string> names[] = {
+      {"lvdt" + n + "_gain", "lvdt_gain"},
+      {"lvdt" + n + "_offset", "lvdt_offset"},
+      {"force" + n + "_offset", "force_offset"},
+      {"ks" + n, "load_cell_stiffness"},
+      {"valve" + n + "_current_offset", "valve_current_offset"}};
+  for (CalibratedParameter& p : c.parameters) {
+    for (const auto& [from, to] : names) {
+      if (p.name == from) p.name = to;
+    }
+    if (p.name == "lvdt_gain" && p.unit == "m/m") p.unit = "";
+  }
+  if (!settings.contains("actuator")) settings["actuator"] = actuator;
+  c.settingsJson = settings.dump();
+  c.procedure = kSensorCalibrationProcedure;
+  return c;
+}
+
 std::string useKind(const Calibration& calibration) {
   const std::string& p = calibration.procedure;
-  if (p == "sensors" || p == "sensor_calibration") {
-    // The wizard names its parameters by actuator (lvdt1_gain); the command line's settings say
-    // which actuator (1-based).
+  if (p == "sensors" || p == kSensorCalibrationProcedure) {
+    // The wizard's first form named its parameters by actuator (lvdt1_gain); the one form's
+    // settings say which actuator (1-based).
     for (const char* actuator : {"1", "2"}) {
       if (calibration.find(std::string("lvdt") + actuator + "_gain") != nullptr) {
         return std::string("sensors") + actuator;
@@ -229,7 +268,10 @@ CalibrationStore::~CalibrationStore() {
   delete impl_;
 }
 
-ParameterSetId CalibrationStore::add(const Calibration& calibration) {
+ParameterSetId CalibrationStore::add(const Calibration& given) {
+  // One form for every writer (canonicalCalibration): a sensor calibration is stored as the
+  // command line stores it, whoever made it.
+  const Calibration calibration = canonicalCalibration(given);
   if (calibration.rig.empty()) throw std::invalid_argument("calibration.rig: must not be empty");
   if (calibration.name.empty()) throw std::invalid_argument("calibration.name: must not be empty");
   if (calibration.procedure.empty()) {
@@ -384,6 +426,32 @@ std::vector<ParameterSetId> CalibrationStore::runCalibrations(RunId run) const {
               "SELECT parameter_set_id FROM run_calibrations WHERE run_id = ? ORDER BY kind");
   q.bind(1, run);
   while (q.step()) out.push_back(q.integer(0));
+  return out;
+}
+
+std::vector<RunCalibration> CalibrationStore::runCalibrationDetails(RunId run) const {
+  const RunInfo info = database_.run(run);  // throws std::out_of_range for an unknown run
+  std::vector<RunCalibration> out;
+  Statement q(impl_->db,
+              "SELECT parameter_set_id, kind FROM run_calibrations WHERE run_id = ? ORDER BY kind");
+  q.bind(1, run);
+  std::vector<std::pair<ParameterSetId, std::string>> rows;
+  while (q.step()) rows.emplace_back(q.integer(0), q.text(1));
+  if (rows.empty() && info.spec.calibrationId) rows.emplace_back(*info.spec.calibrationId, "");
+  for (const auto& [id, kind] : rows) {
+    RunCalibration r;
+    r.id = id;
+    r.kind = kind;
+    try {
+      const Calibration c = get(id);
+      r.name = c.name;
+      r.procedure = c.procedure;
+      if (r.kind.empty()) r.kind = useKind(c);
+    } catch (const std::out_of_range&) {
+      // A calibration_id naming no calibration (written by something else): the id alone.
+    }
+    out.push_back(r);
+  }
   return out;
 }
 

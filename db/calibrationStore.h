@@ -46,11 +46,34 @@ struct Calibration {
   const CalibratedParameter* find(const std::string& parameterName) const;
 };
 
+/// The one procedure name of a sensor calibration, from the workbench's wizard and from
+/// `rigbench-cli calibrate sensors` alike: parameters lvdt_gain, lvdt_offset [m], force_offset
+/// [N], load_cell_stiffness [N/m], valve_current_offset [A] (those measured), settings.actuator
+/// 1 or 2.
+inline constexpr const char* kSensorCalibrationProcedure = "sensor_calibration";
+
+/// `calibration` in the one form of a sensor calibration: the wizard's first form (procedure
+/// "sensors", parameters lvdt<i>_gain, lvdt<i>_offset, force<i>_offset, ks<i>,
+/// valve<i>_current_offset) becomes procedure kSensorCalibrationProcedure with the command line's
+/// names and settings.actuator = i (kept when it says one already); anything else is returned as
+/// it is. CalibrationStore::add() stores this form, and every calibration read is read in it: a
+/// calibration stored in the first form keeps its stored text (its record) and reads the same as
+/// one stored now.
+Calibration canonicalCalibration(Calibration calibration);
+
 /// The kind of use of a calibration: one calibration of each kind is in use on a rig at a time.
 /// "kinematic" (procedure kinematic); "sensors1" / "sensors2" for the sensor calibration of
-/// actuator 1 / 2 (procedure "sensors" with parameters lvdt<i>_..., or "sensor_calibration" with
-/// settings.actuator = i); any other procedure is its own kind (e.g. "actuator_identification").
+/// actuator 1 / 2 (procedure "sensor_calibration" with settings.actuator = i; the wizard's first
+/// form, procedure "sensors" with parameters lvdt<i>_..., is read as that: canonicalCalibration()); any other procedure is its own kind (e.g. "actuator_identification").
 std::string useKind(const Calibration& calibration);
+
+/// A calibration a run ran with, as the run's details name it.
+struct RunCalibration {
+  ParameterSetId id = 0;
+  std::string kind;       ///< useKind(), as recorded with the run
+  std::string name;       ///< the calibration's name
+  std::string procedure;  ///< e.g. "kinematic", "sensor_calibration"
+};
 
 /// A change of the calibration in use.
 struct CalibrationUse {
@@ -102,6 +125,11 @@ class CalibrationStore {
   /// The calibrations run `run` ran with, by id (empty for a run recorded without any, or before
   /// the table existed: then the run's calibration_id is the one it ran with).
   std::vector<ParameterSetId> runCalibrations(RunId run) const;
+  /// The calibrations run `run` ran with, ordered by kind, each with its kind, name and
+  /// procedure (for `rigbench-cli show` and the run browser): runCalibrations(), or, for a run
+  /// recorded before run_calibrations existed (none there), the run's calibration_id alone.
+  /// @throws std::out_of_range for an unknown run.
+  std::vector<RunCalibration> runCalibrationDetails(RunId run) const;
   /// The calibration as the JSON its parameter set stores (schema rigbench-calibration/1) with
   /// its id and whether it is in use.
   std::string exportJson(ParameterSetId id) const;

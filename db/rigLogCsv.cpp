@@ -46,6 +46,8 @@ std::string rigLogColumnUnit(const std::string& column) {
                                                            {"tau_cmd", "N m"},
                                                            {"i1", "A"},
                                                            {"i2", "A"},
+                                                           {"i1_cmd", "A"},
+                                                           {"i2_cmd", "A"},
                                                            {"contact", ""}};
   const auto it = units.find(column);
   return it == units.end() ? std::string() : it->second;

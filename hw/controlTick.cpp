@@ -29,7 +29,7 @@ Trip ControlTick::step(double runTime, double now, std::uint64_t tick, bool paus
     s.tick = tick;
     s.desiredAngle = s.desiredVelocity = s.desiredAcceleration = kNaN;
     s.angle = s.velocity = s.torque = kNaN;
-    s.forceCommand = s.sensedForce = s.lvdt = s.valveCurrent = {kNaN, kNaN};
+    s.forceCommand = s.sensedForce = s.lvdt = s.valveCurrent = s.valveCurrentCommand = {kNaN, kNaN};
     s.paused = paused;
     s.status = readStatus;
     s.fresh = false;
@@ -97,6 +97,13 @@ Trip ControlTick::step(double runTime, double now, std::uint64_t tick, bool paus
   s.sensedForce = frame_.force;
   s.lvdt = frame_.lvdt;
   s.valveCurrent = frame_.valveCurrent;
+  if (output_.command.mode == CommandMode::ValveCurrent) {
+    s.valveCurrentCommand =
+        trip.tripped() ? std::array<double, 2>{0.0, 0.0} : output_.command.valveCurrent;
+  } else {
+    constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+    s.valveCurrentCommand = {kNaN, kNaN};
+  }
   s.contact = output_.contact;
   s.saturated = output_.saturated;
   s.paused = paused;

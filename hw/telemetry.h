@@ -40,6 +40,11 @@ struct TelemetrySample {
   /// [A] valve currents, when the backend measures them (NaN otherwise).
   std::array<double, 2> valveCurrent{std::numeric_limits<double>::quiet_NaN(),
                                      std::numeric_limits<double>::quiet_NaN()};
+  /// [A] valve currents commanded at this tick: the command's currents in a direct
+  /// (CommandMode::ValveCurrent) run, 0 after a trip (the rig holds its safe state); NaN in a
+  /// Force-mode run (the rig's analog force loops set the current, the program does not know it).
+  std::array<double, 2> valveCurrentCommand{std::numeric_limits<double>::quiet_NaN(),
+                                            std::numeric_limits<double>::quiet_NaN()};
   bool contact = false;        ///< contact detected
   bool saturated = false;      ///< a force command was clipped
   bool paused = false;         ///< the run was paused at this tick

@@ -175,6 +175,8 @@ struct LivePlot::Impl {
         s.lvdt = {buffer->value(LiveChannel::Length1, i), buffer->value(LiveChannel::Length2, i)};
         s.valveCurrent = {buffer->value(LiveChannel::ValveCurrent1, i),
                           buffer->value(LiveChannel::ValveCurrent2, i)};
+        s.valveCurrentCommand = {buffer->value(LiveChannel::ValveCurrentCommand1, i),
+                                 buffer->value(LiveChannel::ValveCurrentCommand2, i)};
         s.contact = buffer->value(LiveChannel::Contact, i) != 0.0;
         s.saturated = buffer->value(LiveChannel::Saturated, i) != 0.0;
         fresh->append(s);

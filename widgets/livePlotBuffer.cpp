@@ -55,6 +55,10 @@ std::string channelName(LiveChannel channel) {
       return "i1";
     case LiveChannel::ValveCurrent2:
       return "i2";
+    case LiveChannel::ValveCurrentCommand1:
+      return "i1 cmd";
+    case LiveChannel::ValveCurrentCommand2:
+      return "i2 cmd";
     case LiveChannel::Contact:
       return "contact";
     case LiveChannel::Saturated:
@@ -102,6 +106,8 @@ std::string channelQuantity(LiveChannel channel) {
       return "length";
     case LiveChannel::ValveCurrent1:
     case LiveChannel::ValveCurrent2:
+    case LiveChannel::ValveCurrentCommand1:
+    case LiveChannel::ValveCurrentCommand2:
       return "valve current";
     case LiveChannel::Contact:
     case LiveChannel::Saturated:
@@ -146,6 +152,10 @@ double channelValue(LiveChannel channel, const hw::TelemetrySample& s) noexcept 
       return s.valveCurrent[0];
     case LiveChannel::ValveCurrent2:
       return s.valveCurrent[1];
+    case LiveChannel::ValveCurrentCommand1:
+      return s.valveCurrentCommand[0];
+    case LiveChannel::ValveCurrentCommand2:
+      return s.valveCurrentCommand[1];
     case LiveChannel::Contact:
       return s.contact ? 1.0 : 0.0;
     case LiveChannel::Saturated:

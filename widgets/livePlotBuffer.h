@@ -31,12 +31,14 @@ enum class LiveChannel {
   Length2,              ///< LVDT 2 [m]
   ValveCurrent1,        ///< valve 1 current [A] (NaN when the backend does not measure it)
   ValveCurrent2,        ///< valve 2 current [A]
+  ValveCurrentCommand1,  ///< valve 1 current commanded [A] (NaN in a force-mode run)
+  ValveCurrentCommand2,  ///< valve 2 current commanded [A]
   Contact,              ///< contact detected, 0 or 1 [-]
   Saturated,            ///< a force command was clipped, 0 or 1 [-]
 };
 
 /// Number of LiveChannel values.
-constexpr std::size_t kLiveChannelCount = 19;
+constexpr std::size_t kLiveChannelCount = 21;
 
 /// Every channel, in declaration order.
 std::vector<LiveChannel> allLiveChannels();

@@ -20,6 +20,7 @@
 #include <QTableView>
 #include <QVBoxLayout>
 
+#include "db/calibrationStore.h"
 #include "db/matExport.h"
 #include "db/rigLogTransfer.h"
 #include "widgets/channelPlot.h"
@@ -40,6 +41,7 @@ struct RunBrowser::Impl {
   ChannelPlot* plot = nullptr;
   QDoubleSpinBox* tolerance = nullptr;
   QLabel* title = nullptr;
+  QLabel* details = nullptr;  ///< which calibrations the reviewed runs ran with
   std::vector<db::RunId> opened;
 
   void requireOpen(const char* what) const {
@@ -108,6 +110,11 @@ RunBrowser::RunBrowser(QWidget* parent) : QWidget(parent), impl_(std::make_uniqu
   bottomLayout->setContentsMargins(0, 0, 0, 0);
   impl_->title = new QLabel(tr("Select a run and press Review (or double-click it)."), bottom);
   bottomLayout->addWidget(impl_->title);
+  impl_->details = new QLabel(bottom);
+  impl_->details->setWordWrap(true);
+  impl_->details->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  impl_->details->hide();
+  bottomLayout->addWidget(impl_->details);
   impl_->plot = new ChannelPlot;
   // The review plots scroll: overlaying runs adds plots, and the browser must not force its
   // height on the window.
@@ -238,6 +245,33 @@ void RunBrowser::refresh() {
 
 void RunBrowser::setSearchText(const QString& text) { impl_->search->setText(text); }
 
+QString runCalibrationsText(db::RunDatabase& database, db::RunId run) {
+  std::vector<db::RunCalibration> calibrations;
+  try {
+    db::CalibrationStore store(database);
+    calibrations = store.runCalibrationDetails(run);
+  } catch (const std::invalid_argument&) {
+    // An in-memory database has no calibration store: the run's own calibration id.
+    const db::RunInfo info = database.run(run);
+    if (info.spec.calibrationId) calibrations.push_back({*info.spec.calibrationId, "", "", ""});
+  }
+  if (calibrations.empty()) {
+    return QObject::tr("Ran with no calibration (the parameter file's values).");
+  }
+  QStringList items;
+  for (const db::RunCalibration& c : calibrations) {
+    QString item = QObject::tr("calibration %1").arg(c.id);
+    QStringList about;
+    if (!c.kind.empty()) about << toQString(c.kind);
+    if (!c.name.empty()) about << QStringLiteral("'%1'").arg(toQString(c.name));
+    if (!about.isEmpty()) item += QStringLiteral(" (%1)").arg(about.join(QLatin1Char(' ')));
+    items << item;
+  }
+  return QObject::tr("Ran with %1.").arg(items.join(QStringLiteral(", ")));
+}
+
+QString RunBrowser::detailsText() const { return impl_->details->text(); }
+
 int RunBrowser::visibleRunCount() const { return impl_->proxy->rowCount(); }
 
 db::RunId RunBrowser::visibleRunId(int row) const {
@@ -262,6 +296,13 @@ void RunBrowser::openRuns(const std::vector<db::RunId>& runs) {
                                          : tr("Runs %1 overlaid (differences against run %2)")
                                                .arg(ids.join(QStringLiteral(", ")))
                                                .arg(runs[0]));
+  QStringList ranWith;
+  for (db::RunId id : runs) {
+    const QString text = runCalibrationsText(*impl_->database, id);
+    ranWith << (runs.size() == 1 ? text : tr("Run %1: %2").arg(id).arg(text));
+  }
+  impl_->details->setText(ranWith.join(QLatin1Char('\n')));
+  impl_->details->show();
   // Select the rows, without re-opening.
   QItemSelection selection;
   for (db::RunId id : runs) {

@@ -20,6 +20,13 @@ namespace rigbench::widgets {
 class ChannelPlot;
 class RunTableModel;
 
+/// Which calibrations run `run` ran with (db::CalibrationStore::runCalibrationDetails), e.g.
+/// "Ran with calibration 3 (kinematic 'kinematic 2026-12-20'), calibration 5 (sensors1 'sensors
+/// 1')." or "Ran with no calibration (the parameter file's values).". An in-memory database
+/// (no calibration store) gives the run's calibration id alone.
+/// @throws std::out_of_range for an unknown run; std::runtime_error from the database.
+QString runCalibrationsText(db::RunDatabase& database, db::RunId run);
+
 /// A search box and a sortable table of the database's runs (RunTableModel behind a
 /// QSortFilterProxyModel: the text filters every column, case-insensitive), and a review pane
 /// (ChannelPlot) for the selected runs: one run is reviewed, two or more are overlaid with their
@@ -54,6 +61,9 @@ class RunBrowser : public QWidget {
   std::vector<db::RunId> selectedRuns() const;
   /// The runs in the review pane.
   const std::vector<db::RunId>& openedRuns() const;
+  /// The review pane's details: which calibrations each reviewed run ran with
+  /// (runCalibrationsText), one line per run; empty before a run is reviewed.
+  QString detailsText() const;
 
   /// Adds an annotation to the reference run at `timeS` and shows it on the plots.
   /// @throws std::logic_error when no run is open; as RunDatabase::annotate.

@@ -133,13 +133,22 @@ int runCalibrateKinematics(const CalibrateOptions& o) {
     if (!options.procedure.isValid(&error)) throw std::invalid_argument(error);
     if (!options.fit.isValid(&error)) throw std::invalid_argument(error);
 
+    if (inUse) options.session.calibrationIds.push_back(*inUse);
+
     app::BackendOptions backendOptions;
     backendOptions.parameterFile = params;
     backendOptions.rigAddress = o.rigAddress;
-    std::unique_ptr<RigInterface> rig = app::makeBackend(o.backend, backendOptions);
+    // The sensor calibrations in use correct the poses' lengths as they correct every run's.
+    std::optional<app::AppliedSensorCalibrations> sensors;
+    std::unique_ptr<RigInterface> rig = app::kinematicCalibrationRig(
+        o.backend, backendOptions, rigName, &base, &options.session, &sensors);
     {
       db::RunDatabase database(path);
       options.session.rigId = database.findOrAddRig(rigName);
+    }
+    if (sensors) {
+      std::cerr << "calibrate kinematics: " << app::calibrationsInUseText(options.session)
+                << (sensors->note.empty() ? "" : "; " + sensors->note) << "\n";
     }
     std::cerr << "calibrate kinematics: " << o.poses << " poses over ["
               << formatNumber(o.lowAngle, 4) << ", " << formatNumber(o.highAngle, 4) << "] rad on "

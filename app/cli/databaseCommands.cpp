@@ -15,6 +15,7 @@
 #include "app/cli/optionChecks.h"
 #include "app/cli/textFormat.h"
 #include "app/session/softwareVersion.h"
+#include "db/calibrationStore.h"
 #include "db/matExport.h"
 #include "db/rigLogCsv.h"
 #include "db/rigLogTransfer.h"
@@ -136,6 +137,24 @@ int runShow(const ShowOptions& o) {
       events.push_back({{"timeS", e.timeS}, {"kind", db::toString(e.kind)}, {"text", e.text}});
     }
     out["events"] = events;
+    // Every calibration the run ran with (run_calibrations), with its kind and name.
+    std::vector<db::RunCalibration> ranWith;
+    {
+      db::CalibrationStore store(*database);
+      ranWith = store.runCalibrationDetails(o.run);
+    }
+    json calibrations = json::array();
+    for (const db::RunCalibration& c : ranWith) {
+      calibrations.push_back(
+          {{"id", c.id}, {"kind", c.kind}, {"name", c.name}, {"procedure", c.procedure}});
+    }
+    out["calibrations"] = calibrations;
+    std::string ranWithText = ranWith.empty() ? "no calibration" : "";
+    for (const db::RunCalibration& c : ranWith) {
+      ranWithText += (ranWithText.empty() ? "" : ", ") + std::string("calibration ") +
+                     std::to_string(c.id) + " (" + (c.kind.empty() ? "?" : c.kind) +
+                     (c.name.empty() ? "" : " '" + c.name + "'") + ")";
+    }
     if (o.json) {
       std::cout << out.dump(2) << "\n";
       return kOk;
@@ -160,6 +179,7 @@ int runShow(const ShowOptions& o) {
               << "\n"
               << "  calibration "
               << (r.spec.calibrationId ? std::to_string(*r.spec.calibrationId) : "-") << "\n"
+              << "  ran with   " << ranWithText << "\n"
               << "  tags       " << joined(r.spec.tags) << "\n"
               << "  notes      " << r.spec.notes << "\n"
               << "  channels  ";

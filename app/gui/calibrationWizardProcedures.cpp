@@ -149,7 +149,7 @@ KinematicWizardOutcome runKinematicWizard(const WizardRig& rig,
   try {
     out.start = prepareKinematicWizard(rig, settings);
     const sim::JointSimulatorConfig model = sim::loadJointSimulatorConfig(parameterFileOf(rig));
-    const hw::Experiment base = baseExperiment(rig, model, out.start.inUse);
+    hw::Experiment base = baseExperiment(rig, model, out.start.inUse);
 
     KinematicCalibrationRunOptions options;
     options.procedure = settings.procedure();
@@ -175,7 +175,10 @@ KinematicWizardOutcome runKinematicWizard(const WizardRig& rig,
     if (control.abortRequested()) {
       throw std::runtime_error("cancelled before the run started; nothing was run or saved");
     }
-    const std::unique_ptr<RigInterface> backend = makeBackend(rig.backend, rig.backendOptions);
+    if (out.start.inUseId) options.session.calibrationIds.push_back(*out.start.inUseId);
+    // The sensor calibrations in use correct the poses' lengths as they correct every run's.
+    const std::unique_ptr<RigInterface> backend = kinematicCalibrationRig(
+        rig.backend, rig.backendOptions, rig.resolvedRigName(), &base, &options.session);
     out.run = runKinematicCalibration(base, *backend, options);
     out.fitted = true;
   } catch (const std::exception& e) {
@@ -315,7 +318,8 @@ bool SensorWizardSettings::isValid(std::string* error) const {
 }
 
 SensorWizardOutcome runSensorWizard(const WizardRig& rig, const SensorWizardSettings& settings,
-                                    const std::function<bool()>& cancelled) {
+                                    const std::atomic<bool>* cancel) {
+  const auto cancelled = [cancel] { return cancel != nullptr && cancel->load(); };
   SensorWizardOutcome out;
   try {
     std::string error;
@@ -331,10 +335,13 @@ SensorWizardOutcome runSensorWizard(const WizardRig& rig, const SensorWizardSett
     const double f = settings.testForceN;
     options.testForcesN = {-f, -0.5 * f, 0.0, 0.5 * f, f};
     options.run.session.databasePath = databaseOf(rig);
+    // Cancel reaches the recorded locked-piston run through its session (aborted at its next
+    // tick, recorded as aborted), not only the steps between the tests.
+    options.run.control.cancel = cancel;
     const std::unique_ptr<RigInterface> backend = makeBackend(rig.backend, rig.backendOptions);
     SensorCalibrationRun r =
         runSensorCalibration(baseExperiment(rig, believed, believed.geometry), *backend, options);
-    if (cancelled && cancelled()) {
+    if (cancelled()) {
       throw std::runtime_error("cancelled by the operator; nothing was saved");
     }
     // An LVDT that does not follow the stroke (frozen, disconnected) still gives a line through
@@ -365,22 +372,22 @@ SensorWizardOutcome runSensorWizard(const WizardRig& rig, const SensorWizardSett
       const double ksQ = slopeQ / (slope * slope);
       r.stiffness.stiffness.uncertainty = std::hypot(r.stiffness.stiffness.uncertainty, ksQ);
     }
-    if (cancelled && cancelled()) {
+    if (cancelled()) {
       throw std::runtime_error("cancelled by the operator; nothing was saved");
     }
     // The values in use: the sensor calibration in use for this actuator, else the parameter
     // file's.
+    // Named as the command line stores them (db::kSensorCalibrationProcedure): one form.
     const std::string n = std::to_string(settings.actuator);
     std::vector<SensorWizardValue> values = {
-        {"lvdt" + n + "_gain", "LVDT gain", "m/m", r.lvdt.gain.value, r.lvdt.gain.uncertainty, 1.0},
-        {"lvdt" + n + "_offset", "LVDT offset", "m", r.lvdt.offset.value, r.lvdt.offset.uncertainty,
+        {"lvdt_gain", "LVDT gain", "", r.lvdt.gain.value, r.lvdt.gain.uncertainty, 1.0},
+        {"lvdt_offset", "LVDT offset", "m", r.lvdt.offset.value, r.lvdt.offset.uncertainty, 0.0},
+        {"force_offset", "Load-cell offset", "N", r.forceOffset.value, r.forceOffset.uncertainty,
          0.0},
-        {"force" + n + "_offset", "Load-cell offset", "N", r.forceOffset.value,
-         r.forceOffset.uncertainty, 0.0},
-        {"ks" + n, "Load-cell stiffness k_s", "N/m", r.stiffness.stiffness.value,
+        {"load_cell_stiffness", "Load-cell stiffness k_s", "N/m", r.stiffness.stiffness.value,
          r.stiffness.stiffness.uncertainty, believed.actuator.mechanics.sensorStiffness},
-        {"valve" + n + "_current_offset", "Valve current trim", "A",
-         r.valveTrim.currentOffset.value, r.valveTrim.currentOffset.uncertainty, r.trimInUseA}};
+        {"valve_current_offset", "Valve current trim", "A", r.valveTrim.currentOffset.value,
+         r.valveTrim.currentOffset.uncertainty, r.trimInUseA}};
     out.inUseName = "parameter file " + parameterFileOf(rig);
     db::Calibration last;
     bool haveLast = false;
@@ -404,7 +411,9 @@ SensorWizardOutcome runSensorWizard(const WizardRig& rig, const SensorWizardSett
     out.run = r.run;
     std::ostringstream m;
     m.precision(6);
-    m << "Actuator " << settings.actuator << ", supply pressure off: LVDT reading "
+    m << "Actuator " << settings.actuator
+      << ", supply pressure off (on the simulated actuator model: the rig interface has no "
+         "pressure-off state): LVDT reading "
       << r.lvdt.retractedReading.value * 1e3 << " mm at the retracted stop ("
       << settings.retractedLengthM * 1e3 << " mm), " << r.lvdt.extendedReading.value * 1e3
       << " mm at the extended stop (" << settings.extendedLengthM * 1e3 << " mm), "
@@ -413,7 +422,9 @@ SensorWizardOutcome runSensorWizard(const WizardRig& rig, const SensorWizardSett
       << (r.run != 0 ? " (recorded run " + std::to_string(r.run) + ")" : std::string()) << ": "
       << options.testForcesN.size() << " force levels up to +-" << f
       << " N, length against force slope " << r.stiffness.line.slope << " m/N (residual "
-      << r.stiffness.line.residualSigma << " m).\nValve trim: force at rest against current, slope "
+      << r.stiffness.line.residualSigma
+      << " m).\nValve trim (on the actuator model, a fresh actuator per current): force at rest "
+         "against current, slope "
       << r.valveTrim.line.slope << " N/A; force at rest with zero command " << r.residualBeforeN
       << " N with the trim in use, " << r.residualAfterN << " N with the fitted trim (A14).";
     out.measured = m.str();
@@ -434,7 +445,7 @@ db::ParameterSetId saveSensorCalibration(const WizardRig& rig, const SensorWizar
   }
   db::Calibration c;
   c.rig = rig.resolvedRigName();
-  c.procedure = "sensors";
+  c.procedure = db::kSensorCalibrationProcedure;
   c.name = name.empty() ? "sensors " + std::to_string(settings.actuator) + " " +
                               db::nowIso8601().substr(0, 19)
                         : name;

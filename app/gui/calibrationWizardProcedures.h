@@ -7,6 +7,7 @@
 /// (db/calibrationStore.h). Sim headers stay in the .cpp (Qt's `signals` macro clashes with them).
 /// docs/calibration.md, "Workbench wizards".
 
+#include <atomic>
 #include <functional>
 #include <mutex>
 #include <optional>
@@ -141,7 +142,7 @@ struct SensorWizardSettings {
 
 /// One calibrated value beside the one in use.
 struct SensorWizardValue {
-  std::string name;  ///< as stored, e.g. "lvdt1_gain"
+  std::string name;  ///< as stored, e.g. "lvdt_gain" (db::kSensorCalibrationProcedure)
   std::string label;
   std::string unit;
   double value = 0.0;
@@ -163,11 +164,14 @@ struct SensorWizardOutcome {
 /// Runs the stroke-end, locked-piston and trim tests through runSensorCalibration on the backend
 /// (the simulated rig only: its [effects.sensor_errors] are the truth; the others are refused).
 /// Refuses an LVDT that does not follow the stroke (gain outside 0.5-2) and adds the LVDT's
-/// quantisation to the k_s uncertainty. Never throws.
+/// quantisation to the k_s uncertainty. `cancel` (may be null), set from any thread, cancels:
+/// the recorded locked-piston run is aborted through its session at its next tick (recorded as
+/// aborted), the steps between the tests stop, and nothing is fitted. Never throws.
 SensorWizardOutcome runSensorWizard(const WizardRig& rig, const SensorWizardSettings& settings,
-                                    const std::function<bool()>& cancelled);
+                                    const std::atomic<bool>* cancel);
 
-/// Stores the sensor calibration (procedure "sensors") and, if `use`, puts it in use for its
+/// Stores the sensor calibration (procedure db::kSensorCalibrationProcedure, settings.actuator, as
+/// `rigbench-cli calibrate sensors` stores it) and, if `use`, puts it in use for its
 /// actuator (kind sensors<i>: the kinematic calibration in use stays). @throws std::logic_error
 /// when not fitted; as the store otherwise. @return its id.
 db::ParameterSetId saveSensorCalibration(const WizardRig& rig, const SensorWizardSettings& settings,

@@ -84,10 +84,15 @@ SensorCalibrationWizard::SensorCalibrationWizard(WizardRig rig, QWidget* parent)
   force_->setValue(500.0);
   force_->setSuffix(QStringLiteral(" N"));
   form->addRow(QStringLiteral("Largest locked-piston test force"), force_);
-  QLabel* where = wrappedLabel(QStringLiteral("Backend: %1, rig '%2'. The simulated rig's sensor "
-                                              "errors are those of its parameter file "
-                                              "([effects.sensor_errors]).")
-                                   .arg(q(rig_.backend), q(rig_.resolvedRigName())));
+  QLabel* where = wrappedLabel(
+      QStringLiteral("Backend: %1, rig '%2'. The simulated rig's sensor errors are those of its "
+                     "parameter file ([effects.sensor_errors]).\nWhat runs where: the "
+                     "locked-piston test is a recorded run on the rig (supervised; Cancel aborts "
+                     "it). The stroke ends, the zero-load reading and the trim steps run on the "
+                     "simulated actuator model: the rig interface has no supply-pressure-off "
+                     "state, and a locked piston turns any current off the null into rising "
+                     "pressure, so they cannot be run on a rig through it.")
+          .arg(q(rig_.backend), q(rig_.resolvedRigName())));
   setPage(SettingsPageId,
           new WizardSettingsPage(
               QStringLiteral("Sensor calibration and valve trim: settings"),
@@ -171,7 +176,7 @@ bool SensorCalibrationWizard::startRun(QString* error) {
                            .arg(q(rig_.backend)));
   run_->start(
       [worker, rig, s] {
-        worker->outcome = runSensorWizard(rig, s, [worker] { return worker->cancelled.load(); });
+        worker->outcome = runSensorWizard(rig, s, &worker->cancelled);
       },
       [this] { runEnded(); });
   runPage_->changed(true);
@@ -238,8 +243,8 @@ void SensorCalibrationWizard::cancelRun() {
   if (!running()) return;
   worker_->cancelled.store(true);
   runLabel_->setText(runLabel_->text() +
-                     QStringLiteral("\nCancelling: the test ends, its result is dropped, nothing "
-                                    "is saved."));
+                     QStringLiteral("\nCancelling: the run is aborted at its next tick (recorded "
+                                    "as aborted); nothing is fitted or saved."));
 }
 
 void SensorCalibrationWizard::emergencyStop() { cancelRun(); }

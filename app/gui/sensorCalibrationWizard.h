@@ -5,8 +5,8 @@
 /// valve current trim that zeroes the force at rest (thesis chapter 2, target A14), as a
 /// non-modal wizard: settings, the tests on a worker thread, the result (what was measured, the
 /// fitted values with their uncertainty, the change against the values in use) and Save (a
-/// calibration of procedure "sensors" in the run database). Today on the simulated rig only
-/// (calibrationWizardProcedures.h). docs/calibration.md, "Workbench wizards".
+/// calibration of procedure "sensor_calibration" in the run database, as the command line stores
+/// it). Today on the simulated rig only (calibrationWizardProcedures.h). docs/calibration.md, "Workbench wizards".
 
 #include <memory>
 #include <optional>
@@ -57,9 +57,11 @@ class SensorCalibrationWizard : public QWizard {
 
  public slots:
   bool save();
-  /// The tests are not interruptible: the result of a cancelled one is dropped, nothing saved.
+  /// Cancels the tests: the recorded locked-piston run is aborted through its session at its
+  /// next tick (recorded as aborted), the steps on the actuator model stop between tests, and
+  /// nothing is fitted or saved.
   void cancelRun();
-  /// Nothing of the rig moves under the joint's supervisor here; the tests are cancelled.
+  /// As cancelRun(): the locked-piston run ends at its next tick.
   void emergencyStop();
 
  signals:

@@ -36,7 +36,8 @@ void addId(std::vector<db::ParameterSetId>* ids, db::ParameterSetId id) {
   if (std::find(ids->begin(), ids->end(), id) == ids->end()) ids->push_back(id);
 }
 
-// A parameter's value by any of its names (the wizard's "lvdt1_gain", the CLI's "lvdt_gain").
+// A parameter's value by its name ("lvdt_gain"), or by the wizard's first name for it
+// ("lvdt1_gain": a calibration built in memory; the store reads stored ones in the one form).
 double valueOf(const db::Calibration& c, const std::string& indexed, const std::string& plain,
                double otherwise) {
   if (const db::CalibratedParameter* p = c.find(indexed)) return p->value;

@@ -40,7 +40,7 @@ std::optional<db::Calibration> applyCalibrationInUse(hw::Experiment* experiment,
                                                      SessionOptions* options,
                                                      const std::string& rigName = "");
 
-/// What one sensor calibration (procedure "sensors" of the wizard or "sensor_calibration" of the
+/// What one sensor calibration (procedure db::kSensorCalibrationProcedure, from the wizard or the
 /// command line) says about its actuator; NaN where it holds no value.
 struct SensorCalibrationValues {
   int actuator = 0;  ///< 1 or 2

@@ -164,6 +164,10 @@ SessionResult recordedRun(const hw::Experiment& experiment, RigInterface& rig,
   finished.store(true);
   if (watcher.joinable()) watcher.join();
   if (cancelled(options.control)) {
+    if (result.run == 0) {
+      // Aborted while arming: nothing moved and nothing was recorded.
+      throw ProcedureCancelled(what + ": cancelled before the run started; nothing was run", 0);
+    }
     throw ProcedureCancelled(what + ": cancelled; the run (run " + std::to_string(result.run) +
                                  ") was aborted and nothing was fitted",
                              result.run);
@@ -1141,7 +1145,7 @@ db::Calibration toCalibration(const ActuatorIdentificationRun& result,
 db::Calibration toCalibration(const SensorCalibrationRun& result,
                               const SensorCalibrationRunOptions& options, const std::string& rig) {
   db::Calibration c =
-      storedResult(rig, "sensor_calibration",
+      storedResult(rig, db::kSensorCalibrationProcedure,
                    "sensors of actuator " + std::to_string(options.actuator + 1), result.run);
   addFigure(&c, "lvdt_gain", "", result.lvdt.gain.value, result.lvdt.gain.uncertainty);
   addFigure(&c, "lvdt_offset", "m", result.lvdt.offset.value, result.lvdt.offset.uncertainty);

@@ -27,6 +27,8 @@ void recordedFrame(const hw::TelemetrySample& s, double* frame) noexcept {
                                                 s.sensedForce[1],
                                                 s.valveCurrent[0],
                                                 s.valveCurrent[1],
+                                                s.valveCurrentCommand[0],
+                                                s.valveCurrentCommand[1],
                                                 s.contact ? 1.0 : 0.0,
                                                 s.saturated ? 1.0 : 0.0,
                                                 static_cast<double>(static_cast<int>(s.status))};
@@ -95,6 +97,8 @@ std::vector<db::ChannelSpec> recordedChannels(double rateHz) {
           {"fs2", "N", rateHz},
           {"i1", "A", rateHz},
           {"i2", "A", rateHz},
+          {"i1_cmd", "A", rateHz},
+          {"i2_cmd", "A", rateHz},
           {"contact", "", rateHz},
           {"saturated", "", rateHz},
           {"status", "", rateHz}};

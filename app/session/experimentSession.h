@@ -66,11 +66,12 @@ struct SessionResult {
 };
 
 /// The channels recorded for every run, named as the rig-log CSV columns (so an export is a valid
-/// rig log), with SI units.
+/// rig log), with SI units: i1, i2 the measured valve currents, i1_cmd, i2_cmd the commanded ones
+/// (hw::TelemetrySample::valveCurrentCommand; NaN in a force-mode run).
 std::vector<db::ChannelSpec> recordedChannels(double rateHz);
 
 /// Number of recorded channels (the size of a frame).
-inline constexpr std::size_t kRecordedChannelCount = 18;
+inline constexpr std::size_t kRecordedChannelCount = 20;
 
 /// Fills `frame` (kRecordedChannelCount values, in recordedChannels() order) from one sample; a
 /// sample without a fresh frame gives its time and NaN in every other channel.

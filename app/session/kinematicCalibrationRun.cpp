@@ -31,6 +31,17 @@ hw::Experiment kinematicCalibrationExperiment(const hw::Experiment& base, const 
   return e;
 }
 
+std::unique_ptr<RigInterface> kinematicCalibrationRig(
+    const std::string& name, BackendOptions backend, const std::string& rigName,
+    hw::Experiment* base, SessionOptions* session,
+    std::optional<AppliedSensorCalibrations>* applied) {
+  const std::optional<AppliedSensorCalibrations> sensors =
+      applySensorCalibrationsInUse(base, session, &backend, rigName);
+  std::unique_ptr<RigInterface> rig = withSensorCorrection(makeBackend(name, backend), sensors);
+  if (applied != nullptr) *applied = sensors;
+  return rig;
+}
+
 KinematicCalibrationRun runKinematicCalibration(const hw::Experiment& base, RigInterface& rig,
                                                 const KinematicCalibrationRunOptions& options) {
   if (options.session.databasePath.empty()) {

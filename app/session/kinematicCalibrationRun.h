@@ -7,9 +7,13 @@
 /// fitted (core/calibration/kinematicCalibration.h). docs/calibration.md.
 
 #include <functional>
+#include <memory>
+#include <optional>
 #include <string>
 
+#include "app/session/calibrationInUse.h"
 #include "app/session/experimentSession.h"
+#include "app/session/rigBackends.h"
 #include "core/calibration/kinematicCalibration.h"
 #include "core/calibration/posePlan.h"
 #include "core/control/rigInterface.h"
@@ -48,8 +52,23 @@ double averagedLengthNoise(double resolution, double noiseStd, int samples);
 /// plan's plus base.checks.settleMargin.
 hw::Experiment kinematicCalibrationExperiment(const hw::Experiment& base, const PosePlan& plan);
 
+/// The rig a kinematic calibration runs on, built as every run's is (`rigbench-cli run`, the
+/// workbench): backend `name` from `backend`, with the sensor calibrations in use on `rigName`
+/// (empty: base->backend) of session->databasePath applied (applySensorCalibrationsInUse: k_s to
+/// base->law.velocity, the valve trim to the simulated rig, their ids to
+/// session->calibrationIds) and its readings corrected (withSensorCorrection): the poses'
+/// lengths are then the corrected LVDT readings, not the raw ones. Without a sensor calibration
+/// in use (or a database file) it is makeBackend(name, backend). What was applied goes to
+/// `applied` when given. Setup code.
+/// @throws as makeBackend() and applySensorCalibrationsInUse().
+std::unique_ptr<RigInterface> kinematicCalibrationRig(
+    const std::string& name, BackendOptions backend, const std::string& rigName,
+    hw::Experiment* base, SessionOptions* session,
+    std::optional<AppliedSensorCalibrations>* applied = nullptr);
+
 /// Runs the procedure on `rig` and fits. The first estimate is base.law.geometry; r and k2 (or
-/// whatever options.fit.fixed names) keep its values.
+/// whatever options.fit.fixed names) keep its values. The lengths are read from what `rig` gives:
+/// build it with kinematicCalibrationRig() so that a sensor calibration in use corrects them.
 /// @throws std::invalid_argument for invalid options or experiment, or no database path;
 ///   std::runtime_error when the run did not complete ("the calibration run was tripped: ...;
 ///   nothing was fitted"), the arm did not follow the poses (actuator 1 moved X mm of the Y mm

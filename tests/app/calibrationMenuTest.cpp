@@ -2,6 +2,7 @@
 // sensor calibration in use on the rig, one of each kind, with their values; a rig with none says
 // the controller runs with the parameter file's values.
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -15,6 +16,7 @@
 #include "db/runDatabase.h"
 
 #include "tests/app/wizardTestFixture.h"
+#include "tests/support/storedCalibrations.h"
 
 namespace rigbench::app {
 namespace {
@@ -29,27 +31,16 @@ TEST(CalibrationMenu, CalibrationsInUseNamesOneOfEachKindWithItsValues) {
   EXPECT_EQ(calibrationsInUseReport(rig),
             "No calibration is in use on rig 'sim': the controller runs with the parameter "
             "file's values.");
-  db::ParameterSetId geometry = 0;
-  db::ParameterSetId sensors = 0;
-  {
-    db::RunDatabase database(rig.databasePath);
-    db::CalibrationStore store(database);
-    db::Calibration k;
-    k.rig = "sim";
-    k.name = "kinematic test";
-    k.procedure = "kinematic";
-    k.parameters = {{"k1", "m", 0.2245, 8.8e-4, false}, {"r", "m", 0.06374, 0.0, true}};
-    geometry = store.add(k);
-    db::Calibration s;
-    s.rig = "sim";
-    s.name = "sensors 2 test";
-    s.procedure = "sensors";
-    s.parameters = {{"lvdt2_gain", "m/m", 0.98, 1.4e-4, false},
-                    {"force2_offset", "N", -3.1, 0.11, false}};
-    sensors = store.add(s);
-    store.use(geometry);
-    store.use(sensors);
-  }
+  const std::vector<db::ParameterSetId> ids = test::storeAndUse(
+      rig.databasePath,
+      {test::kinematicCalibration(
+           "sim", "kinematic test",
+           {{"k1", "m", 0.2245, 8.8e-4, false}, {"r", "m", 0.06374, 0.0, true}}),
+       test::sensorCalibration("sim", "sensors 2 test", 2,
+                               {{"lvdt_gain", "", 0.98, 1.4e-4, false},
+                                {"force_offset", "N", -3.1, 0.11, false}})});
+  const db::ParameterSetId geometry = ids[0];
+  const db::ParameterSetId sensors = ids[1];
   const std::string report = calibrationsInUseReport(rig);
   EXPECT_NE(report.find("kinematic: calibration " + std::to_string(geometry) + " 'kinematic test'"),
             std::string::npos)
@@ -59,7 +50,7 @@ TEST(CalibrationMenu, CalibrationsInUseNamesOneOfEachKindWithItsValues) {
       << report;
   EXPECT_NE(report.find("k1 = 0.2245 m +- 0.00088 m"), std::string::npos) << report;
   EXPECT_NE(report.find("r = 0.06374 m (fixed)"), std::string::npos) << report;
-  EXPECT_NE(report.find("force2_offset = -3.1 N +- 0.11 N"), std::string::npos) << report;
+  EXPECT_NE(report.find("force_offset = -3.1 N +- 0.11 N"), std::string::npos) << report;
 
   QMainWindow window;
   CalibrationMenuHooks hooks;

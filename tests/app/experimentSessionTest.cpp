@@ -17,7 +17,14 @@
 #include "app/session/experimentSession.h"
 #include "app/session/rigBackends.h"
 #include "db/dbTestSupport.h"
+#include "db/matExport.h"
+#include "db/rigLogCsv.h"
+#include "db/rigLogTransfer.h"
 #include "db/runDatabase.h"
+#include "sim/actuator.h"
+#include "sim/actuatorConfig.h"
+
+#include <matio.h>
 
 namespace rigbench::app {
 namespace {
@@ -143,6 +150,96 @@ TEST(ExperimentSession, AnArmAwayFromTheStartIsRecordedAsRefusedNotAborted) {
   ASSERT_EQ(events.size(), 1u);
   EXPECT_EQ(events[0].kind, db::EventKind::Refusal);
   EXPECT_EQ(events[0].text, run.tripReason);
+}
+
+// The commanded valve currents reach the recording, the rig-log CSV (columns i1_cmd, i2_cmd in
+// A) and the MAT export, and come back from a CSV import unchanged: a direct valve-current run
+// on the simulated rig, pistons locked, about the valves' null current (the currents are
+// absolute), with two levels on valve 1 (null + 0.2 mA, then null - 0.4 mA, 0.1 s each) and
+// valve 2 held at null + 0.1 mA.
+TEST(ExperimentSession, TheCommandedValveCurrentsAreRecordedExportedAndImportedBack) {
+  db::test::TempDir dir;
+  const std::string path = dir.file("runs.db");
+  hw::Experiment e;
+  e.loop.asFastAsPossible = true;
+  e.loop.realtimePriority = false;
+  e.loop.lockMemory = false;
+  e.loop.moveToStart = false;
+  e.trajectory.kind = hw::TrajectoryKind::Step;  // the arm held where it rests
+  e.trajectory.from = e.trajectory.to = 0.0;
+  e.trajectory.duration = 0.1;
+  e.loop.duration = 0.4;  // the step's 0.1 s and the 0.25 s settle margin
+  e.direct.enabled = true;
+  e.direct.mode = CommandMode::ValveCurrent;
+  e.direct.actuator = 0;
+  const double null = sim::restCurrentOffset(sim::loadActuatorConfig(sim::defaultRigFile()));
+  e.direct.hold = {null, null + 0.1e-3};
+  e.direct.levels = {0.2e-3, -0.4e-3};
+  e.direct.levelHoldS = 0.1;
+  e.direct.limit = 0.5;
+  const std::unique_ptr<RigInterface> rig = makeBackend("sim", BackendOptions{});
+  // Valve currents are commanded with the pistons locked (as the identification and the sensor
+  // calibration command them): the simulated rig takes them only so.
+  std::string error;
+  ASSERT_EQ(rig->lockPistons(PistonLock{{true, true}}, &error), Status::Ok) << error;
+  SessionOptions options;
+  options.databasePath = path;
+  const SessionResult r = ExperimentSession(e, *rig, options).run();
+  ASSERT_EQ(r.result.outcome, hw::RunOutcome::Completed)
+      << r.result.warning << hw::describe(r.result.trip);
+
+  db::RunDatabase database(path);
+  const std::vector<double> t = database.readChannel(r.run, "t");
+  const std::vector<double> i1 = database.readChannel(r.run, "i1_cmd");
+  const std::vector<double> i2 = database.readChannel(r.run, "i2_cmd");
+  ASSERT_EQ(i1.size(), t.size());
+  ASSERT_GT(t.size(), 350u);
+  std::size_t first = 0, second = 0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    EXPECT_EQ(i2[k], null + 0.1e-3) << "t = " << t[k];
+    if (t[k] > 0.01 && t[k] < 0.09) {
+      EXPECT_EQ(i1[k], null + 0.2e-3) << "t = " << t[k];
+      ++first;
+    } else if (t[k] > 0.11) {
+      EXPECT_EQ(i1[k], null + -0.4e-3) << "t = " << t[k];  // the last level holds to the end
+      ++second;
+    }
+  }
+  EXPECT_GT(first, 70u);
+  EXPECT_GT(second, 250u);
+  bool hasUnit = false;
+  for (const db::ChannelSpec& c : database.channels(r.run)) {
+    if (c.name == "i1_cmd") hasUnit = c.unit == "A";
+  }
+  EXPECT_TRUE(hasUnit);
+
+  // CSV out and back in: the same values in a new run.
+  const std::string csv = dir.file("run.csv");
+  db::exportRigLogFile(database, r.run, csv);
+  const db::RigLog log = db::readRigLogFile(csv);
+  ASSERT_NE(log.column("i1_cmd"), nullptr);
+  ASSERT_NE(log.column("i2_cmd"), nullptr);
+  const db::RigLogImportResult imported = db::importRigLog(database, log);
+  EXPECT_EQ(database.readChannel(imported.run, "i1_cmd"), i1);
+  EXPECT_EQ(database.readChannel(imported.run, "i2_cmd"), i2);
+
+  // MAT: run.channels.i1_cmd, run.units.i1_cmd.
+  const std::string mat = dir.file("run.mat");
+  db::exportRunMat(database, r.run, mat);
+  mat_t* file = Mat_Open(mat.c_str(), MAT_ACC_RDONLY);
+  ASSERT_NE(file, nullptr);
+  matvar_t* var = Mat_VarRead(file, "run");
+  ASSERT_NE(var, nullptr);
+  matvar_t* channels = Mat_VarGetStructFieldByName(var, "channels", 0);
+  ASSERT_NE(channels, nullptr);
+  matvar_t* field = Mat_VarGetStructFieldByName(channels, "i1_cmd", 0);
+  ASSERT_NE(field, nullptr);
+  ASSERT_EQ(field->class_type, MAT_C_DOUBLE);
+  const auto* values = static_cast<const double*>(field->data);
+  const std::vector<double> fromMat(values, values + field->dims[0]);
+  EXPECT_EQ(fromMat, i1);
+  Mat_VarFree(var);
+  Mat_Close(file);
 }
 
 }  // namespace

@@ -46,6 +46,8 @@
 #include "widgets/runBrowser.h"
 #include "widgets/trajectoryDesigner.h"
 
+#include "tests/support/storedCalibrations.h"
+
 namespace rigbench::app {
 namespace {
 
@@ -1060,30 +1062,23 @@ TEST(MainWindow, ARunArmedAfterTheRigFileWasDeletedRunsTheRigThatWasLoaded) {
 TEST(MainWindow, ARunIsArmedAndRecordedWithTheKinematicAndTheSensorCalibrationInUse) {
   application();
   Fixture f;
-  db::ParameterSetId geometry = 0;
-  db::ParameterSetId sensors = 0;
-  {
-    db::RunDatabase database(f.options().databasePath);
-    db::CalibrationStore store(database);
-    const JointGeometry g = JointGeometry::thesisTable31();
-    db::Calibration k;
-    k.rig = "sim";
-    k.name = "kinematic";
-    k.procedure = "kinematic";
-    k.parameters = {{"k1", "m", g.k1, 1e-4, false},       {"k2", "m", g.k2, 0.0, true},
-                    {"r", "m", g.r, 0.0, true},           {"rho10", "m", g.rho10, 1e-4, false},
-                    {"rho20", "m", g.rho20, 1e-6, false}, {"psi", "rad", g.psi, 1e-4, false}};
-    geometry = store.add(k);
-    db::Calibration s;
-    s.rig = "sim";
-    s.name = "sensors 1";
-    s.procedure = "sensors";
-    s.parameters = {{"lvdt1_gain", "m/m", 1.0, 1.5e-4, false},
-                    {"force1_offset", "N", 0.5, 0.11, false}};
-    sensors = store.add(s);
-    store.use(geometry);
-    store.use(sensors);  // both stay in use: one of each kind
-  }
+  const JointGeometry g = JointGeometry::thesisTable31();
+  // Both stay in use: one of each kind.
+  const std::vector<db::ParameterSetId> ids = test::storeAndUse(
+      f.options().databasePath,
+      {test::kinematicCalibration(
+           "sim", "kinematic",
+           {{"k1", "m", g.k1, 1e-4, false},
+            {"k2", "m", g.k2, 0.0, true},
+            {"r", "m", g.r, 0.0, true},
+            {"rho10", "m", g.rho10, 1e-4, false},
+            {"rho20", "m", g.rho20, 1e-6, false},
+            {"psi", "rad", g.psi, 1e-4, false}}),
+       test::sensorCalibration("sim", "sensors 1", 1,
+                               {{"lvdt_gain", "", 1.0, 1.5e-4, false},
+                                {"force_offset", "N", 0.5, 0.11, false}})});
+  const db::ParameterSetId geometry = ids[0];
+  const db::ParameterSetId sensors = ids[1];
   MainWindow w(f.options());
   w.show();
   w.setRunDuration(2.5);

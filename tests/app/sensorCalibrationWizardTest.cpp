@@ -11,6 +11,7 @@
 #include <thread>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <QApplication>
 #include <QDir>
@@ -98,11 +99,20 @@ TEST(SensorCalibrationWizard, ShowsTheRigsSensorErrorsAndTrimAndSavesThem) {
   db::RunDatabase database(rig.databasePath);
   db::CalibrationStore store(database);
   const db::Calibration c = store.get(wizard.savedId());
-  EXPECT_EQ(c.procedure, "sensors");
-  ASSERT_NE(c.find("ks1"), nullptr);
-  EXPECT_NEAR(c.find("ks1")->value, kTrueStiffness, 3.0 * c.find("ks1")->standardDeviation);
-  EXPECT_NEAR(c.find("lvdt1_offset")->value, 0.0012,
-              3.0 * c.find("lvdt1_offset")->standardDeviation);
+  // Stored as `rigbench-cli calibrate sensors` stores it: one procedure name, one set of names.
+  EXPECT_EQ(c.procedure, "sensor_calibration");
+  EXPECT_EQ(nlohmann::json::parse(c.settingsJson).at("actuator"), 1);
+  const nlohmann::json stored = nlohmann::json::parse(database.parameterSet(c.id).content);
+  EXPECT_EQ(stored.at("procedure"), "sensor_calibration");
+  ASSERT_NE(c.find("load_cell_stiffness"), nullptr);
+  EXPECT_NEAR(c.find("load_cell_stiffness")->value, kTrueStiffness,
+              3.0 * c.find("load_cell_stiffness")->standardDeviation);
+  ASSERT_NE(c.find("lvdt_offset"), nullptr);
+  EXPECT_NEAR(c.find("lvdt_offset")->value, 0.0012,
+              3.0 * c.find("lvdt_offset")->standardDeviation);
+  for (const char* name : {"lvdt_gain", "force_offset", "valve_current_offset"}) {
+    EXPECT_NE(c.find(name), nullptr) << name;
+  }
   // "Use it once saved" (checked by default): in use for actuator 1, beside any other kind.
   EXPECT_EQ(store.inUse(rig.resolvedRigName(), "sensors1"), wizard.savedId());
   EXPECT_FALSE(store.inUse(rig.resolvedRigName(), "kinematic").has_value());
@@ -136,6 +146,40 @@ TEST(SensorCalibrationWizard, AFrozenLvdtSaysWhyAndStoresNothing) {
   QApplication::processEvents();
   wizard.grab().save(screenshotPath("sensorWizard_frozenLvdt.png"));
   EXPECT_EQ(storedCalibrationCount(rig), 0u);
+}
+
+// Cancel reaches the recorded locked-piston run: pressed as the tests start, no run of the
+// procedure completes (the k_s run is aborted through its session, or never starts), nothing is
+// fitted and nothing is saved. Before, the wizard only looked at Cancel between the tests and the
+// locked-piston run went on to its end (stored as completed).
+TEST(SensorCalibrationWizard, CancelAbortsTheLockedPistonRunAndSavesNothing) {
+  application();
+  QTemporaryDir dir;
+  const WizardRig rig = miscalibratedRig(dir, 1.03);
+  SensorCalibrationWizard wizard(rig);
+  wizard.show();
+  wizard.next();
+  ASSERT_TRUE(wizard.running());
+  wizard.cancelRun();
+  EXPECT_TRUE(wizard.runMessage().contains(QStringLiteral("aborted at its next tick")))
+      << wizard.runMessage().toStdString();
+  QApplication::processEvents();
+  wizard.grab().save(screenshotPath("sensorWizard_cancelling.png"));
+  ASSERT_TRUE(waitUntil([&] { return !wizard.running(); }, 120000));
+  ASSERT_TRUE(wizard.outcome());
+  EXPECT_FALSE(wizard.outcome()->fitted);
+  EXPECT_NE(wizard.outcome()->error.find("cancelled"), std::string::npos)
+      << wizard.outcome()->error;
+  EXPECT_TRUE(wizard.runMessage().contains(QStringLiteral("Nothing was fitted or saved")))
+      << wizard.runMessage().toStdString();
+  EXPECT_FALSE(wizard.button(QWizard::NextButton)->isEnabled());
+  QApplication::processEvents();
+  wizard.grab().save(screenshotPath("sensorWizard_cancelled.png"));
+  EXPECT_EQ(storedCalibrationCount(rig), 0u);
+  db::RunDatabase database(rig.databasePath);
+  for (const db::RunInfo& run : database.findRuns()) {
+    EXPECT_NE(run.status, db::RunStatus::Completed) << "run " << run.id << " went on to its end";
+  }
 }
 
 }  // namespace

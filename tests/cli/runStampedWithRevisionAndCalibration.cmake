@@ -1,6 +1,7 @@
 # rigbench-cli run stamps the run with the software version and the source revision, and runs the
-# controller with the kinematic calibration in use (recorded as the run's calibration_id); show
-# prints both. REVISION is the revision CMake configured (cmake/RigBenchVersion.cmake).
+# controller with the kinematic calibration in use (recorded as the run's calibration_id and in
+# run_calibrations); show prints all three. REVISION is the revision CMake configured
+# (cmake/RigBenchVersion.cmake).
 set(work "${WORK}/cli-run-stamp")
 file(REMOVE_RECURSE "${work}")
 file(MAKE_DIRECTORY "${work}")
@@ -29,7 +30,12 @@ run_cli(0 show --db "${db}" 1)
 expect_in("${out}" "  software   rigbench 0.1.0\n")
 expect_in("${out}" "  revision   ${REVISION}\n")
 expect_in("${out}" "  calibration -\n")
+expect_in("${out}" "  ran with   no calibration\n")
 run_cli(0 show --db "${db}" 1 --json)
+string(JSON ranWith LENGTH "${out}" calibrations)
+if(NOT ranWith EQUAL 0)
+  message(FATAL_ERROR "show --json: a run without a calibration lists ${ranWith}")
+endif()
 string(JSON revision GET "${out}" source_revision)
 string(JSON calibration TYPE "${out}" calibration_id)
 if(NOT revision STREQUAL "${REVISION}" OR NOT calibration STREQUAL "NULL")
@@ -45,12 +51,19 @@ run_cli(0 list --db "${db}" --json)
 string(JSON last GET "${out}" 0 id)
 run_cli(0 show --db "${db}" ${last})
 expect_in("${out}" "  calibration 1\n")
+# Every calibration it ran with (run_calibrations), with its kind and name.
+expect_in("${out}" "  ran with   calibration 1 (kinematic 'kinematic ")
 expect_in("${out}" "  revision   ${REVISION}\n")
 # The recorded geometry is the calibration's, parameter for parameter.
 run_cli(0 calibrations export --db "${db}" 1 -o "${work}/cal.json")
 file(READ "${work}/cal.json" cal)
 run_cli(0 show --db "${db}" ${last} --json)
 set(shown "${out}")
+string(JSON ranWithId GET "${shown}" calibrations 0 id)
+string(JSON ranWithKind GET "${shown}" calibrations 0 kind)
+if(NOT ranWithId EQUAL 1 OR NOT ranWithKind STREQUAL "kinematic")
+  message(FATAL_ERROR "show --json: ran with calibration ${ranWithId} (${ranWithKind}), not 1")
+endif()
 string(JSON count LENGTH "${cal}" parameters)
 math(EXPR lastIndex "${count} - 1")
 foreach(i RANGE ${lastIndex})

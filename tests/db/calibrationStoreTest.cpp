@@ -188,6 +188,63 @@ TEST_F(CalibrationStoreTest, TheFirstVersionsTableIsUpgradedWithTheKindOfEveryUs
   EXPECT_EQ(again.history("joint prototype").size(), 4u);
 }
 
+// One name for a sensor calibration: the wizard's first form (procedure "sensors", parameters
+// named per actuator), stored before by an older program, reads as the command line's
+// (procedure sensor_calibration, lvdt_gain, ..., settings.actuator) and keeps its kind, its use
+// and its runs; its stored text, the record, is left as it was written. A calibration given in
+// the first form now is stored in the one form.
+TEST_F(CalibrationStoreTest, ASensorCalibrationOfTheWizardsFirstFormReadsAsTheOneForm) {
+  RunDatabase db(path_);
+  const RunId run = recordRun(db);
+  ParameterSet old;
+  old.rigId = db.findOrAddRig("joint prototype");
+  old.kind = ParameterSetKind::Calibration;
+  old.name = "sensors 2 (wizard, before)";
+  old.content = R"({"schema": "rigbench-calibration/1", "rig": "joint prototype",
+    "procedure": "sensors",
+    "parameters": [{"name": "lvdt2_gain", "unit": "m/m", "value": 0.98, "std": 1.4e-4,
+                    "fixed": false},
+                   {"name": "force2_offset", "unit": "N", "value": -3.1, "std": 0.11,
+                    "fixed": false},
+                   {"name": "ks2", "unit": "N/m", "value": 3.9e6, "std": 4e4, "fixed": false}],
+    "source_runs": [)" + std::to_string(run) + R"(], "settings": {"via": "workbench wizard"},
+    "verdict": ""})";
+  old.provenance = "sensors calibration from run " + std::to_string(run);
+  const ParameterSetId id = db.addParameterSet(old);
+  CalibrationStore store(db);
+  const Calibration c = store.get(id);
+  EXPECT_EQ(c.procedure, kSensorCalibrationProcedure);
+  EXPECT_EQ(c.procedure, "sensor_calibration");
+  ASSERT_NE(c.find("lvdt_gain"), nullptr);
+  EXPECT_EQ(c.find("lvdt_gain")->value, 0.98);
+  EXPECT_EQ(c.find("lvdt_gain")->unit, "");
+  ASSERT_NE(c.find("force_offset"), nullptr);
+  EXPECT_EQ(c.find("force_offset")->value, -3.1);
+  ASSERT_NE(c.find("load_cell_stiffness"), nullptr);
+  EXPECT_EQ(c.find("load_cell_stiffness")->standardDeviation, 4e4);
+  EXPECT_EQ(c.find("lvdt2_gain"), nullptr);
+  const nlohmann::json settings = nlohmann::json::parse(c.settingsJson);
+  EXPECT_EQ(settings.at("actuator"), 2);
+  EXPECT_EQ(settings.at("via"), "workbench wizard");
+  EXPECT_EQ(useKind(c), "sensors2");
+  store.use(id);
+  EXPECT_EQ(store.inUse("joint prototype", "sensors2"), id);
+  store.recordRun(run, {id});
+  EXPECT_EQ(store.runCalibrations(run), std::vector<ParameterSetId>{id});
+  EXPECT_EQ(nlohmann::json::parse(store.exportJson(id)).at("procedure"), "sensor_calibration");
+  EXPECT_EQ(store.list().at(0).procedure, "sensor_calibration");
+  EXPECT_EQ(db.parameterSet(id).content, old.content);  // the record as written
+
+  // Given in the first form today: stored in the one form, as the command line stores it.
+  const ParameterSetId now = store.add(sensors(run, 1, 4.2));
+  const nlohmann::json stored = nlohmann::json::parse(db.parameterSet(now).content);
+  EXPECT_EQ(stored.at("procedure"), "sensor_calibration");
+  EXPECT_EQ(stored.at("parameters").at(0).at("name"), "lvdt_gain");
+  EXPECT_EQ(stored.at("parameters").at(3).at("name"), "valve_current_offset");
+  EXPECT_EQ(stored.at("settings").at("actuator"), 1);
+  EXPECT_EQ(useKind(store.get(now)), "sensors1");
+}
+
 TEST_F(CalibrationStoreTest, ACalibrationRoundTripsWithValuesUncertaintiesSourcesAndSettings) {
   RunDatabase db(path_);
   CalibrationStore store(db);

@@ -2,6 +2,7 @@
 // built on it): arm refuses before anything is built, start needs an arm, the run goes on while
 // the owner polls, and an emergency stop of an armed run disarms it.
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -48,6 +49,27 @@ TEST(ExperimentRun, ADirectCommandRunWritesItsLevelsInsteadOfTheControlLaw) {
   EXPECT_EQ(r.outcome, RunOutcome::Completed) << r.warning;
   EXPECT_EQ(rig.lastFrame().force[0], 100.0);
   EXPECT_EQ(rig.lastFrame().force[1], -1.0);
+}
+
+// In a force-mode run the rig's analog force loops set the valve currents: the telemetry's
+// commanded valve current is unknown (NaN), never a made-up 0.
+TEST(ExperimentRun, AForceModeRunPublishesNoCommandedValveCurrent) {
+  Experiment e = directRun(CommandMode::Force);
+  e.direct.levels = {1.0, 2.0};
+  e.direct.levelHoldS = 0.1;
+  test::IdealJointRig rig;
+  Telemetry telemetry;
+  Telemetry::Ring& ring = telemetry.addConsumer("test", 1024);
+  const ExperimentResult r = runExperiment(e, rig, telemetry);
+  ASSERT_EQ(r.outcome, RunOutcome::Completed) << r.warning;
+  TelemetrySample s;
+  std::size_t n = 0;
+  while (ring.tryPop(&s, 1)) {
+    EXPECT_TRUE(std::isnan(s.valveCurrentCommand[0])) << "tick " << s.tick;
+    EXPECT_TRUE(std::isnan(s.valveCurrentCommand[1])) << "tick " << s.tick;
+    ++n;
+  }
+  EXPECT_GT(n, 400u);
 }
 
 TEST(ExperimentRun, AValveCurrentRunOnABackendThatCannotIsRefusedSayingWhatItLacks) {

@@ -7,13 +7,9 @@
 // nothing changes.
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <regex>
-#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include "app/session/calibrationInUse.h"
 #include "app/session/calibrationProcedures.h"
@@ -26,58 +22,27 @@
 #include "sim/jointExperiments.h"
 #include "sim/jointSimulator.h"
 
+#include "tests/session/sessionTestSupport.h"
+#include "tests/support/storedCalibrations.h"
+
 namespace rigbench::app {
 namespace {
 
 class CalibrationInUseTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto stem = std::filesystem::temp_directory_path() /
-                      ("rigbench-calibration-in-use-" + std::to_string(::getpid()));
-    db_ = stem.string() + ".db";
-    rigFile_ = stem.string() + ".toml";
-    std::filesystem::remove(db_);
-  }
-  void TearDown() override {
-    for (const char* suffix : {"", "-wal", "-shm", "-recording.lock"}) {
-      std::filesystem::remove(db_ + suffix);
-    }
-    std::filesystem::remove(rigFile_);
-  }
-
-  // The rig file with the given sensor errors switched on and the trim `trimError` A away from
-  // the valve's null (the file's trim is restCurrentOffset() of the file, A14).
+  // The rig file with its sensor errors switched on (LVDT offsets 1.2 mm and -0.7 mm, gains
+  // 1.03 and 0.98, load-cell offsets 4.2 N and -3.1 N) and the trim `trimError` A away from the
+  // valve's null.
   void writeRigFile(double trimError) {
-    std::ifstream in(sim::defaultRigFile());
-    std::stringstream text;
-    text << in.rdbuf();
-    std::string s = text.str();
-    const double trim = sim::restCurrentOffset(sim::loadActuatorConfig(sim::defaultRigFile()));
-    std::ostringstream line;
-    line.precision(17);
-    line << "currentOffset = " << trim + trimError;
-    s = std::regex_replace(s, std::regex("currentOffset = [-0-9.e]+"), line.str());
-    s = std::regex_replace(
-        s,
-        std::regex(R"(\[effects\.sensor_errors\]\nenabled = false\nlvdtOffset = [^\n]*\n)"
-                   R"(lvdtGain = [^\n]*\nforceOffset = [^\n]*\n)"),
-        "[effects.sensor_errors]\nenabled = true\nlvdtOffset = [0.0012, -0.0007]\n"
-        "lvdtGain = [1.03, 0.98]\nforceOffset = [4.2, -3.1]\n");
-    std::ofstream out(rigFile_);
-    out << s;
-    ASSERT_TRUE(out.good());
+    sessionTest::SensorErrors errors;
+    errors.lvdtOffset = {0.0012, -0.0007};
+    errors.lvdtGain = {1.03, 0.98};
+    errors.forceOffset = {4.2, -3.1};
+    sessionTest::writeRigFileWithSensorErrors(rigFile_, errors, trimError);
   }
 
   hw::Experiment baseExperiment() const {
-    const sim::JointSimulatorConfig believed = sim::loadJointSimulatorConfig(rigFile_);
-    hw::Experiment e;
-    e.backend = "sim";
-    e.law = sim::standardControlLaw(believed, ControllerKind::Pd);
-    e.loop.rateHz = 1.0 / believed.controlPeriod;
-    e.loop.asFastAsPossible = true;
-    e.loop.realtimePriority = false;
-    e.loop.lockMemory = false;
-    return e;
+    return sessionTest::simulatedBaseExperiment(sim::loadJointSimulatorConfig(rigFile_));
   }
 
   BackendOptions backendOptions() const {
@@ -87,8 +52,9 @@ class CalibrationInUseTest : public ::testing::Test {
     return b;
   }
 
-  std::string db_;
-  std::string rigFile_;
+  sessionTest::TemporaryDatabase temporary_{"calibration-in-use"};
+  const std::string db_ = temporary_.path();
+  const std::string rigFile_ = temporary_.rigFile();
 };
 
 TEST_F(CalibrationInUseTest, TheSensorCalibrationInUseCorrectsTheForceAtRestAndEveryRunRecordsIt) {
@@ -179,18 +145,11 @@ TEST_F(CalibrationInUseTest, WithoutASensorCalibrationInUseNothingIsWrappedOrCha
 
 TEST_F(CalibrationInUseTest, ATrimOnABackendThatCannotSetItIsNamedForTheOperator) {
   writeRigFile(0.0);
-  {
-    db::RunDatabase database(db_);
-    db::CalibrationStore store(database);
-    db::Calibration c;
-    c.rig = "emulator";
-    c.name = "sensors 1";
-    c.procedure = "sensors";
-    c.parameters = {{"lvdt1_gain", "m/m", 1.03, 1.5e-4, false},
-                    {"force1_offset", "N", 4.2, 0.11, false},
-                    {"valve1_current_offset", "A", -0.1673, 1.4e-4, false}};
-    store.use(store.add(c));
-  }
+  test::storeAndUse(db_, {test::sensorCalibration("emulator", "sensors 1", 1,
+                                                  {{"lvdt_gain", "", 1.03, 1.5e-4, false},
+                                                   {"force_offset", "N", 4.2, 0.11, false},
+                                                   {"valve_current_offset", "A", -0.1673,
+                                                    1.4e-4, false}})});
   hw::Experiment experiment = baseExperiment();
   experiment.backend = "emulator";
   SessionOptions options;

@@ -36,6 +36,12 @@ TEST(LiveChannels, EveryChannelHasANameAUnitAndAQuantity) {
   EXPECT_EQ(channelUnit(LiveChannel::Torque), "N m");
   EXPECT_EQ(channelUnit(LiveChannel::Length1), "m");
   EXPECT_EQ(channelUnit(LiveChannel::ValveCurrent2), "A");
+  EXPECT_EQ(channelUnit(LiveChannel::ValveCurrentCommand1), "A");
+  EXPECT_EQ(channelName(LiveChannel::ValveCurrentCommand2), "i2 cmd");
+  hw::TelemetrySample commanded;
+  commanded.valveCurrentCommand = {1e-3, -2e-3};
+  EXPECT_EQ(channelValue(LiveChannel::ValveCurrentCommand1, commanded), 1e-3);
+  EXPECT_EQ(channelValue(LiveChannel::ValveCurrentCommand2, commanded), -2e-3);
 }
 
 TEST(LiveChannels, DerivedChannelsAreDifferencesOfTheSample) {

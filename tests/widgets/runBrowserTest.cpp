@@ -13,6 +13,7 @@
 #include <QTableView>
 #include <QTemporaryDir>
 
+#include "db/calibrationStore.h"
 #include "db/rigLogTransfer.h"
 #include "db/runDatabase.h"
 #include "widgets/channelPlot.h"
@@ -89,6 +90,45 @@ TEST_F(RunBrowserTest, ListsAndSearchesTheRunsOfTheDatabase) {
   browser.setSearchText(QString());
   EXPECT_EQ(browser.visibleRunCount(), 3);
   EXPECT_THROW(browser.visibleRunId(3), std::out_of_range);
+}
+
+// The review pane names the calibrations a run ran with (run_calibrations), kind and name, and
+// says so when it ran with none.
+TEST_F(RunBrowserTest, TheDetailsPaneListsTheCalibrationsTheRunRanWith) {
+  db::ParameterSetId geometry = 0;
+  db::ParameterSetId sensors = 0;
+  {
+    db::CalibrationStore store(*db_);
+    db::Calibration k;
+    k.rig = "sim";
+    k.name = "kinematic test";
+    k.procedure = "kinematic";
+    k.parameters = {{"k1", "m", 0.2245, 8.8e-4, false}};
+    geometry = store.add(k);
+    db::Calibration s;
+    s.rig = "sim";
+    s.name = "sensors 2 test";
+    s.procedure = db::kSensorCalibrationProcedure;
+    s.parameters = {{"force_offset", "N", -3.1, 0.11, false}};
+    s.settingsJson = R"({"actuator": 2})";
+    sensors = store.add(s);
+    store.recordRun(first_, {sensors, geometry});
+  }
+  RunBrowser browser;
+  browser.setDatabase(db_.get());
+  browser.resize(1100, 900);
+  browser.show();
+  EXPECT_TRUE(browser.detailsText().isEmpty());
+  browser.openRuns({first_});
+  EXPECT_EQ(browser.detailsText().toStdString(),
+            "Ran with calibration " + std::to_string(geometry) +
+                " (kinematic 'kinematic test'), calibration " + std::to_string(sensors) +
+                " (sensors2 'sensors 2 test').");
+  saveScreenshot(browser, "runBrowser_calibrations.png");
+  browser.openRuns({first_, second_});
+  EXPECT_THAT(browser.detailsText().toStdString(),
+              HasSubstr("Run " + std::to_string(second_) +
+                        ": Ran with no calibration (the parameter file's values)."));
 }
 
 TEST_F(RunBrowserTest, OpensARunAndPlotsEveryStoredChannel) {
