@@ -124,6 +124,13 @@ KinematicWizardStart prepareKinematicWizard(const WizardRig& rig,
       start.inUse = calibratedGeometry(c, model.geometry);
       start.inUseName = "calibration " + std::to_string(c.id) + " '" + c.name + "'";
     }
+    for (const char* kind : {"sensors1", "sensors2"}) {
+      if (const auto id = store.inUse(rig.resolvedRigName(), kind)) {
+        start.sensorsInUse += (start.sensorsInUse.empty() ? "" : ", ") +
+                              std::string("calibration ") + std::to_string(*id) + " (" + kind +
+                              ")";
+      }
+    }
   }
   start.lengthNoiseStd = averagedLengthNoise(model.actuator.sensors.lvdtResolution,
                                              model.sensors.lvdtNoise, settings.samplesPerPose);

@@ -80,6 +80,10 @@ struct KinematicWizardStart {
   JointGeometry inUse;
   std::optional<db::ParameterSetId> inUseId;  ///< the calibration in use, if any
   std::string inUseName;                      ///< its name, or "parameter file <path>"
+  /// The sensor calibrations in use on the rig, which correct the poses' lengths
+  /// (kinematicCalibrationRig), in words: "calibration 3 (sensors1), calibration 4 (sensors2)",
+  /// or "" when none is in use (the poses' lengths are then the raw LVDT readings).
+  std::string sensorsInUse;
   double lengthNoiseStd = 0.0;                ///< m, of a dwell-averaged length
   double expectedDurationS = 0.0;             ///< s, of the run (for the progress bar)
 };

@@ -187,14 +187,22 @@ void KinematicCalibrationWizard::describe() {
   try {
     const KinematicWizardStart start = prepareKinematicWizard(rig_, s);
     settingsPage_->errorLabel()->clear();
+    const QString sensors =
+        start.sensorsInUse.empty()
+            ? QStringLiteral("No sensor calibration is in use: the poses' lengths are the raw "
+                             "LVDT readings.")
+            : QStringLiteral("The poses' lengths are corrected by the sensor calibrations in "
+                             "use: %1.")
+                  .arg(q(start.sensorsInUse));
     settingsInfo_->setText(
         QStringLiteral("Backend: %1, rig '%2'. Run of about %3 s (recorded, tag calibration). "
                        "Starts from the geometry in use: %4. Noise of a dwell-averaged length "
-                       "%5 um.")
+                       "%5 um. %6")
             .arg(q(rig_.backend), q(rig_.resolvedRigName()))
             .arg(start.expectedDurationS, 0, 'f', 1)
             .arg(q(start.inUseName))
-            .arg(start.lengthNoiseStd * 1e6, 0, 'g', 3));
+            .arg(start.lengthNoiseStd * 1e6, 0, 'g', 3)
+            .arg(sensors));
   } catch (const std::exception& e) {
     settingsPage_->errorLabel()->setText(q(e.what()));
   }
@@ -227,6 +235,7 @@ bool KinematicCalibrationWizard::running() const { return run_->running(); }
 
 QProgressBar* KinematicCalibrationWizard::progressBar() const { return runPage_->progressBar(); }
 QString KinematicCalibrationWizard::runMessage() const { return runLabel_->text(); }
+QString KinematicCalibrationWizard::settingsText() const { return settingsInfo_->text(); }
 QString KinematicCalibrationWizard::verdictText() const { return verdict_->text(); }
 QString KinematicCalibrationWizard::conditionText() const { return condition_->text(); }
 QPushButton* KinematicCalibrationWizard::saveButton() const { return saveRow_->save; }

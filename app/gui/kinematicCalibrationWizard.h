@@ -55,6 +55,9 @@ class KinematicCalibrationWizard : public QWizard {
   QDoubleSpinBox* lowAngleBox() const { return lowAngle_; }
   QDoubleSpinBox* highAngleBox() const { return highAngle_; }
   KinematicWizardSettings settings() const;
+  /// The settings page's description of the run (backend, duration, the geometry and the sensor
+  /// calibrations it starts from).
+  QString settingsText() const;
 
   // The run page.
   bool running() const;

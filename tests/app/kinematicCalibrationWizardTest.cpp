@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -35,6 +36,7 @@
 #include "widgets/calibrationResidualPlot.h"
 
 #include "tests/app/wizardTestFixture.h"
+#include "tests/support/storedCalibrations.h"
 
 namespace rigbench::app {
 namespace {
@@ -62,6 +64,26 @@ WizardRig trueRig(const QTemporaryDir& dir) {
 // Row of each parameter in the table (KinematicParameter order).
 constexpr int kK1 = 0, kK2 = 1, kR = 2, kRho10 = 3, kRho20 = 4, kPsi = 5;
 
+// The settings page names the sensor calibrations in use, which correct the poses' lengths.
+TEST(KinematicCalibrationWizard, NamesTheSensorCalibrationsThatCorrectThePoses) {
+  application();
+  QTemporaryDir dir;
+  const WizardRig rig = simulatedRig(dir);
+  const std::vector<db::ParameterSetId> ids = test::storeAndUse(
+      rig.databasePath,
+      {test::sensorCalibration("sim", "sensors 2", 2, {{"lvdt_offset", "m", 4e-4, 1e-5, false}})});
+  const KinematicWizardStart start = prepareKinematicWizard(rig, KinematicWizardSettings{});
+  EXPECT_EQ(start.sensorsInUse, "calibration " + std::to_string(ids[0]) + " (sensors2)");
+  KinematicCalibrationWizard wizard(rig);
+  wizard.show();
+  QApplication::processEvents();
+  EXPECT_TRUE(wizard.settingsText().contains(
+      QStringLiteral("corrected by the sensor calibrations in use: calibration %1 (sensors2)")
+          .arg(ids[0])))
+      << wizard.settingsText().toStdString();
+  wizard.grab().save(screenshotPath("kinematicWizard_settingsWithSensors.png"));
+}
+
 TEST(KinematicCalibrationWizard, ShowsTheSimulatedRigsTrueGeometryAndSavesIt) {
   application();
   QTemporaryDir dir;
@@ -72,6 +94,10 @@ TEST(KinematicCalibrationWizard, ShowsTheSimulatedRigsTrueGeometryAndSavesIt) {
   EXPECT_EQ(wizard.posesBox()->value(), 50);
   EXPECT_EQ(wizard.samplesBox()->value(), 100);
   EXPECT_EQ(wizard.fixedBox()->currentIndex(), 0);  // r and k2
+  // A fresh database: no sensor calibration corrects the poses' lengths, and the page says so.
+  EXPECT_TRUE(wizard.settingsText().contains(
+      QStringLiteral("No sensor calibration is in use: the poses' lengths are the raw LVDT")))
+      << wizard.settingsText().toStdString();
   QApplication::processEvents();
   wizard.grab().save(screenshotPath("kinematicWizard_settings.png"));
 
