@@ -52,5 +52,6 @@ if(TARGET rigbench_sim AND TARGET rigbench_hw)
   target_link_libraries(rigbench_emulator PUBLIC rigbench_hw rigbench_sim)
   add_executable(rig-emulator "${CMAKE_CURRENT_SOURCE_DIR}/emulator/main.cpp")
   rigbench_target(rig-emulator)
-  target_link_libraries(rig-emulator PRIVATE rigbench_emulator CLI11::CLI11)
+  # rigbench_session for app::loadRigModel (the rig file read once, as the CLI and the workbench).
+  target_link_libraries(rig-emulator PRIVATE rigbench_emulator rigbench_session CLI11::CLI11)
 endif()

@@ -163,7 +163,7 @@ struct ChannelPlot::Impl {
     return plot;
   }
 
-  void addCurve(QwtPlot* plot, const Series& s, const std::string& name, QColor color,
+  void addCurve(QwtPlot* plot, const Series& s, const std::string& name, const QColor& color,
                 Qt::PenStyle style) {
     auto* curve = new QwtPlotCurve(toQString(name));
     curve->setPen(detail::stylePen(color, 1.5, style));

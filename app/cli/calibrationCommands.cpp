@@ -97,9 +97,9 @@ json settingsJson(const PoseProcedureSettings& p, const KinematicCalibrationSett
 
 int runCalibrateKinematics(const CalibrateOptions& o) {
   return guarded("calibrate kinematics", [&] {
-    const std::string params =
-        o.parameterFile.empty() ? defaultParameterFilePath() : o.parameterFile;
-    const sim::JointSimulatorConfig model = sim::loadJointSimulatorConfig(params);
+    // The rig file read once: the model the controller believes and the simulated rig.
+    const std::shared_ptr<const app::RigModel> rigModel = app::loadRigModel(o.parameterFile);
+    const sim::JointSimulatorConfig& model = *rigModel->simulator;
     const std::string rigName = o.rig.empty() ? o.backend : o.rig;
     const std::string path = databasePath(o.db);
 
@@ -134,7 +134,7 @@ int runCalibrateKinematics(const CalibrateOptions& o) {
     if (!options.fit.isValid(&error)) throw std::invalid_argument(error);
 
     app::BackendOptions backendOptions;
-    backendOptions.parameterFile = params;
+    backendOptions.rig = rigModel;
     backendOptions.rigAddress = o.rigAddress;
     std::unique_ptr<RigInterface> rig = app::makeBackend(o.backend, backendOptions);
     {
@@ -204,9 +204,9 @@ int runCalibrateSensors(const SensorCalibrateOptions& o) {
     if (o.actuator != 1 && o.actuator != 2) {
       throw std::invalid_argument("--actuator " + std::to_string(o.actuator) + ": must be 1 or 2");
     }
-    const std::string params =
-        o.parameterFile.empty() ? defaultParameterFilePath() : o.parameterFile;
-    const sim::JointSimulatorConfig model = sim::loadJointSimulatorConfig(params);
+    // The rig file read once: the model the controller believes and the simulated rig.
+    const std::shared_ptr<const app::RigModel> rigModel = app::loadRigModel(o.parameterFile);
+    const sim::JointSimulatorConfig& model = *rigModel->simulator;
     const std::string rigName = o.rig.empty() ? o.backend : o.rig;
     const std::string path = databasePath(o.db);
     hw::Experiment base;
@@ -217,7 +217,7 @@ int runCalibrateSensors(const SensorCalibrateOptions& o) {
     options.actuator = o.actuator - 1;
     options.run.session.databasePath = path;
     app::BackendOptions backendOptions;
-    backendOptions.parameterFile = params;
+    backendOptions.rig = rigModel;
     backendOptions.rigAddress = o.rigAddress;
     std::unique_ptr<RigInterface> rig = app::makeBackend(o.backend, backendOptions);
     app::SensorCalibrationRun r;
@@ -410,7 +410,9 @@ void addCalibrationCommands(CLI::App& app) {
       "kinematics", "Autonomous kinematic calibration (thesis 3.3): poses, dwells, LM fit");
   kin->add_option("--db", k->db, "Run database (default: " + db::defaultDatabasePath(false) + ")");
   kin->add_option("--backend", k->backend, "Rig backend: sim, emulator, comedi");
-  kin->add_option("--params", k->parameterFile, "Rig parameter file (TOML)");
+  kin->add_option(
+      "--params", k->parameterFile,
+      "Rig parameter file (TOML; default RIGBENCH_PARAMETERS, else resources/rig.toml)");
   kin->add_option("--rig-address", k->rigAddress, "HOST:PORT of the rig emulator");
   kin->add_option("--rig", k->rig, "Rig name in the database (default: the backend's name)");
   kin->add_option("--poses", k->poses, "Number of poses M (default 50)");
@@ -431,7 +433,9 @@ void addCalibrationCommands(CLI::App& app) {
   sensors->add_option("--db", sOpt->db,
                       "Run database (default: " + db::defaultDatabasePath(false) + ")");
   sensors->add_option("--backend", sOpt->backend, "Rig backend: sim (emulator, comedi: refused)");
-  sensors->add_option("--params", sOpt->parameterFile, "Rig parameter file (TOML)");
+  sensors->add_option(
+      "--params", sOpt->parameterFile,
+      "Rig parameter file (TOML; default RIGBENCH_PARAMETERS, else resources/rig.toml)");
   sensors->add_option("--rig-address", sOpt->rigAddress, "HOST:PORT of the rig emulator");
   sensors->add_option("--rig", sOpt->rig, "Rig name in the database (default: the backend's name)");
   sensors->add_option("--actuator", sOpt->actuator, "Actuator 1 or 2 (default 1)");

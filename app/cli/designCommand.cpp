@@ -8,12 +8,12 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli/textFormat.h"
+#include "app/session/rigBackends.h"
 #include "core/design/hInfLeadDesign.h"
 #include "core/design/loopAnalysis.h"
 #include "core/design/pdDesign.h"
 #include "core/design/robustPidDesign.h"
 #include "core/lti/discretisation.h"
-#include "core/params/parameterFile.h"
 
 namespace rigbench::cli {
 
@@ -24,6 +24,9 @@ constexpr double kTwoPi = 6.283185307179586;
 
 // One analysed design: what it is, its gains, its controller and its loop.
 struct DesignEntry {
+  // User-provided, so not implicitly noexcept: the defaulted one would be noexcept while the
+  // json members' value constructors it calls may throw (bugprone-exception-escape).
+  DesignEntry() {}   // NOLINT(modernize-use-equals-default)
   std::string name;  // "pd", "pid", "hinf"
   std::string title;
   double inertiaEstimate = 0.0;
@@ -240,11 +243,9 @@ std::vector<DesignEntry> buildDesigns(const DesignOptions& o, double inertia) {
 int runDesign(const DesignOptions& options) {
   try {
     double inertia = options.inertia;
-    if (inertia == 0.0) {
-      const std::string path =
-          options.parameterFile.empty() ? defaultParameterFilePath() : options.parameterFile;
-      inertia = ParameterFile::load(path).number("joint.inertia");
-    }
+    // The rig file (app::rigFilePath: --params, else RIGBENCH_PARAMETERS, else
+    // resources/rig.toml) read once and validated, as every command reads it.
+    if (inertia == 0.0) inertia = app::loadRigModel(options.parameterFile)->inertia;
     const std::vector<DesignEntry> entries = buildDesigns(options, inertia);
     if (options.json) {
       json out = {{"tool", "rigbench-cli design"},
@@ -269,7 +270,9 @@ void addDesignCommand(CLI::App& app) {
   auto options = std::make_shared<DesignOptions>();
   CLI::App* cmd = app.add_subcommand(
       "design", "Print the PD, robust PID and H-infinity designs with margins and bandwidths");
-  cmd->add_option("--params", options->parameterFile, "Rig parameter file (TOML)");
+  cmd->add_option(
+      "--params", options->parameterFile,
+      "Rig parameter file (TOML; default RIGBENCH_PARAMETERS, else resources/rig.toml)");
   cmd->add_option("--inertia", options->inertia, "True joint inertia I [kg m^2] (default: file)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--sample-time", options->sampleTime, "Controller sample time [s]")

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "app/cli/diagnoseReport.h"
+#include "app/session/rigBackends.h"
 #include "sim/actuatorConfig.h"
 #include "sim/diagnosis/augmentedParameters.h"
 #include "sim/diagnosis/diagnosisEngine.h"
@@ -61,8 +62,9 @@ int runDiagnose(const DiagnoseOptions& o) {
   try {
     // Read and validated once; the runs, the catalogue, the diagnosis and the augmented model
     // all take this value.
+    // (app::rigFilePath: --params, else RIGBENCH_PARAMETERS, else resources/rig.toml.)
     const diagnosis::NominalParameterFile nominalFile =
-        diagnosis::loadNominalParameterFile(o.parameterFile);
+        diagnosis::loadNominalParameterFile(app::rigFilePath(o.parameterFile));
     const std::string& params = nominalFile.path;
     const sim::JointSimulatorConfig& nominal = nominalFile.config;
     const std::string cataloguePath =
@@ -135,7 +137,9 @@ void addDiagnoseCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--held-out", o->heldOut,
                   "Held-out runs (files or ids); without them, leave-one-run-out");
-  cmd->add_option("--params", o->parameterFile, "Nominal rig parameter file (TOML)");
+  cmd->add_option(
+      "--params", o->parameterFile,
+      "Nominal rig parameter file (TOML; default RIGBENCH_PARAMETERS, else resources/rig.toml)");
   cmd->add_option("--catalogue", o->catalogue,
                   "Effects catalogue (default resources/effects-catalogue.toml)");
   cmd->add_option("--effects", o->effects, "Only these catalogue effects, comma-separated");

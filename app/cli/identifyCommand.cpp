@@ -299,9 +299,10 @@ hw::Experiment baseExperiment(const IdentifyOptions& o, const sim::JointSimulato
   return base;
 }
 
-std::unique_ptr<RigInterface> backendFor(const IdentifyOptions& o, const std::string& file) {
+std::unique_ptr<RigInterface> backendFor(const IdentifyOptions& o,
+                                         const std::shared_ptr<const app::RigModel>& rigModel) {
   app::BackendOptions b;
-  b.parameterFile = file;
+  b.rig = rigModel;
   b.rigAddress = o.rigAddress;
   b.initialAngle = o.offset;
   return app::makeBackend(o.backend, b);
@@ -329,8 +330,9 @@ void saveIfAsked(const IdentifyOptions& o, const std::string& path, db::Calibrat
   std::cout << "  saved as calibration " << id << " for rig '" << c.rig << "'\n";
 }
 
-int identifyJointRecorded(const IdentifyOptions& o, const std::string& file) {
-  const sim::JointSimulatorConfig model = sim::loadJointSimulatorConfig(file);
+int identifyJointRecorded(const IdentifyOptions& o,
+                          const std::shared_ptr<const app::RigModel>& rigModel) {
+  const sim::JointSimulatorConfig& model = *rigModel->simulator;
   const std::string path = databaseFile(o.db);
   app::JointIdentificationRunOptions options;
   options.offsetRad = o.offset;
@@ -340,7 +342,7 @@ int identifyJointRecorded(const IdentifyOptions& o, const std::string& file) {
         segmentFor(o.durationS, 1.0 / model.controlPeriod, options.segmentSamples);
   }
   options.run = procedureOptions(o, path, "joint identification (chirp)");
-  std::unique_ptr<RigInterface> rig = backendFor(o, file);
+  std::unique_ptr<RigInterface> rig = backendFor(o, rigModel);
   const hw::Experiment base = baseExperiment(o, model);
   const app::JointIdentificationRun j = app::runJointIdentification(base, *rig, options);
   std::cout << "identify joint: PD Kp " << formatNumber(base.law.pd.gains.kp, 4) << ", Kd "
@@ -367,8 +369,9 @@ int identifyJointRecorded(const IdentifyOptions& o, const std::string& file) {
   return 0;
 }
 
-int identifyForceLoopRecorded(const IdentifyOptions& o, const std::string& file) {
-  const sim::JointSimulatorConfig model = sim::loadJointSimulatorConfig(file);
+int identifyForceLoopRecorded(const IdentifyOptions& o,
+                              const std::shared_ptr<const app::RigModel>& rigModel) {
+  const sim::JointSimulatorConfig& model = *rigModel->simulator;
   const std::string path = databaseFile(o.db);
   app::ForceLoopIdentificationRunOptions options;
   options.offsetRad = o.offset;
@@ -378,7 +381,7 @@ int identifyForceLoopRecorded(const IdentifyOptions& o, const std::string& file)
         segmentFor(o.durationS, 1.0 / model.controlPeriod, options.segmentSamples);
   }
   options.run = procedureOptions(o, path, "force-loop identification (PRBS on the angle)");
-  std::unique_ptr<RigInterface> rig = backendFor(o, file);
+  std::unique_ptr<RigInterface> rig = backendFor(o, rigModel);
   const app::ForceLoopIdentificationRun f =
       app::runForceLoopIdentification(baseExperiment(o, model), *rig, options);
   std::cout << "identify force-loop: in situ F_s / F_des on " << rig->name() << ", run "
@@ -416,8 +419,9 @@ int identifyForceLoopRecorded(const IdentifyOptions& o, const std::string& file)
   return 0;
 }
 
-int identifyActuatorRecorded(const IdentifyOptions& o, const std::string& file) {
-  const sim::JointSimulatorConfig model = sim::loadJointSimulatorConfig(file);
+int identifyActuatorRecorded(const IdentifyOptions& o,
+                             const std::shared_ptr<const app::RigModel>& rigModel) {
+  const sim::JointSimulatorConfig& model = *rigModel->simulator;
   const std::string path = databaseFile(o.db);
   app::ActuatorIdentificationRunOptions options;
   options.run = procedureOptions(o, path, "locked-actuator identification (PRBS)");
@@ -427,7 +431,7 @@ int identifyActuatorRecorded(const IdentifyOptions& o, const std::string& file) 
   if (o.backend != "sim") {
     options.trimA = sim::jointActuatorConfig(model, options.actuator).controller.currentOffset;
   }
-  std::unique_ptr<RigInterface> rig = backendFor(o, file);
+  std::unique_ptr<RigInterface> rig = backendFor(o, rigModel);
   const app::ActuatorIdentificationRun a =
       app::runActuatorIdentification(baseExperiment(o, model), *rig, options);
   const identification::ArxFit& fit = a.selection.chosen;
@@ -444,13 +448,15 @@ int identifyActuatorRecorded(const IdentifyOptions& o, const std::string& file) 
 
 int runIdentify(const IdentifyOptions& o) {
   try {
-    const std::string file = o.parameterFile.empty() ? sim::defaultRigFile() : o.parameterFile;
-    if (o.what == "force-loop") return identifyForceLoopRecorded(o, file);
-    if (!o.db.empty() && o.what == "joint") return identifyJointRecorded(o, file);
-    if (!o.db.empty() && o.what == "actuator") return identifyActuatorRecorded(o, file);
-    if (o.what == "actuator") return identifyActuator(o, sim::loadActuatorConfig(file));
-    if (o.what == "joint") return identifyJointCmd(o, sim::loadJointSimulatorConfig(file));
-    return identifySensors(o, sim::loadActuatorConfig(file));
+    // The rig file read once (app::rigFilePath: --params, else RIGBENCH_PARAMETERS, else
+    // resources/rig.toml): the model believed and the simulated rig are that one value.
+    const std::shared_ptr<const app::RigModel> rigModel = app::loadRigModel(o.parameterFile);
+    if (o.what == "force-loop") return identifyForceLoopRecorded(o, rigModel);
+    if (!o.db.empty() && o.what == "joint") return identifyJointRecorded(o, rigModel);
+    if (!o.db.empty() && o.what == "actuator") return identifyActuatorRecorded(o, rigModel);
+    if (o.what == "actuator") return identifyActuator(o, rigModel->simulator->actuator);
+    if (o.what == "joint") return identifyJointCmd(o, *rigModel->simulator);
+    return identifySensors(o, rigModel->simulator->actuator);
   } catch (const app::ProcedureCancelled& e) {
     std::cerr << "rigbench-cli identify " << o.what << ": " << e.what() << "\n";
     return 5;
@@ -481,7 +487,9 @@ void addIdentifyCommand(CLI::App& app) {
       ->required()
       ->check(CLI::IsMember({"actuator", "joint", "force-loop", "sensors"}));
   cmd->add_option("--out", o->outDir, "Output folder (created) for the CSV and JSON files");
-  cmd->add_option("--params", o->parameterFile, "Rig parameter file (TOML)");
+  cmd->add_option(
+      "--params", o->parameterFile,
+      "Rig parameter file (TOML; default RIGBENCH_PARAMETERS, else resources/rig.toml)");
   cmd->add_option("--lvdt-gain", o->lvdtGain, "sensors: the simulated LVDT's gain error")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--lvdt-offset", o->lvdtOffset, "sensors: the simulated LVDT's offset [m]");

@@ -14,6 +14,7 @@
 #include "app/cli/reproduceFigures.h"
 #include "app/cli/reproduceFit.h"
 #include "app/cli/textFormat.h"
+#include "app/session/rigBackends.h"
 #include "sim/actuatorConfig.h"
 #include "sim/actuatorExperiments.h"
 #include "sim/jointConfig.h"
@@ -179,7 +180,7 @@ int runReproduce(const ReproduceOptions& o) {
     const auto start = std::chrono::steady_clock::now();
     const std::filesystem::path dir(o.outDir);
     std::filesystem::create_directories(dir);
-    std::string params = o.parameterFile.empty() ? sim::defaultRigFile() : o.parameterFile;
+    std::string params = app::rigFilePath(o.parameterFile);
     std::unique_ptr<FitSummary> fit;
     const std::vector<std::string> fitTargets = splitList(o.fitTargets);
     if (!fitTargets.empty() || !o.fitParameters.empty()) {
@@ -194,26 +195,29 @@ int runReproduce(const ReproduceOptions& o) {
           fitToTargets(params, fit->parameters, fitTargets, o.fitBudget, fitted, o.fitTrim);
       params = fitted;
     }
-    const sim::ActuatorConfig actuator = sim::loadActuatorConfig(params);
+    // The rig file (or the fitted one) read once: the actuator and the joint targets run its one
+    // validated value.
+    const std::shared_ptr<const app::RigModel> rigModel = app::loadRigModel(params);
+    const sim::ActuatorConfig& actuator = rigModel->simulator->actuator;
 
     std::cerr << "reproduce: actuator targets A1-A18 ..." << std::endl;
     std::vector<sim::TargetResult> results = sim::runActuatorTargets(actuator);
     std::cerr << "reproduce: joint targets J1-J11 (standard trajectory: "
                  "core/trajectory/standardTrajectory.h) ..."
               << std::endl;
-    const std::vector<sim::JointExperiment> joint =
-        sim::runJointTargets(sim::loadJointSimulatorConfig(params));
+    const std::vector<sim::JointExperiment> joint = sim::runJointTargets(*rigModel->simulator);
     for (const auto& j : joint) results.push_back(j.target);
 
     // The side-by-side baseline: the published model (or --baseline), unless that is what ran.
     std::string baselineFile = o.baselineFile;
-    if (baselineFile.empty()) baselineFile = fit ? fit->baseFile : sim::defaultRigFile();
+    if (baselineFile.empty()) baselineFile = fit ? fit->baseFile : app::rigFilePath("");
     std::vector<sim::TargetResult> baseline;
     if (!o.noBaseline && std::filesystem::weakly_canonical(baselineFile) !=
                              std::filesystem::weakly_canonical(params)) {
       std::cerr << "reproduce: baseline " << baselineFile << " ..." << std::endl;
-      baseline = sim::runActuatorTargets(sim::loadActuatorConfig(baselineFile));
-      for (const auto& j : sim::runJointTargets(sim::loadJointSimulatorConfig(baselineFile))) {
+      const std::shared_ptr<const app::RigModel> baseModel = app::loadRigModel(baselineFile);
+      baseline = sim::runActuatorTargets(baseModel->simulator->actuator);
+      for (const auto& j : sim::runJointTargets(*baseModel->simulator)) {
         baseline.push_back(j.target);
       }
     }
@@ -261,7 +265,9 @@ void addReproduceCommand(CLI::App& app) {
       "reproduce",
       "Run the thesis's experiments in simulation and write a report against targets.md");
   cmd->add_option("--out", o->outDir, "Output folder (created)")->required();
-  cmd->add_option("--params", o->parameterFile, "Rig parameter file (TOML)");
+  cmd->add_option(
+      "--params", o->parameterFile,
+      "Rig parameter file (TOML; default RIGBENCH_PARAMETERS, else resources/rig.toml)");
   cmd->add_flag("--no-figures", o->noFigures, "Skip the PNG/CSV figures");
   cmd->add_option("--baseline", o->baselineFile,
                   "Parameter file shown side by side (default resources/rig.toml, or the fit's "

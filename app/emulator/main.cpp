@@ -1,12 +1,16 @@
 // rig-emulator: the rig's embedded controller card on the network (docs/protocol.md).
 #include <atomic>
 #include <csignal>
+#include <cstdio>
+#include <exception>
 #include <iostream>
+#include <memory>
 
 #include <CLI/CLI.hpp>
 
 #include "app/emulator/rigEmulator.h"
-#include "core/params/parameterFile.h"
+#include "app/session/rigBackends.h"
+#include "sim/jointConfig.h"
 
 namespace {
 
@@ -14,9 +18,8 @@ std::atomic<bool> gStop{false};
 
 extern "C" void onSignal(int) { gStop.store(true); }  // lock-free atomic: async-signal-safe
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// The emulator's whole life; main() only keeps an exception from escaping it.
+int runEmulator(int argc, char** argv) {
   using rigbench::emulator::EmulatorConfig;
   CLI::App app{
       "rig-emulator: plays the rig's embedded controller card. Runs the joint simulator against "
@@ -26,14 +29,15 @@ int main(int argc, char** argv) {
       "(docs/protocol.md). Prints 'rig-emulator listening on ADDRESS:PORT' once bound; stops "
       "cleanly on SIGINT or SIGTERM. Its model, effects, noise and faults are its own: the "
       "workbench sees none of them."};
-  std::string params = rigbench::sim::defaultRigFile();
+  std::string params;  // empty: rigbench::app::rigFilePath(""), the one default-path rule
   std::string effects;
   double rateHz = 0.0;
   double lvdtNoise = -1.0;
   std::int64_t seed = -1;
   std::int64_t faultSeed = -1;
   EmulatorConfig config;
-  app.add_option("--params", params, "Rig model (TOML)")->capture_default_str();
+  app.add_option("--params", params,
+                 "Rig model (TOML; default RIGBENCH_PARAMETERS, else resources/rig.toml)");
   app.add_option("--effects", effects,
                  "Unmodelled effects to switch on, comma-separated: backlash, "
                  "supply_pressure_drop, mount_compliance, piston_friction, sensor_errors, "
@@ -80,11 +84,13 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    config.rig = rigbench::sim::loadJointSimulatorConfig(params);
-    const rigbench::ActuatorLimits limits =
-        rigbench::loadActuatorLimits(rigbench::ParameterFile::load(params));
-    config.maxPushForce = limits.maxPushForce;
-    config.maxPullForce = limits.maxPullForce;
+    // The rig file read once: the simulated joint and the actuators' force limits of one text.
+    const std::shared_ptr<const rigbench::app::RigModel> model =
+        rigbench::app::loadRigModel(params);
+    params = model->path;
+    config.rig = *model->simulator;
+    config.maxPushForce = model->limits.maxPushForce;
+    config.maxPullForce = model->limits.maxPullForce;
     rigbench::emulator::enableEffects(effects, &config.rig.effects);
     if (seed >= 0) config.rig.sensors.seed = static_cast<std::uint64_t>(seed);
     if (lvdtNoise >= 0.0) config.rig.sensors.lvdtNoise = lvdtNoise;
@@ -121,4 +127,18 @@ int main(int argc, char** argv) {
     std::cerr << "rig-emulator: " << e.what() << "\n";
     return 3;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Building the option parser allocates (std::bad_alloc) before any handler of runEmulator's.
+  try {
+    return runEmulator(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rig-emulator: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "rig-emulator: unknown error\n");
+  }
+  return 3;
 }

@@ -25,7 +25,20 @@ namespace {
 using nlohmann::json;
 
 std::string parameterFileOf(const WizardRig& rig) {
-  return rig.parameterFile.empty() ? defaultParameterFilePath() : rig.parameterFile;
+  return rig.model ? rig.model->path : rigFilePath(rig.parameterFile);
+}
+
+// The model the controller believes: the workbench's rig model as loaded (no file is read), else
+// the parameter file.
+sim::JointSimulatorConfig believedModelOf(const WizardRig& rig) {
+  if (rig.model) {
+    if (!rig.model->simulator) {
+      throw std::invalid_argument("the rig model of " + rig.model->path +
+                                  " holds no simulator configuration (use loadRigModel())");
+    }
+    return *rig.model->simulator;
+  }
+  return sim::loadJointSimulatorConfig(parameterFileOf(rig));
 }
 
 hw::Experiment baseExperiment(const WizardRig& rig, const sim::JointSimulatorConfig& model,
@@ -111,7 +124,7 @@ KinematicWizardStart prepareKinematicWizard(const WizardRig& rig,
   std::string error;
   if (!settings.isValid(&error)) throw std::invalid_argument(error);
   const std::string params = parameterFileOf(rig);
-  const sim::JointSimulatorConfig model = sim::loadJointSimulatorConfig(params);
+  const sim::JointSimulatorConfig model = believedModelOf(rig);
   KinematicWizardStart start;
   start.inUse = model.geometry;
   start.inUseName = "parameter file " + params;
@@ -148,7 +161,7 @@ KinematicWizardOutcome runKinematicWizard(const WizardRig& rig,
   KinematicWizardOutcome out;
   try {
     out.start = prepareKinematicWizard(rig, settings);
-    const sim::JointSimulatorConfig model = sim::loadJointSimulatorConfig(parameterFileOf(rig));
+    const sim::JointSimulatorConfig model = believedModelOf(rig);
     const hw::Experiment base = baseExperiment(rig, model, out.start.inUse);
 
     KinematicCalibrationRunOptions options;
@@ -322,7 +335,7 @@ SensorWizardOutcome runSensorWizard(const WizardRig& rig, const SensorWizardSett
     if (!settings.isValid(&error)) throw std::invalid_argument(error);
     // calib-path's session procedure on the backend (the simulated rig: the others cannot switch
     // the supply pressure off or lock the piston, and it says so).
-    const sim::JointSimulatorConfig believed = sim::loadJointSimulatorConfig(parameterFileOf(rig));
+    const sim::JointSimulatorConfig believed = believedModelOf(rig);
     SensorCalibrationRunOptions options;
     options.actuator = settings.actuator - 1;
     options.retractedLength = settings.retractedLengthM;

@@ -8,6 +8,7 @@
 /// docs/calibration.md, "Workbench wizards".
 
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -25,10 +26,15 @@ namespace rigbench::app {
 /// Where a wizard's procedure runs and what the controller believes.
 struct WizardRig {
   std::string backend = "sim";  ///< a name of availableBackends()
-  /// How to reach the backend; for "sim" its parameterFile is the simulated rig as built (the
-  /// truth the calibration must find), empty: resources/rig.toml.
+  /// How to reach the backend; for "sim" its rig (else its parameterFile) is the simulated rig as
+  /// built (the truth the calibration must find); neither: rigFilePath("") read.
   BackendOptions backendOptions;
-  /// The model the controller believes (geometry, sensors, gains); empty: resources/rig.toml.
+  /// The rig model the workbench loaded once (loadRigModel(), the window's): when set, it is the
+  /// model the controller believes and no file is read (a rig file changed or deleted since
+  /// changes nothing); the workbench gives it as backendOptions.rig too.
+  std::shared_ptr<const RigModel> model;
+  /// Without `model`: the file of the model the controller believes (geometry, sensors, gains),
+  /// read by the procedure; empty: rigFilePath("") (RIGBENCH_PARAMETERS, else rig.toml).
   std::string parameterFile;
   std::string databasePath;  ///< run database (must be a file)
   std::string rigName;       ///< the rig's name in the database; empty: the backend's name

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "app/cli/diagnoseReport.h"
+#include "app/session/rigBackends.h"
 #include "db/runDatabase.h"
 #include "sim/actuatorConfig.h"
 #include "sim/diagnosis/augmentedParameters.h"
@@ -106,6 +107,19 @@ std::map<std::string, widgets::ParameterBounds> boundsOf(
   return out;
 }
 
+// The nominal model: the workbench's rig model as loaded (its text and configuration: the file
+// is not read again), else the runner's own file, read once.
+diagnosis::NominalParameterFile nominalOf(const DiagnosisRunnerOptions& options) {
+  if (options.rig && options.rig->simulator) {
+    diagnosis::NominalParameterFile f;
+    f.path = options.rig->path;
+    f.text = options.rig->text;
+    f.config = *options.rig->simulator;
+    return f;
+  }
+  return diagnosis::loadNominalParameterFile(rigFilePath(options.parameterFile));
+}
+
 }  // namespace
 
 widgets::DiagnosisRunner makeDiagnosisRunner(const DiagnosisRunnerOptions& options) {
@@ -114,8 +128,7 @@ widgets::DiagnosisRunner makeDiagnosisRunner(const DiagnosisRunnerOptions& optio
     const auto say = [&progress](const std::string& line) {
       if (progress) progress(line);
     };
-    const diagnosis::NominalParameterFile nominalFile =
-        diagnosis::loadNominalParameterFile(options.parameterFile);
+    const diagnosis::NominalParameterFile nominalFile = nominalOf(options);
     const std::string& params = nominalFile.path;
     const sim::JointSimulatorConfig& nominal = nominalFile.config;
     const std::string cataloguePath = options.catalogueFile.empty()

@@ -108,7 +108,8 @@ widgets::DiagnosisPanel* installDiagnosisPanel(QMainWindow& window, widgets::Run
 }
 
 void connectDiagnosisDatabase(widgets::DiagnosisPanel& panel, db::RunDatabase* database,
-                              const std::string& databasePath) {
+                              const std::string& databasePath,
+                              std::shared_ptr<const RigModel> rig) {
   panel.setDatabase(database);
   if (database == nullptr || databasePath.empty()) {
     panel.setRunner({});
@@ -116,6 +117,7 @@ void connectDiagnosisDatabase(widgets::DiagnosisPanel& panel, db::RunDatabase* d
   }
   DiagnosisRunnerOptions options;
   options.databasePath = databasePath;
+  options.rig = std::move(rig);
   panel.setRunner(makeDiagnosisRunner(options));
 }
 

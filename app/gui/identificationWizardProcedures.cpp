@@ -79,8 +79,16 @@ SampledResponse closedLoopOf(const SampledResponse& loop, const std::string& nam
 }
 
 std::string rigFileOf(const WizardRig& rig) {
-  return rig.backendOptions.parameterFile.empty() ? defaultParameterFilePath()
-                                                  : rig.backendOptions.parameterFile;
+  return rig.backendOptions.rig ? rig.backendOptions.rig->path
+                                : rigFilePath(rig.backendOptions.parameterFile);
+}
+
+// The simulated rig: the workbench's rig model as loaded (no file is read), else the file.
+sim::JointSimulatorConfig simulatedRigOf(const WizardRig& rig) {
+  if (rig.backendOptions.rig && rig.backendOptions.rig->simulator) {
+    return *rig.backendOptions.rig->simulator;
+  }
+  return sim::loadJointSimulatorConfig(rigFileOf(rig));
 }
 
 }  // namespace
@@ -127,7 +135,7 @@ IdentificationWizardOutcome runIdentificationWizard(
       throw std::invalid_argument("the identification runs on the simulated rig only (backend '" +
                                   rig.backend + "'): the rig-backend procedure is not built yet");
     }
-    const sim::JointSimulatorConfig config = sim::loadJointSimulatorConfig(rigFileOf(rig));
+    const sim::JointSimulatorConfig config = simulatedRigOf(rig);
 
     std::optional<identification::ArxModel> arx;
     if (settings.actuator) {

@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
     options.restoreSettings = !parser.isSet(shots);
     rigbench::app::MainWindow window(options);
     if (parser.isSet(shots)) return screenshots(window, parser.value(shots));
-    window.show();
+    window.showFittingTheScreen();
     return QApplication::exec();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rigbench: %s\n", e.what());

@@ -72,7 +72,7 @@ namespace {
 // controller is built with (currentExperiment) and the simulated backend runs (arm). A file that
 // cannot be used is said, every move is refused, and so is Arm.
 std::shared_ptr<const RigModel> giveTheDesignerItsRig(widgets::TrajectoryDesigner& designer) {
-  const std::string path = defaultParameterFilePath();
+  const std::string path = rigFilePath("");
   try {
     std::shared_ptr<const RigModel> rig = loadRigModel(path);
     designer.setRig(rig->geometry, rig->limits, rig->inertia);
@@ -153,7 +153,7 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
   try {
     database_ = std::make_unique<db::RunDatabase>(databasePath_);
     browser_->setDatabase(database_.get());
-    connectDiagnosisDatabase(*diagnosis_, database_.get(), databasePath_);
+    connectDiagnosisDatabase(*diagnosis_, database_.get(), databasePath_, rigModel_);
   } catch (const std::exception& e) {
     // The runs can still be recorded once the problem is fixed; the browser stays empty.
     browser_->setToolTip(q(std::string("Run database unavailable: ") + e.what()));
@@ -213,11 +213,15 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
   }
   connect(trajectory_, &widgets::TrajectoryDesigner::trajectoryChanged, this,
           &MainWindow::configurationChanged);
-  // The default size, within the screen (a 1366 x 768 laptop included); then the saved layout,
-  // if any, over it.
+  // The default geometry: the whole available screen (1366 x 768 and 1920 x 1200 alike; before,
+  // 1600 x 1000 left a large screen part empty and cut the frequency-response dock's plots at its
+  // right edge), shown maximised where a window manager can (showFittingTheScreen()); then the
+  // saved layout, if any, over it.
   QSize size(1600, 1000);
   if (const QScreen* screen = QGuiApplication::primaryScreen()) {
-    size = size.boundedTo(screen->availableGeometry().size());
+    const QRect available = screen->availableGeometry();
+    size = available.size();
+    move(available.topLeft());
   }
   resize(size);
   if (auto* traj = findChild<QDockWidget*>(QStringLiteral("trajectoryDock"))) {
@@ -445,21 +449,24 @@ void MainWindow::buildMenus() {
   });
 
   // Calibration: the wizards (app/gui/calibrationMenu.h) on this window's backend and database.
-  addCalibrationMenu(*this, {[this] {
-                               WizardRig rig;
-                               rig.backend = backend_->currentData().toString().toStdString();
-                               if (!rigAddress_.isEmpty()) {
-                                 rig.backendOptions.rigAddress = rigAddress_.toStdString();
-                               }
-                               rig.backendOptions.daqMapFile = daqMapFile_.toStdString();
-                               rig.databasePath = databasePath_;
-                               return rig;
-                             },
+  addCalibrationMenu(*this, {[this] { return wizardRig(); },
                              [this] { return run_ ? QStringLiteral("a run is armed") : QString(); },
                              emergencyStopAction_});
 
   QMenu* help = menuBar()->addMenu(QStringLiteral("&Help"));
   help->addAction(QStringLiteral("&About RigBench"), this, [this] { showAbout(); });
+}
+
+WizardRig MainWindow::wizardRig() const {
+  WizardRig rig;
+  rig.backend = backend_->currentData().toString().toStdString();
+  if (!rigAddress_.isEmpty()) rig.backendOptions.rigAddress = rigAddress_.toStdString();
+  rig.backendOptions.daqMapFile = daqMapFile_.toStdString();
+  // The model loaded once: the controller believes it and the simulated rig runs it.
+  rig.model = rigModel_;
+  rig.backendOptions.rig = rigModel_;
+  rig.databasePath = databasePath_;
+  return rig;
 }
 
 QWidget* MainWindow::showAbout() {
@@ -487,7 +494,7 @@ bool MainWindow::openDatabase(const std::string& path) {
   try {
     auto opened = std::make_unique<db::RunDatabase>(path);
     browser_->setDatabase(opened.get());
-    connectDiagnosisDatabase(*diagnosis_, opened.get(), path);
+    connectDiagnosisDatabase(*diagnosis_, opened.get(), path, rigModel_);
     database_ = std::move(opened);
     databasePath_ = path;
     browser_->setToolTip(QString());
@@ -1115,9 +1122,17 @@ void MainWindow::saveSettings() const {
   rememberDatabase();
 }
 
+void MainWindow::showFittingTheScreen() {
+  if (geometryRestored_) {
+    show();
+  } else {
+    showMaximized();
+  }
+}
+
 void MainWindow::restoreSettings() {
   auto s = settings();
-  restoreGeometry(s->value(QStringLiteral("window/geometry")).toByteArray());
+  geometryRestored_ = restoreGeometry(s->value(QStringLiteral("window/geometry")).toByteArray());
   restoreState(s->value(QStringLiteral("window/state")).toByteArray());
   controller_->restoreState(s->value(QStringLiteral("controller")).toMap());
   const QByteArray trajectory = s->value(QStringLiteral("trajectory")).toByteArray();

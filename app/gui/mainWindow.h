@@ -56,6 +56,7 @@ class RunPlot;
 struct RigModel;
 struct SessionOptions;
 struct BackendOptions;
+struct WizardRig;
 
 struct MainWindowOptions {
   /// Run database file; empty: db::defaultDatabasePath() (XDG data directory).
@@ -86,6 +87,15 @@ class MainWindow : public QMainWindow {
   widgets::RunBrowser* runBrowser() const { return browser_; }
   /// The Diagnosis tab (sim-to-real gap diagnosis of stored runs, app/gui/diagnosisTab.h).
   widgets::DiagnosisPanel* diagnosisPanel() const { return diagnosis_; }
+  /// Where the calibration and identification wizards run (app/gui/calibrationMenu.h): this
+  /// window's backend, rig address, DAQ map and database, and the rig model the window loaded at
+  /// start-up (WizardRig::model and backendOptions.rig: the wizards read no rig file). Without a
+  /// usable model (the file could not be used at start-up) the wizards read the file and say why
+  /// it cannot be used.
+  WizardRig wizardRig() const;
+  /// Shows the window as the user left it (the saved geometry), else maximised: without a window
+  /// manager to maximise it, it already covers the primary screen's available geometry.
+  void showFittingTheScreen();
 
   /// The experiment the panels describe now (controller, trajectory, duration, rate, backend).
   /// @throws std::invalid_argument with the panel's message for an invalid controller design.
@@ -209,6 +219,7 @@ class MainWindow : public QMainWindow {
   std::string databasePath_;
   // The rig file read once at start-up (designer, controller, simulator); null: it could not be.
   std::shared_ptr<const RigModel> rigModel_;
+  bool geometryRestored_ = false;  // restoreSettings() found a saved window geometry
 
   widgets::ControllerPanel* controller_ = nullptr;
   widgets::TrajectoryDesigner* trajectory_ = nullptr;

@@ -14,11 +14,16 @@
 
 namespace rigbench::app {
 
+std::string rigFilePath(const std::string& given) {
+  return given.empty() ? defaultParameterFilePath() : given;
+}
+
 std::shared_ptr<const RigModel> loadRigModel(const std::string& path) {
   auto rig = std::make_shared<RigModel>();
-  rig->path = path.empty() ? defaultParameterFilePath() : path;
+  rig->path = rigFilePath(path);
   // One read of the file; the simulator's configuration and the limits come from the same text.
-  const std::string text = readParameterFileText(rig->path);
+  rig->text = readParameterFileText(rig->path);
+  const std::string& text = rig->text;
   auto simulator = std::make_shared<const sim::JointSimulatorConfig>(
       sim::parseJointSimulatorConfig(text, rig->path));
   rig->geometry = simulator->geometry;
@@ -75,10 +80,8 @@ std::unique_ptr<RigInterface> makeBackend(const std::string& name, const Backend
                                   " holds no simulator configuration (use loadRigModel())");
     }
     sim::JointSimulatorConfig config =
-        options.rig
-            ? *options.rig->simulator
-            : sim::loadJointSimulatorConfig(options.parameterFile.empty() ? sim::defaultRigFile()
-                                                                          : options.parameterFile);
+        options.rig ? *options.rig->simulator
+                    : sim::loadJointSimulatorConfig(rigFilePath(options.parameterFile));
     if (options.forceLoop == "lead_lag") {
       config.forceLoop = sim::ForceLoop::LeadLag;
     } else if (options.forceLoop == "proportional") {

@@ -30,6 +30,8 @@ namespace rigbench::app {
 /// nobody reads the file again (a file changed or deleted after loading changes nothing).
 struct RigModel {
   std::string path;              ///< the file it was read from (for messages)
+  /// The file's text as read and validated (a diagnosis writes its augmented model from it).
+  std::string text;
   JointGeometry geometry;        ///< [geometry] (m, rad)
   ActuatorLimits limits;         ///< [actuator_limits]: stroke, piston velocity, stall forces
   double inertia = 0.0;          ///< [joint] inertia I [kg m^2]
@@ -38,8 +40,13 @@ struct RigModel {
   std::shared_ptr<const sim::JointSimulatorConfig> simulator;
 };
 
-/// Reads the rig parameter file at `path` (empty: defaultParameterFilePath(), i.e.
-/// RIGBENCH_PARAMETERS, else the resources' rig.toml) once and validates it. Setup code.
+/// The rig parameter file a command or the workbench reads: `given` (an option such as --params),
+/// else defaultParameterFilePath(): RIGBENCH_PARAMETERS when set and not empty, else
+/// $RIGBENCH_RESOURCE_DIR/rig.toml, else the build's resources/rig.toml. The one default-path
+/// rule (sim::defaultRigFile() returns the same).
+std::string rigFilePath(const std::string& given);
+
+/// Reads the rig parameter file at rigFilePath(path) once and validates it. Setup code.
 /// @throws std::invalid_argument naming the file and the key or rule, as
 ///   sim::loadJointSimulatorConfig() and loadActuatorLimits() (a missing file, a directory, a
 ///   wrong schema or type, an invalid value).
@@ -62,7 +69,7 @@ struct BackendOptions {
   /// The rig model for "sim" (loadRigModel()): the simulator runs its `simulator` configuration,
   /// and no file is read. Without it, "sim" reads parameterFile.
   std::shared_ptr<const RigModel> rig;
-  /// Rig model file (TOML) for "sim" when `rig` is not given; empty: defaultParameterFilePath().
+  /// Rig model file (TOML) for "sim" when `rig` is not given; empty: rigFilePath("").
   std::string parameterFile;
   /// The actuators' force loop for "sim" (one of hw::kForceLoopNames but "open_loop", which
   /// cannot drive the joint); empty: the parameter file's `joint_model.forceLoop`. A real rig's

@@ -89,7 +89,8 @@ std::vector<FittedParameter> fittedOf(const toml::table* table, const std::strin
   if (table == nullptr) return out;
   for (const auto& [k, node] : *table) {
     const std::string key(k.str());
-    const std::string where = prefix + "." + key;
+    std::string where = prefix;
+    where.append(".").append(key);
     const toml::table* box = node.as_table();
     if (box == nullptr) bad(path, where, "must be a table { low, high, scale }");
     FittedParameter p;
@@ -286,14 +287,16 @@ EffectsCatalogue loadEffectsCatalogue(const std::string& path,
       try {
         (void)effectParameter(spec.name, p.key, probe);
       } catch (const std::exception&) {
-        bad(path, where + ".fitted." + p.key, "is not a parameter of " + spec.name);
+        bad(path, std::string(where).append(".fitted.").append(p.key),
+            "is not a parameter of " + spec.name);
       }
     }
     for (const auto& [hk, hv] : spec.held) {
       try {
         (void)effectParameter(spec.name, hk, probe);
       } catch (const std::exception&) {
-        bad(path, where + ".held." + hk, "is not a parameter of " + spec.name);
+        bad(path, std::string(where).append(".held.").append(hk),
+            "is not a parameter of " + spec.name);
       }
     }
     for (int corner = 0; corner < 2; ++corner) {

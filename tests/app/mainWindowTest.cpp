@@ -34,12 +34,15 @@
 #include <QTest>
 #include <QTimer>
 
+#include "app/gui/identificationWizardProcedures.h"
 #include "app/gui/mainWindow.h"
+#include "app/session/rigBackends.h"
 #include "core/params/parameterFile.h"
 #include "db/calibrationStore.h"
 #include "db/runDatabase.h"
 #include "widgets/bodeView.h"
 #include "widgets/controllerPanel.h"
+#include "widgets/diagnosisPanel.h"
 #include "widgets/livePlot.h"
 #include "widgets/nyquistView.h"
 #include "widgets/rigStatusPanel.h"
@@ -1002,21 +1005,24 @@ TEST(MainWindow, GivesTheDesignerTheRigItParsedAndNamesAFileThatCannotBeUsed) {
 // checks, the controller is built with and the simulator runs. Before, Arm read the file again
 // (a file deleted after start-up refused the run: "cannot open the parameter file") and the
 // controller kept the compiled-in Table 3.1 geometry and 0.71 kg m^2 whatever the file said.
+/// The shipped rig file with k1 22.40 cm (shipped 22.30) and inertia 0.75 kg m^2 (0.71), written
+/// to `path`.
+void writeRigB(const QString& path) {
+  QFile shipped(QString::fromStdString(defaultParameterFilePath()));
+  ASSERT_TRUE(shipped.open(QIODevice::ReadOnly));
+  QByteArray text = shipped.readAll();
+  ASSERT_TRUE(text.contains("k1 = 0.2230") && text.contains("inertia = 0.71"));
+  text.replace("k1 = 0.2230", "k1 = 0.2240").replace("inertia = 0.71", "inertia = 0.75");
+  QFile other(path);
+  ASSERT_TRUE(other.open(QIODevice::WriteOnly));
+  other.write(text);
+}
+
 TEST(MainWindow, ARunArmedAfterTheRigFileWasDeletedRunsTheRigThatWasLoaded) {
   application();
   Fixture f;
   const QString rigPath = f.dir.filePath(QStringLiteral("rig-b.toml"));
-  {
-    QFile shipped(QString::fromStdString(defaultParameterFilePath()));
-    ASSERT_TRUE(shipped.open(QIODevice::ReadOnly));
-    QByteArray text = shipped.readAll();
-    // k1 22.40 cm (shipped 22.30), inertia 0.75 kg m^2 (0.71)
-    ASSERT_TRUE(text.contains("k1 = 0.2230") && text.contains("inertia = 0.71"));
-    text.replace("k1 = 0.2230", "k1 = 0.2240").replace("inertia = 0.71", "inertia = 0.75");
-    QFile other(rigPath);
-    ASSERT_TRUE(other.open(QIODevice::WriteOnly));
-    other.write(text);
-  }
+  writeRigB(rigPath);
   const QByteArray before = qgetenv("RIGBENCH_PARAMETERS");
   const bool had = qEnvironmentVariableIsSet("RIGBENCH_PARAMETERS");
   qputenv("RIGBENCH_PARAMETERS", rigPath.toLocal8Bit());
@@ -1055,6 +1061,77 @@ TEST(MainWindow, ARunArmedAfterTheRigFileWasDeletedRunsTheRigThatWasLoaded) {
   const std::vector<double> angle = database.readChannel(id, "gamma", 0, 1);
   ASSERT_EQ(angle.size(), 1u);
   EXPECT_NEAR(angle[0], 0.0, 2e-3);
+}
+
+// The calibration and identification wizards and the diagnosis panel are given the rig model the
+// window loaded, as the run is: with the file deleted after start-up (and RIGBENCH_PARAMETERS
+// still naming it), the kinematic wizard starts from that file's geometry (k1 22.40 cm), the
+// identification identifies that rig, and a diagnosis gets as far as the runs it is asked for.
+// Before, each read the file again: "cannot open" the deleted file, or the shipped k1 22.30 cm.
+TEST(MainWindow, TheWizardsAndTheDiagnosisUseTheRigModelTheWindowLoaded) {
+  application();
+  Fixture f;
+  const QString rigPath = f.dir.filePath(QStringLiteral("rig-b.toml"));
+  writeRigB(rigPath);
+  const QByteArray before = qgetenv("RIGBENCH_PARAMETERS");
+  const bool had = qEnvironmentVariableIsSet("RIGBENCH_PARAMETERS");
+  qputenv("RIGBENCH_PARAMETERS", rigPath.toLocal8Bit());
+  struct Restore {
+    QByteArray before;
+    bool had;
+    ~Restore() {
+      if (had) {
+        qputenv("RIGBENCH_PARAMETERS", before);
+      } else {
+        qunsetenv("RIGBENCH_PARAMETERS");
+      }
+    }
+  } restore{before, had};
+  MainWindow w(f.options());
+  ASSERT_TRUE(QFile::remove(rigPath));
+
+  const WizardRig rig = w.wizardRig();
+  ASSERT_TRUE(rig.model);
+  EXPECT_EQ(rig.backendOptions.rig, rig.model);  // the simulated rig is the same value
+  EXPECT_EQ(rig.model->path, rigPath.toStdString());
+
+  KinematicWizardSettings settings;
+  const KinematicWizardStart start = prepareKinematicWizard(rig, settings);
+  EXPECT_DOUBLE_EQ(start.inUse.k1, 0.2240);
+  EXPECT_NE(start.inUseName.find(rigPath.toStdString()), std::string::npos) << start.inUseName;
+  // What the wizards did before (no model given: read the file again) fails on the deleted file.
+  WizardRig reading = rig;
+  reading.model = nullptr;
+  reading.backendOptions.rig = nullptr;
+  try {
+    (void)prepareKinematicWizard(reading, settings);
+    ADD_FAILURE() << "the deleted rig file was read";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(rigPath.toStdString()), std::string::npos) << e.what();
+  }
+
+  IdentificationWizardSettings identification;
+  identification.forceLoop = false;
+  identification.joint = false;
+  identification.prbsDurationS = 0.5;
+  const IdentificationWizardOutcome identified =
+      runIdentificationWizard(rig, identification, {}, {});
+  EXPECT_TRUE(identified.completed) << identified.error;
+
+  // Runs 998 and 999 are not in the database: the diagnosis fails there, past its nominal model.
+  widgets::DiagnosisPanel& panel = *w.diagnosisPanel();
+  panel.addRuns({998, 999}, true);
+  panel.setLeaveOneRunOut(true);
+  ASSERT_TRUE(panel.start()) << panel.statusText().toStdString();
+  QElapsedTimer t;
+  t.start();
+  while (panel.busy() && t.elapsed() < 60000)
+    QApplication::processEvents(QEventLoop::AllEvents, 20);
+  ASSERT_FALSE(panel.busy());
+  EXPECT_EQ(panel.state(), widgets::DiagnosisPanel::State::Failed);
+  const std::string failure = panel.statusText().toStdString();
+  EXPECT_NE(failure.find("run 998"), std::string::npos) << failure;
+  EXPECT_EQ(failure.find("rig-b.toml"), std::string::npos) << failure;
 }
 
 TEST(MainWindow, ARunIsArmedAndRecordedWithTheKinematicAndTheSensorCalibrationInUse) {

@@ -77,6 +77,21 @@ if(TARGET rigbench-cli AND TARGET rigbench_session)
                    -P "${CMAKE_CURRENT_SOURCE_DIR}/identifyRecordedStoresAndExports.cmake")
   set_tests_properties(Cli.IdentifyRecordedStoresModelsAndExportsCsvAndArx PROPERTIES TIMEOUT 120)
 endif()
+# One default-path rule: RIGBENCH_PARAMETERS honoured by every command that reads the rig file
+# (and by the rig-emulator, where it is built).
+if(TARGET rigbench-cli AND TARGET rigbench_session)
+  if(TARGET rig-emulator)
+    set(_emulator_arg -DEMULATOR=$<TARGET_FILE:rig-emulator>)
+  else()
+    set(_emulator_arg "")
+  endif()
+  add_test(NAME Cli.EveryCommandHonoursRigbenchParameters
+           COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rigbench-cli> ${_emulator_arg}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR} -DRESOURCES=${CMAKE_SOURCE_DIR}/resources
+                   -P "${CMAKE_CURRENT_SOURCE_DIR}/everyCommandHonoursRigbenchParameters.cmake")
+  set_tests_properties(Cli.EveryCommandHonoursRigbenchParameters PROPERTIES
+                       ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 120)
+endif()
 # End to end over loopback with the real rig-emulator (started by withEmulator.sh on a port the
 # kernel picks, so these run in parallel; the helper never leaves an emulator running).
 if(TARGET rigbench-cli AND TARGET rigbench_session AND TARGET rig-emulator)
