@@ -1134,6 +1134,36 @@ TEST(MainWindow, TheWizardsAndTheDiagnosisUseTheRigModelTheWindowLoaded) {
   EXPECT_EQ(failure.find("rig-b.toml"), std::string::npos) << failure;
 }
 
+// Issue 12: the workbench's defaults are the thesis's standard conditions (lead-lag force loops,
+// as rig.toml's joint_model.forceLoop), and a simulated run starts at rest at its move's first
+// angle (before: the proportional loop, and the arm at 0 rad whatever the move).
+TEST(MainWindow, ANewWindowRunsTheStandardForceLoopsFromRestAtTheMovesFirstAngle) {
+  application();
+  Fixture f;
+  auto w = std::make_unique<MainWindow>(f.options());
+  EXPECT_EQ(w->currentExperiment().forceLoop, "lead_lag");
+  hw::TrajectorySpec move;
+  move.kind = hw::TrajectoryKind::ViaPoints;
+  move.times = {0.0, 1.0, 2.0};
+  move.positions = {0.2, 0.4, 0.4};
+  move.acceleration = 10.0;
+  w->trajectoryDesigner()->setSpec(move);
+  w->setRunDuration(2.25);
+  w->setAsFastAsPossible(true);
+  ASSERT_TRUE(w->arm()) << w->statusMessage().toStdString();
+  ASSERT_TRUE(w->start()) << w->statusMessage().toStdString();
+  ASSERT_TRUE(waitForEnd(*w, 60000));
+  const std::int64_t id = w->lastRunId();
+  w.reset();
+  db::RunDatabase database(f.options().databasePath);
+  const db::RunInfo run = database.run(id);
+  ASSERT_EQ(run.status, db::RunStatus::Completed) << run.tripReason;
+  EXPECT_EQ(hw::experimentFromJson(run.spec.configJson).forceLoop, "lead_lag");
+  const std::vector<double> angle = database.readChannel(id, "gamma", 0, 1);
+  ASSERT_EQ(angle.size(), 1u);
+  EXPECT_NEAR(angle[0], 0.2, 2e-3);  // at rest where the move starts, not at 0 rad
+}
+
 TEST(MainWindow, ARunIsArmedAndRecordedWithTheKinematicAndTheSensorCalibrationInUse) {
   application();
   Fixture f;
