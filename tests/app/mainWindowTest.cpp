@@ -27,6 +27,7 @@
 #include <QMenu>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QScreen>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTabWidget>
@@ -703,6 +704,31 @@ TEST(MainWindow, AnInfeasibleMoveCannotBeArmed) {
   EXPECT_FALSE(w.arm());
   EXPECT_TRUE(w.statusMessage().contains(QStringLiteral("infeasible")))
       << w.statusMessage().toStdString();
+}
+
+// The window opens covering the primary screen's available geometry and maximised (at
+// 1920 x 1200 it was 1600 x 1000, the frequency-response dock's plots cut at its right edge);
+// a geometry the user left is restored as it was, not maximised over.
+TEST(MainWindow, OpensMaximisedOverTheAvailableScreenUnlessAGeometryWasSaved) {
+  application();
+  Fixture f;
+  const QRect available = QGuiApplication::primaryScreen()->availableGeometry();
+  {
+    MainWindow w(f.options());
+    EXPECT_EQ(w.size(), available.size());
+    w.showFittingTheScreen();
+    QApplication::processEvents();
+    EXPECT_TRUE(w.isMaximized());
+    w.showNormal();
+    w.resize(640, 480);
+    QApplication::processEvents();
+    w.close();
+  }
+  MainWindow again(f.options());
+  again.showFittingTheScreen();
+  QApplication::processEvents();
+  EXPECT_FALSE(again.isMaximized());
+  EXPECT_EQ(again.size(), QSize(640, 480));
 }
 
 TEST(MainWindow, TheLastConfigurationIsRestoredFromTheSettings) {
