@@ -169,9 +169,13 @@ TEST(KinematicCalibrationWizard, CancelDuringTheRunAbortsItAndSavesNothing) {
   const WizardRig rig = trueRig(dir);
   KinematicCalibrationWizard wizard(rig);
   wizard.show();
+  // A long run (400 poses, 8 times the default's) cancelled at 1 %: the lockstep simulator runs
+  // the default 50 poses (50 s) in about 0.3 s on an idle machine, which left the Cancel click
+  // racing the run's end.
+  wizard.posesBox()->setValue(400);
   wizard.next();
   ASSERT_TRUE(wizard.running());
-  ASSERT_TRUE(waitUntil([&] { return wizard.progressBar()->value() > 100; }, 120000));
+  ASSERT_TRUE(waitUntil([&] { return wizard.progressBar()->value() > 10; }, 120000));
   wizard.button(QWizard::CancelButton)->click();
   EXPECT_TRUE(wizard.isVisible());  // stays to say how the run ended
   ASSERT_TRUE(waitUntil([&] { return !wizard.running(); }, 60000));
