@@ -508,9 +508,10 @@ ForceLoopIdentificationRun runForceLoopIdentification(
 
 // ----------------------------------------------------------------------------------------------
 // Actuator and sensors. The locked actuator runs through the rig interface's valve-current mode
-// and piston lock. The sensor calibration also needs the supply pressure switched off and the
-// pistons held at their stroke ends, which RigInterface does not offer: the simulated rig runs it
-// on its own actuator model (not as a recorded run); the other backends are refused.
+// and piston lock, and so do the valve trim and the sensor calibration's k_s test. The stroke
+// ends and the zero-load offset need the supply pressure switched off and the pistons held at
+// their stroke ends, which RigInterface does not offer: the simulated rig runs those on its own
+// actuator model (not as a recorded run); the other backends are refused.
 
 namespace {
 
@@ -862,6 +863,170 @@ identification::StiffnessEstimate recordedStiffnessTest(
 
 }  // namespace
 
+bool ValveTrimRunOptions::isValid(std::string* error) const {
+  Validator v("ValveTrimRunOptions");
+  v.require(actuator == 0 || actuator == 1, "actuator", actuator, "must be 0 or 1");
+  v.require(stepsA.size() >= 3, "stepsA", static_cast<double>(stepsA.size()),
+            "needs at least 3 currents");
+  for (double s : stepsA) v.require(std::abs(s) < 1.0, "stepsA", s, "must be below 1 A each");
+  v.positive("holdS", holdS);
+  v.require(approachA >= 0.0 && approachA < 1.0, "approachA", approachA, "must be in [0, 1) A");
+  v.require(ditherA >= 0.0 && ditherA <= approachA, "ditherA", ditherA,
+            "must be in [0, approachA]");
+  v.require(ditherLevels <= 40, "ditherLevels", static_cast<double>(ditherLevels), "must be <= 40");
+  v.finite("forceOffsetN", forceOffsetN);
+  for (double t : trimInUseA) {
+    v.require(std::isnan(t) || std::abs(t) < 1.0, "trimInUseA", t,
+              "must be NaN (the simulated rig's own) or a current below 1 A");
+  }
+  v.require(std::isnan(currentResolutionA) || currentResolutionA >= 0.0, "currentResolutionA",
+            currentResolutionA, "must be NaN (the simulated rig's) or >= 0");
+  return v.report(error);
+}
+
+ValveTrimRun runValveTrim(const hw::Experiment& base, RigInterface& rig,
+                          const ValveTrimRunOptions& options) {
+  const std::string what = "valve trim";
+  std::string error;
+  if (!options.isValid(&error)) throw std::invalid_argument(error);
+  const int index = checkedActuator(options.actuator, "ValveTrimRunOptions");
+  if (options.run.session.databasePath.empty()) {
+    throw std::invalid_argument(
+        "valve trim: no run database given: the fit reads the recorded run");
+  }
+  if (cancelled(options.run.control)) {
+    throw ProcedureCancelled("valve trim: cancelled before it started", 0);
+  }
+  const double angle = restingAngle(base, rig, "the " + what);
+  if (!(rig.valveCurrentLimit() > 0.0)) {
+    throw std::runtime_error("the " + what +
+                             " needs the valve current commanded directly (steps about the trim) "
+                             "with the pistons locked, and " +
+                             rig.valveCurrentMissing() + "; nothing was run");
+  }
+  std::array<double, 2> trim = options.trimInUseA;
+  double resolution = options.currentResolutionA;
+  auto* simulated = dynamic_cast<sim::SimulatedRig*>(&rig);
+  for (std::size_t i = 0; i < 2; ++i) {
+    if (std::isfinite(trim[i])) continue;
+    if (simulated == nullptr) {
+      throw std::invalid_argument(
+          "ValveTrimRunOptions: trimInUseA[" + std::to_string(i) + "] is not given: the '" +
+          std::string(rig.name()) +
+          "' backend does not say its valve trim (give the calibration's valve_current_offset, or "
+          "the parameter file's)");
+    }
+    trim[i] =
+        simulated->simulator().actuator(static_cast<int>(i)).config().controller.currentOffset;
+  }
+  if (!std::isfinite(resolution)) {
+    resolution = simulated != nullptr
+                     ? simulated->simulator().actuator(index).config().controller.currentResolution
+                     : 0.0;
+  }
+  const auto i = static_cast<std::size_t>(index);
+  const std::string actuator = std::to_string(index + 1);
+  // Each step on a grid of tenth-hold levels: one approach level, the dither (pairs of a level
+  // ditherA x (1 - j / n) above the step and one at it), then ten levels at the step.
+  const double level = 0.1 * options.holdS;
+  const std::size_t dither = options.ditherA > 0.0 ? options.ditherLevels : 0;
+  const double leadS = static_cast<double>(1 + 2 * dither) * level;
+  const double stepS = leadS + options.holdS;
+  ValveTrimRun out;
+  out.trimInUseA = trim[i];
+  double centre = trim[i];
+  const int passes = options.secondPass ? 2 : 1;
+  for (int pass = 0; pass < passes; ++pass) {
+    hw::DirectCommand direct;
+    direct.mode = CommandMode::ValveCurrent;
+    direct.hold = trim;
+    direct.hold[i] = centre;
+    direct.actuator = index;
+    for (double s : options.stepsA) {
+      direct.levels.push_back(s + options.approachA);
+      for (std::size_t j = 0; j < dither; ++j) {
+        direct.levels.push_back(
+            s + options.ditherA * (1.0 - static_cast<double>(j) / static_cast<double>(dither)));
+        direct.levels.push_back(s);
+      }
+      for (int k = 0; k < 10; ++k) direct.levels.push_back(s);
+    }
+    direct.levelHoldS = level;
+    direct.limit = std::min(base.limits.maxValveCurrent, rig.valveCurrentLimit());
+    std::ostringstream name;
+    name << "locked pistons: valve " << actuator << " trim steps about " << centre << " A"
+         << (pass == 0 ? " (the trim in use)" : " (the first pass's root)");
+    hw::Experiment experiment = lockedPistonExperiment(base, name.str(), angle, direct);
+    // As the k_s test: with the pistons locked the LVDTs stand still; a frozen load cell is
+    // refused below from the recorded run.
+    experiment.limits.frozenSamples = 0;
+    PistonLockGuard lock(rig, options.fixtureConfirmed, "the " + what);
+    const SessionResult session = recordedRun(experiment, rig, options.run, what);
+    out.runs.push_back(session.run);
+    const std::string& path = options.run.session.databasePath;
+    {
+      db::RunDatabase database(path);
+      for (std::size_t k = 0; k < options.stepsA.size(); ++k) {
+        std::ostringstream text;
+        text << "trim step " << centre + options.stepsA[k] << " A on valve " << actuator
+             << " (approached from " << options.approachA << " A above), pistons locked";
+        database.annotate(session.run, static_cast<double>(k) * stepS, text.str());
+      }
+    }
+    const RecordedRun r = readBack(path, session.run);
+    const std::vector<double>& sensed = index == 0 ? r.fs1 : r.fs2;
+    refuseStill(sensed, index == 0 ? "fs1" : "fs2", session.run, what);
+    std::vector<double> currents;
+    std::vector<double> forces;
+    const double t0 = r.t.empty() ? 0.0 : r.t.front();
+    for (std::size_t k = 0; k < options.stepsA.size(); ++k) {
+      const double from = static_cast<double>(k) * stepS + leadS + 0.5 * options.holdS;
+      const double to = static_cast<double>(k + 1) * stepS;
+      ValveTrimStep step;
+      step.pass = pass;
+      step.currentA = centre + options.stepsA[k];
+      double sum = 0.0;
+      double squares = 0.0;
+      for (std::size_t n = 0; n < r.t.size() && n < sensed.size(); ++n) {
+        const double t = r.t[n] - t0;
+        if (t < from || t >= to || !std::isfinite(sensed[n])) continue;
+        const double f = sensed[n] - options.forceOffsetN;
+        currents.push_back(step.currentA);
+        forces.push_back(f);
+        sum += f;
+        squares += f * f;
+        ++step.samples;
+      }
+      if (step.samples < 2) {
+        throw std::runtime_error("the " + what + " run (run " + std::to_string(session.run) +
+                                 ") recorded no force in the second half of step " +
+                                 std::to_string(k + 1) + "; nothing was fitted");
+      }
+      const auto n = static_cast<double>(step.samples);
+      step.forceN = sum / n;
+      step.stdN = std::sqrt(std::max(0.0, (squares - n * step.forceN * step.forceN) / (n - 1.0)));
+      out.steps.push_back(step);
+    }
+    try {
+      out.valveTrim = identification::valveTrimFromForces(currents, forces, resolution);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error("the " + what + " run (run " + std::to_string(session.run) +
+                               ") could not be fitted: " + e.what() + "; nothing was fitted");
+    }
+    // The residual at the pass's centre: measured at its step 0 when it has one, else the line's.
+    const identification::LineFit& line = out.valveTrim.line;
+    double atCentre = line.slope * centre + line.intercept;
+    for (const ValveTrimStep& s : out.steps) {
+      if (s.pass == pass && s.currentA == centre) atCentre = s.forceN;
+    }
+    (pass == 0 ? out.residualBeforeN : out.residualAfterN) = std::abs(atCentre);
+    centre = out.valveTrim.currentOffset.value;
+    report(options.run.control, pass + 1 < passes ? "running" : "done",
+           static_cast<double>(pass + 1) / passes);
+  }
+  return out;
+}
+
 bool SensorCalibrationRunOptions::isValid(std::string* error) const {
   Validator v("SensorCalibrationRunOptions");
   v.require(actuator == 0 || actuator == 1, "actuator", actuator, "must be 0 or 1");
@@ -931,9 +1096,9 @@ SensorCalibrationRun runSensorCalibration(const hw::Experiment& base, RigInterfa
   out.lvdt = c.lvdt;
   out.forceOffset = c.forceOffset;
   out.stiffness = c.stiffness;
-  // With a database the locked-piston test is a recorded run on the rig itself (the stroke ends,
-  // the zero load and the trim need the supply pressure off or a fresh actuator per current,
-  // which the rig interface does not offer: those stay on the simulated actuator model).
+  // With a database the locked-piston test is a recorded run on the rig itself (the stroke ends
+  // and the zero load need the supply pressure off, which the rig interface does not offer: those
+  // stay on the simulated actuator model).
   if (!options.run.session.databasePath.empty()) {
     out.stiffness =
         recordedStiffnessTest(base, rig, options, index, c.lvdt, c.forceOffset.value, &out.run);
@@ -942,6 +1107,24 @@ SensorCalibrationRun runSensorCalibration(const hw::Experiment& base, RigInterfa
   out.trimInUseA = c.trimInUseA;
   out.residualBeforeN = c.residualBeforeN;
   out.residualAfterN = c.residualAfterN;
+  // With a database the valve trim is a recorded run on the rig too (the model's, a fresh
+  // actuator per current, stays as the fallback without one).
+  if (!options.run.session.databasePath.empty()) {
+    ValveTrimRunOptions trim;
+    trim.actuator = index;
+    trim.stepsA = options.trimStepsA;
+    trim.holdS = options.holdS;
+    trim.forceOffsetN = c.forceOffset.value;
+    trim.run = options.run;
+    const ValveTrimRun t = runValveTrim(base, rig, trim);
+    out.trimRuns = t.runs;
+    out.trimRun = t.runs.empty() ? 0 : t.runs.back();
+    out.trimSteps = t.steps;
+    out.valveTrim = t.valveTrim;
+    out.trimInUseA = t.trimInUseA;
+    out.residualBeforeN = t.residualBeforeN;
+    out.residualAfterN = t.residualAfterN;
+  }
   report(options.run.control, "done", 1.0);
   return out;
 }
@@ -1147,6 +1330,7 @@ db::Calibration toCalibration(const SensorCalibrationRun& result,
   db::Calibration c =
       storedResult(rig, db::kSensorCalibrationProcedure,
                    "sensors of actuator " + std::to_string(options.actuator + 1), result.run);
+  for (db::RunId r : result.trimRuns) c.sourceRuns.push_back(r);
   addFigure(&c, "lvdt_gain", "", result.lvdt.gain.value, result.lvdt.gain.uncertainty);
   addFigure(&c, "lvdt_offset", "m", result.lvdt.offset.value, result.lvdt.offset.uncertainty);
   addFigure(&c, "force_offset", "N", result.forceOffset.value, result.forceOffset.uncertainty);

@@ -211,8 +211,77 @@ struct SensorCalibrationRunOptions {
   bool isValid(std::string* error) const;
 };
 
+/// The force at rest of one valve-trim step, read back from the recorded run.
+struct ValveTrimStep {
+  int pass = 0;           ///< 0: about the trim in use, 1: about the first pass's root
+  double currentA = 0.0;  ///< [A] the commanded valve current (absolute)
+  double forceN = 0.0;    ///< [N] mean sensed force, second half of the hold, offset removed
+  double stdN = 0.0;      ///< [N] its standard deviation over those samples
+  std::size_t samples = 0;
+};
+
+/// The valve current trim (target A14: the force at rest with zero command is zero) as recorded
+/// runs through the rig interface: both pistons locked (RigInterface::lockPistons; on a backend
+/// that cannot, the operator's fixture, confirmed by fixtureConfirmed), the valve current of
+/// `actuator` commanded directly (CommandMode::ValveCurrent; the other actuator at its trim)
+/// through the steps about the trim in use, each held holdS, an annotation event per step. Each
+/// step is approached from approachA above (the valve's hysteresis is wider than the steps: from
+/// above by more than twice its widest play, every step sees the valve state the trim in use sees
+/// at power-up, the current coming down from 0 A), then dithered above it with a decaying
+/// amplitude (the friction the load cell holds after the approach, measured 1.7 mA of trim on the
+/// simulated rig without it, 0.17 mA with the 10 pairs). The force at rest of each step is the mean
+/// over the second half of its hold; the root of the line through them (identification::ValveTrim)
+/// is the trim; a second run about that root (secondPass) straddles it. Tag calibration.
+struct ValveTrimRunOptions {
+  int actuator = 0;                                             ///< 0 or 1
+  std::vector<double> stepsA{-0.01, -0.005, 0.0, 0.005, 0.01};  ///< [A] about the centre, >= 3
+  double holdS = 0.3;       ///< [s] per step, > 0 (the second half is used)
+  double approachA = 0.06;  ///< [A] above each step before it, >= 0
+  /// [A] the largest of the decaying dither above each step after its approach, in [0, approachA]
+  /// (0: none): it shakes off the friction the load cell holds after the approach (Dahl, up to
+  /// F_c), and stays below twice the valve's narrowest hysteresis play so as to keep the state
+  /// the approach set (the rig file's: 0.011 A).
+  double ditherA = 0.02;
+  std::size_t ditherLevels = 10;  ///< dither pairs per step, a tenth hold each level, <= 40
+  bool secondPass = true;         ///< a second run about the first pass's root
+  double forceOffsetN = 0.0;      ///< [N] the load cell's offset, subtracted from the readings
+  /// [A] the trims in use of both actuators (the centre of the first pass, the other actuator's
+  /// hold); NaN: the simulated rig's own, required on the other backends.
+  std::array<double, 2> trimInUseA{std::numeric_limits<double>::quiet_NaN(),
+                                   std::numeric_limits<double>::quiet_NaN()};
+  /// [A] the driver's current step (in the trim's uncertainty); NaN: the simulated rig's, else 0.
+  double currentResolutionA = std::numeric_limits<double>::quiet_NaN();
+  bool fixtureConfirmed = false;
+  ProcedureOptions run;
+
+  bool isValid(std::string* error) const;
+};
+
+struct ValveTrimRun {
+  std::vector<db::RunId> runs;          ///< the recorded runs, one per pass
+  std::vector<ValveTrimStep> steps;     ///< every step of every pass
+  identification::ValveTrim valveTrim;  ///< the last pass's fit: absolute trim current (A)
+  double trimInUseA = 0.0;
+  /// [N] |force at rest| measured at the trim in use (the first pass's step 0, else its line)
+  double residualBeforeN = 0.0;
+  /// [N] |force at rest| measured at the first pass's root (the second pass's step 0, else its
+  /// line at the fitted trim); without a second pass, the first line at its root (0)
+  double residualAfterN = 0.0;
+};
+
+/// @throws std::invalid_argument for invalid options, no database, or no trim on a backend that
+///   does not say its own; std::runtime_error when the backend cannot command a valve current or
+///   lock the pistons without a confirmed fixture, when a run did not complete (the supervisor's
+///   reason), when the load cell did not move (a frozen sensor) or the fit fails;
+///   ProcedureCancelled when cancelled (the aborted run stays recorded, nothing is fitted).
+ValveTrimRun runValveTrim(const hw::Experiment& base, RigInterface& rig,
+                          const ValveTrimRunOptions& options);
+
 struct SensorCalibrationRun {
-  db::RunId run = 0;  ///< the recorded locked-piston run (0 without a database)
+  db::RunId run = 0;                ///< the recorded locked-piston run (0 without a database)
+  db::RunId trimRun = 0;            ///< the valve trim's last recorded run (0 without a database)
+  std::vector<db::RunId> trimRuns;  ///< all of its recorded runs (one per pass)
+  std::vector<ValveTrimStep> trimSteps;  ///< its per-step forces at rest (empty on the model)
   identification::LvdtCalibration lvdt;
   identification::Estimate forceOffset;  ///< N
   identification::StiffnessEstimate stiffness;
@@ -223,11 +292,12 @@ struct SensorCalibrationRun {
 };
 
 /// Only the simulated rig runs it. The stroke ends and the zero-load offset (supply pressure off)
-/// and the valve trim (a fresh actuator per trim current) run on its actuator model with the
-/// simulator's sensor errors (effects.sensor_errors); the locked-piston force test for k_s is a
-/// recorded run on the rig (RigInterface::lockPistons, force levels as a direct command, an
-/// annotation event per level, tag calibration) when options.run.session.databasePath is set
-/// (else on the model too, run = 0).
+/// run on its actuator model with the simulator's sensor errors (effects.sensor_errors); the
+/// locked-piston force test for k_s (RigInterface::lockPistons, force levels as a direct command,
+/// an annotation event per level) and the valve trim (runValveTrim, with the zero-load offset
+/// found) are recorded runs on the rig, tag calibration, when options.run.session.databasePath is
+/// set; without a database both run on the model too (run = trimRun = 0, a fresh actuator per
+/// trim current, residuals from the model's lead-lag loop).
 /// @throws std::invalid_argument for invalid options; std::runtime_error when the backend cannot
 ///   switch the supply pressure off or lock the piston (the message says so), or when a fit fails;
 ///   ProcedureCancelled when cancelled.

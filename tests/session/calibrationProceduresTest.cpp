@@ -24,6 +24,7 @@
 #include "db/calibrationStore.h"
 #include "db/runDatabase.h"
 #include "hw/networkedRig.h"
+#include "sim/actuator.h"
 #include "sim/actuatorConfig.h"
 #include "sim/identificationExperiments.h"
 #include "sim/jointConfig.h"
@@ -512,8 +513,122 @@ TEST(CalibrationProcedures, SensorErrorsSetInTheSimulatorAreRecoveredWithinTheir
     EXPECT_GT(run.forceOffset.uncertainty, 0.0);
     // A14 after the trim: < 1 N at rest with zero command.
     EXPECT_LT(std::abs(run.residualAfterN), 1.0);
+    // The valve trim is recorded runs on the rig too (two passes), each step's force kept.
+    EXPECT_EQ(run.trimRuns.size(), 2u);
+    EXPECT_EQ(run.trimRun, run.trimRuns.back());
+    EXPECT_EQ(run.trimSteps.size(), 2 * options.trimStepsA.size());
+    const double truth = sim::restCurrentOffset(sim::jointActuatorConfig(config, actuator));
+    EXPECT_NEAR(run.valveTrim.currentOffset.value, truth,
+                3.0 * run.valveTrim.currentOffset.uncertainty + 0.488e-3);
   }
   std::filesystem::remove(path);
+}
+
+// The simulated rig whose controller trims valve 1 `error` A away from the valve's null: the
+// truth is the actuator model's rest-current root (sim::restCurrentOffset), computed apart from
+// the procedure.
+struct MistrimmedRig {
+  sim::JointSimulatorConfig config = rigModel();
+  double truth = 0.0;
+  explicit MistrimmedRig(double error) {
+    truth = sim::restCurrentOffset(sim::jointActuatorConfig(config, 0));
+    config.actuator.controller.currentOffset = truth + error;
+  }
+};
+
+TEST(CalibrationProcedures, TheRecordedValveTrimFindsTheValvesNullWhenTheTrimInUseIsOff) {
+  const MistrimmedRig model(0.008);
+  sim::SimulatedRig rig(model.config, 0.3);
+  ValveTrimRunOptions options;
+  options.run.session.databasePath = temporaryDatabase("valve-trim");
+  const ValveTrimRun run = runValveTrim(baseExperiment(model.config), rig, options);
+  EXPECT_NEAR(run.trimInUseA, model.truth + 0.008, 1e-12);
+  // Within 3 u of the fit plus one driver step (0.488 mA: the commanded currents are good to
+  // a step) of the model's null.
+  EXPECT_NEAR(run.valveTrim.currentOffset.value, model.truth,
+              3.0 * run.valveTrim.currentOffset.uncertainty + 0.488e-3);
+  EXPECT_GT(run.valveTrim.currentOffset.uncertainty, 0.0);
+  // A14: the trim in use 8 mA off leaves newtons at rest (the slope, about 1.4 kN/A near the
+  // null, times 8 mA: about 11 N); at the first pass's root below 1 N.
+  EXPECT_GT(run.residualBeforeN, 5.0);
+  EXPECT_LT(run.residualAfterN, 1.0);
+  ASSERT_EQ(run.runs.size(), 2u);
+  ASSERT_EQ(run.steps.size(), 2 * options.stepsA.size());
+  db::RunDatabase database(options.run.session.databasePath);
+  for (db::RunId id : run.runs) {
+    const db::RunInfo info = database.run(id);
+    EXPECT_EQ(info.status, db::RunStatus::Completed);
+    EXPECT_NE(std::find(info.spec.tags.begin(), info.spec.tags.end(), "calibration"),
+              info.spec.tags.end());
+    std::size_t steps = 0;
+    for (const db::Event& e : database.events(id)) {
+      if (e.kind == db::EventKind::Annotation && e.text.find("trim step") != std::string::npos) {
+        ++steps;
+      }
+    }
+    EXPECT_EQ(steps, options.stepsA.size());
+  }
+  EXPECT_FALSE(rig.locked());
+  std::filesystem::remove(options.run.session.databasePath);
+}
+
+TEST(CalibrationProcedures, AValveTrimCancelledMidwayIsRecordedAbortedAndNothingIsFitted) {
+  const MistrimmedRig model(0.008);
+  std::atomic<bool> cancel{false};
+  sim::SimulatedRig simulated(model.config, 0.3);
+  CancelAfterTicks rig(simulated, 500, &cancel);
+  ValveTrimRunOptions options;
+  options.run.session.databasePath = temporaryDatabase("valve-trim-cancel");
+  options.run.control.cancel = &cancel;
+  options.trimInUseA = {model.truth + 0.008,
+                        sim::jointActuatorConfig(model.config, 1).controller.currentOffset};
+  try {
+    runValveTrim(baseExperiment(model.config), rig, options);
+    ADD_FAILURE() << "a cancelled valve trim returned a result";
+  } catch (const ProcedureCancelled& e) {
+    ASSERT_GT(e.run(), 0);
+    db::RunDatabase database(options.run.session.databasePath);
+    EXPECT_EQ(database.run(e.run()).status, db::RunStatus::Aborted);
+  }
+  EXPECT_FALSE(simulated.locked());
+  EXPECT_EQ(calibrationCount(options.run.session.databasePath), 0u);
+  std::filesystem::remove(options.run.session.databasePath);
+}
+
+TEST(CalibrationProcedures, AFrozenLoadCellIsRefusedByTheValveTrim) {
+  const MistrimmedRig model(0.008);
+  sim::SimulatedRig simulated(model.config, 0.3);
+  FrozenLoadCellRig rig(simulated);
+  ValveTrimRunOptions options;
+  options.run.session.databasePath = temporaryDatabase("valve-trim-frozen");
+  // Not the simulated rig itself: the trims in use are given, as on the other backends.
+  options.trimInUseA = {model.truth + 0.008,
+                        sim::jointActuatorConfig(model.config, 1).controller.currentOffset};
+  try {
+    runValveTrim(baseExperiment(model.config), rig, options);
+    ADD_FAILURE() << "a frozen load cell was fitted";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("fs1"), std::string::npos) << what;
+    EXPECT_NE(what.find("a frozen sensor"), std::string::npos) << what;
+    EXPECT_NE(what.find("nothing was fitted"), std::string::npos) << what;
+  }
+  std::filesystem::remove(options.run.session.databasePath);
+}
+
+TEST(CalibrationProcedures, AValveTrimWithoutTheTrimInUseOnAnotherBackendNamesIt) {
+  const MistrimmedRig model(0.008);
+  sim::SimulatedRig simulated(model.config, 0.3);
+  FrozenLoadCellRig rig(simulated);
+  ValveTrimRunOptions options;
+  options.run.session.databasePath = temporaryDatabase("valve-trim-no-trim");
+  try {
+    runValveTrim(baseExperiment(model.config), rig, options);
+    ADD_FAILURE() << "a valve trim ran without its trim in use";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("trimInUseA[0]"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(options.run.session.databasePath);
 }
 
 TEST(CalibrationProcedures, BackendsWithoutAValveCurrentCommandAreRefusedByName) {
