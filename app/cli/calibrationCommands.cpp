@@ -248,6 +248,19 @@ int runCalibrateSensors(const SensorCalibrateOptions& o) {
     std::cout << "  A14 residual at 0 N: " << formatNumber(r.residualBeforeN, 3) << " N with trim "
               << formatNumber(r.trimInUseA, 6) << " A, " << formatNumber(r.residualAfterN, 3)
               << " N after (target < 1 N)\n";
+    if (r.run != 0) std::cout << "  k_s run: " << r.run << "\n";
+    if (r.trimRuns.empty()) {
+      std::cout << "  valve trim on the actuator model (no run database)\n";
+    } else {
+      std::cout << "  valve trim runs:";
+      for (db::RunId id : r.trimRuns) std::cout << " " << id;
+      std::cout << " (pistons locked, valve current commanded)\n";
+      for (const app::ValveTrimStep& step : r.trimSteps) {
+        std::cout << "    pass " << step.pass + 1 << "  " << formatNumber(step.currentA, 6)
+                  << " A  force at rest " << formatNumber(step.forceN, 3) << " +- "
+                  << formatNumber(step.stdN, 2) << " N\n";
+      }
+    }
     db::RunDatabase database(path);
     db::CalibrationStore store(database);
     db::Calibration c = app::toCalibration(r, options, rigName);

@@ -140,8 +140,7 @@ KinematicWizardStart prepareKinematicWizard(const WizardRig& rig,
     for (const char* kind : {"sensors1", "sensors2"}) {
       if (const auto id = store.inUse(rig.resolvedRigName(), kind)) {
         start.sensorsInUse += (start.sensorsInUse.empty() ? "" : ", ") +
-                              std::string("calibration ") + std::to_string(*id) + " (" + kind +
-                              ")";
+                              std::string("calibration ") + std::to_string(*id) + " (" + kind + ")";
       }
     }
   }
@@ -429,6 +428,8 @@ SensorWizardOutcome runSensorWizard(const WizardRig& rig, const SensorWizardSett
     out.residualBeforeN = r.residualBeforeN;
     out.residualAfterN = r.residualAfterN;
     out.run = r.run;
+    out.trimRuns = r.trimRuns;
+    out.trimSteps = r.trimSteps;
     std::ostringstream m;
     m.precision(6);
     m << "Actuator " << settings.actuator
@@ -442,11 +443,32 @@ SensorWizardOutcome runSensorWizard(const WizardRig& rig, const SensorWizardSett
       << (r.run != 0 ? " (recorded run " + std::to_string(r.run) + ")" : std::string()) << ": "
       << options.testForcesN.size() << " force levels up to +-" << f
       << " N, length against force slope " << r.stiffness.line.slope << " m/N (residual "
-      << r.stiffness.line.residualSigma
-      << " m).\nValve trim (on the actuator model, a fresh actuator per current): force at rest "
-         "against current, slope "
-      << r.valveTrim.line.slope << " N/A; force at rest with zero command " << r.residualBeforeN
+      << r.stiffness.line.residualSigma << " m).\nValve trim";
+    if (r.trimRuns.empty()) {
+      m << " (on the actuator model, a fresh actuator per current)";
+    } else {
+      m << " (pistons locked, valve current commanded: recorded run";
+      m << (r.trimRuns.size() > 1 ? "s" : "");
+      for (std::size_t k = 0; k < r.trimRuns.size(); ++k) {
+        m << (k == 0 ? " " : ", ") << r.trimRuns[k];
+      }
+      m << ")";
+    }
+    m << ": force at rest against current, slope " << r.valveTrim.line.slope
+      << " N/A; force at rest with zero command " << r.residualBeforeN
       << " N with the trim in use, " << r.residualAfterN << " N with the fitted trim (A14).";
+    // Per step, pass by pass: what the line was fitted to.
+    for (std::size_t k = 0; k < r.trimSteps.size(); ++k) {
+      const ValveTrimStep& step = r.trimSteps[k];
+      if (k == 0 || r.trimSteps[k - 1].pass != step.pass) {
+        m << (k == 0 ? "\n" : ";\n") << "Force at rest, pass " << step.pass + 1
+          << (step.pass == 0 ? " (about the trim in use): " : " (about its root): ");
+      } else {
+        m << ", ";
+      }
+      m << step.currentA * 1e3 << " mA " << step.forceN << " N";
+    }
+    if (!r.trimSteps.empty()) m << ".";
     out.measured = m.str();
     out.fitted = true;
   } catch (const std::exception& e) {
@@ -473,6 +495,7 @@ db::ParameterSetId saveSensorCalibration(const WizardRig& rig, const SensorWizar
     c.parameters.push_back({v.name, v.unit, v.value, v.uncertainty, false});
   }
   if (outcome.run != 0) c.sourceRuns = {outcome.run};
+  for (db::RunId r : outcome.trimRuns) c.sourceRuns.push_back(r);
   c.settingsJson = json{{"backend", rig.backend},
                         {"via", "workbench wizard"},
                         {"actuator", settings.actuator},

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "app/session/calibrationProcedures.h"
 #include "app/session/kinematicCalibrationRun.h"
 #include "app/session/rigBackends.h"
 #include "core/identification/sensorCalibration.h"
@@ -90,8 +91,8 @@ struct KinematicWizardStart {
   /// (kinematicCalibrationRig), in words: "calibration 3 (sensors1), calibration 4 (sensors2)",
   /// or "" when none is in use (the poses' lengths are then the raw LVDT readings).
   std::string sensorsInUse;
-  double lengthNoiseStd = 0.0;                ///< m, of a dwell-averaged length
-  double expectedDurationS = 0.0;             ///< s, of the run (for the progress bar)
+  double lengthNoiseStd = 0.0;     ///< m, of a dwell-averaged length
+  double expectedDurationS = 0.0;  ///< s, of the run (for the progress bar)
 };
 
 /// @throws std::invalid_argument for a bad parameter file or settings; std::runtime_error from
@@ -132,9 +133,9 @@ void useCalibration(const WizardRig& rig, db::ParameterSetId id);
 std::vector<db::Calibration> storedCalibrations(const WizardRig& rig);
 
 /// The calibrations in use on the rig, one per kind, in the operator's words: per kind a line
-/// "kinematic: calibration 3 'name' (made 2026-12-25 10:40:00 UTC, in use since ...)" and its values
-/// with units; "No calibration is in use on rig 'sim': the controller runs with the parameter
-/// file's values." when none. Nothing is created without a database file.
+/// "kinematic: calibration 3 'name' (made 2026-12-25 10:40:00 UTC, in use since ...)" and its
+/// values with units; "No calibration is in use on rig 'sim': the controller runs with the
+/// parameter file's values." when none. Nothing is created without a database file.
 /// @throws std::runtime_error from SQLite.
 std::string calibrationsInUseReport(const WizardRig& rig);
 
@@ -165,10 +166,12 @@ struct SensorWizardOutcome {
   std::string error;
   std::string measured;  ///< what was measured, in words and numbers
   std::vector<SensorWizardValue> values;
-  double residualBeforeN = 0.0;  ///< A14: force at rest, zero command, trim in use
-  double residualAfterN = 0.0;   ///< with the fitted trim
-  std::string inUseName;         ///< where the "in use" values come from
-  db::RunId run = 0;             ///< the recorded locked-piston run (the calibration's source)
+  double residualBeforeN = 0.0;     ///< A14: force at rest, zero command, trim in use
+  double residualAfterN = 0.0;      ///< with the fitted trim
+  std::string inUseName;            ///< where the "in use" values come from
+  db::RunId run = 0;                ///< the recorded locked-piston run (the calibration's source)
+  std::vector<db::RunId> trimRuns;  ///< the valve trim's recorded runs (sources too)
+  std::vector<ValveTrimStep> trimSteps;  ///< their per-step forces at rest
 };
 
 /// Runs the stroke-end, locked-piston and trim tests through runSensorCalibration on the backend

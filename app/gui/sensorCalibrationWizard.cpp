@@ -12,6 +12,7 @@
 #include <QLineEdit>
 #include <QPushButton>
 #include <QSpinBox>
+#include <QStringList>
 #include <QTableWidget>
 #include <QVBoxLayout>
 
@@ -87,11 +88,11 @@ SensorCalibrationWizard::SensorCalibrationWizard(WizardRig rig, QWidget* parent)
   QLabel* where = wrappedLabel(
       QStringLiteral("Backend: %1, rig '%2'. The simulated rig's sensor errors are those of its "
                      "parameter file ([effects.sensor_errors]).\nWhat runs where: the "
-                     "locked-piston test is a recorded run on the rig (supervised; Cancel aborts "
-                     "it). The stroke ends, the zero-load reading and the trim steps run on the "
-                     "simulated actuator model: the rig interface has no supply-pressure-off "
-                     "state, and a locked piston turns any current off the null into rising "
-                     "pressure, so they cannot be run on a rig through it.")
+                     "locked-piston test and the valve trim steps (pistons locked, the valve "
+                     "current commanded directly, two passes) are recorded runs on the rig "
+                     "(supervised; Cancel aborts them). The stroke ends and the zero-load "
+                     "reading run on the simulated actuator model: the rig interface has no "
+                     "supply-pressure-off state, so they cannot be run on a rig through it.")
           .arg(q(rig_.backend), q(rig_.resolvedRigName())));
   setPage(SettingsPageId,
           new WizardSettingsPage(
@@ -174,11 +175,8 @@ bool SensorCalibrationWizard::startRun(QString* error) {
                                       "actuator %1 (%2)...")
                            .arg(s.actuator)
                            .arg(q(rig_.backend)));
-  run_->start(
-      [worker, rig, s] {
-        worker->outcome = runSensorWizard(rig, s, &worker->cancelled);
-      },
-      [this] { runEnded(); });
+  run_->start([worker, rig, s] { worker->outcome = runSensorWizard(rig, s, &worker->cancelled); },
+              [this] { runEnded(); });
   runPage_->changed(true);
   return true;
 }
@@ -206,10 +204,17 @@ void SensorCalibrationWizard::showResult() {
         {q(v.label), shownValue(v.unit, v.value, false), shownValue(v.unit, v.uncertainty, true),
          shownValue(v.unit, v.inUse, false), shownValue(v.unit, v.value - v.inUse, false, true)});
   }
+  QStringList trimRuns;
+  for (db::RunId r : outcome_->trimRuns) trimRuns << QString::number(r);
   trim_->setText(QStringLiteral("Force at rest with zero command (A14, below 1 N): %1 N with the "
-                                "trim in use, %2 N with the fitted trim. In use: %3.")
+                                "trim in use, %2 N with the fitted trim%3. In use: %4.")
                      .arg(outcome_->residualBeforeN, 0, 'f', 2)
                      .arg(outcome_->residualAfterN, 0, 'f', 2)
+                     .arg(trimRuns.isEmpty()
+                              ? QStringLiteral(" (on the actuator model)")
+                              : QStringLiteral(" (valve trim: recorded run%1 %2)")
+                                    .arg(trimRuns.size() > 1 ? QStringLiteral("s") : QString(),
+                                         trimRuns.join(QStringLiteral(", "))))
                      .arg(q(outcome_->inUseName)));
   saveRow_->save->setEnabled(savedId_ == 0);
   use_->setEnabled(savedId_ == 0);

@@ -985,8 +985,8 @@ ValveTrimRun runValveTrim(const hw::Experiment& base, RigInterface& rig,
       ValveTrimStep step;
       step.pass = pass;
       step.currentA = centre + options.stepsA[k];
+      const std::size_t begin = forces.size();
       double sum = 0.0;
-      double squares = 0.0;
       for (std::size_t n = 0; n < r.t.size() && n < sensed.size(); ++n) {
         const double t = r.t[n] - t0;
         if (t < from || t >= to || !std::isfinite(sensed[n])) continue;
@@ -994,7 +994,6 @@ ValveTrimRun runValveTrim(const hw::Experiment& base, RigInterface& rig,
         currents.push_back(step.currentA);
         forces.push_back(f);
         sum += f;
-        squares += f * f;
         ++step.samples;
       }
       if (step.samples < 2) {
@@ -1004,7 +1003,11 @@ ValveTrimRun runValveTrim(const hw::Experiment& base, RigInterface& rig,
       }
       const auto n = static_cast<double>(step.samples);
       step.forceN = sum / n;
-      step.stdN = std::sqrt(std::max(0.0, (squares - n * step.forceN * step.forceN) / (n - 1.0)));
+      double squares = 0.0;  // about the mean: no cancellation on a still reading
+      for (std::size_t m = begin; m < forces.size(); ++m) {
+        squares += (forces[m] - step.forceN) * (forces[m] - step.forceN);
+      }
+      step.stdN = std::sqrt(squares / (n - 1.0));
       out.steps.push_back(step);
     }
     try {

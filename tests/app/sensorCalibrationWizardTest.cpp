@@ -2,6 +2,7 @@
 // read off (LVDT 3 % high with a 1.2 mm offset, load cell 4.2 N at zero load, k_s 3.9e6 N/m
 // against the drawing's 3.7592e6) and whose trim is 0.01 A off the null: the result page shows
 // the truth within its uncertainty and A14 met; a frozen LVDT says why and stores nothing.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -120,11 +121,24 @@ TEST(SensorCalibrationWizard, ShowsTheRigsSensorErrorsAndTrimAndSavesThem) {
       << wizard.saveText().toStdString();
   QApplication::processEvents();
   wizard.grab().save(screenshotPath("sensorWizard_saved.png"));
-  // Its source is the recorded locked-piston run, which the page names.
-  ASSERT_EQ(c.sourceRuns.size(), 1u);
+  // Its sources are the recorded locked-piston run and the valve trim's two recorded runs, which
+  // the page names, with the force at rest of each trim step.
+  ASSERT_EQ(c.sourceRuns.size(), 3u);
   EXPECT_TRUE(
       wizard.measuredText().contains(QStringLiteral("recorded run %1").arg(c.sourceRuns.front())))
       << wizard.measuredText().toStdString();
+  EXPECT_TRUE(wizard.measuredText().contains(
+      QStringLiteral("recorded runs %1, %2").arg(c.sourceRuns[1]).arg(c.sourceRuns[2])))
+      << wizard.measuredText().toStdString();
+  EXPECT_EQ(wizard.outcome()->trimSteps.size(), 10u);  // five steps, two passes
+  EXPECT_TRUE(wizard.measuredText().contains(QStringLiteral("Force at rest, pass 2")))
+      << wizard.measuredText().toStdString();
+  for (db::RunId id : {c.sourceRuns[1], c.sourceRuns[2]}) {
+    const db::RunInfo info = database.run(id);
+    EXPECT_EQ(info.status, db::RunStatus::Completed);
+    EXPECT_NE(std::find(info.spec.tags.begin(), info.spec.tags.end(), "calibration"),
+              info.spec.tags.end());
+  }
 }
 
 TEST(SensorCalibrationWizard, AFrozenLvdtSaysWhyAndStoresNothing) {
