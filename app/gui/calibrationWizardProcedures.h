@@ -178,8 +178,9 @@ struct SensorWizardOutcome {
 /// (the simulated rig only: its [effects.sensor_errors] are the truth; the others are refused).
 /// Refuses an LVDT that does not follow the stroke (gain outside 0.5-2) and adds the LVDT's
 /// quantisation to the k_s uncertainty. `cancel` (may be null), set from any thread, cancels:
-/// the recorded locked-piston run is aborted through its session at its next tick (recorded as
-/// aborted), the steps between the tests stop, and nothing is fitted. Never throws.
+/// the recorded locked-piston run or valve trim run is aborted through its session at its next
+/// tick (recorded as aborted), the steps between the tests stop, and nothing is fitted. Never
+/// throws.
 SensorWizardOutcome runSensorWizard(const WizardRig& rig, const SensorWizardSettings& settings,
                                     const std::atomic<bool>* cancel);
 

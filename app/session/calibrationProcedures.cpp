@@ -1341,17 +1341,28 @@ db::Calibration toCalibration(const SensorCalibrationRun& result,
             result.stiffness.stiffness.uncertainty);
   addFigure(&c, "valve_current_offset", "A", result.valveTrim.currentOffset.value,
             result.valveTrim.currentOffset.uncertainty);
-  c.settingsJson = nlohmann::json{{"actuator", options.actuator + 1},
-                                  {"retracted_length_m", options.retractedLength},
-                                  {"extended_length_m", options.extendedLength},
-                                  {"samples_per_pose", options.samplesPerPose},
-                                  {"test_forces_n", options.testForcesN},
-                                  {"hold_s", options.holdS},
-                                  {"trim_steps_a", options.trimStepsA}}
-                       .dump();
+  nlohmann::json settings = nlohmann::json{{"actuator", options.actuator + 1},
+                                           {"retracted_length_m", options.retractedLength},
+                                           {"extended_length_m", options.extendedLength},
+                                           {"samples_per_pose", options.samplesPerPose},
+                                           {"test_forces_n", options.testForcesN},
+                                           {"hold_s", options.holdS},
+                                           {"trim_steps_a", options.trimStepsA}};
+  if (!result.trimRuns.empty()) {
+    // How the recorded trim ran (runValveTrim's defaults; the model's trim has none of these).
+    const ValveTrimRunOptions trim;
+    settings["trim"] = nlohmann::json{{"recorded", true},
+                                      {"approach_a", trim.approachA},
+                                      {"dither_a", trim.ditherA},
+                                      {"dither_pairs", trim.ditherLevels},
+                                      {"passes", result.trimRuns.size()}};
+  }
+  c.settingsJson = settings.dump();
   std::ostringstream verdict;
   verdict << "A14 residual " << result.residualBeforeN << " N with the trim in use ("
-          << result.trimInUseA << " A), " << result.residualAfterN << " N with the fitted trim";
+          << result.trimInUseA << " A), " << result.residualAfterN << " N with the fitted trim"
+          << (result.trimRuns.empty() ? " (the model's lead-lag loop)"
+                                      : " (open loop, measured on the recorded trim runs)");
   c.verdict = verdict.str();
   return c;
 }

@@ -520,6 +520,11 @@ TEST(CalibrationProcedures, SensorErrorsSetInTheSimulatorAreRecoveredWithinTheir
     const double truth = sim::restCurrentOffset(sim::jointActuatorConfig(config, actuator));
     EXPECT_NEAR(run.valveTrim.currentOffset.value, truth,
                 3.0 * run.valveTrim.currentOffset.uncertainty + 0.488e-3);
+    // Stored with every recorded run it came from: the k_s run and the two trim runs.
+    const db::Calibration stored = toCalibration(run, options, "sim");
+    ASSERT_EQ(stored.sourceRuns.size(), 3u);
+    EXPECT_EQ(stored.sourceRuns[0], run.run);
+    EXPECT_EQ(stored.sourceRuns[2], run.trimRun);
   }
   std::filesystem::remove(path);
 }
