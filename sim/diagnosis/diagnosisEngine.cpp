@@ -997,8 +997,11 @@ DiagnosisResult Engine::run() {
       v.reason = "the best candidate (" + best->composite.name() + ") removes only " +
                  std::to_string(static_cast<int>(std::round(100 * std::max(0.0, phi)))) +
                  " % of the held-out gap";
-      const double ownFraction = (result.nominalHeldOutEnergy - best->heldOutEnergy) / heldGap;
-      if (heldGap >= o_.significantGain && ownFraction >= o_.explainedFraction) {
+      const double ownFraction =
+          heldGap >= o_.significantGain
+              ? (result.nominalHeldOutEnergy - best->heldOutEnergy) / heldGap
+              : 0.0;
+      if (ownFraction >= o_.explainedFraction) {
         v.reason += " (against the spread of its own replays it would remove " +
                     std::to_string(static_cast<int>(std::round(100 * ownFraction))) +
                     " %, but its replays come no closer to the runs than the nominal model's)";
